@@ -1,0 +1,42 @@
+# Helpers shared by every CMakeLists.txt in the tree.
+
+# dsaa_library(NAME SOURCES ... DEPS ...) — a static library in common/ or services/runtime.
+function(dsaa_library name)
+  cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(${name} STATIC ${A_SOURCES})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(${name} PUBLIC ${A_DEPS})
+endfunction()
+
+# dsaa_test(NAME SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s]) — a GoogleTest program run by ctest.
+function(dsaa_test name)
+  if(NOT DSAA_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${A_SOURCES})
+  target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main Threads::Threads)
+  target_compile_definitions(${name} PRIVATE
+    DSAA_SHARED_DATA="${DSAA_SHARED_DATA}"
+    DSAA_DEPLOY_DIR="${DSAA_DEPLOY_DIR}"
+    DSAA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    DSAA_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  if(NOT A_TIMEOUT)
+    set(A_TIMEOUT 120)
+  endif()
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${A_LABELS}")
+endfunction()
+
+# dsaa_benchmark(NAME SOURCES ... DEPS ...) — a Google Benchmark program (never a ctest test).
+function(dsaa_benchmark name)
+  if(NOT DSAA_BUILD_BENCHMARKS)
+    return()
+  endif()
+  cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${A_SOURCES})
+  target_link_libraries(${name} PRIVATE ${A_DEPS} benchmark::benchmark Threads::Threads)
+  target_compile_definitions(${name} PRIVATE DSAA_SHARED_DATA="${DSAA_SHARED_DATA}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endfunction()

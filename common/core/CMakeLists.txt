@@ -1,0 +1,8 @@
+dsaa_library(dsaa_core
+  SOURCES src/frames.cpp src/clock.cpp src/stats.cpp
+  DEPS Eigen3::Eigen Threads::Threads)
+
+dsaa_test(test_core_frames SOURCES test/test_frames.cpp DEPS dsaa_core)
+dsaa_test(test_core_units SOURCES test/test_units.cpp DEPS dsaa_core)
+dsaa_test(test_core_clock SOURCES test/test_clock.cpp DEPS dsaa_core)
+dsaa_test(test_core_stats SOURCES test/test_stats.cpp DEPS dsaa_core)

@@ -1,0 +1,31 @@
+#include <gtest/gtest.h>
+
+#include "dsaa/core/stats.hpp"
+
+using namespace dsaa::core;
+
+TEST(Stats, RunningMeanAndStd) {
+  RunningStats s;
+  for (double x : {2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0}) s.add(x);
+  EXPECT_DOUBLE_EQ(s.mean(), 5.0);
+  EXPECT_NEAR(s.variance(), 32.0 / 7.0, 1e-12);  // sample variance
+  EXPECT_EQ(s.min(), 2.0);
+  EXPECT_EQ(s.max(), 9.0);
+}
+
+TEST(Stats, Percentile) {
+  EXPECT_DOUBLE_EQ(percentile({1, 2, 3, 4, 5}, 50), 3.0);
+  EXPECT_DOUBLE_EQ(percentile({1, 2, 3, 4}, 50), 2.5);
+  EXPECT_DOUBLE_EQ(percentile({10}, 99), 10.0);
+  EXPECT_TRUE(std::isnan(percentile({}, 50)));
+}
+
+// Published chi-square table values.
+TEST(Stats, Chi2Quantiles) {
+  EXPECT_NEAR(chi2_quantile(0.95, 1), 3.841, 1e-3);
+  EXPECT_NEAR(chi2_quantile(0.99, 2), 9.210, 1e-3);
+  EXPECT_NEAR(chi2_quantile(0.95, 3), 7.815, 1e-3);
+  EXPECT_NEAR(chi2_quantile(0.975, 9), 19.023, 0.05);   // table: 19.023
+  EXPECT_NEAR(chi2_quantile(0.025, 9), 2.700, 0.05);    // table: 2.700
+  EXPECT_NEAR(chi2_quantile(0.975, 900), 984.1, 0.5);   // 100-run NEES bound for 9 states
+}

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Installs every Debian package DSAA needs. Idempotent, and quiet when all is present.
+# Usage: scripts/setup.sh            (root, or a user with sudo)
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  libopencv-dev libeigen3-dev libaravis-dev libusb-1.0-0-dev aravis-tools-cli
+  libspdlog-dev libfmt-dev libyaml-cpp-dev libsqlite3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  can-utils iproute2 procps
+  chromium
+  python3-numpy python3-matplotlib python3-yaml
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+# Node.js and npm (web monitor tests): the machine image may carry its own build of Node.js;
+# take Debian's only when there is none.
+command -v node >/dev/null 2>&1 || missing+=(nodejs)
+command -v npm >/dev/null 2>&1 || missing+=(npm)
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  SUDO="sudo"
+fi
+echo "setup: installing ${#missing[@]} Debian packages: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "setup: done"
