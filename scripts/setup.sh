@@ -9,6 +9,7 @@ PACKAGES=(
   libopencv-dev libeigen3-dev libaravis-dev libusb-1.0-0-dev aravis-tools-cli
   libspdlog-dev libfmt-dev libyaml-cpp-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libwebsocketpp-dev libasio-dev libssl-dev
   can-utils iproute2 procps
   chromium
   python3-numpy python3-matplotlib python3-yaml
@@ -26,7 +27,20 @@ done
 command -v node >/dev/null 2>&1 || missing+=(nodejs)
 command -v npm >/dev/null 2>&1 || missing+=(npm)
 
+install_npm() {
+  # npm packages of the web monitor and its tests (package-lock.json pins them).
+  local here
+  here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+  for dir in "$here/services/gcs_gateway/web" "$here/tests/gcs"; do
+    if [ -f "$dir/package.json" ] && [ ! -d "$dir/node_modules" ]; then
+      echo "setup: npm install in ${dir#$here/}"
+      (cd "$dir" && npm install --no-audit --no-fund --loglevel=error >/dev/null)
+    fi
+  done
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
+  install_npm
   exit 0
 fi
 
@@ -38,4 +52,5 @@ echo "setup: installing ${#missing[@]} Debian packages: ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+install_npm
 echo "setup: done"
