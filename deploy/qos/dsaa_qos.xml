@@ -1,0 +1,170 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  DSAA QoS classes (docs/qos.md). Services pick writer/reader QoS by profile name; the same
+  name is defined for both sides so offered and requested QoS always match.
+    sensor_fast     nav/state 50 Hz: best effort, keep last 1 (no DDS deadline: with Fast DDS
+                    2.9 a deadline on this profile made a same-host reader drop 4 of 5
+                    samples in test_runtime_dds; freshness is checked by the consumers)
+    image           camera images: best effort, keep last 2, data sharing where possible
+    event_reliable  radar scans, EO requests/measurements, commands: reliable, keep last 50
+    state_reliable  tracks, threats 10 Hz: reliable, keep last 5
+    truth           simulation truth 50 Hz: reliable, keep last 20 (the recorder loses nothing)
+    latched         camera info, manoeuvre command, sim status: reliable, transient local, last 1
+    health          heartbeats: reliable, transient local, keep last 1 per service (keyed)
+    recorder        what the recorder's readers use: reliable, keep last 200 (see docs/recorder)
+  Deployment variants (other boxes, containers) change only the participant profile.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <participant profile_name="dsaa_participant" is_default_profile="true">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>6</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- nav/state -->
+    <data_writer profile_name="sensor_fast">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="sensor_fast">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- camera images -->
+    <data_writer profile_name="image">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="image">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+    </data_reader>
+
+    <!-- radar/plots, eo/requests, eo/measurements, gcs/commands, sim/control -->
+    <data_writer profile_name="event_reliable">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="event_reliable">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- tracks, threats -->
+    <data_writer profile_name="state_reliable">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="state_reliable">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- sim/truth -->
+    <data_writer profile_name="truth">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="truth">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- camera info, avoid/command, sim/status -->
+    <data_writer profile_name="latched">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="latched">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- health (keyed by service: keep last 1 per instance) -->
+    <data_writer profile_name="health">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="health">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- the recorder: deep history so bursts are never overwritten before they are stored;
+         best-effort topics (nav/state, images) need recorder_best_effort: a reliable reader
+         does not match a best-effort writer -->
+    <data_reader profile_name="recorder">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="recorder_latched">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="recorder_best_effort">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>

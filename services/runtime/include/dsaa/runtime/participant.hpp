@@ -1,0 +1,222 @@
+// One DDS participant per service, QoS chosen by profile name from deploy/qos/dsaa_qos.xml.
+// Writers stamp the common header (publish time, sequence number, source); readers hand each
+// valid sample to a callback on the DDS listener thread. Both count messages for health.
+#pragma once
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include "dsaa/core/clock.hpp"
+#include "dsaa/runtime/health.hpp"
+
+namespace dsaa::runtime {
+
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Reception metadata handed to reader callbacks.
+struct SampleMeta {
+  int64_t source_timestamp_ns = 0;     // writer's DDS source timestamp
+  int64_t reception_timestamp_ns = 0;  // wall clock when the sample was taken
+};
+
+/// Short counter name for a topic: "dsaa/radar/plots" -> "radar.plots".
+std::string topic_counter_name(const std::string& topic);
+
+class Participant;
+
+template <typename T>
+class Writer {
+ public:
+  Writer(eprosima::fastdds::dds::DataWriter* w, std::string source, std::string topic, Counters* counters)
+      : w_(w), source_(std::move(source)), topic_(std::move(topic)), counters_(counters),
+        out_name_("out." + topic_counter_name(topic_)), err_name_("err.write." + topic_counter_name(topic_)) {}
+
+  /// Stamps header.publish_time_ns, header.seq and header.source (sample_time_ns is the
+  /// caller's), then writes. Returns false (and counts an error) when DDS refuses.
+  bool publish(T& sample) {
+    stamp(sample);
+    const bool ok = w_->write(&sample);
+    count(ok);
+    return ok;
+  }
+
+  /// Zero-copy path for plain types: borrow a sample from the writer's pool, fill, publish.
+  T* loan() {
+    void* p = nullptr;
+    if (w_->loan_sample(p) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) return nullptr;
+    return static_cast<T*>(p);
+  }
+  bool publish_loaned(T* sample) {
+    stamp(*sample);
+    const bool ok = w_->write(sample);
+    if (!ok) {
+      void* p = sample;
+      w_->discard_loan(p);
+    }
+    count(ok);
+    return ok;
+  }
+  void discard(T* sample) {
+    void* p = sample;
+    w_->discard_loan(p);
+  }
+
+  int matched_readers() const {
+    eprosima::fastdds::dds::PublicationMatchedStatus st;
+    w_->get_publication_matched_status(st);
+    return st.current_count;
+  }
+  const std::string& topic() const { return topic_; }
+  eprosima::fastdds::dds::DataWriter* raw() { return w_; }
+
+ private:
+  void stamp(T& s) {
+    s.header().publish_time_ns(clock_.now_ns());
+    s.header().seq(++seq_);
+    if (s.header().source().size() == 0) s.header().source(source_);
+  }
+  void count(bool ok) {
+    if (!counters_) return;
+    counters_->add(ok ? out_name_ : err_name_);
+  }
+  eprosima::fastdds::dds::DataWriter* w_;
+  std::string source_, topic_;
+  Counters* counters_;
+  std::string out_name_, err_name_;
+  std::atomic<uint64_t> seq_{0};
+  core::SystemClock clock_;
+};
+
+template <typename T>
+class Reader : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  using Callback = std::function<void(const T&, const SampleMeta&)>;
+  Reader(std::string topic, Callback cb, Counters* counters)
+      : topic_(std::move(topic)), cb_(std::move(cb)), counters_(counters), sample_(std::make_unique<T>()),
+        in_name_("in." + topic_counter_name(topic_)), lost_name_("lost." + topic_counter_name(topic_)),
+        err_name_("err.callback." + topic_counter_name(topic_)) {}
+
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    eprosima::fastdds::dds::SampleInfo info;
+    std::lock_guard<std::mutex> l(m_);
+    while (reader->take_next_sample(sample_.get(), &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (counters_) counters_->add(in_name_);
+      SampleMeta meta;
+      meta.source_timestamp_ns = info.source_timestamp.to_ns();
+      meta.reception_timestamp_ns = clock_.now_ns();
+      try {
+        cb_(*sample_, meta);
+      } catch (const std::exception& e) {
+        // A callback that throws must not take the listener thread down: count and go on.
+        if (counters_) counters_->add(err_name_);
+        if (on_error_) on_error_(topic_, e.what());
+      }
+    }
+  }
+  void on_sample_lost(eprosima::fastdds::dds::DataReader*, const eprosima::fastdds::dds::SampleLostStatus& s) override {
+    if (counters_) counters_->add(lost_name_, static_cast<uint64_t>(s.total_count_change));
+  }
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+    matched_ = s.current_count;
+  }
+  int matched_writers() const { return matched_.load(); }
+  void set_error_handler(std::function<void(const std::string&, const std::string&)> f) { on_error_ = std::move(f); }
+  const std::string& topic() const { return topic_; }
+
+ private:
+  std::string topic_;
+  Callback cb_;
+  Counters* counters_;
+  std::unique_ptr<T> sample_;  // images are ~1.2 MB: never on the stack
+  std::string in_name_, lost_name_, err_name_;
+  std::mutex m_;
+  std::atomic<int> matched_{0};
+  core::SystemClock clock_;
+  std::function<void(const std::string&, const std::string&)> on_error_;
+};
+
+/// Owns the DomainParticipant, one Publisher, one Subscriber and the topics.
+class Participant {
+ public:
+  /// Loads `qos_file` (Fast DDS XML profiles) and joins `domain_id`.
+  Participant(const std::string& name, int domain_id, const std::string& qos_file,
+              const std::string& participant_profile = "");
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  /// A writer on `topic` with the data_writer profile `profile`. PubSubType is the
+  /// fastddsgen-generated type support (e.g. dsaa::msg::NavStatePubSubType).
+  template <typename PubSubType>
+  std::shared_ptr<Writer<typename PubSubType::type>> writer(const std::string& topic, const std::string& profile,
+                                                            Counters* counters = nullptr) {
+    using T = typename PubSubType::type;
+    auto* t = topic_for(topic, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+    auto* w = publisher_->create_datawriter_with_profile(t, profile);
+    if (!w) throw DdsError("cannot create writer on '" + topic + "' with QoS profile '" + profile + "' (unknown profile?)");
+    return std::shared_ptr<Writer<T>>(new Writer<T>(w, name_, topic, counters), [this](Writer<T>* p) {
+      publisher_->delete_datawriter(p->raw());
+      delete p;
+    });
+  }
+
+  /// A reader on `topic` with the data_reader profile `profile`; `cb` runs on the DDS
+  /// listener thread for every valid sample.
+  template <typename PubSubType>
+  std::shared_ptr<Reader<typename PubSubType::type>> reader(
+      const std::string& topic, const std::string& profile,
+      typename Reader<typename PubSubType::type>::Callback cb, Counters* counters = nullptr) {
+    using T = typename PubSubType::type;
+    auto* t = topic_for(topic, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+    auto listener = std::make_shared<Reader<T>>(topic, std::move(cb), counters);
+    auto* r = subscriber_->create_datareader_with_profile(t, profile, listener.get());
+    if (!r) throw DdsError("cannot create reader on '" + topic + "' with QoS profile '" + profile + "' (unknown profile?)");
+    std::lock_guard<std::mutex> l(m_);
+    readers_.push_back({r, listener});
+    return listener;
+  }
+
+  const std::string& name() const { return name_; }
+  int domain_id() const { return domain_id_; }
+  eprosima::fastdds::dds::DomainParticipant* raw() { return participant_; }
+
+ private:
+  eprosima::fastdds::dds::Topic* topic_for(const std::string& topic, eprosima::fastdds::dds::TypeSupport type);
+
+  std::string name_;
+  int domain_id_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::mutex m_;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  struct ReaderEntry {
+    eprosima::fastdds::dds::DataReader* reader;
+    std::shared_ptr<eprosima::fastdds::dds::DataReaderListener> listener;
+  };
+  std::vector<ReaderEntry> readers_;
+};
+
+}  // namespace dsaa::runtime

@@ -1,0 +1,58 @@
+// Child processes (launcher, multi-process tests) and this process's own resource use.
+#pragma once
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dsaa::runtime {
+
+/// A child process started with fork/exec, in its own process group. The destructor stops it
+/// (SIGTERM, then SIGKILL after a grace period) so a test can never leak a process.
+class ChildProcess {
+ public:
+  ChildProcess() = default;
+  /// Starts `argv[0]` (a path) with arguments; stdout/stderr go to `log_path` when given
+  /// (appended), otherwise they are inherited. Throws std::runtime_error on failure.
+  static ChildProcess spawn(const std::vector<std::string>& argv, const std::string& log_path = "",
+                            const std::vector<std::string>& extra_env = {});
+  ChildProcess(ChildProcess&& o) noexcept;
+  ChildProcess& operator=(ChildProcess&& o) noexcept;
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+  ~ChildProcess();
+
+  pid_t pid() const { return pid_; }
+  bool started() const { return pid_ > 0; }
+  /// True while the process has not exited (reaps it when it has).
+  bool running();
+  /// Exit code (or 128 + signal) once exited.
+  std::optional<int> exit_code() const { return exit_code_; }
+  /// Sends SIGTERM and waits up to `grace`; then SIGKILL. Returns the exit code.
+  int stop(std::chrono::milliseconds grace = std::chrono::milliseconds(3000));
+  /// Sends a signal to the process group.
+  void signal(int sig);
+  /// Waits up to `timeout` for exit; returns the exit code if it exited.
+  std::optional<int> wait_for(std::chrono::milliseconds timeout);
+
+ private:
+  void reap(int status);
+  pid_t pid_ = -1;
+  std::optional<int> exit_code_;
+};
+
+/// CPU and memory of a process, read from /proc.
+struct ProcSample {
+  double cpu_seconds = 0;   // [s] user + system
+  uint64_t rss_bytes = 0;   // [bytes] resident set
+  double wall_seconds = 0;  // [s] monotonic time of the sample
+};
+std::optional<ProcSample> sample_process(pid_t pid);
+/// CPU share in percent of one core between two samples.
+double cpu_percent(const ProcSample& a, const ProcSample& b);
+
+}  // namespace dsaa::runtime

@@ -1,0 +1,127 @@
+// The shell every DSAA service runs in (conventions: Nav2's thin main).
+//
+//   int main(int argc, char** argv) {
+//     return dsaa::runtime::run_service(argc, argv, "navigation", [](dsaa::runtime::Service& s) {
+//       ... read s.config(), create readers/writers, then s.run_at(50.0, [&] { ... });
+//     });
+//   }
+//
+// Command line: --config FILE (required), --log-level LEVEL, --name NAME, --domain N.
+// Config keys common to every service (docs/configuration.md):
+//   service.name          instance name, also the health key and header.source (default: service)
+//   dds.domain_id         DDS domain (default 0; env DSAA_DOMAIN_ID and --domain override)
+//   dds.qos_file          Fast DDS XML profiles, relative to the config file
+//                         (default deploy/qos/dsaa_qos.xml of the source tree, env DSAA_QOS_FILE)
+//   dds.participant_profile  participant profile in that file (default "dsaa_participant")
+//   health.period_s       heartbeat period (default 1.0)
+//   log.level             trace|debug|info|warn|error (default info; --log-level overrides)
+//   topics.<key>          topic names (each service documents its keys and defaults)
+#pragma once
+
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "dsaa/config/config.hpp"
+#include "dsaa/core/clock.hpp"
+#include "dsaa/runtime/health.hpp"
+#include "dsaa/runtime/participant.hpp"
+
+namespace dsaa::runtime {
+
+struct Options {
+  std::string config_path;
+  std::string log_level;   // empty: from config
+  std::string name;        // empty: from config or the default
+  int domain_id = -1;      // <0: from config/env
+};
+
+/// Parses the common command line; throws std::invalid_argument with a one-line reason.
+Options parse_options(int argc, char** argv, const std::string& service);
+
+class Service {
+ public:
+  Service(const std::string& default_name, const Options& opts);
+  ~Service();
+  Service(const Service&) = delete;
+  Service& operator=(const Service&) = delete;
+
+  const std::string& name() const { return name_; }
+  const config::Config& config() const { return config_; }
+  spdlog::logger& log() { return *log_; }
+  std::shared_ptr<spdlog::logger> logger() { return log_; }
+  Participant& dds() { return *participant_; }
+  Counters& counters() { return counters_; }
+  const core::Clock& wall_clock() const { return wall_; }
+  /// Resolves a path from the config relative to the config file's folder.
+  std::string resolve_path(const std::string& p) const;
+
+  /// Topic name from `topics.<key>` or the default.
+  std::string topic(const std::string& key, const std::string& default_name) const;
+
+  template <typename PubSubType>
+  std::shared_ptr<Writer<typename PubSubType::type>> writer(const std::string& topic, const std::string& profile) {
+    return participant_->writer<PubSubType>(topic, profile, &counters_);
+  }
+  template <typename PubSubType>
+  std::shared_ptr<Reader<typename PubSubType::type>> reader(const std::string& topic, const std::string& profile,
+                                                            typename Reader<typename PubSubType::type>::Callback cb) {
+    auto r = participant_->reader<PubSubType>(topic, profile, std::move(cb), &counters_);
+    r->set_error_handler([this](const std::string& t, const std::string& what) {
+      log_->error("callback on '{}' failed: {}", t, what);
+    });
+    return r;
+  }
+
+  /// Health state and message (published with the next heartbeat, and at once on change).
+  void set_state(State s, const std::string& message = "");
+  State state() const;
+
+  /// True once SIGINT/SIGTERM arrived or request_stop() was called.
+  bool stopping() const { return stop_.load(); }
+  void request_stop();
+  /// Sleeps up to `seconds`, returning early (false) when stopping.
+  bool sleep_for(double seconds);
+  /// Runs `tick` at `rate_hz` (absolute schedule, no drift) until stopping.
+  void run_at(double rate_hz, const std::function<void()>& tick);
+  /// Blocks until stopping.
+  void wait();
+
+  /// Publishes a heartbeat now (also done every health.period_s by a background thread).
+  void publish_health();
+
+ private:
+  void health_loop();
+
+  std::string name_;
+  config::Config config_;
+  std::string config_dir_;
+  std::shared_ptr<spdlog::logger> log_;
+  std::unique_ptr<Participant> participant_;
+  Counters counters_;
+  core::SystemClock wall_;
+  std::atomic<bool> stop_{false};
+  mutable std::mutex m_;
+  std::condition_variable cv_;
+  State state_ = State::Starting;
+  std::string state_message_;
+  double health_period_s_ = 1.0;
+  std::shared_ptr<void> health_writer_;  // Writer<msg::Health>, type-erased to keep this header light
+  std::thread health_thread_;
+  int64_t start_ns_ = 0;
+  struct HealthPrev;
+  std::unique_ptr<HealthPrev> prev_;
+};
+
+/// Runs a service: parses options, installs SIGINT/SIGTERM handling, builds the Service and
+/// calls `body`. Any exception before or during `body` ends the process with one line
+/// "<name>: error: <reason>" on stderr and exit code 2; a clean stop returns 0.
+int run_service(int argc, char** argv, const std::string& default_name, const std::function<void(Service&)>& body);
+
+}  // namespace dsaa::runtime

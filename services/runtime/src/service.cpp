@@ -1,0 +1,238 @@
+#include "dsaa/runtime/service.hpp"
+
+#include <signal.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "dsaa/runtime/process.hpp"
+#include "dsaa_msgs/Health.h"
+#include "dsaa_msgs/HealthPubSubTypes.h"
+
+namespace dsaa::runtime {
+
+namespace fs = std::filesystem;
+
+struct Service::HealthPrev {
+  std::optional<ProcSample> proc;
+  std::map<std::string, uint64_t> values;
+  int64_t t_ns = 0;
+};
+
+namespace {
+Service* g_service = nullptr;
+
+msg::ServiceState to_msg(State s) {
+  switch (s) {
+    case State::Starting: return msg::SERVICE_STARTING;
+    case State::Running: return msg::SERVICE_RUNNING;
+    case State::Degraded: return msg::SERVICE_DEGRADED;
+    case State::Error: return msg::SERVICE_ERROR;
+    case State::Stopping: return msg::SERVICE_STOPPING;
+  }
+  return msg::SERVICE_ERROR;
+}
+
+std::string default_qos_file() {
+  if (const char* env = std::getenv("DSAA_QOS_FILE")) return env;
+  return DSAA_DEFAULT_QOS_FILE;
+}
+}  // namespace
+
+Service::Service(const std::string& default_name, const Options& opts)
+    : config_(config::Config::load_file(opts.config_path)), prev_(std::make_unique<HealthPrev>()) {
+  config_dir_ = fs::absolute(fs::path(opts.config_path)).parent_path().string();
+  name_ = !opts.name.empty() ? opts.name : default_name;
+  if (opts.name.empty())
+    if (auto svc = config_.optional_child("service")) name_ = svc->get<std::string>("name", name_);
+  if (name_.size() > 31) config_.fail("service.name", "must be at most 31 characters");
+
+  std::string level = "info";
+  if (auto l = config_.optional_child("log")) level = l->get_enum("level", {"trace", "debug", "info", "warn", "error", "off"}, "info");
+  if (!opts.log_level.empty()) level = opts.log_level;
+  log_ = spdlog::stderr_color_mt(name_);
+  log_->set_level(spdlog::level::from_str(level));
+  log_->set_pattern("[%H:%M:%S.%e] [%n] [%^%l%$] %v");
+
+  int domain = 0;
+  std::string qos_file = default_qos_file();
+  std::string pprofile = "dsaa_participant";
+  if (auto d = config_.optional_child("dds")) {
+    domain = static_cast<int>(d->get_range("domain_id", 0, 232, 0));
+    if (d->has("qos_file")) qos_file = resolve_path(d->get<std::string>("qos_file"));
+    pprofile = d->get<std::string>("participant_profile", pprofile);
+  }
+  if (const char* env = std::getenv("DSAA_DOMAIN_ID")) domain = std::atoi(env);
+  if (opts.domain_id >= 0) domain = opts.domain_id;
+  if (auto h = config_.optional_child("health")) health_period_s_ = h->get_range("period_s", 0.05, 60, 1.0);
+
+  participant_ = std::make_unique<Participant>(name_, domain, qos_file, pprofile);
+  health_writer_ = participant_->writer<msg::HealthPubSubType>("dsaa/health", "health", nullptr);
+  start_ns_ = wall_.now_ns();
+  prev_->proc = sample_process(getpid());
+  prev_->t_ns = start_ns_;
+  log_->info("started: pid {}, domain {}, qos '{}'", getpid(), domain, qos_file);
+  health_thread_ = std::thread([this] { health_loop(); });
+}
+
+Service::~Service() {
+  request_stop();
+  set_state(State::Stopping);
+  if (health_thread_.joinable()) health_thread_.join();
+  publish_health();
+  health_writer_.reset();
+  participant_.reset();
+  log_->info("stopped");
+  spdlog::drop(name_);
+}
+
+std::string Service::resolve_path(const std::string& p) const {
+  if (p.empty() || fs::path(p).is_absolute()) return p;
+  return (fs::path(config_dir_) / p).lexically_normal().string();
+}
+
+std::string Service::topic(const std::string& key, const std::string& default_name) const {
+  if (auto t = config_.optional_child("topics")) return t->get<std::string>(key, default_name);
+  return default_name;
+}
+
+void Service::set_state(State s, const std::string& message) {
+  bool changed = false;
+  {
+    std::lock_guard<std::mutex> l(m_);
+    changed = s != state_ || message != state_message_;
+    state_ = s;
+    state_message_ = message;
+  }
+  if (changed) {
+    if (s == State::Running || s == State::Stopping || s == State::Starting)
+      log_->info("state {}{}{}", to_string(s), message.empty() ? "" : ": ", message);
+    else
+      log_->warn("state {}{}{}", to_string(s), message.empty() ? "" : ": ", message);
+    if (health_writer_) publish_health();
+  }
+}
+
+State Service::state() const {
+  std::lock_guard<std::mutex> l(m_);
+  return state_;
+}
+
+void Service::request_stop() {
+  stop_.store(true);
+  cv_.notify_all();
+}
+
+bool Service::sleep_for(double seconds) {
+  std::unique_lock<std::mutex> l(m_);
+  return !cv_.wait_for(l, std::chrono::duration<double>(seconds), [this] { return stop_.load(); });
+}
+
+void Service::run_at(double rate_hz, const std::function<void()>& tick) {
+  if (!(rate_hz > 0)) throw std::invalid_argument("run_at: rate must be > 0");
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
+  auto next = std::chrono::steady_clock::now();
+  while (!stopping()) {
+    tick();
+    next += period;
+    const auto now = std::chrono::steady_clock::now();
+    if (next < now - 10 * period) next = now;  // fell far behind (debugger, overload): do not burst
+    std::unique_lock<std::mutex> l(m_);
+    cv_.wait_until(l, next, [this] { return stop_.load(); });
+  }
+}
+
+void Service::wait() {
+  std::unique_lock<std::mutex> l(m_);
+  cv_.wait(l, [this] { return stop_.load(); });
+}
+
+void Service::health_loop() {
+  while (sleep_for(health_period_s_)) publish_health();
+}
+
+void Service::publish_health() {
+  auto writer = std::static_pointer_cast<Writer<msg::Health>>(health_writer_);
+  if (!writer) return;
+  msg::Health h;
+  const int64_t now = wall_.now_ns();
+  h.header().sample_time_ns(now);
+  h.service(name_);
+  {
+    std::lock_guard<std::mutex> l(m_);
+    h.state(to_msg(state_));
+    h.message(state_message_.substr(0, 127));
+  }
+  h.pid(static_cast<uint32_t>(getpid()));
+  h.uptime_s(static_cast<double>(now - start_ns_) * 1e-9);
+  const auto proc = sample_process(getpid());
+  static std::mutex health_mutex;  // publish_health may run on the health thread and a caller
+  std::lock_guard<std::mutex> hl(health_mutex);
+  if (proc) {
+    h.rss_bytes(proc->rss_bytes);
+    if (prev_->proc) h.cpu_percent(cpu_percent(*prev_->proc, *proc));
+  }
+  const double dt = std::max(1e-3, static_cast<double>(now - prev_->t_ns) * 1e-9);
+  auto snap = counters_.snapshot();
+  std::vector<msg::Counter> out;
+  for (const auto& e : snap) {
+    if (out.size() >= 48) break;
+    msg::Counter c;
+    c.name(e.name.substr(0, 39));
+    c.value(e.value);
+    const uint64_t before = prev_->values.count(e.name) ? prev_->values[e.name] : 0;
+    c.rate_hz(e.gauge ? 0.0 : static_cast<double>(e.value - std::min(before, e.value)) / dt);
+    prev_->values[e.name] = e.value;
+    out.push_back(c);
+  }
+  h.counters(out);
+  prev_->proc = proc;
+  prev_->t_ns = now;
+  writer->publish(h);
+}
+
+int run_service(int argc, char** argv, const std::string& default_name, const std::function<void(Service&)>& body) {
+  std::string name = default_name;
+  // Block SIGINT/SIGTERM in every thread (DDS threads inherit the mask); one thread waits for them.
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGUSR2);  // internal wake-up of the signal thread at exit
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::atomic<bool> signalled{false};
+  std::atomic<Service*> svc{nullptr};
+  std::thread sig_thread([&] {
+    int sig = 0;
+    sigwait(&set, &sig);
+    if (sig == SIGUSR2) return;
+    signalled = true;
+    if (auto* s = svc.load()) s->request_stop();
+  });
+  int rc = 0;
+  try {
+    const Options opts = parse_options(argc, argv, default_name);
+    if (!opts.name.empty()) name = opts.name;
+    Service service(default_name, opts);
+    name = service.name();
+    g_service = &service;
+    svc = &service;
+    if (signalled) service.request_stop();
+    body(service);
+    service.request_stop();
+    g_service = nullptr;
+    svc = nullptr;
+  } catch (const std::exception& e) {
+    std::cerr << name << ": error: " << e.what() << std::endl;
+    rc = 2;
+  }
+  if (!signalled) pthread_kill(sig_thread.native_handle(), SIGUSR2);
+  sig_thread.join();
+  return rc;
+}
+
+}  // namespace dsaa::runtime

@@ -1,0 +1,58 @@
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "dsaa/runtime/process.hpp"
+
+using namespace dsaa::runtime;
+using namespace std::chrono_literals;
+
+TEST(Process, ExitCodeAndLog) {
+  const std::string log = ::testing::TempDir() + "/proc_test.log";
+  std::remove(log.c_str());
+  auto p = ChildProcess::spawn({"/bin/sh", "-c", "echo hello; exit 3"}, log);
+  auto rc = p.wait_for(5000ms);
+  ASSERT_TRUE(rc.has_value());
+  EXPECT_EQ(*rc, 3);
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_EQ(ss.str(), "hello\n");
+}
+
+TEST(Process, StopTerminatesAndKillsStubbornChildren) {
+  auto p = ChildProcess::spawn({"/bin/sleep", "30"});
+  EXPECT_TRUE(p.running());
+  EXPECT_EQ(p.stop(2000ms), 128 + SIGTERM);
+  // A child that ignores SIGTERM is killed after the grace period.
+  auto q = ChildProcess::spawn({"/bin/sh", "-c", "trap '' TERM; sleep 30"});
+  std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(q.stop(300ms), 128 + SIGKILL);
+}
+
+TEST(Process, NotExecutableIsAClearError) {
+  try {
+    ChildProcess::spawn({"/nonexistent/binary"});
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'/nonexistent/binary' is not executable"), std::string::npos);
+  }
+}
+
+TEST(Process, SampleOwnResources) {
+  auto a = sample_process(getpid());
+  ASSERT_TRUE(a);
+  volatile double x = 0;
+  for (int i = 0; i < 20000000; ++i) x = x + i * 1e-9;  // burn some CPU (bounded)
+  auto b = sample_process(getpid());
+  ASSERT_TRUE(b);
+  EXPECT_GT(b->rss_bytes, 100000u);
+  EXPECT_GE(b->cpu_seconds, a->cpu_seconds);
+  EXPECT_GE(cpu_percent(*a, *b), 0.0);
+  EXPECT_FALSE(sample_process(999999999));
+}

@@ -1,0 +1,114 @@
+// The runtime over real DDS in one process: header stamping, counters, health heartbeat.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <fstream>
+#include <thread>
+
+#include "dsaa/runtime/service.hpp"
+#include "dsaa_msgs/Health.h"
+#include "dsaa_msgs/HealthPubSubTypes.h"
+#include "dsaa_msgs/Navigation.h"
+#include "dsaa_msgs/NavigationPubSubTypes.h"
+
+using namespace dsaa;
+using namespace std::chrono_literals;
+
+namespace {
+std::string write_config(const std::string& name, int domain) {
+  const std::string path = ::testing::TempDir() + "/" + name + ".yaml";
+  std::ofstream(path) << "service: {name: " << name << "}\ndds: {domain_id: " << domain
+                      << ", qos_file: " << DSAA_DEPLOY_DIR << "/qos/dsaa_qos.xml}\nhealth: {period_s: 0.2}\n";
+  return path;
+}
+int test_domain() { return 100 + static_cast<int>(getpid() % 100); }
+}  // namespace
+
+TEST(RuntimeDds, WriterStampsHeaderAndReaderCounts) {
+  runtime::Options o;
+  o.config_path = write_config("rt_pub", test_domain());
+  runtime::Service pub("rt_pub", o);
+  o.config_path = write_config("rt_sub", test_domain());
+  runtime::Service sub("rt_sub", o);
+
+  std::mutex m;
+  std::vector<msg::NavState> got;
+  auto r = sub.reader<msg::NavStatePubSubType>("dsaa/nav/state", "sensor_fast", [&](const msg::NavState& s, const runtime::SampleMeta&) {
+    std::lock_guard<std::mutex> l(m);
+    got.push_back(s);
+  });
+  auto w = pub.writer<msg::NavStatePubSubType>("dsaa/nav/state", "sensor_fast");
+  for (int i = 0; i < 200 && w->matched_readers() == 0; ++i) std::this_thread::sleep_for(10ms);
+  ASSERT_GT(w->matched_readers(), 0);
+  for (int i = 0; i < 5; ++i) {
+    msg::NavState s;
+    s.header().sample_time_ns(1000 + i);
+    s.heading_rad(0.5);
+    w->publish(s);
+    std::this_thread::sleep_for(20ms);
+  }
+  for (int i = 0; i < 100; ++i) {
+    {
+      std::lock_guard<std::mutex> l(m);
+      if (got.size() == 5) break;
+    }
+    std::this_thread::sleep_for(10ms);
+  }
+  std::lock_guard<std::mutex> l(m);
+  ASSERT_EQ(got.size(), 5u);
+  EXPECT_EQ(got[0].header().seq(), 1u);
+  EXPECT_EQ(got[4].header().seq(), 5u);
+  EXPECT_EQ(got[2].header().sample_time_ns(), 1002);
+  EXPECT_EQ(got[0].header().source(), "rt_pub");
+  EXPECT_GT(got[0].header().publish_time_ns(), 1600000000LL * 1000000000LL);
+  EXPECT_EQ(pub.counters().get("out.nav.state"), 5u);
+  EXPECT_EQ(sub.counters().get("in.nav.state"), 5u);
+}
+
+TEST(RuntimeDds, HealthHeartbeatCarriesStateCountersAndResources) {
+  runtime::Options o;
+  o.config_path = write_config("rt_health", test_domain() + 1);
+  runtime::Service svc("rt_health", o);
+  o.config_path = write_config("rt_monitor", test_domain() + 1);
+  runtime::Service mon("rt_monitor", o);
+  std::mutex m;
+  std::optional<msg::Health> last;
+  auto r = mon.reader<msg::HealthPubSubType>("dsaa/health", "health", [&](const msg::Health& h, const runtime::SampleMeta&) {
+    if (h.service() != "rt_health") return;
+    std::lock_guard<std::mutex> l(m);
+    last = h;
+  });
+  svc.counters().add("err.test", 3);
+  svc.counters().set("link_up", 1);
+  svc.set_state(runtime::State::Degraded, "radar link down");
+  for (int i = 0; i < 300; ++i) {
+    {
+      std::lock_guard<std::mutex> l(m);
+      if (last && last->state() == msg::SERVICE_DEGRADED && !last->counters().empty()) break;
+    }
+    std::this_thread::sleep_for(10ms);
+  }
+  std::lock_guard<std::mutex> l(m);
+  ASSERT_TRUE(last);
+  EXPECT_EQ(last->state(), msg::SERVICE_DEGRADED);
+  EXPECT_EQ(last->message(), "radar link down");
+  EXPECT_EQ(last->pid(), static_cast<uint32_t>(getpid()));
+  EXPECT_GT(last->rss_bytes(), 1000000u);
+  bool found = false;
+  for (const auto& c : last->counters())
+    if (c.name() == "err.test") found = c.value() == 3;
+  EXPECT_TRUE(found);
+}
+
+TEST(RuntimeDds, UnknownProfileIsAClearError) {
+  runtime::Options o;
+  o.config_path = write_config("rt_bad", test_domain() + 2);
+  runtime::Service svc("rt_bad", o);
+  try {
+    svc.writer<msg::NavStatePubSubType>("dsaa/nav/state", "no_such_profile");
+    FAIL();
+  } catch (const runtime::DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("QoS profile 'no_such_profile'"), std::string::npos);
+  }
+}
