@@ -39,7 +39,9 @@ TEST(RuntimeDds, WriterStampsHeaderAndReaderCounts) {
     got.push_back(s);
   });
   auto w = pub.writer<msg::NavStatePubSubType>("dsaa/nav/state", "sensor_fast");
-  for (int i = 0; i < 200 && w->matched_readers() == 0; ++i) std::this_thread::sleep_for(10ms);
+  // Best effort: both sides must have matched, or the first samples are (rightly) dropped.
+  for (int i = 0; i < 300 && (w->matched_readers() == 0 || r->matched_writers() == 0); ++i) std::this_thread::sleep_for(10ms);
+  ASSERT_GT(r->matched_writers(), 0);
   ASSERT_GT(w->matched_readers(), 0);
   for (int i = 0; i < 5; ++i) {
     msg::NavState s;
