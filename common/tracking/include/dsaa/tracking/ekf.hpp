@@ -1,0 +1,55 @@
+// The extended Kalman filter steps (Stone Soup "predictor" and "updater" roles) and the
+// chi-square gate.
+#pragma once
+
+#include "dsaa/tracking/measurement_model.hpp"
+#include "dsaa/tracking/motion_model.hpp"
+#include "dsaa/tracking/nav_history.hpp"
+
+namespace dsaa::tracking {
+
+/// Predicts the relative state to t: x <- F x + [dp; dv; 0] (own-ship known input from the
+/// navigation history), P <- F P F^T + Q. t earlier than the state time is refused (use the
+/// out-of-sequence path in Track).
+class Predictor {
+ public:
+  explicit Predictor(const MotionModel& model) : model_(&model) {}
+  GaussianState predict(const GaussianState& s, int64_t t_ns, const NavHistory& nav) const;
+  const MotionModel& model() const { return *model_; }
+
+ private:
+  const MotionModel* model_;
+};
+
+/// Innovation of one detection against a predicted state.
+struct Innovation {
+  MeasVec nu;      // z - h(x)
+  MeasMat S;       // H P H^T + R_eff
+  MeasJac9 H;      // d h / d x
+  double d2 = 0;   // nu^T S^-1 nu
+  bool valid = false;
+  std::string reason;  // when !valid
+};
+
+class Updater {
+ public:
+  /// Innovation of d against the predicted state `pred` (same time as d), attitude att.
+  static Innovation innovate(const GaussianState& pred, const Detection& d, const Attitude& att);
+  /// Kalman update in Joseph form.
+  static GaussianState update(const GaussianState& pred, const Innovation& inn);
+};
+
+/// Chi-square gate: accepted when d2 <= chi2_quantile(probability, dim).
+class ChiSquareGate {
+ public:
+  explicit ChiSquareGate(double probability = 0.997);
+  double threshold(int dim) const { return thr_[dim]; }
+  bool accepts(const Innovation& inn) const { return inn.valid && inn.d2 <= thr_[inn.nu.size()]; }
+  double probability() const { return p_; }
+
+ private:
+  double p_;
+  double thr_[kMaxMeasDim + 1];
+};
+
+}  // namespace dsaa::tracking

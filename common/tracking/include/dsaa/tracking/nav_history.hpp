@@ -1,0 +1,55 @@
+// A short history of own-ship navigation samples: attitude (with its uncertainty) at any
+// measurement's sample time, and the own-ship kinematic input of the relative dynamics.
+//
+// The relative state obeys p' = v, v' = a_int - a_own. Over [t0, t1] the own-ship part adds
+//   dv = -int_{t0}^{t1} a_own(s) ds,   dp = -int_{t0}^{t1} (t1 - s) a_own(s) ds
+// with a_own held constant from each navigation sample to the next (zero-order hold). These
+// integrals are additive over sub-intervals, so a prediction split in two equals one step.
+#pragma once
+
+#include "dsaa/tracking/types.hpp"
+
+#include <deque>
+
+namespace dsaa::tracking {
+
+struct NavSample {
+  int64_t t_ns = 0;             // [ns] sample time
+  Attitude attitude;            // NED -> BRF is core::m321(heading, pitch, roll)
+  Vec3 accel_ned_mps2 = Vec3::Zero();  // [m/s^2] own-ship inertial acceleration (not specific force)
+};
+
+/// Own-ship contribution to the relative position and velocity over an interval.
+struct OwnshipDelta {
+  Vec3 dp = Vec3::Zero();  // [m]
+  Vec3 dv = Vec3::Zero();  // [m/s]
+};
+
+class NavHistory {
+ public:
+  /// keep_s: how much history to keep; max_extrapolation_s: how far outside the kept samples
+  /// attitude_at() may hold the nearest sample.
+  NavHistory(double keep_s = 10.0, double max_extrapolation_s = 0.2);
+
+  /// Adds a sample; refuses non-finite values, negative sigmas and samples older than the
+  /// newest one.
+  Status add(const NavSample& s);
+
+  bool empty() const { return samples_.empty(); }
+  std::size_t size() const { return samples_.size(); }
+  int64_t newest_ns() const { return samples_.empty() ? 0 : samples_.back().t_ns; }
+
+  /// Attitude at t by linear interpolation (heading wrapped); fails when t lies further than
+  /// max_extrapolation_s outside the history.
+  Status attitude_at(int64_t t_ns, Attitude& out) const;
+
+  /// Own-ship delta over [t0, t1] (t1 >= t0). Zero without samples.
+  OwnshipDelta delta(int64_t t0_ns, int64_t t1_ns) const;
+
+ private:
+  std::deque<NavSample> samples_;
+  int64_t keep_ns_;
+  int64_t max_extrap_ns_;
+};
+
+}  // namespace dsaa::tracking

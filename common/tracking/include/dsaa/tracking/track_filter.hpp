@@ -1,0 +1,53 @@
+// One track's filter with out-of-sequence handling.
+//
+// Method (docs/fusion.md, "Late measurements"): the filter keeps, for a short window, every
+// detection it fused with the posterior that followed it. A detection older than the newest
+// fused one (typically an EO answer whose frame time precedes a radar plot already fused) is
+// handled by rewinding to the posterior just before its time, fusing it there and re-running
+// the later detections in time order. Predictions are exactly composable (motion models and
+// own-ship input), so the result equals processing everything in time order, up to rounding.
+#pragma once
+
+#include "dsaa/tracking/ekf.hpp"
+
+#include <deque>
+
+namespace dsaa::tracking {
+
+class TrackFilter {
+ public:
+  TrackFilter(const GaussianState& initial, double window_s, std::size_t max_entries);
+
+  /// Latest posterior (time of the newest fused detection, or of the initial state).
+  const GaussianState& state() const { return latest_; }
+
+  /// The state a detection at time t must be compared with: the prediction from the latest
+  /// posterior not newer than t. Fails when t is older than the kept history.
+  Status prior_at(int64_t t_ns, const Predictor& pred, const NavHistory& nav, GaussianState& out) const;
+
+  /// Innovation of d (any time inside the window) without changing the filter.
+  Innovation innovate(const Detection& d, const Predictor& pred, const NavHistory& nav) const;
+
+  /// Fuses d: rejected (status with reason) when its innovation is invalid, when no attitude is
+  /// known at its time, or when `gate` is given and refuses it. `inn_out` gets the innovation.
+  Status fuse(const Detection& d, const Predictor& pred, const NavHistory& nav, const ChiSquareGate* gate,
+              Innovation* inn_out = nullptr);
+
+  std::size_t history_size() const { return entries_.size(); }
+
+ private:
+  struct Entry {
+    Detection det;
+    GaussianState posterior;
+  };
+  std::size_t first_after(int64_t t_ns) const;
+  void prune();
+
+  GaussianState base_;    // posterior before entries_.front()
+  GaussianState latest_;  // == entries_.back().posterior, or base_
+  std::deque<Entry> entries_;
+  int64_t window_ns_;
+  std::size_t max_entries_;
+};
+
+}  // namespace dsaa::tracking

@@ -1,0 +1,122 @@
+// The multi-sensor tracker of the real-time tracking computer (thesis 2.2.1, 3.3).
+// One radar scan is one cycle:  predict -> gate -> associate (GNN) -> update -> delete -> initiate.
+// EO answers are fused one by one into the track that cued them, if they pass its gate.
+#pragma once
+
+#include "dsaa/tracking/assignment.hpp"
+#include "dsaa/tracking/ekf.hpp"
+#include "dsaa/tracking/track_filter.hpp"
+#include "dsaa/tracking/tracker_config.hpp"
+#include "dsaa/tracking/validation.hpp"
+
+#include <dsaa/core/stats.hpp>
+
+#include <map>
+#include <memory>
+#include <vector>
+
+namespace dsaa::tracking {
+
+enum class TrackStatus { Tentative, Firm, Coasting, Deleted };
+const char* to_string(TrackStatus s);
+
+/// Track snapshot for output, predicted to the report time.
+struct TrackReport {
+  uint32_t id = 0;
+  TrackStatus status = TrackStatus::Tentative;
+  uint8_t sensors = 0;     // bits of Sensor that contributed
+  GaussianState state;     // at the report time
+  double range_m = 0, azimuth_rad = 0, elevation_rad = 0;  // BRF at the report time
+  double range_rate_mps = 0;                                // positive opening
+  double range_sigma_m = 0, azimuth_sigma_rad = 0, elevation_sigma_rad = 0;
+  int64_t last_radar_ns = 0, last_eo_ns = 0, created_ns = 0;
+  uint32_t radar_updates = 0, eo_updates = 0, consecutive_misses = 0;
+};
+
+/// A cue for the EO system (one EoRequest).
+struct EoCue {
+  uint64_t request_id = 0;
+  uint32_t track_id = 0;
+  int64_t t_ns = 0;  // time the prediction refers to
+  double range_m = 0, azimuth_rad = 0, elevation_rad = 0;
+  double range_sigma_m = 0, azimuth_sigma_rad = 0, elevation_sigma_rad = 0;
+};
+
+/// Residual radar-to-AHRS angular bias estimated from radar-minus-EO residuals.
+struct BiasEstimate {
+  bool valid = false;           // enough samples
+  std::size_t samples = 0;
+  double azimuth_rad = 0, elevation_rad = 0;              // radar minus truth (EO-referenced)
+  double azimuth_sigma_rad = 0, elevation_sigma_rad = 0;  // standard error of the mean
+};
+
+struct ScanResult {
+  Status status;                     // the scan as a whole (e.g. older than the previous one)
+  std::size_t plots_valid = 0, plots_rejected = 0, associated = 0, initiated = 0;
+  std::size_t confirmed = 0, deleted = 0;
+};
+
+struct TrackerCounters {
+  uint64_t scans = 0, plots = 0, plots_associated = 0;
+  uint64_t eo_received = 0, eo_fused = 0, eo_outside_gate = 0;
+  uint64_t tracks_initiated = 0, tracks_confirmed = 0, tracks_deleted = 0;
+  std::map<std::string, uint64_t> rejected;  // reason class -> count
+};
+
+class Tracker {
+ public:
+  explicit Tracker(const TrackerConfig& cfg);
+
+  const TrackerConfig& config() const { return cfg_; }
+
+  /// Own-ship navigation sample (50 Hz in flight). Must precede the measurements it serves.
+  Status add_nav(const NavSample& s);
+
+  /// One radar scan: every plot of the scan (a scan without a plot for a track is a miss).
+  ScanResult process_scan(const RadarScanInput& scan);
+
+  /// One EO answer with a detection, for the track that cued it. Late answers are fused in
+  /// time order (TrackFilter). Rejected with a reason when invalid, unknown or outside the gate.
+  Status process_eo(const EoAnswerInput& eo);
+
+  /// All live tracks (and, once, the ones deleted since the last call), predicted to t.
+  std::vector<TrackReport> report(int64_t t_ns);
+
+  /// EO cues due at t for firm (and coasting) tracks, at the configured rate per track.
+  std::vector<EoCue> eo_cues(int64_t t_ns);
+
+  BiasEstimate radar_bias() const;
+  const TrackerCounters& counters() const { return counters_; }
+  std::size_t track_count() const { return tracks_.size(); }
+  std::size_t firm_count() const;
+
+ private:
+  struct TrackData {
+    uint32_t id;
+    TrackStatus status = TrackStatus::Tentative;
+    TrackFilter filter;
+    std::deque<bool> window;  // hits of the last N scans
+    int64_t created_ns = 0, last_radar_ns = 0, last_eo_ns = 0, last_cue_ns = 0;
+    uint32_t radar_updates = 0, eo_updates = 0, consecutive_misses = 0;
+  };
+
+  void reject(const std::string& cls) { ++counters_.rejected[cls]; }
+  TrackReport make_report(const TrackData& t, int64_t t_ns) const;
+  void initiate(const Detection& d, const Attitude& att);
+  TrackData* find(uint32_t id);
+
+  TrackerConfig cfg_;
+  std::unique_ptr<MotionModel> motion_;
+  Predictor predictor_;
+  ChiSquareGate gate_;
+  NavHistory nav_;
+  std::vector<TrackData> tracks_;
+  std::vector<TrackReport> deleted_;
+  uint32_t next_id_ = 1;
+  uint64_t next_request_ = 1;
+  int64_t last_scan_ns_ = 0;
+  core::RunningStats bias_az_, bias_el_;
+  TrackerCounters counters_;
+};
+
+}  // namespace dsaa::tracking

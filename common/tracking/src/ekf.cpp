@@ -1,0 +1,97 @@
+#include "dsaa/tracking/ekf.hpp"
+
+#include <dsaa/core/stats.hpp>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace dsaa::tracking {
+
+GaussianState Predictor::predict(const GaussianState& s, int64_t t, const NavHistory& nav) const {
+  if (t < s.t_ns) throw std::invalid_argument("Predictor: target time before the state time");
+  if (t == s.t_ns) return s;
+  const double dt = double(t - s.t_ns) * 1e-9;
+  const Mat3 f = model_->axis_transition(dt);
+  const Mat3 q = model_->axis_noise(dt);
+  GaussianState out;
+  out.t_ns = t;
+  // Block structure: each 3x3 block of F / Q is a scalar times I3, so apply per block.
+  for (int i = 0; i < 3; ++i) {
+    Vec3 acc = Vec3::Zero();
+    for (int j = 0; j < 3; ++j) acc += f(i, j) * s.x.segment<3>(3 * j);
+    out.x.segment<3>(3 * i) = acc;
+  }
+  const OwnshipDelta d = nav.delta(s.t_ns, t);
+  out.x.segment<3>(0) += d.dp;
+  out.x.segment<3>(3) += d.dv;
+  Mat9 fp;  // F P
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) {
+      Mat3 acc = Mat3::Zero();
+      for (int j = 0; j < 3; ++j) acc += f(i, j) * s.P.block<3, 3>(3 * j, 3 * k);
+      fp.block<3, 3>(3 * i, 3 * k) = acc;
+    }
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) {
+      Mat3 acc = Mat3::Zero();
+      for (int j = 0; j < 3; ++j) acc += f(k, j) * fp.block<3, 3>(3 * i, 3 * j);
+      acc.diagonal().array() += q(i, k);
+      out.P.block<3, 3>(3 * i, 3 * k) = acc;
+    }
+  out.P = 0.5 * (out.P + out.P.transpose());
+  return out;
+}
+
+Innovation Updater::innovate(const GaussianState& pred, const Detection& d, const Attitude& att) {
+  Innovation inn;
+  const MeasurementModel& m = *d.model;
+  const Vec3 p = pred.position();
+  if (!(p.norm() > 1e-3)) {
+    inn.reason = "predicted position at the own-ship origin";
+    return inn;
+  }
+  const MeasVec zhat = m.predict(p, att);
+  inn.nu = m.residual(d.z, zhat);
+  const MeasJac3 hp = m.jacobian_position(p, att);
+  inn.H = MeasJac9::Zero(m.dim(), 9);
+  inn.H.leftCols<3>() = hp;
+  const MeasMat r = m.inflated_noise(d.R, p, att);
+  inn.S = hp * pred.P.topLeftCorner<3, 3>() * hp.transpose() + r;
+  const Eigen::LLT<MeasMat> llt(inn.S);
+  if (llt.info() != Eigen::Success) {
+    inn.reason = "innovation covariance not positive definite";
+    return inn;
+  }
+  inn.d2 = inn.nu.dot(llt.solve(inn.nu));
+  inn.valid = std::isfinite(inn.d2);
+  if (!inn.valid) inn.reason = "innovation not finite";
+  return inn;
+}
+
+GaussianState Updater::update(const GaussianState& pred, const Innovation& inn) {
+  // H has non-zero columns only for position, so P H^T = P(:, 0:3) Hp^T.
+  const int m = int(inn.nu.size());
+  const MeasJac3 hp = inn.H.leftCols<3>();
+  const Eigen::Matrix<double, 9, Eigen::Dynamic, 0, 9, kMaxMeasDim> pht = pred.P.leftCols<3>() * hp.transpose();
+  const Eigen::LLT<MeasMat> llt(inn.S);
+  const Eigen::Matrix<double, 9, Eigen::Dynamic, 0, 9, kMaxMeasDim> k = llt.solve(pht.transpose()).transpose();
+  GaussianState out;
+  out.t_ns = pred.t_ns;
+  out.x = pred.x + k * inn.nu;
+  // Joseph form: (I - K H) P (I - K H)^T + K R K^T with R = S - H P H^T.
+  Mat9 ikh = Mat9::Identity();
+  ikh.leftCols<3>() -= k * hp;
+  const MeasMat r = inn.S - hp * pred.P.topLeftCorner<3, 3>() * hp.transpose();
+  out.P = ikh * pred.P * ikh.transpose() + k * r * k.transpose();
+  out.P = 0.5 * (out.P + out.P.transpose());
+  (void)m;
+  return out;
+}
+
+ChiSquareGate::ChiSquareGate(double p) : p_(p) {
+  if (!(p > 0.5 && p < 1)) throw std::invalid_argument("ChiSquareGate: probability must be in (0.5, 1)");
+  thr_[0] = 0;
+  for (int k = 1; k <= kMaxMeasDim; ++k) thr_[k] = core::chi2_quantile(p, k);
+}
+
+}  // namespace dsaa::tracking

@@ -1,0 +1,78 @@
+#include "dsaa/tracking/motion_model.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace dsaa::tracking {
+
+namespace {
+Mat9 expand(const Mat3& a) {
+  // State layout [pN pE pD vN vE vD aN aE aD]: element (i, j) of the axis matrix couples
+  // derivative orders i and j on each of the three axes.
+  Mat9 m = Mat9::Zero();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m.block<3, 3>(3 * i, 3 * j) = a(i, j) * Mat3::Identity();
+  return m;
+}
+}  // namespace
+
+Mat9 MotionModel::transition(double dt_s) const { return expand(axis_transition(dt_s)); }
+Mat9 MotionModel::noise(double dt_s) const { return expand(axis_noise(dt_s)); }
+
+WhiteJerkModel::WhiteJerkModel(double q) : q_(q) {
+  if (!(q > 0) || !std::isfinite(q)) throw std::invalid_argument("WhiteJerkModel: jerk PSD must be > 0");
+}
+
+Mat3 WhiteJerkModel::axis_transition(double t) const {
+  Mat3 f;
+  f << 1, t, 0.5 * t * t, 0, 1, t, 0, 0, 1;
+  return f;
+}
+
+Mat3 WhiteJerkModel::axis_noise(double t) const {
+  const double t2 = t * t, t3 = t2 * t, t4 = t3 * t, t5 = t4 * t;
+  Mat3 q;
+  q << t5 / 20, t4 / 8, t3 / 6,
+       t4 / 8, t3 / 3, t2 / 2,
+       t3 / 6, t2 / 2, t;
+  return q_ * q;
+}
+
+SingerModel::SingerModel(double tau_s, double sigma_a) {
+  if (!(tau_s > 0) || !std::isfinite(tau_s)) throw std::invalid_argument("SingerModel: tau must be > 0");
+  if (!(sigma_a > 0) || !std::isfinite(sigma_a)) throw std::invalid_argument("SingerModel: sigma_accel must be > 0");
+  alpha_ = 1.0 / tau_s;
+  q_ = 2.0 * sigma_a * sigma_a * alpha_;
+}
+
+Mat3 SingerModel::axis_transition(double t) const {
+  const double a = alpha_;
+  const double e = std::exp(-a * t);
+  Mat3 f;
+  // (a t - 1 + e^{-a t}) / a^2 and (1 - e^{-a t}) / a, with expm1 to keep digits for a t << 1.
+  f << 1, t, (std::expm1(-a * t) + a * t) / (a * a),
+       0, 1, -std::expm1(-a * t) / a,
+       0, 0, e;
+  return f;
+}
+
+Mat3 SingerModel::axis_noise(double t) const {
+  // Q = q * int_0^t phi(s) phi(s)^T ds with phi(s) = F(s) e3 (the response to a jerk impulse).
+  static const double x[8] = {0.0950125098376374, 0.2816035507792589, 0.4580167776572274,
+                              0.6178762444026438, 0.7554044083550030, 0.8656312023878318,
+                              0.9445750230732326, 0.9894009349916499};
+  static const double w[8] = {0.1894506104550685, 0.1826034150449236, 0.1691565193950025,
+                              0.1495959888165767, 0.1246289712555339, 0.0951585116824928,
+                              0.0622535239386479, 0.0271524594117541};
+  Mat3 acc = Mat3::Zero();
+  const double h = 0.5 * t;
+  for (int k = 0; k < 8; ++k)
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+      const double s = h + sgn * h * x[k];
+      const Eigen::Vector3d phi = axis_transition(s).col(2);
+      acc += w[k] * (phi * phi.transpose());
+    }
+  return q_ * h * acc;
+}
+
+}  // namespace dsaa::tracking

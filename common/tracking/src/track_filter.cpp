@@ -1,0 +1,78 @@
+#include "dsaa/tracking/track_filter.hpp"
+
+#include <dsaa/core/units.hpp>
+
+#include <algorithm>
+#include <sstream>
+
+namespace dsaa::tracking {
+
+TrackFilter::TrackFilter(const GaussianState& initial, double window_s, std::size_t max_entries)
+    : base_(initial), latest_(initial), window_ns_(core::s_to_ns(window_s)), max_entries_(std::max<std::size_t>(1, max_entries)) {}
+
+std::size_t TrackFilter::first_after(int64_t t) const {
+  auto it = std::upper_bound(entries_.begin(), entries_.end(), t,
+                             [](int64_t v, const Entry& e) { return v < e.det.t_ns; });
+  return std::size_t(it - entries_.begin());
+}
+
+Status TrackFilter::prior_at(int64_t t, const Predictor& pred, const NavHistory& nav, GaussianState& out) const {
+  const std::size_t k = first_after(t);
+  const GaussianState& start = k == 0 ? base_ : entries_[k - 1].posterior;
+  if (start.t_ns > t) {
+    std::ostringstream os;
+    os << "measurement " << core::ns_to_s(start.t_ns - t) << " s older than the track's history";
+    return Status::bad(os.str());
+  }
+  out = pred.predict(start, t, nav);
+  return Status::good();
+}
+
+Innovation TrackFilter::innovate(const Detection& d, const Predictor& pred, const NavHistory& nav) const {
+  Innovation inn;
+  GaussianState prior;
+  if (Status s = prior_at(d.t_ns, pred, nav, prior); !s) { inn.reason = s.reason; return inn; }
+  Attitude att;
+  if (Status s = nav.attitude_at(d.t_ns, att); !s) { inn.reason = s.reason; return inn; }
+  return Updater::innovate(prior, d, att);
+}
+
+Status TrackFilter::fuse(const Detection& d, const Predictor& pred, const NavHistory& nav, const ChiSquareGate* gate,
+                         Innovation* inn_out) {
+  const std::size_t k = first_after(d.t_ns);
+  GaussianState prior;
+  if (Status s = prior_at(d.t_ns, pred, nav, prior); !s) return s;
+  Attitude att;
+  if (Status s = nav.attitude_at(d.t_ns, att); !s) return s;
+  Innovation inn = Updater::innovate(prior, d, att);
+  if (inn_out) *inn_out = inn;
+  if (!inn.valid) return Status::bad(inn.reason);
+  if (gate && !gate->accepts(inn)) {
+    std::ostringstream os;
+    os << "outside the gate (d2 " << inn.d2 << " > " << gate->threshold(int(inn.nu.size())) << ")";
+    return Status::bad(os.str());
+  }
+  entries_.insert(entries_.begin() + std::ptrdiff_t(k), Entry{d, Updater::update(prior, inn)});
+  // Re-run the detections after the inserted one, in time order.
+  for (std::size_t j = k + 1; j < entries_.size(); ++j) {
+    const Detection& dj = entries_[j].det;
+    const GaussianState pj = pred.predict(entries_[j - 1].posterior, dj.t_ns, nav);
+    Attitude aj;
+    if (!nav.attitude_at(dj.t_ns, aj)) continue;  // cannot happen: it was fused before
+    const Innovation ij = Updater::innovate(pj, dj, aj);
+    entries_[j].posterior = ij.valid ? Updater::update(pj, ij) : pj;
+  }
+  prune();
+  latest_ = entries_.back().posterior;
+  return Status::good();
+}
+
+void TrackFilter::prune() {
+  const int64_t newest = entries_.back().det.t_ns;
+  while (entries_.size() > max_entries_ || (entries_.size() > 1 && entries_.front().det.t_ns < newest - window_ns_)) {
+    base_ = entries_.front().posterior;
+    entries_.pop_front();
+  }
+}
+
+}  // namespace dsaa::tracking

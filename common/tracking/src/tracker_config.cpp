@@ -1,0 +1,90 @@
+#include "dsaa/tracking/tracker_config.hpp"
+
+#include <dsaa/config/config.hpp>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace dsaa::tracking {
+
+namespace {
+void require(bool ok, const char* field, const char* why) {
+  if (!ok) throw std::invalid_argument(std::string("tracker config: ") + field + ": " + why);
+}
+int get_int(const config::Config& c, const std::string& key, int lo, int hi, int fallback) {
+  const double v = c.get_range(key, lo, hi, fallback);
+  if (v != std::floor(v)) c.fail(key, "must be an integer (got " + std::to_string(v) + ")");
+  return int(v);
+}
+}  // namespace
+
+void TrackerConfig::validate() const {
+  require(motion_model == "white_jerk" || motion_model == "singer", "motion_model", "must be white_jerk or singer");
+  require(jerk_psd_m2ps5 > 0, "jerk_psd_m2ps5", "must be > 0");
+  require(singer_tau_s > 0, "singer_tau_s", "must be > 0");
+  require(singer_sigma_accel_mps2 > 0, "singer_sigma_accel_mps2", "must be > 0");
+  require(gate_probability > 0.5 && gate_probability < 1, "gate_probability", "must be in (0.5, 1)");
+  require(confirm_window_scans >= 1 && confirm_window_scans <= 32, "confirm_window_scans", "must be in [1, 32]");
+  require(confirm_hits >= 1 && confirm_hits <= confirm_window_scans, "confirm_hits", "must be in [1, confirm_window_scans]");
+  require(max_misses_firm >= 1, "max_misses_firm", "must be >= 1");
+  require(max_position_sigma_m > 0, "max_position_sigma_m", "must be > 0");
+  require(init_velocity_sigma_mps > 0, "init_velocity_sigma_mps", "must be > 0");
+  require(init_accel_sigma_mps2 > 0, "init_accel_sigma_mps2", "must be > 0");
+  require(oosm_window_s >= 0, "oosm_window_s", "must be >= 0");
+  require(oosm_max_entries >= 1, "oosm_max_entries", "must be >= 1");
+  require(nav_history_s > 0, "nav_history_s", "must be > 0");
+  require(nav_max_extrapolation_s >= 0, "nav_max_extrapolation_s", "must be >= 0");
+  require(eo_request_rate_hz >= 2 && eo_request_rate_hz <= 10, "eo_request_rate_hz", "must be in [2, 10]");
+  require(bias_max_eo_age_s > 0, "bias_max_eo_age_s", "must be > 0");
+  require(bias_min_eo_updates >= 0, "bias_min_eo_updates", "must be >= 0");
+  require(bias_min_samples >= 1, "bias_min_samples", "must be >= 1");
+  require(min_range_m > 0 && max_range_m > min_range_m, "min_range_m/max_range_m", "need 0 < min < max");
+}
+
+std::unique_ptr<MotionModel> TrackerConfig::make_motion_model() const {
+  if (motion_model == "singer") return std::make_unique<SingerModel>(singer_tau_s, singer_sigma_accel_mps2);
+  return std::make_unique<WhiteJerkModel>(jerk_psd_m2ps5);
+}
+
+TrackerConfig load_tracker_config(const config::Config& c) {
+  TrackerConfig t;
+  c.check_keys({"motion_model", "jerk_psd_m2ps5", "singer_tau_s", "singer_sigma_accel_mps2", "gate_probability",
+                "confirm_hits", "confirm_window_scans", "max_misses_firm", "max_position_sigma_m",
+                "init_velocity_sigma_mps", "init_accel_sigma_mps2", "oosm_window_s", "oosm_max_entries",
+                "nav_history_s", "nav_max_extrapolation_s", "eo_request_rate_hz", "fuse_eo", "estimate_radar_bias",
+                "correct_radar_bias", "bias_max_eo_age_s", "bias_min_eo_updates", "bias_min_samples", "max_range_m",
+                "min_range_m"});
+  t.motion_model = c.get_enum("motion_model", {"white_jerk", "singer"}, t.motion_model);
+  t.jerk_psd_m2ps5 = c.get_positive("jerk_psd_m2ps5", t.jerk_psd_m2ps5);
+  t.singer_tau_s = c.get_positive("singer_tau_s", t.singer_tau_s);
+  t.singer_sigma_accel_mps2 = c.get_positive("singer_sigma_accel_mps2", t.singer_sigma_accel_mps2);
+  t.gate_probability = c.get_range("gate_probability", 0.9, 0.99999, t.gate_probability);
+  t.confirm_window_scans = get_int(c, "confirm_window_scans", 1, 32, t.confirm_window_scans);
+  t.confirm_hits = get_int(c, "confirm_hits", 1, t.confirm_window_scans, t.confirm_hits);
+  t.max_misses_firm = get_int(c, "max_misses_firm", 1, 100, t.max_misses_firm);
+  t.max_position_sigma_m = c.get_positive("max_position_sigma_m", t.max_position_sigma_m);
+  t.init_velocity_sigma_mps = c.get_positive("init_velocity_sigma_mps", t.init_velocity_sigma_mps);
+  t.init_accel_sigma_mps2 = c.get_positive("init_accel_sigma_mps2", t.init_accel_sigma_mps2);
+  t.oosm_window_s = c.get_range("oosm_window_s", 0, 30, t.oosm_window_s);
+  t.oosm_max_entries = get_int(c, "oosm_max_entries", 1, 1000, t.oosm_max_entries);
+  t.nav_history_s = c.get_range("nav_history_s", 0.5, 120, t.nav_history_s);
+  t.nav_max_extrapolation_s = c.get_range("nav_max_extrapolation_s", 0, 2, t.nav_max_extrapolation_s);
+  t.eo_request_rate_hz = c.get_range("eo_request_rate_hz", 2, 10, t.eo_request_rate_hz);
+  t.fuse_eo = c.get<bool>("fuse_eo", t.fuse_eo);
+  t.estimate_radar_bias = c.get<bool>("estimate_radar_bias", t.estimate_radar_bias);
+  t.correct_radar_bias = c.get<bool>("correct_radar_bias", t.correct_radar_bias);
+  t.bias_max_eo_age_s = c.get_positive("bias_max_eo_age_s", t.bias_max_eo_age_s);
+  t.bias_min_eo_updates = get_int(c, "bias_min_eo_updates", 0, 1000, t.bias_min_eo_updates);
+  t.bias_min_samples = get_int(c, "bias_min_samples", 1, 100000, t.bias_min_samples);
+  t.min_range_m = c.get_positive("min_range_m", t.min_range_m);
+  t.max_range_m = c.get_range("max_range_m", t.min_range_m, 100000, t.max_range_m);
+  try {
+    t.validate();
+  } catch (const std::invalid_argument& e) {
+    c.fail("", e.what());
+  }
+  return t;
+}
+
+}  // namespace dsaa::tracking
