@@ -1,5 +1,12 @@
 dsaa_library(dsaa_vision
-  SOURCES src/camera_model.cpp
+  SOURCES src/camera_model.cpp src/search_window.cpp src/thresholds.cpp src/segmentation.cpp
+          src/labeling.cpp src/false_alarm.cpp src/detector.cpp
   DEPS dsaa_core dsaa_config opencv_core opencv_imgproc)
 
 dsaa_test(test_vision_camera_model SOURCES test/test_camera_model.cpp DEPS dsaa_vision)
+dsaa_test(test_vision_search_window SOURCES test/test_search_window.cpp DEPS dsaa_vision)
+dsaa_test(test_vision_thresholds SOURCES test/test_thresholds.cpp DEPS dsaa_vision)
+dsaa_test(test_vision_segmentation SOURCES test/test_segmentation.cpp DEPS dsaa_vision)
+dsaa_test(test_vision_labeling SOURCES test/test_labeling.cpp DEPS dsaa_vision)
+dsaa_test(test_vision_false_alarm SOURCES test/test_false_alarm.cpp DEPS dsaa_vision)
+dsaa_test(test_vision_detector SOURCES test/test_detector.cpp DEPS dsaa_vision)

@@ -1,0 +1,101 @@
+// The radar-cued EO detector of thesis 6.1: search window on the cue, segmentation (one of the
+// techniques in segmentation.hpp), 8-connected labeling, the largest edge as the intruder, its
+// sub-pixel centroid -> undistorted ray -> BRF azimuth/elevation with covariance, and the
+// false-alarm controls (sun presence, horizon/clutter span band, no comparable segment).
+// Every rejection has its own status. Time is not read here: callers time detect() themselves.
+#pragma once
+
+#include <Eigen/Dense>
+#include <limits>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+
+#include "dsaa/config/config.hpp"
+#include "dsaa/vision/camera_model.hpp"
+#include "dsaa/vision/false_alarm.hpp"
+#include "dsaa/vision/labeling.hpp"
+#include "dsaa/vision/search_window.hpp"
+#include "dsaa/vision/segmentation.hpp"
+
+namespace dsaa::vision {
+
+enum class DetectionStatus {
+  Detected,
+  NoDetection,        // nothing passed the threshold (or every blob below min_blob_pixels)
+  SunGlare,           // sun presence detector fired on the whole image
+  ExtentTooSmall,     // largest edge smaller than the smallest expected intruder span
+  ExtentTooLarge,     // largest edge larger than a B737 at that range (horizon, cloud edge)
+  ComparableSegment,  // another segment competes with the largest edge
+  OutOfImage,         // the cue's window lies outside the image
+  BadInput            // wrong image type or size, NaN cue
+};
+const char* to_string(DetectionStatus s);
+
+struct DetectorParams {
+  Technique technique = Technique::EdgeLabeling;
+  WindowParams window;
+  SegmentationParams segmentation;
+  SpanParams span;
+  bool sun_detector = true;
+  double sun_saturated_fraction = 0.15;        // [-] thesis: > 15 % saturated -> sun
+  double saturation_level_8bit = 255;          // [-]
+  double saturation_level_16bit = 16383;       // [-] 14-bit thermal counts
+  double intensity_scale_16bit = 255.0 / 16383.0;  // [-] 16-bit counts -> 8-bit scale
+  bool span_filter = true;
+  bool competitor_check = true;
+  int min_blob_pixels = 2;                     // [px]
+  int merge_gap_px = 3;                        // [px] blobs this close belong to the same object
+  double comparable_ratio = 0.6;               // [-] a rival with >= ratio x the pixels competes
+  double centroid_sigma_px = 1.0;              // [px] 1-sigma centroid error
+};
+
+/// Reads a `detector` block (see deploy/config/eo_detection.yaml); every key optional with the
+/// defaults above; throws config::ConfigError naming the key.
+DetectorParams detector_params_from_config(const config::Config& c);
+
+struct Cue {
+  Eigen::Vector2d uv = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());  // [px]
+  double range_m = std::numeric_limits<double>::quiet_NaN();  // [m] NaN: unknown (far window)
+  double target_altitude_m = 0;                               // [m] for the haze attenuation
+};
+
+struct Detection {
+  DetectionStatus status = DetectionStatus::BadInput;
+  std::string reason;
+  Technique technique = Technique::EdgeLabeling;
+  Window window;
+  double threshold = 0;
+  double saturated_fraction = 0;
+  Eigen::Vector2d centroid_px = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double azimuth_rad = std::numeric_limits<double>::quiet_NaN();    // BRF
+  double elevation_rad = std::numeric_limits<double>::quiet_NaN();  // BRF
+  Eigen::Matrix2d covariance_rad2 = Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  int blob_pixels = 0;
+  double blob_extent_px = 0;
+  int blob_count = 0;
+  SpanBand span;
+};
+
+class Detector {
+ public:
+  explicit Detector(DetectorParams p);
+  const DetectorParams& params() const { return p_; }
+  Technique technique() const { return p_.technique; }
+
+  /// image: CV_8UC1 (visible) or CV_16UC1 (thermal counts) of the camera's size.
+  /// saturated_fraction: the whole image's share of saturated pixels when the caller computed it
+  /// once per frame; otherwise it is computed here.
+  Detection detect(const cv::Mat& image, const CameraModel& camera, const Cue& cue,
+                   std::optional<double> saturated_fraction = std::nullopt) const;
+
+  /// The float window (8-bit scale) the segmenter sees.
+  cv::Mat1f window_image(const cv::Mat& image, const Window& w) const;
+
+ private:
+  DetectorParams p_;
+  std::unique_ptr<Segmenter> seg_;
+};
+
+}  // namespace dsaa::vision

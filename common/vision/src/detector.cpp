@@ -1,0 +1,179 @@
+#include "dsaa/vision/detector.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "dsaa/core/units.hpp"
+
+namespace dsaa::vision {
+
+const char* to_string(DetectionStatus s) {
+  switch (s) {
+    case DetectionStatus::Detected: return "detected";
+    case DetectionStatus::NoDetection: return "no_detection";
+    case DetectionStatus::SunGlare: return "sun_glare";
+    case DetectionStatus::ExtentTooSmall: return "extent_too_small";
+    case DetectionStatus::ExtentTooLarge: return "extent_too_large";
+    case DetectionStatus::ComparableSegment: return "comparable_segment";
+    case DetectionStatus::OutOfImage: return "out_of_image";
+    case DetectionStatus::BadInput: return "bad_input";
+  }
+  return "?";
+}
+
+DetectorParams detector_params_from_config(const config::Config& c) {
+  c.check_keys({"technique", "window_width_px", "window_height_px", "window_near_range_m",
+                "sobel_magnitude", "sobel_threshold_table", "rayleigh_false_alarm_probability",
+                "rayleigh_min_threshold", "binarization_k_sigma", "binarization_min_sigma",
+                "canny_low", "canny_high", "morphology_kernel_px", "morphology_k_sigma",
+                "morphology_min_threshold", "sun_detector", "sun_saturated_fraction",
+                "saturation_level_8bit", "saturation_level_16bit", "intensity_scale_16bit",
+                "span_filter", "competitor_check", "min_blob_pixels", "merge_gap_px",
+                "comparable_ratio", "centroid_sigma_px", "span"});
+  DetectorParams p;
+  std::vector<std::string> names;
+  for (Technique t : all_techniques()) names.push_back(to_string(t));
+  p.technique = *technique_from_string(c.get_enum("technique", names, to_string(p.technique)));
+  p.window.width_px = static_cast<int>(c.get_range("window_width_px", 3, 4096, p.window.width_px));
+  p.window.height_px = static_cast<int>(c.get_range("window_height_px", 3, 4096, p.window.height_px));
+  p.window.near_range_m = c.get_positive("window_near_range_m", p.window.near_range_m);
+  auto& s = p.segmentation;
+  s.magnitude = c.get_enum("sobel_magnitude", {"l1", "l2"}, "l1") == "l1" ? SobelMagnitude::L1
+                                                                           : SobelMagnitude::L2;
+  if (c.has("sobel_threshold_table")) {
+    std::vector<std::pair<double, double>> pts;
+    for (const auto& e : c.list("sobel_threshold_table")) {
+      e.check_keys({"range_m", "threshold"});
+      pts.emplace_back(e.get_positive("range_m"), e.get_positive("threshold"));
+    }
+    try {
+      s.sobel_table = RangeThresholdTable(pts);
+    } catch (const std::invalid_argument& e) {
+      c.fail("sobel_threshold_table", e.what());
+    }
+  }
+  s.rayleigh_false_alarm_probability =
+      c.get_range("rayleigh_false_alarm_probability", 1e-300, 0.5, s.rayleigh_false_alarm_probability);
+  s.rayleigh_min_threshold = c.get_range("rayleigh_min_threshold", 0, 4080, s.rayleigh_min_threshold);
+  s.binarization_k_sigma = c.get_positive("binarization_k_sigma", s.binarization_k_sigma);
+  s.binarization_min_sigma = c.get_range("binarization_min_sigma", 0, 255, s.binarization_min_sigma);
+  s.canny_low = c.get_positive("canny_low", s.canny_low);
+  s.canny_high = c.get_positive("canny_high", s.canny_high);
+  if (s.canny_high < s.canny_low) c.fail("canny_high", "must be >= canny_low");
+  s.morphology_kernel_px = static_cast<int>(c.get_range("morphology_kernel_px", 3, 31, s.morphology_kernel_px));
+  if (s.morphology_kernel_px % 2 == 0) c.fail("morphology_kernel_px", "must be odd");
+  s.morphology_k_sigma = c.get_positive("morphology_k_sigma", s.morphology_k_sigma);
+  s.morphology_min_threshold = c.get_range("morphology_min_threshold", 0, 255, s.morphology_min_threshold);
+  p.sun_detector = c.get<bool>("sun_detector", p.sun_detector);
+  p.sun_saturated_fraction = c.get_range("sun_saturated_fraction", 0, 1, p.sun_saturated_fraction);
+  p.saturation_level_8bit = c.get_range("saturation_level_8bit", 1, 255, p.saturation_level_8bit);
+  p.saturation_level_16bit = c.get_range("saturation_level_16bit", 1, 65535, p.saturation_level_16bit);
+  p.intensity_scale_16bit = c.get_positive("intensity_scale_16bit", p.intensity_scale_16bit);
+  p.span_filter = c.get<bool>("span_filter", p.span_filter);
+  p.competitor_check = c.get<bool>("competitor_check", p.competitor_check);
+  p.min_blob_pixels = static_cast<int>(c.get_range("min_blob_pixels", 1, 1e6, p.min_blob_pixels));
+  p.merge_gap_px = static_cast<int>(c.get_range("merge_gap_px", 0, 100, p.merge_gap_px));
+  p.comparable_ratio = c.get_range("comparable_ratio", 0, 1, p.comparable_ratio);
+  p.centroid_sigma_px = c.get_positive("centroid_sigma_px", p.centroid_sigma_px);
+  if (auto sp = c.optional_child("span")) {
+    sp->check_keys({"min_wingspan_m", "max_wingspan_m", "sigma_v0_per_m", "scale_height_m",
+                    "tolerance", "edge_margin_px", "min_extent_px", "max_window_fraction"});
+    auto& a = p.span;
+    a.min_wingspan_m = sp->get_positive("min_wingspan_m", a.min_wingspan_m);
+    a.max_wingspan_m = sp->get_positive("max_wingspan_m", a.max_wingspan_m);
+    if (a.max_wingspan_m < a.min_wingspan_m) sp->fail("max_wingspan_m", "must be >= min_wingspan_m");
+    a.sigma_v0_per_m = sp->get_range("sigma_v0_per_m", 0, 0.1, a.sigma_v0_per_m);
+    a.scale_height_m = sp->get_positive("scale_height_m", a.scale_height_m);
+    a.tolerance = sp->get_range("tolerance", 0, 0.99, a.tolerance);
+    a.edge_margin_px = sp->get_range("edge_margin_px", 0, 100, a.edge_margin_px);
+    a.min_extent_px = sp->get_range("min_extent_px", 0, 1000, a.min_extent_px);
+    a.max_window_fraction = sp->get_range("max_window_fraction", 0.01, 1, a.max_window_fraction);
+  }
+  return p;
+}
+
+Detector::Detector(DetectorParams p) : p_(std::move(p)), seg_(make_segmenter(p_.technique, p_.segmentation)) {}
+
+cv::Mat1f Detector::window_image(const cv::Mat& image, const Window& w) const {
+  cv::Mat1f out;
+  const cv::Mat roi = image(cv::Rect(w.x, w.y, w.width, w.height));
+  roi.convertTo(out, CV_32F, image.depth() == CV_16U ? p_.intensity_scale_16bit : 1.0);
+  return out;
+}
+
+Detection Detector::detect(const cv::Mat& image, const CameraModel& cam, const Cue& cue,
+                           std::optional<double> sat) const {
+  Detection d;
+  d.technique = p_.technique;
+  auto reject = [&](DetectionStatus s, const std::string& why) {
+    d.status = s;
+    d.reason = why;
+    return d;
+  };
+  if (image.empty()) return reject(DetectionStatus::BadInput, "empty image");
+  if (image.type() != CV_8UC1 && image.type() != CV_16UC1)
+    return reject(DetectionStatus::BadInput, "image must be 8-bit or 16-bit single channel");
+  if (image.cols != cam.width() || image.rows != cam.height()) {
+    std::ostringstream os;
+    os << "image " << image.cols << "x" << image.rows << " does not match camera " << cam.width()
+       << "x" << cam.height();
+    return reject(DetectionStatus::BadInput, os.str());
+  }
+  if (!cue.uv.allFinite()) return reject(DetectionStatus::BadInput, "cue pixel is not finite");
+  if (std::isnan(cue.range_m) ? false : !(cue.range_m > 0 && std::isfinite(cue.range_m)))
+    return reject(DetectionStatus::BadInput, "cue range must be > 0 or NaN (unknown)");
+  if (!std::isfinite(cue.target_altitude_m)) return reject(DetectionStatus::BadInput, "target altitude is not finite");
+
+  const bool sixteen = image.depth() == CV_16U;
+  d.saturated_fraction =
+      sat ? *sat : saturated_fraction(image, sixteen ? p_.saturation_level_16bit : p_.saturation_level_8bit);
+  if (p_.sun_detector && d.saturated_fraction > p_.sun_saturated_fraction) {
+    std::ostringstream os;
+    os << "sun presence: " << std::lround(100 * d.saturated_fraction) << " % of the image saturated";
+    return reject(DetectionStatus::SunGlare, os.str());
+  }
+  d.window = search_window(p_.window, cue.uv, cue.range_m, image.cols, image.rows);
+  if (d.window.empty()) return reject(DetectionStatus::OutOfImage, "search window outside the image");
+
+  const cv::Mat1f win = window_image(image, d.window);
+  const Segmentation s = seg_->segment(win, cue.range_m);
+  d.threshold = s.threshold;
+  const std::vector<Blob> blobs = label_blobs(s.mask, s.response, p_.min_blob_pixels);
+  d.blob_count = static_cast<int>(blobs.size());
+  if (blobs.empty()) return reject(DetectionStatus::NoDetection, "nothing above the threshold");
+
+  std::vector<Blob> others;
+  const Blob target = gather_largest(blobs, p_.merge_gap_px, others);
+  d.blob_pixels = target.pixels;
+  d.blob_extent_px = target.extent_px();
+  d.centroid_px = target.centroid + Eigen::Vector2d(d.window.x, d.window.y);
+  d.span = expected_span_px(p_.span, cam.intrinsics().fx, cue.range_m, cue.target_altitude_m, d.window);
+  if (p_.span_filter) {
+    std::ostringstream os;
+    os.precision(3);
+    if (d.blob_extent_px < d.span.min_px) {
+      os << "largest edge " << d.blob_extent_px << " px < expected " << d.span.min_px << " px";
+      return reject(DetectionStatus::ExtentTooSmall, os.str());
+    }
+    if (d.blob_extent_px > d.span.max_px) {
+      os << "largest edge " << d.blob_extent_px << " px > expected " << d.span.max_px << " px";
+      return reject(DetectionStatus::ExtentTooLarge, os.str());
+    }
+  }
+  if (p_.competitor_check && !others.empty() &&
+      others.front().pixels >= p_.comparable_ratio * target.pixels) {
+    std::ostringstream os;
+    os << "a segment of " << others.front().pixels << " px competes with " << target.pixels << " px";
+    return reject(DetectionStatus::ComparableSegment, os.str());
+  }
+  const core::Rae rae = core::cartesian_to_rae(cam.pixel_to_brf_ray(d.centroid_px));
+  d.azimuth_rad = rae.azimuth_rad;
+  d.elevation_rad = rae.elevation_rad;
+  const Eigen::Matrix2d j = cam.angle_jacobian(d.centroid_px);
+  d.covariance_rad2 = j * (p_.centroid_sigma_px * p_.centroid_sigma_px) * j.transpose();
+  d.status = DetectionStatus::Detected;
+  return d;
+}
+
+}  // namespace dsaa::vision

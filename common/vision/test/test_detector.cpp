@@ -1,0 +1,173 @@
+// The whole detector on synthetic frames drawn with OpenCV: a small aircraft-like blob at a known
+// pixel, a horizon line, a saturated image, competing segments, bad inputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "dsaa/core/units.hpp"
+#include "dsaa/vision/detector.hpp"
+
+using namespace dsaa;
+using namespace dsaa::vision;
+
+namespace {
+
+// Fuselage 17 x 3 px and wings 5 x 13 px centred on an integer pixel: symmetric, so the
+// weighted edge centroid is the centre exactly.
+void draw_aircraft(cv::Mat& img, cv::Point c, double value, int scale = 1) {
+  cv::rectangle(img, {c.x - 8 * scale, c.y - 1 * scale}, {c.x + 8 * scale, c.y + 1 * scale},
+                cv::Scalar(value), cv::FILLED);
+  cv::rectangle(img, {c.x - 2 * scale, c.y - 6 * scale}, {c.x + 2 * scale, c.y + 6 * scale},
+                cv::Scalar(value), cv::FILLED);
+}
+
+cv::Mat sky(int w = 1280, int h = 960, int level = 170) { return cv::Mat(h, w, CV_8UC1, cv::Scalar(level)); }
+
+}  // namespace
+
+TEST(Detector, FindsAircraftAndReturnsItsAngles) {
+  const CameraModel cam = CameraModel::panchromatic_default();
+  cv::Mat img = sky();
+  const cv::Point truth(900, 300);
+  draw_aircraft(img, truth, 60);
+  for (Technique t : all_techniques()) {
+    DetectorParams p;
+    p.technique = t;
+    const Detector det(p);
+    const Detection d = det.detect(img, cam, {{920, 290}, 800.0, 500.0});
+    ASSERT_EQ(d.status, DetectionStatus::Detected) << to_string(t) << ": " << d.reason;
+    EXPECT_NEAR(d.centroid_px.x(), truth.x, 0.5) << to_string(t);
+    EXPECT_NEAR(d.centroid_px.y(), truth.y, 0.5) << to_string(t);
+    const core::Rae rae = core::cartesian_to_rae(cam.pixel_to_brf_ray({truth.x, truth.y}));
+    EXPECT_NEAR(d.azimuth_rad, rae.azimuth_rad, 0.5 / 1434.0) << to_string(t);
+    EXPECT_NEAR(d.elevation_rad, rae.elevation_rad, 0.5 / 1436.0) << to_string(t);
+    EXPECT_GT(d.elevation_rad, 0);  // above the principal point: positive elevation
+    EXPECT_GT(d.azimuth_rad, 0);    // right of it: positive azimuth
+    // Covariance: about (1 px / f)^2 on the diagonal, symmetric positive definite.
+    EXPECT_NEAR(std::sqrt(d.covariance_rad2(0, 0)), 1.0 / 1434.0, 0.25 / 1434.0);
+    EXPECT_NEAR(d.covariance_rad2(0, 1), d.covariance_rad2(1, 0), 1e-15);
+    EXPECT_GT(d.covariance_rad2.determinant(), 0);
+    EXPECT_EQ(d.window.width, 150);
+    EXPECT_GE(d.blob_extent_px, 13);
+  }
+}
+
+TEST(Detector, EmptySkyIsNoDetection) {
+  const CameraModel cam = CameraModel::panchromatic_default();
+  cv::Mat img = sky();
+  cv::Mat noise(img.size(), CV_8UC1);
+  cv::RNG(7).fill(noise, cv::RNG::NORMAL, 0, 2);
+  img += noise;
+  const Detector det(DetectorParams{});
+  const Detection d = det.detect(img, cam, {{640, 480}, 2000.0, 500.0});
+  EXPECT_EQ(d.status, DetectionStatus::NoDetection) << d.reason;
+  EXPECT_DOUBLE_EQ(d.threshold, det.params().segmentation.sobel_table.at(2000.0));
+}
+
+TEST(Detector, HorizonIsRejected) {
+  // Ground below row 500 (dark) and sky above: the window straddles the horizon, whose edge runs
+  // the whole 150 px width, far more than a B737 at 3000 m (1434 * 34.3 / 3000 * 1.5 + 3 = 27 px).
+  const CameraModel cam = CameraModel::panchromatic_default();
+  cv::Mat img = sky();
+  img.rowRange(500, 960).setTo(70);
+  const Detection d = Detector(DetectorParams{}).detect(img, cam, {{640, 500}, 3000.0, 500.0});
+  EXPECT_EQ(d.status, DetectionStatus::ExtentTooLarge) << d.reason;
+  EXPECT_GE(d.blob_extent_px, 149);
+  EXPECT_LT(d.span.max_px, 30);
+}
+
+TEST(Detector, SpeckTooSmallAtShortRange) {
+  // At 500 m a P92 spans 1434 * 9.3 * C / 500 ~ 26 px; a 2 x 2 speck is noise.
+  const CameraModel cam = CameraModel::panchromatic_default();
+  cv::Mat img = sky();
+  cv::rectangle(img, {640, 480}, {641, 481}, cv::Scalar(40), cv::FILLED);
+  const Detection d = Detector(DetectorParams{}).detect(img, cam, {{640, 480}, 500.0, 500.0});
+  EXPECT_EQ(d.status, DetectionStatus::ExtentTooSmall) << d.reason;
+  EXPECT_GT(d.span.min_px, 10);
+}
+
+TEST(Detector, SunGlare) {
+  const CameraModel cam = CameraModel::panchromatic_default();
+  cv::Mat img = sky();
+  img.rowRange(0, 200).setTo(255);  // 200 / 960 = 20.8 % saturated
+  draw_aircraft(img, {640, 480}, 60);
+  const Detection d = Detector(DetectorParams{}).detect(img, cam, {{640, 480}, 2000.0, 500.0});
+  EXPECT_EQ(d.status, DetectionStatus::SunGlare);
+  EXPECT_NEAR(d.saturated_fraction, 200.0 / 960.0, 1e-12);
+  // Below 15 % the detector runs: 100 / 960 = 10.4 %.
+  cv::Mat img2 = sky();
+  img2.rowRange(0, 100).setTo(255);
+  draw_aircraft(img2, {640, 480}, 60);
+  EXPECT_EQ(Detector(DetectorParams{}).detect(img2, cam, {{640, 480}, 2000.0, 500.0}).status,
+            DetectionStatus::Detected);
+}
+
+TEST(Detector, ComparableSegmentCompetes) {
+  const CameraModel cam = CameraModel::panchromatic_default();
+  cv::Mat img = sky();
+  draw_aircraft(img, {600, 480}, 60);
+  draw_aircraft(img, {680, 480}, 62);  // an equal rival 80 px away
+  const Detection d = Detector(DetectorParams{}).detect(img, cam, {{640, 480}, 1500.0, 500.0});
+  EXPECT_EQ(d.status, DetectionStatus::ComparableSegment) << d.reason;
+  DetectorParams p;
+  p.competitor_check = false;
+  EXPECT_EQ(Detector(p).detect(img, cam, {{640, 480}, 1500.0, 500.0}).status, DetectionStatus::Detected);
+}
+
+TEST(Detector, ThermalSixteenBit) {
+  // IR camera 320 x 240, 24 x 18 deg, 14-bit counts: a hot target 3000 counts over 6000.
+  const CameraModel ir = CameraModel::from_fov(320, 240, core::deg_to_rad(24), core::deg_to_rad(18));
+  cv::Mat img(240, 320, CV_16UC1, cv::Scalar(6000));
+  draw_aircraft(img, {200, 100}, 9000);
+  DetectorParams p;
+  p.technique = Technique::EdgeLabelingRayleigh;
+  const Detection d = Detector(p).detect(img, ir, {{190, 110}, 1000.0, 500.0});
+  ASSERT_EQ(d.status, DetectionStatus::Detected) << d.reason;
+  EXPECT_NEAR(d.centroid_px.x(), 200, 0.5);
+  EXPECT_NEAR(d.centroid_px.y(), 100, 0.5);
+  // Saturation for 16-bit uses the 14-bit full scale.
+  img.rowRange(0, 48).setTo(16383);  // 20 %
+  EXPECT_EQ(Detector(p).detect(img, ir, {{190, 110}, 1000.0, 500.0}).status, DetectionStatus::SunGlare);
+}
+
+TEST(Detector, BadInputsGetAStatus) {
+  const CameraModel cam = CameraModel::panchromatic_default();
+  const Detector det(DetectorParams{});
+  const Cue ok{{640, 480}, 1000.0, 0.0};
+  EXPECT_EQ(det.detect(cv::Mat(), cam, ok).status, DetectionStatus::BadInput);
+  EXPECT_EQ(det.detect(cv::Mat(960, 1280, CV_8UC3), cam, ok).status, DetectionStatus::BadInput);
+  const Detection small = det.detect(cv::Mat(480, 640, CV_8UC1, cv::Scalar(0)), cam, ok);
+  EXPECT_EQ(small.status, DetectionStatus::BadInput);
+  EXPECT_NE(small.reason.find("640x480"), std::string::npos) << small.reason;
+  EXPECT_EQ(det.detect(sky(), cam, {{core::kNaN, 480}, 1000.0, 0.0}).status, DetectionStatus::BadInput);
+  EXPECT_EQ(det.detect(sky(), cam, {{640, 480}, -5.0, 0.0}).status, DetectionStatus::BadInput);
+  EXPECT_EQ(det.detect(sky(), cam, {{640, 480}, 1000.0, core::kNaN}).status, DetectionStatus::BadInput);
+  EXPECT_EQ(det.detect(sky(), cam, {{-500, 480}, 1000.0, 0.0}).status, DetectionStatus::OutOfImage);
+}
+
+TEST(Detector, ConfigKeysAreValidated) {
+  const auto c = config::Config::from_string(
+      "technique: canny\nwindow_width_px: 120\nsobel_threshold_table:\n"
+      "  - {range_m: 500, threshold: 42}\n  - {range_m: 2500, threshold: 39}\n"
+      "span: {max_wingspan_m: 40}\n", "eo.yaml");
+  const DetectorParams p = detector_params_from_config(c);
+  EXPECT_EQ(p.technique, Technique::Canny);
+  EXPECT_EQ(p.window.width_px, 120);
+  EXPECT_DOUBLE_EQ(p.segmentation.sobel_table.at(1500), 40.5);
+  EXPECT_DOUBLE_EQ(p.span.max_wingspan_m, 40);
+  auto expect_error = [](const std::string& yaml, const std::string& key) {
+    try {
+      detector_params_from_config(config::Config::from_string(yaml, "eo.yaml"));
+      ADD_FAILURE() << "accepted: " << yaml;
+    } catch (const config::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  expect_error("technique: optical_flow\n", "technique");
+  expect_error("sobel_treshold_table: []\n", "sobel_treshold_table");  // typo caught
+  expect_error("sobel_threshold_table:\n  - {range_m: 900, threshold: 40}\n  - {range_m: 500, threshold: 41}\n",
+               "sobel_threshold_table");
+  expect_error("morphology_kernel_px: 4\n", "morphology_kernel_px");
+  expect_error("span: {tolerance: 2}\n", "span.tolerance");
+}

@@ -1,0 +1,52 @@
+// 8-connected labeling, weighted centroids and the merge of nearby fragments.
+#include <gtest/gtest.h>
+
+#include "dsaa/vision/labeling.hpp"
+
+using namespace dsaa::vision;
+
+TEST(Labeling, EightConnectedDiagonalIsOneBlob) {
+  cv::Mat1b m(10, 10, uchar(0));
+  m(0, 0) = m(1, 1) = m(2, 2) = 255;  // diagonal chain: one 8-connected component
+  m(7, 7) = m(7, 8) = 255;
+  const auto blobs = label_blobs(m, cv::Mat1f(), 1);
+  ASSERT_EQ(blobs.size(), 2u);
+  EXPECT_EQ(blobs[0].pixels, 3);
+  EXPECT_EQ(blobs[1].pixels, 2);
+  EXPECT_DOUBLE_EQ(blobs[0].centroid.x(), 1.0);
+  EXPECT_DOUBLE_EQ(blobs[1].centroid.x(), 7.5);
+  EXPECT_DOUBLE_EQ(blobs[0].extent_px(), 3);
+  EXPECT_EQ(label_blobs(m, cv::Mat1f(), 3).size(), 1u);  // min_pixels drops the pair
+}
+
+TEST(Labeling, ResponseWeightedCentroid) {
+  // Pixels (row 4, cols 2 and 3) with weights 1 and 3: u = (2*1 + 3*3) / 4 = 2.75.
+  cv::Mat1b m(6, 6, uchar(0));
+  cv::Mat1f r(6, 6, 0.f);
+  m(4, 2) = m(4, 3) = 255;
+  r(4, 2) = 1.f;
+  r(4, 3) = 3.f;
+  const auto blobs = label_blobs(m, r, 1);
+  ASSERT_EQ(blobs.size(), 1u);
+  EXPECT_DOUBLE_EQ(blobs[0].centroid.x(), 2.75);
+  EXPECT_DOUBLE_EQ(blobs[0].centroid.y(), 4.0);
+  EXPECT_DOUBLE_EQ(blobs[0].weight, 4.0);
+}
+
+TEST(Labeling, GapAndGather) {
+  EXPECT_EQ(box_gap({0, 0, 2, 2}, {4, 0, 1, 1}), 2);
+  EXPECT_EQ(box_gap({0, 0, 2, 2}, {2, 2, 1, 1}), 0);   // diagonal neighbours touch
+  EXPECT_EQ(box_gap({0, 0, 2, 2}, {1, 1, 5, 5}), 0);   // overlap
+  std::vector<Blob> blobs(4);
+  blobs[0] = {10, {0, 0, 4, 4}, {1.5, 1.5}, 10};
+  blobs[1] = {5, {6, 0, 2, 2}, {6.5, 0.5}, 5};   // 2 px right of blob 0
+  blobs[2] = {4, {10, 0, 2, 2}, {10.5, 0.5}, 4}; // 2 px right of blob 1: merged transitively
+  blobs[3] = {8, {40, 40, 3, 3}, {41, 41}, 8};   // far away
+  std::vector<Blob> others;
+  const Blob c = gather_largest(blobs, 3, others);
+  EXPECT_EQ(c.pixels, 19);
+  EXPECT_EQ(c.bbox, cv::Rect(0, 0, 12, 4));
+  EXPECT_NEAR(c.centroid.x(), (1.5 * 10 + 6.5 * 5 + 10.5 * 4) / 19, 1e-12);
+  ASSERT_EQ(others.size(), 1u);
+  EXPECT_EQ(others[0].pixels, 8);
+}
