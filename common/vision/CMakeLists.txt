@@ -1,6 +1,6 @@
 dsaa_library(dsaa_vision
   SOURCES src/camera_model.cpp src/search_window.cpp src/thresholds.cpp src/segmentation.cpp
-          src/labeling.cpp src/false_alarm.cpp src/detector.cpp
+          src/labeling.cpp src/false_alarm.cpp src/detector.cpp src/evaluation.cpp
   DEPS dsaa_core dsaa_config opencv_core opencv_imgproc)
 
 dsaa_test(test_vision_camera_model SOURCES test/test_camera_model.cpp DEPS dsaa_vision)
@@ -10,3 +10,4 @@ dsaa_test(test_vision_segmentation SOURCES test/test_segmentation.cpp DEPS dsaa_
 dsaa_test(test_vision_labeling SOURCES test/test_labeling.cpp DEPS dsaa_vision)
 dsaa_test(test_vision_false_alarm SOURCES test/test_false_alarm.cpp DEPS dsaa_vision)
 dsaa_test(test_vision_detector SOURCES test/test_detector.cpp DEPS dsaa_vision)
+dsaa_test(test_vision_evaluation SOURCES test/test_evaluation.cpp DEPS dsaa_vision)
