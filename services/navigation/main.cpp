@@ -1,0 +1,150 @@
+// navigation — own-ship navigation state at 50 Hz from a source. Source "simulator": truth
+// plus the AHRS/GPS error models of thesis 3.2.2. A CAN source (flight control computer)
+// plugs in behind the same NavSource interface. README.md in this folder.
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <optional>
+
+#include "dsaa/core/units.hpp"
+#include "dsaa/runtime/service.hpp"
+#include "dsaa/sim/nav_errors.hpp"
+#include "dsaa_msgs/Navigation.h"
+#include "dsaa_msgs/NavigationPubSubTypes.h"
+#include "dsaa_msgs/Sim.h"
+#include "dsaa_msgs/SimPubSubTypes.h"
+
+using namespace dsaa;
+
+namespace {
+
+msg::Vector3 v3(const core::Vec3& v) {
+  msg::Vector3 o;
+  o.x(v.x());
+  o.y(v.y());
+  o.z(v.z());
+  return o;
+}
+core::Vec3 v3(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
+
+/// Where navigation solutions come from. The service publishes whatever latest() holds.
+class NavSource {
+ public:
+  virtual ~NavSource() = default;
+  /// The newest solution and its sample time, if one arrived since the last call.
+  virtual std::optional<std::pair<int64_t, sim::NavSolution>> take() = 0;
+  virtual msg::NavSource kind() const = 0;
+};
+
+/// Simulator source: subscribes to truth and applies the error model to every truth sample.
+class SimulatorSource final : public NavSource {
+ public:
+  SimulatorSource(runtime::Service& svc, const sim::NavErrorConfig& errors, uint64_t seed)
+      : model_(errors, seed), declination_(errors.magnetic_declination_rad) {
+    reader_ = svc.reader<msg::SimTruthPubSubType>(svc.topic("truth", "dsaa/sim/truth"), "truth",
+                                                  [this, &svc](const msg::SimTruth& t, const runtime::SampleMeta&) { on_truth(svc, t); });
+  }
+  std::optional<std::pair<int64_t, sim::NavSolution>> take() override {
+    std::lock_guard<std::mutex> l(m_);
+    auto out = latest_;
+    latest_.reset();
+    return out;
+  }
+  msg::NavSource kind() const override { return msg::NAV_SOURCE_SIMULATOR; }
+
+ private:
+  void on_truth(runtime::Service& svc, const msg::SimTruth& t) {
+    const auto& o = t.ownship();
+    sim::KinematicState k;
+    k.time_s = t.sim_time_s();
+    k.position_ned_m = v3(o.position_ned_m());
+    k.velocity_ned_mps = v3(o.velocity_ned_mps());
+    k.accel_ned_mps2 = v3(o.accel_ned_mps2());
+    k.heading_rad = o.heading_rad();
+    k.pitch_rad = o.pitch_rad();
+    k.roll_rad = o.roll_rad();
+    k.body_rates_radps = v3(o.body_rates_radps());
+    if (!core::all_finite(k.time_s, k.position_ned_m.x(), k.position_ned_m.y(), k.position_ned_m.z(), k.heading_rad,
+                          k.pitch_rad, k.roll_rad)) {
+      svc.counters().add("err.truth_not_finite");
+      return;
+    }
+    std::lock_guard<std::mutex> l(m_);
+    const core::Geodetic origin{t.origin_lat_rad(), t.origin_lon_rad(), t.origin_alt_m()};
+    if (!frame_ || frame_->origin().lat_rad != origin.lat_rad || frame_->origin().lon_rad != origin.lon_rad) frame_.emplace(origin);
+    const double dt = last_t_ ? std::max(0.0, k.time_s - *last_t_) : 0.0;
+    if (last_t_ && dt == 0.0 && latest_) return;  // paused: nothing new
+    last_t_ = k.time_s;
+    const auto meas = model_.measure(k, dt);
+    latest_ = std::make_pair(t.header().sample_time_ns(), sim::form_solution(meas, *frame_, declination_));
+  }
+
+  sim::NavErrorModel model_;
+  double declination_;
+  std::mutex m_;
+  std::optional<core::LocalNed> frame_;
+  std::optional<double> last_t_;
+  std::optional<std::pair<int64_t, sim::NavSolution>> latest_;
+  std::shared_ptr<runtime::Reader<msg::SimTruth>> reader_;
+};
+
+msg::NavState to_msg(int64_t sample_ns, const sim::NavSolution& s, msg::NavSource kind) {
+  msg::NavState n;
+  n.header().sample_time_ns(sample_ns);
+  n.nav_source(kind);
+  n.valid(true);
+  n.lat_rad(s.geodetic.lat_rad);
+  n.lon_rad(s.geodetic.lon_rad);
+  n.alt_m(s.geodetic.alt_m);
+  n.position_ned_m(v3(s.position_ned_m));
+  n.velocity_ned_mps(v3(s.velocity_ned_mps));
+  n.heading_rad(s.heading_rad);
+  n.pitch_rad(s.pitch_rad);
+  n.roll_rad(s.roll_rad);
+  n.magnetic_declination_rad(s.magnetic_declination_rad);
+  n.body_rates_radps(v3(s.body_rates_radps));
+  n.accel_body_mps2(v3(s.accel_body_mps2));
+  n.position_sigma_ned_m(v3(s.position_sigma_ned_m));
+  n.velocity_sigma_ned_mps(v3(s.velocity_sigma_ned_mps));
+  n.attitude_sigma_rad(v3(s.attitude_sigma_rad));
+  return n;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return runtime::run_service(argc, argv, "navigation", [](runtime::Service& svc) {
+    const auto nav = svc.config().child("navigation");
+    nav.check_keys({"source", "rate_hz", "seed", "stale_after_s", "errors"});
+    const std::string source = nav.get_enum("source", {"simulator"}, "simulator");
+    const double rate_hz = nav.get_range("rate_hz", 1, 200, 50);
+    const double stale_after_s = nav.get_range("stale_after_s", 0.05, 10, 0.5);
+    sim::NavErrorConfig errors;
+    if (auto e = nav.optional_child("errors")) errors = sim::load_nav_errors(*e);
+    const uint64_t seed = nav.get<uint64_t>("seed", 1);
+
+    auto writer = svc.writer<msg::NavStatePubSubType>(svc.topic("state", "dsaa/nav/state"), "sensor_fast");
+    std::unique_ptr<NavSource> src = std::make_unique<SimulatorSource>(svc, errors, seed);
+    svc.log().info("source {}, {} Hz", source, rate_hz);
+
+    core::MonotonicClock mono;
+    int64_t last_fresh_ns = mono.now_ns();
+    std::optional<std::pair<int64_t, sim::NavSolution>> last;
+    svc.set_state(runtime::State::Degraded, "waiting for the navigation source");
+    svc.run_at(rate_hz, [&] {
+      if (auto s = src->take()) {
+        last = s;
+        last_fresh_ns = mono.now_ns();
+        if (svc.state() != runtime::State::Running) svc.set_state(runtime::State::Running);
+      } else if (svc.state() == runtime::State::Running && core::ns_to_s(mono.now_ns() - last_fresh_ns) > stale_after_s) {
+        svc.set_state(runtime::State::Degraded, "navigation source silent for more than " + std::to_string(stale_after_s) + " s");
+      }
+      if (!last) return;
+      // Publish at the configured rate with the solution's own sample time; a repeated
+      // sample (source slower than rate_hz, or paused) keeps its time so consumers can tell.
+      auto n = to_msg(last->first, last->second, src->kind());
+      n.valid(svc.state() == runtime::State::Running);
+      writer->publish(n);
+    });
+  });
+}
