@@ -92,8 +92,8 @@ std::string validate_plot(const Plot& p) {
   // Angles travel as binary32: pi rounds up to 3.14159274, so allow that rounding.
   constexpr double pi32 = static_cast<double>(static_cast<float>(pi));
   constexpr double half_pi32 = static_cast<double>(static_cast<float>(pi / 2));
-  if (p.sample_time_ns <= 0) {
-    os << "sample_time_ns = " << p.sample_time_ns << " not > 0";
+  if (p.sample_time_ns < 0) {
+    os << "sample_time_ns = " << p.sample_time_ns << " not >= 0";
     return os.str();
   }
   // Stops at the first bad field, so the reason names exactly one.
@@ -220,8 +220,8 @@ std::string validate(const PlotBatch& b) {
   std::ostringstream os;
   if (b.plots.size() > kMaxPlotsPerBatch) {
     os << "plot batch has " << b.plots.size() << " plots, more than " << kMaxPlotsPerBatch;
-  } else if (b.scan_start_ns <= 0) {
-    os << "scan_start_ns = " << b.scan_start_ns << " not > 0";
+  } else if (b.scan_start_ns < 0) {
+    os << "scan_start_ns = " << b.scan_start_ns << " not >= 0";
   } else if (b.scan_end_ns < b.scan_start_ns) {
     os << "scan_end_ns = " << b.scan_end_ns << " before scan_start_ns = " << b.scan_start_ns;
   } else {
@@ -238,8 +238,8 @@ std::string validate(const PlotBatch& b) {
 
 std::string validate(const Status& s) {
   std::ostringstream os;
-  if (s.radar_time_ns <= 0) {
-    os << "radar_time_ns = " << s.radar_time_ns << " not > 0";
+  if (s.radar_time_ns < 0) {
+    os << "radar_time_ns = " << s.radar_time_ns << " not >= 0";
   } else if (static_cast<uint8_t>(s.state) > static_cast<uint8_t>(RadarState::Fault)) {
     os << "state = " << static_cast<int>(s.state) << " not in [0, 3]";
   } else {

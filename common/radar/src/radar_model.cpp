@@ -195,7 +195,6 @@ void RadarModel::add_clutter(const Ownship& own, int64_t t_ns) {
     // Time stamp each clutter plot when the beam passed its azimuth.
     const double frac = (p.azimuth_rad + cfg_.azimuth_limit_rad) / (2.0 * cfg_.azimuth_limit_rad);
     p.sample_time_ns = scan_start_ns_ + static_cast<int64_t>(std::clamp(frac, 0.0, 1.0) * cfg_.scan_period_s * 1e9);
-    if (p.sample_time_ns <= 0) p.sample_time_ns = t_ns;
     pending_.push_back(p);
     pending_tags_.push_back(TruthTag{true, 0});
   }
@@ -258,7 +257,7 @@ PlotBatch RadarModel::finish_scan(int64_t end_ns) {
 
 std::optional<PlotBatch> RadarModel::update(const Scene& scene) {
   const int64_t t = scene.time_ns;
-  if (t <= 0) return std::nullopt;
+  if (t < 0) return std::nullopt;
   const int64_t period_ns = core::s_to_ns(cfg_.scan_period_s);
   if (!started_) {
     started_ = true;

@@ -287,7 +287,7 @@ TEST(RadarProtocol, NaNAndOutOfRangeFieldsNamed) {
       {[](Plot& p) { p.azimuth_sigma_rad = 0.6; }, "azimuth_sigma_rad"},
       {[](Plot& p) { p.elevation_sigma_rad = -0.1; }, "elevation_sigma_rad"},
       {[](Plot& p) { p.range_rate_sigma_mps = std::nan(""); }, "range_rate_sigma_mps"},
-      {[](Plot& p) { p.sample_time_ns = 0; }, "sample_time_ns"},
+      {[](Plot& p) { p.sample_time_ns = -1; }, "sample_time_ns"},
   };
   for (const Case& k : cases) {
     // Encode a valid frame, then overwrite the plot in the payload so the sender-side check

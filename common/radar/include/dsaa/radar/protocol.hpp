@@ -47,7 +47,7 @@ struct PlotLimits {
 /// One radar detection in the radar's body frame (BRF: X nose, Y right wing, Z down).
 struct Plot {
   uint32_t plot_id = 0;          // [-] radar's own plot number
-  int64_t sample_time_ns = 0;    // [ns] time the beam saw it [@range > 0]
+  int64_t sample_time_ns = 0;    // [ns] radar clock when the beam saw it [@range >= 0]
   double range_m = 0;            // [m] [@range 0, 20000]
   double azimuth_rad = 0;        // [rad] [@frame BRF] atan2(y, x) [@range -pi, pi]
   double elevation_rad = 0;      // [rad] [@frame BRF] positive up [@range -pi/2, pi/2]
@@ -62,7 +62,7 @@ struct Plot {
 /// Every plot of one scan (message type 1).
 struct PlotBatch {
   uint32_t scan_id = 0;        // [-] scan counter
-  int64_t scan_start_ns = 0;   // [ns] [@range > 0]
+  int64_t scan_start_ns = 0;   // [ns] radar clock [@range >= 0]
   int64_t scan_end_ns = 0;     // [ns] [@range >= scan_start_ns]
   std::vector<Plot> plots;     // at most kMaxPlotsPerBatch
 };
@@ -71,7 +71,7 @@ enum class RadarState : uint8_t { Initialising = 0, Standby = 1, Scanning = 2, F
 
 /// Radar status / heartbeat (message type 2), sent at a fixed period even with no plots.
 struct Status {
-  int64_t radar_time_ns = 0;   // [ns] radar clock at sending [@range > 0]
+  int64_t radar_time_ns = 0;   // [ns] radar clock at sending [@range >= 0]
   RadarState state = RadarState::Initialising;
   bool transmitting = false;   // [-] transmitter radiating
   double scan_period_s = 0;    // [s] [@range (0, 60]]
@@ -83,7 +83,7 @@ using Message = std::variant<PlotBatch, Status>;
 
 /// A decoded, validated frame.
 struct Frame {
-  uint32_t sequence = 0;  // [-] per-connection frame counter, 1 for the first frame
+  uint32_t sequence = 0;  // [-] sender frame counter, +1 per frame (wraps); gaps mean lost frames
   Message message;
 };
 

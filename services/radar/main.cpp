@@ -1,0 +1,188 @@
+// radar — the tracking computer's end of the radar link: a TCP client that reconnects with
+// exponential backoff, validates every frame of the radar plot protocol
+// (docs/radar_protocol.md), counts and logs bad frames by reason, and publishes each scan
+// on dsaa/radar/plots. Link state is in the health counters. README.md in this folder.
+#include <array>
+#include <cmath>
+
+#include "dsaa/core/clock.hpp"
+#include "dsaa/core/units.hpp"
+#include "dsaa/radar/protocol.hpp"
+#include "dsaa/radar/tcp.hpp"
+#include "dsaa/runtime/service.hpp"
+#include "dsaa_msgs/Radar.h"
+#include "dsaa_msgs/RadarPubSubTypes.h"
+
+using namespace dsaa;
+
+namespace {
+
+msg::RadarScan to_msg(const radar::PlotBatch& b) {
+  msg::RadarScan s;
+  s.header().sample_time_ns(b.scan_end_ns);
+  s.scan_id(b.scan_id);
+  s.scan_start_ns(b.scan_start_ns);
+  std::vector<msg::RadarPlot> plots;
+  plots.reserve(b.plots.size());
+  for (const radar::Plot& p : b.plots) {
+    msg::RadarPlot q;
+    q.plot_id(p.plot_id);
+    q.sample_time_ns(p.sample_time_ns);
+    q.range_m(p.range_m);
+    q.azimuth_rad(p.azimuth_rad);
+    q.elevation_rad(p.elevation_rad);
+    q.range_rate_mps(p.range_rate_mps);
+    q.snr_db(p.snr_db);
+    q.range_sigma_m(p.range_sigma_m);
+    q.azimuth_sigma_rad(p.azimuth_sigma_rad);
+    q.elevation_sigma_rad(p.elevation_sigma_rad);
+    q.range_rate_sigma_mps(p.range_rate_sigma_mps);
+    plots.push_back(q);
+  }
+  s.plots(plots);
+  return s;
+}
+
+const char* to_string(radar::RadarState s) {
+  switch (s) {
+    case radar::RadarState::Initialising: return "initialising";
+    case radar::RadarState::Standby: return "standby";
+    case radar::RadarState::Scanning: return "scanning";
+    case radar::RadarState::Fault: return "fault";
+  }
+  return "unknown";
+}
+
+struct LinkConfig {
+  std::string host;
+  uint16_t port;
+  int connect_timeout_ms;
+  double link_timeout_s;
+  double backoff_initial_s, backoff_max_s, backoff_factor;
+  int log_every_n_errors;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return runtime::run_service(argc, argv, "radar", [](runtime::Service& svc) {
+    const auto c = svc.config().child("radar");
+    c.check_keys({"host", "port", "connect_timeout_s", "link_timeout_s", "reconnect_initial_s", "reconnect_max_s",
+                  "reconnect_factor", "log_every_n_errors"});
+    LinkConfig lc;
+    lc.host = c.get<std::string>("host", "127.0.0.1");
+    lc.port = static_cast<uint16_t>(c.get_range("port", 1, 65535, 47100));
+    lc.connect_timeout_ms = static_cast<int>(1000 * c.get_range("connect_timeout_s", 0.01, 60, 1.0));
+    lc.link_timeout_s = c.get_range("link_timeout_s", 0.1, 600, 3.0);
+    lc.backoff_initial_s = c.get_range("reconnect_initial_s", 0.01, 60, 0.2);
+    lc.backoff_max_s = c.get_range("reconnect_max_s", lc.backoff_initial_s, 600, 5.0);
+    lc.backoff_factor = c.get_range("reconnect_factor", 1.0, 10.0, 2.0);
+    lc.log_every_n_errors = static_cast<int>(c.get_range("log_every_n_errors", 1, 1e6, 100));
+
+    auto writer = svc.writer<msg::RadarScanPubSubType>(svc.topic("plots", "dsaa/radar/plots"), "event_reliable");
+    auto& ctr = svc.counters();
+    ctr.set("link_up", 0);
+    for (std::size_t k = 0; k < radar::kFrameErrorCount; ++k) {
+      ctr.add(std::string("err.") + radar::to_string(static_cast<radar::FrameError>(k)), 0);
+    }
+    ctr.add("link.connects", 0);
+    ctr.add("link.reconnects", 0);
+    ctr.add("link.disconnects", 0);
+
+    radar::Backoff backoff(lc.backoff_initial_s, lc.backoff_max_s, lc.backoff_factor);
+    core::MonotonicClock mono;
+    uint64_t errors_seen = 0;
+    bool ever_connected = false;
+    std::string down_reason = "not connected yet";
+    svc.set_state(runtime::State::Degraded, "radar link down: " + down_reason);
+
+    auto on_error = [&](const radar::DecodeError& e) {
+      ctr.add(std::string("err.") + radar::to_string(e.kind));
+      // Every bad frame is counted; the first ones and then one in N are logged with the reason.
+      if (errors_seen++ < 20 || errors_seen % static_cast<uint64_t>(lc.log_every_n_errors) == 0) {
+        svc.log().warn("bad radar frame ({}): {} [{} bytes dropped, {} bad frames so far]", radar::to_string(e.kind),
+                       e.reason, e.bytes_skipped, errors_seen);
+      }
+    };
+
+    while (!svc.stopping()) {
+      radar::TcpClient link;
+      std::string err;
+      if (!link.connect(lc.host, lc.port, lc.connect_timeout_ms, err)) {
+        const double wait_s = backoff.next_delay_s();
+        svc.log().debug("radar link: {}; retry in {:.2f} s", err, wait_s);
+        ctr.add("link.connect_failures");
+        if (svc.state() != runtime::State::Degraded) svc.set_state(runtime::State::Degraded, "radar link down: " + err);
+        svc.sleep_for(wait_s);
+        continue;
+      }
+      backoff.reset();
+      ctr.add("link.connects");
+      if (ever_connected) ctr.add("link.reconnects");
+      ever_connected = true;
+      ctr.set("link_up", 1);
+      svc.set_state(runtime::State::Running, "radar link up " + lc.host + ":" + std::to_string(lc.port));
+      svc.log().info("radar link up {}:{}", lc.host, lc.port);
+      svc.publish_health();
+
+      radar::StreamDecoder decoder;
+      std::optional<uint32_t> last_seq;
+      int64_t last_frame_ns = mono.now_ns();
+      std::array<uint8_t, 65536> buf{};
+      std::string why_down;
+      while (!svc.stopping()) {
+        const long n = link.read(buf.data(), buf.size(), 100, err);
+        if (n < 0) {
+          why_down = err;
+          break;
+        }
+        if (n > 0) {
+          ctr.add("in.tcp.bytes", static_cast<uint64_t>(n));
+          decoder.feed(buf.data(), static_cast<std::size_t>(n));
+        }
+        for (int guard = 0; guard < 100000; ++guard) {
+          auto r = decoder.next();
+          if (!r) break;
+          if (auto* e = std::get_if<radar::DecodeError>(&*r)) {
+            on_error(*e);
+            continue;
+          }
+          const auto& f = std::get<radar::Frame>(*r);
+          last_frame_ns = mono.now_ns();
+          ctr.add("in.tcp.frames");
+          if (last_seq && f.sequence != *last_seq + 1) ctr.add("seq_gaps");
+          last_seq = f.sequence;
+          if (const auto* b = std::get_if<radar::PlotBatch>(&f.message)) {
+            auto scan = to_msg(*b);
+            writer->publish(scan);
+            ctr.add("plots", b->plots.size());
+          } else {
+            const auto& st = std::get<radar::Status>(f.message);
+            ctr.add("in.tcp.status");
+            ctr.set("radar_state", static_cast<uint64_t>(st.state));
+            ctr.set("radar_fault_bits", st.fault_bits);
+            const bool fault = st.state == radar::RadarState::Fault || st.fault_bits != 0;
+            if (fault && svc.state() == runtime::State::Running) {
+              svc.set_state(runtime::State::Degraded, std::string("radar reports ") + to_string(st.state));
+            } else if (!fault && svc.state() != runtime::State::Running) {
+              svc.set_state(runtime::State::Running, "radar link up, radar " + std::string(to_string(st.state)));
+            }
+          }
+        }
+        if (core::ns_to_s(mono.now_ns() - last_frame_ns) > lc.link_timeout_s) {
+          why_down = "no valid frame for " + std::to_string(lc.link_timeout_s) + " s";
+          break;
+        }
+      }
+      if (auto e = decoder.finish()) on_error(*e);
+      link.close();
+      ctr.set("link_up", 0);
+      if (svc.stopping()) break;
+      ctr.add("link.disconnects");
+      svc.log().warn("radar link down: {}", why_down);
+      svc.set_state(runtime::State::Degraded, "radar link down: " + why_down);
+      svc.publish_health();
+      svc.sleep_for(backoff.next_delay_s());
+    }
+  });
+}

@@ -1,0 +1,166 @@
+// radar_sim — stands in for the Ka-band radar: turns simulation truth into plots with the
+// radar model of common/radar and serves them over TCP in the radar plot protocol
+// (docs/radar_protocol.md), with a status heartbeat. README.md in this folder.
+#include <cmath>
+#include <deque>
+#include <mutex>
+
+#include "dsaa/core/clock.hpp"
+#include "dsaa/core/units.hpp"
+#include "dsaa/radar/protocol.hpp"
+#include "dsaa/radar/radar_model.hpp"
+#include "dsaa/radar/tcp.hpp"
+#include "dsaa/runtime/service.hpp"
+#include "dsaa_msgs/Sim.h"
+#include "dsaa_msgs/SimPubSubTypes.h"
+
+using namespace dsaa;
+
+namespace {
+
+core::Vec3 v3(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
+bool finite(const core::Vec3& v) { return v.allFinite(); }
+
+struct RcsTable {
+  double vla_m2, airliner_m2, helicopter_m2, generic_m2;
+  double of(msg::AircraftType t) const {
+    switch (t) {
+      case msg::AIRCRAFT_VLA: return vla_m2;
+      case msg::AIRCRAFT_AIRLINER: return airliner_m2;
+      case msg::AIRCRAFT_HELICOPTER: return helicopter_m2;
+      default: return generic_m2;
+    }
+  }
+};
+
+/// SimTruth -> radar::Scene; nothing when own-ship truth is not finite.
+std::optional<radar::Scene> to_scene(const msg::SimTruth& t, const RcsTable& rcs, double ground_alt_m,
+                                     uint64_t& bad_intruders) {
+  const auto& o = t.ownship();
+  radar::Scene s;
+  s.time_ns = t.header().sample_time_ns();
+  s.ownship.position_ned_m = v3(o.position_ned_m());
+  s.ownship.velocity_ned_mps = v3(o.velocity_ned_mps());
+  s.ownship.heading_rad = o.heading_rad();
+  s.ownship.pitch_rad = o.pitch_rad();
+  s.ownship.roll_rad = o.roll_rad();
+  s.ownship.height_agl_m = o.alt_m() - ground_alt_m;
+  if (!finite(s.ownship.position_ned_m) || !finite(s.ownship.velocity_ned_mps) ||
+      !core::all_finite(s.ownship.heading_rad, s.ownship.pitch_rad, s.ownship.roll_rad, s.ownship.height_agl_m) ||
+      s.time_ns < 0) {
+    return std::nullopt;
+  }
+  for (const auto& a : t.intruders()) {
+    radar::Target tg;
+    tg.id = a.id();
+    tg.position_ned_m = v3(a.position_ned_m());
+    tg.velocity_ned_mps = v3(a.velocity_ned_mps());
+    tg.rcs_m2 = rcs.of(a.aircraft_type());
+    if (!finite(tg.position_ned_m) || !finite(tg.velocity_ned_mps)) {
+      ++bad_intruders;
+      continue;
+    }
+    s.targets.push_back(tg);
+  }
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return runtime::run_service(argc, argv, "radar_sim", [](runtime::Service& svc) {
+    const auto cfg = svc.config().child("radar_sim");
+    cfg.check_keys({"listen_address", "listen_port", "status_period_s", "seed", "ground_alt_m", "rcs_m2", "model",
+                    "max_client_queue_bytes"});
+    const std::string address = cfg.get<std::string>("listen_address", "127.0.0.1");
+    const auto port = static_cast<uint16_t>(cfg.get_range("listen_port", 1, 65535, 47100));
+    const double status_period_s = cfg.get_range("status_period_s", 0.05, 10, 0.5);
+    const uint64_t seed = cfg.get<uint64_t>("seed", 1);
+    const double ground_alt_m = cfg.get_range("ground_alt_m", -500, 9000, 0);
+    const auto queue_bytes = static_cast<std::size_t>(cfg.get_range("max_client_queue_bytes", 1e4, 1e8, 1e6));
+    RcsTable rcs{1.0, 100.0, 10.0, 2.0};
+    if (auto r = cfg.optional_child("rcs_m2")) {
+      r->check_keys({"vla", "airliner", "helicopter", "generic"});
+      rcs = {r->get_positive("vla", rcs.vla_m2), r->get_positive("airliner", rcs.airliner_m2),
+             r->get_positive("helicopter", rcs.helicopter_m2), r->get_positive("generic", rcs.generic_m2)};
+    }
+    radar::RadarModelConfig model_cfg;
+    if (auto m = cfg.optional_child("model")) model_cfg = radar::RadarModelConfig::from_config(*m);
+    radar::RadarModel model(model_cfg, seed);
+
+    radar::TcpServer server(address, port, queue_bytes);
+    svc.log().info("serving radar plots on {}:{} (scan {} s, seed {})", address, server.port(), model_cfg.scan_period_s, seed);
+
+    // Truth arrives on the DDS thread; the main loop drains it in order.
+    std::mutex m;
+    std::deque<radar::Scene> scenes;
+    uint64_t bad_intruders = 0;
+    auto truth_r = svc.reader<msg::SimTruthPubSubType>(
+        svc.topic("truth", "dsaa/sim/truth"), "truth", [&](const msg::SimTruth& t, const runtime::SampleMeta&) {
+          std::lock_guard<std::mutex> l(m);
+          auto s = to_scene(t, rcs, ground_alt_m, bad_intruders);
+          if (!s) {
+            svc.counters().add("err.truth_not_finite");
+            return;
+          }
+          if (scenes.size() >= 256) {
+            scenes.pop_front();
+            svc.counters().add("err.truth_queue_full");
+          }
+          scenes.push_back(std::move(*s));
+        });
+
+    uint32_t seq = 0;
+    uint32_t scans = 0;
+    int64_t radar_time_ns = 0;
+    bool have_truth = false;
+    core::MonotonicClock mono;
+    int64_t next_status_ns = mono.now_ns();
+    svc.set_state(runtime::State::Degraded, "waiting for truth");
+
+    svc.run_at(100.0, [&] {
+      if (server.poll(0) > 0) svc.log().info("client connected ({} now)", server.client_count());
+      std::deque<radar::Scene> batch;
+      {
+        std::lock_guard<std::mutex> l(m);
+        batch.swap(scenes);
+        svc.counters().set("err.truth_bad_intruder", bad_intruders);
+      }
+      for (const radar::Scene& s : batch) {
+        if (!have_truth) {
+          have_truth = true;
+          svc.set_state(runtime::State::Running);
+        }
+        if (s.time_ns + core::kNsPerSecond < radar_time_ns) {
+          svc.log().warn("truth time went back from {} to {} ns: scenario restarted, radar model restarts", radar_time_ns,
+                         s.time_ns);
+          model = radar::RadarModel(model_cfg, seed);
+          radar_time_ns = s.time_ns;
+        }
+        radar_time_ns = std::max(radar_time_ns, s.time_ns);
+        auto scan = model.update(s);
+        if (!scan) continue;
+        ++scans;
+        uint64_t clutter = 0;
+        for (const auto& tag : model.last_tags()) clutter += tag.clutter ? 1 : 0;
+        svc.counters().add("plots.target", scan->plots.size() - clutter);
+        svc.counters().add("plots.clutter", clutter);
+        server.broadcast(radar::encode(*scan, ++seq));
+        svc.counters().add("out.tcp.scans");
+      }
+      if (mono.now_ns() >= next_status_ns) {
+        next_status_ns += core::s_to_ns(status_period_s);
+        radar::Status st;
+        st.radar_time_ns = radar_time_ns;
+        st.state = have_truth ? radar::RadarState::Scanning : radar::RadarState::Standby;
+        st.transmitting = have_truth;
+        st.scan_period_s = model_cfg.scan_period_s;
+        st.scans_completed = scans;
+        server.broadcast(radar::encode(st, ++seq));
+        svc.counters().add("out.tcp.status");
+      }
+      svc.counters().set("tcp.clients", server.client_count());
+      svc.counters().set("tcp.clients_dropped", server.clients_dropped());
+    });
+  });
+}
