@@ -1,0 +1,208 @@
+// dsaa-launch — starts a topology (a YAML list of services and their configs) as separate
+// processes, shows their health and the encounter's progress live, reports a service that
+// died, and stops them all cleanly (SIGTERM in reverse start order, SIGKILL after a grace).
+//
+//   dsaa-launch --topology deploy/topologies/radar_chain.yaml [--out DIR] [--domain N]
+//               [--bin DIR] [--duration S]
+//
+// Exit code: 0 when the run ended normally (the ends_run service finished, or SIGINT), 1 when
+// a required service died, 2 on a startup error. Writes DIR/health_summary.csv (per service:
+// mean CPU %, peak RSS MB, final state) and each service's log under DIR/logs/.
+#include <signal.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "dsaa/runtime/process.hpp"
+#include "monitor.hpp"
+#include "topology.hpp"
+
+using namespace dsaa;
+namespace fs = std::filesystem;
+
+namespace {
+volatile sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+struct Running {
+  launch::ServiceSpec spec;
+  runtime::ChildProcess proc;
+  bool reported = false;
+};
+
+void print_status(const launch::Topology& t, std::vector<Running>& procs, const launch::Monitor& mon, double wall_s) {
+  const auto h = mon.health();
+  const auto p = mon.progress();
+  std::printf("\n[%7.1f s] %s  sim %s t=%.1f/%.1f s  tracks %d (firm %d)  EO req %llu ans %llu det %llu  EO latency last %.2f ms max %.2f ms  alert %d (max %d)%s\n",
+              wall_s, t.name.c_str(), p.sim_state.c_str(), p.sim_time_s, p.duration_s, p.tracks, p.firm,
+              static_cast<unsigned long long>(p.eo_requests), static_cast<unsigned long long>(p.eo_answers),
+              static_cast<unsigned long long>(p.eo_detected), p.eo_latency_last_ms, p.eo_latency_max_ms, p.alert_level,
+              p.max_alert_level, p.manoeuvre_active ? "  MANOEUVRE" : "");
+  std::printf("  %-16s %-8s %-9s %6s %8s  %s\n", "service", "pid", "state", "cpu%", "rss MB", "notes");
+  for (auto& r : procs) {
+    auto it = h.find(r.spec.name);
+    const bool alive = r.proc.running();
+    std::string notes;
+    if (!alive) notes = "EXITED code " + std::to_string(r.proc.exit_code().value_or(-1));
+    if (it != h.end()) {
+      if (!it->second.message.empty()) notes += (notes.empty() ? "" : "; ") + it->second.message;
+      for (const auto& [k, v] : it->second.errors) notes += (notes.empty() ? "" : "; ") + k + "=" + std::to_string(v);
+      std::printf("  %-16s %-8d %-9s %6.1f %8.1f  %s\n", r.spec.name.c_str(), r.proc.pid(), it->second.state.c_str(),
+                  it->second.cpu_percent, it->second.rss_mb, notes.c_str());
+    } else {
+      std::printf("  %-16s %-8d %-9s %6s %8s  %s\n", r.spec.name.c_str(), r.proc.pid(), alive ? "no-health" : "dead", "-", "-",
+                  notes.c_str());
+    }
+  }
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string topo_path, out_dir = "out/run", bin_dir = DSAA_BIN_DIR;
+  int domain = -1;
+  double duration = 0;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto val = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--topology") topo_path = val();
+      else if (a == "--out") out_dir = val();
+      else if (a == "--bin") bin_dir = val();
+      else if (a == "--domain") domain = std::stoi(val());
+      else if (a == "--duration") duration = std::stod(val());
+      else if (a == "--help") {
+        std::cout << "usage: dsaa-launch --topology FILE [--out DIR] [--domain N] [--bin DIR] [--duration S]\n";
+        return 0;
+      } else throw std::invalid_argument("unknown argument '" + a + "'");
+    }
+    if (topo_path.empty()) throw std::invalid_argument("--topology FILE is required");
+  } catch (const std::exception& e) {
+    std::cerr << "dsaa-launch: error: " << e.what() << "\n";
+    return 2;
+  }
+
+  launch::Topology topo;
+  try {
+    topo = launch::load_topology(topo_path, bin_dir, out_dir);
+  } catch (const std::exception& e) {
+    std::cerr << "dsaa-launch: error: " << e.what() << "\n";
+    return 2;
+  }
+  if (domain >= 0) topo.domain_id = domain;
+  if (duration > 0) topo.max_duration_s = duration;
+  const int dds_domain = topo.domain_id >= 0 ? topo.domain_id : 0;
+  fs::create_directories(topo.log_dir);
+  signal(SIGINT, on_signal);
+  signal(SIGTERM, on_signal);
+
+  std::unique_ptr<runtime::Participant> part;
+  std::unique_ptr<launch::Monitor> mon;
+  try {
+    const char* qos = std::getenv("DSAA_QOS_FILE");
+    part = std::make_unique<runtime::Participant>("dsaa-launch", dds_domain,
+                                                  qos ? std::string(qos) : std::string(DSAA_QOS_FILE),
+                                                  "dsaa_participant");
+    mon = std::make_unique<launch::Monitor>(*part);
+  } catch (const std::exception& e) {
+    std::cerr << "dsaa-launch: error: " << e.what() << "\n";
+    return 2;
+  }
+
+  std::printf("dsaa-launch: topology '%s', %zu services, domain %d, logs in %s\n", topo.name.c_str(), topo.services.size(),
+              dds_domain, topo.log_dir.c_str());
+  std::vector<Running> procs;
+  int rc = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  for (const auto& s : topo.services) {
+    if (s.start_after_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(s.start_after_s));
+    if (g_stop) break;
+    std::vector<std::string> argv_s = {s.binary, "--config", s.config, "--name", s.name};
+    if (topo.domain_id >= 0) {
+      argv_s.push_back("--domain");
+      argv_s.push_back(std::to_string(topo.domain_id));
+    }
+    argv_s.insert(argv_s.end(), s.args.begin(), s.args.end());
+    try {
+      Running r{s, runtime::ChildProcess::spawn(argv_s, topo.log_dir + "/" + s.name + ".log")};
+      std::printf("  started %-16s pid %d\n", s.name.c_str(), r.proc.pid());
+      procs.push_back(std::move(r));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "dsaa-launch: cannot start %s: %s\n", s.name.c_str(), e.what());
+      rc = 1;
+      g_stop = 1;
+    }
+  }
+
+  bool run_over = false;
+  double next_status = 0;
+  while (!g_stop && !run_over) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    for (auto& r : procs) {
+      if (r.reported || r.proc.running()) continue;
+      r.reported = true;
+      const int code = r.proc.exit_code().value_or(-1);
+      if (r.spec.ends_run && code == 0) {
+        std::printf("dsaa-launch: %s finished: the run is over\n", r.spec.name.c_str());
+        run_over = true;
+      } else {
+        // Report the death with the last lines of its log, which hold its one-line reason.
+        std::fprintf(stderr, "dsaa-launch: SERVICE DIED: %s (pid %d) exited with code %d; log %s/%s.log\n", r.spec.name.c_str(),
+                     r.proc.pid(), code, topo.log_dir.c_str(), r.spec.name.c_str());
+        std::ifstream log(topo.log_dir + "/" + r.spec.name + ".log");
+        std::vector<std::string> lines;
+        for (std::string line; std::getline(log, line);) {
+          lines.push_back(line);
+          if (lines.size() > 3) lines.erase(lines.begin());
+        }
+        for (const auto& l : lines) std::fprintf(stderr, "    | %s\n", l.c_str());
+        if (r.spec.required) rc = 1;
+      }
+    }
+    if (topo.max_duration_s > 0 && wall() > topo.max_duration_s) {
+      std::printf("dsaa-launch: duration limit %.0f s reached\n", topo.max_duration_s);
+      run_over = true;
+    }
+    if (wall() >= next_status) {
+      print_status(topo, procs, *mon, wall());
+      next_status = wall() + topo.status_period_s;
+    }
+  }
+  print_status(topo, procs, *mon, wall());
+
+  std::printf("dsaa-launch: stopping %zu services\n", procs.size());
+  for (auto it = procs.rbegin(); it != procs.rend(); ++it) it->proc.signal(SIGTERM);
+  for (auto it = procs.rbegin(); it != procs.rend(); ++it) {
+    if (it->reported) continue;
+    const int code = it->proc.stop(std::chrono::milliseconds(5000));
+    if (code != 0 && code != 128 + SIGTERM) {
+      std::fprintf(stderr, "dsaa-launch: %s stopped with code %d\n", it->spec.name.c_str(), code);
+      if (it->spec.required) rc = 1;
+    }
+  }
+  // Per-service resource summary (docs/performance.md quotes it).
+  const auto h = mon->health();
+  std::ofstream sum(fs::path(out_dir) / "health_summary.csv");
+  sum << "service,samples,mean_cpu_percent,peak_rss_mb,last_state\n";
+  for (const auto& r : procs) {
+    auto it = h.find(r.spec.name);
+    if (it == h.end()) {
+      sum << r.spec.name << ",0,,,\n";
+      continue;
+    }
+    sum << r.spec.name << "," << it->second.samples << "," << (it->second.samples ? it->second.cpu_sum / it->second.samples : 0.0) << ","
+        << it->second.max_rss_mb << "," << it->second.state << "\n";
+  }
+  std::printf("dsaa-launch: %s (health summary %s/health_summary.csv)\n", rc == 0 ? "clean stop" : "FAILURES reported above",
+              out_dir.c_str());
+  return rc;
+}

@@ -1,0 +1,42 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "dsaa/config/config.hpp"
+#include "topology.hpp"
+
+using namespace dsaa;
+
+namespace {
+std::string write(const std::string& name, const std::string& text) {
+  const std::string p = ::testing::TempDir() + "/" + name;
+  std::ofstream(p) << text;
+  return p;
+}
+}  // namespace
+
+TEST(Topology, LoadsAndResolvesPaths) {
+  write("svc.yaml", "service: {name: a}\n");
+  const auto p = write("topo.yaml", "topology:\n  name: t\n  services:\n    - {name: a, binary: /bin/true, config: svc.yaml, ends_run: true}\n    - {name: b, binary: /bin/sleep, config: svc.yaml, args: ['1'], start_after_s: 0.5}\n");
+  const auto t = launch::load_topology(p, "/usr/bin", "/tmp/out");
+  ASSERT_EQ(t.services.size(), 2u);
+  EXPECT_EQ(t.services[0].config, std::filesystem::path(::testing::TempDir() + "/svc.yaml").lexically_normal().string());
+  EXPECT_TRUE(t.services[0].ends_run);
+  EXPECT_EQ(t.services[1].args, std::vector<std::string>{"1"});
+  EXPECT_DOUBLE_EQ(t.services[1].start_after_s, 0.5);
+  EXPECT_EQ(t.log_dir, "/tmp/out/logs");
+}
+
+TEST(Topology, ErrorsNameTheKey) {
+  write("svc.yaml", "service: {name: a}\n");
+  const auto p = write("topo2.yaml", "topology:\n  name: t\n  services:\n    - {name: a, binary: not_built, config: svc.yaml}\n");
+  try {
+    launch::load_topology(p, "/nonexistent/bin", "/tmp/out");
+    FAIL();
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'topology.services[0].binary': '/nonexistent/bin/not_built' is not an executable"), std::string::npos) << e.what();
+  }
+  const auto q = write("topo3.yaml", "topology:\n  name: t\n  services:\n    - {name: a, binary: /bin/true, config: svc.yaml}\n    - {name: a, binary: /bin/true, config: svc.yaml}\n");
+  EXPECT_THROW(launch::load_topology(q, "/usr/bin", "/tmp/out"), config::ConfigError);
+}

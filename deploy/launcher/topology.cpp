@@ -1,0 +1,47 @@
+#include "topology.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <set>
+
+#include "dsaa/config/config.hpp"
+
+namespace dsaa::launch {
+
+namespace fs = std::filesystem;
+
+Topology load_topology(const std::string& path, const std::string& bin_dir, const std::string& out_dir) {
+  const auto root = config::Config::load_file(path);
+  const auto c = root.child("topology");
+  c.check_keys({"name", "domain_id", "status_period_s", "max_duration_s", "services"});
+  const fs::path here = fs::absolute(path).parent_path();
+  Topology t;
+  t.name = c.get<std::string>("name");
+  t.domain_id = static_cast<int>(c.get_range("domain_id", -1, 232, -1));
+  t.status_period_s = c.get_range("status_period_s", 0.2, 60, 2.0);
+  t.max_duration_s = c.get_range("max_duration_s", 0, 86400, 0);
+  t.log_dir = (fs::absolute(out_dir) / "logs").lexically_normal().string();
+  std::set<std::string> names;
+  for (const auto& s : c.list("services")) {
+    s.check_keys({"name", "binary", "config", "args", "start_after_s", "ends_run", "required"});
+    ServiceSpec spec;
+    spec.name = s.get<std::string>("name");
+    if (!names.insert(spec.name).second) s.fail("name", "duplicate service name '" + spec.name + "'");
+    const std::string bin = s.get<std::string>("binary");
+    spec.binary = fs::path(bin).is_absolute() ? bin : (fs::path(bin_dir) / bin).string();
+    if (access(spec.binary.c_str(), X_OK) != 0) s.fail("binary", "'" + spec.binary + "' is not an executable (not built?)");
+    spec.config = (here / s.get<std::string>("config")).lexically_normal().string();
+    if (!fs::exists(spec.config)) s.fail("config", "'" + spec.config + "' does not exist");
+    if (s.has("args"))
+      for (std::size_t i = 0; i < s.node()["args"].size(); ++i) spec.args.push_back(s.node()["args"][i].as<std::string>());
+    spec.start_after_s = s.get_range("start_after_s", 0, 600, 0);
+    spec.ends_run = s.get<bool>("ends_run", false);
+    spec.required = s.get<bool>("required", true);
+    t.services.push_back(spec);
+  }
+  if (t.services.empty()) c.fail("services", "lists no service");
+  return t;
+}
+
+}  // namespace dsaa::launch

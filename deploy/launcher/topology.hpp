@@ -1,0 +1,32 @@
+// A topology: the list of services to start as separate processes, with their configs.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace dsaa::launch {
+
+struct ServiceSpec {
+  std::string name;         // instance name (passed as --name)
+  std::string binary;       // absolute path
+  std::string config;       // absolute path
+  std::vector<std::string> args;
+  double start_after_s = 0; // delay after the previous service started
+  bool ends_run = false;    // when this service exits with 0 the run is over
+  bool required = true;     // its death is reported as a failure
+};
+
+struct Topology {
+  std::string name;
+  int domain_id = -1;       // <0: each config's own
+  std::string log_dir;      // absolute
+  double status_period_s = 2.0;
+  double max_duration_s = 0;  // 0: no limit
+  std::vector<ServiceSpec> services;
+};
+
+/// Loads a topology YAML; paths are resolved relative to the file, binaries against `bin_dir`.
+/// Throws config::ConfigError naming file, key and reason (also for a missing binary/config).
+Topology load_topology(const std::string& path, const std::string& bin_dir, const std::string& out_dir);
+
+}  // namespace dsaa::launch
