@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The main job: set up, build, run the simulated flight encounter end to end with every
+# service as its own process, then evaluate the recording and print where the report is.
+#   scripts/run_main.sh [--topology FILE] [--out DIR]
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${DSAA_BUILD_DIR:-$here/build}"
+topology="$here/deploy/topologies/main.yaml"
+out="$here/out/main"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --topology) topology="$2"; shift 2 ;;
+    --out) out="$2"; shift 2 ;;
+    *) echo "usage: scripts/run_main.sh [--topology FILE] [--out DIR]" >&2; exit 2 ;;
+  esac
+done
+"$here/scripts/build.sh"
+rm -rf "$out"
+mkdir -p "$out"
+"$build/bin/dsaa-launch" --topology "$topology" --out "$out"
+if [ -x "$build/bin/dsaa-report" ] && [ -f "$out/recording.db" ]; then
+  "$build/bin/dsaa-report" --recording "$out/recording.db" --out "$out/report"
+  echo "report: $out/report/index.html"
+else
+  echo "run logs: $out/logs, health summary: $out/health_summary.csv"
+fi
