@@ -1,0 +1,57 @@
+#include "dsaa/avoid/threat.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace dsaa::avoid {
+
+ThreatAssessment assess_state(const DaidalusConfig& cfg, const Alerter& alerter,
+                              const RelativeState& r, int current_level) {
+  ThreatAssessment a;
+  a.alerter = alerter.name;
+  a.cpa = compute_cpa(r);
+  const Vec3& s = r.position_ned_m;
+  const Vec3& v = r.velocity_ned_mps;
+  const double t_look = cfg.params.lookahead_time_s;
+  a.hsep_m = horiz(s).norm();
+  a.vsep_m = std::abs(s.z());
+  a.hclosure_mps = horiz(v).norm();
+  a.vclosure_mps = std::abs(v.z());
+  a.hmd_m = horizontal_hmd(horiz(s), horiz(v), t_look);
+  a.vmd_m = vertical_vmd(s.z(), v.z(), t_look);
+  a.tcpa_s = std::max(0.0, horizontal_tcpa(horiz(s), horiz(v)));
+  a.dcpa_m = horizontal_dcpa(horiz(s), horiz(v));
+  const Detector& worst = cfg.detector(alerter.levels.back().detector);
+  a.taumod_s = taumod(horiz(s), horiz(v), worst.table().dthr_m);
+  const ConflictInterval ci = worst.conflict_interval(s, v, 0.0, t_look);
+  if (ci.conflict()) a.time_to_violation_s = ci.time_in_s;
+  a.raw_alert_level = raw_alert_level(cfg, alerter, s, v, current_level);
+  a.alert_level = a.raw_alert_level;
+  a.bubble_threat = bubble_threat(a.cpa, cfg.params.bubble_radius_m, t_look);
+  return a;
+}
+
+ThreatAssessor::ThreatAssessor(DaidalusConfig cfg) : cfg_(std::move(cfg)) {}
+
+ThreatAssessment ThreatAssessor::assess(double t, uint64_t id, const RelativeState& r,
+                                        const std::string& alerter_name) {
+  if (!std::isfinite(t)) throw std::invalid_argument("threat assessment: time is not finite");
+  const Alerter& alerter =
+      cfg_.alerter(alerter_name.empty() ? cfg_.default_alerter : alerter_name);
+  auto it = state_.find(id);
+  if (it == state_.end())
+    it = state_.emplace(id, PerIntruder{AlertingHysteresis(cfg_.params), t}).first;
+  ThreatAssessment a = assess_state(cfg_, alerter, r, it->second.hysteresis.level());
+  a.alert_level = it->second.hysteresis.update(t, a.raw_alert_level);
+  it->second.last_time_s = t;
+  return a;
+}
+
+void ThreatAssessor::prune(double older_than_s) {
+  for (auto it = state_.begin(); it != state_.end();) {
+    if (it->second.last_time_s < older_than_s) it = state_.erase(it);
+    else ++it;
+  }
+}
+
+}  // namespace dsaa::avoid
