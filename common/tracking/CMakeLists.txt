@@ -3,3 +3,7 @@ dsaa_library(dsaa_tracking
           src/assignment.cpp src/track_filter.cpp src/validation.cpp src/tracker_config.cpp
           src/tracker.cpp src/metrics.cpp
   DEPS dsaa_core dsaa_config Eigen3::Eigen)
+
+foreach(_t motion_model measurement_model nav_history assignment metrics track_filter tracker)
+  dsaa_test(test_tracking_${_t} SOURCES test/test_${_t}.cpp DEPS dsaa_tracking)
+endforeach()

@@ -1,5 +1,6 @@
 #include "dsaa/tracking/motion_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -64,14 +65,18 @@ Mat3 SingerModel::axis_noise(double t) const {
   static const double w[8] = {0.1894506104550685, 0.1826034150449236, 0.1691565193950025,
                               0.1495959888165767, 0.1246289712555339, 0.0951585116824928,
                               0.0622535239386479, 0.0271524594117541};
+  // Composite rule: sub-intervals no longer than tau / 2 keep the exponential well resolved.
+  const int n = std::clamp(int(std::ceil(2.0 * alpha_ * t)), 1, 256);
+  const double len = t / n, h = 0.5 * len;
   Mat3 acc = Mat3::Zero();
-  const double h = 0.5 * t;
-  for (int k = 0; k < 8; ++k)
-    for (int sgn = -1; sgn <= 1; sgn += 2) {
-      const double s = h + sgn * h * x[k];
-      const Eigen::Vector3d phi = axis_transition(s).col(2);
-      acc += w[k] * (phi * phi.transpose());
-    }
+  for (int m = 0; m < n; ++m) {
+    const double mid = (m + 0.5) * len;
+    for (int k = 0; k < 8; ++k)
+      for (int sgn = -1; sgn <= 1; sgn += 2) {
+        const Eigen::Vector3d phi = axis_transition(mid + sgn * h * x[k]).col(2);
+        acc += w[k] * (phi * phi.transpose());
+      }
+  }
   return q_ * h * acc;
 }
 

@@ -39,7 +39,7 @@ class WhiteJerkModel final : public MotionModel {
 };
 
 /// Singer model: a' = -a / tau + w, with w white of PSD 2 sigma_a^2 / tau, so the stationary
-/// acceleration has standard deviation sigma_a. Q is integrated with 16-point Gauss-Legendre
+/// acceleration has standard deviation sigma_a. Q is integrated with composite 16-point Gauss-Legendre
 /// quadrature of F(s) G q G^T F(s)^T (the closed form loses all digits for dt << tau).
 class SingerModel final : public MotionModel {
  public:

@@ -1,0 +1,160 @@
+// Test-only encounter simulator: own-ship and intruder kinematics on a 20 ms grid, navigation
+// samples, and radar / EO measurements with the noise the tests declare. The intruder's
+// acceleration follows the filter's white-jerk model (sampled exactly), so Monte Carlo runs
+// are model-matched; the own-ship's acceleration is piecewise constant between navigation
+// samples, as the filter's known-input integration assumes.
+#pragma once
+
+#include "dsaa/tracking/motion_model.hpp"
+#include "dsaa/tracking/nav_history.hpp"
+#include "dsaa/tracking/validation.hpp"
+
+#include <dsaa/core/frames.hpp>
+#include <dsaa/core/units.hpp>
+
+#include <random>
+#include <vector>
+
+namespace dsaa::tracking::test {
+
+constexpr int64_t kStepNs = 20'000'000;  // 50 Hz navigation grid
+constexpr int64_t kT0Ns = 1'000'000'000'000LL;  // an arbitrary epoch (1000 s)
+
+struct Body {
+  Vec3 p = Vec3::Zero(), v = Vec3::Zero(), a = Vec3::Zero();
+};
+
+struct EncounterSpec {
+  Vec3 intruder_p0 = Vec3(3000, 500, -100);   // [m] NED, scenario origin
+  Vec3 intruder_v0 = Vec3(-40, -5, 0);        // [m/s]
+  double intruder_jerk_psd = 1e-3;            // [m^2/s^5] white-jerk truth
+  Vec3 own_v0 = Vec3(40, 0, 0);               // [m/s]
+  double own_lateral_accel_mps2 = 0;          // coordinated-turn acceleration (right positive)
+  double own_turn_start_s = 10, own_turn_end_s = 25;
+  double attitude_sigma_rad = core::deg_to_rad(0.02);
+};
+
+class Encounter {
+ public:
+  Encounter(const EncounterSpec& spec, uint32_t seed) : spec_(spec), rng_(seed), q_(spec.intruder_jerk_psd) {
+    intruder_.p = spec.intruder_p0;
+    intruder_.v = spec.intruder_v0;
+    own_.v = spec.own_v0;
+    const double dt = core::ns_to_s(kStepNs);
+    const Mat3 qa = q_.axis_noise(dt);
+    chol_ = qa.llt().matrixL();
+    fa_ = q_.axis_transition(dt);
+    update_own_accel();
+  }
+
+  int64_t t_ns() const { return t_; }
+  const Body& own() const { return own_; }
+  const Body& intruder() const { return intruder_; }
+
+  /// True relative state [p_rel, v_rel, a_int].
+  Vec9 relative() const {
+    Vec9 x;
+    x << intruder_.p - own_.p, intruder_.v - own_.v, intruder_.a;
+    return x;
+  }
+
+  /// Navigation attitude (heading along the velocity, level, roll of the coordinated turn).
+  Attitude nav_attitude() const {
+    Attitude a;
+    a.heading_rad = core::wrap_two_pi(std::atan2(own_.v.y(), own_.v.x()));
+    a.pitch_rad = 0.0;
+    a.roll_rad = std::atan2(current_lateral_, core::kStandardGravity);
+    a.sigma_rad = Vec3::Constant(spec_.attitude_sigma_rad);
+    return a;
+  }
+
+  NavSample nav_sample() const {
+    NavSample s;
+    s.t_ns = t_;
+    s.attitude = nav_attitude();
+    s.accel_ned_mps2 = own_.a;
+    return s;
+  }
+
+  /// Advances one 20 ms step.
+  void step() {
+    const double dt = core::ns_to_s(kStepNs);
+    own_.p += own_.v * dt + 0.5 * own_.a * dt * dt;
+    own_.v += own_.a * dt;
+    std::normal_distribution<double> n(0, 1);
+    for (int ax = 0; ax < 3; ++ax) {
+      Vec3 s(intruder_.p(ax), intruder_.v(ax), intruder_.a(ax));
+      s = fa_ * s + chol_ * Vec3(n(rng_), n(rng_), n(rng_));
+      intruder_.p(ax) = s(0);
+      intruder_.v(ax) = s(1);
+      intruder_.a(ax) = s(2);
+    }
+    t_ += kStepNs;
+    update_own_accel();
+  }
+
+  /// The true attitude for a measurement: the navigation attitude plus its error.
+  Attitude true_attitude() {
+    std::normal_distribution<double> n(0, spec_.attitude_sigma_rad);
+    Attitude a = nav_attitude();
+    a.heading_rad += n(rng_);
+    a.pitch_rad += n(rng_);
+    a.roll_rad += n(rng_);
+    return a;
+  }
+
+  core::Rae true_rae_brf(const Attitude& att) const {
+    const Vec3 p = (intruder_.p - own_.p);
+    return core::cartesian_to_rae(core::m321(att.heading_rad, att.pitch_rad, att.roll_rad) * p);
+  }
+
+  RadarPlotInput radar_plot(double sr, double sa, double se, double bias_az = 0, double bias_el = 0) {
+    const core::Rae r = true_rae_brf(true_attitude());
+    std::normal_distribution<double> n(0, 1);
+    RadarPlotInput p;
+    p.plot_id = ++plot_id_;
+    p.t_ns = t_;
+    p.range_m = r.range_m + sr * n(rng_);
+    p.azimuth_rad = core::wrap_pi(r.azimuth_rad + bias_az + sa * n(rng_));
+    p.elevation_rad = r.elevation_rad + bias_el + se * n(rng_);
+    p.range_sigma_m = sr;
+    p.azimuth_sigma_rad = sa;
+    p.elevation_sigma_rad = se;
+    return p;
+  }
+
+  EoAnswerInput eo_answer(uint32_t track_id, double sigma_rad) {
+    const core::Rae r = true_rae_brf(true_attitude());
+    std::normal_distribution<double> n(0, sigma_rad);
+    EoAnswerInput e;
+    e.track_id = track_id;
+    e.t_ns = t_;
+    e.azimuth_rad = core::wrap_pi(r.azimuth_rad + n(rng_));
+    e.elevation_rad = r.elevation_rad + n(rng_);
+    e.covariance_rad2 = Eigen::Matrix2d::Identity() * sigma_rad * sigma_rad;
+    return e;
+  }
+
+  std::mt19937& rng() { return rng_; }
+
+ private:
+  void update_own_accel() {
+    const double ts = core::ns_to_s(t_ - kT0Ns);
+    current_lateral_ = (ts >= spec_.own_turn_start_s && ts < spec_.own_turn_end_s) ? spec_.own_lateral_accel_mps2 : 0.0;
+    // Lateral acceleration perpendicular to the horizontal velocity (right of the track).
+    const Vec3 vh(own_.v.x(), own_.v.y(), 0);
+    const Vec3 right = vh.norm() > 0 ? Vec3(Vec3(-vh.y(), vh.x(), 0) / vh.norm()) : Vec3(Vec3::Zero());
+    own_.a = current_lateral_ * right;
+  }
+
+  EncounterSpec spec_;
+  std::mt19937 rng_;
+  WhiteJerkModel q_;
+  Mat3 chol_, fa_;
+  Body own_, intruder_;
+  int64_t t_ = kT0Ns;
+  double current_lateral_ = 0;
+  uint64_t plot_id_ = 0;
+};
+
+}  // namespace dsaa::tracking::test
