@@ -36,7 +36,10 @@ struct EncounterSpec {
 
 class Encounter {
  public:
-  Encounter(const EncounterSpec& spec, uint32_t seed) : spec_(spec), rng_(seed), q_(spec.intruder_jerk_psd) {
+  /// Three independent random streams (truth, radar, EO) so a run with and a run without EO
+  /// answers see the same truth and the same radar noise.
+  Encounter(const EncounterSpec& spec, uint32_t seed)
+      : spec_(spec), rng_(seed), radar_rng_(seed * 7919u + 1u), eo_rng_(seed * 104729u + 2u), q_(spec.intruder_jerk_psd) {
     intruder_.p = spec.intruder_p0;
     intruder_.v = spec.intruder_v0;
     own_.v = spec.own_v0;
@@ -94,12 +97,12 @@ class Encounter {
   }
 
   /// The true attitude for a measurement: the navigation attitude plus its error.
-  Attitude true_attitude() {
+  Attitude true_attitude(std::mt19937& rng) {
     std::normal_distribution<double> n(0, spec_.attitude_sigma_rad);
     Attitude a = nav_attitude();
-    a.heading_rad += n(rng_);
-    a.pitch_rad += n(rng_);
-    a.roll_rad += n(rng_);
+    a.heading_rad += n(rng);
+    a.pitch_rad += n(rng);
+    a.roll_rad += n(rng);
     return a;
   }
 
@@ -109,14 +112,14 @@ class Encounter {
   }
 
   RadarPlotInput radar_plot(double sr, double sa, double se, double bias_az = 0, double bias_el = 0) {
-    const core::Rae r = true_rae_brf(true_attitude());
+    const core::Rae r = true_rae_brf(true_attitude(radar_rng_));
     std::normal_distribution<double> n(0, 1);
     RadarPlotInput p;
     p.plot_id = ++plot_id_;
     p.t_ns = t_;
-    p.range_m = r.range_m + sr * n(rng_);
-    p.azimuth_rad = core::wrap_pi(r.azimuth_rad + bias_az + sa * n(rng_));
-    p.elevation_rad = r.elevation_rad + bias_el + se * n(rng_);
+    p.range_m = r.range_m + sr * n(radar_rng_);
+    p.azimuth_rad = core::wrap_pi(r.azimuth_rad + bias_az + sa * n(radar_rng_));
+    p.elevation_rad = r.elevation_rad + bias_el + se * n(radar_rng_);
     p.range_sigma_m = sr;
     p.azimuth_sigma_rad = sa;
     p.elevation_sigma_rad = se;
@@ -124,13 +127,13 @@ class Encounter {
   }
 
   EoAnswerInput eo_answer(uint32_t track_id, double sigma_rad) {
-    const core::Rae r = true_rae_brf(true_attitude());
+    const core::Rae r = true_rae_brf(true_attitude(eo_rng_));
     std::normal_distribution<double> n(0, sigma_rad);
     EoAnswerInput e;
     e.track_id = track_id;
     e.t_ns = t_;
-    e.azimuth_rad = core::wrap_pi(r.azimuth_rad + n(rng_));
-    e.elevation_rad = r.elevation_rad + n(rng_);
+    e.azimuth_rad = core::wrap_pi(r.azimuth_rad + n(eo_rng_));
+    e.elevation_rad = r.elevation_rad + n(eo_rng_);
     e.covariance_rad2 = Eigen::Matrix2d::Identity() * sigma_rad * sigma_rad;
     return e;
   }
@@ -148,7 +151,7 @@ class Encounter {
   }
 
   EncounterSpec spec_;
-  std::mt19937 rng_;
+  std::mt19937 rng_, radar_rng_, eo_rng_;
   WhiteJerkModel q_;
   Mat3 chol_, fa_;
   Body own_, intruder_;
