@@ -1,0 +1,2 @@
+add_executable(render_montage main.cpp)
+target_link_libraries(render_montage PRIVATE dsaa_render dsaa_config opencv_imgcodecs opencv_imgproc)
