@@ -8,3 +8,4 @@ foreach(_t motion_model measurement_model nav_history assignment metrics track_f
   dsaa_test(test_tracking_${_t} SOURCES test/test_${_t}.cpp DEPS dsaa_tracking)
 endforeach()
 dsaa_test(test_tracking_consistency SOURCES test/test_consistency.cpp DEPS dsaa_tracking TIMEOUT 300)
+dsaa_test(test_tracking_fusion SOURCES test/test_fusion.cpp DEPS dsaa_tracking TIMEOUT 300)

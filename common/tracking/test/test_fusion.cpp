@@ -1,0 +1,155 @@
+// Radar-only versus fused accuracy on the same run (same truth, same radar noise), and the
+// radar-to-AHRS misalignment estimate of a chasing test (thesis 5.2, 5.3).
+#include "run.hpp"
+
+#include <dsaa/core/stats.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace dsaa::tracking;
+using namespace dsaa::tracking::test;
+using dsaa::core::deg_to_rad;
+using dsaa::core::rad_to_deg;
+
+namespace {
+struct Errors {
+  double rms_angle_rad = 0, rms_position_m = 0, mean_ospa_m = 0;
+  std::size_t n = 0;
+};
+
+Errors errors_after(const RunResult& r, int from_step) {
+  Errors e;
+  double sa = 0, sp = 0, so = 0;
+  for (const RunSample& s : r.samples) {
+    if (s.step < from_step) continue;
+    const Vec3 est = s.est.position(), truth = s.truth.head<3>();
+    sa += std::pow(angle_error_rad(est, truth), 2);
+    sp += (est - truth).squaredNorm();
+    so += ospa({est}, {truth}, 500, 2);
+    ++e.n;
+  }
+  if (e.n) {
+    e.rms_angle_rad = std::sqrt(sa / double(e.n));
+    e.rms_position_m = std::sqrt(sp / double(e.n));
+    e.mean_ospa_m = so / double(e.n);
+  }
+  return e;
+}
+
+EncounterSpec approach() {
+  EncounterSpec s;
+  s.intruder_p0 = Vec3(4000, 800, -150);
+  s.intruder_v0 = Vec3(-10, -10, 0);
+  s.own_v0 = Vec3(40, 0, 0);
+  s.intruder_jerk_psd = 1e-2;
+  return s;
+}
+}  // namespace
+
+TEST(Fusion, EoAnswersCutTheAngularErrorFiveTimes) {
+  // Radar 1 Hz, 20 m, 1.7 deg; EO at 5 Hz with 0.1 deg; attitude 0.02 deg.
+  TrackerConfig cfg;
+  cfg.jerk_psd_m2ps5 = 1e-2;
+  cfg.eo_request_rate_hz = 5;
+  cfg.estimate_radar_bias = false;
+  RunOptions radar_only;
+  radar_only.eo = false;
+  const RunOptions fused;
+  double worst_ratio = 1e9;
+  for (uint32_t seed : {11u, 12u, 13u}) {
+    const RunResult a = run_encounter(approach(), seed, cfg, radar_only);
+    const RunResult b = run_encounter(approach(), seed, cfg, fused);
+    const Errors ea = errors_after(a, 15 * 50), eb = errors_after(b, 15 * 50);
+    ASSERT_GT(ea.n, 200u);
+    ASSERT_GT(eb.n, 200u);
+    EXPECT_GT(b.counters.eo_fused, 150u);
+    const double ratio = ea.rms_angle_rad / eb.rms_angle_rad;
+    std::printf("seed %u: angle RMS radar-only %.3f deg, fused %.4f deg (x%.1f); position RMS %.1f m vs %.1f m; "
+                "OSPA(c=500,p=2) %.1f m vs %.1f m; EO fused %llu, outside gate %llu\n",
+                seed, rad_to_deg(ea.rms_angle_rad), rad_to_deg(eb.rms_angle_rad), ratio, ea.rms_position_m,
+                eb.rms_position_m, ea.mean_ospa_m, eb.mean_ospa_m, (unsigned long long)b.counters.eo_fused,
+                (unsigned long long)b.counters.eo_outside_gate);
+    worst_ratio = std::min(worst_ratio, ratio);
+    EXPECT_LT(eb.rms_position_m, ea.rms_position_m);
+  }
+  EXPECT_GE(worst_ratio, 5.0);
+}
+
+TEST(Fusion, ChasingTestEstimatesRadarMisalignment) {
+  // FLARE chases the intruder, which flies a little faster (thesis 5.3): 10 minutes of
+  // smooth relative motion. The radar is misaligned by +1.0 deg in azimuth, -0.6 deg in
+  // elevation with respect to the AHRS; the cameras are aligned.
+  EncounterSpec chase;
+  chase.own_v0 = Vec3(40, 0, 0);
+  chase.intruder_p0 = Vec3(800, 40, -30);
+  chase.intruder_v0 = Vec3(42, 0, 0);
+  chase.intruder_jerk_psd = 1e-4;
+  TrackerConfig cfg;
+  cfg.jerk_psd_m2ps5 = 1e-4;
+  cfg.bias_min_samples = 100;
+  RunOptions o;
+  o.duration_s = 600;
+  o.radar_bias_az_rad = deg_to_rad(1.0);
+  o.radar_bias_el_rad = deg_to_rad(-0.6);
+  const RunResult r = run_encounter(chase, 5, cfg, o);
+  const BiasEstimate& b = r.bias;
+  std::printf("bias estimate az %.3f +- %.3f deg (true 1.0), el %.3f +- %.3f deg (true -0.6), %zu residuals\n",
+              rad_to_deg(b.azimuth_rad), rad_to_deg(b.azimuth_sigma_rad), rad_to_deg(b.elevation_rad),
+              rad_to_deg(b.elevation_sigma_rad), b.samples);
+  ASSERT_TRUE(b.valid);
+  EXPECT_GT(b.samples, 400u);
+  EXPECT_LT(b.azimuth_sigma_rad, deg_to_rad(0.12));
+  EXPECT_NEAR(b.azimuth_rad, deg_to_rad(1.0), 3 * b.azimuth_sigma_rad + deg_to_rad(0.02));
+  EXPECT_NEAR(b.elevation_rad, deg_to_rad(-0.6), 3 * b.elevation_sigma_rad + deg_to_rad(0.02));
+  // Without misalignment the estimate is compatible with zero.
+  o.radar_bias_az_rad = o.radar_bias_el_rad = 0;
+  const RunResult z = run_encounter(chase, 5, cfg, o);
+  EXPECT_NEAR(z.bias.azimuth_rad, 0, 3 * z.bias.azimuth_sigma_rad + deg_to_rad(0.02));
+  EXPECT_NEAR(z.bias.elevation_rad, 0, 3 * z.bias.elevation_sigma_rad + deg_to_rad(0.02));
+}
+
+TEST(Fusion, CorrectingTheMisalignmentRemovesTheRadarOnlyBias) {
+  // Chase with EO for 300 s (the estimate converges), then EO stops: with correction the
+  // radar-only track keeps the right azimuth, without it the track drifts to the bias.
+  EncounterSpec chase;
+  chase.own_v0 = Vec3(40, 0, 0);
+  chase.intruder_p0 = Vec3(800, 40, -30);
+  chase.intruder_v0 = Vec3(42, 0, 0);
+  chase.intruder_jerk_psd = 1e-4;
+  const double bias = deg_to_rad(1.5);
+  double mean_err[2] = {0, 0};
+  for (int correct = 0; correct < 2; ++correct) {
+    TrackerConfig cfg;
+    cfg.jerk_psd_m2ps5 = 1e-4;
+    cfg.bias_min_samples = 100;
+    cfg.correct_radar_bias = correct == 1;
+    Encounter enc(chase, 9);
+    Tracker tr(cfg);
+    tr.add_nav(enc.nav_sample());
+    dsaa::core::RunningStats err;
+    for (int k = 1; k <= 450 * 50; ++k) {
+      enc.step();
+      tr.add_nav(enc.nav_sample());
+      if (k % 50 == 0) {
+        RadarScanInput s;
+        s.t_ns = enc.t_ns();
+        s.plots.push_back(enc.radar_plot(20, deg_to_rad(1.7), deg_to_rad(1.7), bias, 0));
+        tr.process_scan(s);
+      }
+      if (k < 300 * 50)
+        for (const EoCue& c : tr.eo_cues(enc.t_ns())) tr.process_eo(enc.eo_answer(c.track_id, deg_to_rad(0.1)));
+      if (k > 360 * 50 && k % 5 == 0 && tr.track_count() == 1) {
+        const TrackReport rep = tr.report(enc.t_ns())[0];
+        err.add(rep.azimuth_rad - enc.true_rae_brf(enc.nav_attitude()).azimuth_rad);
+      }
+    }
+    ASSERT_GT(err.count(), 100u);
+    mean_err[correct] = err.mean();
+  }
+  std::printf("radar-only azimuth error after EO stops: uncorrected %.3f deg, corrected %.3f deg (bias 1.5 deg)\n",
+              rad_to_deg(mean_err[0]), rad_to_deg(mean_err[1]));
+  EXPECT_GT(mean_err[0], deg_to_rad(1.0));
+  EXPECT_LT(std::abs(mean_err[1]), deg_to_rad(0.4));
+}
