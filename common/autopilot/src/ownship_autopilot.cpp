@@ -104,6 +104,7 @@ void OwnshipAutopilot::set_route(const std::vector<Vec3>& waypoints_ned_m, doubl
   if (!(std::isfinite(capture_radius_m) && capture_radius_m > 0))
     throw std::invalid_argument("autopilot route: capture radius must be > 0");
   route_ = waypoints_ned_m;
+  route_start_ = state_.position_ned_m;
   route_speed_mps_ = speed_mps;
   capture_radius_m_ = capture_radius_m;
   wp_index_ = 0;
@@ -138,6 +139,10 @@ ReferenceSignals OwnshipAutopilot::achievable(const ReferenceSignals& ref) const
 
 ReferenceSignals OwnshipAutopilot::active_reference() const {
   if (command_) return *command_;
+  return nominal_reference();
+}
+
+ReferenceSignals OwnshipAutopilot::nominal_reference() const {
   if (wp_index_ < route_.size()) {
     const Vec3 d = route_[wp_index_] - state_.position_ned_m;
     const double hd = d.head<2>().norm();
@@ -150,15 +155,17 @@ ReferenceSignals OwnshipAutopilot::active_reference() const {
 AircraftKinematics OwnshipAutopilot::step(double dt) {
   if (!(std::isfinite(dt) && dt > 0))
     throw std::invalid_argument("autopilot step: dt must be finite and > 0");
-  // Waypoint sequencing (one switch per step at most).
-  if (!command_ && wp_index_ < route_.size()) {
-    const Vec3 d = route_[wp_index_] - state_.position_ned_m;
-    if (d.head<2>().norm() < capture_radius_m_) {
-      ++wp_index_;
-      if (wp_index_ >= route_.size()) {  // route flown: hold the last leg
-        nominal_ = {route_speed_mps_, 0.0, state_.track_rad};
-      }
-    }
+  // Waypoint sequencing, also while a command is flown: a waypoint is done when inside the
+  // capture radius or when the aircraft has passed the plane normal to its leg.
+  while (wp_index_ < route_.size()) {
+    const Vec3& wp = route_[wp_index_];
+    const Vec3& prev = wp_index_ == 0 ? route_start_ : route_[wp_index_ - 1];
+    const Eigen::Vector2d leg = (wp - prev).head<2>();
+    const Eigen::Vector2d rel = (state_.position_ned_m - wp).head<2>();
+    const bool passed = rel.norm() < capture_radius_m_ || (leg.norm() > 1.0 && rel.dot(leg) > 0);
+    if (!passed) break;
+    ++wp_index_;
+    if (wp_index_ >= route_.size()) nominal_ = {route_speed_mps_, 0.0, state_.track_rad};
   }
   const ReferenceSignals ref = achievable(active_reference());
   AircraftKinematics& s = state_;

@@ -166,3 +166,18 @@ TEST(OwnshipAutopilot, LimitsFromYaml) {
                    config::Config::from_string("min_speed_mps: 50\nmax_speed_mps: 40\n", "ap.yaml")),
                config::ConfigError);
 }
+
+TEST(OwnshipAutopilot, RouteSequencedDuringCommand) {
+  OwnshipAutopilot ap;
+  ap.reset(0.0, Vec3::Zero(), Vec3(50, 0, 0));
+  ap.set_route({Vec3(2000, 0, 0), Vec3(4000, 0, 0), Vec3(6000, 0, 0)}, 50.0, 100.0);
+  ap.command({50, 0, core::kPi / 4});  // 45 deg off the route for 60 s: ~(2100, 2050)
+  run(ap, 60.0, 0.1);
+  EXPECT_GT(ap.state().position_ned_m.x(), 2000.0);
+  EXPECT_EQ(ap.active_waypoint(), 1u);  // the first waypoint's end plane was passed
+  ap.release();
+  const Vec3 d = Vec3(4000, 0, 0) - ap.state().position_ned_m;
+  EXPECT_NEAR(ap.nominal_reference().track_rad, std::atan2(d.y(), d.x()), 1e-9);
+  run(ap, 60.0, 0.1);
+  EXPECT_GE(ap.active_waypoint(), 2u);
+}

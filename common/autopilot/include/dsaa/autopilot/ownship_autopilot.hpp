@@ -10,8 +10,8 @@
 // Position integrates the exact constant-turn-rate arc within each step.
 //
 // When no command is active the aircraft follows its nominal path: a route of NED waypoints
-// (direct-to the active waypoint, switching within `capture_radius_m`; altitude by flight path
-// towards the waypoint height), or, without a route, the references it had at reset().
+// (direct-to the active waypoint, switching within `capture_radius_m` or once its leg's end
+// plane is passed, also during a command; altitude by flight path towards the waypoint height), or, without a route, the references it had at reset().
 #pragma once
 
 #include <optional>
@@ -95,6 +95,8 @@ class OwnshipAutopilot {
   const AutopilotLimits& limits() const { return limits_; }
   /// The references currently being followed (command, route, or nominal).
   ReferenceSignals active_reference() const;
+  /// The references of the nominal path (route or nominal) ignoring any command.
+  ReferenceSignals nominal_reference() const;
   /// Reference after clamping to the limits at the current speed (what is actually flown).
   ReferenceSignals achievable(const ReferenceSignals& ref) const;
   /// Turn rate limit at a speed: min(max_turn_rate, g tan(max_bank) / V).
@@ -109,6 +111,7 @@ class OwnshipAutopilot {
   ReferenceSignals nominal_{};
   std::optional<ReferenceSignals> command_;
   std::vector<core::Vec3> route_;
+  core::Vec3 route_start_ = core::Vec3::Zero();
   double route_speed_mps_ = 0;
   double capture_radius_m_ = 300.0;
   size_t wp_index_ = 0;
