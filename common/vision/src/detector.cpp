@@ -1,8 +1,11 @@
 #include "dsaa/vision/detector.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
 
 #include "dsaa/core/units.hpp"
 
@@ -16,13 +19,14 @@ const char* to_string(DetectionStatus s) {
     case DetectionStatus::ExtentTooSmall: return "extent_too_small";
     case DetectionStatus::ExtentTooLarge: return "extent_too_large";
     case DetectionStatus::ComparableSegment: return "comparable_segment";
+    case DetectionStatus::BorderClutter: return "border_clutter";
     case DetectionStatus::OutOfImage: return "out_of_image";
     case DetectionStatus::BadInput: return "bad_input";
   }
   return "?";
 }
 
-DetectorParams detector_params_from_config(const config::Config& c) {
+DetectorParams detector_params_from_config(const config::Config& c, const DetectorParams& base) {
   c.check_keys({"technique", "window_width_px", "window_height_px", "window_near_range_m",
                 "sobel_magnitude", "sobel_threshold_table", "rayleigh_false_alarm_probability",
                 "rayleigh_min_threshold", "binarization_k_sigma", "binarization_min_sigma",
@@ -30,17 +34,22 @@ DetectorParams detector_params_from_config(const config::Config& c) {
                 "morphology_min_threshold", "sun_detector", "sun_saturated_fraction",
                 "saturation_level_8bit", "saturation_level_16bit", "intensity_scale_16bit",
                 "span_filter", "competitor_check", "min_blob_pixels", "merge_gap_px",
-                "comparable_ratio", "centroid_sigma_px", "span"});
-  DetectorParams p;
+                "comparable_ratio", "centroid_sigma_px", "presmooth_sigma_px", "selection", "ignore_border_segments", "span"});
+  DetectorParams p = base;
   std::vector<std::string> names;
   for (Technique t : all_techniques()) names.push_back(to_string(t));
   p.technique = *technique_from_string(c.get_enum("technique", names, to_string(p.technique)));
+  p.selection = c.get_enum("selection", {"largest", "strongest"},
+                           p.selection == Selection::Largest ? "largest" : "strongest") == "largest"
+                    ? Selection::Largest
+                    : Selection::Strongest;
   p.window.width_px = static_cast<int>(c.get_range("window_width_px", 3, 4096, p.window.width_px));
   p.window.height_px = static_cast<int>(c.get_range("window_height_px", 3, 4096, p.window.height_px));
   p.window.near_range_m = c.get_positive("window_near_range_m", p.window.near_range_m);
   auto& s = p.segmentation;
-  s.magnitude = c.get_enum("sobel_magnitude", {"l1", "l2"}, "l1") == "l1" ? SobelMagnitude::L1
-                                                                           : SobelMagnitude::L2;
+  s.magnitude = c.get_enum("sobel_magnitude", {"l1", "l2"}, s.magnitude == SobelMagnitude::L1 ? "l1" : "l2") == "l1"
+                    ? SobelMagnitude::L1
+                    : SobelMagnitude::L2;
   if (c.has("sobel_threshold_table")) {
     std::vector<std::pair<double, double>> pts;
     for (const auto& e : c.list("sobel_threshold_table")) {
@@ -76,6 +85,8 @@ DetectorParams detector_params_from_config(const config::Config& c) {
   p.merge_gap_px = static_cast<int>(c.get_range("merge_gap_px", 0, 100, p.merge_gap_px));
   p.comparable_ratio = c.get_range("comparable_ratio", 0, 1, p.comparable_ratio);
   p.centroid_sigma_px = c.get_positive("centroid_sigma_px", p.centroid_sigma_px);
+  p.presmooth_sigma_px = c.get_range("presmooth_sigma_px", 0, 10, p.presmooth_sigma_px);
+  p.ignore_border_segments = c.get<bool>("ignore_border_segments", p.ignore_border_segments);
   if (auto sp = c.optional_child("span")) {
     sp->check_keys({"min_wingspan_m", "max_wingspan_m", "sigma_v0_per_m", "scale_height_m",
                     "tolerance", "edge_margin_px", "min_extent_px", "max_window_fraction"});
@@ -99,6 +110,8 @@ cv::Mat1f Detector::window_image(const cv::Mat& image, const Window& w) const {
   cv::Mat1f out;
   const cv::Mat roi = image(cv::Rect(w.x, w.y, w.width, w.height));
   roi.convertTo(out, CV_32F, image.depth() == CV_16U ? p_.intensity_scale_16bit : 1.0);
+  if (p_.presmooth_sigma_px > 0)
+    cv::GaussianBlur(out, out, cv::Size(0, 0), p_.presmooth_sigma_px, p_.presmooth_sigma_px, cv::BORDER_REPLICATE);
   return out;
 }
 
@@ -139,9 +152,17 @@ Detection Detector::detect(const cv::Mat& image, const CameraModel& cam, const C
   const cv::Mat1f win = window_image(image, d.window);
   const Segmentation s = seg_->segment(win, cue.range_m);
   d.threshold = s.threshold;
-  const std::vector<Blob> blobs = label_blobs(s.mask, s.response, p_.min_blob_pixels);
+  std::vector<Blob> blobs = label_blobs(s.mask, s.response, p_.min_blob_pixels);
+  if (p_.selection == Selection::Strongest)
+    std::stable_sort(blobs.begin(), blobs.end(), [](const Blob& a, const Blob& b) { return a.weight > b.weight; });
   d.blob_count = static_cast<int>(blobs.size());
   if (blobs.empty()) return reject(DetectionStatus::NoDetection, "nothing above the threshold");
+  if (p_.ignore_border_segments) {
+    const cv::Rect inner(1, 1, d.window.width - 2, d.window.height - 2);
+    const auto touches = [&](const Blob& b) { return (b.bbox & inner) != b.bbox; };
+    blobs.erase(std::remove_if(blobs.begin(), blobs.end(), touches), blobs.end());
+    if (blobs.empty()) return reject(DetectionStatus::BorderClutter, "every segment touches the window border");
+  }
 
   std::vector<Blob> others;
   const Blob target = gather_largest(blobs, p_.merge_gap_px, others);
@@ -161,10 +182,12 @@ Detection Detector::detect(const cv::Mat& image, const CameraModel& cam, const C
       return reject(DetectionStatus::ExtentTooLarge, os.str());
     }
   }
-  if (p_.competitor_check && !others.empty() &&
-      others.front().pixels >= p_.comparable_ratio * target.pixels) {
+  auto size_of = [&](const Blob& b) { return p_.selection == Selection::Largest ? double(b.pixels) : b.weight; };
+  double rival = 0;
+  for (const Blob& o : others) rival = std::max(rival, size_of(o));
+  if (p_.competitor_check && !others.empty() && rival >= p_.comparable_ratio * size_of(target)) {
     std::ostringstream os;
-    os << "a segment of " << others.front().pixels << " px competes with " << target.pixels << " px";
+    os << "a rival segment (" << rival << ") competes with the largest (" << size_of(target) << ")";
     return reject(DetectionStatus::ComparableSegment, os.str());
   }
   const core::Rae rae = core::cartesian_to_rae(cam.pixel_to_brf_ray(d.centroid_px));

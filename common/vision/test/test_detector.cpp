@@ -171,3 +171,85 @@ TEST(Detector, ConfigKeysAreValidated) {
   expect_error("morphology_kernel_px: 4\n", "morphology_kernel_px");
   expect_error("span: {tolerance: 2}\n", "span.tolerance");
 }
+
+TEST(Detector, BorderSegmentsAreBackgroundWhenEnabled) {
+  // A tree line rising from the bottom of the window and a small aircraft above it: the tree
+  // blob is larger, so the thesis rule (largest edge) picks it; with border segments ignored the
+  // aircraft is found. Ground alone in the window is BorderClutter.
+  const CameraModel cam = CameraModel::panchromatic_default();
+  cv::Mat img = sky();
+  cv::rectangle(img, {600, 505}, {700, 960}, cv::Scalar(60), cv::FILLED);
+  draw_aircraft(img, {650, 470}, 60);
+  DetectorParams p;
+  p.span_filter = false;
+  p.competitor_check = false;
+  const Cue cue{{650, 480}, 1500.0, 500.0};
+  const Detection thesis = Detector(p).detect(img, cam, cue);
+  ASSERT_EQ(thesis.status, DetectionStatus::Detected);
+  EXPECT_GT(thesis.centroid_px.y(), 500);  // the tree line
+  p.ignore_border_segments = true;
+  const Detection d = Detector(p).detect(img, cam, cue);
+  ASSERT_EQ(d.status, DetectionStatus::Detected) << d.reason;
+  EXPECT_NEAR(d.centroid_px.x(), 650, 0.5);
+  EXPECT_NEAR(d.centroid_px.y(), 470, 0.5);
+  cv::Mat ground = sky();
+  ground.rowRange(500, 960).setTo(60);
+  EXPECT_EQ(Detector(p).detect(ground, cam, cue).status, DetectionStatus::BorderClutter);
+}
+
+TEST(Detector, StrongestSelectionPrefersContrast) {
+  // Two blobs of equal size: one faint (contrast 50), one strong (contrast 110). Largest ties on
+  // pixels; strongest takes the one with the larger gradient sum.
+  const CameraModel cam = CameraModel::panchromatic_default();
+  cv::Mat img = sky();
+  draw_aircraft(img, {610, 480}, 120);
+  draw_aircraft(img, {670, 480}, 60);
+  DetectorParams p;
+  p.competitor_check = false;
+  p.selection = Selection::Strongest;
+  const Detection d = Detector(p).detect(img, cam, {{640, 480}, 1500.0, 500.0});
+  ASSERT_EQ(d.status, DetectionStatus::Detected);
+  EXPECT_NEAR(d.centroid_px.x(), 670, 0.5);
+  // With the competitor check on, the faint one (about half the gradient sum) still competes at 0.3.
+  p.competitor_check = true;
+  p.comparable_ratio = 0.3;
+  EXPECT_EQ(Detector(p).detect(img, cam, {{640, 480}, 1500.0, 500.0}).status, DetectionStatus::ComparableSegment);
+}
+
+TEST(Detector, PresmoothingSuppressesPixelNoise) {
+  // Salt noise of isolated single pixels passes the Sobel threshold unsmoothed; a 1 px Gaussian
+  // pre-filter spreads each over ~9 pixels below the threshold, and the 5 x 5 target remains.
+  const CameraModel ir = CameraModel::from_fov(320, 240, core::deg_to_rad(24), core::deg_to_rad(18));
+  cv::Mat img(240, 320, CV_8UC1, cv::Scalar(100));
+  for (int i = 0; i < 60; ++i) img.at<uchar>(60 + (i * 37) % 120, 80 + (i * 53) % 160) = 160;
+  cv::rectangle(img, {158, 118}, {162, 122}, cv::Scalar(200), cv::FILLED);
+  DetectorParams p;
+  p.span_filter = false;
+  p.competitor_check = true;
+  const Cue cue{{160, 120}, std::nan(""), 500.0};
+  const Detection noisy = Detector(p).detect(img, ir, cue);
+  EXPECT_GE(noisy.blob_count, 20);  // every salt pixel in the window is its own edge ring
+  const cv::Mat1f raw = Detector(p).window_image(img, {100, 100, 20, 20});
+  p.presmooth_sigma_px = 1.0;
+  const Detector smooth(p);
+  const cv::Mat1f blurred = smooth.window_image(img, {100, 100, 20, 20});
+  cv::Scalar m0, s0, m1, s1;
+  cv::meanStdDev(raw, m0, s0);
+  cv::meanStdDev(blurred, m1, s1);
+  EXPECT_LE(s1[0], s0[0]);
+  const Detection d = smooth.detect(img, ir, cue);
+  ASSERT_EQ(d.status, DetectionStatus::Detected) << d.reason;
+  EXPECT_NEAR(d.centroid_px.x(), 160, 0.5);
+  EXPECT_NEAR(d.centroid_px.y(), 120, 0.5);
+  EXPECT_LT(5 * d.blob_count, noisy.blob_count);
+}
+
+TEST(Detector, DeployedConfigLoads) {
+  const auto c = config::Config::load_file(std::string(DSAA_DEPLOY_DIR) + "/config/eo_detection.yaml");
+  const DetectorParams vis = detector_params_from_config(c.child("detector"));
+  const DetectorParams ir = detector_params_from_config(c.child("detector_thermal"), vis);
+  EXPECT_EQ(vis.selection, Selection::Strongest);
+  EXPECT_TRUE(ir.ignore_border_segments);  // inherited from the visible block
+  EXPECT_DOUBLE_EQ(ir.presmooth_sigma_px, 0.7);
+  EXPECT_DOUBLE_EQ(vis.presmooth_sigma_px, 0.0);
+}

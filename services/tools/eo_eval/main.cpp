@@ -1,7 +1,9 @@
 // dsaa-eo-eval: the EO detector on real labelled video (issue 3, section 4; thesis table 6.1).
 //
 //   dsaa-eo-eval --data DIR --technique NAME|all --cue-sigma-px S --seed N --out FILE.csv
-//                [--config deploy/config/eo_detection.yaml] [--frame-step K]
+//                [--config FILE|none] [--frame-step K]
+// --config defaults to deploy/config/eo_detection.yaml (blocks `detector` and `detector_thermal`);
+// `--config none` runs the library defaults, which are the thesis's method as published.
 //
 // For every labelled frame of every clip in DIR (clips.txt, <clip>.mp4 + <clip>.csv) a cue is
 // placed at the box centre displaced by a Gaussian error of sigma S px, and one on empty sky whose
@@ -30,7 +32,7 @@ using namespace dsaa::vision;
 namespace {
 
 struct Args {
-  std::string data, technique = "all", out, config;
+  std::string data, technique = "all", out, config = DSAA_DEPLOY_DIR "/config/eo_detection.yaml";
   double cue_sigma_px = 15.0;
   uint64_t seed = 1;
   int frame_step = 1;
@@ -39,7 +41,7 @@ struct Args {
 [[noreturn]] void usage(const std::string& why) {
   std::cerr << "dsaa-eo-eval: error: " << why << "\n"
             << "usage: dsaa-eo-eval --data DIR --technique NAME|all --cue-sigma-px S --seed N --out FILE.csv\n"
-            << "                    [--config eo_detection.yaml] [--frame-step K]\n";
+            << "                    [--config FILE|none] [--frame-step K]\n";
   std::exit(2);
 }
 
@@ -78,11 +80,13 @@ bool is_airplane(const std::string& clip) { return clip.find("_AIRPLANE_") != st
 
 int main(int argc, char** argv) {
   const Args args = parse(argc, argv);
-  DetectorParams base;
+  DetectorParams base, base_thermal;
   try {
-    if (!args.config.empty()) {
+    if (args.config != "none") {
       const auto c = config::Config::load_file(args.config);
       base = detector_params_from_config(c.child("detector"));
+      base_thermal = base;
+      if (auto t = c.optional_child("detector_thermal")) base_thermal = detector_params_from_config(*t, base);
     }
   } catch (const std::exception& e) {
     usage(e.what());
@@ -95,11 +99,13 @@ int main(int argc, char** argv) {
   } else {
     usage("unknown technique '" + args.technique + "'");
   }
-  std::vector<Detector> detectors;
+  // One detector per technique and modality: each camera knows its detector through config.
+  std::vector<Detector> visible, thermal;
   for (Technique t : techniques) {
-    DetectorParams p = base;
-    p.technique = t;
-    detectors.emplace_back(p);
+    DetectorParams p = base, q = base_thermal;
+    p.technique = q.technique = t;
+    visible.emplace_back(p);
+    thermal.emplace_back(q);
   }
 
   std::vector<std::string> clips;
@@ -140,6 +146,7 @@ int main(int argc, char** argv) {
     std::mt19937_64 rng(args.seed * 1000003ULL + ci);
     std::normal_distribution<double> err(0.0, args.cue_sigma_px);
     std::vector<Tally> tally(techniques.size());
+    const std::vector<Detector>& detectors = modality_of(clip) == "thermal" ? thermal : visible;
     std::unique_ptr<CameraModel> cam;
     cv::Mat frame, grey;
     for (size_t fi = 0; fi < boxes.size() && cap.read(frame); ++fi) {

@@ -28,13 +28,19 @@ enum class DetectionStatus {
   ExtentTooSmall,     // largest edge smaller than the smallest expected intruder span
   ExtentTooLarge,     // largest edge larger than a B737 at that range (horizon, cloud edge)
   ComparableSegment,  // another segment competes with the largest edge
+  BorderClutter,      // every segment touches the window border (ground, trees, horizon running out of it)
   OutOfImage,         // the cue's window lies outside the image
   BadInput            // wrong image type or size, NaN cue
 };
 const char* to_string(DetectionStatus s);
 
+/// Which blob is the intruder: the largest (most pixels, thesis 6.1) or the strongest (largest
+/// sum of the technique's response, e.g. of the gradient magnitude).
+enum class Selection { Largest, Strongest };
+
 struct DetectorParams {
   Technique technique = Technique::EdgeLabeling;
+  Selection selection = Selection::Largest;
   WindowParams window;
   SegmentationParams segmentation;
   SpanParams span;
@@ -49,11 +55,14 @@ struct DetectorParams {
   int merge_gap_px = 3;                        // [px] blobs this close belong to the same object
   double comparable_ratio = 0.6;               // [-] a rival with >= ratio x the pixels competes
   double centroid_sigma_px = 1.0;              // [px] 1-sigma centroid error
+  double presmooth_sigma_px = 0.0;             // [px] Gaussian pre-filter of the window, 0 = none
+  bool ignore_border_segments = false;         // segments touching the window border are background
 };
 
-/// Reads a `detector` block (see deploy/config/eo_detection.yaml); every key optional with the
-/// defaults above; throws config::ConfigError naming the key.
-DetectorParams detector_params_from_config(const config::Config& c);
+/// Reads a `detector` block (see deploy/config/eo_detection.yaml); every key is optional and
+/// keeps its value from `base` (the defaults above unless given); throws config::ConfigError
+/// naming the key.
+DetectorParams detector_params_from_config(const config::Config& c, const DetectorParams& base = {});
 
 struct Cue {
   Eigen::Vector2d uv = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());  // [px]

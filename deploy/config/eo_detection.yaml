@@ -1,0 +1,77 @@
+# eo_detection service (services/eo_detection/README.md) and the EO detector of common/vision
+# (docs/eo_detection.md). Every key is validated at start-up; units are in the key names.
+service:
+  name: eo_detection
+log:
+  level: info
+topics:
+  requests: dsaa/eo/requests          # EoRequest in
+  measurements: dsaa/eo/measurements  # EoMeasurement out, exactly one per request
+  windows: dsaa/eo/windows            # EoWindow out (search-window crops, best effort)
+
+eo_detection:
+  max_frame_age_s: 0.25        # a frame older (or newer) than this from the request time is not used
+  frame_history: 4             # frames kept per camera to pick the one nearest the request time
+  publish_windows: true
+  dark_window_mean: 25         # [-] 8-bit mean: a visible window darker than this hands over to IR
+  target_altitude_m: 1000      # [m] intruder altitude for the haze attenuation of the span filter
+
+# Cameras in order of preference (panchromatic by day, thesis 3.3). The model is used until the
+# camera's info (dsaa/camera/<id>/info) arrives, then the info wins.
+cameras:
+  - id: pan
+    modality: panchromatic
+    model: {width_px: 1280, height_px: 960, fx_px: 1434.115, fy_px: 1436.389, cx_px: 643.563,
+            cy_px: 473.611, skew: 0, k1: -0.240, k2: 0.201, p1: 0.001, p2: 0.002, k3: 0.000,
+            alignment: {yaw_deg: 0, pitch_deg: 0, roll_deg: 0}}
+  - id: color
+    modality: color
+    model: {width_px: 1280, height_px: 960, fx_px: 1448.752, fy_px: 1451.470, cx_px: 644.576,
+            cy_px: 483.668, skew: 0, k1: -0.236, k2: 0.206, p1: 0.001, p2: 0.001, k3: 0.000,
+            alignment: {yaw_deg: 0, pitch_deg: 0, roll_deg: 0}}
+  - id: ir_left
+    modality: thermal_ir
+    model: {width_px: 320, height_px: 240, fx_px: 752.741, fy_px: 757.557, cx_px: 159.5, cy_px: 119.5,
+            alignment: {yaw_deg: -12, pitch_deg: 0, roll_deg: 0}}
+  - id: ir_right
+    modality: thermal_ir
+    model: {width_px: 320, height_px: 240, fx_px: 752.741, fy_px: 757.557, cx_px: 159.5, cy_px: 119.5,
+            alignment: {yaw_deg: 12, pitch_deg: 0, roll_deg: 0}}
+
+# Detector for the visible cameras. Thesis 6.1 method plus the refinements tuned on
+# shared/data/real_aircraft with dsaa-eo-eval (docs/eo_detection.md).
+detector:
+  technique: edge_labeling
+  sobel_magnitude: l1
+  window_width_px: 150
+  window_height_px: 100
+  window_near_range_m: 350
+  sobel_threshold_table:             # thesis 6.1.2: about 42 near to 39 far
+    - {range_m: 350, threshold: 42}
+    - {range_m: 3000, threshold: 39}
+  rayleigh_false_alarm_probability: 1.0e-8
+  rayleigh_min_threshold: 10
+  binarization_k_sigma: 3
+  canny_low: 40
+  canny_high: 100
+  morphology_kernel_px: 9
+  morphology_k_sigma: 4
+  sun_detector: true
+  sun_saturated_fraction: 0.15
+  selection: strongest               # largest sum of gradient magnitude (thesis: largest edge)
+  ignore_border_segments: true       # ground, trees, horizon running out of the window
+  min_blob_pixels: 8
+  merge_gap_px: 3
+  comparable_ratio: 0.3
+  span_filter: true
+  competitor_check: true
+  centroid_sigma_px: 1.0
+  presmooth_sigma_px: 0
+  span: {min_wingspan_m: 9.3, max_wingspan_m: 34.3, sigma_v0_per_m: 3.9e-4, scale_height_m: 1200,
+         tolerance: 0.5, edge_margin_px: 3, min_extent_px: 2, max_window_fraction: 0.8}
+
+# Thermal cameras: the same detector with these keys changed (14-bit counts scaled to 8 bits).
+detector_thermal:
+  presmooth_sigma_px: 0.7
+  intensity_scale_16bit: 0.015565
+  saturation_level_16bit: 16383
