@@ -1,5 +1,6 @@
 dsaa_library(dsaa_avoid
   SOURCES src/cpa.cpp src/detector.cpp src/alerting.cpp src/threat.cpp src/daa_alerting.cpp
+          src/maneuver.cpp src/avoidance.cpp src/closed_loop.cpp
   DEPS dsaa_core dsaa_config dsaa_daa dsaa_autopilot)
 dsaa_test(test_avoid_cpa SOURCES test/test_cpa.cpp DEPS dsaa_avoid)
 dsaa_test(test_avoid_detector SOURCES test/test_detector.cpp DEPS dsaa_avoid)
@@ -10,3 +11,4 @@ if(NOT EXISTS ${CMAKE_SOURCE_DIR}/services/tools/CMakeLists.txt)
                    ${CMAKE_BINARY_DIR}/services/tools/daa)
 endif()
 dsaa_test(test_avoid_daa_alerting SOURCES test/test_daa_alerting.cpp DEPS dsaa_avoid)
+dsaa_test(test_avoid_closed_loop SOURCES test/test_closed_loop.cpp DEPS dsaa_avoid TIMEOUT 600)

@@ -1,0 +1,91 @@
+// Escape manoeuvre search (thesis 2.1): the smallest change of track angle, flight-path angle
+// and/or speed that restores separation, flown through the own-ship autopilot dynamics and
+// limits. Candidates are evaluated in increasing cost order; the first whose predicted
+// trajectory (own-ship through the autopilot model, intruders straight) stays out of the
+// separation detector's volume over the horizon, and for `tail_s` of straight flight after it,
+// is chosen. When none is clear, the candidate with the smallest integrated violation depth
+// (then the largest minimum normalised separation) is returned with found = false.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dsaa/autopilot/ownship_autopilot.hpp"
+#include "dsaa/avoid/detector.hpp"
+
+namespace dsaa::config {
+class Config;
+}
+
+namespace dsaa::avoid {
+
+struct IntruderState {
+  uint64_t id = 0;
+  Vec3 position_ned_m = Vec3::Zero();
+  Vec3 velocity_ned_mps = Vec3::Zero();
+};
+
+struct ManeuverConfig {
+  double horizon_s = 90;                       // [s] simulated manoeuvre time
+  double step_s = 0.5;                         // [s] simulation step
+  double tail_s = 30;                          // [s] straight-line check after the horizon
+  double track_step_rad = 5 * 0.017453292519943295;      // [rad]
+  double max_track_change_rad = 120 * 0.017453292519943295;
+  double flight_path_step_rad = 1 * 0.017453292519943295;
+  double speed_step_mps = 5;                   // [m/s]
+  bool use_track = true, use_flight_path = true, use_speed = true, combine = true;
+  // Cost = |dtrack|/track_scale + |dgamma|/flight_path_scale + |dV|/speed_scale (+ left bias)
+  double track_scale_rad = 30 * 0.017453292519943295;
+  double flight_path_scale_rad = 5 * 0.017453292519943295;
+  double speed_scale_mps = 10;
+  double left_turn_penalty = 0.01;             // [-] prefers right turns at equal magnitude
+};
+
+/// YAML keys: horizon_s, step_s, tail_s, track_step_deg, max_track_change_deg,
+/// flight_path_step_deg, speed_step_mps, use_track, use_flight_path, use_speed, combine,
+/// track_scale_deg, flight_path_scale_deg, speed_scale_mps, left_turn_penalty.
+ManeuverConfig load_maneuver_config(const config::Config& c);
+
+struct ManeuverPrediction {
+  bool clear = false;          // no violation of the separation volume
+  double min_norm_sep = 0;     // min over time of max(hsep/DTHR, |vsep|/ZTHR) [-]
+  double min_hsep_m = 0;       // at the time of min_norm_sep
+  double min_vsep_m = 0;
+  double min_distance_m = 0;   // minimum 3-D distance over the prediction
+  double violation_s = 0;      // integral of max(0, 1 - normalised separation) dt [s]
+  uint64_t worst_id = 0;
+};
+
+struct Maneuver {
+  bool needed = false;  // the current references are not clear
+  bool found = false;   // a clear candidate exists
+  autopilot::ReferenceSignals reference{};
+  double cost = 0;
+  ManeuverPrediction prediction;
+  std::string description;  // e.g. "track +15 deg", "flight path +3 deg, speed -5 m/s"
+};
+
+class ManeuverPlanner {
+ public:
+  ManeuverPlanner(const autopilot::AutopilotLimits& limits, const ManeuverConfig& cfg,
+                  const Detector& separation);
+
+  /// Predicts flying `ref` from `own` (through the autopilot model) against the intruders.
+  ManeuverPrediction evaluate(const autopilot::AircraftKinematics& own,
+                              const autopilot::ReferenceSignals& ref,
+                              const std::vector<IntruderState>& intruders) const;
+  /// Searches the smallest clear change from the current references (own-ship's state).
+  Maneuver plan(const autopilot::AircraftKinematics& own,
+                const std::vector<IntruderState>& intruders) const;
+
+  const Detector& separation() const { return separation_; }
+  const ManeuverConfig& config() const { return cfg_; }
+
+ private:
+  autopilot::AutopilotLimits limits_;
+  ManeuverConfig cfg_;
+  Detector separation_;
+};
+
+}  // namespace dsaa::avoid

@@ -1,0 +1,115 @@
+#include "dsaa/avoid/avoidance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "dsaa/config/config.hpp"
+#include "dsaa/core/units.hpp"
+
+namespace dsaa::avoid {
+
+AvoidanceConfig load_avoidance_config(const config::Config& c) {
+  c.check_keys({"trigger_level", "release_clear_s", "replan_period_s", "separation_detector",
+                "maneuver"});
+  AvoidanceConfig a;
+  a.trigger_level = static_cast<int>(c.get_range("trigger_level", 1, 3, a.trigger_level));
+  a.release_clear_s = c.get_range("release_clear_s", 0, 600, a.release_clear_s);
+  a.replan_period_s = c.get_range("replan_period_s", 0, 60, a.replan_period_s);
+  a.separation_detector = c.get<std::string>("separation_detector", "");
+  if (auto m = c.optional_child("maneuver")) a.maneuver = load_maneuver_config(*m);
+  return a;
+}
+
+Detector separation_detector(const DaidalusConfig& alerting, const AvoidanceConfig& cfg) {
+  if (!cfg.separation_detector.empty()) return alerting.detector(cfg.separation_detector);
+  const Alerter& a = alerting.alerter(alerting.default_alerter);
+  const int level = std::clamp(cfg.trigger_level, 1, a.most_severe());
+  return alerting.detector(a.levels[static_cast<size_t>(level - 1)].detector);
+}
+
+AvoidanceLogic::AvoidanceLogic(DaidalusConfig alerting, const autopilot::AutopilotLimits& limits,
+                               const AvoidanceConfig& cfg)
+    : assessor_(alerting), cfg_(cfg),
+      planner_(limits, cfg.maneuver, separation_detector(alerting, cfg)) {}
+
+namespace {
+bool same_ref(const autopilot::ReferenceSignals& a, const autopilot::ReferenceSignals& b) {
+  return std::abs(a.speed_mps - b.speed_mps) < 1e-6 &&
+         std::abs(a.flight_path_rad - b.flight_path_rad) < 1e-9 &&
+         std::abs(core::angle_diff(a.track_rad, b.track_rad)) < 1e-9;
+}
+}  // namespace
+
+Decision AvoidanceLogic::update(double t, const autopilot::AircraftKinematics& own,
+                                const Mat6& own_cov, const std::vector<Intruder>& intruders,
+                                const autopilot::ReferenceSignals& nominal) {
+  if (!std::isfinite(t) || !own.position_ned_m.allFinite() || !own.velocity_ned_mps.allFinite())
+    throw std::invalid_argument("avoidance update: non-finite own-ship state or time");
+  Decision d;
+  d.time_s = t;
+  d.active = last_.active;
+  d.reference = last_.reference;
+  d.maneuver = last_.maneuver;
+  std::vector<IntruderState> states;
+  double worst_ttv = INFINITY;
+  for (const Intruder& in : intruders) {
+    if (!in.position_ned_m.allFinite() || !in.velocity_ned_mps.allFinite()) continue;
+    const RelativeState r = relative_state(own.position_ned_m, own.velocity_ned_mps,
+                                           in.position_ned_m, in.velocity_ned_mps, own_cov,
+                                           in.covariance);
+    IntruderThreat th{in.id, assessor_.assess(t, in.id, r, in.alerter)};
+    const double ttv = th.assessment.time_to_violation_s.value_or(INFINITY);
+    if (th.assessment.alert_level > d.max_alert_level ||
+        (th.assessment.alert_level == d.max_alert_level && th.assessment.alert_level > 0 &&
+         ttv < worst_ttv)) {
+      d.max_alert_level = th.assessment.alert_level;
+      d.cause_id = in.id;
+      worst_ttv = ttv;
+    }
+    d.threats.push_back(std::move(th));
+    states.push_back({in.id, in.position_ned_m, in.velocity_ned_mps});
+  }
+  assessor_.prune(t - 10.0);
+
+  if (d.max_alert_level >= cfg_.trigger_level) {
+    nominal_clear_since_s_ = -1;
+    bool plan_now = !d.active;
+    if (d.active && t - last_plan_s_ >= cfg_.replan_period_s)
+      plan_now = !planner_.evaluate(own, d.reference, states).clear;
+    if (plan_now) {
+      d.maneuver = planner_.plan(own, states);
+      last_plan_s_ = t;
+      if (d.maneuver.needed) {
+        d.active = true;
+        d.reference = d.maneuver.reference;
+        d.reason = "alert " + std::to_string(d.max_alert_level) + ": " + d.maneuver.description;
+      } else if (!d.active) {
+        d.reason = "alert " + std::to_string(d.max_alert_level) + ": current path clear";
+      }
+    } else {
+      d.reason = "alert " + std::to_string(d.max_alert_level) + ": holding " +
+                 d.maneuver.description;
+    }
+  } else if (d.active) {
+    const bool nominal_clear = planner_.evaluate(own, nominal, states).clear;
+    if (!nominal_clear) {
+      nominal_clear_since_s_ = -1;
+      d.reason = "holding " + d.maneuver.description + ": nominal path not clear";
+    } else {
+      if (nominal_clear_since_s_ < 0) nominal_clear_since_s_ = t;
+      if (t - nominal_clear_since_s_ >= cfg_.release_clear_s) {
+        d.active = false;
+        d.reason = "clear of conflict: back to the nominal path";
+      } else {
+        d.reason = "holding " + d.maneuver.description + ": nominal clear, confirming";
+      }
+    }
+  }
+  d.changed = d.active != last_.active || (d.active && !same_ref(d.reference, last_.reference));
+  if (!d.active) d.reference = nominal;
+  last_ = d;
+  return d;
+}
+
+}  // namespace dsaa::avoid
