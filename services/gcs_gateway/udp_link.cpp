@@ -1,0 +1,67 @@
+#include "udp_link.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+namespace dsaa::gcs {
+
+in_addr parse_ipv4(const std::string& address) {
+  in_addr a{};
+  if (inet_pton(AF_INET, address.c_str(), &a) != 1) throw std::invalid_argument("'" + address + "' is not an IPv4 address");
+  return a;
+}
+
+UdpLink::UdpLink(const std::string& bind_address, uint16_t bind_port) {
+  fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd_ < 0) throw std::runtime_error(std::string("udp socket: ") + std::strerror(errno));
+  sockaddr_in sa{};
+  sa.sin_family = AF_INET;
+  sa.sin_addr = parse_ipv4(bind_address);
+  sa.sin_port = htons(bind_port);
+  if (::bind(fd_, reinterpret_cast<sockaddr*>(&sa), sizeof sa) != 0) {
+    const std::string why = std::strerror(errno);
+    ::close(fd_);
+    throw std::runtime_error("udp bind " + bind_address + ":" + std::to_string(bind_port) + ": " + why);
+  }
+  socklen_t len = sizeof sa;
+  ::getsockname(fd_, reinterpret_cast<sockaddr*>(&sa), &len);
+  local_port_ = ntohs(sa.sin_port);
+}
+
+UdpLink::~UdpLink() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool UdpLink::send_to(const std::vector<uint8_t>& data, const std::string& address, uint16_t port, std::string* error) {
+  sockaddr_in sa{};
+  sa.sin_family = AF_INET;
+  sa.sin_addr = parse_ipv4(address);
+  sa.sin_port = htons(port);
+  const ssize_t n = ::sendto(fd_, data.data(), data.size(), 0, reinterpret_cast<sockaddr*>(&sa), sizeof sa);
+  if (n == static_cast<ssize_t>(data.size())) return true;
+  if (error) *error = n < 0 ? std::strerror(errno) : "short write";
+  return false;
+}
+
+std::optional<Datagram> UdpLink::receive() {
+  uint8_t buf[65536];
+  sockaddr_in sa{};
+  socklen_t len = sizeof sa;
+  const ssize_t n = ::recvfrom(fd_, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&sa), &len);
+  if (n < 0) return std::nullopt;  // EAGAIN (nothing queued) or a transient error (ICMP refusal)
+  Datagram d;
+  d.data.assign(buf, buf + n);
+  char ip[INET_ADDRSTRLEN] = {0};
+  inet_ntop(AF_INET, &sa.sin_addr, ip, sizeof ip);
+  d.address = ip;
+  d.port = ntohs(sa.sin_port);
+  return d;
+}
+
+}  // namespace dsaa::gcs
