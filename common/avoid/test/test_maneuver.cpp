@@ -1,0 +1,129 @@
+#include "dsaa/avoid/maneuver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dsaa/avoid/avoidance.hpp"
+#include "dsaa/config/config.hpp"
+#include "dsaa/core/units.hpp"
+
+using namespace dsaa;
+using namespace dsaa::avoid;
+using autopilot::AircraftKinematics;
+
+namespace {
+
+AircraftKinematics own_north(double speed = 50) {
+  AircraftKinematics k;
+  k.position_ned_m = Vec3(0, 0, -1000);
+  k.velocity_ned_mps = Vec3(speed, 0, 0);
+  k.speed_mps = speed;
+  return k;
+}
+
+Detector non_coop() { return default_daidalus_config().detector("DWC_Non_Coop_det_2"); }
+
+}  // namespace
+
+TEST(Maneuver, NoThreatHolds) {
+  ManeuverPlanner p({}, {}, non_coop());
+  const auto m = p.plan(own_north(), {{1, Vec3(0, 5000, -1000), Vec3(50, 0, 0)}});  // parallel
+  EXPECT_FALSE(m.needed);
+  EXPECT_TRUE(m.found);
+  EXPECT_EQ(m.description, "hold");
+  EXPECT_NEAR(m.reference.track_rad, 0.0, 1e-12);
+}
+
+TEST(Maneuver, HeadOnSmallestTrackChange) {
+  ManeuverConfig cfg;
+  cfg.use_flight_path = cfg.use_speed = false;
+  ManeuverPlanner p({}, cfg, non_coop());
+  const std::vector<IntruderState> in = {{7, Vec3(6000, 0, -1000), Vec3(-50, 0, 0)}};
+  const auto m = p.plan(own_north(), in);
+  ASSERT_TRUE(m.needed);
+  ASSERT_TRUE(m.found);
+  EXPECT_TRUE(m.prediction.clear);
+  EXPECT_GT(m.prediction.min_hsep_m, 670.56 - 1.0);
+  const double dtrack = core::angle_diff(m.reference.track_rad, 0.0);
+  EXPECT_GT(dtrack, 0.0);  // right turn preferred at equal magnitude
+  // Smallest: the same-magnitude left turn may be clear too, but one step less is not.
+  const double smaller = dtrack - cfg.track_step_rad;
+  EXPECT_FALSE(p.evaluate(own_north(), {50, 0, smaller}, in).clear);
+  EXPECT_FALSE(p.evaluate(own_north(), {50, 0, -smaller}, in).clear);
+  EXPECT_EQ(m.prediction.worst_id, 7u);
+}
+
+TEST(Maneuver, VerticalOnlyWithinClimbLimits) {
+  ManeuverConfig cfg;
+  cfg.use_track = cfg.use_speed = false;
+  cfg.combine = false;
+  autopilot::AutopilotLimits lim;  // 7.5 m/s climb/descent at 50 m/s: |gamma| <= 8.63 deg
+  ManeuverPlanner p(lim, cfg, non_coop());
+  const auto m = p.plan(own_north(), {{1, Vec3(8000, 0, -1000), Vec3(-50, 0, 0)}});
+  ASSERT_TRUE(m.found) << m.description;
+  EXPECT_NE(m.reference.flight_path_rad, 0.0);
+  EXPECT_LE(std::abs(m.reference.flight_path_rad), std::asin(7.5 / 50) + 1e-9);
+  // Vertical separation at least ZTHR (450 ft) at the closest point.
+  EXPECT_GE(m.prediction.min_vsep_m, 137.16 - 1.0);
+}
+
+TEST(Maneuver, ImpossibleGivesBestEffort) {
+  ManeuverPlanner p({}, {}, non_coop());
+  // Co-located formation 100 m ahead, same velocity: no reference leaves the volume at once.
+  const auto m = p.plan(own_north(), {{1, Vec3(100, 0, -1000), Vec3(50, 0, 0)}});
+  EXPECT_TRUE(m.needed);
+  EXPECT_FALSE(m.found);
+  EXPECT_NE(m.description.find("best effort"), std::string::npos);
+}
+
+TEST(Maneuver, ConfigFromYaml) {
+  const auto c = config::Config::from_string(
+      "trigger_level: 3\nrelease_clear_s: 5\nmaneuver:\n  horizon_s: 60\n  track_step_deg: 10\n"
+      "  use_speed: false\n",
+      "av.yaml");
+  const AvoidanceConfig a = load_avoidance_config(c);
+  EXPECT_EQ(a.trigger_level, 3);
+  EXPECT_DOUBLE_EQ(a.release_clear_s, 5);
+  EXPECT_DOUBLE_EQ(a.maneuver.horizon_s, 60);
+  EXPECT_NEAR(a.maneuver.track_step_rad, core::deg_to_rad(10), 1e-12);
+  EXPECT_FALSE(a.maneuver.use_speed);
+  EXPECT_THROW(load_avoidance_config(config::Config::from_string("trigger_level: 4\n", "a.yaml")),
+               config::ConfigError);
+  EXPECT_THROW(load_avoidance_config(config::Config::from_string("maneuver: {horizon: 3}\n", "a.yaml")),
+               config::ConfigError);
+}
+
+TEST(AvoidanceLogic, TriggersHoldsAndReportsChange) {
+  AvoidanceLogic logic(default_daidalus_config(), {}, {});
+  const auto own = own_north();
+  const autopilot::ReferenceSignals nominal{50, 0, 0};
+  // Far away: no alert, nothing commanded; the reference is the nominal.
+  auto d = logic.update(0.0, own, Mat6::Zero(), {{1, Vec3(20000, 0, -1000), Vec3(-50, 0, 0), Mat6::Zero(), ""}}, nominal);
+  EXPECT_EQ(d.max_alert_level, 0);
+  EXPECT_FALSE(d.active);
+  // Head-on at 5 km (violation in 43 s): corrective after M-of-N (2 of 2) = second update.
+  const Intruder threat{2, Vec3(5000, 0, -1000), Vec3(-50, 0, 0), Mat6::Zero(), ""};
+  d = logic.update(1.0, own, Mat6::Zero(), {threat}, nominal);
+  EXPECT_EQ(d.max_alert_level, 0);
+  d = logic.update(1.5, own, Mat6::Zero(), {threat}, nominal);
+  EXPECT_GE(d.max_alert_level, 2);
+  EXPECT_EQ(d.cause_id, 2u);
+  EXPECT_TRUE(d.active);
+  EXPECT_TRUE(d.changed);
+  EXPECT_TRUE(d.maneuver.found);
+  EXPECT_GT(std::abs(core::angle_diff(d.reference.track_rad, 0.0)), 0.0);
+  ASSERT_EQ(d.threats.size(), 1u);
+  EXPECT_GT(d.threats[0].assessment.tcpa_s, 0.0);
+  // Same situation again shortly after: command unchanged.
+  const auto d2 = logic.update(1.6, own, Mat6::Zero(), {threat}, nominal);
+  EXPECT_TRUE(d2.active);
+  EXPECT_FALSE(d2.changed);
+  // Intruder gone: nominal clear -> released after release_clear_s (3 s).
+  auto d3 = logic.update(2.0, own, Mat6::Zero(), {}, nominal);
+  EXPECT_TRUE(d3.active);
+  d3 = logic.update(5.5, own, Mat6::Zero(), {}, nominal);
+  EXPECT_FALSE(d3.active);
+  EXPECT_TRUE(d3.changed);
+  EXPECT_NEAR(d3.reference.track_rad, 0.0, 1e-12);
+}
