@@ -125,6 +125,51 @@ std::vector<Triangle> raw_bell205() {
   return m.triangles();
 }
 
+/// Reference point: each coordinate is the mean of the silhouette (area) centroids of the two
+/// principal orthographic views that show it (plan, side, front), a rotor counting with the
+/// renderer's rotor opacity. The rendered silhouette's centroid then stays on the projected
+/// reference point for any aspect, to a small fraction of the target size.
+Vec3 silhouette_centroid(const std::vector<Triangle>& tris, const Vec3& lo, const Vec3& hi) {
+  constexpr int n = 256;
+  constexpr double kRotorWeight = 0.3;
+  double sum[3] = {0, 0, 0};
+  for (int drop = 0; drop < 3; ++drop) {
+    const int a = drop == 0 ? 1 : 0, b = drop == 2 ? 1 : 2;
+    std::vector<double> cell(n * n, 0.0);
+    const double sa = (hi[a] - lo[a]) / n, sb = (hi[b] - lo[b]) / n;
+    for (const Triangle& tr : tris) {
+      const double w = tr.part == Part::kRotor ? kRotorWeight : 1.0;
+      const double ax = tr.a[a], ay = tr.a[b], bx = tr.b[a], by = tr.b[b], cx = tr.c[a], cy = tr.c[b];
+      const double area = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+      if (std::abs(area) < 1e-12) continue;
+      const int i0 = std::max(0, static_cast<int>((std::min({ax, bx, cx}) - lo[a]) / sa));
+      const int i1 = std::min(n - 1, static_cast<int>((std::max({ax, bx, cx}) - lo[a]) / sa));
+      const int j0 = std::max(0, static_cast<int>((std::min({ay, by, cy}) - lo[b]) / sb));
+      const int j1 = std::min(n - 1, static_cast<int>((std::max({ay, by, cy}) - lo[b]) / sb));
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i) {
+          const double x = lo[a] + (i + 0.5) * sa, y = lo[b] + (j + 0.5) * sb;
+          const double e0 = (bx - ax) * (y - ay) - (by - ay) * (x - ax);
+          const double e1 = (cx - bx) * (y - by) - (cy - by) * (x - bx);
+          const double e2 = (ax - cx) * (y - cy) - (ay - cy) * (x - cx);
+          if ((area > 0 && e0 >= 0 && e1 >= 0 && e2 >= 0) || (area < 0 && e0 <= 0 && e1 <= 0 && e2 <= 0))
+            cell[j * n + i] = std::max(cell[j * n + i], w);
+        }
+    }
+    double sw = 0, s_a = 0, s_b = 0;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double w = cell[j * n + i];
+        sw += w;
+        s_a += w * (lo[a] + (i + 0.5) * sa);
+        s_b += w * (lo[b] + (j + 0.5) * sb);
+      }
+    sum[a] += 0.5 * s_a / sw;
+    sum[b] += 0.5 * s_b / sw;
+  }
+  return Vec3(sum[0], sum[1], sum[2]);
+}
+
 AircraftMesh build(AircraftType t) {
   std::vector<Triangle> tris = t == AircraftType::kTecnamP92 ? raw_p92()
                                : t == AircraftType::kB737_800 ? raw_b737()
@@ -137,18 +182,11 @@ AircraftMesh build(AircraftType t) {
     }
   const AircraftDimensions d = dimensions_of(t);
   const Vec3 scale(d.length_m / (hi.x() - lo.x()), d.wingspan_m / (hi.y() - lo.y()), d.height_m / (hi.z() - lo.z()));
-  // Scale about the box centre, then move the origin to the area centroid of the surface.
+  // Scale about the box centre, then move the origin to the silhouette centroid.
   const Vec3 mid = 0.5 * (lo + hi);
   for (auto& tr : tris)
     for (Vec3* v : {&tr.a, &tr.b, &tr.c}) *v = (*v - mid).cwiseProduct(scale);
-  Vec3 centroid = Vec3::Zero();
-  double area = 0;
-  for (const auto& tr : tris) {
-    const double a = 0.5 * (tr.b - tr.a).cross(tr.c - tr.a).norm();
-    centroid += a * (tr.a + tr.b + tr.c) / 3.0;
-    area += a;
-  }
-  centroid /= area;
+  const Vec3 centroid = silhouette_centroid(tris, (lo - mid).cwiseProduct(scale), (hi - mid).cwiseProduct(scale));
   AircraftMesh mesh{t, std::move(tris), Vec3::Zero(), Vec3::Zero()};
   lo = Vec3::Constant(1e9);
   hi = Vec3::Constant(-1e9);

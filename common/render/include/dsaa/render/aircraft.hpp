@@ -1,7 +1,8 @@
 // Intruder aircraft as simple polygonal meshes with their true overall dimensions, oriented by
 // their velocity. Body frame: X nose, Y right wing, Z down (as BRF); the origin is the aircraft's
-// reference point (the point whose truth position is given), placed at the area centroid of the
-// mesh surface so the rendered silhouette's centroid sits on the projected truth position.
+// reference point (the point whose truth position is given), placed at the centroid of the
+// silhouettes of the principal views so the rendered silhouette's centroid sits on the projected
+// truth position.
 #pragma once
 
 #include <string>
