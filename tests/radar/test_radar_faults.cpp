@@ -4,6 +4,8 @@
 //  2. a raw TCP server (this test) sends garbage, truncated, oversized, NaN and corrupted
 //     frames between valid ones -> error counters rise in health, radar lives, the valid
 //     frames after the bad ones are still published.
+//  3. the chain truth -> radar_sim -> TCP -> radar -> DDS: plot errors against truth have
+//     mean near zero and sigma within 20 % of the configured figures.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -17,7 +19,10 @@
 #include <set>
 #include <thread>
 
+#include "dsaa/core/stats.hpp"
+#include "dsaa/core/units.hpp"
 #include "dsaa/radar/protocol.hpp"
+#include "dsaa/radar/radar_model.hpp"
 #include "dsaa/radar/tcp.hpp"
 #include "dsaa/runtime/participant.hpp"
 #include "dsaa/runtime/process.hpp"
@@ -59,7 +64,9 @@ std::string radar_sim_config(uint16_t port) {
   return write_file("radar_test_radar_sim.yaml",
                     "service: {name: radar_sim}\ndds: {qos_file: " + qos_file() +
                         "}\nhealth: {period_s: 0.2}\nradar_sim:\n  listen_port: " + std::to_string(port) +
-                        "\n  status_period_s: 0.2\n  seed: 3\n  model: {clutter_plots_per_scan: 0, scan_period_s: 0.5}\n");
+                        "\n  status_period_s: 0.2\n  seed: 3\n  model: {clutter_plots_per_scan: 0, scan_period_s: 0.5,"
+                        " azimuth_sigma_deg: 1.7, elevation_sigma_deg: 1.7, range_cell_m: 20, range_noise_sigma_m: 5,"
+                        " range_rate_sigma_mps: 1.0}\n");
 }
 
 runtime::ChildProcess spawn(const std::string& exe, const std::string& config) {
@@ -128,33 +135,45 @@ class Observer {
   std::shared_ptr<runtime::Reader<msg::RadarScan>> scans_r_;
 };
 
-/// Publishes a static truth scene at 50 Hz: own-ship level, heading north, 1000 m up; one
-/// VLA 1.5 km ahead, slightly right.
+msg::Vector3 v3(double x, double y, double z) {
+  msg::Vector3 v;
+  v.x(x);
+  v.y(y);
+  v.z(z);
+  return v;
+}
+
+/// Truth of the static scene: own-ship level, heading north, 1000 m up; one VLA 1.5 km
+/// ahead, slightly right.
+msg::SimTruth static_scene(int64_t t_ns) {
+  msg::SimTruth t;
+  t.header().sample_time_ns(t_ns);
+  t.sim_time_s(static_cast<double>(t_ns) * 1e-9);
+  msg::AircraftState own;
+  own.alt_m(1000);
+  msg::AircraftState in;
+  in.id(1);
+  in.aircraft_type(msg::AIRCRAFT_VLA);
+  in.position_ned_m(v3(1500, 100, 0));
+  in.alt_m(1000);
+  t.ownship(own);
+  t.intruders({in});
+  return t;
+}
+
+/// Publishes make(t) every 20 ms of wall time, advancing truth time by step_ns each time.
 class TruthFeeder {
  public:
-  explicit TruthFeeder(runtime::Participant& dds) {
+  TruthFeeder(runtime::Participant& dds, std::function<msg::SimTruth(int64_t)> make = static_scene,
+              int64_t step_ns = 20'000'000)
+      : make_(std::move(make)) {
     w_ = dds.writer<msg::SimTruthPubSubType>("dsaa/sim/truth", "truth");
-    thread_ = std::thread([this] {
+    thread_ = std::thread([this, step_ns] {
       int64_t t_ns = 1'000'000'000;
       for (int i = 0; i < 100000 && !stop_; ++i) {  // bounded: ~33 min at 50 Hz
-        msg::SimTruth t;
-        t.header().sample_time_ns(t_ns);
-        t.sim_time_s(static_cast<double>(t_ns) * 1e-9);
-        msg::AircraftState own;
-        own.alt_m(1000);
-        msg::AircraftState in;
-        in.id(1);
-        in.aircraft_type(msg::AIRCRAFT_VLA);
-        msg::Vector3 p;
-        p.x(1500);
-        p.y(100);
-        p.z(0);
-        in.position_ned_m(p);
-        in.alt_m(1000);
-        t.ownship(own);
-        t.intruders({in});
+        msg::SimTruth t = make_(t_ns);
         w_->publish(t);
-        t_ns += 20'000'000;
+        t_ns += step_ns;
         std::this_thread::sleep_for(20ms);
       }
     });
@@ -165,6 +184,7 @@ class TruthFeeder {
   }
 
  private:
+  std::function<msg::SimTruth(int64_t)> make_;
   std::shared_ptr<runtime::Writer<msg::SimTruth>> w_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
@@ -328,4 +348,112 @@ TEST(RadarFaults, BadFramesCountedProcessLivesValidFramesStillPublish) {
   EXPECT_TRUE(wait_until([&] { server.poll(0); return has_scan(obs, 4); }, 10s));
   EXPECT_TRUE(radar.running());
   EXPECT_EQ(radar.stop(), 0);
+}
+
+// Truth moves (own-ship flying north with a fixed attitude, the intruder wandering in range,
+// azimuth and elevation); every published plot is compared with the truth at its sample
+// time, which this test can recompute exactly.
+namespace {
+struct Moving {
+  static constexpr double kOwnSpeed = 40.0;
+  static double ts(int64_t t_ns) { return static_cast<double>(t_ns) * 1e-9; }
+  static core::Vec3 own_pos(double t) { return {kOwnSpeed * t, 0.0, -1000.0}; }
+  static core::Vec3 rel_brf(double t) {
+    const double r = 1500 + 400 * std::sin(0.21 * t), az = core::deg_to_rad(60) * std::sin(0.13 * t),
+                 el = core::deg_to_rad(6) * std::sin(0.17 * t);
+    return core::rae_to_cartesian({r, az, el});
+  }
+  static constexpr double kHeading = 0.3, kPitch = 0.05, kRoll = -0.08;
+  static radar::Ownship ownship(double t) {
+    radar::Ownship o;
+    o.position_ned_m = own_pos(t);
+    o.velocity_ned_mps = {kOwnSpeed, 0, 0};
+    o.heading_rad = kHeading;
+    o.pitch_rad = kPitch;
+    o.roll_rad = kRoll;
+    o.height_agl_m = 1000;
+    return o;
+  }
+  static radar::Target intruder(double t) {
+    radar::Target tg;
+    tg.id = 1;
+    tg.position_ned_m = own_pos(t) + core::m321(kHeading, kPitch, kRoll).transpose() * rel_brf(t);
+    tg.velocity_ned_mps = {-30, 12, 1};
+    return tg;
+  }
+  static msg::SimTruth truth(int64_t t_ns) {
+    const double t = ts(t_ns);
+    msg::SimTruth m;
+    m.header().sample_time_ns(t_ns);
+    m.sim_time_s(t);
+    const radar::Ownship o = ownship(t);
+    msg::AircraftState own;
+    own.position_ned_m(v3(o.position_ned_m.x(), o.position_ned_m.y(), o.position_ned_m.z()));
+    own.velocity_ned_mps(v3(o.velocity_ned_mps.x(), o.velocity_ned_mps.y(), o.velocity_ned_mps.z()));
+    own.heading_rad(kHeading);
+    own.pitch_rad(kPitch);
+    own.roll_rad(kRoll);
+    own.alt_m(1000);
+    const radar::Target tg = intruder(t);
+    msg::AircraftState in;
+    in.id(1);
+    in.aircraft_type(msg::AIRCRAFT_VLA);
+    in.position_ned_m(v3(tg.position_ned_m.x(), tg.position_ned_m.y(), tg.position_ned_m.z()));
+    in.velocity_ned_mps(v3(tg.velocity_ned_mps.x(), tg.velocity_ned_mps.y(), tg.velocity_ned_mps.z()));
+    in.alt_m(1000 - tg.position_ned_m.z());
+    m.ownship(own);
+    m.intruders({in});
+    return m;
+  }
+};
+}  // namespace
+
+TEST(RadarChain, PlotErrorsMatchConfiguredStatistics) {
+  const uint16_t port = free_port();
+  Observer obs;
+  TruthFeeder truth(obs.dds(), Moving::truth, 80'000'000);  // 4x real time
+  auto sim = spawn("radar_sim", radar_sim_config(port));
+  auto radar = spawn("radar", radar_config(port));
+  // 0.5 s scans at 4x: ~8 scans per wall second; 200 plots take ~25-30 s.
+  ASSERT_TRUE(wait_until([&] { return obs.scans_with_plots() >= 200; }, 90s))
+      << "only " << obs.scans_with_plots() << " scans with plots";
+  core::RunningStats er, ea, ee, erd;
+  std::size_t scans = 0;
+  for (const auto& s : obs.scans()) {
+    ++scans;
+    for (const auto& p : s.plots()) {
+      const double t = Moving::ts(p.sample_time_ns());
+      const auto g = radar::RadarModel::geometry(Moving::ownship(t), Moving::intruder(t));
+      er.add(p.range_m() - g.rae.range_m);
+      ea.add(core::angle_diff(p.azimuth_rad(), g.rae.azimuth_rad));
+      ee.add(p.elevation_rad() - g.rae.elevation_rad);
+      erd.add(p.range_rate_mps() - g.range_rate_mps);
+      EXPECT_NEAR(p.azimuth_sigma_rad(), core::deg_to_rad(1.7), 1e-6);
+    }
+  }
+  const double n = static_cast<double>(er.count());
+  ASSERT_GE(n, 200);
+  EXPECT_LE(n, static_cast<double>(scans));  // at most one plot per target per scan
+  const double range_sigma = std::sqrt(25.0 + 400.0 / 12.0), ang_sigma = core::deg_to_rad(1.7);
+  const double k = 4.0 / std::sqrt(n);
+  EXPECT_NEAR(er.mean(), 0.0, k * range_sigma) << "range error mean";
+  EXPECT_NEAR(er.stddev(), range_sigma, 0.2 * range_sigma) << "range error sigma";
+  EXPECT_NEAR(ea.mean(), 0.0, k * ang_sigma) << "azimuth error mean";
+  EXPECT_NEAR(ea.stddev(), ang_sigma, 0.2 * ang_sigma) << "azimuth error sigma";
+  EXPECT_NEAR(ee.mean(), 0.0, k * ang_sigma) << "elevation error mean";
+  EXPECT_NEAR(ee.stddev(), ang_sigma, 0.2 * ang_sigma) << "elevation error sigma";
+  EXPECT_NEAR(erd.mean(), 0.0, k * 1.0) << "range-rate error mean";
+  EXPECT_NEAR(erd.stddev(), 1.0, 0.2) << "range-rate error sigma";
+  std::printf("radar chain: %zu plots in %zu scans; range err mean %.2f m sd %.2f m; az mean %.3f sd %.3f deg; "
+              "el mean %.3f sd %.3f deg; rr mean %.3f sd %.3f m/s\n",
+              er.count(), scans, er.mean(), er.stddev(), core::rad_to_deg(ea.mean()), core::rad_to_deg(ea.stddev()),
+              core::rad_to_deg(ee.mean()), core::rad_to_deg(ee.stddev()), erd.mean(), erd.stddev());
+  // Resident memory of the two services, from their health.
+  for (const char* svc : {"radar", "radar_sim"}) {
+    auto h = obs.health(svc);
+    ASSERT_TRUE(h.has_value()) << svc;
+    std::printf("%s: rss %.1f MB, cpu %.1f %%\n", svc, static_cast<double>(h->rss_bytes()) / 1e6, h->cpu_percent());
+  }
+  EXPECT_EQ(radar.stop(), 0);
+  EXPECT_EQ(sim.stop(), 0);
 }

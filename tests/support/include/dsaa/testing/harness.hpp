@@ -1,0 +1,40 @@
+// Harness for multi-process tests: patched copies of the deploy configs, a DDS domain of the
+// test's own, services started from build/bin with their logs kept, bounded waiting.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <map>
+#include <string>
+#include <thread>
+
+#include "dsaa/runtime/process.hpp"
+
+namespace dsaa::itest {
+
+/// A scratch folder for one test run (created, kept after the test for its logs).
+std::string scratch_dir(const std::string& test_name);
+
+/// A DDS domain unlikely to collide with another test running at the same time.
+int unique_domain(int salt = 0);
+/// A TCP/UDP port likewise (in 40000-49999).
+int unique_port(int salt = 0);
+
+/// Copies deploy/config/<name>.yaml (or an absolute path) into `dir`, setting dotted keys
+/// ("radar_sim.listen_port" -> "47201"; values parsed as YAML), and making dds.qos_file
+/// absolute. Returns the new file's path.
+std::string patched_config(const std::string& name, const std::string& dir,
+                           const std::map<std::string, std::string>& set = {});
+
+/// Starts build/bin/<binary> --config <config> --domain <domain> --name <name>, logging to
+/// <dir>/<name>.log.
+runtime::ChildProcess start_service(const std::string& binary, const std::string& config, int domain,
+                                    const std::string& dir, const std::string& name = "");
+
+/// The last `lines` lines of a log (for failure messages).
+std::string tail(const std::string& path, int lines = 20);
+
+/// Polls `pred` every 20 ms until it is true or `timeout` passes; returns its last value.
+bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds timeout);
+
+}  // namespace dsaa::itest

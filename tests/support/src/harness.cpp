@@ -1,0 +1,78 @@
+#include "dsaa/testing/harness.hpp"
+
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace dsaa::itest {
+
+namespace fs = std::filesystem;
+
+std::string scratch_dir(const std::string& test_name) {
+  const fs::path p = fs::temp_directory_path() / ("dsaa_" + test_name + "_" + std::to_string(getpid()));
+  fs::create_directories(p);
+  return p.string();
+}
+
+int unique_domain(int salt) { return 1 + static_cast<int>((getpid() * 7 + salt) % 200); }
+int unique_port(int salt) { return 40000 + static_cast<int>((getpid() * 13 + salt * 101) % 10000); }
+
+std::string patched_config(const std::string& name, const std::string& dir, const std::map<std::string, std::string>& set) {
+  const fs::path src = fs::path(name).is_absolute() ? fs::path(name) : fs::path(DSAA_DEPLOY_DIR) / "config" / (name + ".yaml");
+  YAML::Node root = YAML::LoadFile(src.string());
+  // Resolve the QoS file against the original location.
+  if (root["dds"] && root["dds"]["qos_file"]) {
+    const fs::path q = root["dds"]["qos_file"].as<std::string>();
+    if (q.is_relative()) root["dds"]["qos_file"] = (src.parent_path() / q).lexically_normal().string();
+  }
+  for (const auto& [key, value] : set) {
+    std::vector<std::string> parts;
+    std::stringstream ss(key);
+    for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+    std::vector<YAML::Node> chain{root};
+    for (size_t i = 0; i + 1 < parts.size(); ++i) {
+      YAML::Node next = chain.back()[parts[i]];
+      chain.push_back(next);
+    }
+    chain.back()[parts.back()] = YAML::Load(value);
+  }
+  const fs::path out = fs::path(dir) / src.filename();
+  std::ofstream(out) << root;
+  return out.string();
+}
+
+runtime::ChildProcess start_service(const std::string& binary, const std::string& config, int domain, const std::string& dir,
+                                    const std::string& name) {
+  const std::string n = name.empty() ? binary : name;
+  std::vector<std::string> argv = {std::string(DSAA_BIN_DIR) + "/" + binary, "--config", config, "--domain",
+                                   std::to_string(domain), "--name", n};
+  return runtime::ChildProcess::spawn(argv, dir + "/" + n + ".log");
+}
+
+std::string tail(const std::string& path, int lines) {
+  std::ifstream in(path);
+  std::vector<std::string> v;
+  for (std::string l; std::getline(in, l);) {
+    v.push_back(l);
+    if (static_cast<int>(v.size()) > lines) v.erase(v.begin());
+  }
+  std::string out;
+  for (const auto& l : v) out += l + "\n";
+  return out;
+}
+
+bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return pred();
+}
+
+}  // namespace dsaa::itest
