@@ -9,3 +9,5 @@ foreach(_t motion_model measurement_model nav_history assignment metrics track_f
 endforeach()
 dsaa_test(test_tracking_consistency SOURCES test/test_consistency.cpp DEPS dsaa_tracking TIMEOUT 300)
 dsaa_test(test_tracking_fusion SOURCES test/test_fusion.cpp DEPS dsaa_tracking TIMEOUT 300)
+
+dsaa_benchmark(bench_tracking SOURCES bench/bench_tracker.cpp DEPS dsaa_tracking)

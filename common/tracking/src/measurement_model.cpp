@@ -3,6 +3,8 @@
 #include <dsaa/core/frames.hpp>
 #include <dsaa/core/units.hpp>
 
+#include <cmath>
+
 namespace dsaa::tracking {
 
 namespace {
@@ -30,18 +32,23 @@ MeasJac3 MeasurementModel::jacobian_position(const Vec3& p_ned, const Attitude& 
 }
 
 MeasJac3 MeasurementModel::jacobian_attitude(const Vec3& p_ned, const Attitude& att) const {
-  constexpr double h = 1e-6;
-  Mat3 j;
-  for (int k = 0; k < 3; ++k) {
-    Attitude lo = att, hi = att;
-    double* plo = k == 0 ? &lo.heading_rad : k == 1 ? &lo.pitch_rad : &lo.roll_rad;
-    double* phi = k == 0 ? &hi.heading_rad : k == 1 ? &hi.pitch_rad : &hi.roll_rad;
-    *plo -= h;
-    *phi += h;
-    Vec3 d = rae_vec(dcm(hi) * p_ned) - rae_vec(dcm(lo) * p_ned);
-    d(1) = core::wrap_pi(d(1));
-    j.col(k) = d / (2 * h);
-  }
+  // M321 = R1(roll) R2(pitch) R3(heading); differentiate each factor.
+  const double ch = std::cos(att.heading_rad), sh = std::sin(att.heading_rad);
+  const double cp = std::cos(att.pitch_rad), sp = std::sin(att.pitch_rad);
+  const double cr = std::cos(att.roll_rad), sr = std::sin(att.roll_rad);
+  Mat3 r1, r2, r3, d1, d2, d3;
+  r1 << 1, 0, 0, 0, cr, sr, 0, -sr, cr;
+  r2 << cp, 0, -sp, 0, 1, 0, sp, 0, cp;
+  r3 << ch, sh, 0, -sh, ch, 0, 0, 0, 1;
+  d1 << 0, 0, 0, 0, -sr, cr, 0, -cr, -sr;
+  d2 << -sp, 0, -cp, 0, 0, 0, cp, 0, -sp;
+  d3 << -sh, ch, 0, -ch, -sh, 0, 0, 0, 0;
+  const Vec3 q3 = r3 * p_ned, q23 = r2 * q3;
+  Mat3 dv;  // d (C p) / d (heading, pitch, roll)
+  dv.col(0) = r1 * (r2 * (d3 * p_ned));
+  dv.col(1) = r1 * (d2 * q3);
+  dv.col(2) = d1 * q23;
+  const Mat3 j = core::rae_jacobian(r1 * q23) * dv;
   if (measures_range()) return j;
   return j.bottomRows<2>();
 }

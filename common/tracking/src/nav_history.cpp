@@ -22,55 +22,66 @@ Status NavHistory::add(const NavSample& s) {
   if (std::abs(a.pitch_rad) > core::kPi / 2) return Status::bad("nav: pitch outside [-pi/2, pi/2]");
   if (!s.accel_ned_mps2.allFinite() || s.accel_ned_mps2.norm() > 200)
     return Status::bad("nav: acceleration not finite or above 200 m/s^2");
-  if (!samples_.empty() && s.t_ns <= samples_.back().t_ns) return Status::bad("nav: sample not newer than the last one");
-  samples_.push_back(s);
-  while (samples_.size() > 2 && samples_.front().t_ns < s.t_ns - keep_ns_) samples_.pop_front();
+  if (!samples_.empty() && s.t_ns <= samples_.back().s.t_ns) return Status::bad("nav: sample not newer than the last one");
+  Entry e{s, Vec3::Zero(), Vec3::Zero()};
+  if (samples_.empty()) {
+    ref_ns_ = s.t_ns;
+  } else {
+    const Entry& p = samples_.back();
+    const double a0 = ns_to_s(p.s.t_ns - ref_ns_), a1 = ns_to_s(s.t_ns - ref_ns_);
+    e.cum_v = p.cum_v + p.s.accel_ned_mps2 * (a1 - a0);
+    e.cum_w = p.cum_w + p.s.accel_ned_mps2 * (0.5 * (a1 - a0) * (a1 + a0));
+  }
+  samples_.push_back(e);
+  while (samples_.size() > 2 && samples_.front().s.t_ns < s.t_ns - keep_ns_) samples_.pop_front();
   return Status::good();
+}
+
+std::size_t NavHistory::index_at(int64_t t) const {
+  auto it = std::upper_bound(samples_.begin(), samples_.end(), t,
+                             [](int64_t v, const Entry& e) { return v < e.s.t_ns; });
+  return it == samples_.begin() ? 0 : std::size_t(it - samples_.begin()) - 1;
 }
 
 Status NavHistory::attitude_at(int64_t t, Attitude& out) const {
   if (samples_.empty()) return Status::bad("no navigation data");
-  if (t < samples_.front().t_ns - max_extrap_ns_ || t > samples_.back().t_ns + max_extrap_ns_) {
+  const int64_t first = samples_.front().s.t_ns, last = samples_.back().s.t_ns;
+  if (t < first - max_extrap_ns_ || t > last + max_extrap_ns_) {
     std::ostringstream os;
-    os << "no navigation data at t=" << ns_to_s(t) << " s (history " << ns_to_s(samples_.front().t_ns) << " .. "
-       << ns_to_s(samples_.back().t_ns) << " s)";
+    os << "no navigation data at t=" << ns_to_s(t) << " s (history " << ns_to_s(first) << " .. " << ns_to_s(last) << " s)";
     return Status::bad(os.str());
   }
-  if (t <= samples_.front().t_ns) { out = samples_.front().attitude; return Status::good(); }
-  if (t >= samples_.back().t_ns) { out = samples_.back().attitude; return Status::good(); }
-  auto it = std::lower_bound(samples_.begin(), samples_.end(), t,
-                             [](const NavSample& s, int64_t v) { return s.t_ns < v; });
-  const NavSample& b = *it;
-  const NavSample& a = *(it - 1);
-  const double f = double(t - a.t_ns) / double(b.t_ns - a.t_ns);
-  out.heading_rad = core::wrap_two_pi(a.attitude.heading_rad +
-                                      f * core::angle_diff(b.attitude.heading_rad, a.attitude.heading_rad));
-  out.pitch_rad = a.attitude.pitch_rad + f * (b.attitude.pitch_rad - a.attitude.pitch_rad);
-  out.roll_rad = a.attitude.roll_rad + f * core::angle_diff(b.attitude.roll_rad, a.attitude.roll_rad);
-  out.sigma_rad = a.attitude.sigma_rad + f * (b.attitude.sigma_rad - a.attitude.sigma_rad);
+  if (t <= first) { out = samples_.front().s.attitude; return Status::good(); }
+  if (t >= last) { out = samples_.back().s.attitude; return Status::good(); }
+  const std::size_t k = index_at(t);
+  const Attitude& a = samples_[k].s.attitude;
+  const Attitude& b = samples_[k + 1].s.attitude;
+  const double f = double(t - samples_[k].s.t_ns) / double(samples_[k + 1].s.t_ns - samples_[k].s.t_ns);
+  out.heading_rad = core::wrap_two_pi(a.heading_rad + f * core::angle_diff(b.heading_rad, a.heading_rad));
+  out.pitch_rad = a.pitch_rad + f * (b.pitch_rad - a.pitch_rad);
+  out.roll_rad = a.roll_rad + f * core::angle_diff(b.roll_rad, a.roll_rad);
+  out.sigma_rad = a.sigma_rad + f * (b.sigma_rad - a.sigma_rad);
   return Status::good();
+}
+
+void NavHistory::integrals(int64_t t, Vec3& v, Vec3& w) const {
+  // Sample k holds its acceleration on [t_k, t_{k+1}); the first one also before it.
+  const Entry& e = samples_[index_at(t)];
+  const double sk = ns_to_s(e.s.t_ns - ref_ns_), st = ns_to_s(t - ref_ns_);
+  v = e.cum_v + e.s.accel_ned_mps2 * (st - sk);
+  w = e.cum_w + e.s.accel_ned_mps2 * (0.5 * (st - sk) * (st + sk));
 }
 
 OwnshipDelta NavHistory::delta(int64_t t0, int64_t t1) const {
   OwnshipDelta d;
   if (samples_.empty() || t1 <= t0) return d;
-  // Piecewise-constant acceleration: sample k holds on [t_k, t_{k+1}); the first sample also
-  // holds before it, the last one after it.
-  auto it = std::upper_bound(samples_.begin(), samples_.end(), t0,
-                             [](int64_t v, const NavSample& s) { return v < s.t_ns; });
-  std::size_t k = (it == samples_.begin()) ? 0 : std::size_t(it - samples_.begin()) - 1;
-  int64_t a = t0;
-  while (a < t1) {
-    int64_t b = (k + 1 < samples_.size()) ? std::min<int64_t>(t1, samples_[k + 1].t_ns) : t1;
-    if (b <= a) { ++k; continue; }
-    const Vec3& acc = samples_[k].accel_ned_mps2;
-    const double ra = ns_to_s(t1 - a), rb = ns_to_s(t1 - b);  // times before t1 (keeps digits)
-    // int_a^b (t1 - s) ds = ((t1-a)^2 - (t1-b)^2) / 2
-    d.dv -= acc * (ra - rb);
-    d.dp -= acc * (0.5 * (ra * ra - rb * rb));
-    a = b;
-    if (k + 1 < samples_.size()) ++k;
-  }
+  // dv = -int a,  dp = -int (t1 - s) a = -(t1 dV - dW), times measured from ref.
+  Vec3 v0, w0, v1, w1;
+  integrals(t0, v0, w0);
+  integrals(t1, v1, w1);
+  const double s1 = ns_to_s(t1 - ref_ns_);
+  d.dv = -(v1 - v0);
+  d.dp = -(s1 * (v1 - v0) - (w1 - w0));
   return d;
 }
 

@@ -37,6 +37,22 @@ Innovation TrackFilter::innovate(const Detection& d, const Predictor& pred, cons
   return Updater::innovate(prior, d, att);
 }
 
+Innovation TrackFilter::innovate(const Detection& d, const Predictor& pred, const NavHistory& nav,
+                                 const GaussianState& predicted, const Attitude& att) const {
+  if (predicted.t_ns == d.t_ns && d.t_ns >= latest_.t_ns && predicted.t_ns >= latest_.t_ns)
+    return Updater::innovate(predicted, d, att);
+  return innovate(d, pred, nav);
+}
+
+Status TrackFilter::fuse_gated(const Detection& d, const Innovation& inn, const GaussianState& prior,
+                               const Predictor& pred, const NavHistory& nav) {
+  if (!(inn.valid && prior.t_ns == d.t_ns && d.t_ns >= latest_.t_ns)) return fuse(d, pred, nav, nullptr);
+  entries_.push_back(Entry{d, Updater::update(prior, inn)});
+  prune();
+  latest_ = entries_.back().posterior;
+  return Status::good();
+}
+
 Status TrackFilter::fuse(const Detection& d, const Predictor& pred, const NavHistory& nav, const ChiSquareGate* gate,
                          Innovation* inn_out) {
   const std::size_t k = first_after(d.t_ns);

@@ -121,10 +121,13 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
   const double max_dt_s = core::ns_to_s(max_dt);
   std::vector<GatedPair> pairs;
   std::vector<Innovation> innovations;  // parallel to pairs
+  std::vector<GaussianState> predicted(tracks_.size());
+  Attitude scan_att;
+  const bool have_scan_att = bool(nav_.attitude_at(scan.t_ns, scan_att));
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     const TrackData& t = tracks_[i];
     const GaussianState& s = t.filter.state();
-    const GaussianState ps = s.t_ns < scan.t_ns ? predictor_.predict(s, scan.t_ns, nav_) : s;
+    const GaussianState& ps = predicted[i] = s.t_ns < scan.t_ns ? predictor_.predict(s, scan.t_ns, nav_) : s;
     const Vec3 p = ps.position();
     const double r = p.norm();
     if (!(r > 0)) continue;
@@ -136,7 +139,10 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
     auto hi = std::upper_bound(sorted_range.begin(), sorted_range.end(), r + band);
     for (auto it = lo; it != hi; ++it) {
       const int j = by_range[std::size_t(it - sorted_range.begin())];
-      Innovation inn = t.filter.innovate(dets[std::size_t(j)], predictor_, nav_);
+      const Detection& d = dets[std::size_t(j)];
+      Innovation inn = (have_scan_att && d.t_ns == ps.t_ns)
+                           ? t.filter.innovate(d, predictor_, nav_, ps, atts[std::size_t(j)])
+                           : t.filter.innovate(d, predictor_, nav_);
       if (!gate_.accepts(inn)) continue;
       const double logdet = std::log(inn.S.determinant());
       pairs.push_back({int(i), j, inn.d2 + logdet});
@@ -146,6 +152,9 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
 
   // 3. Associate (GNN).
   const std::vector<int> assign = associate_gnn(pairs, int(tracks_.size()), int(dets.size()));
+  std::vector<int> pair_of(tracks_.size(), -1);  // the gated pair behind each assignment
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    if (assign[std::size_t(pairs[k].track)] == pairs[k].plot) pair_of[std::size_t(pairs[k].track)] = int(k);
   std::vector<char> used(dets.size(), 0);
 
   // 4. Update hits, count misses.
@@ -156,8 +165,8 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
     bool hit = false;
     if (j >= 0) {
       const Detection& d = dets[std::size_t(j)];
-      Innovation inn;
-      if (t.filter.fuse(d, predictor_, nav_, nullptr, &inn)) {
+      const Innovation& inn = innovations[std::size_t(pair_of[i])];
+      if (t.filter.fuse_gated(d, inn, predicted[i], predictor_, nav_)) {
         hit = true;
         used[std::size_t(j)] = 1;
         ++res.associated;

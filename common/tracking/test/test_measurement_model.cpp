@@ -36,6 +36,23 @@ TEST(MeasurementModel, JacobiansMatchFiniteDifferences) {
   }
 }
 
+TEST(MeasurementModel, AttitudeJacobianMatchesFiniteDifferences) {
+  const Attitude att{deg_to_rad(200), deg_to_rad(-7), deg_to_rad(25), Vec3::Zero()};
+  const Vec3 p(-1500, 900, -400);
+  const MeasJac3 j = radar_model().jacobian_attitude(p, att);
+  for (int k = 0; k < 3; ++k) {
+    Attitude lo = att, hi = att;
+    double* a = k == 0 ? &lo.heading_rad : k == 1 ? &lo.pitch_rad : &lo.roll_rad;
+    double* b = k == 0 ? &hi.heading_rad : k == 1 ? &hi.pitch_rad : &hi.roll_rad;
+    *a -= 1e-6;
+    *b += 1e-6;
+    const MeasVec num = radar_model().residual(radar_model().predict(p, hi), radar_model().predict(p, lo)) / 2e-6;
+    EXPECT_LT((num - j.col(k)).norm(), 1e-6) << "column " << k;
+  }
+  const MeasJac3 je = eo_model().jacobian_attitude(p, att);
+  EXPECT_LT((je - j.bottomRows<2>()).norm(), 1e-15);
+}
+
 TEST(MeasurementModel, AttitudeInflationOnTheNose) {
   // Target on the nose, level flight: a heading error moves the azimuth one to one and a pitch
   // error the elevation one to one, so R_eff = R + diag(sigma_heading^2, sigma_pitch^2).

@@ -26,7 +26,7 @@ class MeasurementModel {
   MeasVec predict(const Vec3& p_ned, const Attitude& att) const;
   /// d h / d p_ned (dim x 3).
   MeasJac3 jacobian_position(const Vec3& p_ned, const Attitude& att) const;
-  /// d h / d (heading, pitch, roll) (dim x 3), by central differences.
+  /// d h / d (heading, pitch, roll) (dim x 3), analytic.
   MeasJac3 jacobian_attitude(const Vec3& p_ned, const Attitude& att) const;
   /// R + J_att diag(sigma_att^2) J_att^T.
   MeasMat inflated_noise(const MeasMat& R, const Vec3& p_ned, const Attitude& att) const;

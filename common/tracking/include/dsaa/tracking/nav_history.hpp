@@ -37,7 +37,7 @@ class NavHistory {
 
   bool empty() const { return samples_.empty(); }
   std::size_t size() const { return samples_.size(); }
-  int64_t newest_ns() const { return samples_.empty() ? 0 : samples_.back().t_ns; }
+  int64_t newest_ns() const { return samples_.empty() ? 0 : samples_.back().s.t_ns; }
 
   /// Attitude at t by linear interpolation (heading wrapped); fails when t lies further than
   /// max_extrapolation_s outside the history.
@@ -47,7 +47,16 @@ class NavHistory {
   OwnshipDelta delta(int64_t t0_ns, int64_t t1_ns) const;
 
  private:
-  std::deque<NavSample> samples_;
+  struct Entry {
+    NavSample s;
+    Vec3 cum_v;  // int_{ref}^{t} a ds         (running sums from the first sample ever,
+    Vec3 cum_w;  // int_{ref}^{t} (s - ref) a ds  so a delta costs two look-ups)
+  };
+  std::size_t index_at(int64_t t_ns) const;  // last entry with time <= t (0 if before all)
+  void integrals(int64_t t_ns, Vec3& v, Vec3& w) const;
+
+  std::deque<Entry> samples_;
+  int64_t ref_ns_ = 0;
   int64_t keep_ns_;
   int64_t max_extrap_ns_;
 };

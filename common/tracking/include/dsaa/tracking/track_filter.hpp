@@ -27,11 +27,19 @@ class TrackFilter {
 
   /// Innovation of d (any time inside the window) without changing the filter.
   Innovation innovate(const Detection& d, const Predictor& pred, const NavHistory& nav) const;
+  /// Same, reusing `predicted` when it is the prior at d's time (in-sequence d at
+  /// predicted.t_ns), which saves a prediction per candidate during gating.
+  Innovation innovate(const Detection& d, const Predictor& pred, const NavHistory& nav,
+                      const GaussianState& predicted, const Attitude& att) const;
 
   /// Fuses d: rejected (status with reason) when its innovation is invalid, when no attitude is
   /// known at its time, or when `gate` is given and refuses it. `inn_out` gets the innovation.
   Status fuse(const Detection& d, const Predictor& pred, const NavHistory& nav, const ChiSquareGate* gate,
               Innovation* inn_out = nullptr);
+  /// Fuses an in-sequence detection whose innovation against this filter's prior was already
+  /// computed (gating); falls back to fuse() otherwise.
+  Status fuse_gated(const Detection& d, const Innovation& inn, const GaussianState& prior, const Predictor& pred,
+                    const NavHistory& nav);
 
   std::size_t history_size() const { return entries_.size(); }
 
