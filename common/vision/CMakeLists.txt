@@ -11,3 +11,6 @@ dsaa_test(test_vision_labeling SOURCES test/test_labeling.cpp DEPS dsaa_vision)
 dsaa_test(test_vision_false_alarm SOURCES test/test_false_alarm.cpp DEPS dsaa_vision)
 dsaa_test(test_vision_detector SOURCES test/test_detector.cpp DEPS dsaa_vision)
 dsaa_test(test_vision_evaluation SOURCES test/test_evaluation.cpp DEPS dsaa_vision)
+dsaa_benchmark(bench_vision_detector SOURCES bench/bench_detector.cpp DEPS dsaa_vision)
+# The per-pixel loops are written to vectorize; -O3 lets GCC do it in RelWithDebInfo too.
+set_source_files_properties(src/segmentation.cpp src/labeling.cpp src/false_alarm.cpp PROPERTIES COMPILE_OPTIONS "-O3")

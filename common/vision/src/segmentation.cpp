@@ -35,10 +35,10 @@ void sobel_magnitude(const cv::Mat1f& image, SobelMagnitude kind, cv::Mat1f& out
   out.create(image.rows, image.cols);
   const int w = image.cols;
   for (int r = 0; r < image.rows; ++r) {
-    const float* a = p[r];
-    const float* b = p[r + 1];
-    const float* c = p[r + 2];
-    float* o = out[r];
+    const float* __restrict a = p[r];
+    const float* __restrict b = p[r + 1];
+    const float* __restrict c = p[r + 2];
+    float* __restrict o = out[r];
     if (kind == SobelMagnitude::L1) {
       for (int x = 0; x < w; ++x) {
         const float gx = (a[x + 2] + 2 * b[x + 2] + c[x + 2]) - (a[x] + 2 * b[x] + c[x]);
@@ -61,8 +61,8 @@ void threshold_mask(const cv::Mat1f& response, double t, cv::Mat1b& mask) {
   mask.create(response.rows, response.cols);
   const float tf = static_cast<float>(t);
   for (int r = 0; r < response.rows; ++r) {
-    const float* s = response[r];
-    uchar* m = mask[r];
+    const float* __restrict s = response[r];
+    uchar* __restrict m = mask[r];
     for (int c = 0; c < response.cols; ++c) m[c] = s[c] > tf ? 255 : 0;
   }
 }

@@ -1,6 +1,10 @@
 // 8-connected labeling, weighted centroids and the merge of nearby fragments.
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
+#include <set>
+#include <tuple>
+
 #include "dsaa/vision/labeling.hpp"
 
 using namespace dsaa::vision;
@@ -49,4 +53,26 @@ TEST(Labeling, GapAndGather) {
   EXPECT_NEAR(c.centroid.x(), (1.5 * 10 + 6.5 * 5 + 10.5 * 4) / 19, 1e-12);
   ASSERT_EQ(others.size(), 1u);
   EXPECT_EQ(others[0].pixels, 8);
+}
+
+TEST(Labeling, MatchesOpenCvOnRandomMasks) {
+  // The run-based labeling against cv::connectedComponentsWithStats (8-connected) on random
+  // masks of several densities: same blob count, sizes and boxes.
+  cv::RNG rng(99);
+  for (int trial = 0; trial < 30; ++trial) {
+    cv::Mat1f u(60, 90);
+    rng.fill(u, cv::RNG::UNIFORM, 0.0, 1.0);
+    const double density = 0.05 + 0.02 * trial;
+    cv::Mat1b m = u < density;
+    const auto blobs = label_blobs(m, cv::Mat1f(), 1);
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(m, labels, stats, centroids, 8, CV_32S);
+    ASSERT_EQ(static_cast<int>(blobs.size()), n - 1) << "density " << density;
+    std::multiset<std::tuple<int, int, int, int, int>> a, b;
+    for (const Blob& bl : blobs) a.insert({bl.pixels, bl.bbox.x, bl.bbox.y, bl.bbox.width, bl.bbox.height});
+    for (int i = 1; i < n; ++i)
+      b.insert({stats.at<int>(i, cv::CC_STAT_AREA), stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
+                stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT)});
+    EXPECT_EQ(a, b) << "density " << density;
+  }
 }
