@@ -1,2 +1,76 @@
+// Render time per frame per camera type (pan 1280x960 Mono8, colour 1280x960 Bayer RG8, IR
+// 320x240 Mono16) and for a 150x100 search window (thesis 6.1.1). Wall-clock time; the renderer
+// spreads rows over OpenCV's thread pool (set OPENCV_FOR_THREADS_NUM=1 for one thread).
+// Run: build/bench/bench_render --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
+
+#include "dsaa/core/units.hpp"
+#include "dsaa/render/renderer.hpp"
+
+namespace {
+
+using namespace dsaa::render;
+using dsaa::core::deg_to_rad;
+using dsaa::core::Vec3;
+using dsaa::vision::CameraModel;
+
+Scene encounter(double cloud_cover) {
+  Scene s;
+  s.pose.height_agl_m = 1000;
+  s.pose.pitch_rad = deg_to_rad(1.5);
+  s.environment.cloud_cover = cloud_cover;
+  s.environment.sun.azimuth_ned_rad = deg_to_rad(140);
+  s.environment.sun.elevation_rad = deg_to_rad(35);
+  Intruder a;
+  a.position_ned_m = Vec3(1200, 60, -40);
+  a.velocity_ned_mps = Vec3(-50, 0, 0);
+  Intruder b;
+  b.type = AircraftType::kB737_800;
+  b.position_ned_m = Vec3(5000, -900, -350);
+  b.velocity_ned_mps = Vec3(20, 150, 0);
+  s.intruders = {a, b};
+  return s;
+}
+
+const Renderer& renderer(Modality m) {
+  static const Renderer pan(CameraModel::panchromatic_default(), SensorModel{});
+  static const Renderer col(CameraModel::panchromatic_default(), [] {
+    SensorModel s;
+    s.modality = Modality::kColor;
+    return s;
+  }());
+  static const Renderer ir(CameraModel::from_fov(320, 240, deg_to_rad(24), deg_to_rad(18)), [] {
+    SensorModel s;
+    s.modality = Modality::kThermal;
+    return s;
+  }());
+  return m == Modality::kPanchromatic ? pan : m == Modality::kColor ? col : ir;
+}
+
+void frame(benchmark::State& st, Modality m, double cloud) {
+  const Renderer& r = renderer(m);
+  const Scene s = encounter(cloud);
+  uint64_t k = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(r.render(s, k++).image.data);
+  st.counters["px"] = r.camera().width() * r.camera().height();
+}
+
+void window(benchmark::State& st, Modality m) {
+  const Renderer& r = renderer(m);
+  const Scene s = encounter(0.5);
+  const auto t = r.render(s, 0).truth[0];
+  const cv::Rect roi(static_cast<int>(t.projected_px.x()) - 75, static_cast<int>(t.projected_px.y()) - 50, 150, 100);
+  uint64_t k = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(r.render_window(s, k++, roi).image.data);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(frame, pan_clear, Modality::kPanchromatic, 0.0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(frame, pan_cloudy, Modality::kPanchromatic, 0.5)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(frame, color_cloudy, Modality::kColor, 0.5)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(frame, ir_cloudy, Modality::kThermal, 0.5)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(window, pan_150x100, Modality::kPanchromatic)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK_CAPTURE(window, ir_150x100, Modality::kThermal)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
 BENCHMARK_MAIN();

@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <memory>
+#include <opencv2/core/utility.hpp>
 #include <string>
 
 #include "dsaa/render/hash_noise.hpp"
@@ -384,7 +386,8 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   const int gj0 = reg.y / kNodeStep, gj1 = (reg.y + reg.height - 1) / kNodeStep + 1;
   const int gw = gi1 - gi0 + 1, gh = gj1 - gj0 + 1;
   std::vector<float> f_sky(static_cast<size_t>(gw) * gh), f_cloud(f_sky.size()), f_ground(f_sky.size());
-  for (int j = gj0; j <= gj1; ++j)
+  cv::parallel_for_(cv::Range(gj0, gj1 + 1), [&](const cv::Range& rows) {
+  for (int j = rows.start; j < rows.end; ++j)
     for (int i = gi0; i <= gi1; ++i) {
       const float* pr = &node_rays_[(static_cast<size_t>(j) * nodes_x_ + i) * 3];
       const Vec3 d = fs.r_nc * Vec3(pr[0], pr[1], pr[2]);
@@ -397,6 +400,7 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
           tstat.stdev);
       f_cloud[k] = env.cloud_cover > 0 && env.cloud_cover < 1 ? static_cast<float>(cloud_field(d.x(), d.y(), d.z())) : 0.f;
     }
+  });
   auto node_lerp = [&](const std::vector<float>& f, int u, int v) {
     const int i = u / kNodeStep - gi0, j = v / kNodeStep - gj0;
     const double fx = (u % kNodeStep) / static_cast<double>(kNodeStep), fy = (v % kNodeStep) / static_cast<double>(kNodeStep);
@@ -412,19 +416,25 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   const double t_air = env.thermal.air_temperature_k;
   const double sat_value = thermal ? (16383.0 - sensor_.counts_at_air) / sensor_.counts_per_kelvin : 255.0;
   const double glare_radius = thermal ? 0.15 * env.glare_saturation_radius_rad : env.glare_saturation_radius_rad;
-  std::vector<float> rad(static_cast<size_t>(reg.area()) * nch);
-  for (int v = reg.y; v < reg.y + reg.height; ++v)
+  const double cos_dip = std::cos(fs.dip);
+  std::unique_ptr<float[]> rad(new float[static_cast<size_t>(reg.area()) * nch]);
+  cv::parallel_for_(cv::Range(reg.y, reg.y + reg.height), [&](const cv::Range& rows) {
+  for (int v = rows.start; v < rows.end; ++v)
     for (int u = reg.x; u < reg.x + reg.width; ++u) {
       const float* pr = &rays_[(static_cast<size_t>(v) * W + u) * 3];
       const Vec3 d = fs.r_nc * Vec3(pr[0], pr[1], pr[2]);
-      const double el = std::asin(std::clamp(-d.z(), -1.0, 1.0));
-      const double ground_cov = std::clamp(0.5 - (el + fs.dip) / fs.ifov, 0.0, 1.0);
+      // Angle above the horizon from sines: (sin el + sin beta0) / cos beta0, exact to first
+      // order across the one-pixel transition and monotonic everywhere.
+      const double sin_el = std::clamp(-d.z(), -1.0, 1.0);
+      const double above = (sin_el + fs.sin_dip) / cos_dip;
+      const double ground_cov = std::clamp(0.5 - above / fs.ifov, 0.0, 1.0);
       const double z_sky = node_lerp(f_sky, u, v), z_ground = node_lerp(f_ground, u, v);
       const double a_cloud = env.cloud_cover >= 1 ? 1.0 : cloud_alpha(node_lerp(f_cloud, u, v));
       double sky, cloud, gnd, sun_disk = 0, glare = 0;
-      const double el_above = std::max(0.0, el + fs.dip);
+      const double el_above = std::max(0.0, above);
       if (thermal) {
-        sky = sky_brightness_temperature_k(t_air, env.thermal.zenith_emissivity, el) + env.thermal.sky_std_k * z_sky;
+        sky = sky_brightness_temperature_k(t_air, env.thermal.zenith_emissivity, std::asin(sin_el)) +
+              env.thermal.sky_std_k * z_sky;
         cloud = t_air + env.thermal.cloud_delta_k + 0.5 * z_ground;
         gnd = t_air + env.thermal.ground_delta_k + env.thermal.ground_std_k * z_ground;
       } else {
@@ -455,11 +465,13 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
         rad[(static_cast<size_t>(v - reg.y) * reg.width + (u - reg.x)) * nch + c] = static_cast<float>(x);
       }
     }
+  });
 
   // 3. PSF: separable Gaussian, reflect-101 at the image border (not at the region border).
   const int kr = r;
-  std::vector<float> tmp(static_cast<size_t>(reg.height) * roi.width * nch);
-  for (int v = reg.y; v < reg.y + reg.height; ++v)
+  std::unique_ptr<float[]> tmp(new float[static_cast<size_t>(reg.height) * roi.width * nch]);
+  cv::parallel_for_(cv::Range(reg.y, reg.y + reg.height), [&](const cv::Range& rows) {
+  for (int v = rows.start; v < rows.end; ++v)
     for (int u = roi.x; u < roi.x + roi.width; ++u)
       for (int c = 0; c < nch; ++c) {
         float s = 0;
@@ -469,11 +481,13 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
         }
         tmp[(static_cast<size_t>(v - reg.y) * roi.width + (u - roi.x)) * nch + c] = s;
       }
+  });
 
   // 4. Blur columns, pick the Bayer channel, add noise, quantise.
   out.image = cv::Mat(roi.height, roi.width, thermal ? CV_16UC1 : CV_8UC1);
   const double g = sensor_.electrons_per_dn;
-  for (int v = roi.y; v < roi.y + roi.height; ++v)
+  cv::parallel_for_(cv::Range(roi.y, roi.y + roi.height), [&](const cv::Range& rows) {
+  for (int v = rows.start; v < rows.end; ++v)
     for (int u = roi.x; u < roi.x + roi.width; ++u) {
       const int c = colour ? bayer_channel(u, v) : 0;
       float s = 0;
@@ -494,6 +508,7 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
         out.image.at<uint8_t>(v - roi.y, u - roi.x) = static_cast<uint8_t>(std::clamp(std::lround(dn), 0L, 255L));
       }
     }
+  });
   return out;
 }
 
