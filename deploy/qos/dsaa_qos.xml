@@ -2,10 +2,8 @@
 <!--
   DSAA QoS classes (docs/qos.md). Services pick writer/reader QoS by profile name; the same
   name is defined for both sides so offered and requested QoS always match.
-    sensor_fast     nav/state 50 Hz: best effort, keep last 1 (no DDS deadline: with Fast DDS
-                    2.9 a deadline on this profile made a same-host reader drop 4 of 5
-                    samples in test_runtime_dds; freshness is checked by the consumers)
-    image           camera images: best effort, keep last 2, data sharing where possible
+    sensor_fast     nav/state 50 Hz: best effort, keep last 1, deadline 0.2 s
+    image           camera images: best effort, keep last 2, deadline 0.3 s, data sharing
     event_reliable  radar scans, EO requests/measurements, commands: reliable, keep last 50
     state_reliable  tracks, threats 10 Hz: reliable, keep last 5
     truth           simulation truth 50 Hz: reliable, keep last 20 (the recorder loses nothing)
@@ -33,6 +31,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
       </qos>
     </data_writer>
     <data_reader profile_name="sensor_fast">
@@ -40,6 +39,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
       </qos>
     </data_reader>
 
@@ -50,6 +50,7 @@
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+        <deadline><period><sec>0</sec><nanosec>300000000</nanosec></period></deadline>
       </qos>
     </data_writer>
     <data_reader profile_name="image">
@@ -58,6 +59,7 @@
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+        <deadline><period><sec>0</sec><nanosec>300000000</nanosec></period></deadline>
       </qos>
     </data_reader>
 

@@ -114,7 +114,8 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   Reader(std::string topic, Callback cb, Counters* counters)
       : topic_(std::move(topic)), cb_(std::move(cb)), counters_(counters), sample_(std::make_unique<T>()),
         in_name_("in." + topic_counter_name(topic_)), lost_name_("lost." + topic_counter_name(topic_)),
-        err_name_("err.callback." + topic_counter_name(topic_)) {}
+        err_name_("err.callback." + topic_counter_name(topic_)),
+        deadline_name_("deadline_missed." + topic_counter_name(topic_)) {}
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     eprosima::fastdds::dds::SampleInfo info;
@@ -137,6 +138,10 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   void on_sample_lost(eprosima::fastdds::dds::DataReader*, const eprosima::fastdds::dds::SampleLostStatus& s) override {
     if (counters_) counters_->add(lost_name_, static_cast<uint64_t>(s.total_count_change));
   }
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
+                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& s) override {
+    if (counters_) counters_->add(deadline_name_, static_cast<uint64_t>(s.total_count_change));
+  }
   void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
     matched_ = s.current_count;
@@ -150,7 +155,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   Callback cb_;
   Counters* counters_;
   std::unique_ptr<T> sample_;  // images are ~1.2 MB: never on the stack
-  std::string in_name_, lost_name_, err_name_;
+  std::string in_name_, lost_name_, err_name_, deadline_name_;
   std::mutex m_;
   std::atomic<int> matched_{0};
   core::SystemClock clock_;
