@@ -113,29 +113,34 @@ Gateway::Gateway(runtime::Service& svc, GatewayConfig cfg)
   queue_text(mv::mav_severity::kInfo, "DSAA gcs_gateway up");
 }
 
+Gateway::~Gateway() {
+  std::lock_guard<std::mutex> l(guard_->m);
+  guard_->alive = false;
+}
+
 void Gateway::subscribe() {
   auto keep = [this](auto r) { readers_.push_back(std::static_pointer_cast<void>(r)); };
   keep(svc_.reader<msg::NavStatePubSubType>(svc_.topic("nav_state", "dsaa/nav/state"), "sensor_fast",
-                                            [this](const msg::NavState& n, const runtime::SampleMeta& m) {
+                                            guarded<msg::NavState>([this](const msg::NavState& n, const runtime::SampleMeta& m) {
                                               std::lock_guard<std::mutex> l(m_);
                                               nav_ = n;
                                               nav_rx_ns_ = m.reception_timestamp_ns;
-                                            }));
+                                            })));
   keep(svc_.reader<msg::TrackListPubSubType>(svc_.topic("tracks", "dsaa/tracks"), "state_reliable",
-                                             [this](const msg::TrackList& t, const runtime::SampleMeta& m) {
+                                             guarded<msg::TrackList>([this](const msg::TrackList& t, const runtime::SampleMeta& m) {
                                                std::lock_guard<std::mutex> l(m_);
                                                tracks_ = t;
                                                tracks_rx_ns_ = m.reception_timestamp_ns;
-                                             }));
+                                             })));
   keep(svc_.reader<msg::ThreatListPubSubType>(svc_.topic("threats", "dsaa/avoid/threats"), "state_reliable",
-                                              [this](const msg::ThreatList& t, const runtime::SampleMeta& m) {
+                                              guarded<msg::ThreatList>([this](const msg::ThreatList& t, const runtime::SampleMeta& m) {
                                                 std::lock_guard<std::mutex> l(m_);
                                                 note_threats(t);
                                                 threats_ = t;
                                                 threats_rx_ns_ = m.reception_timestamp_ns;
-                                              }));
+                                              })));
   keep(svc_.reader<msg::ManeuverCommandPubSubType>(svc_.topic("avoid_command", "dsaa/avoid/command"), "latched",
-                                                   [this](const msg::ManeuverCommand& c, const runtime::SampleMeta&) {
+                                                   guarded<msg::ManeuverCommand>([this](const msg::ManeuverCommand& c, const runtime::SampleMeta&) {
                                                      std::lock_guard<std::mutex> l(m_);
                                                      if (c.active() && (!manoeuvre_ || !manoeuvre_->active())) {
                                                        queue_text(mv::mav_severity::kAlert,
@@ -143,21 +148,21 @@ void Gateway::subscribe() {
                                                                       ": " + std::string(c.reason()));
                                                      }
                                                      manoeuvre_ = c;
-                                                   }));
+                                                   })));
   keep(svc_.reader<msg::HealthPubSubType>(svc_.topic("health", "dsaa/health"), "health",
-                                          [this](const msg::Health& h, const runtime::SampleMeta& m) {
+                                          guarded<msg::Health>([this](const msg::Health& h, const runtime::SampleMeta& m) {
                                             std::lock_guard<std::mutex> l(m_);
                                             note_health_change(h);
                                             health_[h.service().to_string()] = HealthEntry{h, m.reception_timestamp_ns};
-                                          }));
+                                          })));
   keep(svc_.reader<msg::EoMeasurementPubSubType>(svc_.topic("eo_measurements", "dsaa/eo/measurements"), "event_reliable",
-                                                 [this](const msg::EoMeasurement& e, const runtime::SampleMeta& m) {
+                                                 guarded<msg::EoMeasurement>([this](const msg::EoMeasurement& e, const runtime::SampleMeta& m) {
                                                    std::lock_guard<std::mutex> l(m_);
                                                    eo_.push_back(EoAnswer{e, m.reception_timestamp_ns});
                                                    while (eo_.size() > cfg_.max_eo_answers) eo_.pop_front();
-                                                 }));
+                                                 })));
   keep(svc_.reader<msg::EoWindowPubSubType>(svc_.topic("eo_windows", "dsaa/eo/windows"), "image",
-                                            [this](const msg::EoWindow& w, const runtime::SampleMeta&) {
+                                            guarded<msg::EoWindow>([this](const msg::EoWindow& w, const runtime::SampleMeta&) {
                                               if (static_cast<size_t>(w.width()) * w.height() != w.pixels().size()) {
                                                 svc_.counters().add("err.eo_window_size");
                                                 return;
@@ -165,23 +170,23 @@ void Gateway::subscribe() {
                                               std::lock_guard<std::mutex> l(m_);
                                               windows_.push_back(w);
                                               while (windows_.size() > cfg_.max_windows) windows_.pop_front();
-                                            }));
+                                            })));
   keep(svc_.reader<msg::SimStatusPubSubType>(svc_.topic("sim_status", "dsaa/sim/status"), "latched",
-                                             [this](const msg::SimStatus& s, const runtime::SampleMeta&) {
+                                             guarded<msg::SimStatus>([this](const msg::SimStatus& s, const runtime::SampleMeta&) {
                                                std::lock_guard<std::mutex> l(m_);
                                                if (!sim_ || sim_->state() != s.state()) {
                                                  queue_text(mv::mav_severity::kNotice, "DSAA test " + std::string(s.scenario()) +
                                                                                            ": " + sim_state_name(s.state()));
                                                }
                                                sim_ = s;
-                                             }));
+                                             })));
   const std::string prefix = svc_.topic("camera_prefix", "dsaa/camera");
   for (const auto& cam : cfg_.cameras) {
     keep(svc_.reader<msg::CameraInfoPubSubType>(prefix + "/" + cam + "/info", "latched",
-                                                [this](const msg::CameraInfo& c, const runtime::SampleMeta&) {
+                                                guarded<msg::CameraInfo>([this](const msg::CameraInfo& c, const runtime::SampleMeta&) {
                                                   std::lock_guard<std::mutex> l(m_);
                                                   cameras_[c.camera_id().to_string()] = c;
-                                                }));
+                                                })));
   }
 }
 

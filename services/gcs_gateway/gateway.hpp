@@ -61,6 +61,9 @@ GatewayConfig load_gateway_config(const runtime::Service& svc);
 class Gateway {
  public:
   Gateway(runtime::Service& svc, GatewayConfig cfg);
+  /// Detaches the DDS callbacks: the runtime keeps readers (and may deliver a last sample, e.g.
+  /// its own STOPPING health) after this object is gone.
+  ~Gateway();
   /// One pass of the main loop: uplink datagrams, due telemetry, web snapshot, counters.
   void tick();
 
@@ -79,6 +82,19 @@ class Gateway {
     bool due(int64_t now);
   };
 
+  /// Lifetime guard shared with the DDS callbacks.
+  struct Guard {
+    std::mutex m;
+    bool alive = true;
+  };
+  template <class Msg>
+  std::function<void(const Msg&, const runtime::SampleMeta&)> guarded(
+      std::function<void(const Msg&, const runtime::SampleMeta&)> fn) {
+    return [g = guard_, fn = std::move(fn)](const Msg& m, const runtime::SampleMeta& meta) {
+      std::lock_guard<std::mutex> l(g->m);
+      if (g->alive) fn(m, meta);
+    };
+  }
   void subscribe();
   void handle_uplink(int64_t now_ns);
   void send_telemetry(int64_t now_ns);
@@ -92,6 +108,7 @@ class Gateway {
 
   runtime::Service& svc_;
   GatewayConfig cfg_;
+  std::shared_ptr<Guard> guard_ = std::make_shared<Guard>();
   UdpLink udp_;
   mavlink::Encoder encoder_;
   mavlink::Uplink uplink_;
