@@ -47,7 +47,7 @@ uint16_t free_port() {
 }
 
 std::string write_file(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+  const std::string path = ::testing::TempDir() + "/" + std::to_string(getpid()) + "_" + name;
   std::ofstream(path) << text;
   return path;
 }
@@ -72,7 +72,7 @@ std::string radar_sim_config(uint16_t port) {
 runtime::ChildProcess spawn(const std::string& exe, const std::string& config) {
   return runtime::ChildProcess::spawn({std::string(DSAA_BIN_DIR) + "/" + exe, "--config", config, "--domain",
                                        std::to_string(test_domain())},
-                                      ::testing::TempDir() + "/radar_test_" + exe + ".log");
+                                      ::testing::TempDir() + "/" + std::to_string(getpid()) + "_radar_test_" + exe + ".log");
 }
 
 /// Waits (bounded) until pred() holds.
@@ -247,7 +247,7 @@ TEST(RadarFaults, RadarSimKilledThenReturns) {
   auto radar = spawn("radar", radar_config(port));
 
   ASSERT_TRUE(wait_until([&] { return obs.scans_with_plots() >= 2 && obs.counter("radar", "link_up") == 1; }, 30s))
-      << "no plots from the radar chain; see " << ::testing::TempDir() << "/radar_test_*.log";
+      << "no plots from the radar chain; see " << ::testing::TempDir() << "/" << getpid() << "_radar_test_*.log";
   EXPECT_EQ(obs.counter("radar", "link.reconnects"), 0);
 
   sim.signal(SIGKILL);
