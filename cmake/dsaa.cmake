@@ -8,14 +8,18 @@ function(dsaa_library name)
   target_link_libraries(${name} PUBLIC ${A_DEPS})
 endfunction()
 
-# dsaa_test(NAME SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s]) — a GoogleTest program run by ctest.
+# dsaa_test(NAME SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s] [OWN_MAIN]) — a GoogleTest program run by ctest.
 function(dsaa_test name)
   if(NOT DSAA_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(A "OWN_MAIN" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${A_SOURCES})
-  target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main Threads::Threads)
+  if(A_OWN_MAIN)
+    target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest Threads::Threads)
+  else()
+    target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main Threads::Threads)
+  endif()
   target_compile_definitions(${name} PRIVATE
     DSAA_SHARED_DATA="${DSAA_SHARED_DATA}"
     DSAA_DEPLOY_DIR="${DSAA_DEPLOY_DIR}"

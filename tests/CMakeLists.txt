@@ -2,7 +2,7 @@
 # services' own multi-process tests: link dsaa_test_support).
 dsaa_library(dsaa_test_support SOURCES support/src/harness.cpp DEPS dsaa_process yaml-cpp Threads::Threads)
 target_include_directories(dsaa_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support/include)
-target_compile_definitions(dsaa_test_support PRIVATE
+target_compile_definitions(dsaa_test_support PUBLIC
   DSAA_DEPLOY_DIR="${DSAA_DEPLOY_DIR}" DSAA_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 
 file(GLOB _test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

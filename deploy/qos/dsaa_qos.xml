@@ -14,6 +14,28 @@
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>dsaa_udp</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <!-- UDP only: for roles on separate boxes / network namespaces / containers, so traffic
+         really crosses the link instead of shared memory (deploy/compose, tests/netns). -->
+    <participant profile_name="dsaa_participant_udp">
+      <rtps>
+        <userTransports><transport_id>dsaa_udp</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>6</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
     <participant profile_name="dsaa_participant" is_default_profile="true">
       <rtps>
         <builtin>
