@@ -357,6 +357,7 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   out.horizon_dip_rad = fs.dip;
   fs.ifov = 1.0 / camera_.intrinsics().fy;
   const double k_tex = 1.0 / env.texture_scale_rad, k_cloud = 1.0 / env.cloud_scale_rad;
+  const double k_gtex = 1.0 / env.ground_texture_scale_rad;
   const auto& tstat = texture_stats();
   const auto& cstat = cloud_stats();
   auto cloud_field = [&](double x, double y, double z) {
@@ -396,7 +397,7 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
           (fbm3(env.seed ^ kSkySalt, d.x() * k_tex, d.y() * k_tex, d.z() * k_tex, kTextureOctaves) - tstat.mean) /
           tstat.stdev);
       f_ground[k] = static_cast<float>(
-          (fbm3(env.seed ^ kGroundSalt, d.x() * k_tex, d.y() * k_tex, d.z() * k_tex, kTextureOctaves) - tstat.mean) /
+          (fbm3(env.seed ^ kGroundSalt, d.x() * k_gtex, d.y() * k_gtex, d.z() * k_gtex, kTextureOctaves) - tstat.mean) /
           tstat.stdev);
       f_cloud[k] = env.cloud_cover > 0 && env.cloud_cover < 1 ? static_cast<float>(cloud_field(d.x(), d.y(), d.z())) : 0.f;
     }

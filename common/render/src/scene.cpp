@@ -28,7 +28,7 @@ Modality modality_from_string(const std::string& s) {
 
 Environment environment_from_config(const config::Config& c) {
   c.check_keys({"seed", "sky_mean_dn", "sky_std_dn", "sky_horizon_gain", "ground_mean_dn", "ground_std_dn",
-                "cloud_cover", "cloud_mean_dn", "cloud_std_dn", "target_dn", "texture_scale_deg",
+                "cloud_cover", "cloud_mean_dn", "cloud_std_dn", "target_dn", "texture_scale_deg", "ground_texture_scale_deg",
                 "cloud_scale_deg", "glare_saturation_radius_deg", "haze", "sun", "thermal"});
   Environment e;
   e.seed = c.get<uint64_t>("seed", e.seed);
@@ -42,6 +42,7 @@ Environment environment_from_config(const config::Config& c) {
   e.cloud_std_dn = c.get_range("cloud_std_dn", 0, 128, e.cloud_std_dn);
   e.target_dn = c.get_range("target_dn", 0, 255, e.target_dn);
   e.texture_scale_rad = c.get_angle("texture_scale_deg", e.texture_scale_rad);
+  e.ground_texture_scale_rad = c.get_angle("ground_texture_scale_deg", e.ground_texture_scale_rad);
   e.cloud_scale_rad = c.get_angle("cloud_scale_deg", e.cloud_scale_rad);
   e.glare_saturation_radius_rad = c.get_angle("glare_saturation_radius_deg", e.glare_saturation_radius_rad);
   if (auto h = c.optional_child("haze")) {
@@ -104,6 +105,8 @@ void validate(const Environment& e) {
   require(finite_nonneg(e.cloud_std_dn), "environment.cloud_std_dn must be finite and >= 0", e.cloud_std_dn);
   require(finite_nonneg(e.target_dn), "environment.target_dn must be finite and >= 0", e.target_dn);
   require(finite_pos(e.texture_scale_rad), "environment.texture_scale must be > 0", e.texture_scale_rad);
+  require(finite_pos(e.ground_texture_scale_rad), "environment.ground_texture_scale must be > 0",
+          e.ground_texture_scale_rad);
   require(finite_pos(e.cloud_scale_rad), "environment.cloud_scale must be > 0", e.cloud_scale_rad);
   require(finite_pos(e.glare_saturation_radius_rad), "environment.glare_saturation_radius must be > 0",
           e.glare_saturation_radius_rad);

@@ -42,22 +42,28 @@ cv::Mat to_bgr8(const cv::Mat& img, r::Modality m) {
   return out;
 }
 
-cv::Mat tile(const r::Renderer& rr, const r::Scene& s, const std::string& caption, bool show_window) {
+cv::Mat tile(const r::Renderer& rr, const r::Scene& s, const std::string& caption, bool search_window = false) {
   const r::RenderResult res = rr.render(s, 7);
   cv::Mat bgr = to_bgr8(res.image, rr.sensor().modality);
   cv::Mat small;
   cv::resize(bgr, small, cv::Size(kTileW, kTileH), 0, 0, cv::INTER_AREA);
   const double k = static_cast<double>(kTileW) / bgr.cols;
-  for (const auto& t : res.truth) {
+  const bool ir = rr.sensor().modality == r::Modality::kThermal;
+  for (size_t i = 0; i < res.truth.size(); ++i) {
+    const auto& t = res.truth[i];
     if (!t.visible) continue;
-    // Search window of thesis 6.1.1 (150 x 100 px at range > 350 m) around the truth.
-    const cv::Rect win(static_cast<int>(t.projected_px.x() - 75), static_cast<int>(t.projected_px.y() - 50), 150, 100);
-    if (show_window && rr.sensor().modality != r::Modality::kThermal) {
+    if (i == 0) {
+      // A window around the first intruder (the 150 x 100 px search window of thesis 6.1.1 when
+      // `search_window`), magnified in the top-right corner.
+      const cv::Size ws = ir ? cv::Size(30, 20) : search_window ? cv::Size(150, 100) : cv::Size(75, 50);
+      const cv::Rect win = cv::Rect(static_cast<int>(t.projected_px.x()) - ws.width / 2,
+                                    static_cast<int>(t.projected_px.y()) - ws.height / 2, ws.width, ws.height) &
+                           cv::Rect(0, 0, bgr.cols, bgr.rows);
       cv::rectangle(small, cv::Rect(cv::Point(win.x * k, win.y * k), cv::Size(win.width * k, win.height * k)),
                     cv::Scalar(0, 200, 255), 1);
-      const cv::Rect clipped = win & cv::Rect(0, 0, bgr.cols, bgr.rows);
       cv::Mat inset;
-      cv::resize(bgr(clipped), inset, cv::Size(), 1.2, 1.2, cv::INTER_NEAREST);
+      const double zoom = 180.0 / ws.width;
+      cv::resize(bgr(win), inset, cv::Size(), zoom, zoom, cv::INTER_NEAREST);
       const cv::Rect dst(kTileW - inset.cols - 4, 4, inset.cols, inset.rows);
       inset.copyTo(small(dst));
       cv::rectangle(small, dst, cv::Scalar(0, 200, 255), 1);
@@ -101,16 +107,16 @@ int main(int argc, char** argv) {
     const r::Renderer pan_r(pan, pan_s), col_r(pan, col_s);
     const r::Renderer ir_r(v::CameraModel::from_fov(320, 240, deg_to_rad(24), deg_to_rad(18)), ir_s);
 
-    // Encounter: own ship 1000 m above ground heading north at 1.5 deg pitch; a TECNAM P92 1.2 km
-    // ahead, a little right and above, head-on; a B737-800 5 km out, crossing.
+    // Encounter: own ship 1000 m above ground heading north at 1.5 deg pitch; a TECNAM P92 800 m
+    // ahead, a little right and above, converging; a B737-800 5 km out, crossing.
     r::Scene s;
     s.pose.height_agl_m = 1000;
     s.pose.pitch_rad = deg_to_rad(1.5);
     r::Intruder p92;
     p92.id = 1;
     p92.type = r::AircraftType::kTecnamP92;
-    p92.position_ned_m = Vec3(1200, 60, -40);
-    p92.velocity_ned_mps = Vec3(-50, 0, 0);
+    p92.position_ned_m = Vec3(800, 80, -30);
+    p92.velocity_ned_mps = Vec3(-30, -40, 0);
     r::Intruder b737;
     b737.id = 2;
     b737.type = r::AircraftType::kB737_800;
@@ -120,29 +126,27 @@ int main(int argc, char** argv) {
     s.environment = base;
 
     std::vector<cv::Mat> tiles;
-    tiles.push_back(tile(pan_r, s, "pan Mono8, clear sky: P92 at 1.2 km, B737 at 5 km", false));
+    tiles.push_back(tile(pan_r, s, "pan Mono8, clear: P92 at 0.8 km (inset), B737 at 5 km (circle)"));
 
     r::Scene cloudy = s;
     cloudy.environment.cloud_cover = 0.55;
     cloudy.environment.seed = 11;
-    tiles.push_back(tile(pan_r, cloudy, "pan, 55 % cloud cover", false));
+    tiles.push_back(tile(pan_r, cloudy, "pan, 55 % cloud cover"));
 
     r::Scene hz = s;
     hz.pose.pitch_rad = deg_to_rad(-2.0);
     hz.pose.roll_rad = deg_to_rad(12);
-    hz.intruders[0].position_ned_m = Vec3(1500, 100, 15);
+    hz.intruders[0].position_ned_m = Vec3(1500, 100, 26);  // line of sight on the 1.0 deg dip
     tiles.push_back(tile(pan_r, hz, "pan, roll 12 deg: horizon in the 150x100 search window", true));
 
     r::Scene sun = s;
     sun.environment.sun.azimuth_ned_rad = deg_to_rad(8);
     sun.environment.sun.elevation_rad = deg_to_rad(4);
-    tiles.push_back(tile(pan_r, sun, "pan, sun 9 deg off boresight (glare, saturation)", false));
+    tiles.push_back(tile(pan_r, sun, "pan, sun 9 deg off boresight (glare, saturation)"));
 
-    tiles.push_back(tile(col_r, cloudy, "colour Bayer RG8 (demosaiced), cloudy", false));
+    tiles.push_back(tile(col_r, cloudy, "colour Bayer RG8 (demosaiced), cloudy"));
 
-    r::Scene ir = s;
-    ir.intruders[0].position_ned_m = Vec3(1200, 60, -40);
-    tiles.push_back(tile(ir_r, ir, "IR Mono16 (14-bit), 320x240: hot engine, cold sky", false));
+    tiles.push_back(tile(ir_r, s, "IR Mono16 14-bit 320x240 (+-12 K): hot engine, cold sky"));
 
     cv::Mat row1, row2, all;
     cv::hconcat(std::vector<cv::Mat>{tiles[0], tiles[1], tiles[2]}, row1);
