@@ -1,0 +1,50 @@
+#include "dsaa/tracking/tracker_config.hpp"
+
+#include <dsaa/config/config.hpp>
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+using namespace dsaa::tracking;
+using dsaa::config::Config;
+using dsaa::config::ConfigError;
+
+namespace {
+std::string error_of(const std::string& yaml) {
+  try {
+    load_tracker_config(Config::from_string(yaml, "fusion.yaml"));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(TrackerConfig, DeployedFileLoads) {
+  const Config c = Config::load_file(std::string(DSAA_DEPLOY_DIR) + "/config/fusion.yaml");
+  const TrackerConfig t = load_tracker_config(c.child("tracker"));
+  EXPECT_EQ(t.confirm_hits, 3);
+  EXPECT_EQ(t.confirm_window_scans, 5);
+  EXPECT_GE(t.eo_request_rate_hz, 2.0);
+  EXPECT_LE(t.eo_request_rate_hz, 10.0);
+  EXPECT_NO_THROW(t.validate());
+}
+
+TEST(TrackerConfig, ValuesAndDefaults) {
+  const TrackerConfig t = load_tracker_config(Config::from_string("motion_model: singer\nsinger_tau_s: 7\n"));
+  EXPECT_EQ(t.motion_model, "singer");
+  EXPECT_DOUBLE_EQ(t.singer_tau_s, 7.0);
+  EXPECT_EQ(t.make_motion_model()->name(), "singer");
+  EXPECT_EQ(t.confirm_hits, TrackerConfig{}.confirm_hits);
+}
+
+TEST(TrackerConfig, BadValuesNameTheKey) {
+  EXPECT_NE(error_of("eo_request_rate_hz: 20\n").find("eo_request_rate_hz"), std::string::npos);
+  EXPECT_NE(error_of("motion_model: kalman\n").find("motion_model"), std::string::npos);
+  EXPECT_NE(error_of("confirm_hits: 6\nconfirm_window_scans: 5\n").find("confirm_hits"), std::string::npos);
+  EXPECT_NE(error_of("confirm_hits: 2.5\n").find("integer"), std::string::npos);
+  EXPECT_NE(error_of("jerk_psd_m2ps5: -1\n").find("jerk_psd_m2ps5"), std::string::npos);
+  EXPECT_NE(error_of("gate_probabilty: 0.99\n").find("gate_probabilty"), std::string::npos);  // typo
+  EXPECT_NE(error_of("jerk_psd_m2ps5: .nan\n").find("jerk_psd_m2ps5"), std::string::npos);
+}

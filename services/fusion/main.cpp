@@ -1,0 +1,251 @@
+// fusion — the multi-sensor tracker of the RTT computer (thesis 2.2.1, 3.3): radar plots,
+// EO answers and navigation in; tracks at 10 Hz and EO requests for firm tracks out.
+// The algorithm is dsaa_tracking; this file only converts messages. README.md in this folder.
+#include <cmath>
+#include <mutex>
+
+#include "dsaa/core/frames.hpp"
+#include "dsaa/core/units.hpp"
+#include "dsaa/runtime/service.hpp"
+#include "dsaa/tracking/tracker.hpp"
+#include "dsaa_msgs/Eo.h"
+#include "dsaa_msgs/EoPubSubTypes.h"
+#include "dsaa_msgs/Navigation.h"
+#include "dsaa_msgs/NavigationPubSubTypes.h"
+#include "dsaa_msgs/Radar.h"
+#include "dsaa_msgs/RadarPubSubTypes.h"
+#include "dsaa_msgs/Tracks.h"
+#include "dsaa_msgs/TracksPubSubTypes.h"
+
+using namespace dsaa;
+
+namespace {
+
+tracking::Vec3 v3(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
+
+/// NavState -> NavSample. The own-ship inertial acceleration in NED is the specific force
+/// rotated to NED plus gravity (NED down positive).
+bool to_nav_sample(const msg::NavState& n, tracking::NavSample& s) {
+  if (!n.valid()) return false;
+  s.t_ns = n.header().sample_time_ns();
+  s.attitude.heading_rad = n.heading_rad();
+  s.attitude.pitch_rad = n.pitch_rad();
+  s.attitude.roll_rad = n.roll_rad();
+  s.attitude.sigma_rad = v3(n.attitude_sigma_rad());
+  const core::Mat3 c = core::m321(n.heading_rad(), n.pitch_rad(), n.roll_rad());
+  s.accel_ned_mps2 = c.transpose() * v3(n.accel_body_mps2()) + tracking::Vec3(0, 0, core::kStandardGravity);
+  return true;
+}
+
+tracking::RadarScanInput to_scan(const msg::RadarScan& m) {
+  tracking::RadarScanInput s;
+  s.scan_id = m.scan_id();
+  s.t_ns = m.header().sample_time_ns();
+  s.plots.reserve(m.plots().size());
+  for (const auto& p : m.plots()) {
+    tracking::RadarPlotInput q;
+    q.plot_id = p.plot_id();
+    q.t_ns = p.sample_time_ns();
+    q.range_m = p.range_m();
+    q.azimuth_rad = p.azimuth_rad();
+    q.elevation_rad = p.elevation_rad();
+    q.range_sigma_m = p.range_sigma_m();
+    q.azimuth_sigma_rad = p.azimuth_sigma_rad();
+    q.elevation_sigma_rad = p.elevation_sigma_rad();
+    s.plots.push_back(q);
+  }
+  return s;
+}
+
+msg::TrackStatus to_msg(tracking::TrackStatus s) {
+  switch (s) {
+    case tracking::TrackStatus::Tentative: return msg::TRACK_TENTATIVE;
+    case tracking::TrackStatus::Firm: return msg::TRACK_FIRM;
+    case tracking::TrackStatus::Coasting: return msg::TRACK_COASTING;
+    case tracking::TrackStatus::Deleted: return msg::TRACK_DELETED;
+  }
+  return msg::TRACK_DELETED;
+}
+
+msg::Track to_msg(const tracking::TrackReport& r) {
+  msg::Track t;
+  t.track_id(r.id);
+  t.status(to_msg(r.status));
+  t.sensors(r.sensors);
+  std::array<double, 9> x{};
+  std::array<double, 81> p{};
+  for (int i = 0; i < 9; ++i) {
+    x[std::size_t(i)] = r.state.x(i);
+    for (int j = 0; j < 9; ++j) p[std::size_t(9 * i + j)] = r.state.P(i, j);
+  }
+  t.state_ned(x);
+  t.covariance_ned(p);
+  t.range_m(r.range_m);
+  t.azimuth_rad(r.azimuth_rad);
+  t.elevation_rad(r.elevation_rad);
+  t.range_rate_mps(r.range_rate_mps);
+  t.range_sigma_m(r.range_sigma_m);
+  t.azimuth_sigma_rad(r.azimuth_sigma_rad);
+  t.elevation_sigma_rad(r.elevation_sigma_rad);
+  t.last_radar_update_ns(r.last_radar_ns);
+  t.last_eo_update_ns(r.last_eo_ns);
+  t.radar_updates(r.radar_updates);
+  t.eo_updates(r.eo_updates);
+  t.consecutive_misses(r.consecutive_misses);
+  t.created_ns(r.created_ns);
+  return t;
+}
+
+const char* eo_status_name(msg::EoStatus s) {
+  switch (s) {
+    case msg::EO_DETECTED: return "detected";
+    case msg::EO_NO_DETECTION: return "no_detection";
+    case msg::EO_OUT_OF_FOV: return "out_of_fov";
+    case msg::EO_SUN_GLARE: return "sun_glare";
+    case msg::EO_HORIZON_CLUTTER: return "horizon_clutter";
+    case msg::EO_NO_FRESH_FRAME: return "no_fresh_frame";
+    case msg::EO_BAD_REQUEST: return "bad_request";
+  }
+  return "unknown";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return runtime::run_service(argc, argv, "fusion", [](runtime::Service& svc) {
+    const auto cfg = svc.config().child("fusion");
+    cfg.check_keys({"report_rate_hz", "camera_hint", "max_nav_age_s"});
+    const double report_rate_hz = cfg.get_range("report_rate_hz", 1, 50, 10);
+    const std::string camera_hint = cfg.get<std::string>("camera_hint", "");
+    if (camera_hint.size() > 16) cfg.fail("camera_hint", "longer than 16 characters");
+    const double max_nav_age_s = cfg.get_range("max_nav_age_s", 0.05, 10, 0.5);
+    tracking::TrackerConfig tcfg;
+    if (auto t = svc.config().optional_child("tracker")) tcfg = tracking::load_tracker_config(*t);
+
+    std::mutex m;  // the tracker is fed from several DDS listener threads
+    tracking::Tracker tracker(tcfg);
+    msg::NavState last_nav;
+    bool have_nav = false;
+    core::MonotonicClock mono;
+    int64_t last_nav_mono_ns = 0;
+
+    auto tracks_writer = svc.writer<msg::TrackListPubSubType>(svc.topic("tracks", "dsaa/tracks"), "state_reliable");
+    auto requests_writer = svc.writer<msg::EoRequestPubSubType>(svc.topic("eo_requests", "dsaa/eo/requests"), "event_reliable");
+
+    auto nav_reader = svc.reader<msg::NavStatePubSubType>(
+        svc.topic("nav_state", "dsaa/nav/state"), "sensor_fast", [&](const msg::NavState& n, const runtime::SampleMeta&) {
+          tracking::NavSample s;
+          if (!to_nav_sample(n, s)) {
+            svc.counters().add("nav.invalid");
+            return;
+          }
+          std::lock_guard<std::mutex> l(m);
+          if (have_nav && s.t_ns == last_nav.header().sample_time_ns()) return;  // a repeated sample
+          const tracking::Status st = tracker.add_nav(s);
+          if (!st) {
+            svc.counters().add("rejected.nav");
+            svc.log().debug("nav sample rejected: {}", st.reason);
+            return;
+          }
+          last_nav = n;
+          have_nav = true;
+          last_nav_mono_ns = mono.now_ns();
+        });
+
+    auto radar_reader = svc.reader<msg::RadarScanPubSubType>(
+        svc.topic("radar_plots", "dsaa/radar/plots"), "event_reliable", [&](const msg::RadarScan& scan, const runtime::SampleMeta&) {
+          const tracking::RadarScanInput in = to_scan(scan);
+          std::lock_guard<std::mutex> l(m);
+          const tracking::ScanResult r = tracker.process_scan(in);
+          if (!r.status) {
+            svc.counters().add("rejected.scan");
+            svc.log().warn("radar scan {} rejected: {}", scan.scan_id(), r.status.reason);
+            return;
+          }
+          svc.counters().add("plots.rejected", r.plots_rejected);
+          svc.counters().add("plots.associated", r.associated);
+          if (r.confirmed) svc.log().info("scan {}: {} track(s) confirmed", scan.scan_id(), r.confirmed);
+        });
+
+    auto eo_reader = svc.reader<msg::EoMeasurementPubSubType>(
+        svc.topic("eo_measurements", "dsaa/eo/measurements"), "event_reliable",
+        [&](const msg::EoMeasurement& e, const runtime::SampleMeta&) {
+          if (e.status() != msg::EO_DETECTED) {
+            svc.counters().add(std::string("eo.") + eo_status_name(e.status()));
+            return;
+          }
+          tracking::EoAnswerInput a;
+          a.request_id = e.request_id();
+          a.track_id = e.track_id();
+          a.t_ns = e.frame_time_ns() != 0 ? e.frame_time_ns() : e.header().sample_time_ns();
+          a.azimuth_rad = e.azimuth_rad();
+          a.elevation_rad = e.elevation_rad();
+          const auto& c = e.covariance_rad2();
+          a.covariance_rad2 << c[0], c[1], c[2], c[3];
+          std::lock_guard<std::mutex> l(m);
+          const tracking::Status st = tracker.process_eo(a);
+          if (st) {
+            svc.counters().add("eo.fused");
+          } else {
+            svc.counters().add("eo.rejected");
+            svc.log().debug("eo answer {} rejected: {}", e.request_id(), st.reason);
+          }
+        });
+
+    svc.set_state(runtime::State::Degraded, "waiting for navigation");
+    svc.log().info("tracks at {} Hz, EO requests at {} Hz per firm track, motion model {}", report_rate_hz,
+                   tcfg.eo_request_rate_hz, tcfg.motion_model);
+    svc.run_at(report_rate_hz, [&] {
+      std::lock_guard<std::mutex> l(m);
+      if (!have_nav) return;
+      const bool nav_fresh = core::ns_to_s(mono.now_ns() - last_nav_mono_ns) <= max_nav_age_s;
+      if (nav_fresh && svc.state() != runtime::State::Running) svc.set_state(runtime::State::Running);
+      if (!nav_fresh && svc.state() == runtime::State::Running)
+        svc.set_state(runtime::State::Degraded, "navigation older than " + std::to_string(max_nav_age_s) + " s");
+      // The newest navigation sample time is "now" for the data: scenario time in
+      // simulation, UNIX time in flight. Tracks and cues are predicted to it.
+      const int64_t t = last_nav.header().sample_time_ns();
+      msg::TrackList list;
+      list.header().sample_time_ns(t);
+      list.ownship_lat_rad(last_nav.lat_rad());
+      list.ownship_lon_rad(last_nav.lon_rad());
+      list.ownship_alt_m(last_nav.alt_m());
+      const tracking::BiasEstimate b = tracker.radar_bias();
+      list.radar_bias_azimuth_rad(b.valid ? b.azimuth_rad : core::kNaN);
+      list.radar_bias_elevation_rad(b.valid ? b.elevation_rad : core::kNaN);
+      for (const auto& r : tracker.report(t)) {
+        if (list.tracks().size() >= 128) {
+          svc.counters().add("tracks.truncated");
+          break;
+        }
+        list.tracks().push_back(to_msg(r));
+      }
+      tracks_writer->publish(list);
+      svc.counters().set("tracks", tracker.track_count());
+      svc.counters().set("tracks.firm", tracker.firm_count());
+      for (const tracking::EoCue& c : tracker.eo_cues(t)) {
+        msg::EoRequest q;
+        q.header().sample_time_ns(c.t_ns);
+        q.request_id(c.request_id);
+        q.track_id(c.track_id);
+        q.range_m(c.range_m);
+        q.azimuth_rad(c.azimuth_rad);
+        q.elevation_rad(c.elevation_rad);
+        q.range_sigma_m(std::min(c.range_sigma_m, 5000.0));
+        q.azimuth_sigma_rad(std::min(c.azimuth_sigma_rad, 0.5));
+        q.elevation_sigma_rad(std::min(c.elevation_sigma_rad, 0.5));
+        q.camera_hint(camera_hint);
+        requests_writer->publish(q);
+      }
+      const auto& k = tracker.counters();
+      svc.counters().set("tracks.initiated", k.tracks_initiated);
+      svc.counters().set("tracks.confirmed", k.tracks_confirmed);
+      svc.counters().set("tracks.deleted", k.tracks_deleted);
+      svc.counters().set("eo.outside_gate", k.eo_outside_gate);
+      for (const auto& [reason, n] : k.rejected) svc.counters().set("rejected." + reason, n);
+    });
+    (void)nav_reader;
+    (void)radar_reader;
+    (void)eo_reader;
+  });
+}
