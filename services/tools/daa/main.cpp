@@ -1,6 +1,11 @@
 // dsaa-daa --conf FILE(.conf|.yaml) --out FILE.csv [--alerter NAME] ENCOUNTER.daa
 // Runs the DO-365 alerting (common/avoid) at every time step of a DAIDALUS encounter file and
 // writes one CSV row per time step and intruder; a per-intruder summary goes to stderr.
+//
+// dsaa-daa --conf FILE --out TRACE.csv --closed-loop [--avoid-config avoidance.yaml] ENC.daa
+// Flies the encounter in the library closed loop (common/avoid/closed_loop.hpp) with and
+// without avoidance, writes the trace with avoidance (own-ship and intruder NED positions,
+// alert level, command active, and the own-ship without avoidance) and prints both miss distances to stderr.
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -8,7 +13,9 @@
 #include <iostream>
 #include <string>
 
+#include "dsaa/avoid/closed_loop.hpp"
 #include "dsaa/avoid/daa_alerting.hpp"
+#include "dsaa/config/config.hpp"
 #include "dsaa/core/units.hpp"
 
 namespace {
@@ -16,15 +23,71 @@ namespace {
 int usage(const char* why) {
   std::fprintf(stderr,
                "dsaa-daa: %s\nusage: dsaa-daa --conf FILE(.conf|.yaml) --out FILE.csv "
-               "[--alerter NAME] ENCOUNTER.daa\n",
+               "[--alerter NAME] ENCOUNTER.daa\n"
+               "       dsaa-daa --conf FILE --out TRACE.csv --closed-loop "
+               "[--avoid-config avoidance.yaml] ENCOUNTER.daa\n",
                why);
   return 2;
+}
+
+/// --closed-loop: avoidance config from the `avoidance` section of a service config.
+int run_closed_loop_mode(const dsaa::avoid::DaidalusConfig& cfg, const dsaa::daa::DaaFile& f,
+                         const std::string& encounter, const std::string& out,
+                         const std::string& avoid_config) {
+  using namespace dsaa;
+  avoid::AvoidanceConfig decision;
+  autopilot::AutopilotLimits limits;
+  if (!avoid_config.empty()) {
+    const auto c = config::Config::load_file(avoid_config).child("avoidance");
+    if (auto d = c.optional_child("decision")) decision = avoid::load_avoidance_config(*d);
+    if (auto a = c.optional_child("autopilot")) limits = autopilot::load_limits(*a);
+  }
+  avoid::ClosedLoopConfig off_cfg;
+  off_cfg.avoidance = false;
+  std::vector<avoid::ClosedLoopSample> off_trace;
+  const auto off = avoid::run_closed_loop(f, cfg, limits, decision, off_cfg, &off_trace);
+  std::vector<avoid::ClosedLoopSample> trace;
+  const auto on = avoid::run_closed_loop(f, cfg, limits, decision, avoid::ClosedLoopConfig{}, &trace);
+  std::ofstream os(out);
+  if (!os) throw std::runtime_error(out + ": cannot open for writing");
+  os << "time_s,own_n_m,own_e_m,own_d_m";
+  for (size_t i = 1; i < f.aircraft.size(); ++i) os << ",intr" << i << "_n_m,intr" << i << "_e_m,intr" << i << "_d_m";
+  os << ",max_alert_level,active,off_own_n_m,off_own_e_m,off_own_d_m\n";
+  char buf[96];
+  for (size_t k = 0; k < trace.size(); ++k) {
+    const auto& s = trace[k];
+    std::snprintf(buf, sizeof buf, "%.2f,%.2f,%.2f,%.2f", s.time_s, s.own_ned_m.x(), s.own_ned_m.y(), s.own_ned_m.z());
+    os << buf;
+    for (const auto& p : s.intruders_ned_m) {
+      std::snprintf(buf, sizeof buf, ",%.2f,%.2f,%.2f", p.x(), p.y(), p.z());
+      os << buf;
+    }
+    os << "," << s.max_alert_level << "," << (s.active ? 1 : 0);
+    if (k < off_trace.size()) {
+      const auto& o = off_trace[k].own_ned_m;
+      std::snprintf(buf, sizeof buf, ",%.2f,%.2f,%.2f", o.x(), o.y(), o.z());
+      os << buf;
+    } else {
+      os << ",,,";
+    }
+    os << "\n";
+  }
+  std::fprintf(stderr,
+               "%s: without avoidance min hsep %.1f m (vsep %.1f m) %s; with avoidance min hsep %.1f m "
+               "(vsep %.1f m), min distance %.1f m, %s%s, first command %.1f s before CPA: %s\n",
+               encounter.c_str(), off.min_hsep_m, off.vsep_at_min_hsep_m, off.nmac ? "NMAC" : "no NMAC",
+               on.min_hsep_m, on.vsep_at_min_hsep_m, on.min_distance_m, on.nmac ? "NMAC" : "no NMAC",
+               on.well_clear_violated ? ", well clear violated" : ", well clear",
+               on.first_command_time_s < 0 ? 0.0 : off.time_of_min_hsep_s - on.first_command_time_s,
+               on.first_maneuver.c_str());
+  return on.nmac ? 3 : 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string conf, out, alerter, encounter;
+  std::string conf, out, alerter, encounter, avoid_config;
+  bool closed_loop = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](std::string& dst) {
@@ -38,6 +101,10 @@ int main(int argc, char** argv) {
       if (!value(out)) return usage("--out needs a file");
     } else if (a == "--alerter") {
       if (!value(alerter)) return usage("--alerter needs a name");
+    } else if (a == "--closed-loop") {
+      closed_loop = true;
+    } else if (a == "--avoid-config") {
+      if (!value(avoid_config)) return usage("--avoid-config needs a file");
     } else if (a == "-h" || a == "--help") {
       usage("help");
       return 0;
@@ -57,6 +124,7 @@ int main(int argc, char** argv) {
     if (!alerter.empty()) cfg.alerter(alerter);  // fails early on an unknown name
     const dsaa::daa::DaaFile f = dsaa::daa::read_daa(encounter);
     if (f.aircraft.size() < 2) throw std::runtime_error(encounter + ": no intruder in the file");
+    if (closed_loop) return run_closed_loop_mode(cfg, f, encounter, out, avoid_config);
     const auto rows = dsaa::avoid::run_alerting(f, cfg, alerter);
     std::ofstream os(out);
     if (!os) throw std::runtime_error(out + ": cannot open for writing");
