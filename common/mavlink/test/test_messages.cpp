@@ -121,6 +121,9 @@ TEST(MavlinkMessages, AdsbVehicle) {
   EXPECT_EQ(d.callsign, "DSAA42");
   EXPECT_EQ(d.ver_velocity, -150);
   EXPECT_EQ(d.tslc, 1);
+  AdsbVehicle long_name;
+  long_name.callsign = "TOOLONGCALL";  // char[9]: 8 characters and the NUL
+  EXPECT_EQ(AdsbVehicle::unpack(long_name.pack()).callsign, "TOOLONGC");
 }
 
 TEST(MavlinkMessages, Collision) {

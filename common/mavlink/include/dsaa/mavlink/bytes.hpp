@@ -83,4 +83,39 @@ class Reader {
   size_t pos_ = 0;
 };
 
+/// Field visitor that writes: `Msg::visit(msg, io)` lists the fields once, in wire order, for
+/// both directions.
+class PackIo {
+ public:
+  PackIo& operator()(uint8_t v) { w_.u8(v); return *this; }
+  PackIo& operator()(int8_t v) { w_.i8(v); return *this; }
+  PackIo& operator()(uint16_t v) { w_.u16(v); return *this; }
+  PackIo& operator()(int16_t v) { w_.i16(v); return *this; }
+  PackIo& operator()(uint32_t v) { w_.u32(v); return *this; }
+  PackIo& operator()(int32_t v) { w_.i32(v); return *this; }
+  PackIo& operator()(float v) { w_.f32(v); return *this; }
+  PackIo& chars(const std::string& s, size_t n) { w_.chars(s.substr(0, n), n); return *this; }
+  Bytes take() { return w_.take(); }
+
+ private:
+  Writer w_;
+};
+
+/// Field visitor that reads a (zero-extended) payload into the fields.
+class UnpackIo {
+ public:
+  UnpackIo(const Bytes& payload, size_t full_length) : r_(payload, full_length) {}
+  UnpackIo& operator()(uint8_t& v) { v = r_.u8(); return *this; }
+  UnpackIo& operator()(int8_t& v) { v = r_.i8(); return *this; }
+  UnpackIo& operator()(uint16_t& v) { v = r_.u16(); return *this; }
+  UnpackIo& operator()(int16_t& v) { v = r_.i16(); return *this; }
+  UnpackIo& operator()(uint32_t& v) { v = r_.u32(); return *this; }
+  UnpackIo& operator()(int32_t& v) { v = r_.i32(); return *this; }
+  UnpackIo& operator()(float& v) { v = r_.f32(); return *this; }
+  UnpackIo& chars(std::string& s, size_t n) { s = r_.chars(n); return *this; }
+
+ private:
+  Reader r_;
+};
+
 }  // namespace dsaa::mavlink

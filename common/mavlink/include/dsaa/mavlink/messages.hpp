@@ -64,6 +64,11 @@ struct Heartbeat {  // HEARTBEAT (0)
   uint8_t base_mode = 0;
   uint8_t system_status = 0;
   uint8_t mavlink_version = 3;
+  /// The fields in wire order, for PackIo and UnpackIo.
+  template <class M, class Io>
+  static void visit(M& m, Io& io) {
+    io(m.custom_mode)(m.type)(m.autopilot)(m.base_mode)(m.system_status)(m.mavlink_version);
+  }
   Bytes pack() const;
   static Heartbeat unpack(const Bytes& payload);
 };
@@ -84,6 +89,15 @@ struct SysStatus {  // SYS_STATUS (1)
   uint32_t onboard_control_sensors_present_extended = 0;
   uint32_t onboard_control_sensors_enabled_extended = 0;
   uint32_t onboard_control_sensors_health_extended = 0;
+  /// The fields in wire order, for PackIo and UnpackIo.
+  template <class M, class Io>
+  static void visit(M& m, Io& io) {
+    io(m.onboard_control_sensors_present)(m.onboard_control_sensors_enabled)(m.onboard_control_sensors_health);
+    io(m.load)(m.voltage_battery)(m.current_battery)(m.drop_rate_comm)(m.errors_comm);
+    io(m.errors_count1)(m.errors_count2)(m.errors_count3)(m.errors_count4)(m.battery_remaining);
+    io(m.onboard_control_sensors_present_extended)(m.onboard_control_sensors_enabled_extended);
+    io(m.onboard_control_sensors_health_extended);
+  }
   Bytes pack() const;
   static SysStatus unpack(const Bytes& payload);
 };
@@ -93,6 +107,11 @@ struct Attitude {  // ATTITUDE (30)
   uint32_t time_boot_ms = 0;
   float roll = 0, pitch = 0, yaw = 0;                  // [rad] yaw -pi..pi
   float rollspeed = 0, pitchspeed = 0, yawspeed = 0;   // [rad/s]
+  /// The fields in wire order, for PackIo and UnpackIo.
+  template <class M, class Io>
+  static void visit(M& m, Io& io) {
+    io(m.time_boot_ms)(m.roll)(m.pitch)(m.yaw)(m.rollspeed)(m.pitchspeed)(m.yawspeed);
+  }
   Bytes pack() const;
   static Attitude unpack(const Bytes& payload);
 };
@@ -105,6 +124,11 @@ struct GlobalPositionInt {  // GLOBAL_POSITION_INT (33)
   int32_t relative_alt = 0;   // [mm] above home
   int16_t vx = 0, vy = 0, vz = 0;  // [cm/s] north, east, down
   uint16_t hdg = 0xFFFF;      // [cdeg] 0..35999, UINT16_MAX unknown
+  /// The fields in wire order, for PackIo and UnpackIo.
+  template <class M, class Io>
+  static void visit(M& m, Io& io) {
+    io(m.time_boot_ms)(m.lat)(m.lon)(m.alt)(m.relative_alt)(m.vx)(m.vy)(m.vz)(m.hdg);
+  }
   Bytes pack() const;
   static GlobalPositionInt unpack(const Bytes& payload);
 };
@@ -116,6 +140,12 @@ struct CommandLong {  // COMMAND_LONG (76)
   uint8_t target_system = 0;
   uint8_t target_component = 0;
   uint8_t confirmation = 0;
+  /// The fields in wire order, for PackIo and UnpackIo.
+  template <class M, class Io>
+  static void visit(M& m, Io& io) {
+    io(m.param1)(m.param2)(m.param3)(m.param4)(m.param5)(m.param6)(m.param7);
+    io(m.command)(m.target_system)(m.target_component)(m.confirmation);
+  }
   Bytes pack() const;
   static CommandLong unpack(const Bytes& payload);
 };
@@ -129,6 +159,11 @@ struct CommandAck {  // COMMAND_ACK (77)
   int32_t result_param2 = 0;
   uint8_t target_system = 0;
   uint8_t target_component = 0;
+  /// The fields in wire order, for PackIo and UnpackIo.
+  template <class M, class Io>
+  static void visit(M& m, Io& io) {
+    io(m.command)(m.result)(m.progress)(m.result_param2)(m.target_system)(m.target_component);
+  }
   Bytes pack() const;
   static CommandAck unpack(const Bytes& payload);
 };
@@ -141,6 +176,11 @@ struct Statustext {  // STATUSTEXT (253)
   // extensions
   uint16_t id = 0;        // non-zero groups the chunks of a long message
   uint8_t chunk_seq = 0;
+  /// The fields in wire order, for PackIo and UnpackIo.
+  template <class M, class Io>
+  static void visit(M& m, Io& io) {
+    io(m.severity).chars(m.text, kTextLength)(m.id)(m.chunk_seq);
+  }
   Bytes pack() const;
   static Statustext unpack(const Bytes& payload);
 };
@@ -159,6 +199,12 @@ struct AdsbVehicle {  // ADSB_VEHICLE (246)
   std::string callsign;         // at most 8 characters + NUL (char[9])
   uint8_t emitter_type = 0;     // ADSB_EMITTER_TYPE
   uint8_t tslc = 0;             // [s] since last communication
+  /// The fields in wire order, for PackIo and UnpackIo.
+  template <class M, class Io>
+  static void visit(M& m, Io& io) {
+    io(m.icao_address)(m.lat)(m.lon)(m.altitude)(m.heading)(m.hor_velocity)(m.ver_velocity);
+    io(m.flags)(m.squawk)(m.altitude_type).chars(m.callsign, 9)(m.emitter_type)(m.tslc);
+  }
   Bytes pack() const;
   static AdsbVehicle unpack(const Bytes& payload);
 };
@@ -172,6 +218,11 @@ struct Collision {  // COLLISION (247)
   uint8_t src = 0;                     // MAV_COLLISION_SRC
   uint8_t action = 0;                  // MAV_COLLISION_ACTION
   uint8_t threat_level = 0;            // MAV_COLLISION_THREAT_LEVEL
+  /// The fields in wire order, for PackIo and UnpackIo.
+  template <class M, class Io>
+  static void visit(M& m, Io& io) {
+    io(m.id)(m.time_to_minimum_delta)(m.altitude_minimum_delta)(m.horizontal_minimum_delta)(m.src)(m.action)(m.threat_level);
+  }
   Bytes pack() const;
   static Collision unpack(const Bytes& payload);
 };
