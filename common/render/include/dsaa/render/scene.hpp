@@ -44,7 +44,7 @@ struct ThermalEnvironment {
   double zenith_emissivity = 0.75;     // [-] clear-sky effective emissivity at the zenith
   double ground_delta_k = 6.0;         // [K] ground above air temperature
   double ground_std_k = 1.5;           // [K] ground texture
-  double sky_std_k = 0.15;             // [K] sky texture (turbulence, humidity)
+  double sky_std_k = 0.75;             // [K] sky texture: airframe contrast ~6 sky std (measured)
   double cloud_delta_k = -4.0;         // [K] cloud base relative to air (warmer than clear sky)
   double airframe_delta_k = 5.0;       // [K] airframe skin above air temperature
   double engine_delta_k = 60.0;        // [K] engine nacelle / exhaust above air temperature
