@@ -461,3 +461,22 @@ TEST(Renderer, BadInputIsRejectedWithAReason) {
   bad.blur_sigma_px = -1;
   EXPECT_THROW(Renderer(pinhole(), bad), std::invalid_argument);
 }
+
+TEST(Renderer, CloseAndDegenerateIntrudersStayBounded) {
+  const Renderer r(CameraModel::panchromatic_default(), clean());
+  Intruder close;  // a B737 30 m ahead fills more than the frame; parts behind the lens are cut
+  close.type = AircraftType::kB737_800;
+  close.position_ned_m = Vec3(30, 0, 0);
+  close.velocity_ned_mps = Vec3(0, 100, 0);
+  Intruder coincident;  // at the camera itself
+  Scene s = scene_with(close);
+  s.intruders.push_back(coincident);
+  const RenderResult res = r.render(s, 0);
+  ASSERT_EQ(res.truth.size(), 2u);
+  EXPECT_TRUE(res.truth[0].in_fov);
+  EXPECT_GT(res.truth[0].area_px, 0.2 * 1280 * 960);  // a 180 px tall fuselage across the frame
+  EXPECT_FALSE(res.truth[1].in_fov);
+  EXPECT_FALSE(res.truth[1].visible);
+  EXPECT_EQ(res.truth[1].area_px, 0.0);
+  EXPECT_EQ(res.image.size(), cv::Size(1280, 960));
+}
