@@ -513,4 +513,17 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   return out;
 }
 
+RenderSetup render_setup_from_config(const config::Config& c) {
+  c.check_keys({"camera", "sensor", "environment"});
+  vision::CameraModel camera = vision::CameraModel::from_config(c.child("camera"));
+  const SensorModel sensor = sensor_from_config(c.child("sensor"));
+  try {
+    validate(sensor);
+  } catch (const std::invalid_argument& e) {
+    c.fail("sensor", e.what());
+  }
+  const auto env = c.optional_child("environment");
+  return RenderSetup{std::move(camera), sensor, env ? environment_from_config(*env) : Environment{}};
+}
+
 }  // namespace dsaa::render

@@ -75,3 +75,41 @@ TEST(SceneConfig, ValidationNamesTheField) {
   i.velocity_ned_mps.x() = INFINITY;
   EXPECT_THROW(validate(i), std::invalid_argument);
 }
+
+#include "dsaa/render/renderer.hpp"
+
+TEST(SceneConfig, RenderSetupFromOneBlock) {
+  const Config c = Config::from_string(R"(
+camera: {width_px: 320, height_px: 240, fx_px: 752.0, fy_px: 752.0, cx_px: 159.5, cy_px: 119.5,
+         alignment: {yaw_deg: 12}}
+sensor: {modality: thermal, netd_k: 0.06}
+environment: {cloud_cover: 0.2, seed: 9}
+)", "ir_left.yaml");
+  const RenderSetup s = render_setup_from_config(c);
+  EXPECT_EQ(s.camera.width(), 320);
+  EXPECT_DOUBLE_EQ(s.camera.intrinsics().fx, 752.0);
+  EXPECT_EQ(s.sensor.modality, Modality::kThermal);
+  EXPECT_DOUBLE_EQ(s.sensor.netd_k, 0.06);
+  EXPECT_DOUBLE_EQ(s.environment.cloud_cover, 0.2);
+  EXPECT_EQ(s.environment.seed, 9u);
+  // Camera yawed 12 deg right: the BRF nose direction maps to negative CRF Y.
+  EXPECT_NEAR(s.camera.alignment()(1, 0), -std::sin(12 * M_PI / 180), 1e-12);
+
+  auto msg = [](const std::string& yaml) {
+    try {
+      render_setup_from_config(Config::from_string(yaml, "cam.yaml"));
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(msg("sensor: {modality: color}").find("camera"), std::string::npos);
+  EXPECT_NE(msg("camera: {width_px: 10, height_px: 10, fx_px: 10, fy_px: 10, cx_px: 5, cy_px: 5}\n"
+                "sensor: {modality: sonar}")
+                .find("sensor.modality"),
+            std::string::npos);
+  EXPECT_NE(msg("camera: {width_px: 10, height_px: 10, fx_px: 10, fy_px: 10, cx_px: 5, cy_px: 5}\n"
+                "sensor: {modality: color}\nlens: 3")
+                .find("lens"),
+            std::string::npos);
+}

@@ -80,4 +80,15 @@ class Renderer {
   std::vector<float> kernel_;     // blur kernel, 2 r + 1 taps
 };
 
+/// Everything a renderer for one camera needs, from one YAML block:
+///   camera: {CameraModel::from_config keys}   sensor: {sensor_from_config keys}
+///   environment: {environment_from_config keys}  (optional, defaults measured from real clips)
+/// Throws config::ConfigError naming the file and key.
+struct RenderSetup {
+  vision::CameraModel camera;
+  SensorModel sensor;
+  Environment environment;
+};
+RenderSetup render_setup_from_config(const config::Config& c);
+
 }  // namespace dsaa::render
