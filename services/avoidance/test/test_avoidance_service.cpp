@@ -1,0 +1,147 @@
+// The avoidance service as a process over real DDS: a head-on track makes it publish threats
+// and an active manoeuvre command; GCS_SET_AVOID_MODE off makes the command inactive.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "dsaa/runtime/process.hpp"
+#include "dsaa/runtime/service.hpp"
+#include "dsaa_msgs/Avoid.h"
+#include "dsaa_msgs/AvoidPubSubTypes.h"
+#include "dsaa_msgs/Gcs.h"
+#include "dsaa_msgs/GcsPubSubTypes.h"
+#include "dsaa_msgs/Navigation.h"
+#include "dsaa_msgs/NavigationPubSubTypes.h"
+#include "dsaa_msgs/Tracks.h"
+#include "dsaa_msgs/TracksPubSubTypes.h"
+
+using namespace dsaa;
+using namespace std::chrono_literals;
+
+namespace {
+
+int test_domain() { return 150 + static_cast<int>(getpid() % 80); }
+
+std::string write_file(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+msg::Vector3 v3(double x, double y, double z) {
+  msg::Vector3 v;
+  v.x(x);
+  v.y(y);
+  v.z(z);
+  return v;
+}
+
+}  // namespace
+
+TEST(AvoidanceService, HeadOnTrackGivesThreatAndCommand) {
+  const int domain = test_domain();
+  const std::string qos = std::string(DSAA_DEPLOY_DIR) + "/qos/dsaa_qos.xml";
+  const std::string svc_cfg = write_file(
+      "avoidance_test.yaml",
+      "service: {name: avoidance}\ndds: {domain_id: " + std::to_string(domain) +
+          ", qos_file: " + qos + "}\nhealth: {period_s: 0.5}\navoidance:\n  rate_hz: 10\n"
+          "  mode: auto\n  stale_after_s: 2.0\n  alerting_config: " + std::string(DSAA_DEPLOY_DIR) +
+          "/config/daidalus/DO_365B_no_SUM.conf\n");
+  auto child = runtime::ChildProcess::spawn({std::string(DSAA_BIN_DIR) + "/avoidance", "--config", svc_cfg},
+                                            ::testing::TempDir() + "/avoidance_test.log");
+
+  runtime::Options o;
+  o.config_path = write_file("avoidance_peer.yaml", "service: {name: avoid_peer}\ndds: {domain_id: " +
+                                                        std::to_string(domain) + ", qos_file: " + qos + "}\n");
+  runtime::Service peer("avoid_peer", o);
+  std::mutex m;
+  std::vector<msg::ThreatList> threats;
+  std::vector<msg::ManeuverCommand> commands;
+  auto tr = peer.reader<msg::ThreatListPubSubType>("dsaa/avoid/threats", "state_reliable",
+                                                   [&](const msg::ThreatList& t, const runtime::SampleMeta&) {
+                                                     std::lock_guard<std::mutex> l(m);
+                                                     threats.push_back(t);
+                                                   });
+  auto cr = peer.reader<msg::ManeuverCommandPubSubType>("dsaa/avoid/command", "latched",
+                                                        [&](const msg::ManeuverCommand& c, const runtime::SampleMeta&) {
+                                                          std::lock_guard<std::mutex> l(m);
+                                                          commands.push_back(c);
+                                                        });
+  auto nav_w = peer.writer<msg::NavStatePubSubType>("dsaa/nav/state", "sensor_fast");
+  auto tracks_w = peer.writer<msg::TrackListPubSubType>("dsaa/tracks", "state_reliable");
+  auto gcs_w = peer.writer<msg::GcsCommandPubSubType>("dsaa/gcs/commands", "event_reliable");
+  for (int i = 0; i < 500 && (nav_w->matched_readers() == 0 || tracks_w->matched_readers() == 0 ||
+                              tr->matched_writers() == 0 || cr->matched_writers() == 0);
+       ++i)
+    std::this_thread::sleep_for(10ms);
+  ASSERT_GT(tracks_w->matched_readers(), 0) << "avoidance service did not come up";
+
+  // Own-ship north at 50 m/s; intruder 5 km ahead, co-altitude, closing at 100 m/s (relative).
+  auto publish_step = [&](int k) {
+    const int64_t t_ns = 1000000000LL + k * 100000000LL;
+    msg::NavState n;
+    n.header().sample_time_ns(t_ns);
+    n.valid(true);
+    n.position_ned_m(v3(50.0 * k * 0.1, 0, -1000));
+    n.velocity_ned_mps(v3(50, 0, 0));
+    nav_w->publish(n);
+    msg::TrackList tl;
+    tl.header().sample_time_ns(t_ns);
+    msg::Track t;
+    t.track_id(42);
+    t.status(msg::TRACK_FIRM);
+    std::array<double, 9> x{};
+    x[0] = 5000.0 - 100.0 * k * 0.1;
+    x[3] = -100.0;
+    t.state_ned(x);
+    std::array<double, 81> p{};
+    for (int d = 0; d < 6; ++d) p[d * 9 + d] = d < 3 ? 25.0 : 1.0;
+    t.covariance_ned(p);
+    tl.tracks().push_back(t);
+    tracks_w->publish(tl);
+  };
+  bool active = false;
+  for (int k = 0; k < 60 && !active; ++k) {
+    publish_step(k);
+    std::this_thread::sleep_for(100ms);
+    std::lock_guard<std::mutex> l(m);
+    for (const auto& c : commands) active |= c.active();
+  }
+  {
+    std::lock_guard<std::mutex> l(m);
+    ASSERT_FALSE(threats.empty());
+    const auto& last = threats.back();
+    ASSERT_EQ(last.threats().size(), 1u);
+    EXPECT_EQ(last.threats()[0].track_id(), 42u);
+    EXPECT_GE(last.max_alert_level(), 2);
+    EXPECT_EQ(std::string(last.threats()[0].alerter()), "DWC_Non_Coop");
+    EXPECT_GT(last.threats()[0].dcpa_sigma_m(), 0.0);  // covariance propagated
+    ASSERT_TRUE(active) << "no active manoeuvre command";
+    const auto& c = commands.back();
+    EXPECT_EQ(c.mode(), msg::AVOID_AUTO);
+    EXPECT_EQ(c.track_id(), 42u);
+    EXPECT_GT(std::abs(std::remainder(c.demanded_track_rad(), 2 * M_PI)), 0.01);  // a turn
+    EXPECT_GE(c.demanded_speed_mps(), 25.0);
+    EXPECT_LE(c.demanded_speed_mps(), 80.0);
+  }
+  // GCS switches avoidance off: the command becomes inactive with mode OFF.
+  msg::GcsCommand g;
+  g.command(msg::GCS_SET_AVOID_MODE);
+  g.int_param(msg::AVOID_OFF);
+  gcs_w->publish(g);
+  bool off = false;
+  for (int k = 60; k < 100 && !off; ++k) {
+    publish_step(k);
+    std::this_thread::sleep_for(100ms);
+    std::lock_guard<std::mutex> l(m);
+    const auto& c = commands.back();
+    off = !c.active() && c.mode() == msg::AVOID_OFF;
+  }
+  EXPECT_TRUE(off);
+  EXPECT_EQ(child.stop(), 0);
+}
