@@ -469,35 +469,59 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   });
 
   // 3. PSF: separable Gaussian, reflect-101 at the image border (not at the region border).
-  const int kr = r;
+  // Tap offsets are tabulated once; the summation order per pixel is fixed (k = -r..r).
+  const int kr = r, taps = 2 * r + 1;
+  std::vector<int> col_off(static_cast<size_t>(roi.width) * taps), row_off(static_cast<size_t>(roi.height) * taps);
+  for (int u = roi.x; u < roi.x + roi.width; ++u)
+    for (int k = -kr; k <= kr; ++k) col_off[(u - roi.x) * taps + k + kr] = (reflect101(u + k, W) - reg.x) * nch;
+  for (int v = roi.y; v < roi.y + roi.height; ++v)
+    for (int k = -kr; k <= kr; ++k)
+      row_off[(v - roi.y) * taps + k + kr] = (reflect101(v + k, H) - reg.y) * roi.width * nch;
   std::unique_ptr<float[]> tmp(new float[static_cast<size_t>(reg.height) * roi.width * nch]);
   cv::parallel_for_(cv::Range(reg.y, reg.y + reg.height), [&](const cv::Range& rows) {
-  for (int v = rows.start; v < rows.end; ++v)
-    for (int u = roi.x; u < roi.x + roi.width; ++u)
-      for (int c = 0; c < nch; ++c) {
-        float s = 0;
-        for (int k = -kr; k <= kr; ++k) {
-          const int uu = reflect101(u + k, W);
-          s += kernel_[k + kr] * rad[(static_cast<size_t>(v - reg.y) * reg.width + (uu - reg.x)) * nch + c];
+    for (int v = rows.start; v < rows.end; ++v) {
+      const float* src = &rad[static_cast<size_t>(v - reg.y) * reg.width * nch];
+      float* dst = &tmp[static_cast<size_t>(v - reg.y) * roi.width * nch];
+      for (int u = 0; u < roi.width; ++u) {
+        const int* off = &col_off[u * taps];
+        for (int c = 0; c < nch; ++c) {
+          float s = 0;
+          for (int k = 0; k < taps; ++k) s += kernel_[k] * src[off[k] + c];
+          dst[u * nch + c] = s;
         }
-        tmp[(static_cast<size_t>(v - reg.y) * roi.width + (u - roi.x)) * nch + c] = s;
       }
+    }
   });
 
-  // 4. Blur columns, pick the Bayer channel, add noise, quantise.
+  // 4. Blur columns, pick the Bayer channel, add noise, quantise. Gaussian noise comes in
+  // Box-Muller pairs: full-frame pixels 2m and 2m+1 share the hash of m (cosine and sine).
   out.image = cv::Mat(roi.height, roi.width, thermal ? CV_16UC1 : CV_8UC1);
   const double g = sensor_.electrons_per_dn;
   cv::parallel_for_(cv::Range(roi.y, roi.y + roi.height), [&](const cv::Range& rows) {
-  for (int v = rows.start; v < rows.end; ++v)
-    for (int u = roi.x; u < roi.x + roi.width; ++u) {
-      const int c = colour ? bayer_channel(u, v) : 0;
-      float s = 0;
-      for (int k = -kr; k <= kr; ++k) {
-        const int vv = reflect101(v + k, H);
-        s += kernel_[k + kr] * tmp[(static_cast<size_t>(vv - reg.y) * roi.width + (u - roi.x)) * nch + c];
-      }
-      const uint64_t pix = static_cast<uint64_t>(v) * W + u;
-      const double n = sensor_.noise ? hash_gaussian(hash64(env.seed, frame_index, pix, kPixelNoiseSalt)) : 0.0;
+    uint64_t cached_pair = UINT64_MAX;
+    double pair_r = 0, pair_cos = 0, pair_sin = 0;
+    for (int v = rows.start; v < rows.end; ++v) {
+      const int* off = &row_off[(v - roi.y) * taps];
+      for (int u = roi.x; u < roi.x + roi.width; ++u) {
+        const int c = colour ? bayer_channel(u, v) : 0;
+        const float* col = &tmp[static_cast<size_t>(u - roi.x) * nch + c];
+        float s = 0;
+        for (int k = 0; k < taps; ++k) s += kernel_[k] * col[off[k]];
+        const uint64_t pix = static_cast<uint64_t>(v) * W + u;
+        double n = 0;
+        if (sensor_.noise) {
+          const uint64_t pair = pix >> 1;
+          if (pair != cached_pair) {
+            const uint64_t h = hash64(env.seed, frame_index, pair, kPixelNoiseSalt);
+            const double u1 = ((h >> 32) + 0.5) * (1.0 / 4294967296.0);
+            const double u2 = ((h & 0xFFFFFFFFULL) + 0.5) * (1.0 / 4294967296.0);
+            pair_r = std::sqrt(-2.0 * std::log(u1));
+            pair_cos = std::cos(6.283185307179586 * u2);
+            pair_sin = std::sin(6.283185307179586 * u2);
+            cached_pair = pair;
+          }
+          n = pair_r * ((pix & 1) ? pair_sin : pair_cos);
+        }
       if (thermal) {
         const double counts = sensor_.counts_at_air + sensor_.counts_per_kelvin * (s - t_air) +
                               n * sensor_.netd_k * sensor_.counts_per_kelvin;
@@ -507,6 +531,7 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
         const double sig = std::max(0.0, static_cast<double>(s));
         const double dn = s + n * std::sqrt(sig * g + sensor_.read_noise_e * sensor_.read_noise_e) / g;
         out.image.at<uint8_t>(v - roi.y, u - roi.x) = static_cast<uint8_t>(std::clamp(std::lround(dn), 0L, 255L));
+      }
       }
     }
   });
