@@ -134,14 +134,16 @@ Renderer::Renderer(vision::CameraModel camera, SensorModel sensor)
   validate(sensor_);
   const int w = camera_.width(), h = camera_.height();
   rays_.resize(static_cast<size_t>(w) * h * 3);
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
-      const Vec3 r = camera_.pixel_to_crf_ray(Eigen::Vector2d(u, v));
-      float* p = &rays_[(static_cast<size_t>(v) * w + u) * 3];
-      p[0] = static_cast<float>(r.x());
-      p[1] = static_cast<float>(r.y());
-      p[2] = static_cast<float>(r.z());
-    }
+  cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+    for (int v = rows.start; v < rows.end; ++v)
+      for (int u = 0; u < w; ++u) {
+        const Vec3 r = camera_.pixel_to_crf_ray(Eigen::Vector2d(u, v));
+        float* p = &rays_[(static_cast<size_t>(v) * w + u) * 3];
+        p[0] = static_cast<float>(r.x());
+        p[1] = static_cast<float>(r.y());
+        p[2] = static_cast<float>(r.z());
+      }
+  });
   nodes_x_ = (w - 1) / kNodeStep + 2;
   nodes_y_ = (h - 1) / kNodeStep + 2;
   node_rays_.resize(static_cast<size_t>(nodes_x_) * nodes_y_ * 3);
