@@ -8,23 +8,33 @@
 
 using namespace dsaa::core;
 
-// GeographicLib's CartConvert(1) manual, EXAMPLES: "echo 33.3 44.4 6000 | CartConvert"
-// prints "3816209.60 3737108.55 3485109.57" (WGS84).
+// The worked example of GeographicLib's CartConvert(1) manual, "echo 33.3 44.4 6000 |
+// CartConvert", to the millimetre as GeographicLib 2.1 (Debian geographiclib-tools) prints it
+// with -p 3: "3816209.604 3737108.550 3485109.573" (WGS84).
 TEST(Wgs84, GeographicLibCartConvertExample) {
   const Vec3 e = geodetic_to_ecef({deg_to_rad(33.3), deg_to_rad(44.4), 6000.0});
-  EXPECT_NEAR(e.x(), 3816209.60, 0.006);
-  EXPECT_NEAR(e.y(), 3737108.55, 0.006);
-  EXPECT_NEAR(e.z(), 3485109.57, 0.006);
+  EXPECT_NEAR(e.x(), 3816209.604, 0.001);
+  EXPECT_NEAR(e.y(), 3737108.550, 0.001);
+  EXPECT_NEAR(e.z(), 3485109.573, 0.001);
 }
 
-// Same manual: "echo 33.3 44.4 6000 | CartConvert -l 33 44 20" prints the local east, north,
-// up coordinates "37288.97 33374.29 5783.64".
+// Same manual, local cartesian: "echo 33.3 44.4 6000 | CartConvert -l 33 44 20 -p 3" prints
+// east, north, up "37288.973 33374.295 5783.647".
 TEST(Wgs84, GeographicLibLocalCartesianExample) {
   const LocalNed ned({deg_to_rad(33.0), deg_to_rad(44.0), 20.0});
   const Vec3 p = ned.to_ned({deg_to_rad(33.3), deg_to_rad(44.4), 6000.0});
-  EXPECT_NEAR(p.x(), 33374.29, 0.006);   // north
-  EXPECT_NEAR(p.y(), 37288.97, 0.006);   // east
-  EXPECT_NEAR(p.z(), -5783.64, 0.006);   // down = -up
+  EXPECT_NEAR(p.x(), 33374.295, 0.001);   // north
+  EXPECT_NEAR(p.y(), 37288.973, 0.001);   // east
+  EXPECT_NEAR(p.z(), -5783.647, 0.001);   // down = -up
+}
+
+// An NRC intercept own-ship position (45.234728 N, 75.283930 W, 622.28 m), GeographicLib:
+// "1143016.0905 -4351944.9202 4506198.1745".
+TEST(Wgs84, GeographicLibNrcPoint) {
+  const Vec3 e = geodetic_to_ecef({deg_to_rad(45.234728), deg_to_rad(-75.283930), 622.28});
+  EXPECT_NEAR(e.x(), 1143016.0905, 1e-4);
+  EXPECT_NEAR(e.y(), -4351944.9202, 1e-4);
+  EXPECT_NEAR(e.z(), 4506198.1745, 1e-4);
 }
 
 // Textbook limits: equator/prime meridian sits at (a, 0, 0); the pole at (0, 0, b).
@@ -39,15 +49,19 @@ TEST(Wgs84, AxesAndPoles) {
   EXPECT_NEAR(g.alt_m, 100.0, 1e-6);
 }
 
+// Round trips: angles to 1e-12 rad (6 um on the ground) and heights to 1e-9 m relative to the
+// Earth radius (ECEF coordinates are ~6.4e6 m, whose double spacing is ~1e-9 m).
 TEST(Wgs84, RoundTripTo1e9) {
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> lat(-89.9, 89.9), lon(-180, 180), h(-500, 20000);
   for (int i = 0; i < 2000; ++i) {
     const Geodetic g{deg_to_rad(lat(rng)), deg_to_rad(lon(rng)), h(rng)};
     const Geodetic back = ecef_to_geodetic(geodetic_to_ecef(g));
-    EXPECT_NEAR(back.lat_rad, g.lat_rad, 1e-9 / Wgs84::a);  // 1e-9 m on the surface
-    EXPECT_NEAR(angle_diff(back.lon_rad, g.lon_rad), 0.0, 1e-9 / Wgs84::a * 10);
-    EXPECT_NEAR(back.alt_m, g.alt_m, 1e-8);
+    EXPECT_NEAR(back.lat_rad, g.lat_rad, 1e-12);
+    EXPECT_NEAR(angle_diff(back.lon_rad, g.lon_rad), 0.0, 1e-12);
+    EXPECT_NEAR(back.alt_m, g.alt_m, 1e-9 * Wgs84::a);
+    const Vec3 e = geodetic_to_ecef(g);
+    EXPECT_LT((geodetic_to_ecef(back) - e).norm() / e.norm(), 1e-15);
   }
 }
 
@@ -94,9 +108,11 @@ TEST(M321, PhysicalMeaning) {
   // Nose up 10°: an object level ahead appears 10° below the nose (positive-up elevation -10°).
   body = m321(0, deg_to_rad(10), 0) * Vec3(1000, 0, 0);
   EXPECT_NEAR(rad_to_deg(cartesian_to_rae(body).elevation_rad), -10.0, 1e-9);
-  // Right wing down 30°: an object to the right at the same altitude appears below the wing.
+  // Right wing down 30°: the body Y axis dips, so an object to the right at the same altitude
+  // is above the wing line: body z = -1000 sin 30° = -500 m (z is down).
   body = m321(0, 0, deg_to_rad(30)) * Vec3(0, 1000, 0);
-  EXPECT_GT(body.z(), 0);
+  EXPECT_NEAR(body.z(), -500.0, 1e-9);
+  EXPECT_NEAR(body.y(), 1000 * std::cos(deg_to_rad(30)), 1e-9);
 }
 
 TEST(M321, MagneticDeclination) {

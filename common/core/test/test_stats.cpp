@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "dsaa/core/stats.hpp"
 
 using namespace dsaa::core;
@@ -25,7 +27,8 @@ TEST(Stats, Chi2Quantiles) {
   EXPECT_NEAR(chi2_quantile(0.95, 1), 3.841, 1e-3);
   EXPECT_NEAR(chi2_quantile(0.99, 2), 9.210, 1e-3);
   EXPECT_NEAR(chi2_quantile(0.95, 3), 7.815, 1e-3);
-  EXPECT_NEAR(chi2_quantile(0.975, 9), 19.023, 0.05);   // table: 19.023
-  EXPECT_NEAR(chi2_quantile(0.025, 9), 2.700, 0.05);    // table: 2.700
-  EXPECT_NEAR(chi2_quantile(0.975, 900), 984.1, 0.5);   // 100-run NEES bound for 9 states
+  // scipy.stats.chi2.ppf: 19.0228, 2.7004, 985.0320 (100-run NEES bounds for 9 states).
+  EXPECT_NEAR(chi2_quantile(0.975, 9), 19.023, 0.05);
+  EXPECT_NEAR(chi2_quantile(0.025, 9), 2.700, 0.05);
+  EXPECT_NEAR(chi2_quantile(0.975, 900), 985.032, 0.05);
 }
