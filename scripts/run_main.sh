@@ -17,6 +17,7 @@ done
 "$here/scripts/build.sh"
 rm -rf "$out"
 mkdir -p "$out"
+export DSAA_RECORDING_PATH="$out/recording.db"
 "$build/bin/dsaa-launch" --topology "$topology" --out "$out"
 if [ -x "$build/bin/dsaa-report" ] && [ -f "$out/recording.db" ]; then
   "$build/bin/dsaa-report" --recording "$out/recording.db" --out "$out/report"

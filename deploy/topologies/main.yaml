@@ -1,9 +1,21 @@
-# The main job: the whole system on the default quasi-frontal encounter (grows as services land).
+# The main job: the whole system on the default quasi-frontal encounter, every service its own
+# process. Start order: consumers first (recorder, ground station, RTT, IP), then the
+# simulation, the scenario director last (its exit ends the run).
 topology:
   name: main
-  status_period_s: 2
+  status_period_s: 5
   services:
+    - {name: recorder, binary: recorder, config: ../config/recorder.yaml}
+    - {name: gcs_gateway, binary: gcs_gateway, config: ../config/gcs_gateway.yaml}
     - {name: radar, binary: radar, config: ../config/radar.yaml}
-    - {name: radar_sim, binary: radar_sim, config: ../config/radar_sim.yaml}
     - {name: navigation, binary: navigation, config: ../config/navigation.yaml}
-    - {name: scenario, binary: scenario, config: ../config/scenario.yaml, ends_run: true, start_after_s: 0.5}
+    - {name: fusion, binary: fusion, config: ../config/fusion.yaml}
+    - {name: avoidance, binary: avoidance, config: ../config/avoidance.yaml}
+    - {name: eo_detection, binary: eo_detection, config: ../config/eo_detection.yaml}
+    - {name: camera.pan, binary: camera, config: ../config/camera_pan.yaml}
+    - {name: camera.color, binary: camera, config: ../config/camera_color.yaml}
+    - {name: camera.ir_left, binary: camera, config: ../config/camera_ir_left.yaml}
+    - {name: camera.ir_right, binary: camera, config: ../config/camera_ir_right.yaml}
+    - {name: scene_projector, binary: scene_projector, config: ../config/scene_projector.yaml}
+    - {name: radar_sim, binary: radar_sim, config: ../config/radar_sim.yaml}
+    - {name: scenario, binary: scenario, config: ../config/scenario.yaml, ends_run: true, start_after_s: 1.0}
