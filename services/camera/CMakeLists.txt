@@ -16,3 +16,12 @@ if(TARGET dsaa_render AND TARGET dsaa_runtime)
     set_tests_properties(test_camera_pipeline PROPERTIES RESOURCE_LOCK gige_loopback)
   endif()
 endif()
+
+if(TARGET dsaa_runtime)
+  dsaa_benchmark(bench_camera_pipeline SOURCES bench/bench_camera_pipeline.cpp DEPS dsaa_runtime dsaa_gige)
+  if(TARGET bench_camera_pipeline)
+    target_compile_definitions(bench_camera_pipeline PRIVATE DSAA_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                               DSAA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    add_dependencies(bench_camera_pipeline camera)
+  endif()
+endif()
