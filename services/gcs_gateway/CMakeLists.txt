@@ -63,3 +63,8 @@ if(DSAA_BUILD_TESTS AND EXISTS ${GCS_TESTS_DIR}/gcs_test_driver.cpp)
     message(WARNING "gcs_gateway: node or tests/gcs/node_modules missing: node tests not registered")
   endif()
 endif()
+
+dsaa_test(test_gcs_json_writer SOURCES test/test_json_writer.cpp DEPS Threads::Threads)
+if(TARGET test_gcs_json_writer)
+  target_include_directories(test_gcs_json_writer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()

@@ -91,7 +91,8 @@ export function workDir(base, name) {
 }
 
 /** Writes a gateway config for a test and returns its path. */
-export function gatewayConfig(dir, { qos, gcsPort, bindPort, webPort, passphraseFile = '', rates = {} }) {
+export function gatewayConfig(dir, { qos, gcsPort, bindPort, webPort, passphraseFile = '', rates = {}, gcsAddress = '127.0.0.1',
+  name = 'gcs_gateway.yaml' }) {
   const r = { heartbeat: 2, attitude: 10, global_position_int: 5, adsb_vehicle: 4, collision: 4, sys_status: 2,
     statustext_max: 10, ...rates }
   const yaml = `service:
@@ -104,7 +105,7 @@ gcs_gateway:
   link:
     bind_address: 127.0.0.1
     bind_port: ${bindPort}
-    gcs_address: 127.0.0.1
+    gcs_address: ${gcsAddress}
     gcs_port: ${gcsPort}
     signing_passphrase_file: "${passphraseFile}"
   rates_hz:
@@ -114,7 +115,7 @@ ${Object.entries(r).map(([k, v]) => `    ${k}: ${v}`).join('\n')}
     port: ${webPort}
     rate_hz: 5
 `
-  const p = join(dir, 'gcs_gateway.yaml')
+  const p = join(dir, name)
   writeFileSync(p, yaml)
   return p
 }

@@ -175,8 +175,19 @@ async function signedPhase() {
   }
 }
 
+// A bad config stops the gateway at startup with exit code 2 and a line naming file and key.
+async function badConfigPhase() {
+  const cfg = gatewayConfig(dir, { qos: args.qos, gcsPort: 14550, bindPort: 0, webPort: 0, gcsAddress: '300.1.2.3',
+    name: 'bad.yaml' })
+  const gw = startGateway(args, dir, cfg)
+  const code = await waitFor('gateway exit on a bad config', () => (gw.exitCode !== null ? { code: gw.exitCode } : null), 20000)
+  check(code.code === 2 && /bad\.yaml: key 'gcs_gateway\.link\.gcs_address': '300\.1\.2\.3' is not an IPv4 address/.test(gw.output()),
+    `bad gcs_address refused at startup (exit ${code.code}: ${gw.output().trim().split('\n').at(-1)})`)
+}
+
 const driver = startDriver(args, dir, 30)
 try {
+  await badConfigPhase()
   await unsignedPhase(driver)
   await signedPhase()
 } catch (e) {
