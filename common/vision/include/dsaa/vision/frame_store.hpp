@@ -1,0 +1,36 @@
+// Recent frames of one camera and the choice of the frame for a request: the one nearest the
+// request's sample time, never one farther from it than a configured age (thesis 3.3: the image
+// used must be the one taken when the radar cue refers to). Thread-safe: frames arrive on one
+// thread, requests on another.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <opencv2/core.hpp>
+#include <optional>
+
+namespace dsaa::vision {
+
+struct Frame {
+  int64_t sample_time_ns = 0;     // [ns]
+  cv::Mat image;                  // CV_8UC1 or CV_16UC1, owned (not shared with the DDS sample)
+  double saturated_fraction = 0;  // [-] whole image, computed once per frame
+};
+
+class FrameStore {
+ public:
+  explicit FrameStore(size_t capacity = 4) : capacity_(capacity < 1 ? 1 : capacity) {}
+  /// Adds a frame (any order of arrival; the oldest is dropped beyond capacity).
+  void push(Frame f);
+  /// The frame nearest t_ns with |frame time - t_ns| <= max_age_ns, if any.
+  std::optional<Frame> nearest(int64_t t_ns, int64_t max_age_ns) const;
+  size_t size() const;
+
+ private:
+  size_t capacity_;
+  mutable std::mutex m_;
+  std::deque<Frame> frames_;  // sorted by sample time
+};
+
+}  // namespace dsaa::vision

@@ -1,0 +1,205 @@
+// Multi-process test of the eo_detection service: this process publishes a synthetic frame (a
+// small aircraft-like blob drawn with OpenCV at a known pixel), the camera's info and a set of
+// requests, and checks that every request gets exactly one answer with the right status and, for
+// the detection, the right BRF angles.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <opencv2/imgproc.hpp>
+#include <thread>
+
+#include "dsaa/core/units.hpp"
+#include "dsaa/runtime/process.hpp"
+#include "dsaa/runtime/service.hpp"
+#include "dsaa/vision/camera_model.hpp"
+#include "dsaa_msgs/Camera.h"
+#include "dsaa_msgs/CameraPubSubTypes.h"
+#include "dsaa_msgs/Eo.h"
+#include "dsaa_msgs/EoPubSubTypes.h"
+
+using namespace dsaa;
+using namespace std::chrono_literals;
+
+namespace {
+
+int test_domain() { return 150 + static_cast<int>(getpid() % 80); }
+
+std::string write(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string dds_block() {
+  return "dds: {domain_id: " + std::to_string(test_domain()) + ", qos_file: " + DSAA_DEPLOY_DIR + "/qos/dsaa_qos.xml}\n";
+}
+
+constexpr int64_t kFrameTime = 1700000000000000000LL;
+
+// The model the service learns from the camera info: thesis table 3.4 but a principal point
+// different from the service's YAML, so the test sees that the info wins.
+vision::CameraModel info_model() {
+  return vision::CameraModel(1280, 960, {1434.115, 1436.389, 650.0, 470.0, 0.0}, {-0.240, 0.201, 0.001, 0.002, 0.0},
+                             core::Mat3::Identity());
+}
+
+}  // namespace
+
+TEST(EoDetectionService, OneAnswerPerRequestWithCorrectAngles) {
+  const std::string cfg = write("eo_detection_test.yaml",
+      "service: {name: eo_detection_test}\n" + dds_block() +
+      "eo_detection: {max_frame_age_s: 0.25, frame_history: 4, publish_windows: true, dark_window_mean: 25,"
+      " target_altitude_m: 1000}\n"
+      "cameras:\n"
+      "  - id: pan\n    modality: panchromatic\n"
+      "    model: {width_px: 1280, height_px: 960, fx_px: 1434.115, fy_px: 1436.389, cx_px: 643.563,"
+      " cy_px: 473.611, k1: -0.240, k2: 0.201, p1: 0.001, p2: 0.002}\n"
+      "  - id: ir_left\n    modality: thermal_ir\n"
+      "    model: {width_px: 320, height_px: 240, fx_px: 752.741, fy_px: 757.557, cx_px: 159.5, cy_px: 119.5,"
+      " alignment: {yaw_deg: -30}}\n"
+      "detector: {technique: edge_labeling}\n");
+  const std::string log = ::testing::TempDir() + "/eo_detection_test.log";
+  auto child = runtime::ChildProcess::spawn({std::string(DSAA_BIN_DIR) + "/eo_detection", "--config", cfg}, log);
+
+  runtime::Options o;
+  o.config_path = write("eo_test_peer.yaml", "service: {name: eo_test_peer}\n" + dds_block());
+  runtime::Service peer("eo_test_peer", o);
+  std::mutex m;
+  std::map<uint64_t, std::vector<msg::EoMeasurement>> answers;
+  std::map<uint64_t, msg::EoWindow> windows;
+  auto meas = peer.reader<msg::EoMeasurementPubSubType>("dsaa/eo/measurements", "event_reliable",
+                                                        [&](const msg::EoMeasurement& x, const runtime::SampleMeta&) {
+                                                          std::lock_guard<std::mutex> l(m);
+                                                          answers[x.request_id()].push_back(x);
+                                                        });
+  auto wins = peer.reader<msg::EoWindowPubSubType>("dsaa/eo/windows", "sensor_fast",
+                                                   [&](const msg::EoWindow& x, const runtime::SampleMeta&) {
+                                                     std::lock_guard<std::mutex> l(m);
+                                                     windows[x.request_id()] = x;
+                                                   });
+  auto images = peer.writer<msg::ImageVisiblePubSubType>("dsaa/camera/pan/image", "image");
+  auto info = peer.writer<msg::CameraInfoPubSubType>("dsaa/camera/pan/info", "latched");
+  auto requests = peer.writer<msg::EoRequestPubSubType>("dsaa/eo/requests", "event_reliable");
+  for (int i = 0; i < 1000 && (requests->matched_readers() == 0 || images->matched_readers() == 0 ||
+                               info->matched_readers() == 0 || meas->matched_writers() == 0);
+       ++i) {
+    ASSERT_TRUE(child.running()) << "eo_detection exited; see " << log;
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_GT(requests->matched_readers(), 0) << "eo_detection never subscribed; see " << log;
+  ASSERT_GT(meas->matched_writers(), 0);
+
+  const vision::CameraModel cam = info_model();
+  msg::CameraInfo ci;
+  ci.header().sample_time_ns(kFrameTime);
+  ci.camera_id("pan");
+  ci.width(1280);
+  ci.height(960);
+  ci.fx(cam.intrinsics().fx);
+  ci.fy(cam.intrinsics().fy);
+  ci.cx(cam.intrinsics().cx);
+  ci.cy(cam.intrinsics().cy);
+  ci.k1(-0.240);
+  ci.k2(0.201);
+  ci.p1(0.001);
+  ci.p2(0.002);
+  ci.alignment_brf_to_crf({1, 0, 0, 0, 1, 0, 0, 0, 1});
+  info->publish(ci);
+  std::this_thread::sleep_for(300ms);  // reliable + transient local: the info arrives before frames
+
+  // The frame: sky at 170 with an aircraft-like blob (fuselage 17 x 3, wings 5 x 13) at (900, 300).
+  cv::Mat img(960, 1280, CV_8UC1, cv::Scalar(170));
+  cv::rectangle(img, {892, 299}, {908, 301}, cv::Scalar(60), cv::FILLED);
+  cv::rectangle(img, {898, 294}, {902, 306}, cv::Scalar(60), cv::FILLED);
+  auto frame = std::make_unique<msg::ImageVisible>();
+  frame->header().sample_time_ns(kFrameTime);
+  std::strncpy(frame->camera_id().data(), "pan", 16);
+  frame->width(1280);
+  frame->height(960);
+  frame->step(1280);
+  frame->pixel_format(msg::PIXEL_MONO8);
+  frame->exposure_s(0.001);
+  std::memcpy(frame->data().data(), img.data, img.total());
+  std::strncpy(frame->header().source().data(), "eo_test_peer", 32);
+  for (int i = 0; i < 5; ++i) {  // best effort: a few copies (plain type: raw write, as the camera does)
+    frame->header().seq(i + 1);
+    ASSERT_EQ(images->raw()->write(frame.get()), true);
+    std::this_thread::sleep_for(50ms);
+  }
+  std::this_thread::sleep_for(200ms);
+
+  auto request = [&](uint64_t id, double az, double el, double range, int64_t t, const std::string& hint = "") {
+    msg::EoRequest q;
+    q.header().sample_time_ns(t);
+    q.request_id(id);
+    q.track_id(static_cast<uint32_t>(id + 100));
+    q.range_m(range);
+    q.azimuth_rad(az);
+    q.elevation_rad(el);
+    q.range_sigma_m(20);
+    q.azimuth_sigma_rad(0.01);
+    q.elevation_sigma_rad(0.01);
+    q.camera_hint(hint);
+    requests->publish(q);
+  };
+  const core::Rae cue = core::cartesian_to_rae(cam.pixel_to_brf_ray({915, 290}));
+  const core::Rae truth = core::cartesian_to_rae(cam.pixel_to_brf_ray({900, 300}));
+  const core::Rae empty = core::cartesian_to_rae(cam.pixel_to_brf_ray({300, 700}));
+  request(1, cue.azimuth_rad, cue.elevation_rad, 800, kFrameTime + 40000000);  // 40 ms after the frame
+  request(2, cue.azimuth_rad, cue.elevation_rad, core::kNaN, kFrameTime);
+  request(3, core::deg_to_rad(90), 0, 800, kFrameTime);
+  request(4, cue.azimuth_rad, cue.elevation_rad, 800, kFrameTime + 5000000000LL);
+  request(5, cue.azimuth_rad, cue.elevation_rad, 800, kFrameTime, "nope");
+  request(6, empty.azimuth_rad, empty.elevation_rad, 2000, kFrameTime);
+  request(7, cue.azimuth_rad, core::deg_to_rad(95), 800, kFrameTime);
+
+  for (int i = 0; i < 1000; ++i) {
+    {
+      std::lock_guard<std::mutex> l(m);
+      if (answers.size() == 7) break;
+    }
+    std::this_thread::sleep_for(10ms);
+  }
+  std::this_thread::sleep_for(300ms);  // would catch a duplicate answer
+  std::lock_guard<std::mutex> l(m);
+  ASSERT_EQ(answers.size(), 7u) << "see " << log;
+  for (const auto& [id, v] : answers) EXPECT_EQ(v.size(), 1u) << "request " << id << " answered " << v.size() << " times";
+
+  const msg::EoMeasurement& d = answers[1].front();
+  ASSERT_EQ(d.status(), msg::EO_DETECTED) << d.reason().to_string();
+  EXPECT_EQ(d.camera_id().to_string(), "pan");
+  EXPECT_EQ(d.track_id(), 101u);
+  EXPECT_EQ(d.frame_time_ns(), kFrameTime);
+  EXPECT_NEAR(d.azimuth_rad(), truth.azimuth_rad, 0.5 / 1434.0);
+  EXPECT_NEAR(d.elevation_rad(), truth.elevation_rad, 0.5 / 1436.0);
+  EXPECT_NEAR(d.centroid_u_px(), 900, 0.5);
+  EXPECT_NEAR(d.centroid_v_px(), 300, 0.5);
+  EXPECT_GT(d.covariance_rad2()[0], 0);
+  EXPECT_EQ(d.window_width(), 150);
+  EXPECT_EQ(d.technique(), msg::EO_TECH_EDGE_LABELING);
+  EXPECT_GT(d.request_received_ns(), 0);
+  EXPECT_GT(d.processing_time_ns(), 0);
+
+  EXPECT_EQ(answers[2].front().status(), msg::EO_BAD_REQUEST);
+  EXPECT_NE(answers[2].front().reason().to_string().find("range_m"), std::string::npos);
+  EXPECT_EQ(answers[3].front().status(), msg::EO_OUT_OF_FOV);
+  EXPECT_EQ(answers[4].front().status(), msg::EO_NO_FRESH_FRAME);
+  EXPECT_EQ(answers[5].front().status(), msg::EO_BAD_REQUEST);
+  EXPECT_NE(answers[5].front().reason().to_string().find("nope"), std::string::npos);
+  EXPECT_EQ(answers[6].front().status(), msg::EO_NO_DETECTION) << answers[6].front().reason().to_string();
+  EXPECT_EQ(answers[7].front().status(), msg::EO_BAD_REQUEST);
+  EXPECT_TRUE(std::isnan(answers[2].front().azimuth_rad()));
+
+  // The window crop of the detection (best effort, so only checked when it arrived).
+  if (windows.count(1)) {
+    EXPECT_EQ(windows[1].width(), 150);
+    EXPECT_EQ(windows[1].pixels().size(), 150u * 100u);
+    EXPECT_NEAR(windows[1].centroid_u_px() + windows[1].window_x(), 900, 0.5);
+  }
+  EXPECT_EQ(child.stop(), 0) << "eo_detection did not stop cleanly; see " << log;
+}
