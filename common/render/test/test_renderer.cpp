@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
 
 #include "dsaa/core/units.hpp"
 #include "dsaa/render/renderer.hpp"
@@ -345,6 +346,15 @@ TEST(Renderer, DeterministicPerSeedAndFrame) {
   Scene other = sc;
   other.environment.seed = 2;
   EXPECT_GT(cv::countNonZero(a != r.render(other, 5).image), static_cast<int>(0.3 * a.total()));
+  // The thread count does not matter.
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const cv::Mat one = r.render(sc, 5).image;
+  cv::setNumThreads(4);
+  const cv::Mat four = r.render(sc, 5).image;
+  cv::setNumThreads(threads);
+  EXPECT_EQ(cv::countNonZero(one != a), 0);
+  EXPECT_EQ(cv::countNonZero(four != a), 0);
 }
 
 TEST(Renderer, WindowEqualsCropOfFullFrameBitExact) {
