@@ -46,6 +46,15 @@ EncounterSpec approach() {
   s.intruder_jerk_psd = 1e-2;
   return s;
 }
+/// FLARE chases the intruder, which flies a little faster (thesis 5.3).
+EncounterSpec chase_spec() {
+  EncounterSpec chase;
+  chase.own_v0 = Vec3(40, 0, 0);
+  chase.intruder_p0 = Vec3(800, 40, -30);
+  chase.intruder_v0 = Vec3(42, 0, 0);
+  chase.intruder_jerk_psd = 1e-4;
+  return chase;
+}
 }  // namespace
 
 TEST(Fusion, EoAnswersCutTheAngularErrorFiveTimes) {
@@ -81,11 +90,7 @@ TEST(Fusion, ChasingTestEstimatesRadarMisalignment) {
   // FLARE chases the intruder, which flies a little faster (thesis 5.3): 10 minutes of
   // smooth relative motion. The radar is misaligned by +1.0 deg in azimuth, -0.6 deg in
   // elevation with respect to the AHRS; the cameras are aligned.
-  EncounterSpec chase;
-  chase.own_v0 = Vec3(40, 0, 0);
-  chase.intruder_p0 = Vec3(800, 40, -30);
-  chase.intruder_v0 = Vec3(42, 0, 0);
-  chase.intruder_jerk_psd = 1e-4;
+  const EncounterSpec chase = chase_spec();
   TrackerConfig cfg;
   cfg.jerk_psd_m2ps5 = 1e-4;
   cfg.bias_min_samples = 100;
@@ -113,11 +118,7 @@ TEST(Fusion, ChasingTestEstimatesRadarMisalignment) {
 TEST(Fusion, CorrectingTheMisalignmentRemovesTheRadarOnlyBias) {
   // Chase with EO for 300 s (the estimate converges), then EO stops: with correction the
   // radar-only track keeps the right azimuth, without it the track drifts to the bias.
-  EncounterSpec chase;
-  chase.own_v0 = Vec3(40, 0, 0);
-  chase.intruder_p0 = Vec3(800, 40, -30);
-  chase.intruder_v0 = Vec3(42, 0, 0);
-  chase.intruder_jerk_psd = 1e-4;
+  const EncounterSpec chase = chase_spec();
   const double bias = deg_to_rad(1.5);
   double mean_err[2] = {0, 0};
   for (int correct = 0; correct < 2; ++correct) {
