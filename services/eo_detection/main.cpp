@@ -172,7 +172,7 @@ class EoDetection {
     }
     if (cameras_.empty()) c.fail("cameras", "needs at least one camera");
     measurements_ = svc.writer<msg::EoMeasurementPubSubType>(svc.topic("measurements", "dsaa/eo/measurements"), "event_reliable");
-    if (publish_windows_) windows_ = svc.writer<msg::EoWindowPubSubType>(svc.topic("windows", "dsaa/eo/windows"), "sensor_fast");
+    if (publish_windows_) windows_ = svc.writer<msg::EoWindowPubSubType>(svc.topic("windows", "dsaa/eo/windows"), "image");
     requests_ = svc.reader<msg::EoRequestPubSubType>(
         svc.topic("requests", "dsaa/eo/requests"), "event_reliable",
         [this](const msg::EoRequest& q, const runtime::SampleMeta& meta) { on_request(q, meta); });

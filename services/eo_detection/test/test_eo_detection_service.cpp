@@ -77,7 +77,7 @@ TEST(EoDetectionService, OneAnswerPerRequestWithCorrectAngles) {
                                                           std::lock_guard<std::mutex> l(m);
                                                           answers[x.request_id()].push_back(x);
                                                         });
-  auto wins = peer.reader<msg::EoWindowPubSubType>("dsaa/eo/windows", "sensor_fast",
+  auto wins = peer.reader<msg::EoWindowPubSubType>("dsaa/eo/windows", "image",
                                                    [&](const msg::EoWindow& x, const runtime::SampleMeta&) {
                                                      std::lock_guard<std::mutex> l(m);
                                                      windows[x.request_id()] = x;
