@@ -83,16 +83,19 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs)
       if (r.run_type == Run::RT_Iteration || r.aggregate_name == "median")
-        ns_[r.run_name.str()] = r.GetAdjustedRealTime() * to_ns(r.time_unit);
+        ns_[r.run_name.str()] = {r.GetAdjustedRealTime() * to_ns(r.time_unit), r.GetAdjustedCPUTime() * to_ns(r.time_unit)};
     ConsoleReporter::ReportRuns(runs);
   }
   void print_ratios() const {
     auto floor = ns_.find("BM_Floor_SingleSobel");
     if (floor == ns_.end()) return;
-    std::printf("\nwindow pipeline / single cv::Sobel floor (%.2f us):\n", floor->second / 1e3);
-    for (const auto& [name, ns] : ns_)
+    // CPU time is the figure to read on a shared machine: wall time includes waiting for a core.
+    std::printf("\nwindow pipeline / single cv::Sobel floor (floor %.2f us CPU, %.2f us wall):\n",
+                floor->second.second / 1e3, floor->second.first / 1e3);
+    for (const auto& [name, t] : ns_)
       if (name.rfind("BM_Window/", 0) == 0)
-        std::printf("  %-34s %8.2f us  ratio %5.2f\n", name.c_str() + 10, ns / 1e3, ns / floor->second);
+        std::printf("  %-26s CPU %8.2f us  ratio %5.2f   wall %8.2f us  ratio %5.2f\n", name.c_str() + 10,
+                    t.second / 1e3, t.second / floor->second.second, t.first / 1e3, t.first / floor->second.first);
   }
 
  private:
@@ -104,7 +107,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
       default: return 1e9;
     }
   }
-  std::map<std::string, double> ns_;
+  std::map<std::string, std::pair<double, double>> ns_;  // wall, CPU [ns]
 };
 
 }  // namespace
