@@ -1,0 +1,499 @@
+// dsaa-report — from a recording, what thesis tables 5.2, 6.1, 6.2 and figures 5.9, 5.10, 6.10,
+// 6.11 report: EO correct / missed / false-alarm shares, initial EO detection range, angle
+// errors of radar, EO and fused tracks against truth, EO latency, measurement rates, track
+// accuracy and NEES, CPA error and the alert timeline; PNG plots (plots.py), index.html and
+// summary.json in --out. A missing topic gives "no data" in its section. README.md here.
+//
+//   dsaa-report --recording FILE --out DIR [--eo-tolerance-deg X] [--no-plots]
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "dsaa/core/units.hpp"
+#include "dsaa/evaluation/metrics.hpp"
+#include "dsaa/recorder/bus_types.hpp"
+#include "dsaa/recording/recording.hpp"
+
+using namespace dsaa;
+namespace ev = dsaa::evaluation;
+
+namespace {
+
+constexpr double kRad2Deg = 180.0 / M_PI;
+
+struct Args {
+  std::string recording, out;
+  double eo_tolerance_deg = 0.5;
+  bool plots = true;
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    auto need = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(s + " needs a value");
+      return argv[++i];
+    };
+    if (s == "--recording") a.recording = need();
+    else if (s == "--out") a.out = need();
+    else if (s == "--eo-tolerance-deg") {
+      const std::string v = need();
+      char* end = nullptr;
+      a.eo_tolerance_deg = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end || !(a.eo_tolerance_deg > 0 && a.eo_tolerance_deg <= 10))
+        throw std::invalid_argument("--eo-tolerance-deg must be in (0, 10] (got '" + v + "')");
+    } else if (s == "--no-plots") a.plots = false;
+    else if (s == "--help" || s == "-h") {
+      std::cout << "usage: dsaa-report --recording FILE --out DIR [--eo-tolerance-deg X] [--no-plots]\n";
+      std::exit(0);
+    } else throw std::invalid_argument("unknown argument '" + s + "' (try --help)");
+  }
+  if (a.recording.empty()) throw std::invalid_argument("--recording FILE is required");
+  if (a.out.empty()) throw std::invalid_argument("--out DIR is required");
+  return a;
+}
+
+double s_of(int64_t ns) { return static_cast<double>(ns) * 1e-9; }
+ev::Kinematics kin(const msg::AircraftState& a) {
+  ev::Kinematics k;
+  k.position_ned_m = {a.position_ned_m().x(), a.position_ned_m().y(), a.position_ned_m().z()};
+  k.velocity_ned_mps = {a.velocity_ned_mps().x(), a.velocity_ned_mps().y(), a.velocity_ned_mps().z()};
+  k.heading_rad = a.heading_rad();
+  k.pitch_rad = a.pitch_rad();
+  k.roll_rad = a.roll_rad();
+  return k;
+}
+
+/// Decodes every sample of `topic` as PubSubType's type; counts undecodable ones.
+template <typename PubSubType, typename F>
+size_t decode(const recording::Reader& r, const std::string& topic, size_t& bad, F&& f) {
+  PubSubType type;
+  typename PubSubType::type m;
+  size_t n = 0;
+  r.for_each({{topic}, recording::Query::Order::Insertion}, [&](const recording::Sample& s) {
+    if (bus::deserialize(type, s.payload, m)) {
+      f(m, s);
+      ++n;
+    } else ++bad;
+    return true;
+  });
+  return n;
+}
+
+// ----------------------------------------------------------------------------- JSON output
+class Json {
+ public:
+  Json& key(const std::string& k) {
+    sep();
+    os_ << '"' << k << "\":";
+    fresh_ = true;
+    return *this;
+  }
+  Json& num(double v) {
+    sep();
+    if (std::isfinite(v)) os_ << std::setprecision(10) << v;
+    else os_ << "null";
+    return *this;
+  }
+  Json& str(const std::string& v) {
+    sep();
+    os_ << '"';
+    for (char c : v) {
+      if (c == '"' || c == '\\') os_ << '\\' << c;
+      else if (static_cast<unsigned char>(c) < 0x20) os_ << ' ';
+      else os_ << c;
+    }
+    os_ << '"';
+    return *this;
+  }
+  Json& open(char c) {
+    sep();
+    os_ << c;
+    fresh_ = true;
+    return *this;
+  }
+  Json& close(char c) {
+    os_ << c;
+    fresh_ = false;
+    return *this;
+  }
+  std::string text() const { return os_.str(); }
+
+ private:
+  void sep() {
+    if (!fresh_) os_ << ',';
+    fresh_ = false;
+  }
+  std::ostringstream os_;
+  bool fresh_ = true;
+};
+
+void json_stats(Json& j, const std::string& k, const ev::ErrorStats& s, double scale) {
+  j.key(k).open('{').key("n").num(static_cast<double>(s.n));
+  j.key("mean").num(s.n ? s.mean * scale : NAN).key("std").num(s.n > 1 ? s.std * scale : NAN).key("rms").num(s.n ? s.rms * scale : NAN);
+  j.close('}');
+}
+
+// ----------------------------------------------------------------------------- HTML helpers
+std::string fmt(double v, int prec = 3) {
+  if (!std::isfinite(v)) return "–";
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(prec) << v;
+  return o.str();
+}
+std::string stat_cells(const ev::ErrorStats& s, double scale, int prec) {
+  if (s.n == 0) return "<td colspan=3>no data</td>";
+  return "<td>" + std::to_string(s.n) + "</td><td>" + fmt(s.mean * scale, prec) + "</td><td>" +
+         (s.n > 1 ? fmt(s.std * scale, prec) : std::string("–")) + "</td>";
+}
+const char* kNoData = "<p class=nodata>no data</p>";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  try {
+    args = parse(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "dsaa-report: error: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    recording::Reader rec(args.recording);
+    std::filesystem::create_directories(args.out);
+    const auto& out = args.out;
+    size_t bad = 0;
+
+    // ---------------------------------------------------------------- decode
+    std::vector<ev::TruthFrame> frames;
+    decode<msg::SimTruthPubSubType>(rec, "dsaa/sim/truth", bad, [&](const msg::SimTruth& t, const recording::Sample&) {
+      ev::TruthFrame f;
+      f.t_s = s_of(t.header().sample_time_ns());
+      f.ownship = kin(t.ownship());
+      for (const auto& i : t.intruders()) f.intruders[i.id()] = kin(i);
+      frames.push_back(std::move(f));
+    });
+    const ev::TruthTrack truth(std::move(frames));
+
+    std::vector<ev::RadarPlotSample> plots;
+    size_t scans = 0;
+    decode<msg::RadarScanPubSubType>(rec, "dsaa/radar/plots", bad, [&](const msg::RadarScan& s, const recording::Sample&) {
+      ++scans;
+      for (const auto& p : s.plots()) plots.push_back({s_of(p.sample_time_ns()), p.range_m(), p.azimuth_rad(), p.elevation_rad()});
+    });
+
+    std::vector<ev::EoRequestSample> reqs;
+    std::vector<double> req_hop_s;  // request publish -> recorder receive
+    decode<msg::EoRequestPubSubType>(rec, "dsaa/eo/requests", bad, [&](const msg::EoRequest& q, const recording::Sample& s) {
+      reqs.push_back({q.request_id(), q.track_id(), s_of(q.header().sample_time_ns()), s_of(q.header().publish_time_ns()),
+                      q.azimuth_rad(), q.elevation_rad()});
+      req_hop_s.push_back(s_of(s.receive_time_ns - s.publish_time_ns));
+    });
+    std::vector<ev::EoAnswerSample> answers;
+    std::vector<double> meas_hop_s;
+    std::map<std::string, size_t> eo_status;
+    decode<msg::EoMeasurementPubSubType>(rec, "dsaa/eo/measurements", bad, [&](const msg::EoMeasurement& m, const recording::Sample& s) {
+      ev::EoAnswerSample a;
+      a.request_id = m.request_id();
+      a.t_s = s_of(m.header().sample_time_ns());
+      a.publish_time_s = s_of(m.header().publish_time_ns());
+      a.receive_time_s = s_of(s.receive_time_ns);
+      a.detected = m.status() == msg::EO_DETECTED;
+      a.scoreable = m.status() != msg::EO_OUT_OF_FOV && m.status() != msg::EO_BAD_REQUEST;
+      a.azimuth_rad = m.azimuth_rad();
+      a.elevation_rad = m.elevation_rad();
+      static const char* names[] = {"DETECTED", "NO_DETECTION", "OUT_OF_FOV", "SUN_GLARE", "HORIZON_CLUTTER", "NO_FRESH_FRAME", "BAD_REQUEST"};
+      const auto st = static_cast<size_t>(m.status());
+      a.status = st < 7 ? names[st] : "UNKNOWN";
+      ++eo_status[a.status];
+      answers.push_back(a);
+      meas_hop_s.push_back(s_of(s.receive_time_ns - s.publish_time_ns));
+    });
+
+    std::vector<ev::TrackSample> tracks;
+    decode<msg::TrackListPubSubType>(rec, "dsaa/tracks", bad, [&](const msg::TrackList& tl, const recording::Sample&) {
+      for (const auto& t : tl.tracks()) {
+        ev::TrackSample ts;
+        ts.t_s = s_of(tl.header().sample_time_ns());
+        ts.track_id = t.track_id();
+        ts.firm = t.status() == msg::TRACK_FIRM || t.status() == msg::TRACK_COASTING;
+        ts.azimuth_rad = t.azimuth_rad();
+        ts.elevation_rad = t.elevation_rad();
+        ts.range_m = t.range_m();
+        for (int i = 0; i < 6; ++i) {
+          ts.state_ned[i] = t.state_ned()[i];
+          for (int j = 0; j < 6; ++j) ts.covariance_ned[i * 6 + j] = t.covariance_ned()[i * 9 + j];
+        }
+        tracks.push_back(ts);
+      }
+    });
+
+    std::vector<ev::ThreatSample> threats;
+    std::vector<std::pair<double, int>> max_level;
+    decode<msg::ThreatListPubSubType>(rec, "dsaa/avoid/threats", bad, [&](const msg::ThreatList& tl, const recording::Sample&) {
+      const double t = s_of(tl.header().sample_time_ns());
+      max_level.push_back({t, tl.max_alert_level()});
+      for (const auto& th : tl.threats()) threats.push_back({t, th.track_id(), th.alert_level(), th.tcpa_s(), th.dcpa_m()});
+    });
+    std::vector<std::tuple<double, bool, int, std::string>> commands;
+    decode<msg::ManeuverCommandPubSubType>(rec, "dsaa/avoid/command", bad, [&](const msg::ManeuverCommand& c, const recording::Sample&) {
+      commands.emplace_back(s_of(c.header().sample_time_ns()), c.active(), c.alert_level(), std::string(c.reason().c_str()));
+    });
+    std::map<std::string, std::pair<int, std::string>> health;
+    decode<msg::HealthPubSubType>(rec, "dsaa/health", bad, [&](const msg::Health& h, const recording::Sample&) {
+      health[h.service().c_str()] = {static_cast<int>(h.state()), h.message().c_str()};
+    });
+
+    // ---------------------------------------------------------------- metrics
+    ev::EoScoreOptions eo_opts;
+    eo_opts.tolerance_rad = args.eo_tolerance_deg / kRad2Deg;
+    const auto eo = ev::score_eo(reqs, answers, truth, eo_opts);
+    const auto radar = ev::associate_radar(plots, truth, 200.0, 5.0 / kRad2Deg);
+    const auto radar_err = ev::angle_errors(radar.useful);
+    const auto eo_err = ev::angle_errors(eo.correct_angles);
+    const auto acc = ev::track_accuracy(tracks, truth, 1000.0);
+    const auto fused_err = ev::angle_errors(acc.angles);
+    const auto assoc = ev::track_to_intruder(tracks, truth, 1000.0);
+    const auto cpa_err = ev::cpa_error(threats, truth, assoc);
+    const auto timeline = ev::alert_timeline(max_level);
+
+    std::map<uint64_t, const ev::EoRequestSample*> req_by_id;
+    for (const auto& q : reqs) req_by_id.emplace(q.request_id, &q);
+    std::vector<double> lat_rx, lat_pub;
+    for (const auto& a : answers) {
+      auto it = req_by_id.find(a.request_id);
+      if (it == req_by_id.end()) continue;
+      lat_rx.push_back(a.receive_time_s - it->second->publish_time_s);
+      lat_pub.push_back(a.publish_time_s - it->second->publish_time_s);
+    }
+    const auto l_rx = ev::latency_stats(lat_rx), l_pub = ev::latency_stats(lat_pub);
+    const auto l_req_hop = ev::latency_stats(req_hop_s), l_meas_hop = ev::latency_stats(meas_hop_s);
+    size_t over_5ms = 0;
+    for (double v : req_hop_s) over_5ms += v > 5e-3;
+    for (double v : meas_hop_s) over_5ms += v > 5e-3;
+    const double duration_s = truth.empty() ? NAN : truth.t_end() - truth.t_begin();
+    const double radar_rate = duration_s > 0 ? radar.useful.size() / duration_s : NAN;
+    const double eo_rate = duration_s > 0 ? (eo.correct + eo.false_alarms) / duration_s : NAN;
+
+    // ---------------------------------------------------------------- series for the plots
+    {
+      std::ofstream f(out + "/series.csv");
+      f << "source,id,t_s,range_m,azimuth_deg,elevation_deg\n";
+      f << std::setprecision(9);
+      for (uint32_t id : truth.intruder_ids())
+        for (const auto& fr : truth.frames())
+          if (auto l = truth.los(id, fr.t_s))
+            f << "truth," << id << ',' << fr.t_s << ',' << l->range_m << ',' << l->azimuth_rad * kRad2Deg << ',' << l->elevation_rad * kRad2Deg << '\n';
+      for (const auto& p : radar.useful)
+        f << "radar,0," << p.t_s << ',' << p.truth_range_m << ',' << p.azimuth_rad * kRad2Deg << ',' << p.elevation_rad * kRad2Deg << '\n';
+      for (const auto& p : plots) f << "radar_all,0," << p.t_s << ',' << p.range_m << ',' << p.azimuth_rad * kRad2Deg << ',' << p.elevation_rad * kRad2Deg << '\n';
+      for (const auto& a : eo.answers)
+        if (a.answer && a.answer->detected)
+          f << (a.outcome == ev::EoOutcome::Correct ? "eo," : "eo_false,") << a.request.track_id << ','
+            << (a.truth ? a.answer->t_s : a.request.t_s) << ",," << a.answer->azimuth_rad * kRad2Deg << ',' << a.answer->elevation_rad * kRad2Deg << '\n';
+      for (const auto& t : tracks)
+        if (t.firm) f << "fused," << t.track_id << ',' << t.t_s << ',' << t.range_m << ',' << t.azimuth_rad * kRad2Deg << ',' << t.elevation_rad * kRad2Deg << '\n';
+      std::ofstream l(out + "/latency.csv");
+      l << "kind,latency_ms\n";
+      for (double v : lat_rx) l << "request_to_received," << v * 1e3 << '\n';
+      for (double v : req_hop_s) l << "request_hop," << v * 1e3 << '\n';
+      for (double v : meas_hop_s) l << "measurement_hop," << v * 1e3 << '\n';
+      std::ofstream a(out + "/alerts.csv");
+      a << "t_s,max_alert_level\n";
+      for (const auto& [t, lvl] : max_level) a << t << ',' << lvl << '\n';
+    }
+    std::string plot_status = "plots not requested (--no-plots)";
+    bool have_plots = false;
+    if (args.plots) {
+      const char* env = std::getenv("DSAA_REPORT_PLOTS");
+      const std::string script = env && *env ? env : DSAA_REPORT_PLOTS_PY;
+      const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out + "' > '" + out + "/plots.log' 2>&1";
+      const int rc = std::system(cmd.c_str());
+      have_plots = rc != -1 && WIFEXITED(rc) && WEXITSTATUS(rc) == 0;
+      plot_status = have_plots ? "" : "plots failed (see plots.log): " + cmd;
+      if (!have_plots) std::cerr << "dsaa-report: warning: " << plot_status << "\n";
+    }
+
+    // ---------------------------------------------------------------- summary.json
+    {
+      Json j;
+      j.open('{');
+      j.key("recording").str(args.recording).key("duration_s").num(duration_s).key("undecodable_samples").num(static_cast<double>(bad));
+      j.key("topics").open('{');
+      for (const auto& t : rec.topics()) j.key(t.name).num(static_cast<double>(t.count));
+      j.close('}');
+      j.key("eo").open('{').key("tolerance_deg").num(args.eo_tolerance_deg).key("requests").num(static_cast<double>(reqs.size()));
+      j.key("correct").num(static_cast<double>(eo.correct)).key("missed").num(static_cast<double>(eo.missed));
+      j.key("false_alarms").num(static_cast<double>(eo.false_alarms)).key("not_scored").num(static_cast<double>(eo.not_scored));
+      j.key("unanswered").num(static_cast<double>(eo.unanswered));
+      j.key("correct_pct").num(eo.correct_pct()).key("missed_pct").num(eo.missed_pct()).key("false_alarm_pct").num(eo.false_alarm_pct());
+      j.key("first_detection_range_m").num(eo.first_detection_range_m.value_or(NAN));
+      j.key("first_detection_time_s").num(eo.first_detection_time_s.value_or(NAN));
+      j.close('}');
+      j.key("angle_errors_deg").open('{');
+      for (const auto& [name, e] : std::vector<std::pair<std::string, ev::AngleErrors>>{{"radar", radar_err}, {"eo", eo_err}, {"fused", fused_err}}) {
+        j.key(name).open('{');
+        json_stats(j, "azimuth", e.azimuth, kRad2Deg);
+        json_stats(j, "elevation", e.elevation, kRad2Deg);
+        j.close('}');
+      }
+      j.close('}');
+      auto lat = [&](const std::string& k, const ev::LatencyStats& s) {
+        j.key(k).open('{').key("n").num(static_cast<double>(s.n));
+        j.key("p50_ms").num(s.n ? s.p50 * 1e3 : NAN).key("p90_ms").num(s.n ? s.p90 * 1e3 : NAN);
+        j.key("p99_ms").num(s.n ? s.p99 * 1e3 : NAN).key("max_ms").num(s.n ? s.max * 1e3 : NAN).key("mean_ms").num(s.n ? s.mean * 1e3 : NAN);
+        j.close('}');
+      };
+      j.key("eo_latency").open('{');
+      lat("request_to_measurement_received", l_rx);
+      lat("request_to_measurement_published", l_pub);
+      lat("request_hop", l_req_hop);
+      lat("measurement_hop", l_meas_hop);
+      j.key("ip_rtt_messages_over_5ms").num(static_cast<double>(over_5ms));
+      j.close('}');
+      j.key("rates").open('{').key("radar_scans").num(static_cast<double>(scans)).key("radar_plots").num(static_cast<double>(plots.size()));
+      j.key("radar_useful_plots").num(static_cast<double>(radar.useful.size())).key("radar_useful_plots_per_s").num(radar_rate);
+      j.key("eo_detections_per_s").num(eo_rate).close('}');
+      j.key("tracks").open('{');
+      json_stats(j, "position_error_m", acc.position_error_m, 1.0);
+      json_stats(j, "velocity_error_mps", acc.velocity_error_mps, 1.0);
+      json_stats(j, "nees", acc.nees, 1.0);
+      j.key("nees_95_band").open('[').num(acc.nees.n ? acc.nees_lo : NAN).num(acc.nees.n ? acc.nees_hi : NAN).close(']');
+      j.key("unassociated_firm_samples").num(static_cast<double>(acc.unassociated)).close('}');
+      j.key("cpa").open('{');
+      for (uint32_t id : truth.intruder_ids())
+        if (auto c = ev::true_cpa(truth, id))
+          j.key("intruder_" + std::to_string(id)).open('{').key("t_s").num(c->t_s).key("hmd_m").num(c->hmd_m).key("vsep_m").num(c->vsep_m).key("min_3d_m").num(c->min_3d_m).close('}');
+      json_stats(j, "dcpa_error_m", cpa_err.dcpa_error_m, 1.0);
+      json_stats(j, "tcpa_error_s", cpa_err.tcpa_error_s, 1.0);
+      j.close('}');
+      j.key("alert_timeline").open('[');
+      for (const auto& s : timeline) j.open('{').key("t_s").num(s.t_s).key("level").num(s.level).close('}');
+      j.close(']');
+      j.close('}');
+      std::ofstream(out + "/summary.json") << j.text() << "\n";
+    }
+
+    // ---------------------------------------------------------------- index.html
+    std::ostringstream h;
+    h << "<!doctype html><html><head><meta charset=utf-8><title>DSAA evaluation report</title><style>"
+         "body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse;margin:8px 0}"
+         "td,th{border:1px solid #999;padding:3px 8px;text-align:right}th{background:#eee}.nodata{color:#a00;font-style:italic}"
+         "img{max-width:100%}</style></head><body>\n<h1>DSAA evaluation report</h1>\n";
+    h << "<p>Recording <code>" << args.recording << "</code>; truth span " << fmt(duration_s, 1) << " s; "
+      << bad << " undecodable samples. Times are sample times on the run's time base (scenario time).</p>\n";
+    h << "<h2>Topics recorded</h2><table><tr><th>topic</th><th>type</th><th>samples</th></tr>";
+    for (const auto& t : rec.topics()) h << "<tr><td>" << t.name << "</td><td>" << t.type_name << "</td><td>" << t.count << "</td></tr>";
+    h << "</table>\n";
+
+    h << "<h2>EO detection (thesis table 6.2)</h2>";
+    if (reqs.empty()) h << kNoData;
+    else {
+      h << "<p>A DETECTED answer is correct when within " << fmt(args.eo_tolerance_deg, 2)
+        << " deg of the truth line of sight (BRF) of the intruder it was cued for; OUT_OF_FOV and BAD_REQUEST answers are not scored.</p>";
+      h << "<table><tr><th>requests</th><th>correct</th><th>missed</th><th>false alarms</th><th>not scored</th><th>unanswered</th></tr><tr><td>"
+        << reqs.size() << "</td><td>" << eo.correct << " (" << fmt(eo.correct_pct(), 1) << " %)</td><td>" << eo.missed << " ("
+        << fmt(eo.missed_pct(), 1) << " %)</td><td>" << eo.false_alarms << " (" << fmt(eo.false_alarm_pct(), 1) << " %)</td><td>"
+        << eo.not_scored << "</td><td>" << eo.unanswered << "</td></tr></table>";
+      h << "<p>Initial EO detection range: "
+        << (eo.first_detection_range_m ? fmt(*eo.first_detection_range_m, 0) + " m at t = " + fmt(*eo.first_detection_time_s, 2) + " s" : std::string("no correct detection"))
+        << "</p><table><tr><th>status</th><th>answers</th></tr>";
+      for (const auto& [s, n] : eo_status) h << "<tr><td>" << s << "</td><td>" << n << "</td></tr>";
+      h << "</table>";
+    }
+
+    h << "<h2>Angle errors against truth (thesis tables 5.2, 6.1)</h2><table><tr><th></th><th>n</th><th>az mean [deg]</th><th>az std [deg]</th>"
+         "<th>n</th><th>el mean [deg]</th><th>el std [deg]</th></tr>";
+    for (const auto& [name, e] : std::vector<std::pair<std::string, ev::AngleErrors>>{{"radar only (raw plots)", radar_err}, {"EO (correct detections)", eo_err}, {"fused (firm tracks)", fused_err}})
+      h << "<tr><td>" << name << "</td>" << stat_cells(e.azimuth, kRad2Deg, 3) << stat_cells(e.elevation, kRad2Deg, 3) << "</tr>";
+    h << "</table>\n";
+
+    h << "<h2>EO latency</h2>";
+    if (l_rx.n == 0) h << kNoData;
+    else {
+      h << "<table><tr><th></th><th>n</th><th>p50 [ms]</th><th>p90 [ms]</th><th>p99 [ms]</th><th>max [ms]</th><th>mean [ms]</th></tr>";
+      for (const auto& [name, s] : std::vector<std::pair<std::string, ev::LatencyStats>>{
+               {"request published → measurement received", l_rx}, {"request published → measurement published", l_pub},
+               {"eo/requests hop (RTT→IP)", l_req_hop}, {"eo/measurements hop (IP→RTT)", l_meas_hop}})
+        h << "<tr><td>" << name << "</td><td>" << s.n << "</td><td>" << fmt(s.p50 * 1e3) << "</td><td>" << fmt(s.p90 * 1e3) << "</td><td>"
+          << fmt(s.p99 * 1e3) << "</td><td>" << fmt(s.max * 1e3) << "</td><td>" << fmt(s.mean * 1e3) << "</td></tr>";
+      h << "</table><p>IP↔RTT messages over 5 ms (thesis table 2.3): " << over_5ms << " of " << req_hop_s.size() + meas_hop_s.size()
+        << ". Goal: request → measurement received p99 ≤ 2 ms.</p>";
+      if (have_plots) h << "<img src=latency_hist.png>";
+    }
+
+    h << "<h2>Measurement rates</h2><table><tr><th>radar scans</th><th>radar plots</th><th>useful plots</th><th>useful plots/s</th><th>EO detections/s</th></tr><tr><td>"
+      << scans << "</td><td>" << plots.size() << "</td><td>" << radar.useful.size() << "</td><td>" << fmt(radar_rate, 2) << "</td><td>"
+      << fmt(eo_rate, 2) << "</td></tr></table>\n";
+
+    h << "<h2>Track accuracy and consistency</h2>";
+    if (acc.angles.empty()) h << kNoData;
+    else
+      h << "<table><tr><th></th><th>n</th><th>mean</th><th>std</th></tr><tr><td>position error [m]</td>" << stat_cells(acc.position_error_m, 1, 1)
+        << "</tr><tr><td>velocity error [m/s]</td>" << stat_cells(acc.velocity_error_mps, 1, 2) << "</tr><tr><td>NEES (6 dof, p and v)</td>"
+        << stat_cells(acc.nees, 1, 2) << "</tr></table><p>A consistent filter has mean NEES 6; the 95 % band of the mean for this sample count is ["
+        << fmt(acc.nees_lo, 2) << ", " << fmt(acc.nees_hi, 2) << "] (samples are correlated in time, so the band is optimistic). "
+        << acc.unassociated << " firm-track samples matched no intruder.</p>";
+
+    h << "<h2>CPA</h2>";
+    if (truth.empty()) h << kNoData;
+    else {
+      h << "<table><tr><th>intruder</th><th>true CPA time [s]</th><th>horizontal miss [m]</th><th>vertical sep. [m]</th><th>min 3-D sep. [m]</th></tr>";
+      for (uint32_t id : truth.intruder_ids())
+        if (auto c = ev::true_cpa(truth, id))
+          h << "<tr><td>" << id << "</td><td>" << fmt(c->t_s, 2) << "</td><td>" << fmt(c->hmd_m, 1) << "</td><td>" << fmt(c->vsep_m, 1) << "</td><td>" << fmt(c->min_3d_m, 1) << "</td></tr>";
+      h << "</table>";
+      if (cpa_err.n == 0) h << "<p>Predicted CPA: " << kNoData << "</p>";
+      else
+        h << "<table><tr><th>predicted − true (before CPA)</th><th>n</th><th>mean</th><th>std</th></tr><tr><td>DCPA [m]</td>" << stat_cells(cpa_err.dcpa_error_m, 1, 1)
+          << "</tr><tr><td>time of CPA [s]</td>" << stat_cells(cpa_err.tcpa_error_s, 1, 2) << "</tr></table>";
+    }
+
+    h << "<h2>Alert timeline</h2>";
+    if (timeline.empty()) h << kNoData;
+    else {
+      h << "<table><tr><th>t [s]</th><th>max alert level</th></tr>";
+      for (const auto& s : timeline) h << "<tr><td>" << fmt(s.t_s, 2) << "</td><td>" << s.level << "</td></tr>";
+      h << "</table>";
+      if (have_plots) h << "<img src=alerts.png>";
+    }
+    if (!commands.empty()) {
+      h << "<h3>Manoeuvre commands</h3><table><tr><th>t [s]</th><th>active</th><th>level</th><th>reason</th></tr>";
+      for (const auto& [t, a, l, r] : commands) h << "<tr><td>" << fmt(t, 2) << "</td><td>" << (a ? "yes" : "no") << "</td><td>" << l << "</td><td style='text-align:left'>" << r << "</td></tr>";
+      h << "</table>";
+    }
+
+    h << "<h2>Range, azimuth and elevation against time (thesis figures 5.9, 5.10, 6.10, 6.11)</h2>";
+    if (truth.empty() && plots.empty() && tracks.empty()) h << kNoData;
+    else if (!have_plots) h << "<p class=nodata>" << plot_status << "</p>";
+    else h << "<img src=range.png><img src=azimuth.png><img src=elevation.png><img src=angle_errors.png>";
+
+    h << "<h2>Service health (last report)</h2>";
+    if (health.empty()) h << kNoData;
+    else {
+      static const char* st[] = {"STARTING", "RUNNING", "DEGRADED", "ERROR", "STOPPING"};
+      h << "<table><tr><th>service</th><th>state</th><th>message</th></tr>";
+      for (const auto& [n, s] : health)
+        h << "<tr><td>" << n << "</td><td>" << (s.first >= 0 && s.first < 5 ? st[s.first] : "?") << "</td><td style='text-align:left'>" << s.second << "</td></tr>";
+      h << "</table>";
+    }
+    h << "<p>Machine-readable: <a href=summary.json>summary.json</a>; series: <a href=series.csv>series.csv</a>.</p></body></html>\n";
+    std::ofstream(out + "/index.html") << h.str();
+    std::cout << "dsaa-report: " << out << "/index.html (EO " << eo.correct << "/" << eo.missed << "/" << eo.false_alarms
+              << " correct/missed/false, " << radar.useful.size() << " useful radar plots, " << tracks.size() << " track samples)\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "dsaa-report: error: " << e.what() << "\n";
+    return 2;
+  }
+}
