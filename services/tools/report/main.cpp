@@ -195,7 +195,7 @@ int main(int argc, char** argv) {
     std::vector<ev::EoRequestSample> reqs;
     std::vector<double> req_hop_s;  // request publish -> recorder receive
     decode<msg::EoRequestPubSubType>(rec, "dsaa/eo/requests", bad, [&](const msg::EoRequest& q, const recording::Sample& s) {
-      reqs.push_back({q.request_id(), q.track_id(), s_of(q.header().sample_time_ns()), s_of(q.header().publish_time_ns()),
+      reqs.push_back({q.request_id(), q.track_id(), s_of(q.header().sample_time_ns()), s_of(s.publish_time_ns),
                       q.azimuth_rad(), q.elevation_rad()});
       req_hop_s.push_back(s_of(s.receive_time_ns - s.publish_time_ns));
     });
@@ -206,7 +206,7 @@ int main(int argc, char** argv) {
       ev::EoAnswerSample a;
       a.request_id = m.request_id();
       a.t_s = s_of(m.header().sample_time_ns());
-      a.publish_time_s = s_of(m.header().publish_time_ns());
+      a.publish_time_s = s_of(s.publish_time_ns);  // the recorded header.publish_time_ns
       a.receive_time_s = s_of(s.receive_time_ns);
       a.detected = m.status() == msg::EO_DETECTED;
       a.scoreable = m.status() != msg::EO_OUT_OF_FOV && m.status() != msg::EO_BAD_REQUEST;
