@@ -20,7 +20,7 @@ camera:
   link_timeout_s: 2.0     # no buffer for this long = device lost
   reconnect_initial_s: 0.25
   reconnect_max_s: 4.0
-  device_clock: synchronized   # projector on this host: device time is host time
+  device_clock: scenario       # the scene projector stamps frames in scenario time (flight: synchronized or free_running)
   startup_timeout_s: 5.0
   model:                  # FLIR 320x240, 24 x 18 deg (thesis fig. 3.25), no distortion (3.2.1)
     width_px: 320          # fx = 160 / tan(12 deg), fy = 120 / tan(9 deg), centre (w-1)/2, (h-1)/2

@@ -20,7 +20,7 @@ camera:
   link_timeout_s: 2.0     # no buffer for this long = device lost
   reconnect_initial_s: 0.25
   reconnect_max_s: 4.0
-  device_clock: synchronized   # projector on this host: device time is host time
+  device_clock: scenario       # the scene projector stamps frames in scenario time (flight: synchronized or free_running)
   startup_timeout_s: 5.0
   model:                  # thesis table 3.4 (Bouguet toolbox calibration), boresight on the nose
     width_px: 1280

@@ -70,16 +70,17 @@ CameraSettings load_camera_settings(const config::Config& c) {
   cap.link_timeout_s = c.get_range("link_timeout_s", 0.1, 60.0, 2.0);
   cap.reconnect_initial_s = c.get_range("reconnect_initial_s", 0.01, 60.0, 0.25);
   cap.reconnect_max_s = c.get_range("reconnect_max_s", cap.reconnect_initial_s, 600.0, 4.0);
-  cap.device_clock = c.get_enum("device_clock", {"synchronized", "free_running"}, "synchronized") ==
-                             "synchronized"
-                         ? gige::DeviceClock::Synchronized
-                         : gige::DeviceClock::FreeRunning;
+  const std::string clock =
+      c.get_enum("device_clock", {"synchronized", "free_running", "scenario"}, "synchronized");
+  cap.device_clock = clock == "free_running" ? gige::DeviceClock::FreeRunning
+                                             : gige::DeviceClock::Synchronized;
   try {
     gige::validate(cap);
   } catch (const gige::GigeError& e) {
     c.fail("device", e.what());
   }
-  CameraSettings s{id, m, cap, model, c.get_range("startup_timeout_s", 0.0, 600.0, 5.0)};
+  CameraSettings s{id, m, cap, model, c.get_range("startup_timeout_s", 0.0, 600.0, 5.0),
+                   clock == "scenario"};
   return s;
 }
 

@@ -55,7 +55,9 @@ void run_camera(runtime::Service& svc, const camera::CameraSettings& settings) {
     }
     counters.add("in.frames");
     std::lock_guard<std::mutex> lock(latency_mutex);
-    if (latencies_s.size() < 1000) latencies_s.push_back((now - f.device_time_host_ns) * 1e-9);
+    // Device stamp -> publish; with scenario-time stamps only host receive -> publish is a latency.
+    const int64_t from = settings.scenario_time ? f.receive_ns : f.device_time_host_ns;
+    if (latencies_s.size() < 1000) latencies_s.push_back((now - from) * 1e-9);
   };
 
   // Startup: an impossible configuration ends the process; an absent device is waited for.

@@ -149,11 +149,13 @@ TEST_F(Pipeline, FrameOverDdsEqualsRendererOutput) {
 
   std::mutex m;
   std::map<uint32_t, std::vector<uint8_t>> pan_images, ir_images;
+  std::map<uint32_t, int64_t> image_stamps;  // frame id -> device timestamp (pan and IR ids may collide: compared per match)
   std::map<uint32_t, msg::CameraFrameTruth> pan_truth, ir_truth;
   auto keep_image = [&](auto& store, const auto& img) {
     std::lock_guard<std::mutex> l(m);
     const std::size_t n = static_cast<std::size_t>(img.step()) * img.height();
     store[img.frame_id()] = std::vector<uint8_t>(img.data().begin(), img.data().begin() + n);
+    if (&store == &pan_images) image_stamps[img.frame_id()] = img.device_timestamp_ns();
     if (store.size() > 8) store.erase(store.begin());
   };
   auto r1 = dds.reader<msg::ImageVisiblePubSubType>("dsaa/camera/pan/image", "image",
@@ -217,8 +219,14 @@ TEST_F(Pipeline, FrameOverDdsEqualsRendererOutput) {
     std::size_t differing = 0;
     for (std::size_t i = 0; i < bytes.size(); ++i) differing += bytes[i] != mt->first[i];
     EXPECT_EQ(differing, 0u) << settings.id << " frame " << mt->second.frame_id();
-    // The intruder is in the pan camera's view and its truth says so.
+    // The intruder is in the pan camera's view and its truth says so. The frame is stamped in
+    // scenario time (projector device_clock: scenario): the truth's 1 ns plus the seconds since.
     if (is_pan) {
+      std::lock_guard<std::mutex> l(m);
+      ASSERT_TRUE(image_stamps.count(mt->second.frame_id()));
+      EXPECT_EQ(image_stamps[mt->second.frame_id()], mt->second.device_timestamp_ns());
+      EXPECT_GT(mt->second.device_timestamp_ns(), 0);
+      EXPECT_LT(mt->second.device_timestamp_ns(), 120'000'000'000LL);
       ASSERT_EQ(mt->second.intruders().size(), 1u);
       EXPECT_TRUE(mt->second.intruders()[0].in_fov());
       EXPECT_NEAR(mt->second.intruders()[0].range_m(), std::hypot(1500.0, 40.0), 1.0);
