@@ -14,3 +14,4 @@ dsaa_test(test_avoid_daa_alerting SOURCES test/test_daa_alerting.cpp DEPS dsaa_a
 dsaa_test(test_avoid_closed_loop SOURCES test/test_closed_loop.cpp DEPS dsaa_avoid TIMEOUT 600)
 dsaa_test(test_avoid_maneuver SOURCES test/test_maneuver.cpp DEPS dsaa_avoid)
 dsaa_benchmark(bench_avoid SOURCES bench/bench_avoid.cpp DEPS dsaa_avoid)
+dsaa_test(test_avoid_threat SOURCES test/test_threat.cpp DEPS dsaa_avoid)

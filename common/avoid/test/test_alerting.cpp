@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 #include "dsaa/config/config.hpp"
@@ -184,4 +185,16 @@ TEST(Alerting, HysteresisPersistenceAndReset) {
   AlertingHysteresis plain;
   EXPECT_EQ(plain.update(0.0, 2), 2);
   EXPECT_EQ(plain.update(0.1, 0), 0);
+}
+
+TEST(Alerting, LoadByExtension) {
+  const std::string yaml = ::testing::TempDir() + "/alerting_by_ext.yaml";
+  std::ofstream(yaml) << "alerting:\n  detectors:\n    - {id: d, type: WCV_TCPA, dthr_ft: 2200, "
+                         "zthr_ft: 450, tthr_s: 20}\n  alerters:\n    - name: A\n      levels:\n"
+                         "        - {detector: d, alerting_time_s: 40}\n";
+  const DaidalusConfig y = load_alerting_config(yaml);
+  EXPECT_EQ(y.default_alerter, "A");
+  EXPECT_EQ(y.detector("d").kind(), DetectorKind::kWcvTcpa);
+  EXPECT_EQ(load_alerting_config(kConf).default_alerter, "DWC_Non_Coop");
+  EXPECT_THROW(load_alerting_config("/tmp/x.json"), AlertingConfigError);
 }

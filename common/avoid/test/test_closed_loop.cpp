@@ -14,29 +14,35 @@ using namespace dsaa::avoid;
 
 namespace {
 
-// Built-in encounters, written as .daa data (Euclidean: east, north, up in metres).
+// Built-in encounters, written as .daa data (Euclidean: east, north, up in metres): two
+// aircraft in straight flight, one row each per second for 160 s.
+std::string straight_pair_daa(const Vec3& own_p0, const Vec3& own_v, const Vec3& intr_p0,
+                              const Vec3& intr_v) {
+  std::ostringstream os;
+  os << "NAME sx sy sz vx vy vz time\n[none] [m] [m] [m] [m/s] [m/s] [m/s] [s]\n";
+  auto row = [&](const char* name, const Vec3& p, const Vec3& v) {
+    os << name << " " << p.x() << " " << p.y() << " " << p.z() << " " << v.x() << " " << v.y()
+       << " " << v.z();
+  };
+  for (int t = 0; t <= 160; ++t) {
+    row("own", own_p0 + t * own_v, own_v);
+    os << " " << t << "\n";
+    row("intruder", intr_p0 + t * intr_v, intr_v);
+    os << " " << t << "\n";
+  }
+  return os.str();
+}
+
 // Head-on: own-ship north-bound at 50 m/s from the origin at 1000 m; intruder 8 km north,
 // same altitude, south-bound at 50 m/s: collision at t = 80 s.
 std::string head_on_daa() {
-  std::ostringstream os;
-  os << "NAME sx sy sz vx vy vz time\n[none] [m] [m] [m] [m/s] [m/s] [m/s] [s]\n";
-  for (int t = 0; t <= 160; ++t) {
-    os << "own 0 " << 50 * t << " 1000 0 50 0 " << t << "\n";
-    os << "intruder 0 " << 8000 - 50 * t << " 1000 0 -50 0 " << t << "\n";
-  }
-  return os.str();
+  return straight_pair_daa(Vec3(0, 0, 1000), Vec3(0, 50, 0), Vec3(0, 8000, 1000), Vec3(0, -50, 0));
 }
 
 // Crossing: intruder from the right (east), west-bound at 45 m/s, 20 m below, both at
 // (0, 4000) at t = 80 s.
 std::string crossing_daa() {
-  std::ostringstream os;
-  os << "NAME sx sy sz vx vy vz time\n[none] [m] [m] [m] [m/s] [m/s] [m/s] [s]\n";
-  for (int t = 0; t <= 160; ++t) {
-    os << "own 0 " << 50 * t << " 1000 0 50 0 " << t << "\n";
-    os << "intruder " << 3600 - 45 * t << " 4000 980 -45 0 0 " << t << "\n";
-  }
-  return os.str();
+  return straight_pair_daa(Vec3(0, 0, 1000), Vec3(0, 50, 0), Vec3(3600, 4000, 980), Vec3(-45, 0, 0));
 }
 
 daa::DaaFile parse(const std::string& text, const std::string& name) {

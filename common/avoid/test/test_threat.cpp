@@ -1,0 +1,58 @@
+#include "dsaa/avoid/threat.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace dsaa::avoid;
+
+namespace {
+RelativeState head_on(double range_m, double offset_m = 0) {
+  return relative_state(Vec3::Zero(), Vec3(50, 0, 0), Vec3(range_m, offset_m, 0), Vec3(-50, 0, 0));
+}
+}  // namespace
+
+TEST(ThreatAssessor, HysteresisIsPerIntruder) {
+  ThreatAssessor a(default_daidalus_config());  // M of N = 2 of 2, persistence 4 s
+  // Intruder 1 at 3 km (warning: entry in 23.3 s), intruder 2 far away.
+  EXPECT_EQ(a.assess(0.0, 1, head_on(3000)).alert_level, 0);  // first of two
+  EXPECT_EQ(a.assess(0.0, 2, head_on(20000)).alert_level, 0);
+  const auto t1 = a.assess(0.5, 1, head_on(2950));
+  EXPECT_EQ(t1.raw_alert_level, 3);
+  EXPECT_EQ(t1.alert_level, 3);
+  EXPECT_EQ(a.assess(0.5, 2, head_on(19950)).alert_level, 0);
+  EXPECT_EQ(a.tracked(), 2u);
+  // Intruder 1 suddenly clear (raw 0) is held by persistence for 4 s after the raise.
+  const auto held = a.assess(1.0, 1, head_on(20000));
+  EXPECT_EQ(held.raw_alert_level, 0);
+  EXPECT_EQ(held.alert_level, 3);
+  a.prune(0.8);  // intruder 2 last seen at 0.5 s
+  EXPECT_EQ(a.tracked(), 1u);
+}
+
+TEST(ThreatAssessor, QuantitiesAndBubble) {
+  ThreatAssessor a(default_daidalus_config());
+  RelativeState r = head_on(5000, 100);
+  r.covariance(1, 1) = 100;
+  const auto t = a.assess(0.0, 7, r);
+  EXPECT_EQ(t.alerter, "DWC_Non_Coop");
+  EXPECT_NEAR(t.tcpa_s, 50.0, 1e-9);
+  EXPECT_NEAR(t.dcpa_m, 100.0, 1e-9);
+  EXPECT_NEAR(t.cpa.dcpa_sigma_m, 10.0, 1e-4);
+  EXPECT_TRUE(t.bubble_threat);  // 100 m < 152.4 m
+  EXPECT_FALSE(a.assess(0.0, 8, head_on(5000, 200)).bubble_threat);
+  // Phase I alerter by name: TAUMOD 35 s, DMOD 0.66 nmi -> warning volume entry earlier.
+  const auto p = a.assess(0.0, 9, head_on(5000, 100), "DWC_Phase_I");
+  EXPECT_EQ(p.alerter, "DWC_Phase_I");
+  ASSERT_TRUE(p.time_to_violation_s.has_value());
+  EXPECT_LT(*p.time_to_violation_s, *t.time_to_violation_s);
+}
+
+TEST(ThreatAssessor, BadInput) {
+  ThreatAssessor a(default_daidalus_config());
+  EXPECT_THROW(a.assess(0.0, 1, head_on(5000), "NoSuchAlerter"), AlertingConfigError);
+  EXPECT_THROW(a.assess(NAN, 1, head_on(5000)), std::invalid_argument);
+  RelativeState r = head_on(5000);
+  r.velocity_ned_mps.x() = INFINITY;
+  EXPECT_THROW(a.assess(0.0, 1, r), std::invalid_argument);
+}
