@@ -134,7 +134,8 @@ Detection Detector::detect(const cv::Mat& image, const CameraModel& cam, const C
     return reject(DetectionStatus::BadInput, os.str());
   }
   if (!cue.uv.allFinite()) return reject(DetectionStatus::BadInput, "cue pixel is not finite");
-  if (std::isnan(cue.range_m) ? false : !(cue.range_m > 0 && std::isfinite(cue.range_m)))
+  const bool range_unknown = std::isnan(cue.range_m);
+  if (!range_unknown && !(std::isfinite(cue.range_m) && cue.range_m > 0))
     return reject(DetectionStatus::BadInput, "cue range must be > 0 or NaN (unknown)");
   if (!std::isfinite(cue.target_altitude_m)) return reject(DetectionStatus::BadInput, "target altitude is not finite");
 
