@@ -21,17 +21,27 @@ RadarModelConfig RadarModelConfig::from_config(const config::Config& c) {
                 "clutter_snr_mean_db", "clutter_snr_sigma_db"});
   RadarModelConfig d;
   RadarModelConfig r;
-  r.azimuth_limit_rad = c.get_angle("azimuth_limit_deg", d.azimuth_limit_rad);
-  r.elevation_limit_rad = c.get_angle("elevation_limit_deg", d.elevation_limit_rad);
+  // An angle key (_deg) that must lie in (lo, hi] radians.
+  auto angle = [&c](const char* key, double lo, double hi, double fallback) {
+    const double v = c.get_angle(key, fallback);
+    if (!(v > lo && v <= hi)) {
+      c.fail(key, "must be in (" + std::to_string(lo * 180 / kPi) + ", " + std::to_string(hi * 180 / kPi) +
+                      "] deg (got " + std::to_string(v * 180 / kPi) + ")");
+    }
+    return v;
+  };
+  r.azimuth_limit_rad = angle("azimuth_limit_deg", 0, kPi, d.azimuth_limit_rad);
+  r.elevation_limit_rad = angle("elevation_limit_deg", 0, kPi / 2, d.elevation_limit_rad);
   r.min_range_m = c.get_range("min_range_m", 0, 1000, d.min_range_m);
   r.max_range_m = c.get_range("max_range_m", 100, PlotLimits::kMaxRangeM, d.max_range_m);
+  if (r.min_range_m >= r.max_range_m) c.fail("min_range_m", "must be below max_range_m");
   r.scan_period_s = c.get_range("scan_period_s", 0.05, 60, d.scan_period_s);
   r.range_cell_m = c.get_range("range_cell_m", 0.1, 500, d.range_cell_m);
   r.range_noise_sigma_m = c.get_range("range_noise_sigma_m", 0, 500, d.range_noise_sigma_m);
-  r.azimuth_sigma_rad = c.get_angle("azimuth_sigma_deg", d.azimuth_sigma_rad);
-  r.elevation_sigma_rad = c.get_angle("elevation_sigma_deg", d.elevation_sigma_rad);
+  r.azimuth_sigma_rad = angle("azimuth_sigma_deg", 0, PlotLimits::kMaxAngleSigmaRad, d.azimuth_sigma_rad);
+  r.elevation_sigma_rad = angle("elevation_sigma_deg", 0, PlotLimits::kMaxAngleSigmaRad, d.elevation_sigma_rad);
   r.range_rate_sigma_mps = c.get_range("range_rate_sigma_mps", 0.001, 100, d.range_rate_sigma_mps);
-  r.beamwidth_rad = c.get_angle("beamwidth_deg", d.beamwidth_rad);
+  r.beamwidth_rad = angle("beamwidth_deg", -1e-12, kPi, d.beamwidth_rad);
   r.false_alarm_probability = c.get_range("false_alarm_probability", 1e-15, 0.1, d.false_alarm_probability);
   r.pd50_range_m = c.get_range("pd50_range_m", 10, PlotLimits::kMaxRangeM, d.pd50_range_m);
   r.reference_rcs_m2 = c.get_positive("reference_rcs_m2", d.reference_rcs_m2);
@@ -41,8 +51,9 @@ RadarModelConfig RadarModelConfig::from_config(const config::Config& c) {
   r.clutter_snr_mean_db = c.get_range("clutter_snr_mean_db", PlotLimits::kMinSnrDb, PlotLimits::kMaxSnrDb,
                                       d.clutter_snr_mean_db);
   r.clutter_snr_sigma_db = c.get_range("clutter_snr_sigma_db", 0, 30, d.clutter_snr_sigma_db);
+  // Every single-key rule is checked above with its key; this catches any rule left.
   const std::string why = r.validate();
-  if (!why.empty()) c.fail("", why);
+  if (!why.empty()) c.fail("(radar model)", why);
   return r;
 }
 

@@ -283,6 +283,16 @@ TEST(RadarModel, ConfigFromYaml) {
                config::ConfigError);
   EXPECT_THROW(RadarModelConfig::from_config(config::Config::from_string("min_range_m: 500\nmax_range_m: 400\n", "r")),
                config::ConfigError);
+  for (const char* bad_yaml : {"azimuth_sigma_deg: 0\n", "azimuth_sigma_deg: .nan\n", "elevation_limit_deg: 95\n",
+                               "beamwidth_deg: -1\n"}) {
+    try {
+      RadarModelConfig::from_config(config::Config::from_string(bad_yaml, "radar.yaml"));
+      FAIL() << "accepted " << bad_yaml;
+    } catch (const config::ConfigError& e) {
+      const std::string key = std::string(bad_yaml).substr(0, std::string(bad_yaml).find(':'));
+      EXPECT_NE(std::string(e.what()).find("key '" + key + "'"), std::string::npos) << e.what();
+    }
+  }
   RadarModelConfig bad;
   bad.azimuth_sigma_rad = std::nan("");
   EXPECT_THROW(RadarModel(bad, 1), std::invalid_argument);
