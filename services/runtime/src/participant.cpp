@@ -35,14 +35,6 @@ Participant::Participant(const std::string& name, int domain_id, const std::stri
 
 Participant::~Participant() {
   if (!participant_) return;
-  {
-    std::lock_guard<std::mutex> l(m_);
-    for (auto& r : readers_) {
-      r.reader->set_listener(nullptr);
-      subscriber_->delete_datareader(r.reader);
-    }
-    readers_.clear();
-  }
   participant_->delete_contained_entities();
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }

@@ -147,6 +147,8 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
     matched_ = s.current_count;
   }
   int matched_writers() const { return matched_.load(); }
+  /// Blocks until no callback is running (used when the reader is torn down).
+  void wait_idle() { std::lock_guard<std::mutex> l(m_); }
   void set_error_handler(std::function<void(const std::string&, const std::string&)> f) { on_error_ = std::move(f); }
   const std::string& topic() const { return topic_; }
 
@@ -188,19 +190,27 @@ class Participant {
   }
 
   /// A reader on `topic` with the data_reader profile `profile`; `cb` runs on the DDS
-  /// listener thread for every valid sample.
+  /// listener thread for every valid sample. The returned handle owns the DDS reader: when the
+  /// last copy goes, the listener is detached, a callback in progress is waited for, and the
+  /// reader is deleted — so a callback never runs on objects that have already gone.
   template <typename PubSubType>
   std::shared_ptr<Reader<typename PubSubType::type>> reader(
       const std::string& topic, const std::string& profile,
       typename Reader<typename PubSubType::type>::Callback cb, Counters* counters = nullptr) {
     using T = typename PubSubType::type;
     auto* t = topic_for(topic, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
-    auto listener = std::make_shared<Reader<T>>(topic, std::move(cb), counters);
-    auto* r = subscriber_->create_datareader_with_profile(t, profile, listener.get());
-    if (!r) throw DdsError("cannot create reader on '" + topic + "' with QoS profile '" + profile + "' (unknown profile?)");
-    std::lock_guard<std::mutex> l(m_);
-    readers_.push_back({r, listener});
-    return listener;
+    auto* listener = new Reader<T>(topic, std::move(cb), counters);
+    auto* r = subscriber_->create_datareader_with_profile(t, profile, listener);
+    if (!r) {
+      delete listener;
+      throw DdsError("cannot create reader on '" + topic + "' with QoS profile '" + profile + "' (unknown profile?)");
+    }
+    return std::shared_ptr<Reader<T>>(listener, [this, r](Reader<T>* l) {
+      r->set_listener(nullptr);
+      l->wait_idle();
+      subscriber_->delete_datareader(r);
+      delete l;
+    });
   }
 
   const std::string& name() const { return name_; }
@@ -217,11 +227,6 @@ class Participant {
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::mutex m_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
-  struct ReaderEntry {
-    eprosima::fastdds::dds::DataReader* reader;
-    std::shared_ptr<eprosima::fastdds::dds::DataReaderListener> listener;
-  };
-  std::vector<ReaderEntry> readers_;
 };
 
 }  // namespace dsaa::runtime
