@@ -1,9 +1,10 @@
 # The simulated system as containers: the IP role (cameras, eo_detection) and the RTT role
 # (radar, fusion, navigation, avoidance) in separate containers on one bridge network, the
 # simulation (scenario, radar_sim, scene_projector) and the ground station in theirs.
-# Every container runs the UDP-only participant profile (deploy/config/compose/*.yaml set
-# dds.participant_profile: dsaa_participant_udp), the same profile tests/netns exercises with
-# network namespaces on a machine without a Docker engine.
+# Every container runs the UDP-only participant profile (env DSAA_PARTICIPANT_PROFILE), the
+# same profile tests/netns exercises with network namespaces on a machine without a Docker
+# engine. Only the radar link (host radar_sim) and the gateway's addresses differ from the
+# one-machine configs: deploy/config/compose/.
 #
 #   docker compose -f deploy/compose/docker-compose.yml up --build
 x-dsaa: &dsaa
@@ -11,19 +12,20 @@ x-dsaa: &dsaa
   image: dsaa:latest
   environment:
     DSAA_DOMAIN_ID: "0"
+    DSAA_PARTICIPANT_PROFILE: dsaa_participant_udp
   networks: [dsaa]
   shm_size: "512m"
 
 services:
   scenario:
     <<: *dsaa
-    command: [build/bin/scenario, --config, deploy/config/compose/scenario.yaml]
+    command: [build/bin/scenario, --config, deploy/config/scenario.yaml]
   radar_sim:
     <<: *dsaa
     command: [build/bin/radar_sim, --config, deploy/config/compose/radar_sim.yaml]
   scene_projector:
     <<: *dsaa
-    command: [build/bin/scene_projector, --config, deploy/config/compose/scene_projector.yaml]
+    command: [build/bin/scene_projector, --config, deploy/config/scene_projector.yaml]
     network_mode: "service:ip"   # GigE Vision on the IP box's loopback, as on the bench
   ip:
     <<: *dsaa

@@ -67,6 +67,7 @@ Service::Service(const std::string& default_name, const Options& opts)
     pprofile = d->get<std::string>("participant_profile", pprofile);
   }
   if (const char* env = std::getenv("DSAA_DOMAIN_ID")) domain = std::atoi(env);
+  if (const char* env = std::getenv("DSAA_PARTICIPANT_PROFILE")) pprofile = env;  // deployments (compose)
   if (opts.domain_id >= 0) domain = opts.domain_id;
   if (auto h = config_.optional_child("health")) health_period_s_ = h->get_range("period_s", 0.05, 60, 1.0);
 

@@ -12,7 +12,8 @@
 //   dds.domain_id         DDS domain (default 0; env DSAA_DOMAIN_ID and --domain override)
 //   dds.qos_file          Fast DDS XML profiles, relative to the config file
 //                         (default deploy/qos/dsaa_qos.xml of the source tree, env DSAA_QOS_FILE)
-//   dds.participant_profile  participant profile in that file (default "dsaa_participant")
+//   dds.participant_profile  participant profile in that file (default "dsaa_participant";
+//                         env DSAA_PARTICIPANT_PROFILE overrides, e.g. in containers)
 //   health.period_s       heartbeat period (default 1.0)
 //   log.level             trace|debug|info|warn|error (default info; --log-level overrides)
 //   topics.<key>          topic names (each service documents its keys and defaults)
