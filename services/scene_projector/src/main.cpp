@@ -5,10 +5,12 @@
 // Publishes what each served frame shows on dsaa/sim/camera/<id>/truth. README.md here.
 #include <arpa/inet.h>
 
+#include <atomic>
 #include <cmath>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <thread>
 #include <vector>
 
 #include "dsaa/camera/camera_settings.hpp"
@@ -70,11 +72,45 @@ class ScenarioClock final : public core::Clock {
   int64_t truth_ns_ = 0, wall_ns_ = 0;
 };
 
+// One rendered full frame and what it shows.
+struct Rendered {
+  render::RenderResult result;
+  double sim_time_s = NAN;
+  uint64_t render_index = 0;
+};
+
+// Rendering runs on its own thread per camera, at most at the camera's rate; the device serves
+// the newest rendered frame at the device's rate (a frame repeats when rendering is slower than
+// the camera, as a camera looking at a slow monitor would see it). The device never waits for
+// the renderer, so the GigE stream keeps the camera's timing.
 struct ProjectedCamera {
+  explicit ProjectedCamera(camera::CameraSettings s) : settings(std::move(s)) {}
   camera::CameraSettings settings;
   std::unique_ptr<render::Renderer> renderer;
   std::shared_ptr<runtime::Writer<msg::CameraFrameTruth>> truth_writer;
   std::unique_ptr<gige::DeviceServer> server;
+  std::mutex m;
+  std::shared_ptr<const Rendered> latest;
+  std::thread render_thread;
+  std::atomic<bool> stop{false};
+
+  std::shared_ptr<const Rendered> newest() {
+    std::lock_guard<std::mutex> lock(m);
+    return latest;
+  }
+  void render_once(const SceneSource& scenes, uint64_t index) {
+    const auto [scene, sim_time_s] = scenes.get();
+    auto r = std::make_shared<Rendered>();
+    r->result = renderer->render(scene, index);
+    r->sim_time_s = sim_time_s;
+    r->render_index = index;
+    std::lock_guard<std::mutex> lock(m);
+    latest = std::move(r);
+  }
+  ~ProjectedCamera() {
+    stop = true;
+    if (render_thread.joinable()) render_thread.join();
+  }
 };
 
 render::Modality render_modality(camera::Modality m) {
@@ -103,11 +139,9 @@ int main(int argc, char** argv) {
     std::vector<std::unique_ptr<ProjectedCamera>> cameras;
     for (const auto& c : p.list("cameras")) {
       c.check_keys({"camera_config", "serial", "packet_loss", "sensor"});
-      auto cam = std::make_unique<ProjectedCamera>(ProjectedCamera{
-          camera::load_camera_settings(
-              config::Config::load_file(svc.resolve_path(c.get<std::string>("camera_config")))
-                  .child("camera")),
-          nullptr, nullptr, nullptr});
+      auto cam = std::make_unique<ProjectedCamera>(camera::load_camera_settings(
+          config::Config::load_file(svc.resolve_path(c.get<std::string>("camera_config")))
+              .child("camera")));
       render::SensorModel sensor;
       sensor.modality = render_modality(cam->settings.modality);
       if (auto s = c.optional_child("sensor")) {
@@ -137,29 +171,42 @@ int main(int argc, char** argv) {
       sc.packet_loss = c.get_range("packet_loss", 0.0, 0.99, 0.0);
       ProjectedCamera* raw = cam.get();
       const std::string frames_name = "out.frames." + cam->settings.id;
-      auto source = [raw, &scenes, &svc, frames_name](const gige::FrameRequest& r, uint8_t* data,
-                                                      std::size_t size) {
-        const auto [scene, sim_time_s] = scenes.get();
-        try {
-          const auto result =
-              raw->renderer->render_window(scene, r.frame_id, cv::Rect(r.x, r.y, r.width, r.height));
-          if (!projector::copy_image(result.image, data, size)) {
-            svc.counters().add("err.size." + raw->settings.id);
-            return;
-          }
-          auto truth = projector::frame_truth(raw->settings.id, r.frame_id, r.device_time_ns,
-                                              sim_time_s, r.frame_id, result);
-          raw->truth_writer->publish(truth);
-          svc.counters().add(frames_name);
-        } catch (const std::exception& e) {
-          svc.counters().add("err.render." + raw->settings.id);
-          svc.log().error("camera {}: frame {}: {}", raw->settings.id, r.frame_id, e.what());
+      cam->render_once(scenes, 0);  // the device never serves an unrendered frame
+      auto source = [raw, &svc, frames_name](const gige::FrameRequest& r, uint8_t* data,
+                                             std::size_t size) {
+        const auto frame = raw->newest();
+        const cv::Rect roi(r.x, r.y, r.width, r.height);
+        if ((roi & cv::Rect(0, 0, frame->result.image.cols, frame->result.image.rows)) != roi ||
+            !projector::copy_image(frame->result.image(roi), data, size)) {
+          svc.counters().add("err.size." + raw->settings.id);
+          return;
         }
+        auto truth = projector::frame_truth(raw->settings.id, r.frame_id, r.device_time_ns,
+                                            frame->sim_time_s, frame->render_index, frame->result);
+        raw->truth_writer->publish(truth);
+        svc.counters().add(frames_name);
       };
       cam->server = std::make_unique<gige::DeviceServer>(sc, source, device_clock);
       svc.log().info("serving {} ({} {}x{} {} at {} Hz, packet loss {}) on {}", cam->settings.id,
                      camera::to_string(cam->settings.modality), sc.width, sc.height,
                      gige::to_string(sc.pixel_format), sc.frame_rate_hz, sc.packet_loss, sc.address);
+      const double period_s = 1.0 / cam->settings.capture.frame_rate_hz;
+      const std::string rendered_name = "rendered." + cam->settings.id;
+      cam->render_thread = std::thread([raw, &scenes, &svc, period_s, rendered_name] {
+        core::MonotonicClock mono;
+        for (uint64_t index = 1; !svc.stopping() && !raw->stop; ++index) {
+          const int64_t t0 = mono.now_ns();
+          try {
+            raw->render_once(scenes, index);
+            svc.counters().add(rendered_name);
+          } catch (const std::exception& e) {
+            svc.counters().add("err.render." + raw->settings.id);
+            svc.log().error("camera {}: render {}: {}", raw->settings.id, index, e.what());
+          }
+          const double spent_s = (mono.now_ns() - t0) * 1e-9;
+          if (spent_s < period_s) svc.sleep_for(period_s - spent_s);
+        }
+      });
       cameras.push_back(std::move(cam));
     }
     if (cameras.empty()) p.fail("cameras", "lists no camera");
@@ -186,6 +233,7 @@ int main(int argc, char** argv) {
       if (want != svc.state())
         svc.set_state(want, fresh ? "" : "no fresh truth: rendering the last scene");
     });
-    cameras.clear();  // stop serving before the participant goes away
+    for (auto& c : cameras) c->server.reset();  // stop serving, then join the render threads
+    cameras.clear();
   });
 }
