@@ -237,7 +237,7 @@ RadarAssociation associate_radar(const std::vector<RadarPlotSample>& plots, cons
       }
     }
     if (best)
-      r.useful.push_back({p.t_s, p.azimuth_rad, p.elevation_rad, best->azimuth_rad, best->elevation_rad, best->range_m});
+      r.useful.push_back({p.t_s, p.azimuth_rad, p.elevation_rad, best->azimuth_rad, best->elevation_rad, best->range_m, p.range_m});
     else
       ++r.clutter;
   }

@@ -155,6 +155,8 @@ TEST(Metrics, RadarUsefulPlotsAndClutter) {
   EXPECT_EQ(r.clutter, 2u);
   EXPECT_NEAR(r.useful[0].truth_azimuth_rad, 0.0, 1e-12);
   EXPECT_NEAR(r.useful[0].azimuth_rad, 0.02, 1e-12);
+  EXPECT_DOUBLE_EQ(r.useful[0].range_m, 1010.0);
+  EXPECT_NEAR(r.useful[0].truth_range_m, 1000.0, 1e-9);
 }
 
 TEST(Metrics, NeesAndTrackAccuracy) {

@@ -295,7 +295,7 @@ int main(int argc, char** argv) {
           if (auto l = truth.los(id, fr.t_s))
             f << "truth," << id << ',' << fr.t_s << ',' << l->range_m << ',' << l->azimuth_rad * kRad2Deg << ',' << l->elevation_rad * kRad2Deg << '\n';
       for (const auto& p : radar.useful)
-        f << "radar,0," << p.t_s << ',' << p.truth_range_m << ',' << p.azimuth_rad * kRad2Deg << ',' << p.elevation_rad * kRad2Deg << '\n';
+        f << "radar,0," << p.t_s << ',' << p.range_m << ',' << p.azimuth_rad * kRad2Deg << ',' << p.elevation_rad * kRad2Deg << '\n';
       for (const auto& p : plots) f << "radar_all,0," << p.t_s << ',' << p.range_m << ',' << p.azimuth_rad * kRad2Deg << ',' << p.elevation_rad * kRad2Deg << '\n';
       for (const auto& a : eo.answers)
         if (a.answer && a.answer->detected)

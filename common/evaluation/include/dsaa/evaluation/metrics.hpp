@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -70,6 +71,7 @@ struct AngleSample {
   double azimuth_rad = 0, elevation_rad = 0;
   double truth_azimuth_rad = 0, truth_elevation_rad = 0;
   double truth_range_m = 0;
+  double range_m = std::numeric_limits<double>::quiet_NaN();  // measured range, when the sensor has one
 };
 struct AngleErrors {
   ErrorStats azimuth, elevation;  // measured - truth, wrapped to [-pi, pi]
