@@ -1,0 +1,105 @@
+// The single-process DSAA chain of batch mode (issue 8 section 4), DDS-free: scenario engine
+// (50 Hz truth, closed loop through the autopilot), navigation error model, radar model (plots
+// per scan), tracker (10 Hz reports, EO cues for firm tracks), EO processing of each cue on the
+// rendered search window only (Renderer::render_window gives the same pixels as the full frame),
+// and the avoidance logic. The same library calls as services/{scenario,navigation,radar_sim,
+// fusion,eo_detection,avoidance}; the message glue those services hold is reproduced here.
+// Time is simulated; the only clock read is the wall time of each EO processing (the latency
+// figure), injected as a core::Clock.
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+#include "dsaa/autopilot/ownship_autopilot.hpp"
+#include "dsaa/avoid/avoidance.hpp"
+#include "dsaa/core/clock.hpp"
+#include "dsaa/radar/radar_model.hpp"
+#include "dsaa/render/scene.hpp"
+#include "dsaa/sim/encounter.hpp"
+#include "dsaa/sim/engine.hpp"
+#include "dsaa/sim/nav_errors.hpp"
+#include "dsaa/tracking/tracker_config.hpp"
+#include "dsaa/vision/camera_model.hpp"
+#include "dsaa/vision/detector.hpp"
+
+namespace dsaa::pipeline {
+
+struct CameraSetup {
+  std::string id;
+  bool thermal = false;
+  vision::CameraModel model;
+  vision::DetectorParams detector;
+  render::SensorModel sensor;
+  double frame_rate_hz = 10;  // frame index for the renderer's noise = round(t * rate)
+};
+
+struct PipelineConfig {
+  uint64_t seed = 1;
+  double truth_rate_hz = 50;
+  double report_rate_hz = 10;          // tracker reports, EO cues and avoidance cycles
+  double camera_frame_rate_hz = 10;    // renderer frame index = round(t * rate)
+  double dark_window_mean = 25;        // visible window darker than this hands over to IR
+  double target_altitude_m = 1000;     // haze attenuation of the detector's span filter
+  double eo_tolerance_rad = 0.5 * 3.14159265358979323846 / 180.0;
+  double radar_range_gate_m = 300;     // radar plot -> intruder association for its error
+  double radar_angle_gate_rad = 6.0 * 3.14159265358979323846 / 180.0;
+  double track_gate_m = 500;           // firm track -> intruder association
+  bool closed_loop = true;             // the own-ship flies the avoidance commands
+  double rcs_vla_m2 = 1, rcs_airliner_m2 = 100, rcs_helicopter_m2 = 10, rcs_generic_m2 = 2;
+  std::vector<CameraSetup> cameras;    // in order of preference
+  radar::RadarModelConfig radar;
+  sim::NavErrorConfig nav;
+  tracking::TrackerConfig tracker;
+  render::Environment environment;
+  std::string alerting_config_path;    // DAIDALUS .conf
+  avoid::AvoidanceConfig decision;
+  autopilot::AutopilotLimits limits;
+};
+
+/// deploy/config/batch.yaml (docs/batch.md lists the keys): a `batch` block and `sources`, the
+/// services' own config files (navigation, radar_sim, fusion, eo_detection, avoidance,
+/// scene_projector), read for the same sections the services read. Relative paths are resolved
+/// against the referring file's folder. Throws config::ConfigError naming the key.
+PipelineConfig load_pipeline_config(const std::string& path);
+
+/// What one encounter gives: the summary row and the raw samples the ALL row pools.
+struct EncounterResult {
+  std::string encounter;
+  double duration_s = 0;
+  std::size_t eo_requests = 0, eo_correct = 0, eo_missed = 0, eo_false_alarms = 0;
+  std::size_t radar_scans = 0, firm_tracks = 0, eo_fused = 0;
+  std::optional<double> first_eo_detection_range_m;
+  std::vector<double> radar_az_err, radar_el_err;  // [rad] useful plots minus truth
+  std::vector<double> fused_az_err, fused_el_err;  // [rad] firm tracks minus truth (10 Hz)
+  std::vector<double> eo_az_err, eo_el_err;        // [rad] correct EO answers minus truth
+  std::vector<double> eo_latency_s;                // wall time of EO processing per request
+  double min_true_sep_m = 0;
+  std::optional<double> first_alert_time_s;
+  int first_alert_level = 0;
+  int max_alert_level = 0;
+  bool nmac = false;
+  std::size_t nmac_count = 0;                      // encounters with an NMAC (ALL row)
+  double wall_s = 0;                               // wall time of the whole run
+};
+
+/// Runs one encounter to its end. `wall` times the EO processing and the run.
+EncounterResult run_encounter(const sim::Encounter& e, const PipelineConfig& cfg, uint64_t seed,
+                              const core::Clock& wall);
+
+/// Per-encounter seed from the run seed and the encounter name (independent of job order).
+uint64_t encounter_seed(uint64_t run_seed, const std::string& name);
+
+/// The ALL row: counts summed, errors and latencies pooled, minimum separation the smallest,
+/// first detection range the largest, alert level the highest, nmac the number of encounters
+/// with one; first_alert_time_s empty.
+EncounterResult combine(const std::vector<EncounterResult>& rs);
+
+std::string csv_header();
+/// One CSV row; empty cells for figures without data. `all_row` formats the ALL conventions.
+std::string csv_row(const EncounterResult& r, bool all_row = false);
+
+/// Sample standard deviation in degrees of radian errors (NaN when fewer than 2).
+double std_deg(const std::vector<double>& v);
+
+}  // namespace dsaa::pipeline

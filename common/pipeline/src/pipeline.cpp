@@ -1,0 +1,540 @@
+#include "dsaa/pipeline/pipeline.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+#include "dsaa/avoid/alerting.hpp"
+#include "dsaa/config/config.hpp"
+#include "dsaa/core/frames.hpp"
+#include "dsaa/core/units.hpp"
+#include "dsaa/evaluation/metrics.hpp"
+#include "dsaa/render/renderer.hpp"
+#include "dsaa/tracking/tracker.hpp"
+#include "dsaa/vision/false_alarm.hpp"
+#include "dsaa/vision/frame_store.hpp"
+#include "dsaa/vision/search_window.hpp"
+
+namespace dsaa::pipeline {
+namespace {
+
+std::string resolve(const std::string& base_file, const std::string& p) {
+  namespace fs = std::filesystem;
+  if (p.empty() || fs::path(p).is_absolute()) return p;
+  return (fs::path(base_file).parent_path() / p).lexically_normal().string();
+}
+
+render::AircraftType render_type(sim::AircraftType t) {
+  switch (t) {
+    case sim::AircraftType::Airliner: return render::AircraftType::kB737_800;
+    case sim::AircraftType::Helicopter: return render::AircraftType::kBell205;
+    default: return render::AircraftType::kTecnamP92;
+  }
+}
+
+double rcs_of(const PipelineConfig& c, sim::AircraftType t) {
+  switch (t) {
+    case sim::AircraftType::Vla: return c.rcs_vla_m2;
+    case sim::AircraftType::Airliner: return c.rcs_airliner_m2;
+    case sim::AircraftType::Helicopter: return c.rcs_helicopter_m2;
+    default: return c.rcs_generic_m2;
+  }
+}
+
+evaluation::Kinematics kin(const sim::KinematicState& s) {
+  evaluation::Kinematics k;
+  k.position_ned_m = s.position_ned_m;
+  k.velocity_ned_mps = s.velocity_ned_mps;
+  k.heading_rad = s.heading_rad;
+  k.pitch_rad = s.pitch_rad;
+  k.roll_rad = s.roll_rad;
+  return k;
+}
+
+/// The own-ship kinematics the avoidance service forms from a navigation solution.
+autopilot::AircraftKinematics own_from_nav(double t_s, const sim::NavSolution& n) {
+  autopilot::AircraftKinematics k;
+  k.time_s = t_s;
+  k.position_ned_m = n.position_ned_m;
+  k.velocity_ned_mps = n.velocity_ned_mps;
+  k.speed_mps = k.velocity_ned_mps.norm();
+  k.flight_path_rad = std::atan2(-k.velocity_ned_mps.z(), k.velocity_ned_mps.head<2>().norm());
+  k.track_rad = core::wrap_two_pi(std::atan2(k.velocity_ned_mps.y(), k.velocity_ned_mps.x()));
+  k.heading_rad = n.heading_rad;
+  k.pitch_rad = n.pitch_rad;
+  k.roll_rad = n.roll_rad;
+  return k;
+}
+
+constexpr int kReadMarginPx = 4;  // pixels read around a search window (Sobel, pre-smoothing)
+
+struct Camera {
+  const CameraSetup* setup;
+  std::unique_ptr<render::Renderer> renderer;
+  std::unique_ptr<vision::Detector> detector;
+};
+
+/// The outcome of one EO request (the eo_detection service's answer, in plain types).
+struct EoAnswer {
+  bool detected = false;
+  bool scoreable = true;
+  double azimuth_rad = core::kNaN, elevation_rad = core::kNaN;
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  std::string status;
+};
+
+}  // namespace
+
+PipelineConfig load_pipeline_config(const std::string& path) {
+  const auto root = config::Config::load_file(path);
+  root.check_keys({"batch", "sources"});
+  PipelineConfig c;
+  if (auto b = root.optional_child("batch")) {
+    b->check_keys({"seed", "truth_rate_hz", "report_rate_hz", "camera_frame_rate_hz", "eo_tolerance_deg",
+                   "radar_range_gate_m", "radar_angle_gate_deg", "track_gate_m", "closed_loop"});
+    c.seed = b->get<uint64_t>("seed", c.seed);
+    c.truth_rate_hz = b->get_range("truth_rate_hz", 10, 200, c.truth_rate_hz);
+    c.report_rate_hz = b->get_range("report_rate_hz", 1, 50, c.report_rate_hz);
+    c.camera_frame_rate_hz = b->get_range("camera_frame_rate_hz", 1, 200, c.camera_frame_rate_hz);
+    c.eo_tolerance_rad = b->get_angle("eo_tolerance_deg", c.eo_tolerance_rad);
+    c.radar_range_gate_m = b->get_positive("radar_range_gate_m", c.radar_range_gate_m);
+    c.radar_angle_gate_rad = b->get_angle("radar_angle_gate_deg", c.radar_angle_gate_rad);
+    c.track_gate_m = b->get_positive("track_gate_m", c.track_gate_m);
+    c.closed_loop = b->get<bool>("closed_loop", c.closed_loop);
+    if (!(c.eo_tolerance_rad > 0)) b->fail("eo_tolerance_deg", "must be > 0");
+  }
+  // The services' own configs: the batch chain runs with exactly their settings.
+  const auto src = root.child("sources");
+  src.check_keys({"navigation", "radar_sim", "fusion", "eo_detection", "avoidance", "scene_projector"});
+  auto load = [&](const std::string& key) { return config::Config::load_file(resolve(root.file(), src.get<std::string>(key))); };
+
+  const auto nav = load("navigation").child("navigation");
+  if (auto e = nav.optional_child("errors")) c.nav = sim::load_nav_errors(*e);
+
+  const auto rs = load("radar_sim").child("radar_sim");
+  if (auto r = rs.optional_child("rcs_m2")) {
+    r->check_keys({"vla", "airliner", "helicopter", "generic"});
+    c.rcs_vla_m2 = r->get_positive("vla", c.rcs_vla_m2);
+    c.rcs_airliner_m2 = r->get_positive("airliner", c.rcs_airliner_m2);
+    c.rcs_helicopter_m2 = r->get_positive("helicopter", c.rcs_helicopter_m2);
+    c.rcs_generic_m2 = r->get_positive("generic", c.rcs_generic_m2);
+  }
+  if (auto m = rs.optional_child("model")) c.radar = radar::RadarModelConfig::from_config(*m);
+
+  const auto fu = load("fusion");
+  if (auto t = fu.optional_child("tracker")) c.tracker = tracking::load_tracker_config(*t);
+  if (auto f = fu.optional_child("fusion")) c.report_rate_hz = f->get_range("report_rate_hz", 1, 50, c.report_rate_hz);
+
+  const auto sp = load("scene_projector").child("projector");
+  if (auto e = sp.optional_child("environment")) c.environment = render::environment_from_config(*e);
+  render::validate(c.environment);
+
+  const auto avf = load("avoidance");
+  const auto av = avf.child("avoidance");
+  c.alerting_config_path = resolve(avf.file(), av.get<std::string>("alerting_config", "daidalus/DO_365B_no_SUM.conf"));
+  if (auto d = av.optional_child("decision")) c.decision = avoid::load_avoidance_config(*d);
+  if (auto a = av.optional_child("autopilot")) c.limits = autopilot::load_limits(*a);
+
+  const auto eo = load("eo_detection");
+  if (auto e = eo.optional_child("eo_detection")) {
+    c.dark_window_mean = e->get_range("dark_window_mean", 0, 255, c.dark_window_mean);
+    c.target_altitude_m = e->get_range("target_altitude_m", -500, 20000, c.target_altitude_m);
+  }
+  vision::DetectorParams vis =
+      eo.has("detector") ? vision::detector_params_from_config(eo.child("detector")) : vision::DetectorParams{};
+  vision::DetectorParams ir = vis;
+  if (eo.has("detector_thermal")) ir = vision::detector_params_from_config(eo.child("detector_thermal"), vis);
+  for (const auto& cc : eo.list("cameras")) {
+    const std::string modality = cc.get_enum("modality", {"panchromatic", "color", "thermal_ir"});
+    const bool thermal = modality == "thermal_ir";
+    CameraSetup s{cc.get<std::string>("id"), thermal, vision::CameraModel::from_config(cc.child("model")),
+                  thermal ? ir : vis, render::SensorModel{}, c.camera_frame_rate_hz};
+    if (cc.has("detector")) s.detector = vision::detector_params_from_config(cc.child("detector"), s.detector);
+    s.sensor.modality = thermal ? render::Modality::kThermal
+                        : modality == "color" ? render::Modality::kColor
+                                              : render::Modality::kPanchromatic;
+    render::validate(s.sensor);
+    c.cameras.push_back(std::move(s));
+  }
+  if (c.cameras.empty()) eo.fail("cameras", "needs at least one camera");
+  return c;
+}
+
+uint64_t encounter_seed(uint64_t run_seed, const std::string& name) {
+  uint64_t h = 1469598103934665603ULL;  // FNV-1a
+  for (unsigned char ch : name) h = (h ^ ch) * 1099511628211ULL;
+  return h ^ (run_seed * 0x9E3779B97F4A7C15ULL);
+}
+
+EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& cfg, uint64_t seed,
+                              const core::Clock& wall) {
+  const int64_t wall0 = wall.now_ns();
+  EncounterResult res;
+  res.encounter = enc.name;
+  res.duration_s = enc.duration_s;
+
+  sim::ScenarioEngine engine(enc);
+  const core::LocalNed frame(enc.origin);
+  sim::NavErrorModel nav_model(cfg.nav, seed ^ 0x6E6176ULL);
+  radar::RadarModel radar_model(cfg.radar, seed ^ 0x726164ULL);
+  tracking::Tracker tracker(cfg.tracker);
+  avoid::AvoidanceLogic logic(avoid::load_alerting_config(cfg.alerting_config_path), cfg.limits, cfg.decision);
+  render::Environment env = cfg.environment;
+  env.seed = seed ^ 0x72656EULL;
+  env.sun.azimuth_ned_rad = enc.sun_azimuth_rad;
+  env.sun.elevation_rad = enc.sun_elevation_rad;
+  std::vector<Camera> cams;
+  for (const auto& s : cfg.cameras)
+    cams.push_back({&s, std::make_unique<render::Renderer>(s.model, s.sensor), std::make_unique<vision::Detector>(s.detector)});
+
+  std::vector<evaluation::TruthFrame> truth;
+  std::vector<evaluation::RadarPlotSample> plots;
+  std::vector<evaluation::TrackSample> tracks;
+  std::vector<evaluation::EoRequestSample> requests;
+  std::vector<evaluation::EoAnswerSample> answers;
+  res.min_true_sep_m = std::numeric_limits<double>::infinity();
+
+  const double dt = 1.0 / cfg.truth_rate_hz;
+  const double report_dt = 1.0 / cfg.report_rate_hz;
+  const int64_t dt_ns = core::s_to_ns(dt);
+  double next_report_s = report_dt;
+  std::optional<autopilot::ReferenceSignals> nominal;
+  bool commanded = false;
+  const std::size_t steps = static_cast<std::size_t>(std::floor(enc.duration_s / dt + 1e-9));
+
+  for (std::size_t k = 1; k <= steps; ++k) {
+    const sim::Snapshot snap = engine.step(dt);
+    const double t_s = static_cast<double>(k) * dt;
+    const int64_t t_ns = static_cast<int64_t>(k) * dt_ns;
+    const double agl = enc.origin.alt_m - snap.ownship.position_ned_m.z() - enc.ground_alt_m;
+
+    // Truth for the evaluation and the separation figures.
+    evaluation::TruthFrame tf;
+    tf.t_s = t_s;
+    tf.ownship = kin(snap.ownship);
+    for (std::size_t i = 0; i < snap.intruders.size(); ++i) {
+      tf.intruders[enc.intruders[i].id] = kin(snap.intruders[i]);
+      const core::Vec3 d = snap.intruders[i].position_ned_m - snap.ownship.position_ned_m;
+      res.min_true_sep_m = std::min(res.min_true_sep_m, d.norm());
+      if (d.head<2>().norm() < core::ft_to_m(500) && std::abs(d.z()) < core::ft_to_m(100)) res.nmac = true;
+    }
+    truth.push_back(std::move(tf));
+
+    // Navigation (the navigation service: error model + solution), into the tracker.
+    const sim::NavSolution nav = sim::form_solution(nav_model.measure(snap.ownship, k == 1 ? 0.0 : dt), frame,
+                                                    cfg.nav.magnetic_declination_rad);
+    tracking::NavSample ns;
+    ns.t_ns = t_ns;
+    ns.attitude = {nav.heading_rad, nav.pitch_rad, nav.roll_rad, nav.attitude_sigma_rad};
+    ns.accel_ned_mps2 = core::m321(nav.heading_rad, nav.pitch_rad, nav.roll_rad).transpose() * nav.accel_body_mps2 +
+                        core::Vec3(0, 0, core::kStandardGravity);
+    tracker.add_nav(ns);
+
+    // Radar (radar_sim: truth -> scans; radar + fusion: plots -> tracker).
+    radar::Scene rs;
+    rs.time_ns = t_ns;
+    rs.ownship = {snap.ownship.position_ned_m, snap.ownship.velocity_ned_mps, snap.ownship.heading_rad,
+                  snap.ownship.pitch_rad, snap.ownship.roll_rad, agl};
+    for (std::size_t i = 0; i < snap.intruders.size(); ++i)
+      rs.targets.push_back({enc.intruders[i].id, snap.intruders[i].position_ned_m, snap.intruders[i].velocity_ned_mps,
+                            rcs_of(cfg, enc.intruders[i].spec.type)});
+    if (auto batch = radar_model.update(rs)) {
+      ++res.radar_scans;
+      tracking::RadarScanInput in;
+      in.scan_id = batch->scan_id;
+      in.t_ns = batch->scan_end_ns;
+      for (const auto& p : batch->plots) {
+        in.plots.push_back({p.plot_id, p.sample_time_ns, p.range_m, p.azimuth_rad, p.elevation_rad, p.range_sigma_m,
+                            p.azimuth_sigma_rad, p.elevation_sigma_rad});
+        plots.push_back({core::ns_to_s(p.sample_time_ns), p.range_m, p.azimuth_rad, p.elevation_rad});
+      }
+      tracker.process_scan(in);
+    }
+
+    if (t_s + 1e-9 < next_report_s) continue;
+    next_report_s += report_dt;
+
+    // Fusion report at 10 Hz; firm tracks are the fused estimate.
+    const auto reports = tracker.report(t_ns);
+    for (const auto& r : reports) {
+      if (r.status != tracking::TrackStatus::Firm) continue;
+      evaluation::TrackSample ts;
+      ts.t_s = t_s;
+      ts.track_id = r.id;
+      ts.firm = true;
+      ts.azimuth_rad = r.azimuth_rad;
+      ts.elevation_rad = r.elevation_rad;
+      ts.range_m = r.range_m;
+      for (int i = 0; i < 6; ++i) {
+        ts.state_ned[i] = r.state.x(i);
+        for (int j = 0; j < 6; ++j) ts.covariance_ned[6 * i + j] = r.state.P(i, j);
+      }
+      tracks.push_back(ts);
+    }
+    res.firm_tracks = std::max(res.firm_tracks, static_cast<std::size_t>(tracker.counters().tracks_confirmed));
+
+    // EO cues of firm tracks, answered on the window rendered at the cue time (eo_detection).
+    render::Scene scene;
+    scene.environment = env;
+    scene.pose = {snap.ownship.position_ned_m, snap.ownship.heading_rad, snap.ownship.pitch_rad, snap.ownship.roll_rad,
+                  std::max(0.0, agl)};
+    for (std::size_t i = 0; i < snap.intruders.size(); ++i) {
+      render::Intruder ri;
+      ri.id = static_cast<int>(enc.intruders[i].id);
+      ri.type = render_type(enc.intruders[i].spec.type);
+      ri.position_ned_m = snap.intruders[i].position_ned_m;
+      ri.velocity_ned_mps = snap.intruders[i].velocity_ned_mps;
+      ri.heading_rad = snap.intruders[i].heading_rad;
+      scene.intruders.push_back(ri);
+    }
+    for (const tracking::EoCue& cue : tracker.eo_cues(t_ns)) {
+      evaluation::EoRequestSample rq;
+      rq.request_id = cue.request_id;
+      rq.track_id = cue.track_id;
+      rq.t_s = core::ns_to_s(cue.t_ns);
+      rq.azimuth_rad = cue.azimuth_rad;
+      rq.elevation_rad = cue.elevation_rad;
+      requests.push_back(rq);
+      ++res.eo_requests;
+
+      EoAnswer ans;
+      int64_t processing_ns = 0;
+      const core::Vec3 los = core::los_unit(cue.azimuth_rad, cue.elevation_rad);
+      struct Pending {
+        const Camera* cam;
+        render::RenderResult frame;
+        Eigen::Vector2d uv;
+        vision::Window w;
+      };
+      std::optional<Pending> chosen, dark;
+      bool any_fov = false;
+      for (const Camera& c : cams) {
+        const auto& m = c.setup->model;
+        if (!m.in_fov_brf(cue.azimuth_rad, cue.elevation_rad)) continue;
+        const auto uv = m.project_brf(los);
+        if (!uv) continue;
+        const vision::Window w = vision::search_window(c.detector->params().window, *uv, cue.range_m, m.width(), m.height());
+        if (w.empty()) continue;
+        any_fov = true;
+        const auto fidx = static_cast<uint64_t>(std::llround(rq.t_s * c.setup->frame_rate_hz));
+        // Render only what the detector reads: the window (same pixels as the full frame).
+        // The detector's Sobel reads a pixel around the window: render a margin too (clipped).
+        const cv::Rect roi = cv::Rect(w.x - kReadMarginPx, w.y - kReadMarginPx, w.width + 2 * kReadMarginPx,
+                                      w.height + 2 * kReadMarginPx) &
+                             cv::Rect(0, 0, m.width(), m.height());
+        Pending p{&c, c.renderer->render_window(scene, fidx, roi), *uv, w};
+        const int64_t t0 = wall.now_ns();
+        const cv::Rect in_roi(w.x - roi.x, w.y - roi.y, w.width, w.height);
+        const bool too_dark = !c.setup->thermal && cfg.dark_window_mean > 0 && cv::mean(p.frame.image(in_roi))[0] < cfg.dark_window_mean;
+        processing_ns += wall.now_ns() - t0;
+        if (too_dark) {
+          if (!dark) dark = std::move(p);
+          continue;  // hand over to IR (thesis 3.3)
+        }
+        chosen = std::move(p);
+        break;
+      }
+      if (!chosen) chosen = std::move(dark);
+      if (!chosen) {
+        ans.scoreable = false;
+        ans.status = any_fov ? "no_window" : "out_of_fov";
+      } else {
+        const int64_t t0 = wall.now_ns();
+        const auto& m = chosen->cam->setup->model;
+        const auto& dp = chosen->cam->detector->params();
+        // The detector reads a full-size image; only the window holds rendered pixels.
+        cv::Mat full(m.height(), m.width(), chosen->frame.image.type(), cv::Scalar(0));
+        chosen->frame.image.copyTo(full(chosen->frame.roi));
+        const cv::Rect in_roi(chosen->w.x - chosen->frame.roi.x, chosen->w.y - chosen->frame.roi.y, chosen->w.width, chosen->w.height);
+        const double sat = vision::saturated_fraction(chosen->frame.image(in_roi), chosen->cam->setup->thermal
+                                                                               ? dp.saturation_level_16bit
+                                                                               : dp.saturation_level_8bit);
+        const vision::Detection d = chosen->cam->detector->detect(full, m, {chosen->uv, cue.range_m, cfg.target_altitude_m}, sat);
+        processing_ns += wall.now_ns() - t0;
+        if (std::getenv("DSAA_BATCH_DEBUG") && !chosen->frame.truth.empty()) {
+          const auto& it = chosen->frame.truth[0];
+          std::fprintf(stderr, "  cam %s roi %d,%d %dx%d render truth az %.3f el %.3f proj %.1f,%.1f vis %d | centroid %.1f,%.1f\n",
+                       chosen->cam->setup->id.c_str(), chosen->frame.roi.x, chosen->frame.roi.y, chosen->frame.roi.width,
+                       chosen->frame.roi.height, core::rad_to_deg(it.azimuth_brf_rad), core::rad_to_deg(it.elevation_brf_rad),
+                       it.projected_px.x(), it.projected_px.y(), int(it.visible), d.centroid_px.x(), d.centroid_px.y());
+        }
+        ans.status = vision::to_string(d.status);
+        ans.scoreable = d.status != vision::DetectionStatus::OutOfImage && d.status != vision::DetectionStatus::BadInput;
+        if (d.status == vision::DetectionStatus::Detected) {
+          ans.detected = true;
+          ans.azimuth_rad = d.azimuth_rad;
+          ans.elevation_rad = d.elevation_rad;
+          ans.covariance = d.covariance_rad2;
+        }
+      }
+      res.eo_latency_s.push_back(core::ns_to_s(processing_ns));
+      if (std::getenv("DSAA_BATCH_DEBUG")) {
+        const auto& o = snap.ownship; const auto& in = snap.intruders[0];
+        const core::Vec3 rel = core::m321(o.heading_rad, o.pitch_rad, o.roll_rad) * (in.position_ned_m - o.position_ned_m);
+        const auto rae = core::cartesian_to_rae(rel);
+        std::fprintf(stderr, "t %.2f cue az %.3f el %.3f r %.0f | truth az %.3f el %.3f r %.0f | %s az %.3f el %.3f\n", t_s,
+                     core::rad_to_deg(cue.azimuth_rad), core::rad_to_deg(cue.elevation_rad), cue.range_m,
+                     core::rad_to_deg(rae.azimuth_rad), core::rad_to_deg(rae.elevation_rad), rae.range_m, ans.status.c_str(),
+                     core::rad_to_deg(ans.azimuth_rad), core::rad_to_deg(ans.elevation_rad));
+      }
+      evaluation::EoAnswerSample as;
+      as.request_id = cue.request_id;
+      as.t_s = rq.t_s;
+      as.detected = ans.detected;
+      as.scoreable = ans.scoreable;
+      as.azimuth_rad = ans.azimuth_rad;
+      as.elevation_rad = ans.elevation_rad;
+      as.status = ans.status;
+      answers.push_back(as);
+      if (ans.detected) {
+        tracking::EoAnswerInput a;
+        a.request_id = cue.request_id;
+        a.track_id = cue.track_id;
+        a.t_ns = cue.t_ns;
+        a.azimuth_rad = ans.azimuth_rad;
+        a.elevation_rad = ans.elevation_rad;
+        a.covariance_rad2 = ans.covariance;
+        if (tracker.process_eo(a)) ++res.eo_fused;
+      }
+    }
+
+    // Avoidance on the fused tracks and the navigation solution (avoidance service).
+    const auto own = own_from_nav(t_s, nav);
+    std::vector<avoid::Intruder> intruders;
+    for (const auto& r : reports) {
+      if (r.status != tracking::TrackStatus::Firm && r.status != tracking::TrackStatus::Coasting) continue;
+      avoid::Intruder in;
+      in.id = r.id;
+      in.position_ned_m = own.position_ned_m + r.state.position();
+      in.velocity_ned_mps = own.velocity_ned_mps + r.state.velocity();
+      in.covariance = r.state.P.topLeftCorner<6, 6>();
+      if (!in.covariance.allFinite()) in.covariance.setZero();
+      if (!in.position_ned_m.allFinite() || !in.velocity_ned_mps.allFinite()) continue;
+      intruders.push_back(in);
+    }
+    const autopilot::ReferenceSignals cur{own.speed_mps, own.flight_path_rad, own.track_rad};
+    if (!logic.last().active) nominal = cur;
+    const avoid::Decision d = logic.update(t_s, own, avoid::Mat6::Zero(), intruders, nominal.value_or(cur));
+    if (d.max_alert_level > 0 && !res.first_alert_time_s) {
+      res.first_alert_time_s = t_s;
+      res.first_alert_level = d.max_alert_level;
+    }
+    res.max_alert_level = std::max(res.max_alert_level, d.max_alert_level);
+    if (cfg.closed_loop) {
+      if (d.active && (d.changed || !commanded)) {
+        engine.command(d.reference);
+        commanded = true;
+      } else if (!d.active && commanded) {
+        engine.release();
+        commanded = false;
+      }
+    }
+  }
+
+  // Scoring against truth (common/evaluation: the same definitions as dsaa-report).
+  const evaluation::TruthTrack tt(std::move(truth));
+  evaluation::EoScoreOptions so;
+  so.tolerance_rad = cfg.eo_tolerance_rad;
+  const auto score = evaluation::score_eo(requests, answers, tt, so);
+  res.eo_correct = score.correct;
+  res.eo_missed = score.missed;
+  res.eo_false_alarms = score.false_alarms;
+  res.first_eo_detection_range_m = score.first_detection_range_m;
+  for (const auto& a : score.correct_angles) {
+    res.eo_az_err.push_back(core::angle_diff(a.azimuth_rad, a.truth_azimuth_rad));
+    res.eo_el_err.push_back(a.elevation_rad - a.truth_elevation_rad);
+  }
+  const auto ra = evaluation::associate_radar(plots, tt, cfg.radar_range_gate_m, cfg.radar_angle_gate_rad);
+  for (const auto& a : ra.useful) {
+    res.radar_az_err.push_back(core::angle_diff(a.azimuth_rad, a.truth_azimuth_rad));
+    res.radar_el_err.push_back(a.elevation_rad - a.truth_elevation_rad);
+  }
+  const auto ta = evaluation::track_accuracy(tracks, tt, cfg.track_gate_m);
+  for (const auto& a : ta.angles) {
+    res.fused_az_err.push_back(core::angle_diff(a.azimuth_rad, a.truth_azimuth_rad));
+    res.fused_el_err.push_back(a.elevation_rad - a.truth_elevation_rad);
+  }
+  if (!std::isfinite(res.min_true_sep_m)) res.min_true_sep_m = core::kNaN;
+  res.wall_s = core::ns_to_s(wall.now_ns() - wall0);
+  return res;
+}
+
+double std_deg(const std::vector<double>& v) {
+  if (v.size() < 2) return core::kNaN;
+  return core::rad_to_deg(evaluation::error_stats(v).std);
+}
+
+EncounterResult combine(const std::vector<EncounterResult>& rs) {
+  EncounterResult a;
+  a.encounter = "ALL";
+  a.min_true_sep_m = core::kNaN;
+  auto cat = [](std::vector<double>& to, const std::vector<double>& from) { to.insert(to.end(), from.begin(), from.end()); };
+  int nmacs = 0;
+  for (const auto& r : rs) {
+    a.duration_s += r.duration_s;
+    a.eo_requests += r.eo_requests;
+    a.eo_correct += r.eo_correct;
+    a.eo_missed += r.eo_missed;
+    a.eo_false_alarms += r.eo_false_alarms;
+    a.radar_scans += r.radar_scans;
+    a.firm_tracks += r.firm_tracks;
+    a.eo_fused += r.eo_fused;
+    if (r.first_eo_detection_range_m &&
+        (!a.first_eo_detection_range_m || *r.first_eo_detection_range_m > *a.first_eo_detection_range_m))
+      a.first_eo_detection_range_m = r.first_eo_detection_range_m;
+    cat(a.radar_az_err, r.radar_az_err);
+    cat(a.radar_el_err, r.radar_el_err);
+    cat(a.fused_az_err, r.fused_az_err);
+    cat(a.fused_el_err, r.fused_el_err);
+    cat(a.eo_az_err, r.eo_az_err);
+    cat(a.eo_el_err, r.eo_el_err);
+    cat(a.eo_latency_s, r.eo_latency_s);
+    if (std::isfinite(r.min_true_sep_m) && !(a.min_true_sep_m <= r.min_true_sep_m)) a.min_true_sep_m = r.min_true_sep_m;
+    a.first_alert_level = std::max(a.first_alert_level, r.first_alert_level);
+    a.max_alert_level = std::max(a.max_alert_level, r.max_alert_level);
+    nmacs += r.nmac ? 1 : 0;
+    a.wall_s += r.wall_s;
+  }
+  a.nmac = nmacs > 0;
+  a.nmac_count = static_cast<std::size_t>(nmacs);
+  return a;
+}
+
+std::string csv_header() {
+  return "encounter,duration_s,eo_requests,eo_correct,eo_missed,eo_false_alarms,first_eo_detection_range_m,"
+         "radar_az_err_std_deg,radar_el_err_std_deg,fused_az_err_std_deg,fused_el_err_std_deg,eo_latency_p99_ms,"
+         "min_true_sep_m,first_alert_time_s,first_alert_level,nmac";
+}
+
+std::string csv_row(const EncounterResult& r, bool all_row) {
+  std::ostringstream o;
+  auto num = [&](double v, int prec) {
+    o << ',';
+    if (std::isfinite(v)) {
+      o.setf(std::ios::fixed);
+      o.precision(prec);
+      o << v;
+    }
+  };
+  o << r.encounter;
+  num(r.duration_s, 2);
+  o << ',' << r.eo_requests << ',' << r.eo_correct << ',' << r.eo_missed << ',' << r.eo_false_alarms;
+  num(r.first_eo_detection_range_m.value_or(core::kNaN), 1);
+  num(std_deg(r.radar_az_err), 4);
+  num(std_deg(r.radar_el_err), 4);
+  num(std_deg(r.fused_az_err), 4);
+  num(std_deg(r.fused_el_err), 4);
+  num(r.eo_latency_s.empty() ? core::kNaN : 1e3 * evaluation::latency_stats(r.eo_latency_s).p99, 3);
+  num(r.min_true_sep_m, 1);
+  num(all_row ? core::kNaN : r.first_alert_time_s.value_or(core::kNaN), 2);
+  o << ',' << r.first_alert_level;
+  o << ',' << (all_row ? r.nmac_count : (r.nmac ? std::size_t{1} : std::size_t{0}));
+  return o.str();
+}
+
+}  // namespace dsaa::pipeline

@@ -1,0 +1,149 @@
+// The single-process chain on a short built-in encounter: firm tracks, EO answers, fused angles
+// several times better than radar-only, the summary CSV format, and seeded reproducibility.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "dsaa/core/clock.hpp"
+#include "dsaa/core/units.hpp"
+#include "dsaa/pipeline/pipeline.hpp"
+#include "dsaa/sim/encounter.hpp"
+
+using namespace dsaa;
+
+namespace {
+const std::string kConfig = std::string(DSAA_DEPLOY_DIR) + "/config/batch.yaml";
+
+sim::Encounter short_chasing() {
+  sim::Encounter e = sim::builtin_encounter("chasing");
+  e.duration_s = 30;  // the intruder 350 m ahead: firm after 3 scans, EO from then on
+  return e;
+}
+
+std::vector<std::string> fields(const std::string& row) {
+  std::vector<std::string> f;
+  std::stringstream s(row);
+  std::string x;
+  while (std::getline(s, x, ',')) f.push_back(x);
+  if (!row.empty() && row.back() == ',') f.push_back("");
+  return f;
+}
+
+/// The row without the wall-time column (eo_latency_p99_ms, index 11).
+std::string without_latency(const std::string& row) {
+  auto f = fields(row);
+  f.erase(f.begin() + 11);
+  std::string o;
+  for (const auto& x : f) o += x + ",";
+  return o;
+}
+
+struct Runs : ::testing::Test {
+  static void SetUpTestSuite() {
+    cfg_ = new pipeline::PipelineConfig(pipeline::load_pipeline_config(kConfig));
+    core::MonotonicClock wall;
+    a_ = new pipeline::EncounterResult(pipeline::run_encounter(short_chasing(), *cfg_, 11, wall));
+    b_ = new pipeline::EncounterResult(pipeline::run_encounter(short_chasing(), *cfg_, 11, wall));
+    c_ = new pipeline::EncounterResult(pipeline::run_encounter(short_chasing(), *cfg_, 12, wall));
+  }
+  static void TearDownTestSuite() {
+    delete cfg_;
+    delete a_;
+    delete b_;
+    delete c_;
+  }
+  static pipeline::PipelineConfig* cfg_;
+  static pipeline::EncounterResult *a_, *b_, *c_;
+};
+pipeline::PipelineConfig* Runs::cfg_ = nullptr;
+pipeline::EncounterResult* Runs::a_ = nullptr;
+pipeline::EncounterResult* Runs::b_ = nullptr;
+pipeline::EncounterResult* Runs::c_ = nullptr;
+}  // namespace
+
+TEST(PipelineConfig, ReadsTheServicesConfigs) {
+  const auto c = pipeline::load_pipeline_config(kConfig);
+  ASSERT_EQ(c.cameras.size(), 4u);  // deploy/config/eo_detection.yaml: pan, color, ir_left, ir_right
+  EXPECT_EQ(c.cameras[0].id, "pan");
+  EXPECT_TRUE(c.cameras[2].thermal);
+  EXPECT_NEAR(c.radar.azimuth_sigma_rad, core::deg_to_rad(1.7), 1e-12);  // radar_sim.yaml
+  EXPECT_DOUBLE_EQ(c.tracker.eo_request_rate_hz, 5.0);                     // fusion.yaml
+  EXPECT_DOUBLE_EQ(c.report_rate_hz, 10.0);
+}
+
+TEST(PipelineConfig, MissingFileNamesIt) {
+  try {
+    pipeline::load_pipeline_config("/nonexistent/batch.yaml");
+    FAIL() << "no error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/batch.yaml"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(Runs, FirmTrackAndEoAnswers) {
+  const auto& r = *a_;
+  EXPECT_DOUBLE_EQ(r.duration_s, 30.0);
+  EXPECT_GE(r.radar_scans, 29u);  // 1 s scans over 30 s
+  EXPECT_GE(r.firm_tracks, 1u);
+  // Firm from about the third scan on, 5 cues/s per firm track: well over 100 requests.
+  EXPECT_GT(r.eo_requests, 100u);
+  EXPECT_GT(r.eo_correct, r.eo_requests / 2) << "missed " << r.eo_missed << ", false " << r.eo_false_alarms;
+  EXPECT_GT(r.eo_fused, r.eo_requests / 2);
+  ASSERT_TRUE(r.first_eo_detection_range_m.has_value());
+  EXPECT_GT(*r.first_eo_detection_range_m, 250.0);  // the intruder starts 350 m ahead
+  EXPECT_LT(*r.first_eo_detection_range_m, 450.0);
+  EXPECT_EQ(r.eo_latency_s.size(), r.eo_requests);
+}
+
+TEST_F(Runs, FusedAnglesSeveralTimesBetterThanRadar) {
+  const auto& r = *a_;
+  ASSERT_GE(r.radar_az_err.size(), 20u);
+  ASSERT_GE(r.fused_az_err.size(), 100u);
+  const double radar_az = pipeline::std_deg(r.radar_az_err), radar_el = pipeline::std_deg(r.radar_el_err);
+  const double fused_az = pipeline::std_deg(r.fused_az_err), fused_el = pipeline::std_deg(r.fused_el_err);
+  // Radar: 1.7 deg sigma (radar_sim.yaml) -> sample std of ~30 plots within 1.1..2.4 deg.
+  EXPECT_GT(radar_az, 1.1);
+  EXPECT_LT(radar_az, 2.4);
+  EXPECT_GT(radar_el, 1.1);
+  EXPECT_LT(radar_el, 2.4);
+  EXPECT_LT(fused_az * 4, radar_az) << "fused " << fused_az << " radar " << radar_az;
+  EXPECT_LT(fused_el * 4, radar_el) << "fused " << fused_el << " radar " << radar_el;
+}
+
+TEST_F(Runs, SeparationIsTheTruthGeometry) {
+  // Chasing: 15 m north, 350 m east, 15 m up, closing at 3 m/s -> about 260 m after 30 s at
+  // the latest, and never below 100 m in 30 s; no NMAC (500 ft / 100 ft).
+  EXPECT_GT(a_->min_true_sep_m, 200.0);
+  EXPECT_LT(a_->min_true_sep_m, 352.0);
+  EXPECT_FALSE(a_->nmac);
+}
+
+TEST_F(Runs, SameSeedSameRowOtherSeedOtherRow) {
+  EXPECT_EQ(without_latency(pipeline::csv_row(*a_)), without_latency(pipeline::csv_row(*b_)));
+  EXPECT_EQ(a_->radar_az_err, b_->radar_az_err);
+  EXPECT_EQ(a_->fused_az_err, b_->fused_az_err);
+  EXPECT_NE(a_->radar_az_err, c_->radar_az_err);
+}
+
+TEST_F(Runs, CsvHeaderAndRows) {
+  EXPECT_EQ(pipeline::csv_header(),
+            "encounter,duration_s,eo_requests,eo_correct,eo_missed,eo_false_alarms,first_eo_detection_range_m,"
+            "radar_az_err_std_deg,radar_el_err_std_deg,fused_az_err_std_deg,fused_el_err_std_deg,eo_latency_p99_ms,"
+            "min_true_sep_m,first_alert_time_s,first_alert_level,nmac");
+  const auto row = fields(pipeline::csv_row(*a_));
+  ASSERT_EQ(row.size(), 16u);
+  EXPECT_EQ(row[0], "chasing");
+  EXPECT_EQ(row[1], "30.00");
+  EXPECT_EQ(std::stoul(row[2]), a_->eo_requests);
+  const auto all = pipeline::combine({*a_, *c_});
+  const auto arow = fields(pipeline::csv_row(all, true));
+  ASSERT_EQ(arow.size(), 16u);
+  EXPECT_EQ(arow[0], "ALL");
+  EXPECT_EQ(arow[1], "60.00");
+  EXPECT_EQ(std::stoul(arow[2]), a_->eo_requests + c_->eo_requests);
+  EXPECT_EQ(arow[13], "");   // no first-alert time in ALL
+  EXPECT_EQ(arow[15], "0");  // encounters with an NMAC
+  EXPECT_EQ(all.radar_az_err.size(), a_->radar_az_err.size() + c_->radar_az_err.size());
+}

@@ -1,0 +1,159 @@
+// dsaa-batch — runs encounters through the single-process chain of common/pipeline and writes one
+// summary row per encounter plus an ALL row (issue 8 section 4, docs/batch.md).
+//   dsaa-batch --encounters DIR --out SUMMARY.csv [--seed N] [--jobs J] [--config batch.yaml]
+// Without --encounters: the built-in chasing and quasi-frontal encounters (or those of --builtin).
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+#include "dsaa/core/clock.hpp"
+#include "dsaa/pipeline/pipeline.hpp"
+#include "dsaa/sim/encounter.hpp"
+
+using namespace dsaa;
+
+namespace {
+int usage(const std::string& why) {
+  std::cerr << "dsaa-batch: " << why << "\n"
+            << "usage: dsaa-batch [--encounters DIR | --builtin a,b] --out SUMMARY.csv [--seed N] [--jobs J] [--config FILE]\n";
+  return 2;
+}
+bool parse_u64(const std::string& s, uint64_t& v) {
+  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 19) return false;
+  v = std::stoull(s);
+  return true;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string dir, out, cfg_path = DSAA_DEFAULT_BATCH_CONFIG;
+  std::optional<uint64_t> seed;
+  uint64_t jobs = 1;
+  std::vector<std::string> builtins;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](std::string& dst) {
+      if (i + 1 >= argc) return false;
+      dst = argv[++i];
+      return true;
+    };
+    std::string v;
+    if (a == "--encounters") {
+      if (!value(dir)) return usage("--encounters needs a folder");
+    } else if (a == "--out") {
+      if (!value(out)) return usage("--out needs a file");
+    } else if (a == "--builtin") {
+      std::string list;
+      if (!value(list)) return usage("--builtin needs a comma-separated list of built-in encounters");
+      std::stringstream ss(list);
+      for (std::string n; std::getline(ss, n, ',');) builtins.push_back(n);
+    } else if (a == "--config") {
+      if (!value(cfg_path)) return usage("--config needs a file");
+    } else if (a == "--seed") {
+      uint64_t s = 0;
+      if (!value(v) || !parse_u64(v, s)) return usage("--seed needs a non-negative integer");
+      seed = s;
+    } else if (a == "--jobs") {
+      if (!value(v) || !parse_u64(v, jobs) || jobs < 1 || jobs > 64) return usage("--jobs needs an integer in [1, 64]");
+    } else if (a == "-h" || a == "--help") {
+      usage("help");
+      return 0;
+    } else {
+      return usage("unknown argument '" + a + "'");
+    }
+  }
+  if (out.empty()) return usage("--out is required");
+
+  pipeline::PipelineConfig cfg;
+  std::vector<sim::Encounter> encounters;
+  try {
+    cfg = pipeline::load_pipeline_config(cfg_path);
+    if (seed) cfg.seed = *seed;
+    if (!dir.empty() && !builtins.empty()) return usage("--encounters and --builtin exclude each other");
+    if (dir.empty() && builtins.empty()) builtins = {"chasing", "quasi_frontal"};
+    if (dir.empty()) {
+      for (const auto& n : builtins) encounters.push_back(sim::builtin_encounter(n));
+    } else {
+      namespace fs = std::filesystem;
+      if (!fs::is_directory(dir)) return usage("--encounters '" + dir + "' is not a folder");
+      std::vector<fs::path> files;
+      for (const auto& e : fs::directory_iterator(dir))
+        if (e.is_regular_file() && e.path().extension() == ".daa") files.push_back(e.path());
+      std::sort(files.begin(), files.end());
+      if (files.empty()) return usage("no .daa file in '" + dir + "'");
+      for (const auto& f : files) {
+        auto e = sim::encounter_from_daa(f.string());
+        e.name = f.stem().string();
+        encounters.push_back(std::move(e));
+      }
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "dsaa-batch: " << e.what() << "\n";
+    return 1;
+  }
+
+  std::vector<pipeline::EncounterResult> results(encounters.size());
+  std::vector<std::string> errors(encounters.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex log_m;
+  core::MonotonicClock wall;
+  const int64_t t0 = wall.now_ns();
+  auto worker = [&] {
+    for (std::size_t i = next++; i < encounters.size(); i = next++) {
+      try {
+        results[i] = pipeline::run_encounter(encounters[i], cfg, pipeline::encounter_seed(cfg.seed, encounters[i].name), wall);
+        std::lock_guard<std::mutex> l(log_m);
+        const auto& r = results[i];
+        std::fprintf(stderr, "%-22s %7.1f s simulated in %6.2f s wall (%.0fx real time): %zu EO requests, %zu correct, "
+                     "EO error std az %.3f el %.3f deg\n",
+                     r.encounter.c_str(), r.duration_s, r.wall_s, r.duration_s / std::max(r.wall_s, 1e-9), r.eo_requests,
+                     r.eo_correct, pipeline::std_deg(r.eo_az_err), pipeline::std_deg(r.eo_el_err));
+      } catch (const std::exception& e) {
+        errors[i] = e.what();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  const std::size_t n_threads = std::min<std::size_t>(jobs, encounters.size());
+  for (std::size_t k = 0; k < n_threads; ++k) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  const double total_wall_s = core::ns_to_s(wall.now_ns() - t0);
+
+  bool failed = false;
+  for (std::size_t i = 0; i < encounters.size(); ++i)
+    if (!errors[i].empty()) {
+      std::cerr << "dsaa-batch: encounter " << encounters[i].name << ": " << errors[i] << "\n";
+      failed = true;
+    }
+  if (failed) return 1;
+
+  std::ofstream f(out);
+  if (!f) {
+    std::cerr << "dsaa-batch: cannot write '" << out << "'\n";
+    return 1;
+  }
+  f << pipeline::csv_header() << "\n";
+  for (const auto& r : results) f << pipeline::csv_row(r) << "\n";
+  const auto all = pipeline::combine(results);
+  f << pipeline::csv_row(all, true) << "\n";
+  f.close();
+  if (!f) {
+    std::cerr << "dsaa-batch: writing '" << out << "' failed\n";
+    return 1;
+  }
+  std::fprintf(stderr, "ALL: EO error std az %.3f el %.3f deg over %zu correct answers\n", pipeline::std_deg(all.eo_az_err),
+               pipeline::std_deg(all.eo_el_err), all.eo_az_err.size());
+  std::fprintf(stderr,
+               "%zu encounters, %.1f s simulated: %.2f s wall with %zu job(s) (%.0fx real time overall; "
+               "per encounter %.0fx single-thread)\nsummary: %s\n",
+               encounters.size(), all.duration_s, total_wall_s, n_threads, all.duration_s / std::max(total_wall_s, 1e-9),
+               all.duration_s / std::max(all.wall_s, 1e-9), out.c_str());
+  return 0;
+}
