@@ -3,3 +3,4 @@
 dsaa_library(dsaa_recording SOURCES src/recording.cpp DEPS PkgConfig::SQLITE3 Threads::Threads)
 
 dsaa_test(test_recording SOURCES test/test_recording.cpp DEPS dsaa_recording)
+dsaa_benchmark(bench_recording SOURCES bench/bench_recording.cpp DEPS dsaa_recording)
