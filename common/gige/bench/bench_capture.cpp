@@ -4,6 +4,7 @@
 // (services/scene_projector/setup_loopback.sh).
 #include <benchmark/benchmark.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -44,6 +45,7 @@ double cpu_s() {
 pid_t fork_devices(int n) {
   const pid_t pid = fork();
   if (pid != 0) return pid;
+  prctl(PR_SET_PDEATHSIG, SIGTERM);  // never outlive the benchmark
   core::SystemClock clock;
   std::vector<std::unique_ptr<DeviceServer>> servers;
   for (int i = 0; i < n; ++i) {

@@ -9,6 +9,7 @@
 // on this host: device time is host time) and minus the camera's receive time.
 #include <benchmark/benchmark.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -52,6 +53,7 @@ const Cam kCams[] = {
 pid_t fork_devices() {
   const pid_t pid = fork();
   if (pid != 0) return pid;
+  prctl(PR_SET_PDEATHSIG, SIGTERM);  // never outlive the benchmark
   core::SystemClock clock;
   std::vector<std::unique_ptr<gige::DeviceServer>> servers;
   for (const Cam& c : kCams) {
@@ -81,7 +83,7 @@ void BM_FourCameraServices(benchmark::State& state) {
       state.SkipWithError("loopback aliases 127.0.0.11..14 missing: services/scene_projector/setup_loopback.sh");
       return;
     }
-  const int domain = 230 + static_cast<int>(getpid() % 20);
+  const int domain = 200 + static_cast<int>(getpid() % 30);  // the runtime accepts 0 .. 232
   const std::string qos = std::string(DSAA_SOURCE_DIR) + "/deploy/qos/dsaa_qos.xml";
   const pid_t devices = fork_devices();
   std::vector<runtime::ChildProcess> services;
