@@ -39,8 +39,23 @@ install_npm() {
   done
 }
 
+loopback() {
+  # The scene projector's GigE Vision cameras (127.0.0.11-14) and the camera pipeline test's
+  # (127.0.0.21-23) need their addresses on lo: Aravis' fake camera binds only to an address an
+  # interface has. Root only (CAP_NET_ADMIN); quiet when present.
+  local here
+  here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+  if [ "$(id -u)" -eq 0 ] && command -v ip >/dev/null 2>&1; then
+    sh "$here/services/scene_projector/setup_loopback.sh" 11 4 >/dev/null
+    sh "$here/services/scene_projector/setup_loopback.sh" 21 3 >/dev/null
+  else
+    echo "setup: not root: run services/scene_projector/setup_loopback.sh as root for the camera simulation" >&2
+  fi
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
   install_npm
+  loopback
   exit 0
 fi
 
@@ -53,4 +68,5 @@ export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 install_npm
+loopback
 echo "setup: done"

@@ -1,5 +1,7 @@
 #include "monitor.hpp"
 
+#include "dsaa/runtime/msg_convert.hpp"
+
 #include "dsaa_msgs/Avoid.h"
 #include "dsaa_msgs/AvoidPubSubTypes.h"
 #include "dsaa_msgs/Eo.h"
@@ -13,24 +15,12 @@
 
 namespace dsaa::launch {
 
-namespace {
-const char* state_name(msg::ServiceState s) {
-  switch (s) {
-    case msg::SERVICE_STARTING: return "STARTING";
-    case msg::SERVICE_RUNNING: return "RUNNING";
-    case msg::SERVICE_DEGRADED: return "DEGRADED";
-    case msg::SERVICE_ERROR: return "ERROR";
-    case msg::SERVICE_STOPPING: return "STOPPING";
-  }
-  return "?";
-}
-}  // namespace
 
 Monitor::Monitor(runtime::Participant& p) {
   readers_.push_back(p.reader<msg::HealthPubSubType>("dsaa/health", "health", [this](const msg::Health& h, const runtime::SampleMeta& meta) {
     std::lock_guard<std::mutex> l(m_);
     auto& v = health_[h.service().to_string()];
-    v.state = state_name(h.state());
+    v.state = runtime::to_string(h.state());
     v.message = h.message().to_string();
     v.cpu_percent = h.cpu_percent();
     v.rss_mb = static_cast<double>(h.rss_bytes()) / (1024.0 * 1024.0);

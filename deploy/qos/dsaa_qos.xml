@@ -9,7 +9,7 @@
     truth           simulation truth 50 Hz: reliable, keep last 20 (the recorder loses nothing)
     latched         camera info, manoeuvre command, sim status: reliable, transient local, last 1
     health          heartbeats: reliable, transient local, keep last 1 per service (keyed)
-    recorder        what the recorder's readers use: reliable, keep last 200 (see docs/recorder)
+    recorder        what the recorder's readers use: keep last 200 (images: recorder_image, 4)
   Deployment variants (other boxes, containers) change only the participant profile.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -188,6 +188,16 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+    <!-- camera images (1.2 MB visible, 150 kB thermal): a shallow history; the recorder keeps
+         only every Nth frame anyway (recorder.image_keep_every) -->
+    <data_reader profile_name="recorder_image">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
     </data_reader>
   </profiles>

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "dsaa/core/units.hpp"
+#include "dsaa/runtime/msg_convert.hpp"
 #include "dsaa/runtime/service.hpp"
 #include "dsaa/sim/nav_errors.hpp"
 #include "dsaa_msgs/Navigation.h"
@@ -18,14 +19,6 @@ using namespace dsaa;
 
 namespace {
 
-msg::Vector3 v3(const core::Vec3& v) {
-  msg::Vector3 o;
-  o.x(v.x());
-  o.y(v.y());
-  o.z(v.z());
-  return o;
-}
-core::Vec3 v3(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
 
 /// Where navigation solutions come from. The service publishes whatever latest() holds.
 class NavSource {
@@ -57,13 +50,13 @@ class SimulatorSource final : public NavSource {
     const auto& o = t.ownship();
     sim::KinematicState k;
     k.time_s = t.sim_time_s();
-    k.position_ned_m = v3(o.position_ned_m());
-    k.velocity_ned_mps = v3(o.velocity_ned_mps());
-    k.accel_ned_mps2 = v3(o.accel_ned_mps2());
+    k.position_ned_m = runtime::from_msg(o.position_ned_m());
+    k.velocity_ned_mps = runtime::from_msg(o.velocity_ned_mps());
+    k.accel_ned_mps2 = runtime::from_msg(o.accel_ned_mps2());
     k.heading_rad = o.heading_rad();
     k.pitch_rad = o.pitch_rad();
     k.roll_rad = o.roll_rad();
-    k.body_rates_radps = v3(o.body_rates_radps());
+    k.body_rates_radps = runtime::from_msg(o.body_rates_radps());
     if (!core::all_finite(k.time_s, k.position_ned_m.x(), k.position_ned_m.y(), k.position_ned_m.z(), k.heading_rad,
                           k.pitch_rad, k.roll_rad)) {
       svc.counters().add("err.truth_not_finite");
@@ -96,17 +89,17 @@ msg::NavState to_msg(int64_t sample_ns, const sim::NavSolution& s, msg::NavSourc
   n.lat_rad(s.geodetic.lat_rad);
   n.lon_rad(s.geodetic.lon_rad);
   n.alt_m(s.geodetic.alt_m);
-  n.position_ned_m(v3(s.position_ned_m));
-  n.velocity_ned_mps(v3(s.velocity_ned_mps));
+  n.position_ned_m(runtime::to_msg(s.position_ned_m));
+  n.velocity_ned_mps(runtime::to_msg(s.velocity_ned_mps));
   n.heading_rad(s.heading_rad);
   n.pitch_rad(s.pitch_rad);
   n.roll_rad(s.roll_rad);
   n.magnetic_declination_rad(s.magnetic_declination_rad);
-  n.body_rates_radps(v3(s.body_rates_radps));
-  n.accel_body_mps2(v3(s.accel_body_mps2));
-  n.position_sigma_ned_m(v3(s.position_sigma_ned_m));
-  n.velocity_sigma_ned_mps(v3(s.velocity_sigma_ned_mps));
-  n.attitude_sigma_rad(v3(s.attitude_sigma_rad));
+  n.body_rates_radps(runtime::to_msg(s.body_rates_radps));
+  n.accel_body_mps2(runtime::to_msg(s.accel_body_mps2));
+  n.position_sigma_ned_m(runtime::to_msg(s.position_sigma_ned_m));
+  n.velocity_sigma_ned_mps(runtime::to_msg(s.velocity_sigma_ned_mps));
+  n.attitude_sigma_rad(runtime::to_msg(s.attitude_sigma_rad));
   return n;
 }
 

@@ -5,6 +5,7 @@
 #include <mutex>
 
 #include "dsaa/core/units.hpp"
+#include "dsaa/runtime/msg_convert.hpp"
 #include "dsaa/runtime/service.hpp"
 #include "dsaa/sim/engine.hpp"
 #include "dsaa_msgs/Avoid.h"
@@ -18,13 +19,6 @@ using namespace dsaa;
 
 namespace {
 
-msg::Vector3 v3(const core::Vec3& v) {
-  msg::Vector3 o;
-  o.x(v.x());
-  o.y(v.y());
-  o.z(v.z());
-  return o;
-}
 
 msg::AircraftType to_msg(sim::AircraftType t) {
   switch (t) {
@@ -44,13 +38,13 @@ msg::AircraftState to_msg(const sim::AircraftDef& def, const sim::KinematicState
   a.lat_rad(g.lat_rad);
   a.lon_rad(g.lon_rad);
   a.alt_m(g.alt_m);
-  a.position_ned_m(v3(k.position_ned_m));
-  a.velocity_ned_mps(v3(k.velocity_ned_mps));
-  a.accel_ned_mps2(v3(k.accel_ned_mps2));
+  a.position_ned_m(runtime::to_msg(k.position_ned_m));
+  a.velocity_ned_mps(runtime::to_msg(k.velocity_ned_mps));
+  a.accel_ned_mps2(runtime::to_msg(k.accel_ned_mps2));
   a.heading_rad(k.heading_rad);
   a.pitch_rad(k.pitch_rad);
   a.roll_rad(k.roll_rad);
-  a.body_rates_radps(v3(k.body_rates_radps));
+  a.body_rates_radps(runtime::to_msg(k.body_rates_radps));
   a.wingspan_m(def.spec.wingspan_m);
   a.length_m(def.spec.length_m);
   a.height_m(def.spec.height_m);

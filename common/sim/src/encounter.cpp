@@ -140,7 +140,7 @@ Encounter encounter_from_daa(const std::string& path) {
     ++id;
   }
   // Helicopter limits for the NRC surrogate (Bell 205): slower, tighter turns.
-  e.ownship_limits.min_speed_mps = 0.0;
+  e.ownship_limits.min_speed_mps = 5.0;  // the autopilot needs a positive floor
   e.ownship_limits.max_speed_mps = 60.0;
   return e;
 }

@@ -39,7 +39,7 @@ struct TopicSpec {
   std::string default_name;    // docs/topics.md default
   std::string type_name;       // registered DDS type name, e.g. "dsaa::msg::SimTruth"
   std::string system_profile;  // data_writer profile of the system's publishers (replay uses it)
-  std::string recorder_profile;  // recorder / recorder_latched / recorder_best_effort
+  std::string recorder_profile;  // recorder / recorder_latched / recorder_best_effort / recorder_image
   bool image = false;          // subject to image decimation
 };
 
@@ -64,7 +64,7 @@ inline std::vector<TopicSpec> catalogue() {
   for (const std::string cam : {"pan", "color", "ir_left", "ir_right"}) {
     const bool ir = cam.rfind("ir_", 0) == 0;
     t.push_back({cam + "_image", "dsaa/camera/" + cam + "/image", ir ? "dsaa::msg::ImageThermal" : "dsaa::msg::ImageVisible",
-                 "image", "recorder_best_effort", true});
+                 "image", "recorder_image", true});
     t.push_back({cam + "_info", "dsaa/camera/" + cam + "/info", "dsaa::msg::CameraInfo", "latched", "recorder_latched"});
     t.push_back({cam + "_truth", "dsaa/sim/camera/" + cam + "/truth", "dsaa::msg::CameraFrameTruth", "event_reliable", "recorder"});
   }
