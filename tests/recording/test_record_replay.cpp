@@ -62,6 +62,10 @@ TEST(RecordReplay, CountsPublishedRecordedReplayedMatch) {
     return w_truth->matched_readers() > 0 && w_nav->matched_readers() > 0 && w_tracks->matched_readers() > 0 &&
            w_req->matched_readers() > 0 && w_meas->matched_readers() > 0 && w_img->matched_readers() > 0;
   }, 20s)) << itest::tail(dir + "/recorder.log");
+  // Matching is asymmetric: our writers have seen the recorder's readers, but a best-effort
+  // sample is dropped (by design) until the recorder's readers have also seen our writers.
+  // Let discovery settle on both sides before counting.
+  std::this_thread::sleep_for(1500ms);
 
   // 4 s at 50 Hz ticks: truth and nav every tick, tracks every 5th, EO every 10th, images every 5th.
   const int ticks = 200;
