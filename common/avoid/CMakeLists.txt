@@ -5,11 +5,6 @@ dsaa_library(dsaa_avoid
 dsaa_test(test_avoid_cpa SOURCES test/test_cpa.cpp DEPS dsaa_avoid)
 dsaa_test(test_avoid_detector SOURCES test/test_detector.cpp DEPS dsaa_avoid)
 dsaa_test(test_avoid_alerting SOURCES test/test_alerting.cpp DEPS dsaa_avoid)
-# The dsaa-daa tool lives in services/tools/daa (no services/tools/CMakeLists.txt yet).
-if(NOT EXISTS ${CMAKE_SOURCE_DIR}/services/tools/CMakeLists.txt)
-  add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../../services/tools/daa
-                   ${CMAKE_BINARY_DIR}/services/tools/daa)
-endif()
 dsaa_test(test_avoid_daa_alerting SOURCES test/test_daa_alerting.cpp DEPS dsaa_avoid)
 dsaa_test(test_avoid_closed_loop SOURCES test/test_closed_loop.cpp DEPS dsaa_avoid TIMEOUT 600)
 dsaa_test(test_avoid_maneuver SOURCES test/test_maneuver.cpp DEPS dsaa_avoid)

@@ -11,9 +11,3 @@ dsaa_test(test_render_clip_statistics SOURCES test/test_clip_statistics.cpp DEPS
 
 dsaa_benchmark(bench_render SOURCES bench/bench_render.cpp DEPS dsaa_render)
 
-# The montage tool lives in services/tools/render_montage; add it here until services/tools has
-# its own CMakeLists.txt (which then owns it).
-if(NOT EXISTS ${CMAKE_SOURCE_DIR}/services/tools/CMakeLists.txt)
-  add_subdirectory(${CMAKE_SOURCE_DIR}/services/tools/render_montage
-                   ${CMAKE_BINARY_DIR}/services/tools/render_montage)
-endif()

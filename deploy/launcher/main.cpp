@@ -1,6 +1,7 @@
 // dsaa-launch — starts a topology (a YAML list of services and their configs) as separate
 // processes, shows their health and the encounter's progress live, reports a service that
-// died, and stops them all cleanly (SIGTERM in reverse start order, SIGKILL after a grace).
+// died, and stops them all cleanly (SIGTERM to all, SIGKILL after a 20 s grace: a camera
+// service releasing a GigE device that has already gone blocks in Aravis for ~12 s).
 //
 //   dsaa-launch --topology deploy/topologies/radar_chain.yaml [--out DIR] [--domain N]
 //               [--bin DIR] [--duration S]
@@ -183,7 +184,7 @@ int main(int argc, char** argv) {
   for (auto it = procs.rbegin(); it != procs.rend(); ++it) it->proc.signal(SIGTERM);
   for (auto it = procs.rbegin(); it != procs.rend(); ++it) {
     if (it->reported) continue;
-    const int code = it->proc.stop(std::chrono::milliseconds(5000));
+    const int code = it->proc.stop(std::chrono::milliseconds(20000));
     if (code != 0 && code != 128 + SIGTERM) {
       std::fprintf(stderr, "dsaa-launch: %s stopped with code %d\n", it->spec.name.c_str(), code);
       if (it->spec.required) rc = 1;

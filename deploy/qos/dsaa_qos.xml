@@ -152,14 +152,21 @@
 
     <!-- health (keyed by service: keep last 1 per instance) -->
     <data_writer profile_name="health">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <!-- Fast DDS defaults to 10 instances: one per service is needed (the main topology has 14) -->
+        <resourceLimitsQos><max_samples>128</max_samples><max_instances>128</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos>
+      </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
     </data_writer>
     <data_reader profile_name="health">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>128</max_samples><max_instances>128</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos>
+      </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
@@ -177,7 +184,10 @@
       </qos>
     </data_reader>
     <data_reader profile_name="recorder_latched">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos></topic>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos>
+        <resourceLimitsQos><max_samples>25600</max_samples><max_instances>128</max_instances><max_samples_per_instance>200</max_samples_per_instance></resourceLimitsQos>
+      </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
