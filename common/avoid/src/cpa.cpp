@@ -66,14 +66,34 @@ double theta_h(double sz, double vz, int eps, double h_m) {
 
 namespace {
 
-// The three miss quantities as functions of the 6-vector (s, v), for the Jacobian.
-Eigen::Vector3d miss_vector(const Eigen::Matrix<double, 6, 1>& x) {
+// The miss vectors as functions of the 6-vector (s, v), for the Jacobian: the horizontal miss
+// vector at the horizontal CPA (2), the vertical separation there (1) and the 3-D miss vector
+// at the 3-D CPA (3). These are smooth where the distances (their norms) are not: at a
+// collision course the norm has a kink, and differentiating it gives a sigma of zero.
+Eigen::Matrix<double, 6, 1> miss_vectors(const Eigen::Matrix<double, 6, 1>& x) {
   const Vec3 s = x.head<3>();
   const Vec3 v = x.tail<3>();
   const double t = std::max(0.0, horizontal_tcpa(horiz(s), horiz(v)));
   const double vv3 = v.squaredNorm();
   const double t3 = vv3 < 1e-18 ? 0.0 : std::max(0.0, -s.dot(v) / vv3);
-  return {horiz(s + t * v).norm(), -(s.z() + t * v.z()), (s + t3 * v).norm()};
+  const Vec2 mh = horiz(s + t * v);
+  const Vec3 m3 = s + t3 * v;
+  Eigen::Matrix<double, 6, 1> out;
+  out << mh.x(), mh.y(), -(s.z() + t * v.z()), m3.x(), m3.y(), m3.z();
+  return out;
+}
+
+// 1-sigma of |m| for a miss vector m with covariance pm: the spread along m's direction, or
+// along the widest axis when m is (numerically) zero, where |m| is half-normal in that axis.
+template <int N>
+double norm_sigma(const Eigen::Matrix<double, N, 1>& m, const Eigen::Matrix<double, N, N>& pm) {
+  const double n = m.norm();
+  if (n > 1e-9) {
+    const Eigen::Matrix<double, N, 1> u = m / n;
+    return std::sqrt(std::max(0.0, u.dot(pm * u)));
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> es(pm);
+  return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
 }
 
 }  // namespace
@@ -101,18 +121,19 @@ Cpa compute_cpa(const RelativeState& r) {
   // piecewise smooth; the step is small against any realistic geometry).
   Eigen::Matrix<double, 6, 1> x;
   x << s, v;
-  Eigen::Matrix<double, 3, 6> j;
+  Eigen::Matrix<double, 6, 6> j;
   for (int i = 0; i < 6; ++i) {
     const double h = i < 3 ? 1e-3 : 1e-4;
     Eigen::Matrix<double, 6, 1> xp = x, xm = x;
     xp(i) += h;
     xm(i) -= h;
-    j.col(i) = (miss_vector(xp) - miss_vector(xm)) / (2 * h);
+    j.col(i) = (miss_vectors(xp) - miss_vectors(xm)) / (2 * h);
   }
-  const Eigen::Matrix3d p = j * r.covariance * j.transpose();
-  c.dcpa_sigma_m = std::sqrt(std::max(0.0, p(0, 0)));
-  c.vcpa_sigma_m = std::sqrt(std::max(0.0, p(1, 1)));
-  c.dcpa3d_sigma_m = std::sqrt(std::max(0.0, p(2, 2)));
+  const Eigen::Matrix<double, 6, 6> p = j * r.covariance * j.transpose();
+  const Eigen::Matrix<double, 6, 1> m = miss_vectors(x);
+  c.dcpa_sigma_m = norm_sigma<2>(m.head<2>(), p.topLeftCorner<2, 2>());
+  c.vcpa_sigma_m = std::sqrt(std::max(0.0, p(2, 2)));
+  c.dcpa3d_sigma_m = norm_sigma<3>(m.tail<3>(), p.bottomRightCorner<3, 3>());
   return c;
 }
 

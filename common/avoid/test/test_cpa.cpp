@@ -107,6 +107,19 @@ TEST(Cpa, DcpaSigmaFromCovariance) {
   EXPECT_TRUE(bubble_threat(c2, kBubble, 120, 2.0));
 }
 
+// On an exact collision course dcpa = 0 and |miss| has a kink: the sigma must still be the
+// spread of the miss vector (here the east one, sqrt(200) m as above), not the zero a
+// derivative of the norm would give (a bug found by test_avoidance_service's head-on track).
+TEST(Cpa, DcpaSigmaOnACollisionCourse) {
+  RelativeState r = relative_state(Vec3::Zero(), Vec3(50, 0, 0), Vec3(5000, 0, 0), Vec3(-50, 0, 0));
+  r.covariance(1, 1) = 100;
+  r.covariance(4, 4) = 0.04;
+  const Cpa c = compute_cpa(r);
+  EXPECT_NEAR(c.dcpa_m, 0.0, 1e-9);
+  EXPECT_NEAR(c.dcpa_sigma_m, std::sqrt(200.0), 1e-3);
+  EXPECT_NEAR(c.dcpa3d_sigma_m, std::sqrt(200.0), 1e-3);
+}
+
 TEST(Cpa, MissDistancesOverLookahead) {
   // s = (5000, 100), v = (-100, 0): tcpa = 50.
   EXPECT_NEAR(horizontal_hmd(Vec2(5000, 100), Vec2(-100, 0), 180), 100.0, 1e-9);
