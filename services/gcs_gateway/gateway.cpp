@@ -1,3 +1,4 @@
+#include "dsaa/runtime/msg_convert.hpp"
 #include "gateway.hpp"
 
 #include <websocketpp/base64/base64.hpp>
@@ -22,16 +23,6 @@ using core::rad_to_deg;
 namespace mv = mavlink;
 
 namespace {
-const char* state_name(msg::ServiceState s) {
-  switch (s) {
-    case msg::SERVICE_STARTING: return "STARTING";
-    case msg::SERVICE_RUNNING: return "RUNNING";
-    case msg::SERVICE_DEGRADED: return "DEGRADED";
-    case msg::SERVICE_ERROR: return "ERROR";
-    case msg::SERVICE_STOPPING: return "STOPPING";
-  }
-  return "?";
-}
 const char* track_status_name(msg::TrackStatus s) {
   switch (s) {
     case msg::TRACK_TENTATIVE: return "TENTATIVE";
@@ -203,7 +194,7 @@ void Gateway::note_health_change(const msg::Health& h) {
   const uint8_t sev = s == msg::SERVICE_ERROR ? mv::mav_severity::kError
                       : s == msg::SERVICE_DEGRADED ? mv::mav_severity::kWarning
                                                    : mv::mav_severity::kInfo;
-  std::string text = h.service().to_string() + ": " + state_name(s);
+  std::string text = h.service().to_string() + ": " + runtime::to_string(s);
   if (h.message().size() != 0) text += ": " + std::string(h.message());
   queue_text(sev, text);
 }
@@ -489,7 +480,7 @@ std::string Gateway::snapshot_json(int64_t now) {
   j.key("health").begin_array();
   for (const auto& [name, e] : health_) {
     const auto& h = e.health;
-    j.begin_object().kv("service", name).kv("state", state_name(h.state())).kv("message", std::string(h.message()));
+    j.begin_object().kv("service", name).kv("state", runtime::to_string(h.state())).kv("message", std::string(h.message()));
     j.kv("cpu", h.cpu_percent()).kv("rss_mb", static_cast<double>(h.rss_bytes()) / 1048576.0);
     j.kv("uptime_s", h.uptime_s()).kv("age_s", age_s(now, e.received_ns));
     j.key("counters").begin_array();

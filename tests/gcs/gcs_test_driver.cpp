@@ -20,6 +20,7 @@
 #include "dsaa/core/clock.hpp"
 #include "dsaa/core/frames.hpp"
 #include "dsaa/core/units.hpp"
+#include "dsaa/runtime/msg_convert.hpp"
 #include "dsaa/runtime/participant.hpp"
 #include "dsaa_msgs/AvoidPubSubTypes.h"
 #include "dsaa_msgs/CameraPubSubTypes.h"
@@ -35,14 +36,6 @@ using namespace dsaa;
 namespace {
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
-
-msg::Vector3 v3(double x, double y, double z) {
-  msg::Vector3 v;
-  v.x(x);
-  v.y(y);
-  v.z(z);
-  return v;
-}
 
 struct Intruder {
   uint32_t id;
@@ -162,17 +155,17 @@ int main(int argc, char** argv) {
       nav.lat_rad(own_g.lat_rad);
       nav.lon_rad(own_g.lon_rad);
       nav.alt_m(own_g.alt_m);
-      nav.position_ned_m(v3(own_p.x(), own_p.y(), own_p.z()));
-      nav.velocity_ned_mps(v3(own_v.x(), own_v.y(), own_v.z()));
+      nav.position_ned_m(runtime::to_msg(own_p));
+      nav.velocity_ned_mps(runtime::to_msg(own_v));
       nav.heading_rad(heading);
       nav.pitch_rad(pitch);
       nav.roll_rad(roll);
       nav.magnetic_declination_rad(0.0);
-      nav.body_rates_radps(v3(0, 0, 0));
-      nav.accel_body_mps2(v3(0, 0, -9.81));
-      nav.position_sigma_ned_m(v3(2, 2, 4));
-      nav.velocity_sigma_ned_mps(v3(0.1, 0.1, 0.2));
-      nav.attitude_sigma_rad(v3(0.005, 0.002, 0.002));
+      nav.body_rates_radps(runtime::to_msg(0, 0, 0));
+      nav.accel_body_mps2(runtime::to_msg(0, 0, -9.81));
+      nav.position_sigma_ned_m(runtime::to_msg(2, 2, 4));
+      nav.velocity_sigma_ned_mps(runtime::to_msg(0.1, 0.1, 0.2));
+      nav.attitude_sigma_rad(runtime::to_msg(0.005, 0.002, 0.002));
       nav_w->publish(nav);
 
       msg::TrackList tl;

@@ -24,6 +24,7 @@
 #include "dsaa/radar/protocol.hpp"
 #include "dsaa/radar/radar_model.hpp"
 #include "dsaa/radar/tcp.hpp"
+#include "dsaa/runtime/msg_convert.hpp"
 #include "dsaa/runtime/participant.hpp"
 #include "dsaa/runtime/process.hpp"
 #include "dsaa_msgs/Health.h"
@@ -135,14 +136,6 @@ class Observer {
   std::shared_ptr<runtime::Reader<msg::RadarScan>> scans_r_;
 };
 
-msg::Vector3 v3(double x, double y, double z) {
-  msg::Vector3 v;
-  v.x(x);
-  v.y(y);
-  v.z(z);
-  return v;
-}
-
 /// Truth of the static scene: own-ship level, heading north, 1000 m up; one VLA 1.5 km
 /// ahead, slightly right.
 msg::SimTruth static_scene(int64_t t_ns) {
@@ -154,7 +147,7 @@ msg::SimTruth static_scene(int64_t t_ns) {
   msg::AircraftState in;
   in.id(1);
   in.aircraft_type(msg::AIRCRAFT_VLA);
-  in.position_ned_m(v3(1500, 100, 0));
+  in.position_ned_m(runtime::to_msg(1500, 100, 0));
   in.alt_m(1000);
   t.ownship(own);
   t.intruders({in});
@@ -388,8 +381,8 @@ struct Moving {
     m.sim_time_s(t);
     const radar::Ownship o = ownship(t);
     msg::AircraftState own;
-    own.position_ned_m(v3(o.position_ned_m.x(), o.position_ned_m.y(), o.position_ned_m.z()));
-    own.velocity_ned_mps(v3(o.velocity_ned_mps.x(), o.velocity_ned_mps.y(), o.velocity_ned_mps.z()));
+    own.position_ned_m(runtime::to_msg(o.position_ned_m));
+    own.velocity_ned_mps(runtime::to_msg(o.velocity_ned_mps));
     own.heading_rad(kHeading);
     own.pitch_rad(kPitch);
     own.roll_rad(kRoll);
@@ -398,8 +391,8 @@ struct Moving {
     msg::AircraftState in;
     in.id(1);
     in.aircraft_type(msg::AIRCRAFT_VLA);
-    in.position_ned_m(v3(tg.position_ned_m.x(), tg.position_ned_m.y(), tg.position_ned_m.z()));
-    in.velocity_ned_mps(v3(tg.velocity_ned_mps.x(), tg.velocity_ned_mps.y(), tg.velocity_ned_mps.z()));
+    in.position_ned_m(runtime::to_msg(tg.position_ned_m));
+    in.velocity_ned_mps(runtime::to_msg(tg.velocity_ned_mps));
     in.alt_m(1000 - tg.position_ned_m.z());
     m.ownship(own);
     m.intruders({in});

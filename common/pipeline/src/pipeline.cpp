@@ -178,11 +178,7 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
   res.encounter = enc.name;
   res.duration_s = enc.duration_s;
 
-  // encounter_from_daa gives the NRC helicopter min_speed_mps 0, which the autopilot refuses
-  // (it needs > 0): fly such an own-ship with a 1 m/s floor (docs/batch.md; reported upstream).
-  sim::Encounter flown = enc;
-  if (!(flown.ownship_limits.min_speed_mps > 0)) flown.ownship_limits.min_speed_mps = 1.0;
-  sim::ScenarioEngine engine(flown);
+  sim::ScenarioEngine engine(enc);
   const core::LocalNed frame(enc.origin);
   sim::NavErrorModel nav_model(cfg.nav, seed ^ 0x6E6176ULL);
   radar::RadarModel radar_model(cfg.radar, seed ^ 0x726164ULL);

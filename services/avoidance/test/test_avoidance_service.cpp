@@ -9,6 +9,7 @@
 #include <mutex>
 #include <thread>
 
+#include "dsaa/runtime/msg_convert.hpp"
 #include "dsaa/runtime/process.hpp"
 #include "dsaa/runtime/service.hpp"
 #include "dsaa_msgs/Avoid.h"
@@ -31,14 +32,6 @@ std::string write_file(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + "/" + name;
   std::ofstream(path) << text;
   return path;
-}
-
-msg::Vector3 v3(double x, double y, double z) {
-  msg::Vector3 v;
-  v.x(x);
-  v.y(y);
-  v.z(z);
-  return v;
 }
 
 }  // namespace
@@ -87,8 +80,8 @@ TEST(AvoidanceService, HeadOnTrackGivesThreatAndCommand) {
     msg::NavState n;
     n.header().sample_time_ns(t_ns);
     n.valid(true);
-    n.position_ned_m(v3(50.0 * k * 0.1, 0, -1000));
-    n.velocity_ned_mps(v3(50, 0, 0));
+    n.position_ned_m(runtime::to_msg(50.0 * k * 0.1, 0, -1000));
+    n.velocity_ned_mps(runtime::to_msg(50, 0, 0));
     nav_w->publish(n);
     msg::TrackList tl;
     tl.header().sample_time_ns(t_ns);

@@ -15,6 +15,8 @@ inline msg::Vector3 to_msg(const core::Vec3& v) {
   return o;
 }
 
+inline msg::Vector3 to_msg(double x, double y, double z) { return to_msg(core::Vec3(x, y, z)); }
+
 inline core::Vec3 from_msg(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
 
 inline const char* to_string(msg::ServiceState s) {
