@@ -352,13 +352,12 @@ void CaptureClient::run(FrameCallback cb, std::function<void(const std::string&)
       const std::string why = control_lost_ ? "device lost: control channel heartbeat failed"
                                             : "device lost: no frame for " +
                                                   std::to_string(silent_s) + " s";
-      {
-        std::lock_guard<std::mutex> lock(stats_mutex_);
-        stats_.losses += 1;
-      }
       disconnect(why, true);
+      // The loss is counted together with the state it leaves behind, so a reader that sees
+      // the count also sees the link down and the reason.
       std::lock_guard<std::mutex> lock(stats_mutex_);
       stats_.link = LinkState::Lost;
+      stats_.losses += 1;
     }
   }
 }
