@@ -9,6 +9,9 @@
 #include <memory>
 #include <sstream>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "dsaa/avoid/alerting.hpp"
 #include "dsaa/config/config.hpp"
 #include "dsaa/core/frames.hpp"
@@ -356,6 +359,14 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
                                                                                : dp.saturation_level_8bit);
         const vision::Detection d = chosen->cam->detector->detect(full, m, {chosen->uv, cue.range_m, cfg.target_altitude_m}, sat);
         processing_ns += wall.now_ns() - t0;
+        if (const char* dump = std::getenv("DSAA_BATCH_DUMP")) {
+          cv::Mat w8;
+          cv::normalize(chosen->frame.image, w8, 0, 255, cv::NORM_MINMAX, CV_8U);
+          cv::resize(w8, w8, cv::Size(), 3, 3, cv::INTER_NEAREST);
+          char name[256];
+          std::snprintf(name, sizeof name, "%s/%06.2f_%s_%s.png", dump, t_s, chosen->cam->setup->id.c_str(), vision::to_string(d.status));
+          cv::imwrite(name, w8);
+        }
         if (std::getenv("DSAA_BATCH_DEBUG") && !chosen->frame.truth.empty()) {
           const auto& it = chosen->frame.truth[0];
           std::fprintf(stderr, "  cam %s roi %d,%d %dx%d render truth az %.3f el %.3f proj %.1f,%.1f vis %d | centroid %.1f,%.1f\n",
@@ -377,8 +388,9 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
         const auto& o = snap.ownship; const auto& in = snap.intruders[0];
         const core::Vec3 rel = core::m321(o.heading_rad, o.pitch_rad, o.roll_rad) * (in.position_ned_m - o.position_ned_m);
         const auto rae = core::cartesian_to_rae(rel);
-        std::fprintf(stderr, "t %.2f cue az %.3f el %.3f r %.0f | truth az %.3f el %.3f r %.0f | %s az %.3f el %.3f\n", t_s,
+        std::fprintf(stderr, "t %.2f cue az %.3f el %.3f r %.0f sig %.2f %.2f | truth az %.3f el %.3f r %.0f | %s az %.3f el %.3f\n", t_s,
                      core::rad_to_deg(cue.azimuth_rad), core::rad_to_deg(cue.elevation_rad), cue.range_m,
+                     core::rad_to_deg(cue.azimuth_sigma_rad), core::rad_to_deg(cue.elevation_sigma_rad),
                      core::rad_to_deg(rae.azimuth_rad), core::rad_to_deg(rae.elevation_rad), rae.range_m, ans.status.c_str(),
                      core::rad_to_deg(ans.azimuth_rad), core::rad_to_deg(ans.elevation_rad));
       }
@@ -453,6 +465,13 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
   for (const auto& a : ra.useful) {
     res.radar_az_err.push_back(core::angle_diff(a.azimuth_rad, a.truth_azimuth_rad));
     res.radar_el_err.push_back(a.elevation_rad - a.truth_elevation_rad);
+  }
+  if (std::getenv("DSAA_BATCH_DEBUG")) {
+    double sa = 0, se = 0;
+    for (double v : res.radar_az_err) sa += v;
+    for (double v : res.radar_el_err) se += v;
+    std::fprintf(stderr, "radar plots %zu mean az err %.3f el err %.3f deg\n", res.radar_az_err.size(),
+                 core::rad_to_deg(sa / res.radar_az_err.size()), core::rad_to_deg(se / res.radar_el_err.size()));
   }
   const auto ta = evaluation::track_accuracy(tracks, tt, cfg.track_gate_m);
   for (const auto& a : ta.angles) {

@@ -107,7 +107,8 @@ struct Renderer::Layer {
   int samples = 8;        // subsamples per axis
   std::vector<uint64_t> masks[3];  // per pixel per Part, one bit per subsample
   double transmittance = 1;        // C_R
-  double airframe_value = 0, engine_value = 0;  // DN or K
+  double airframe_value = 0, engine_value = 0;  // DN or K (absolute), or DN contrast (relative)
+  bool relative = false;  // values are contrasts against the background, not luminances
   double range = 0;
   bool drawn = false;
 
@@ -222,7 +223,10 @@ std::vector<Renderer::Layer> Renderer::rasterise(const Scene& scene, const Mat3&
       L.airframe_value = t_local + env.thermal.airframe_delta_k;
       L.engine_value = t_local + env.thermal.engine_delta_k;
     } else {
-      L.airframe_value = L.engine_value = env.target_dn;
+      // Visible: an intrinsic contrast against whatever lies behind (sky, cloud or ground),
+      // attenuated by C_R below; the airframe carries no absolute luminance of its own.
+      L.relative = true;
+      L.airframe_value = L.engine_value = env.target_contrast_dn;
     }
     // Project the mesh; triangles with a vertex closer than 1 m in front of the lens are skipped.
     const AircraftMesh& mesh = aircraft_mesh(in.type);
@@ -388,7 +392,20 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   const int gi0 = reg.x / kNodeStep, gi1 = (reg.x + reg.width - 1) / kNodeStep + 1;
   const int gj0 = reg.y / kNodeStep, gj1 = (reg.y + reg.height - 1) / kNodeStep + 1;
   const int gw = gi1 - gi0 + 1, gh = gj1 - gj0 + 1;
-  std::vector<float> f_sky(static_cast<size_t>(gw) * gh), f_cloud(f_sky.size()), f_ground(f_sky.size());
+  std::vector<float> f_sky(static_cast<size_t>(gw) * gh), f_cloud(f_sky.size()), f_ground(f_sky.size()),
+      f_gtrans(f_sky.size());
+  // Aerial perspective (Koschmieder): the ground seen at slant distance d keeps C_R(d) of its
+  // contrast and takes (1 - C_R) of the horizon sky's luminance. Rays that miss the ground
+  // (the one-pixel horizon transition) use the distance to the geometric horizon.
+  const double horizon_distance_m =
+      std::sqrt(scene.pose.height_agl_m * (2 * kEarthRadiusM + scene.pose.height_agl_m));
+  auto ground_transmittance = [&](const Vec3& d) {
+    const double el = std::asin(std::clamp(-d.z(), -1.0, 1.0));
+    double dist = ground_intersection_m(scene.pose.height_agl_m, el);
+    if (!(dist >= 0)) dist = horizon_distance_m;
+    const double c = env.haze.transmittance(scene.pose.height_agl_m, 0.0, dist);
+    return thermal ? std::pow(c, env.thermal.haze_factor) : c;
+  };
   cv::parallel_for_(cv::Range(gj0, gj1 + 1), [&](const cv::Range& rows) {
   for (int j = rows.start; j < rows.end; ++j)
     for (int i = gi0; i <= gi1; ++i) {
@@ -402,6 +419,7 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
           (fbm3(env.seed ^ kGroundSalt, d.x() * k_gtex, d.y() * k_gtex, d.z() * k_gtex, kTextureOctaves) - tstat.mean) /
           tstat.stdev);
       f_cloud[k] = env.cloud_cover > 0 && env.cloud_cover < 1 ? static_cast<float>(cloud_field(d.x(), d.y(), d.z())) : 0.f;
+      f_gtrans[k] = static_cast<float>(ground_transmittance(d));
     }
   });
   auto node_lerp = [&](const std::vector<float>& f, int u, int v) {
@@ -420,6 +438,7 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   const double sat_value = thermal ? (16383.0 - sensor_.counts_at_air) / sensor_.counts_per_kelvin : 255.0;
   const double glare_radius = thermal ? 0.15 * env.glare_saturation_radius_rad : env.glare_saturation_radius_rad;
   const double cos_dip = std::cos(fs.dip);
+  const double horizon_sky_dn = env.sky_mean_dn * (1.0 + 0.5 * env.sky_horizon_gain);
   std::unique_ptr<float[]> rad(new float[static_cast<size_t>(reg.area()) * nch]);
   cv::parallel_for_(cv::Range(reg.y, reg.y + reg.height), [&](const cv::Range& rows) {
   for (int v = rows.start; v < rows.end; ++v)
@@ -440,10 +459,18 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
               env.thermal.sky_std_k * z_sky;
         cloud = t_air + env.thermal.cloud_delta_k + 0.5 * z_ground;
         gnd = t_air + env.thermal.ground_delta_k + env.thermal.ground_std_k * z_ground;
+        if (ground_cov > 0) {
+          const double c = node_lerp(f_gtrans, u, v);
+          gnd = c * gnd + (1.0 - c) * t_air;  // the horizon sky is at air temperature
+        }
       } else {
         sky = env.sky_mean_dn * (1.0 + env.sky_horizon_gain * (std::exp(-el_above / 0.12) - 0.5)) + env.sky_std_dn * z_sky;
         cloud = env.cloud_mean_dn + env.cloud_std_dn * z_ground;
         gnd = env.ground_mean_dn + env.ground_std_dn * z_ground;
+        if (ground_cov > 0) {
+          const double c = node_lerp(f_gtrans, u, v);
+          gnd = c * gnd + (1.0 - c) * horizon_sky_dn;
+        }
       }
       if (fs.sun_visibility > 0) {
         const double theta = std::acos(std::clamp(d.dot(fs.sun_ned), -1.0, 1.0));
@@ -461,8 +488,11 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
           double ca, ce, cr;
           L.coverage(u, v, ca, ce, cr);
           if (ca + ce + cr <= 0) continue;
-          x += L.transmittance * (ca * (L.airframe_value - x) + ce * (L.engine_value - x) +
-                                  kRotorAlpha * cr * (L.airframe_value - x));
+          if (L.relative)
+            x += L.transmittance * ((ca + kRotorAlpha * cr) * L.airframe_value + ce * L.engine_value);
+          else
+            x += L.transmittance * (ca * (L.airframe_value - x) + ce * (L.engine_value - x) +
+                                    kRotorAlpha * cr * (L.airframe_value - x));
         }
         x += glare;
         rad[(static_cast<size_t>(v - reg.y) * reg.width + (u - reg.x)) * nch + c] = static_cast<float>(x);

@@ -28,7 +28,7 @@ Modality modality_from_string(const std::string& s) {
 
 Environment environment_from_config(const config::Config& c) {
   c.check_keys({"seed", "sky_mean_dn", "sky_std_dn", "sky_horizon_gain", "ground_mean_dn", "ground_std_dn",
-                "cloud_cover", "cloud_mean_dn", "cloud_std_dn", "target_dn", "texture_scale_deg", "ground_texture_scale_deg",
+                "cloud_cover", "cloud_mean_dn", "cloud_std_dn", "target_contrast_dn", "texture_scale_deg", "ground_texture_scale_deg",
                 "cloud_scale_deg", "glare_saturation_radius_deg", "haze", "sun", "thermal"});
   Environment e;
   e.seed = c.get<uint64_t>("seed", e.seed);
@@ -40,7 +40,7 @@ Environment environment_from_config(const config::Config& c) {
   e.cloud_cover = c.get_range("cloud_cover", 0, 1, e.cloud_cover);
   e.cloud_mean_dn = c.get_range("cloud_mean_dn", 0, 255, e.cloud_mean_dn);
   e.cloud_std_dn = c.get_range("cloud_std_dn", 0, 128, e.cloud_std_dn);
-  e.target_dn = c.get_range("target_dn", 0, 255, e.target_dn);
+  e.target_contrast_dn = c.get_range("target_contrast_dn", -255, 255, e.target_contrast_dn);
   e.texture_scale_rad = c.get_angle("texture_scale_deg", e.texture_scale_rad);
   e.ground_texture_scale_rad = c.get_angle("ground_texture_scale_deg", e.ground_texture_scale_rad);
   e.cloud_scale_rad = c.get_angle("cloud_scale_deg", e.cloud_scale_rad);
@@ -103,7 +103,8 @@ void validate(const Environment& e) {
           "environment.cloud_cover must lie in [0, 1]", e.cloud_cover);
   require(finite_nonneg(e.cloud_mean_dn), "environment.cloud_mean_dn must be finite and >= 0", e.cloud_mean_dn);
   require(finite_nonneg(e.cloud_std_dn), "environment.cloud_std_dn must be finite and >= 0", e.cloud_std_dn);
-  require(finite_nonneg(e.target_dn), "environment.target_dn must be finite and >= 0", e.target_dn);
+  require(std::isfinite(e.target_contrast_dn) && std::abs(e.target_contrast_dn) <= 255,
+          "environment.target_contrast_dn must be finite and within [-255, 255]", e.target_contrast_dn);
   require(finite_pos(e.texture_scale_rad), "environment.texture_scale must be > 0", e.texture_scale_rad);
   require(finite_pos(e.ground_texture_scale_rad), "environment.ground_texture_scale must be > 0",
           e.ground_texture_scale_rad);

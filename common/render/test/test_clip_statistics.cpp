@@ -96,7 +96,7 @@ TEST(ClipStatistics, RealClipsAndRendererDefaults) {
     if (clip[0] == 'V') {
       sky_m.push_back(c.sky.mean);
       sky_s.push_back(c.sky.stdev);
-      if (c.target.pixels > 0) tgt.push_back(c.target.mean);
+      if (c.target.pixels > 0) tgt.push_back(std::abs(c.target_contrast));
       if (c.frames_with_ground * 2 > c.frames_measured) {
         g_m.push_back(c.ground.mean);
         g_s.push_back(c.ground.stdev);
@@ -108,7 +108,7 @@ TEST(ClipStatistics, RealClipsAndRendererDefaults) {
   }
   ASSERT_GE(sky_m.size(), 8u);
   ASSERT_GE(g_m.size(), 1u);
-  std::printf("visible medians: sky %.1f +- %.2f DN, ground %.1f +- %.2f DN (%zu clips), target %.1f DN\n",
+  std::printf("visible medians: sky %.1f +- %.2f DN, ground %.1f +- %.2f DN (%zu clips), |target - sky| %.1f DN\n",
               median(sky_m), median(sky_s), median(g_m), median(g_s), g_m.size(), median(tgt));
   std::printf("thermal medians: sky std %.2f DN(8-bit AGC), target contrast %.1f sky std\n", median(ir_sky_s),
               median(ir_contrast_sigma));
@@ -117,5 +117,5 @@ TEST(ClipStatistics, RealClipsAndRendererDefaults) {
   EXPECT_NEAR(e.sky_std_dn, median(sky_s), 0.5);
   EXPECT_NEAR(e.ground_mean_dn, median(g_m), 1.0);
   EXPECT_NEAR(e.ground_std_dn, median(g_s), 0.5);
-  EXPECT_NEAR(e.target_dn, median(tgt), 1.0);
+  EXPECT_NEAR(e.target_contrast_dn, median(tgt), 1.0);
 }

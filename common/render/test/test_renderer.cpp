@@ -32,7 +32,8 @@ Environment flat_environment() {
   e.sky_horizon_gain = 0;
   e.sky_mean_dn = 200;
   e.ground_mean_dn = 50;
-  e.target_dn = 40;
+  e.target_contrast_dn = -45;  // a dark airframe: 155 DN on the 200 DN sky, 5 DN on the 50 DN ground
+  e.haze.sea_level_visibility_m = 1e12;  // no aerial perspective: the ground stays at 50 DN
   e.sun.enabled = false;
   e.cloud_cover = 0;
   return e;
@@ -259,6 +260,7 @@ TEST(Renderer, SkyAndGroundStatisticsFollowTheEnvironment) {
   sc.pose.height_agl_m = 1000;
   sc.environment.sun.enabled = false;
   sc.environment.sky_horizon_gain = 0;
+  sc.environment.haze.sea_level_visibility_m = 1e12;  // intrinsic ground statistics
   double sm = 0, ss = 0, gm = 0, gs = 0;
   const int views = 6;
   for (int k = 0; k < views; ++k) {
@@ -276,6 +278,67 @@ TEST(Renderer, SkyAndGroundStatisticsFollowTheEnvironment) {
   EXPECT_NEAR(ss, e.sky_std_dn, 0.3 * e.sky_std_dn);
   EXPECT_NEAR(gm, e.ground_mean_dn, 0.25 * e.ground_std_dn);
   EXPECT_NEAR(gs, e.ground_std_dn, 0.3 * e.ground_std_dn);
+}
+
+TEST(Renderer, GroundFadesToTheHorizonSkyWithDistance) {
+  // Koschmieder: ground at slant distance d keeps C_R(d) of its contrast and takes (1 - C_R) of
+  // the horizon sky. Look down at 60 deg (d = 1155 m) and at 4 deg (d = 14.3 km).
+  SensorModel s = clean();
+  s.blur_sigma_px = 0;
+  const Renderer r(pinhole(), s);
+  Scene sc;
+  sc.pose.height_agl_m = 1000;
+  sc.environment = flat_environment();
+  sc.environment.haze.sea_level_visibility_m = 8000;
+  for (double dep_deg : {60.0, 4.0}) {
+    sc.pose.pitch_rad = -deg_to_rad(dep_deg);
+    const cv::Mat img = r.render(sc, 0).image;
+    const double d = ground_intersection_m(1000, -deg_to_rad(dep_deg));
+    ASSERT_GT(d, 0);
+    // C_R by hand for the exponential profile between 1000 m and the ground.
+    const double sigma0 = 3.912 / 8000, hh = 1200;
+    const double c = std::exp(-sigma0 * d * hh * (1 - std::exp(-1000 / hh)) / 1000.0);
+    const double expected = c * 50 + (1 - c) * 200;
+    EXPECT_NEAR(img.at<uint8_t>(479, 639), expected, 1.0) << "depression " << dep_deg << " C_R " << c;
+  }
+  // A textured ground keeps C_R of its standard deviation.
+  sc.environment.ground_std_dn = 20;
+  sc.pose.pitch_rad = -deg_to_rad(60);
+  cv::Scalar m_far, d_far;
+  cv::meanStdDev(r.render(sc, 0).image(cv::Rect(540, 380, 200, 200)), m_far, d_far);
+  sc.environment.haze.sea_level_visibility_m = 1e12;
+  cv::Scalar m_clear, d_clear;
+  cv::meanStdDev(r.render(sc, 0).image(cv::Rect(540, 380, 200, 200)), m_clear, d_clear);
+  const double c60 = std::exp(-3.912 / 8000 * 1154.7 * 1200 * (1 - std::exp(-1000 / 1200.0)) / 1000.0);
+  EXPECT_NEAR(d_far[0] / d_clear[0], c60, 0.03);
+}
+
+TEST(Renderer, AirframeContrastIsRelativeToItsBackground) {
+  // The same intruder in front of sky and in front of ground differs from each by C0 C_R.
+  SensorModel s = clean();
+  s.blur_sigma_px = 0;
+  const Renderer r(pinhole(), s);
+  Intruder in;
+  in.type = AircraftType::kB737_800;
+  in.velocity_ned_mps = Vec3(0, 120, 0);
+  for (double z : {-40.0, 150.0}) {  // above the horizon (sky) / well below it (ground)
+    in.position_ned_m = Vec3(800, 0, z);
+    Scene sc = scene_with(in);
+    sc.environment.target_contrast_dn = 30;
+    sc.pose.pitch_rad = z < 0 ? deg_to_rad(3) : -deg_to_rad(10.6);
+    const RenderResult res = r.render(sc, 0);
+    const IntruderTruth& t = res.truth[0];
+    ASSERT_TRUE(t.visible);
+    Scene bare = sc;
+    bare.intruders.clear();
+    const cv::Mat bg = r.render(bare, 0).image;
+    cv::Mat diff;
+    cv::subtract(res.image, bg, diff, cv::noArray(), CV_32F);
+    double lo, hi;
+    cv::minMaxLoc(diff(t.bbox), &lo, &hi);
+    EXPECT_NEAR(hi, 30 * t.contrast_transmittance, 0.6) << "z " << z;
+    EXPECT_GT(lo, -0.6) << "z " << z;
+  }
 }
 
 TEST(Renderer, CloudCoverIsTheCloudySkyFraction) {
@@ -313,6 +376,8 @@ TEST(Renderer, IntruderContrastIsAttenuatedByEquation61) {
   for (double range : {800.0, 1500.0, 6000.0}) {
     in.position_ned_m = Vec3(range, 0, -40);
     Scene sc = scene_with(in);
+    sc.environment.haze.sea_level_visibility_m = 8000;
+    sc.environment.target_contrast_dn = 40 - 200;  // 40 DN on the 200 DN sky without haze
     sc.pose.pitch_rad = deg_to_rad(3);  // sky behind the target
     const RenderResult res = r.render(sc, 0);
     const IntruderTruth& t = res.truth[0];
@@ -320,7 +385,7 @@ TEST(Renderer, IntruderContrastIsAttenuatedByEquation61) {
     const double sigma0 = 3.912 / 8000, hh = 1200;
     const double c_r = std::exp(-sigma0 * t.range_m * hh * (std::exp(-1000 / hh) - std::exp(-1040 / hh)) / 40.0);
     EXPECT_NEAR(t.contrast_transmittance, c_r, 1e-9);
-    // The darkest pixel of the silhouette: sky + (target - sky) C_R where fully covered (the
+    // The darkest pixel of the silhouette: sky + C0 C_R where fully covered (the
     // fuselage is 6.7 px thick at 800 m, 3.6 px at 1500 m), never darker when partly covered
     // (0.9 px at 6 km).
     double darkest;

@@ -61,7 +61,8 @@ struct Environment {
   double cloud_cover = 0;              // [-] [@range 0, 1] sky fraction covered by cloud
   double cloud_mean_dn = 158.9;        // [DN] cloud luminance (overcast clip V_AIRPLANE_001)
   double cloud_std_dn = 12.4;          // [DN] (same clip)
-  double target_dn = 146.0;            // [DN] intrinsic airframe luminance (measured; eq. 6.1 C0)
+  double target_contrast_dn = 23.5;    // [DN] airframe minus background before haze (eq. 6.1 C0;
+                                       //      median |target - sky| of the real clips, docs/renderer.md)
   double texture_scale_rad = 0.08;     // [rad] correlation length of the sky texture
   double ground_texture_scale_rad = 0.02;  // [rad] correlation length of ground and cloud texture
   double cloud_scale_rad = 0.15;       // [rad] size of cloud cells
@@ -86,7 +87,7 @@ struct SensorModel {
 
 /// Loads an environment block. Keys (all optional, defaults as above): seed, sky_mean_dn,
 /// sky_std_dn, sky_horizon_gain, ground_mean_dn, ground_std_dn, cloud_cover, cloud_mean_dn,
-/// cloud_std_dn, target_dn, texture_scale_deg, ground_texture_scale_deg, cloud_scale_deg, glare_saturation_radius_deg,
+/// cloud_std_dn, target_contrast_dn, texture_scale_deg, ground_texture_scale_deg, cloud_scale_deg, glare_saturation_radius_deg,
 /// haze: {sea_level_visibility_m, scale_height_m}, sun: {enabled, azimuth_deg, elevation_deg},
 /// thermal: {air_temperature_k, zenith_emissivity, ground_delta_k, ground_std_k, sky_std_k,
 /// cloud_delta_k, airframe_delta_k, engine_delta_k, haze_factor}.

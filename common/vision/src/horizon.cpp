@@ -1,0 +1,42 @@
+#include "dsaa/vision/horizon.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "dsaa/core/frames.hpp"
+
+namespace dsaa::vision {
+namespace {
+constexpr double kEarthRadiusM = 6371008.8;
+
+/// NED elevation of the ray through pixel uv of a camera on an aircraft with zero heading.
+double ned_elevation(const CameraModel& camera, const core::Mat3& r_nb, const Eigen::Vector2d& uv) {
+  const core::Vec3 d = r_nb * camera.pixel_to_brf_ray(uv);
+  return std::asin(std::clamp(-d.z(), -1.0, 1.0));
+}
+}  // namespace
+
+double horizon_dip_rad(double h) {
+  if (!std::isfinite(h) || h < 0) return std::numeric_limits<double>::quiet_NaN();
+  return std::acos(kEarthRadiusM / (kEarthRadiusM + h));
+}
+
+std::optional<double> horizon_offset_px(const CameraModel& camera, const HorizonGeometry& g,
+                                        const Eigen::Vector2d& uv) {
+  const double dip = horizon_dip_rad(g.height_agl_m);
+  if (!std::isfinite(dip) || !std::isfinite(g.pitch_rad) || !std::isfinite(g.roll_rad) || !uv.allFinite())
+    return std::nullopt;
+  const core::Mat3 r_nb = core::m321(0, g.pitch_rad, g.roll_rad).transpose();  // BRF -> NED
+  const double el = ned_elevation(camera, r_nb, uv);
+  // The elevation gradient per pixel (central differences) turns the angle into pixels.
+  const double du = 0.5 * (ned_elevation(camera, r_nb, uv + Eigen::Vector2d(1, 0)) -
+                           ned_elevation(camera, r_nb, uv - Eigen::Vector2d(1, 0)));
+  const double dv = 0.5 * (ned_elevation(camera, r_nb, uv + Eigen::Vector2d(0, 1)) -
+                           ned_elevation(camera, r_nb, uv - Eigen::Vector2d(0, 1)));
+  const double grad = std::hypot(du, dv);
+  if (!(grad > 1e-9)) return std::nullopt;
+  return (el + dip) / grad;
+}
+
+}  // namespace dsaa::vision

@@ -1,0 +1,85 @@
+// The true horizon in the image (vision/horizon.hpp) against hand formulas for a pinhole camera
+// and against pixel geometry for the distorted panchromatic lens.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dsaa/core/units.hpp"
+#include "dsaa/vision/horizon.hpp"
+
+using dsaa::core::deg_to_rad;
+using dsaa::vision::CameraModel;
+using dsaa::vision::horizon_dip_rad;
+using dsaa::vision::horizon_offset_px;
+using dsaa::vision::HorizonGeometry;
+
+namespace {
+CameraModel pinhole() {
+  return CameraModel(1280, 960, dsaa::vision::Intrinsics{1434.0, 1434.0, 639.5, 479.5, 0.0}, dsaa::vision::Distortion{},
+                     dsaa::core::Mat3::Identity());
+}
+}  // namespace
+
+TEST(Horizon, DipIsAcosOfRadiusRatio) {
+  EXPECT_NEAR(horizon_dip_rad(1000), std::acos(6371008.8 / 6372008.8), 1e-15);
+  EXPECT_NEAR(dsaa::core::rad_to_deg(horizon_dip_rad(1000)), 1.015, 0.001);  // the familiar ~1 deg at 1 km
+  EXPECT_EQ(horizon_dip_rad(0), 0.0);
+  EXPECT_TRUE(std::isnan(horizon_dip_rad(-1)));
+  EXPECT_TRUE(std::isnan(horizon_dip_rad(std::nan(""))));
+}
+
+TEST(Horizon, LevelAndPitchedPinhole) {
+  const CameraModel cam = pinhole();
+  for (double pitch_deg : {0.0, 3.0, -2.0}) {
+    const HorizonGeometry g{deg_to_rad(pitch_deg), 0, 1000};
+    // The horizon row: v = cy + fy tan(dip + pitch) (nose up moves it down the image).
+    const double v_h = 479.5 + 1434.0 * std::tan(horizon_dip_rad(1000) + deg_to_rad(pitch_deg));
+    const auto on = horizon_offset_px(cam, g, {639.5, v_h});
+    ASSERT_TRUE(on.has_value());
+    EXPECT_NEAR(*on, 0.0, 0.01) << "pitch " << pitch_deg;
+    const auto above = horizon_offset_px(cam, g, {639.5, v_h - 20});
+    const auto below = horizon_offset_px(cam, g, {639.5, v_h + 20});
+    EXPECT_NEAR(*above, 20.0, 0.1);   // sky side positive
+    EXPECT_NEAR(*below, -20.0, 0.1);  // ground side negative
+  }
+}
+
+TEST(Horizon, RollTiltsTheLine) {
+  // h = 0: the horizon is the NED plane z = 0, through the image centre with
+  // v - cy = -tan(roll) (u - cx) for a pinhole with fx = fy.
+  const CameraModel cam = pinhole();
+  const double roll = deg_to_rad(10);
+  const HorizonGeometry g{0, roll, 0};
+  for (double du : {-300.0, 0.0, 250.0}) {
+    const auto o = horizon_offset_px(cam, g, {639.5 + du, 479.5 - std::tan(roll) * du});
+    ASSERT_TRUE(o.has_value());
+    EXPECT_NEAR(*o, 0.0, 0.01) << "du " << du;
+  }
+  // Perpendicular to the tilted line the offset is the Euclidean pixel distance.
+  const auto o = horizon_offset_px(cam, g, {639.5 - 15 * std::sin(roll), 479.5 - 15 * std::cos(roll)});
+  EXPECT_NEAR(*o, 15.0, 0.1);
+}
+
+TEST(Horizon, DistortedLensOffsetsArePixelDistances) {
+  // Along any column of the real lens (thesis table 3.4), the offset changes by one per pixel
+  // near the horizon and changes sign across it.
+  const CameraModel cam = CameraModel::panchromatic_default();
+  const HorizonGeometry g{deg_to_rad(1.5), deg_to_rad(-4), 1500};
+  for (double u : {60.0, 640.0, 1200.0}) {
+    double v = 0;
+    for (; v < 959; v += 1)
+      if (*horizon_offset_px(cam, g, {u, v}) < 0) break;  // first row on the ground side
+    ASSERT_LT(v, 959) << "no horizon in column " << u;
+    const double a = *horizon_offset_px(cam, g, {u, v - 1}), b = *horizon_offset_px(cam, g, {u, v});
+    EXPECT_GT(a, 0);
+    EXPECT_LE(b, 0);
+    EXPECT_NEAR(a - b, 1.0, 0.05) << "column " << u;  // the horizon is near-horizontal here
+  }
+}
+
+TEST(Horizon, BadGeometryGivesNothing) {
+  const CameraModel cam = pinhole();
+  EXPECT_FALSE(horizon_offset_px(cam, {0, 0, -5}, {600, 400}).has_value());
+  EXPECT_FALSE(horizon_offset_px(cam, {std::nan(""), 0, 1000}, {600, 400}).has_value());
+  EXPECT_FALSE(horizon_offset_px(cam, {0, 0, 1000}, {std::nan(""), 400}).has_value());
+}
