@@ -15,6 +15,8 @@ eo_detection:
   publish_windows: true
   dark_window_mean: 25         # [-] 8-bit mean: a visible window darker than this hands over to IR
   target_altitude_m: 1000      # [m] intruder altitude for the haze attenuation of the span filter
+  ground_elevation_m: 0        # [m WGS84] flat ground under the own-ship: places the true horizon
+  horizon_band_px: 3           # [px] a detection this close to the true horizon is clutter; 0 = off
 
 # Cameras in order of preference (panchromatic by day, thesis 3.3). The model is used until the
 # camera's info (dsaa/camera/<id>/info) arrives, then the info wins.
@@ -60,6 +62,8 @@ detector:
   sun_saturated_fraction: 0.15
   selection: strongest               # largest sum of gradient magnitude (thesis: largest edge)
   ignore_border_segments: true       # ground, trees, horizon running out of the window
+  clutter_ring_px: 4                 # local clutter test: edge share of the 4 px ring around the
+  max_clutter_fraction: 0.08         # intruder > 8 % -> texture of trees, ground, fences (border_clutter)
   min_blob_pixels: 8
   merge_gap_px: 3
   comparable_ratio: 0.3

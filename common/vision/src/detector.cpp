@@ -34,7 +34,8 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
                 "morphology_min_threshold", "sun_detector", "sun_saturated_fraction",
                 "saturation_level_8bit", "saturation_level_16bit", "intensity_scale_16bit",
                 "span_filter", "competitor_check", "min_blob_pixels", "merge_gap_px",
-                "comparable_ratio", "centroid_sigma_px", "presmooth_sigma_px", "selection", "ignore_border_segments", "span"});
+                "comparable_ratio", "centroid_sigma_px", "presmooth_sigma_px", "selection", "ignore_border_segments",
+                "clutter_ring_px", "max_clutter_fraction", "span"});
   DetectorParams p = base;
   std::vector<std::string> names;
   for (Technique t : all_techniques()) names.push_back(to_string(t));
@@ -87,6 +88,8 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
   p.centroid_sigma_px = c.get_positive("centroid_sigma_px", p.centroid_sigma_px);
   p.presmooth_sigma_px = c.get_range("presmooth_sigma_px", 0, 10, p.presmooth_sigma_px);
   p.ignore_border_segments = c.get<bool>("ignore_border_segments", p.ignore_border_segments);
+  p.clutter_ring_px = static_cast<int>(c.get_range("clutter_ring_px", 0, 100, p.clutter_ring_px));
+  p.max_clutter_fraction = c.get_range("max_clutter_fraction", 0, 1, p.max_clutter_fraction);
   if (auto sp = c.optional_child("span")) {
     sp->check_keys({"min_wingspan_m", "max_wingspan_m", "sigma_v0_per_m", "scale_height_m",
                     "tolerance", "edge_margin_px", "min_extent_px", "max_window_fraction"});
@@ -106,12 +109,22 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
 
 Detector::Detector(DetectorParams p) : p_(std::move(p)), seg_(make_segmenter(p_.technique, p_.segmentation)) {}
 
+namespace {
+
+// The float window (8-bit scale) into out, reusing its buffer when the size repeats.
+void float_window(const cv::Mat& image, const Window& w, double scale_16bit, double presmooth_sigma_px,
+                  cv::Mat1f& out) {
+  const cv::Mat roi = image(cv::Rect(w.x, w.y, w.width, w.height));
+  roi.convertTo(out, CV_32F, image.depth() == CV_16U ? scale_16bit : 1.0);
+  if (presmooth_sigma_px > 0)
+    cv::GaussianBlur(out, out, cv::Size(0, 0), presmooth_sigma_px, presmooth_sigma_px, cv::BORDER_REPLICATE);
+}
+
+}  // namespace
+
 cv::Mat1f Detector::window_image(const cv::Mat& image, const Window& w) const {
   cv::Mat1f out;
-  const cv::Mat roi = image(cv::Rect(w.x, w.y, w.width, w.height));
-  roi.convertTo(out, CV_32F, image.depth() == CV_16U ? p_.intensity_scale_16bit : 1.0);
-  if (p_.presmooth_sigma_px > 0)
-    cv::GaussianBlur(out, out, cv::Size(0, 0), p_.presmooth_sigma_px, p_.presmooth_sigma_px, cv::BORDER_REPLICATE);
+  float_window(image, w, p_.intensity_scale_16bit, p_.presmooth_sigma_px, out);
   return out;
 }
 
@@ -150,10 +163,30 @@ Detection Detector::detect(const cv::Mat& image, const CameraModel& cam, const C
   d.window = search_window(p_.window, cue.uv, cue.range_m, image.cols, image.rows);
   if (d.window.empty()) return reject(DetectionStatus::OutOfImage, "search window outside the image");
 
-  const cv::Mat1f win = window_image(image, d.window);
-  const Segmentation s = seg_->segment(win, cue.range_m);
-  d.threshold = s.threshold;
-  std::vector<Blob> blobs = label_blobs(s.mask, s.response, p_.min_blob_pixels);
+  std::vector<Blob> blobs;
+  cv::Mat1b mask;      // the segmentation's mask (generic path), or
+  cv::Mat1f response;  // the fused path's magnitude, edge where > threshold
+  if (p_.technique == Technique::EdgeLabeling || p_.technique == Technique::EdgeLabelingRayleigh) {
+    // Fused Sobel, threshold and labeling; an 8-bit window without pre-filter is read in place.
+    EdgeLabels e;
+    if (!sixteen && p_.presmooth_sigma_px <= 0) {
+      e = sobel_segment_and_label(image(cv::Rect(d.window.x, d.window.y, d.window.width, d.window.height)),
+                                  p_.technique, p_.segmentation, cue.range_m, p_.min_blob_pixels);
+    } else {
+      thread_local cv::Mat1f win;
+      float_window(image, d.window, p_.intensity_scale_16bit, p_.presmooth_sigma_px, win);
+      e = sobel_segment_and_label(win, p_.technique, p_.segmentation, cue.range_m, p_.min_blob_pixels);
+    }
+    d.threshold = e.threshold;
+    blobs = std::move(e.blobs);
+    response = e.response;
+  } else {
+    const cv::Mat1f win = window_image(image, d.window);
+    const Segmentation s = seg_->segment(win, cue.range_m);
+    d.threshold = s.threshold;
+    blobs = label_blobs(s.mask, s.response, p_.min_blob_pixels);
+    mask = s.mask;
+  }
   if (p_.selection == Selection::Strongest)
     std::stable_sort(blobs.begin(), blobs.end(), [](const Blob& a, const Blob& b) { return a.weight > b.weight; });
   d.blob_count = static_cast<int>(blobs.size());
@@ -190,6 +223,25 @@ Detection Detector::detect(const cv::Mat& image, const CameraModel& cam, const C
     std::ostringstream os;
     os << "a rival segment (" << rival << ") competes with the largest (" << size_of(target) << ")";
     return reject(DetectionStatus::ComparableSegment, os.str());
+  }
+  if (p_.clutter_ring_px > 0) {
+    const cv::Rect box = target.bbox;
+    const cv::Rect ring = cv::Rect(box.x - p_.clutter_ring_px, box.y - p_.clutter_ring_px,
+                                   box.width + 2 * p_.clutter_ring_px, box.height + 2 * p_.clutter_ring_px) &
+                          cv::Rect(0, 0, d.window.width, d.window.height);
+    const float tf = static_cast<float>(d.threshold);
+    int edges = 0;
+    for (int r = ring.y; r < ring.y + ring.height; ++r)
+      for (int c = ring.x; c < ring.x + ring.width; ++c)
+        if (!box.contains({c, r})) edges += mask.empty() ? response(r, c) > tf : mask(r, c) != 0;
+    const int area = ring.area() - box.area();
+    d.clutter_fraction = area > 0 ? double(edges) / area : 0.0;
+    if (d.clutter_fraction > p_.max_clutter_fraction) {
+      std::ostringstream os;
+      os.precision(3);
+      os << "cluttered surroundings: " << 100 * d.clutter_fraction << " % edge pixels around the segment";
+      return reject(DetectionStatus::BorderClutter, os.str());
+    }
   }
   const core::Rae rae = core::cartesian_to_rae(cam.pixel_to_brf_ray(d.centroid_px));
   d.azimuth_rad = rae.azimuth_rad;

@@ -1,74 +1,81 @@
 #include "dsaa/vision/labeling.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
+
+#include "run_labeler.hpp"
 
 namespace dsaa::vision {
 
-namespace {
+namespace detail {
 
-struct Run {
-  int row, c0, c1;  // inclusive columns
-};
+RunLabeler& RunLabeler::local() {
+  thread_local RunLabeler l;
+  return l;
+}
 
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) {
-    parent[i] = parent[parent[i]];
-    i = parent[i];
+void RunLabeler::begin() {
+  runs_.clear();
+  parent_.clear();
+  prev_begin_ = prev_end_ = 0;
+}
+
+int RunLabeler::find_root(int i) {
+  while (parent_[i] != i) {
+    parent_[i] = parent_[parent_[i]];
+    i = parent_[i];
   }
   return i;
 }
 
-}  // namespace
-
-// Run-based two-pass labeling: runs of object pixels per row, union-find between runs of
+// Runs of object pixels per row (zero bytes skipped eight at a time), union-find between runs of
 // consecutive rows that touch 8-connectedly (column ranges overlapping after widening by one).
-// Cost is one scan of the mask plus work proportional to the object pixels.
-std::vector<Blob> label_blobs(const cv::Mat1b& mask, const cv::Mat1f& response, int min_pixels) {
-  std::vector<Run> runs;
-  std::vector<int> parent;
-  size_t prev_begin = 0, prev_end = 0;
-  for (int r = 0; r < mask.rows; ++r) {
-    const uchar* m = mask[r];
-    const size_t row_begin = runs.size();
-    for (int c = 0; c < mask.cols;) {
-      if (!m[c]) {
-        ++c;
-        continue;
-      }
-      const int c0 = c;
-      while (c < mask.cols && m[c]) ++c;
-      runs.push_back({r, c0, c - 1});
-      parent.push_back(static_cast<int>(runs.size() - 1));
+void RunLabeler::add_row(int r, const uchar* m, int cols) {
+  const size_t row_begin = runs_.size();
+  for (int c = 0; c < cols;) {
+    while (c + 8 <= cols) {
+      uint64_t word;
+      std::memcpy(&word, m + c, 8);
+      if (word) break;
+      c += 8;
     }
-    // Union with the previous row's runs (both lists are sorted by column).
-    size_t p = prev_begin;
-    for (size_t i = row_begin; i < runs.size(); ++i) {
-      const Run& cur = runs[i];
-      while (p < prev_end && runs[p].c1 < cur.c0 - 1) ++p;
-      for (size_t q = p; q < prev_end && runs[q].c0 <= cur.c1 + 1; ++q) {
-        const int a = find_root(parent, static_cast<int>(i)), b = find_root(parent, static_cast<int>(q));
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
-      }
-    }
-    prev_begin = row_begin;
-    prev_end = runs.size();
+    while (c < cols && !m[c]) ++c;
+    if (c >= cols) break;
+    const int c0 = c;
+    while (c < cols && m[c]) ++c;
+    runs_.push_back({r, c0, c - 1});
+    parent_.push_back(static_cast<int>(runs_.size() - 1));
   }
-  struct Acc {
-    int pixels = 0, x0 = 0, y0 = 0, x1 = -1, y1 = -1;
-    double sw = 0, su = 0, sv = 0, pu = 0, pv = 0;
-  };
-  std::vector<int> slot(runs.size(), -1);
-  std::vector<Acc> acc;
-  const bool weighted = !response.empty();
-  for (size_t i = 0; i < runs.size(); ++i) {
-    const int root = find_root(parent, static_cast<int>(i));
-    if (slot[root] < 0) {
-      slot[root] = static_cast<int>(acc.size());
-      acc.push_back({0, runs[i].c0, runs[i].row, runs[i].c1, runs[i].row});
+  // Union with the previous row's runs (both lists are sorted by column). A previous row that
+  // is not r - 1 shares no pixels with this one.
+  if (prev_end_ > prev_begin_ && runs_[prev_begin_].row != r - 1) prev_begin_ = prev_end_;
+  size_t p = prev_begin_;
+  for (size_t i = row_begin; i < runs_.size(); ++i) {
+    const Run& cur = runs_[i];
+    while (p < prev_end_ && runs_[p].c1 < cur.c0 - 1) ++p;
+    for (size_t q = p; q < prev_end_ && runs_[q].c0 <= cur.c1 + 1; ++q) {
+      const int a = find_root(static_cast<int>(i)), b = find_root(static_cast<int>(q));
+      if (a != b) parent_[std::max(a, b)] = std::min(a, b);
     }
-    Acc& a = acc[slot[root]];
-    const Run& run = runs[i];
+  }
+  prev_begin_ = row_begin;
+  prev_end_ = runs_.size();
+}
+
+std::vector<Blob> RunLabeler::blobs(const cv::Mat1f& response, int min_pixels) {
+  slot_.assign(runs_.size(), -1);
+  acc_.clear();
+  const bool weighted = !response.empty();
+  for (size_t i = 0; i < runs_.size(); ++i) {
+    const int root = find_root(static_cast<int>(i));
+    const Run& run = runs_[i];
+    if (slot_[root] < 0) {
+      slot_[root] = static_cast<int>(acc_.size());
+      acc_.push_back({0, run.c0, run.row, run.c1, run.row});
+    }
+    Acc& a = acc_[slot_[root]];
     const int n = run.c1 - run.c0 + 1;
     a.pixels += n;
     a.x0 = std::min(a.x0, run.c0);
@@ -87,7 +94,7 @@ std::vector<Blob> label_blobs(const cv::Mat1b& mask, const cv::Mat1f& response, 
     }
   }
   std::vector<Blob> out;
-  for (const Acc& a : acc) {
+  for (const Acc& a : acc_) {
     if (a.pixels < min_pixels) continue;
     Blob b;
     b.pixels = a.pixels;
@@ -105,6 +112,15 @@ std::vector<Blob> label_blobs(const cv::Mat1b& mask, const cv::Mat1f& response, 
     return a.pixels != b.pixels ? a.pixels > b.pixels : a.weight > b.weight;
   });
   return out;
+}
+
+}  // namespace detail
+
+std::vector<Blob> label_blobs(const cv::Mat1b& mask, const cv::Mat1f& response, int min_pixels) {
+  detail::RunLabeler& l = detail::RunLabeler::local();
+  l.begin();
+  for (int r = 0; r < mask.rows; ++r) l.add_row(r, mask[r], mask.cols);
+  return l.blobs(response, min_pixels);
 }
 
 int box_gap(const cv::Rect& a, const cv::Rect& b) {

@@ -1,7 +1,12 @@
 #include "dsaa/vision/segmentation.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <type_traits>
+#include <vector>
 #include <opencv2/imgproc.hpp>
+
+#include "run_labeler.hpp"
 
 namespace dsaa::vision {
 
@@ -29,30 +34,110 @@ std::optional<Technique> technique_from_string(const std::string& name) {
   return std::nullopt;
 }
 
+namespace {
+
+// One output pixel of the 3x3 Sobel magnitude from rows a, b, c (r - 1, r, r + 1) at columns
+// l, x, h (x - 1, x, x + 1, replicated at the window's edges). On 8-bit input the arithmetic is
+// in integers, which the float formula reproduces exactly (every intermediate is an integer
+// below 2^24), so both inputs give the same value to the bit.
+template <SobelMagnitude K, class T>
+inline float sobel_at(const T* __restrict a, const T* __restrict b, const T* __restrict c, int l, int x, int h) {
+  using A = std::conditional_t<std::is_floating_point_v<T>, float, int>;
+  const A gx = (A(a[h]) + 2 * A(b[h]) + A(c[h])) - (A(a[l]) + 2 * A(b[l]) + A(c[l]));
+  const A gy = (A(c[l]) + 2 * A(c[x]) + A(c[h])) - (A(a[l]) + 2 * A(a[x]) + A(a[h]));
+  if constexpr (K == SobelMagnitude::L1) {
+    return static_cast<float>(std::abs(gx) + std::abs(gy));
+  } else {
+    return std::sqrt(static_cast<float>(gx * gx + gy * gy));
+  }
+}
+
+template <SobelMagnitude K, class T>
+void sobel_row(const T* a, const T* b, const T* c, int w, float* __restrict o) {
+  if (w == 1) {
+    o[0] = sobel_at<K>(a, b, c, 0, 0, 0);
+    return;
+  }
+  o[0] = sobel_at<K>(a, b, c, 0, 0, 1);
+  for (int x = 1; x < w - 1; ++x) o[x] = sobel_at<K>(a, b, c, x - 1, x, x + 1);
+  o[w - 1] = sobel_at<K>(a, b, c, w - 2, w - 1, w - 1);
+}
+
+/// Row r of the Sobel magnitude of `image` (CV_8UC1 or CV_32FC1), border replicated.
+void sobel_row_of(const cv::Mat& image, int r, SobelMagnitude kind, float* o) {
+  const int ra = std::max(r - 1, 0), rc = std::min(r + 1, image.rows - 1);
+  if (image.depth() == CV_8U) {
+    const uchar *a = image.ptr<uchar>(ra), *b = image.ptr<uchar>(r), *c = image.ptr<uchar>(rc);
+    if (kind == SobelMagnitude::L1) sobel_row<SobelMagnitude::L1>(a, b, c, image.cols, o);
+    else sobel_row<SobelMagnitude::L2>(a, b, c, image.cols, o);
+  } else {
+    const float *a = image.ptr<float>(ra), *b = image.ptr<float>(r), *c = image.ptr<float>(rc);
+    if (kind == SobelMagnitude::L1) sobel_row<SobelMagnitude::L1>(a, b, c, image.cols, o);
+    else sobel_row<SobelMagnitude::L2>(a, b, c, image.cols, o);
+  }
+}
+
+/// m[c] = on where s[c] > t, else 0.
+void threshold_row(const float* __restrict s, int n, float t, uchar* __restrict m, uchar on = 1) {
+  for (int c = 0; c < n; ++c) m[c] = s[c] > t ? on : 0;
+}
+
+}  // namespace
+
 void sobel_magnitude(const cv::Mat1f& image, SobelMagnitude kind, cv::Mat1f& out) {
-  cv::Mat1f p;
-  cv::copyMakeBorder(image, p, 1, 1, 1, 1, cv::BORDER_REPLICATE);
   out.create(image.rows, image.cols);
-  const int w = image.cols;
-  for (int r = 0; r < image.rows; ++r) {
-    const float* __restrict a = p[r];
-    const float* __restrict b = p[r + 1];
-    const float* __restrict c = p[r + 2];
-    float* __restrict o = out[r];
-    if (kind == SobelMagnitude::L1) {
-      for (int x = 0; x < w; ++x) {
-        const float gx = (a[x + 2] + 2 * b[x + 2] + c[x + 2]) - (a[x] + 2 * b[x] + c[x]);
-        const float gy = (c[x] + 2 * c[x + 1] + c[x + 2]) - (a[x] + 2 * a[x + 1] + a[x + 2]);
-        o[x] = std::abs(gx) + std::abs(gy);
-      }
+  for (int r = 0; r < image.rows; ++r) sobel_row_of(image, r, kind, out[r]);
+}
+
+EdgeLabels sobel_segment_and_label(const cv::Mat& window, Technique t, const SegmentationParams& p,
+                                   double range_m, int min_pixels) {
+  if (window.empty() || window.channels() != 1 || (window.depth() != CV_8U && window.depth() != CV_32F))
+    throw std::invalid_argument("sobel_segment_and_label: window must be CV_8UC1 or CV_32FC1");
+  if (t != Technique::EdgeLabeling && t != Technique::EdgeLabelingRayleigh)
+    throw std::invalid_argument("sobel_segment_and_label: not an edge technique");
+  const int rows = window.rows, cols = window.cols;
+  thread_local std::vector<float> response_buf;
+  thread_local std::vector<uchar> mask_row;
+  response_buf.resize(size_t(rows) * cols);
+  mask_row.resize(cols);
+  cv::Mat1f response(rows, cols, response_buf.data());
+  detail::RunLabeler& lab = detail::RunLabeler::local();
+  lab.begin();
+  EdgeLabels out;
+  if (t == Technique::EdgeLabeling) {
+    out.threshold = p.sobel_table.at(range_m);
+    const float tf = static_cast<float>(out.threshold);
+    for (int r = 0; r < rows; ++r) {  // row by row: the response row is labelled while in cache
+      sobel_row_of(window, r, p.magnitude, response[r]);
+      threshold_row(response[r], cols, tf, mask_row.data());
+      lab.add_row(r, mask_row.data(), cols);
+    }
+  } else {
+    for (int r = 0; r < rows; ++r) sobel_row_of(window, r, p.magnitude, response[r]);
+    double sigma;
+    if (window.depth() == CV_8U && p.magnitude == SobelMagnitude::L1) {
+      // Integer magnitudes 0..2040: the median element from a histogram, the value nth_element
+      // gives in rayleigh_sigma_from_median.
+      int hist[2041] = {0};
+      for (float v : response_buf) ++hist[static_cast<int>(v)];
+      const size_t k = response_buf.size() / 2;  // 0-based rank of the median element
+      size_t seen = 0;
+      int v = 0;
+      while (seen + hist[v] <= k) seen += hist[v++];
+      sigma = v / std::sqrt(2.0 * std::log(2.0));
     } else {
-      for (int x = 0; x < w; ++x) {
-        const float gx = (a[x + 2] + 2 * b[x + 2] + c[x + 2]) - (a[x] + 2 * b[x] + c[x]);
-        const float gy = (c[x] + 2 * c[x + 1] + c[x + 2]) - (a[x] + 2 * a[x + 1] + a[x + 2]);
-        o[x] = std::sqrt(gx * gx + gy * gy);
-      }
+      sigma = rayleigh_sigma_from_median(response);
+    }
+    out.threshold = std::max(p.rayleigh_min_threshold, rayleigh_threshold(sigma, p.rayleigh_false_alarm_probability));
+    const float tf = static_cast<float>(out.threshold);
+    for (int r = 0; r < rows; ++r) {
+      threshold_row(response[r], cols, tf, mask_row.data());
+      lab.add_row(r, mask_row.data(), cols);
     }
   }
+  out.blobs = lab.blobs(response, min_pixels);
+  out.response = response;
+  return out;
 }
 
 namespace {
@@ -61,9 +146,7 @@ void threshold_mask(const cv::Mat1f& response, double t, cv::Mat1b& mask) {
   mask.create(response.rows, response.cols);
   const float tf = static_cast<float>(t);
   for (int r = 0; r < response.rows; ++r) {
-    const float* __restrict s = response[r];
-    uchar* __restrict m = mask[r];
-    for (int c = 0; c < response.cols; ++c) m[c] = s[c] > tf ? 255 : 0;
+    threshold_row(response[r], response.cols, tf, mask[r], 255);
   }
 }
 

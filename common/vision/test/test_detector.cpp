@@ -252,4 +252,47 @@ TEST(Detector, DeployedConfigLoads) {
   EXPECT_TRUE(ir.ignore_border_segments);  // inherited from the visible block
   EXPECT_DOUBLE_EQ(ir.presmooth_sigma_px, 0.7);
   EXPECT_DOUBLE_EQ(vis.presmooth_sigma_px, 0.0);
+  EXPECT_GT(ir.clutter_ring_px, 0);  // the local clutter test is on for both
+  EXPECT_GT(ir.max_clutter_fraction, 0);
+  EXPECT_LT(ir.max_clutter_fraction, 1);
+}
+
+TEST(Detector, LocalClutterRingByHand) {
+  // A 5 x 5 dark square on clean sky: its Sobel edge is the 7 x 7 box around it less the flat
+  // 3 x 3 centre (40 px). A single dark pixel 3 columns right of that box lights its 8 neighbours
+  // (|Mx| + |My| = 2 x 110 = 220 > 39), a fragment of 8 px below min_blob_pixels = 9, so it is
+  // no blob but it is edge in the ring: ring of 4 px = 15 x 15 - 7 x 7 = 176 px, 8 of them edge.
+  const CameraModel cam = CameraModel::panchromatic_default();
+  cv::Mat img = sky();
+  cv::rectangle(img, {640, 480}, {644, 484}, cv::Scalar(60), cv::FILLED);
+  img.at<uchar>(482, 648) = 60;
+  const Cue cue{{642, 482}, core::kNaN, 500.0};
+  for (Technique t : {Technique::EdgeLabeling, Technique::EdgeLabelingRayleigh}) {
+    DetectorParams p;
+    p.technique = t;
+    p.segmentation.rayleigh_min_threshold = 39;  // flat sky: the floor is the threshold
+    p.min_blob_pixels = 9;
+    const Detection off = Detector(p).detect(img, cam, cue);  // test off by default
+    ASSERT_EQ(off.status, DetectionStatus::Detected) << off.reason;
+    EXPECT_EQ(off.clutter_fraction, 0.0);
+    EXPECT_EQ(off.blob_pixels, 40);
+    p.clutter_ring_px = 4;
+    p.max_clutter_fraction = 0.05;
+    const Detection d = Detector(p).detect(img, cam, cue);
+    ASSERT_EQ(d.status, DetectionStatus::Detected) << d.reason;
+    EXPECT_DOUBLE_EQ(d.clutter_fraction, 8.0 / 176.0) << to_string(t);
+    p.max_clutter_fraction = 0.04;
+    const Detection r = Detector(p).detect(img, cam, cue);
+    EXPECT_EQ(r.status, DetectionStatus::BorderClutter) << to_string(t);
+    EXPECT_NE(r.reason.find("clutter"), std::string::npos) << r.reason;
+    // A ring of 1 px does not reach the speck's edge pixels (3 columns away): no clutter.
+    p.clutter_ring_px = 1;
+    EXPECT_EQ(Detector(p).detect(img, cam, cue).clutter_fraction, 0.0);
+  }
+  const DetectorParams c = detector_params_from_config(
+      config::Config::from_string("clutter_ring_px: 6\nmax_clutter_fraction: 0.1\n", "eo.yaml"));
+  EXPECT_EQ(c.clutter_ring_px, 6);
+  EXPECT_DOUBLE_EQ(c.max_clutter_fraction, 0.1);
+  EXPECT_THROW(detector_params_from_config(config::Config::from_string("max_clutter_fraction: 2\n", "eo.yaml")),
+               config::ConfigError);
 }

@@ -102,3 +102,111 @@ TEST(Segmentation, Names) {
   for (Technique t : all_techniques()) EXPECT_EQ(technique_from_string(to_string(t)), t);
   EXPECT_FALSE(technique_from_string("optical_flow").has_value());
 }
+
+namespace {
+
+// An 8-bit window: noise around a sky level, a few dark and bright blocks (some running out of
+// the window), so every technique sees blobs of several sizes and border segments.
+cv::Mat1b random_window(cv::RNG& rng, int rows, int cols) {
+  cv::Mat1b w(rows, cols);
+  rng.fill(w, cv::RNG::NORMAL, 150, rng.uniform(2, 25));
+  for (int k = 0; k < 6; ++k) {
+    const cv::Point a(rng.uniform(-3, cols + 3), rng.uniform(-3, rows + 3));
+    const cv::Point b = a + cv::Point(rng.uniform(0, 12), rng.uniform(0, 8));
+    cv::rectangle(w, a, b, cv::Scalar(rng.uniform(0, 256)), cv::FILLED);
+  }
+  return w;
+}
+
+void expect_same_blobs(const std::vector<Blob>& a, const std::vector<Blob>& b, const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].pixels, b[i].pixels) << what << " blob " << i;
+    EXPECT_EQ(a[i].bbox, b[i].bbox) << what << " blob " << i;
+    EXPECT_EQ(a[i].weight, b[i].weight) << what << " blob " << i;  // to the bit
+    EXPECT_EQ(a[i].centroid.x(), b[i].centroid.x()) << what << " blob " << i;
+    EXPECT_EQ(a[i].centroid.y(), b[i].centroid.y()) << what << " blob " << i;
+  }
+}
+
+}  // namespace
+
+TEST(Sobel, MatchesOpenCvSobel) {
+  // Against cv::Sobel (3x3, replicated border): equal to the bit on integer intensities (every
+  // sum is an exact integer), to float rounding on non-integer ones.
+  cv::RNG rng(5);
+  for (const cv::Size size : {cv::Size(1, 1), cv::Size(2, 1), cv::Size(1, 3), cv::Size(9, 4), cv::Size(150, 100)}) {
+    cv::Mat1f img(size);
+    rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat1f integer;
+    cv::Mat(cv::Mat1b(img)).convertTo(integer, CV_32F);
+    for (const bool exact : {true, false}) {
+      const cv::Mat1f& in = exact ? integer : img;
+      cv::Mat1f gx, gy, l1, l2;
+      cv::Sobel(in, gx, CV_32F, 1, 0, 3, 1, 0, cv::BORDER_REPLICATE);
+      cv::Sobel(in, gy, CV_32F, 0, 1, 3, 1, 0, cv::BORDER_REPLICATE);
+      sobel_magnitude(in, SobelMagnitude::L1, l1);
+      sobel_magnitude(in, SobelMagnitude::L2, l2);
+      for (int r = 0; r < in.rows; ++r)
+        for (int c = 0; c < in.cols; ++c) {
+          const float e1 = std::abs(gx(r, c)) + std::abs(gy(r, c));
+          const float e2 = std::sqrt(gx(r, c) * gx(r, c) + gy(r, c) * gy(r, c));
+          if (exact) {
+            ASSERT_EQ(l1(r, c), e1) << size << " at " << r << "," << c;
+            ASSERT_EQ(l2(r, c), e2) << size << " at " << r << "," << c;
+          } else {
+            ASSERT_NEAR(l1(r, c), e1, 1e-3f) << size << " at " << r << "," << c;
+            ASSERT_NEAR(l2(r, c), e2, 1e-3f) << size << " at " << r << "," << c;
+          }
+        }
+    }
+  }
+}
+
+TEST(Segmentation, FusedEdgePathMatchesSegmenterAndLabeling) {
+  // The detector's fused path (Sobel, threshold and labeling in one pass, 8-bit window read in
+  // place) against the segmenter's mask and response labelled by label_blobs: same threshold
+  // and blobs to the bit, for both edge techniques, both magnitudes, 8-bit and float windows
+  // (the float one with non-integer values, as the 16-bit thermal scale and the pre-filter give),
+  // small and clipped windows, a ROI of a larger image, and a full frame.
+  cv::RNG rng(17);
+  const std::vector<cv::Size> sizes{{1, 1}, {7, 1}, {1, 7}, {2, 2}, {3, 3}, {13, 5}, {150, 100}, {61, 37}, {1280, 960}};
+  for (const cv::Size size : sizes) {
+    for (int trial = 0; trial < (size.area() > 100000 ? 1 : 4); ++trial) {
+      const cv::Mat1b big = random_window(rng, size.height + 6, size.width + 10);
+      const cv::Mat1b w8 = big(cv::Rect(4, 3, size.width, size.height));  // not continuous
+      cv::Mat1f wf, wscaled;
+      w8.convertTo(wf, CV_32F);
+      w8.convertTo(wscaled, CV_32F, 0.917);
+      for (Technique t : {Technique::EdgeLabeling, Technique::EdgeLabelingRayleigh}) {
+        for (SobelMagnitude m : {SobelMagnitude::L1, SobelMagnitude::L2}) {
+          SegmentationParams p;
+          p.magnitude = m;
+          p.rayleigh_min_threshold = 5;
+          const auto seg = make_segmenter(t, p);
+          const int min_pixels = 1 + trial;
+          const double range = trial % 2 ? 1000.0 : std::nan("");
+          const std::string what = std::string(to_string(t)) + (m == SobelMagnitude::L1 ? " l1 " : " l2 ") +
+                                   std::to_string(size.width) + "x" + std::to_string(size.height);
+          for (const bool eight_bit_values : {true, false}) {
+            const cv::Mat1f& ref_in = eight_bit_values ? wf : wscaled;
+            const Segmentation s = seg->segment(ref_in, range);
+            const std::vector<Blob> ref = label_blobs(s.mask, s.response, min_pixels);
+            const EdgeLabels f = sobel_segment_and_label(ref_in, t, p, range, min_pixels);
+            EXPECT_EQ(f.threshold, s.threshold) << what;
+            expect_same_blobs(f.blobs, ref, what + " float");
+            if (eight_bit_values) {  // the 8-bit window itself gives the same as its float copy
+              const EdgeLabels f8 = sobel_segment_and_label(w8, t, p, range, min_pixels);
+              EXPECT_EQ(f8.threshold, s.threshold) << what;
+              expect_same_blobs(f8.blobs, ref, what + " 8-bit");
+            }
+          }
+        }
+      }
+    }
+  }
+  const SegmentationParams defaults;
+  EXPECT_THROW(sobel_segment_and_label(cv::Mat(4, 4, CV_16UC1), Technique::EdgeLabeling, defaults, 1000, 1),
+               std::invalid_argument);
+  EXPECT_THROW(sobel_segment_and_label(cv::Mat1b(4, 4), Technique::Canny, defaults, 1000, 1), std::invalid_argument);
+}

@@ -6,8 +6,9 @@
 // `--config none` runs the library defaults, which are the thesis's method as published.
 //
 // For every labelled frame of every clip in DIR (clips.txt, <clip>.mp4 + <clip>.csv) a cue is
-// placed at the box centre displaced by a Gaussian error of sigma S px, and one on empty sky whose
-// window keeps clear of the box. The clips carry no range, so the cue range is unknown: the far
+// placed at the box centre displaced by a Gaussian error of sigma S px, and one empty cue whose
+// window keeps clear of the box (anywhere in the image: sky, clouds, but also ground, trees and
+// masts below the horizon, which make most of its false alarms). The clips carry no range, so the cue range is unknown: the far
 // window (150 x 100) and the far-range threshold apply. Every technique sees the same cues.
 // One CSV row per technique and clip, plus one per technique with clip ALL (airplanes only).
 #include <chrono>

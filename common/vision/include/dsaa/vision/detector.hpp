@@ -28,7 +28,8 @@ enum class DetectionStatus {
   ExtentTooSmall,     // largest edge smaller than the smallest expected intruder span
   ExtentTooLarge,     // largest edge larger than a B737 at that range (horizon, cloud edge)
   ComparableSegment,  // another segment competes with the largest edge
-  BorderClutter,      // every segment touches the window border (ground, trees, horizon running out of it)
+  BorderClutter,      // every segment touches the window border (ground, trees, horizon running out of
+                      // it), or the intruder's surroundings are cluttered (clutter_ring_px)
   OutOfImage,         // the cue's window lies outside the image
   BadInput            // wrong image type or size, NaN cue
 };
@@ -57,6 +58,11 @@ struct DetectorParams {
   double centroid_sigma_px = 1.0;              // [px] 1-sigma centroid error
   double presmooth_sigma_px = 0.0;             // [px] Gaussian pre-filter of the window, 0 = none
   bool ignore_border_segments = false;         // segments touching the window border are background
+  // Local clutter test: the share of edge pixels (above the threshold, not the intruder's) in
+  // the ring of this width around the intruder's box; above max_clutter_fraction the intruder
+  // is texture of ground, trees or structures, not an aircraft against the sky. 0 = off.
+  int clutter_ring_px = 0;                     // [px]
+  double max_clutter_fraction = 0.05;          // [-]
 };
 
 /// Reads a `detector` block (see deploy/config/eo_detection.yaml); every key is optional and
@@ -84,6 +90,7 @@ struct Detection {
   int blob_pixels = 0;
   double blob_extent_px = 0;
   int blob_count = 0;
+  double clutter_fraction = 0;  // [-] edge share of the ring around the intruder (clutter_ring_px > 0)
   SpanBand span;
 };
 

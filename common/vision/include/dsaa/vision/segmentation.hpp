@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 
+#include "dsaa/vision/labeling.hpp"
 #include "dsaa/vision/thresholds.hpp"
 
 namespace dsaa::vision {
@@ -59,5 +60,18 @@ std::unique_ptr<Segmenter> make_segmenter(Technique t, const SegmentationParams&
 
 /// Sobel gradient magnitude (3x3 kernels, replicated border), one fused pass.
 void sobel_magnitude(const cv::Mat1f& image, SobelMagnitude kind, cv::Mat1f& out);
+
+/// The detector's path for the two edge techniques: Sobel magnitude, threshold and 8-connected
+/// labeling fused in one pass over the rows, buffers kept between calls (per thread). `window`
+/// is the 8-bit window itself (CV_8UC1, e.g. a ROI of the image: integer Sobel, no copy) or the
+/// float window the segmenter sees (CV_32FC1). Gives the same threshold and blobs, to the bit,
+/// as make_segmenter(t, p)->segment() on the float window followed by label_blobs().
+struct EdgeLabels {
+  double threshold = 0;
+  std::vector<Blob> blobs;
+  cv::Mat1f response;  // the magnitude; a per-thread buffer, valid until the next call on this thread
+};
+EdgeLabels sobel_segment_and_label(const cv::Mat& window, Technique t, const SegmentationParams& p,
+                                   double range_m, int min_pixels);
 
 }  // namespace dsaa::vision
