@@ -15,7 +15,7 @@ projector:
   device_clock: scenario         # frame stamps in scenario time (extrapolated from the latest truth); wall: wall clock
   environment:                   # common/render defaults (docs/renderer.md) unless set here
     seed: 1
-    cloud_cover: 0.2
+    cloud_cover: 0.0                # clear sky in haze, the thesis flight-test condition (docs/renderer.md: clouds)
   cameras:
     - camera_config: camera_pan.yaml
       serial: DSAA-PAN

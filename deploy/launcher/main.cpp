@@ -134,8 +134,9 @@ int main(int argc, char** argv) {
     }
     argv_s.insert(argv_s.end(), s.args.begin(), s.args.end());
     try {
-      Running r{s, runtime::ChildProcess::spawn(argv_s, topo.log_dir + "/" + s.name + ".log")};
-      std::printf("  started %-16s pid %d\n", s.name.c_str(), r.proc.pid());
+      Running r{s, runtime::ChildProcess::spawn(argv_s, topo.log_dir + "/" + s.name + ".log", {}, s.nice)};
+      if (s.nice != 0) std::printf("  started %-16s pid %d (nice %d)\n", s.name.c_str(), r.proc.pid(), s.nice);
+      else std::printf("  started %-16s pid %d\n", s.name.c_str(), r.proc.pid());
       procs.push_back(std::move(r));
     } catch (const std::exception& e) {
       std::fprintf(stderr, "dsaa-launch: cannot start %s: %s\n", s.name.c_str(), e.what());

@@ -18,13 +18,15 @@ std::string write(const std::string& name, const std::string& text) {
 
 TEST(Topology, LoadsAndResolvesPaths) {
   write("svc.yaml", "service: {name: a}\n");
-  const auto p = write("topo.yaml", "topology:\n  name: t\n  services:\n    - {name: a, binary: /bin/true, config: svc.yaml, ends_run: true}\n    - {name: b, binary: /bin/sleep, config: svc.yaml, args: ['1'], start_after_s: 0.5}\n");
+  const auto p = write("topo.yaml", "topology:\n  name: t\n  services:\n    - {name: a, binary: /bin/true, config: svc.yaml, ends_run: true}\n    - {name: b, binary: /bin/sleep, config: svc.yaml, args: ['1'], start_after_s: 0.5, nice: 10}\n");
   const auto t = launch::load_topology(p, "/usr/bin", "/tmp/out");
   ASSERT_EQ(t.services.size(), 2u);
   EXPECT_EQ(t.services[0].config, std::filesystem::path(::testing::TempDir() + "/svc.yaml").lexically_normal().string());
   EXPECT_TRUE(t.services[0].ends_run);
   EXPECT_EQ(t.services[1].args, std::vector<std::string>{"1"});
   EXPECT_DOUBLE_EQ(t.services[1].start_after_s, 0.5);
+  EXPECT_EQ(t.services[0].nice, 0);
+  EXPECT_EQ(t.services[1].nice, 10);
   EXPECT_EQ(t.log_dir, "/tmp/out/logs");
 }
 
@@ -39,4 +41,13 @@ TEST(Topology, ErrorsNameTheKey) {
   }
   const auto q = write("topo3.yaml", "topology:\n  name: t\n  services:\n    - {name: a, binary: /bin/true, config: svc.yaml}\n    - {name: a, binary: /bin/true, config: svc.yaml}\n");
   EXPECT_THROW(launch::load_topology(q, "/usr/bin", "/tmp/out"), config::ConfigError);
+  for (const char* bad : {"25", "2.5"}) {
+    const auto n = write("topo4.yaml", std::string("topology:\n  name: t\n  services:\n    - {name: a, binary: /bin/true, config: svc.yaml, nice: ") + bad + "}\n");
+    try {
+      launch::load_topology(n, "/usr/bin", "/tmp/out");
+      FAIL() << "nice " << bad;
+    } catch (const config::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("nice"), std::string::npos) << e.what();
+    }
+  }
 }

@@ -24,7 +24,7 @@ Topology load_topology(const std::string& path, const std::string& bin_dir, cons
   t.log_dir = (fs::absolute(out_dir) / "logs").lexically_normal().string();
   std::set<std::string> names;
   for (const auto& s : c.list("services")) {
-    s.check_keys({"name", "binary", "config", "args", "start_after_s", "ends_run", "required"});
+    s.check_keys({"name", "binary", "config", "args", "start_after_s", "ends_run", "required", "nice"});
     ServiceSpec spec;
     spec.name = s.get<std::string>("name");
     if (!names.insert(spec.name).second) s.fail("name", "duplicate service name '" + spec.name + "'");
@@ -38,6 +38,8 @@ Topology load_topology(const std::string& path, const std::string& bin_dir, cons
     spec.start_after_s = s.get_range("start_after_s", 0, 600, 0);
     spec.ends_run = s.get<bool>("ends_run", false);
     spec.required = s.get<bool>("required", true);
+    spec.nice = static_cast<int>(s.get_range("nice", -20, 19, 0));
+    if (spec.nice != s.get_range("nice", -20, 19, 0)) s.fail("nice", "must be an integer");
     t.services.push_back(spec);
   }
   if (t.services.empty()) c.fail("services", "lists no service");

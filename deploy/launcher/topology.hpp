@@ -14,6 +14,7 @@ struct ServiceSpec {
   double start_after_s = 0; // delay after the previous service started
   bool ends_run = false;    // when this service exits with 0 the run is over
   bool required = true;     // its death is reported as a failure
+  int nice = 0;             // scheduling niceness of the process and all its threads (-20..19)
 };
 
 struct Topology {

@@ -16,6 +16,7 @@ topology:
     - {name: camera.color, binary: camera, config: ../config/camera_color.yaml}
     - {name: camera.ir_left, binary: camera, config: ../config/camera_ir_left.yaml}
     - {name: camera.ir_right, binary: camera, config: ../config/camera_ir_right.yaml}
-    - {name: scene_projector, binary: scene_projector, config: ../config/scene_projector.yaml}
+    # The renderer is the HIL stand-in for the sky, not flight code: it yields the CPU to RTT/IP.
+    - {name: scene_projector, binary: scene_projector, config: ../config/scene_projector.yaml, nice: 10}
     - {name: radar_sim, binary: radar_sim, config: ../config/radar_sim.yaml}
     - {name: scenario, binary: scenario, config: ../config/scenario.yaml, ends_run: true, start_after_s: 1.0}

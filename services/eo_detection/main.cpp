@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <mutex>
@@ -21,6 +22,7 @@
 #include "dsaa/runtime/service.hpp"
 #include "dsaa/vision/detector.hpp"
 #include "dsaa/vision/frame_store.hpp"
+#include "dsaa/vision/horizon.hpp"
 #include "dsaa_msgs/Camera.h"
 #include "dsaa_msgs/CameraPubSubTypes.h"
 #include "dsaa_msgs/Eo.h"
@@ -135,12 +137,15 @@ class EoDetection {
     const auto& c = svc.config();
     c.check_keys({"service", "log", "dds", "health", "topics", "eo_detection", "cameras", "detector", "detector_thermal"});
     const auto e = c.child("eo_detection");
-    e.check_keys({"max_frame_age_s", "frame_history", "publish_windows", "dark_window_mean", "target_altitude_m"});
+    e.check_keys({"max_frame_age_s", "frame_history", "publish_windows", "dark_window_mean", "target_altitude_m",
+                  "ground_elevation_m", "horizon_band_px"});
     max_age_ns_ = core::s_to_ns(e.get_range("max_frame_age_s", 0.001, 10, 0.25));
     const size_t history = static_cast<size_t>(e.get_range("frame_history", 1, 64, 4));
     publish_windows_ = e.get<bool>("publish_windows", true);
     dark_mean_ = e.get_range("dark_window_mean", 0, 255, 25);
     target_alt_m_ = e.get_range("target_altitude_m", -500, 20000, 1000);
+    ground_elevation_m_ = e.get_range("ground_elevation_m", -500, 9000, 0);
+    horizon_band_px_ = e.get_range("horizon_band_px", 0, 50, 3);
     vision::DetectorParams vis = c.has("detector") ? vision::detector_params_from_config(c.child("detector")) : vision::DetectorParams{};
     vision::DetectorParams ir = vis;
     if (c.has("detector_thermal")) ir = vision::detector_params_from_config(c.child("detector_thermal"), vis);
@@ -290,6 +295,15 @@ class EoDetection {
     out.blob_count(static_cast<uint32_t>(d.blob_count));
     out.threshold(d.threshold);
     if (d.status == vision::DetectionStatus::Detected) {
+      if (const auto off = horizon_offset(q, *chosen->model, d.centroid_px)) {
+        out.centroid_u_px(d.centroid_px.x());
+        out.centroid_v_px(d.centroid_px.y());
+        char why[64];
+        std::snprintf(why, sizeof why, "on the horizon: centroid %.1f px from it", *off);
+        answer(msg::EO_HORIZON_CLUTTER, why);
+        if (windows_ && !d.window.empty()) publish_window(q, cam, chosen->frame, d);
+        return;
+      }
       out.azimuth_rad(d.azimuth_rad);
       out.elevation_rad(d.elevation_rad);
       out.covariance_rad2({d.covariance_rad2(0, 0), d.covariance_rad2(0, 1), d.covariance_rad2(1, 0), d.covariance_rad2(1, 1)});
@@ -301,6 +315,16 @@ class EoDetection {
     }
     answer(to_msg(d.status), d.status == vision::DetectionStatus::Detected ? "" : std::string(vision::to_string(d.status)) + ": " + d.reason);
     if (windows_ && !d.window.empty()) publish_window(q, cam, chosen->frame, d);
+  }
+
+  /// The centroid's offset from the true horizon when it lies within horizon_band_px of it.
+  std::optional<double> horizon_offset(const msg::EoRequest& q, const vision::CameraModel& model,
+                                       const Eigen::Vector2d& uv) const {
+    if (horizon_band_px_ <= 0) return std::nullopt;
+    const vision::HorizonGeometry g{q.ownship_pitch_rad(), q.ownship_roll_rad(), q.ownship_alt_m() - ground_elevation_m_};
+    const auto off = vision::horizon_offset_px(model, g, uv);
+    if (off && std::abs(*off) <= horizon_band_px_) return off;
+    return std::nullopt;
   }
 
   void publish_window(const msg::EoRequest& q, const Camera& cam, const vision::Frame& f, const vision::Detection& d) {
@@ -335,6 +359,8 @@ class EoDetection {
   bool publish_windows_ = true;
   double dark_mean_ = 25;
   double target_alt_m_ = 1000;
+  double ground_elevation_m_ = 0;  // flat ground for the horizon filter [m WGS84]
+  double horizon_band_px_ = 3;     // detections this close to the true horizon are clutter; 0 = off
   std::vector<std::unique_ptr<Camera>> cameras_;
   std::shared_ptr<runtime::Writer<msg::EoMeasurement>> measurements_;
   std::shared_ptr<runtime::Writer<msg::EoWindow>> windows_;

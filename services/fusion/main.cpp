@@ -235,6 +235,9 @@ int main(int argc, char** argv) {
         q.azimuth_sigma_rad(std::min(c.azimuth_sigma_rad, 0.5));
         q.elevation_sigma_rad(std::min(c.elevation_sigma_rad, 0.5));
         q.camera_hint(camera_hint);
+        q.ownship_alt_m(last_nav.alt_m());  // the cue time is the newest navigation sample's
+        q.ownship_pitch_rad(last_nav.pitch_rad());
+        q.ownship_roll_rad(last_nav.roll_rad());
         requests_writer->publish(q);
       }
       const auto& k = tracker.counters();

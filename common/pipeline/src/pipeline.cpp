@@ -21,6 +21,7 @@
 #include "dsaa/tracking/tracker.hpp"
 #include "dsaa/vision/false_alarm.hpp"
 #include "dsaa/vision/frame_store.hpp"
+#include "dsaa/vision/horizon.hpp"
 #include "dsaa/vision/search_window.hpp"
 
 namespace dsaa::pipeline {
@@ -147,6 +148,7 @@ PipelineConfig load_pipeline_config(const std::string& path) {
   if (auto e = eo.optional_child("eo_detection")) {
     c.dark_window_mean = e->get_range("dark_window_mean", 0, 255, c.dark_window_mean);
     c.target_altitude_m = e->get_range("target_altitude_m", -500, 20000, c.target_altitude_m);
+    c.horizon_band_px = e->get_range("horizon_band_px", 0, 50, c.horizon_band_px);
   }
   vision::DetectorParams vis =
       eo.has("detector") ? vision::detector_params_from_config(eo.child("detector")) : vision::DetectorParams{};
@@ -376,7 +378,16 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
         }
         ans.status = vision::to_string(d.status);
         ans.scoreable = d.status != vision::DetectionStatus::OutOfImage && d.status != vision::DetectionStatus::BadInput;
-        if (d.status == vision::DetectionStatus::Detected) {
+        // The horizon filter of the eo_detection service, on the navigation solution the cue
+        // was computed with (the fusion service sends it in the request).
+        const vision::HorizonGeometry hg{nav.pitch_rad, nav.roll_rad,
+                                         enc.origin.alt_m - nav.position_ned_m.z() - enc.ground_alt_m};
+        const auto hoff = d.status == vision::DetectionStatus::Detected && cfg.horizon_band_px > 0
+                              ? vision::horizon_offset_px(m, hg, d.centroid_px)
+                              : std::nullopt;
+        if (hoff && std::abs(*hoff) <= cfg.horizon_band_px) {
+          ans.status = "horizon_clutter";
+        } else if (d.status == vision::DetectionStatus::Detected) {
           ans.detected = true;
           ans.azimuth_rad = d.azimuth_rad;
           ans.elevation_rad = d.elevation_rad;

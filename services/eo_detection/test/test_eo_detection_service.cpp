@@ -17,6 +17,7 @@
 #include "dsaa/runtime/process.hpp"
 #include "dsaa/runtime/service.hpp"
 #include "dsaa/vision/camera_model.hpp"
+#include "dsaa/vision/horizon.hpp"
 #include "dsaa_msgs/Camera.h"
 #include "dsaa_msgs/CameraPubSubTypes.h"
 #include "dsaa_msgs/Eo.h"
@@ -133,7 +134,12 @@ TEST(EoDetectionService, OneAnswerPerRequestWithCorrectAngles) {
   }
   std::this_thread::sleep_for(200ms);
 
-  auto request = [&](uint64_t id, double az, double el, double range, int64_t t, const std::string& hint = "") {
+  // Own-ship geometry (alt, pitch, roll): NaN skips the horizon filter.
+  struct Geo {
+    double alt_m = core::kNaN, pitch_rad = core::kNaN, roll_rad = core::kNaN;
+  };
+  auto request = [&](uint64_t id, double az, double el, double range, int64_t t, const std::string& hint = "",
+                     Geo geo = {}) {
     msg::EoRequest q;
     q.header().sample_time_ns(t);
     q.request_id(id);
@@ -145,6 +151,9 @@ TEST(EoDetectionService, OneAnswerPerRequestWithCorrectAngles) {
     q.azimuth_sigma_rad(0.01);
     q.elevation_sigma_rad(0.01);
     q.camera_hint(hint);
+    q.ownship_alt_m(geo.alt_m);
+    q.ownship_pitch_rad(geo.pitch_rad);
+    q.ownship_roll_rad(geo.roll_rad);
     requests->publish(q);
   };
   const core::Rae cue = core::cartesian_to_rae(cam.pixel_to_brf_ray({915, 290}));
@@ -157,17 +166,26 @@ TEST(EoDetectionService, OneAnswerPerRequestWithCorrectAngles) {
   request(5, cue.azimuth_rad, cue.elevation_rad, 800, kFrameTime, "nope");
   request(6, empty.azimuth_rad, empty.elevation_rad, 2000, kFrameTime);
   request(7, cue.azimuth_rad, core::deg_to_rad(95), 800, kFrameTime);
+  // The same cue, with the own-ship pitched so that the true horizon (1000 m above the ground)
+  // runs through the blob: horizon clutter. And pitched 5 deg away from that: detected.
+  double lo = -0.5, hi = 0.5;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (*vision::horizon_offset_px(cam, {mid, 0, 1000}, {900, 300}) > 0 ? hi : lo) = mid;
+  }
+  request(8, cue.azimuth_rad, cue.elevation_rad, 800, kFrameTime, "", {1000, 0.5 * (lo + hi), 0});
+  request(9, cue.azimuth_rad, cue.elevation_rad, 800, kFrameTime, "", {1000, 0.5 * (lo + hi) + core::deg_to_rad(5), 0});
 
   for (int i = 0; i < 1000; ++i) {
     {
       std::lock_guard<std::mutex> l(m);
-      if (answers.size() == 7) break;
+      if (answers.size() == 9) break;
     }
     std::this_thread::sleep_for(10ms);
   }
   std::this_thread::sleep_for(300ms);  // would catch a duplicate answer
   std::lock_guard<std::mutex> l(m);
-  ASSERT_EQ(answers.size(), 7u) << "see " << log;
+  ASSERT_EQ(answers.size(), 9u) << "see " << log;
   for (const auto& [id, v] : answers) EXPECT_EQ(v.size(), 1u) << "request " << id << " answered " << v.size() << " times";
 
   const msg::EoMeasurement& d = answers[1].front();
@@ -194,6 +212,11 @@ TEST(EoDetectionService, OneAnswerPerRequestWithCorrectAngles) {
   EXPECT_EQ(answers[6].front().status(), msg::EO_NO_DETECTION) << answers[6].front().reason().to_string();
   EXPECT_EQ(answers[7].front().status(), msg::EO_BAD_REQUEST);
   EXPECT_TRUE(std::isnan(answers[2].front().azimuth_rad()));
+  EXPECT_EQ(answers[8].front().status(), msg::EO_HORIZON_CLUTTER) << answers[8].front().reason().to_string();
+  EXPECT_NE(answers[8].front().reason().to_string().find("horizon"), std::string::npos);
+  EXPECT_TRUE(std::isnan(answers[8].front().azimuth_rad()));
+  EXPECT_NEAR(answers[8].front().centroid_v_px(), 300, 0.5);
+  EXPECT_EQ(answers[9].front().status(), msg::EO_DETECTED) << answers[9].front().reason().to_string();
 
   // The window crop of the detection (best effort, so only checked when it arrived).
   if (windows.count(1)) {

@@ -7,14 +7,17 @@
 
 #include <cerrno>
 #include <cstring>
+#include <sys/resource.h>
+
 #include <stdexcept>
 #include <thread>
 
 namespace dsaa::runtime {
 
 ChildProcess ChildProcess::spawn(const std::vector<std::string>& argv, const std::string& log_path,
-                                 const std::vector<std::string>& extra_env) {
+                                 const std::vector<std::string>& extra_env, int nice) {
   if (argv.empty()) throw std::runtime_error("spawn: empty argv");
+  if (nice < -20 || nice > 19) throw std::runtime_error("spawn: nice " + std::to_string(nice) + " outside [-20, 19]");
   if (access(argv[0].c_str(), X_OK) != 0)
     throw std::runtime_error("spawn: '" + argv[0] + "' is not executable: " + std::strerror(errno));
   int log_fd = -1;
@@ -36,6 +39,8 @@ ChildProcess ChildProcess::spawn(const std::vector<std::string>& argv, const std
     int devnull = ::open("/dev/null", O_RDONLY);
     if (devnull >= 0) dup2(devnull, STDIN_FILENO);
     for (const auto& e : extra_env) putenv(const_cast<char*>(e.c_str()));
+    // Best effort: raising priority needs CAP_SYS_NICE; the child then runs at the default.
+    if (nice != 0) setpriority(PRIO_PROCESS, 0, nice);
     execv(args[0], args.data());
     _exit(127);
   }

@@ -25,6 +25,23 @@ TEST(Process, ExitCodeAndLog) {
   EXPECT_EQ(ss.str(), "hello\n");
 }
 
+TEST(Process, NiceIsSetInTheChild) {
+  // The child's own niceness (field 19 of /proc/self/stat, read by the child itself) is the
+  // requested one plus this process's.
+  const std::string log = ::testing::TempDir() + "/proc_nice.log";
+  std::remove(log.c_str());
+  auto p = ChildProcess::spawn({"/bin/sh", "-c", "cut -d' ' -f19 /proc/self/stat"}, log, {}, 7);
+  ASSERT_TRUE(p.wait_for(5000ms).has_value());
+  std::ifstream in(log);
+  int child_nice = -100;
+  in >> child_nice;
+  std::ifstream self("/proc/self/stat");
+  std::string f;
+  for (int i = 0; i < 19; ++i) self >> f;
+  EXPECT_EQ(child_nice, std::min(19, std::stoi(f) + 7));
+  EXPECT_THROW(ChildProcess::spawn({"/bin/true"}, "", {}, 40), std::runtime_error);
+}
+
 TEST(Process, StopTerminatesAndKillsStubbornChildren) {
   auto p = ChildProcess::spawn({"/bin/sleep", "30"});
   EXPECT_TRUE(p.running());

@@ -41,6 +41,7 @@ struct PipelineConfig {
   double camera_frame_rate_hz = 10;    // renderer frame index = round(t * rate)
   double dark_window_mean = 25;        // visible window darker than this hands over to IR
   double target_altitude_m = 1000;     // haze attenuation of the detector's span filter
+  double horizon_band_px = 3;          // detections this close to the true horizon are clutter; 0 = off
   double eo_tolerance_rad = 0.5 * 3.14159265358979323846 / 180.0;
   double radar_range_gate_m = 300;     // radar plot -> intruder association for its error
   double radar_angle_gate_rad = 6.0 * 3.14159265358979323846 / 180.0;

@@ -17,9 +17,10 @@ class ChildProcess {
  public:
   ChildProcess() = default;
   /// Starts `argv[0]` (a path) with arguments; stdout/stderr go to `log_path` when given
-  /// (appended), otherwise they are inherited. Throws std::runtime_error on failure.
+  /// (appended), otherwise they are inherited. `nice` (-20..19) is set in the child before exec,
+  /// so every thread it creates inherits it. Throws std::runtime_error on failure.
   static ChildProcess spawn(const std::vector<std::string>& argv, const std::string& log_path = "",
-                            const std::vector<std::string>& extra_env = {});
+                            const std::vector<std::string>& extra_env = {}, int nice = 0);
   ChildProcess(ChildProcess&& o) noexcept;
   ChildProcess& operator=(ChildProcess&& o) noexcept;
   ChildProcess(const ChildProcess&) = delete;
