@@ -71,8 +71,11 @@ detector:
   competitor_check: true
   centroid_sigma_px: 1.0
   presmooth_sigma_px: 0
+  # tolerance 0.8: the lower bound is 0.2 x the P92 span (~1.9 m), what is left of a VLA seen end-on
+  # when its 0.15 m thick wings fall below the threshold (chasing from behind: 583 of 585 cues
+  # detected with 0.8, 39 with 0.5; the real clips score the same with either, docs/batch.md).
   span: {min_wingspan_m: 9.3, max_wingspan_m: 34.3, sigma_v0_per_m: 3.9e-4, scale_height_m: 1200,
-         tolerance: 0.5, edge_margin_px: 3, min_extent_px: 2, max_window_fraction: 0.8}
+         tolerance: 0.8, edge_margin_px: 3, min_extent_px: 2, max_window_fraction: 0.8}
 
 # Thermal cameras: the same detector with these keys changed (14-bit counts scaled to 8 bits).
 detector_thermal:
