@@ -79,7 +79,8 @@ NavSample nav(int64_t t) {
 
 // One 10 Hz fusion cycle: 5 navigation samples, the EO cues due and their answers, the track
 // report; every tenth cycle also carries the radar scan (all intruders plus clutter).
-void cycle(Tracker& tr, Scenario& sc, int k, int clutter_per_scan, bool eo) {
+ScanResult cycle(Tracker& tr, Scenario& sc, int k, int clutter_per_scan, bool eo) {
+  ScanResult res;
   for (int j = 0; j < 5; ++j) {
     sc.advance(0.02);
     tr.add_nav(nav(sc.t));
@@ -89,7 +90,7 @@ void cycle(Tracker& tr, Scenario& sc, int k, int clutter_per_scan, bool eo) {
     scan.t_ns = sc.t;
     for (std::size_t i = 0; i < sc.pos.size(); ++i) scan.plots.push_back(sc.plot(i));
     for (int c = 0; c < clutter_per_scan; ++c) scan.plots.push_back(sc.clutter());
-    tr.process_scan(scan);
+    res = tr.process_scan(scan);
   }
   if (eo) {
     std::normal_distribution<double> n(0, core::deg_to_rad(0.1));
@@ -105,6 +106,7 @@ void cycle(Tracker& tr, Scenario& sc, int k, int clutter_per_scan, bool eo) {
     }
   }
   benchmark::DoNotOptimize(tr.report(sc.t));
+  return res;
 }
 
 struct Setup {
@@ -150,6 +152,49 @@ void BM_ScanCycle(benchmark::State& state) {
   counters(state, s);
   state.counters["plots"] = double(state.range(0) + clutter);
 }
+
+// The worst 10 Hz cycle as it runs: the one carrying the radar scan, with its 5 navigation
+// samples, the EO cues due and their answers, and the report (the other 9 cycles untimed).
+void BM_WorstCycle(benchmark::State& state) {
+  const int clutter = int(state.range(1));
+  Setup s(int(state.range(0)), clutter, true);
+  int k = 100;
+  for (auto _ : state) {
+    state.PauseTiming();
+    for (int j = 1; j < 10; ++j) cycle(s.tr, s.sc, ++k, clutter, true);
+    ++k;
+    state.ResumeTiming();
+    cycle(s.tr, s.sc, k, clutter, true);
+  }
+  counters(state, s);
+}
+
+// Scaling in plots: 100 intruders with 0, 100, 300 clutter plots per scan (worst cycle). The
+// counters give, per scan, the plots, the pairs left by the pre-gates (candidates) and the
+// pairs inside the chi-square gate, and the time per plot.
+void BM_PlotScaling(benchmark::State& state) {
+  const int clutter = int(state.range(1));
+  Setup s(int(state.range(0)), clutter, true);
+  int k = 100;
+  double candidates = 0, gated = 0, n = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    for (int j = 1; j < 10; ++j) cycle(s.tr, s.sc, ++k, clutter, true);
+    ++k;
+    state.ResumeTiming();
+    const ScanResult r = cycle(s.tr, s.sc, k, clutter, true);
+    candidates += double(r.candidates);
+    gated += double(r.gated);
+    n += 1;
+  }
+  counters(state, s);
+  const double plots = double(state.range(0) + clutter);
+  state.counters["plots"] = plots;
+  state.counters["candidates"] = candidates / std::max(n, 1.0);
+  state.counters["gated"] = gated / std::max(n, 1.0);
+  state.counters["us_per_plot"] =
+      benchmark::Counter(plots * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
 }  // namespace
 
 // Args: intruders, clutter plots per radar scan, EO answers on/off.
@@ -160,5 +205,7 @@ BENCHMARK(BM_ScanCycle)
     ->Args({1, 20})->Args({10, 20})->Args({100, 0})->Args({100, 20})->Args({100, 100})->Args({200, 20})
     ->Args({400, 20})
     ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WorstCycle)->Args({100, 20})->Args({100, 100})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlotScaling)->Args({100, 0})->Args({100, 100})->Args({100, 300})->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -42,21 +42,48 @@ GaussianState Predictor::predict(const GaussianState& s, int64_t t, const NavHis
   return out;
 }
 
+void Predictor::predict_position(const GaussianState& s, int64_t t, const NavHistory& nav, Vec3& p,
+                                 Mat3& P_pos) const {
+  if (t < s.t_ns) throw std::invalid_argument("Predictor: target time before the state time");
+  if (t == s.t_ns) {
+    p = s.position();
+    P_pos = s.P.topLeftCorner<3, 3>();
+    return;
+  }
+  const double dt = double(t - s.t_ns) * 1e-9;
+  const Mat3 f = model_->axis_transition(dt);
+  const Mat3 q = model_->axis_noise(dt);
+  p = f(0, 0) * s.x.segment<3>(0) + f(0, 1) * s.x.segment<3>(3) + f(0, 2) * s.x.segment<3>(6) + nav.delta(s.t_ns, t).dp;
+  Mat3 acc = Mat3::Zero();
+  for (int j = 0; j < 3; ++j)
+    for (int k = 0; k < 3; ++k) acc += (f(0, j) * f(0, k)) * s.P.block<3, 3>(3 * j, 3 * k);
+  acc.diagonal().array() += q(0, 0);
+  P_pos = 0.5 * (acc + acc.transpose());
+}
+
 Innovation Updater::innovate(const GaussianState& pred, const Detection& d, const Attitude& att) {
+  return innovate(pred, d, AttitudeFrame(att));
+}
+
+Innovation Updater::innovate(const GaussianState& pred, const Detection& d, const AttitudeFrame& f) {
+  return innovate(pred.position(), pred.P.topLeftCorner<3, 3>(), d, f);
+}
+
+Innovation Updater::innovate(const Vec3& p, const Mat3& P_pos, const Detection& d, const AttitudeFrame& f) {
   Innovation inn;
   const MeasurementModel& m = *d.model;
-  const Vec3 p = pred.position();
   if (!(p.norm() > 1e-3)) {
     inn.reason = "predicted position at the own-ship origin";
     return inn;
   }
-  const MeasVec zhat = m.predict(p, att);
+  MeasVec zhat;
+  MeasJac3 hp;
+  MeasMat r;
+  m.linearise(p, f, d.R, zhat, hp, r);
   inn.nu = m.residual(d.z, zhat);
-  const MeasJac3 hp = m.jacobian_position(p, att);
   inn.H = MeasJac9::Zero(m.dim(), 9);
   inn.H.leftCols<3>() = hp;
-  const MeasMat r = m.inflated_noise(d.R, p, att);
-  inn.S = hp * pred.P.topLeftCorner<3, 3>() * hp.transpose() + r;
+  inn.S = hp * P_pos * hp.transpose() + r;
   const Eigen::LLT<MeasMat> llt(inn.S);
   if (llt.info() != Eigen::Success) {
     inn.reason = "innovation covariance not positive definite";
@@ -69,22 +96,23 @@ Innovation Updater::innovate(const GaussianState& pred, const Detection& d, cons
 }
 
 GaussianState Updater::update(const GaussianState& pred, const Innovation& inn) {
-  // H has non-zero columns only for position, so P H^T = P(:, 0:3) Hp^T.
-  const int m = int(inn.nu.size());
+  // H has non-zero columns only for position, so P H^T = P(:, 0:3) Hp^T and K H = [K Hp, 0].
+  using Gain = Eigen::Matrix<double, 9, Eigen::Dynamic, 0, 9, kMaxMeasDim>;
   const MeasJac3 hp = inn.H.leftCols<3>();
-  const Eigen::Matrix<double, 9, Eigen::Dynamic, 0, 9, kMaxMeasDim> pht = pred.P.leftCols<3>() * hp.transpose();
+  const Gain pht = pred.P.leftCols<3>() * hp.transpose();
   const Eigen::LLT<MeasMat> llt(inn.S);
-  const Eigen::Matrix<double, 9, Eigen::Dynamic, 0, 9, kMaxMeasDim> k = llt.solve(pht.transpose()).transpose();
+  const Gain k = llt.solve(pht.transpose()).transpose();
   GaussianState out;
   out.t_ns = pred.t_ns;
   out.x = pred.x + k * inn.nu;
-  // Joseph form: (I - K H) P (I - K H)^T + K R K^T with R = S - H P H^T.
-  Mat9 ikh = Mat9::Identity();
-  ikh.leftCols<3>() -= k * hp;
+  // Joseph form (I - K H) P (I - K H)^T + K R K^T with R = S - H P H^T, using the structure of
+  // K H (only its first three columns, A = K Hp, are non-zero):
+  //   M = (I - K H) P = P - A P(0:3, :),   M (I - K H)^T = M - M(:, 0:3) A^T.
+  const Eigen::Matrix<double, 9, 3> a = k * hp;
+  const Mat9 mp = pred.P - a.lazyProduct(pred.P.topRows<3>());
   const MeasMat r = inn.S - hp * pred.P.topLeftCorner<3, 3>() * hp.transpose();
-  out.P = ikh * pred.P * ikh.transpose() + k * r * k.transpose();
+  out.P = mp - mp.leftCols<3>().lazyProduct(a.transpose()) + k * r * k.transpose();
   out.P = 0.5 * (out.P + out.P.transpose());
-  (void)m;
   return out;
 }
 

@@ -31,11 +31,11 @@ MeasJac3 MeasurementModel::jacobian_position(const Vec3& p_ned, const Attitude& 
   return j.bottomRows<2>();
 }
 
-MeasJac3 MeasurementModel::jacobian_attitude(const Vec3& p_ned, const Attitude& att) const {
+AttitudeFrame::AttitudeFrame(const Attitude& a) : att(a) {
   // M321 = R1(roll) R2(pitch) R3(heading); differentiate each factor.
-  const double ch = std::cos(att.heading_rad), sh = std::sin(att.heading_rad);
-  const double cp = std::cos(att.pitch_rad), sp = std::sin(att.pitch_rad);
-  const double cr = std::cos(att.roll_rad), sr = std::sin(att.roll_rad);
+  const double ch = std::cos(a.heading_rad), sh = std::sin(a.heading_rad);
+  const double cp = std::cos(a.pitch_rad), sp = std::sin(a.pitch_rad);
+  const double cr = std::cos(a.roll_rad), sr = std::sin(a.roll_rad);
   Mat3 r1, r2, r3, d1, d2, d3;
   r1 << 1, 0, 0, 0, cr, sr, 0, -sr, cr;
   r2 << cp, 0, -sp, 0, 1, 0, sp, 0, cp;
@@ -43,12 +43,18 @@ MeasJac3 MeasurementModel::jacobian_attitude(const Vec3& p_ned, const Attitude& 
   d1 << 0, 0, 0, 0, -sr, cr, 0, -cr, -sr;
   d2 << -sp, 0, -cp, 0, 0, 0, cp, 0, -sp;
   d3 << -sh, ch, 0, -ch, -sh, 0, 0, 0, 0;
-  const Vec3 q3 = r3 * p_ned, q23 = r2 * q3;
+  const Mat3 r12 = r1 * r2;
+  c = r12 * r3;
+  dc[0] = r12 * d3;
+  dc[1] = r1 * d2 * r3;
+  dc[2] = d1 * (r2 * r3);
+}
+
+MeasJac3 MeasurementModel::jacobian_attitude(const Vec3& p_ned, const Attitude& att) const {
+  const AttitudeFrame f(att);
   Mat3 dv;  // d (C p) / d (heading, pitch, roll)
-  dv.col(0) = r1 * (r2 * (d3 * p_ned));
-  dv.col(1) = r1 * (d2 * q3);
-  dv.col(2) = d1 * q23;
-  const Mat3 j = core::rae_jacobian(r1 * q23) * dv;
+  for (int k = 0; k < 3; ++k) dv.col(k) = f.dc[k] * p_ned;
+  const Mat3 j = core::rae_jacobian(f.c * p_ned) * dv;
   if (measures_range()) return j;
   return j.bottomRows<2>();
 }
@@ -58,6 +64,23 @@ MeasMat MeasurementModel::inflated_noise(const MeasMat& R, const Vec3& p_ned, co
   const MeasJac3 j = jacobian_attitude(p_ned, att);
   const Mat3 s = att.sigma_rad.array().square().matrix().asDiagonal();
   return R + j * s * j.transpose();
+}
+
+void MeasurementModel::linearise(const Vec3& p_ned, const AttitudeFrame& f, const MeasMat& R, MeasVec& zhat,
+                                 MeasJac3& hp, MeasMat& r_eff) const {
+  const Vec3 q = f.c * p_ned;
+  zhat = select(rae_vec(q));
+  const Mat3 jr = core::rae_jacobian(q);
+  const int n = dim();
+  hp = jr.bottomRows(n) * f.c;
+  if (f.att.sigma_rad.isZero()) {
+    r_eff = R;
+    return;
+  }
+  Mat3 dv;  // d (C p) / d (heading, pitch, roll), scaled by the attitude sigmas
+  for (int k = 0; k < 3; ++k) dv.col(k) = (f.dc[k] * p_ned) * f.att.sigma_rad(k);
+  const MeasJac3 ja = jr.bottomRows(n) * dv;
+  r_eff = R + ja * ja.transpose();
 }
 
 MeasVec MeasurementModel::residual(const MeasVec& z, const MeasVec& zhat) const {

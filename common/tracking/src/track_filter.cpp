@@ -16,7 +16,24 @@ std::size_t TrackFilter::first_after(int64_t t) const {
   return std::size_t(it - entries_.begin());
 }
 
+const GaussianState& TrackFilter::predicted(int64_t t, const Predictor& pred, const NavHistory& nav) const {
+  if (t <= latest_.t_ns) return latest_;
+  if (!(cache_valid_ && cache_.t_ns == t && cache_nav_ == &nav && cache_pred_ == &pred &&
+        cache_nav_ns_ == nav.newest_ns())) {
+    cache_ = pred.predict(latest_, t, nav);
+    cache_nav_ = &nav;
+    cache_pred_ = &pred;
+    cache_nav_ns_ = nav.newest_ns();
+    cache_valid_ = true;
+  }
+  return cache_;
+}
+
 Status TrackFilter::prior_at(int64_t t, const Predictor& pred, const NavHistory& nav, GaussianState& out) const {
+  if (t >= latest_.t_ns) {
+    out = predicted(t, pred, nav);
+    return Status::good();
+  }
   const std::size_t k = first_after(t);
   const GaussianState& start = k == 0 ? base_ : entries_[k - 1].posterior;
   if (start.t_ns > t) {
@@ -44,12 +61,30 @@ Innovation TrackFilter::innovate(const Detection& d, const Predictor& pred, cons
   return innovate(d, pred, nav);
 }
 
+Innovation TrackFilter::innovate(const Detection& d, const Predictor& pred, const NavHistory& nav,
+                                 const AttitudeFrame& f) const {
+  if (d.t_ns >= latest_.t_ns) {
+    Vec3 p;
+    Mat3 pp;
+    pred.predict_position(latest_, d.t_ns, nav, p, pp);
+    return Updater::innovate(p, pp, d, f);
+  }
+  Innovation inn;
+  GaussianState prior;
+  if (Status s = prior_at(d.t_ns, pred, nav, prior); !s) {
+    inn.reason = s.reason;
+    return inn;
+  }
+  return Updater::innovate(prior, d, f);
+}
+
 Status TrackFilter::fuse_gated(const Detection& d, const Innovation& inn, const GaussianState& prior,
                                const Predictor& pred, const NavHistory& nav) {
   if (!(inn.valid && prior.t_ns == d.t_ns && d.t_ns >= latest_.t_ns)) return fuse(d, pred, nav, nullptr);
   entries_.push_back(Entry{d, Updater::update(prior, inn)});
   prune();
   latest_ = entries_.back().posterior;
+  changed();
   return Status::good();
 }
 
@@ -80,6 +115,7 @@ Status TrackFilter::fuse(const Detection& d, const Predictor& pred, const NavHis
   }
   prune();
   latest_ = entries_.back().posterior;
+  changed();
   return Status::good();
 }
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <sstream>
 
 namespace dsaa::tracking {
 
@@ -80,10 +81,13 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
   const BiasEstimate bias = radar_bias();
   const bool correct = cfg_.correct_radar_bias && bias.valid;
   std::vector<Detection> dets;
-  std::vector<Attitude> atts;
+  std::vector<AttitudeFrame> frames;  // one DCM per plot, shared by every track it is gated with
+  std::vector<Vec3> los;              // the plot's line of sight, NED unit vector
   dets.reserve(scan.plots.size());
-  atts.reserve(scan.plots.size());
+  frames.reserve(scan.plots.size());
+  los.reserve(scan.plots.size());
   int64_t max_dt = 0;
+  double max_ang_var = 0;  // largest angular noise of a plot: az^2 + el^2 + attitude (rad^2)
   for (const RadarPlotInput& p : scan.plots) {
     std::string cls;
     if (Status s = validate_plot(p, cfg_.min_range_m, cfg_.max_range_m, &cls); !s) {
@@ -101,13 +105,23 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
     const double el = correct ? p.elevation_rad - bias.elevation_rad : p.elevation_rad;
     dets.push_back(make_radar_detection(p.t_ns, p.range_m, az, el, p.range_sigma_m, p.azimuth_sigma_rad,
                                         p.elevation_sigma_rad, p.plot_id));
-    atts.push_back(att);
+    frames.emplace_back(att);
+    los.push_back(frames.back().c.transpose() * core::los_unit(az, el));
     max_dt = std::max<int64_t>(max_dt, std::abs(p.t_ns - scan.t_ns));
+    max_ang_var = std::max(max_ang_var, p.azimuth_sigma_rad * p.azimuth_sigma_rad +
+                                            p.elevation_sigma_rad * p.elevation_sigma_rad +
+                                            att.sigma_rad.squaredNorm());
   }
   res.plots_valid = dets.size();
 
-  // 2. Gate: a coarse range band from the prediction at the scan time, then the exact
-  //    chi-square gate at each candidate plot's own time.
+  // 2. Gate. Two cheap conservative pre-gates from the prediction at the scan time select the
+  //    candidates: a range band over the range-sorted plots, then a cone about the predicted
+  //    line of sight; only the candidates get the exact chi-square gate at their own time.
+  //    Cone: any sub-vector of the innovation obeys nu_s^T S_s^-1 nu_s <= d2 <= gamma, so the
+  //    tangent-plane angle w = (d_az cos el, d_el) satisfies |w|^2 <= gamma tr(D S D) <=
+  //    gamma (tr P_pos / r^2 + sigma_az^2 + sigma_el^2 + |sigma_att|^2) (a rotation by delta
+  //    moves a line of sight by at most |delta|). The cone uses 1.5 times that angle, plus the
+  //    motion over the plots' time spread, so it never refuses a pair the gate would take.
   std::vector<int> by_range(dets.size());
   std::iota(by_range.begin(), by_range.end(), 0);
   std::sort(by_range.begin(), by_range.end(), [&](int a, int b) { return dets[std::size_t(a)].z(0) < dets[std::size_t(b)].z(0); });
@@ -117,38 +131,52 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
     sorted_range[k] = dets[std::size_t(by_range[k])].z(0);
     max_rr = std::max(max_rr, dets[std::size_t(by_range[k])].R(0, 0));
   }
-  const double k_gate = std::sqrt(gate_.threshold(3));
+  const double gamma = gate_.threshold(3), k_gate = std::sqrt(gamma);
   const double max_dt_s = core::ns_to_s(max_dt);
   std::vector<GatedPair> pairs;
   std::vector<Innovation> innovations;  // parallel to pairs
+  pairs.reserve(2 * tracks_.size());
+  innovations.reserve(2 * tracks_.size());
   std::vector<GaussianState> predicted(tracks_.size());
-  Attitude scan_att;
-  const bool have_scan_att = bool(nav_.attitude_at(scan.t_ns, scan_att));
+  std::vector<char> near_outside(tracks_.size(), 0);  // a candidate plot failed the chi-square gate
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     const TrackData& t = tracks_[i];
     const GaussianState& s = t.filter.state();
-    const GaussianState& ps = predicted[i] = s.t_ns < scan.t_ns ? predictor_.predict(s, scan.t_ns, nav_) : s;
+    const GaussianState& ps = predicted[i] = t.filter.predicted(scan.t_ns, predictor_, nav_);
     const Vec3 p = ps.position();
     const double r = p.norm();
     if (!(r > 0)) continue;
     const Vec3 u = p / r;
-    const double var_r = u.dot(ps.P.topLeftCorner<3, 3>() * u) + max_rr;
+    const Mat3 ppos = ps.P.topLeftCorner<3, 3>();
+    const double var_r = u.dot(ppos * u) + max_rr;
     const double speed = ps.velocity().norm() + 3.0 * std::sqrt(ps.P.block<3, 3>(3, 3).trace());
-    const double band = k_gate * std::sqrt(var_r) + speed * max_dt_s + 1.0;
+    const double motion = speed * max_dt_s + 1.0;
+    const double band = k_gate * std::sqrt(var_r) + motion;
+    const double cone = r > 2 * motion
+                            ? 1.5 * std::sqrt(gamma * (ppos.trace() / (r * r) + max_ang_var)) + motion / (r - motion)
+                            : core::kPi;
+    const double cos_cone = cone < core::kPi ? std::cos(cone) : -2.0;
     auto lo = std::lower_bound(sorted_range.begin(), sorted_range.end(), r - band);
     auto hi = std::upper_bound(sorted_range.begin(), sorted_range.end(), r + band);
     for (auto it = lo; it != hi; ++it) {
       const int j = by_range[std::size_t(it - sorted_range.begin())];
+      if (los[std::size_t(j)].dot(u) < cos_cone) continue;
+      ++res.candidates;
       const Detection& d = dets[std::size_t(j)];
-      Innovation inn = (have_scan_att && d.t_ns == ps.t_ns)
-                           ? t.filter.innovate(d, predictor_, nav_, ps, atts[std::size_t(j)])
-                           : t.filter.innovate(d, predictor_, nav_);
-      if (!gate_.accepts(inn)) continue;
+      Innovation inn = (d.t_ns == ps.t_ns && d.t_ns >= s.t_ns)
+                           ? Updater::innovate(ps, d, frames[std::size_t(j)])
+                           : t.filter.innovate(d, predictor_, nav_, frames[std::size_t(j)]);
+      if (!gate_.accepts(inn)) {
+        near_outside[i] = 1;
+        continue;
+      }
       const double logdet = std::log(inn.S.determinant());
       pairs.push_back({int(i), j, inn.d2 + logdet});
       innovations.push_back(std::move(inn));
     }
   }
+
+  res.gated = pairs.size();
 
   // 3. Associate (GNN).
   const std::vector<int> assign = associate_gnn(pairs, int(tracks_.size()), int(dets.size()));
@@ -157,7 +185,25 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
     if (assign[std::size_t(pairs[k].track)] == pairs[k].plot) pair_of[std::size_t(pairs[k].track)] = int(k);
   std::vector<char> used(dets.size(), 0);
 
-  // 4. Update hits, count misses.
+  // Clutter density for the track score: the plots no firm track took, over the surveillance
+  // volume in radar measurement space (range x azimuth x elevation), averaged over scans.
+  const double volume = (cfg_.max_range_m - cfg_.min_range_m) * 2 * core::deg_to_rad(cfg_.surveillance_azimuth_deg) *
+                        2 * core::deg_to_rad(cfg_.surveillance_elevation_deg);
+  {
+    std::size_t taken = 0;
+    for (std::size_t i = 0; i < tracks_.size(); ++i)
+      if (assign[i] >= 0 && tracks_[i].status != TrackStatus::Tentative) ++taken;
+    const double lambda_scan = double(dets.size() - std::min(taken, dets.size())) / volume;
+    clutter_density_ = counters_.scans <= 1 ? lambda_scan
+                                            : clutter_density_ + (lambda_scan - clutter_density_) / cfg_.clutter_smoothing_scans;
+  }
+  const double lambda = std::max(clutter_density_, cfg_.clutter_min_plots_per_scan / volume);
+  counters_.clutter_density = lambda;
+  const double pd = cfg_.detection_probability;
+  const double miss_score = std::log(1 - pd * gate_.probability());
+  const double hit_score0 = std::log(pd) - std::log(lambda) - 1.5 * std::log(2 * core::kPi);
+
+  // 4. Update hits, count misses, score, confirm.
   const std::size_t n_existing = tracks_.size();
   for (std::size_t i = 0; i < n_existing; ++i) {
     TrackData& t = tracks_[i];
@@ -173,6 +219,7 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
         ++counters_.plots_associated;
         ++t.radar_updates;
         t.last_radar_ns = std::max(t.last_radar_ns, d.t_ns);
+        t.score += hit_score0 - 0.5 * inn.d2 - 0.5 * std::log(inn.S.determinant());
         // Radar-minus-EO residual: the prediction of a track fused with recent EO answers
         // carries the EO angles; the raw plot angles differ from it by the radar bias.
         if (cfg_.estimate_radar_bias && t.eo_updates >= uint32_t(cfg_.bias_min_eo_updates) && t.last_eo_ns > 0 &&
@@ -182,22 +229,43 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
         }
       }
     }
+    if (!hit) t.score += miss_score;
+    // Reverse EO check: radar plots near a track fused with EO keep falling outside its gate.
+    if (hit) {
+      t.radar_outside_scans = 0;
+      t.eo_blocked = false;
+    } else if (near_outside[i] && t.eo_fused_since_scan) {
+      ++t.radar_outside_scans;
+    }
+    if (cfg_.eo_unlock_radar_scans > 0 && int(t.radar_outside_scans) >= cfg_.eo_unlock_radar_scans && !t.eo_blocked) {
+      t.eo_blocked = true;
+      t.held_valid = false;
+      ++counters_.eo_lock_dropped;
+    }
+    t.eo_fused_since_scan = 0;
+    expire_held(t, scan.t_ns);
     t.window.push_back(hit);
     while (int(t.window.size()) > cfg_.confirm_window_scans) t.window.pop_front();
     t.consecutive_misses = hit ? 0 : t.consecutive_misses + 1;
     const int hits = int(std::count(t.window.begin(), t.window.end(), true));
     if (t.status == TrackStatus::Tentative && hits >= cfg_.confirm_hits) {
-      t.status = TrackStatus::Firm;
-      ++counters_.tracks_confirmed;
-      ++res.confirmed;
+      if (!cfg_.use_track_score || t.score >= cfg_.confirm_min_score) {
+        t.status = TrackStatus::Firm;
+        ++counters_.tracks_confirmed;
+        ++res.confirmed;
+      } else {
+        ++counters_.confirm_deferred;
+      }
     } else if (t.status != TrackStatus::Tentative) {
       t.status = t.consecutive_misses == 0 ? TrackStatus::Firm : TrackStatus::Coasting;
     }
   }
 
   // 5. Delete: tentative tracks that can no longer make M of N; firm tracks after too many
-  //    misses or when the predicted position uncertainty has grown too large.
-  for (std::size_t i = 0; i < tracks_.size();) {
+  //    misses or when the predicted position uncertainty has grown too large. A track that
+  //    missed this scan still has the state it was gated with, so its prediction is reused.
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
     TrackData& t = tracks_[i];
     bool drop = false;
     const int hits = int(std::count(t.window.begin(), t.window.end(), true));
@@ -207,9 +275,10 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
       drop = true;
     }
     if (!drop && t.consecutive_misses > 0) {
-      const GaussianState ps = predictor_.predict(t.filter.state(), std::max(scan.t_ns, t.filter.state().t_ns), nav_);
-      const double sig = std::sqrt(ps.P.topLeftCorner<3, 3>().selfadjointView<Eigen::Lower>().eigenvalues().maxCoeff());
-      drop = sig > cfg_.max_position_sigma_m;
+      const Mat3 pp = predicted[i].P.topLeftCorner<3, 3>();
+      const double lim = cfg_.max_position_sigma_m * cfg_.max_position_sigma_m;
+      // The largest eigenvalue is at most the trace: solve only when the trace could exceed.
+      drop = pp.trace() > lim && pp.selfadjointView<Eigen::Lower>().eigenvalues().maxCoeff() > lim;
     }
     if (drop) {
       TrackReport r = make_report(t, std::max(scan.t_ns, t.filter.state().t_ns));
@@ -217,19 +286,57 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
       deleted_.push_back(r);
       ++counters_.tracks_deleted;
       ++res.deleted;
-      tracks_.erase(tracks_.begin() + std::ptrdiff_t(i));
     } else {
-      ++i;
+      if (kept != i) tracks_[kept] = std::move(t);
+      ++kept;
     }
   }
+  tracks_.erase(tracks_.begin() + std::ptrdiff_t(kept), tracks_.end());
 
   // 6. Initiate tentative tracks on the plots no track took.
   for (std::size_t j = 0; j < dets.size(); ++j)
     if (!used[j]) {
-      initiate(dets[j], atts[j]);
+      initiate(dets[j], frames[j].att);
       ++res.initiated;
     }
   return res;
+}
+
+bool Tracker::eo_locked(const TrackData& t, int64_t t_ns, const GaussianState& prior, const AttitudeFrame& f) const {
+  if (!cfg_.eo_acquisition) return true;
+  if (t.eo_updates == 0 || t.last_eo_ns <= 0 || std::abs(t_ns - t.last_eo_ns) > core::s_to_ns(cfg_.eo_lock_timeout_s))
+    return false;
+  const MeasJac3 h = eo_model().jacobian_position(prior.position(), f.att);
+  const MeasMat c = h * prior.P.topLeftCorner<3, 3>() * h.transpose();
+  const double lim = core::deg_to_rad(cfg_.eo_lock_max_sigma_deg);
+  return c.diagonal().maxCoeff() <= lim * lim;
+}
+
+void Tracker::expire_held(TrackData& t, int64_t t_ns) {
+  if (t.held_valid && t_ns - t.held.t_ns > core::s_to_ns(cfg_.eo_corroboration_window_s)) {
+    t.held_valid = false;
+    ++counters_.eo_uncorroborated;
+    reject("eo_uncorroborated");
+  }
+}
+
+Status Tracker::fuse_eo_detection(TrackData& t, const Detection& d) {
+  Status s = t.filter.fuse(d, predictor_, nav_, &gate_);
+  if (!s) {
+    if (s.reason.rfind("outside the gate", 0) == 0) {
+      ++counters_.eo_outside_gate;
+      reject("eo_gate");
+    } else {
+      reject("eo_filter");
+    }
+    s.reason = "eo: " + s.reason;
+    return s;
+  }
+  ++counters_.eo_fused;
+  ++t.eo_updates;
+  t.last_eo_ns = std::max(t.last_eo_ns, d.t_ns);
+  t.eo_fused_since_scan = 1;
+  return s;
 }
 
 Status Tracker::process_eo(const EoAnswerInput& eo) {
@@ -250,41 +357,101 @@ Status Tracker::process_eo(const EoAnswerInput& eo) {
   }
   const Detection d = make_eo_detection(eo.t_ns, eo.azimuth_rad, eo.elevation_rad, eo.covariance_rad2, eo.track_id,
                                         eo.request_id);
-  Status s = t->filter.fuse(d, predictor_, nav_, &gate_);
-  if (!s) {
-    if (s.reason.rfind("outside the gate", 0) == 0) {
-      ++counters_.eo_outside_gate;
-      reject("eo_gate");
-    } else {
-      reject("eo_filter");
-    }
-    s.reason = "eo: " + s.reason;
-    return s;
+  if (!cfg_.eo_acquisition) return fuse_eo_detection(*t, d);
+  if (t->eo_blocked) {
+    reject("eo_radar_disagrees");
+    return Status::bad("eo: refused until a radar plot is associated again (radar plots fell outside the gate of "
+                       "the EO-locked track)");
   }
-  ++counters_.eo_fused;
-  ++t->eo_updates;
-  t->last_eo_ns = std::max(t->last_eo_ns, eo.t_ns);
-  return s;
+  // Gate first (a false alarm outside the gate is refused at once, held or not).
+  GaussianState prior;
+  if (Status s = t->filter.prior_at(d.t_ns, predictor_, nav_, prior); !s) {
+    reject("eo_filter");
+    return Status::bad("eo: " + s.reason);
+  }
+  Attitude att;
+  if (Status s = nav_.attitude_at(d.t_ns, att); !s) {
+    reject("eo_filter");
+    return Status::bad("eo: " + s.reason);
+  }
+  const AttitudeFrame f(att);
+  const Innovation inn = Updater::innovate(prior, d, f);
+  if (!inn.valid) {
+    reject("eo_filter");
+    return Status::bad("eo: " + inn.reason);
+  }
+  if (!gate_.accepts(inn)) {
+    ++counters_.eo_outside_gate;
+    reject("eo_gate");
+    std::ostringstream os;
+    os << "eo: outside the gate (d2 " << inn.d2 << " > " << gate_.threshold(2) << ")";
+    return Status::bad(os.str());
+  }
+  if (eo_locked(*t, d.t_ns, prior, f)) return fuse_eo_detection(*t, d);
+
+  // No EO lock: corroborate with the held answer, or hold this one.
+  expire_held(*t, d.t_ns);
+  if (t->held_valid && t->held.t_ns <= d.t_ns + core::s_to_ns(cfg_.eo_corroboration_window_s)) {
+    // Residual of each answer against the track's prediction at its own time: a true pair
+    // differs by the noise and the unknown angle rate only, a false fix by its offset.
+    const Innovation held = t->filter.innovate(t->held, predictor_, nav_);
+    if (held.valid) {
+      const double dt = core::ns_to_s(std::abs(d.t_ns - t->held.t_ns));
+      const double rate = core::deg_to_rad(cfg_.eo_corroboration_rate_dps) * dt;
+      const Eigen::Vector2d diff(core::wrap_pi(inn.nu(0) - held.nu(0)), inn.nu(1) - held.nu(1));
+      const Eigen::Matrix2d c = d.R + t->held.R + Eigen::Matrix2d::Identity() * (rate * rate);
+      const double d2 = diff.dot(c.llt().solve(diff));
+      if (d2 <= core::chi2_quantile(cfg_.eo_corroboration_probability, 2)) {
+        const Detection first = t->held;
+        t->held_valid = false;
+        ++counters_.eo_corroborated;
+        // Both, in time order (a late one goes through the out-of-sequence path).
+        const Detection& a = first.t_ns <= d.t_ns ? first : d;
+        const Detection& b = first.t_ns <= d.t_ns ? d : first;
+        const Status sa = fuse_eo_detection(*t, a);
+        const Status sb = fuse_eo_detection(*t, b);
+        return &b == &d ? sb : (sa ? sa : sb);
+      }
+    }
+    t->held_valid = false;
+    ++counters_.eo_uncorroborated;
+    reject("eo_uncorroborated");
+  }
+  t->held = d;
+  t->held_valid = true;
+  ++counters_.eo_held;
+  // Not refused: ok, with the reason saying it is held (counters().eo_held / eo_fused count exactly).
+  return Status{true, "eo: held for corroboration (track has no EO lock)"};
 }
 
-TrackReport Tracker::make_report(const TrackData& t, int64_t t_ns) const {
+void Tracker::frame_at(int64_t t_ns, AttitudeFrame& f) const {
+  Attitude att;
+  if (!nav_.attitude_at(t_ns, att) && !nav_.empty()) nav_.attitude_at(nav_.newest_ns(), att);
+  f = AttitudeFrame(att);
+}
+
+TrackReport Tracker::make_report(const TrackData& t, int64_t t_ns, const AttitudeFrame* frame_at_t) const {
   TrackReport r;
   r.id = t.id;
   r.status = t.status;
   r.sensors = uint8_t((t.radar_updates ? uint8_t(Sensor::Radar) : 0) | (t.eo_updates ? uint8_t(Sensor::Eo) : 0));
-  const GaussianState& s = t.filter.state();
-  r.state = t_ns > s.t_ns ? predictor_.predict(s, t_ns, nav_) : s;
-  Attitude att;
-  if (!nav_.attitude_at(r.state.t_ns, att) && !nav_.empty()) nav_.attitude_at(nav_.newest_ns(), att);
+  r.state = t.filter.predicted(t_ns, predictor_, nav_);
+  AttitudeFrame own;
+  const AttitudeFrame* f = frame_at_t;
+  if (!f || r.state.t_ns != t_ns) {
+    frame_at(r.state.t_ns, own);
+    f = &own;
+  }
   const Vec3 p = r.state.position();
-  const MeasurementModel& m = radar_model();
-  const MeasVec z = m.predict(p, att);
+  MeasVec z;
+  MeasJac3 h;
+  MeasMat c;
+  radar_model().linearise(p, *f, MeasMat::Zero(3, 3), z, h, c);
   r.range_m = z(0);
   r.azimuth_rad = z(1);
   r.elevation_rad = z(2);
   r.range_rate_mps = p.norm() > 0 ? p.dot(r.state.velocity()) / p.norm() : 0.0;
-  const MeasJac3 h = m.jacobian_position(p, att);
-  const MeasMat c = m.inflated_noise(MeasMat::Zero(3, 3), p, att) + h * r.state.P.topLeftCorner<3, 3>() * h.transpose();
+  c += h * r.state.P.topLeftCorner<3, 3>() * h.transpose();
   r.range_sigma_m = std::sqrt(c(0, 0));
   r.azimuth_sigma_rad = std::sqrt(c(1, 1));
   r.elevation_sigma_rad = std::sqrt(c(2, 2));
@@ -294,13 +461,17 @@ TrackReport Tracker::make_report(const TrackData& t, int64_t t_ns) const {
   r.radar_updates = t.radar_updates;
   r.eo_updates = t.eo_updates;
   r.consecutive_misses = t.consecutive_misses;
+  r.score = t.score;
+  r.eo_locked = !t.eo_blocked && t.eo_updates > 0 && eo_locked(t, r.state.t_ns, r.state, *f);
   return r;
 }
 
 std::vector<TrackReport> Tracker::report(int64_t t_ns) {
   std::vector<TrackReport> out;
   out.reserve(tracks_.size() + deleted_.size());
-  for (const auto& t : tracks_) out.push_back(make_report(t, t_ns));
+  AttitudeFrame f;
+  frame_at(t_ns, f);
+  for (const auto& t : tracks_) out.push_back(make_report(t, t_ns, &f));
   for (auto& d : deleted_) out.push_back(std::move(d));
   deleted_.clear();
   return out;
@@ -310,10 +481,12 @@ std::vector<EoCue> Tracker::eo_cues(int64_t t_ns) {
   std::vector<EoCue> out;
   const int64_t period = core::s_to_ns(1.0 / cfg_.eo_request_rate_hz);
   const int64_t slack = period / 20;  // tolerate 5 % scheduling jitter
+  AttitudeFrame f;
+  frame_at(t_ns, f);
   for (auto& t : tracks_) {
     if (t.status != TrackStatus::Firm && t.status != TrackStatus::Coasting) continue;
     if (t.last_cue_ns != 0 && t_ns - t.last_cue_ns < period - slack) continue;
-    const TrackReport r = make_report(t, t_ns);
+    const TrackReport r = make_report(t, t_ns, &f);
     EoCue c;
     c.request_id = next_request_++;
     c.track_id = t.id;

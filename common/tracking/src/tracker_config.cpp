@@ -29,6 +29,19 @@ void TrackerConfig::validate() const {
   require(confirm_hits >= 1 && confirm_hits <= confirm_window_scans, "confirm_hits", "must be in [1, confirm_window_scans]");
   require(max_misses_firm >= 1, "max_misses_firm", "must be >= 1");
   require(max_position_sigma_m > 0, "max_position_sigma_m", "must be > 0");
+  require(confirm_min_score > -1000 && confirm_min_score < 1000, "confirm_min_score", "must be in (-1000, 1000)");
+  require(detection_probability > 0 && detection_probability < 1, "detection_probability", "must be in (0, 1)");
+  require(clutter_min_plots_per_scan > 0, "clutter_min_plots_per_scan", "must be > 0");
+  require(clutter_smoothing_scans >= 1, "clutter_smoothing_scans", "must be >= 1");
+  require(surveillance_azimuth_deg > 0 && surveillance_azimuth_deg <= 180, "surveillance_azimuth_deg", "must be in (0, 180]");
+  require(surveillance_elevation_deg > 0 && surveillance_elevation_deg <= 90, "surveillance_elevation_deg", "must be in (0, 90]");
+  require(eo_lock_timeout_s > 0, "eo_lock_timeout_s", "must be > 0");
+  require(eo_lock_max_sigma_deg > 0, "eo_lock_max_sigma_deg", "must be > 0");
+  require(eo_corroboration_window_s > 0, "eo_corroboration_window_s", "must be > 0");
+  require(eo_corroboration_probability > 0.5 && eo_corroboration_probability < 1, "eo_corroboration_probability",
+          "must be in (0.5, 1)");
+  require(eo_corroboration_rate_dps >= 0, "eo_corroboration_rate_dps", "must be >= 0");
+  require(eo_unlock_radar_scans >= 0, "eo_unlock_radar_scans", "must be >= 0");
   require(init_velocity_sigma_mps > 0, "init_velocity_sigma_mps", "must be > 0");
   require(init_accel_sigma_mps2 > 0, "init_accel_sigma_mps2", "must be > 0");
   require(oosm_window_s >= 0, "oosm_window_s", "must be >= 0");
@@ -54,7 +67,11 @@ TrackerConfig load_tracker_config(const config::Config& c) {
                 "init_velocity_sigma_mps", "init_accel_sigma_mps2", "oosm_window_s", "oosm_max_entries",
                 "nav_history_s", "nav_max_extrapolation_s", "eo_request_rate_hz", "fuse_eo", "estimate_radar_bias",
                 "correct_radar_bias", "bias_max_eo_age_s", "bias_min_eo_updates", "bias_min_samples", "max_range_m",
-                "min_range_m"});
+                "min_range_m", "use_track_score", "confirm_min_score", "detection_probability",
+                "clutter_min_plots_per_scan", "clutter_smoothing_scans", "surveillance_azimuth_deg",
+                "surveillance_elevation_deg", "eo_acquisition", "eo_lock_timeout_s", "eo_lock_max_sigma_deg",
+                "eo_corroboration_window_s", "eo_corroboration_probability", "eo_corroboration_rate_dps",
+                "eo_unlock_radar_scans"});
   t.motion_model = c.get_enum("motion_model", {"white_jerk", "singer"}, t.motion_model);
   t.jerk_psd_m2ps5 = c.get_positive("jerk_psd_m2ps5", t.jerk_psd_m2ps5);
   t.singer_tau_s = c.get_positive("singer_tau_s", t.singer_tau_s);
@@ -64,6 +81,20 @@ TrackerConfig load_tracker_config(const config::Config& c) {
   t.confirm_hits = get_int(c, "confirm_hits", 1, t.confirm_window_scans, t.confirm_hits);
   t.max_misses_firm = get_int(c, "max_misses_firm", 1, 100, t.max_misses_firm);
   t.max_position_sigma_m = c.get_positive("max_position_sigma_m", t.max_position_sigma_m);
+  t.use_track_score = c.get<bool>("use_track_score", t.use_track_score);
+  t.confirm_min_score = c.get_range("confirm_min_score", -100, 100, t.confirm_min_score);
+  t.detection_probability = c.get_range("detection_probability", 0.05, 0.999, t.detection_probability);
+  t.clutter_min_plots_per_scan = c.get_range("clutter_min_plots_per_scan", 1e-6, 1e6, t.clutter_min_plots_per_scan);
+  t.clutter_smoothing_scans = c.get_range("clutter_smoothing_scans", 1, 1000, t.clutter_smoothing_scans);
+  t.surveillance_azimuth_deg = c.get_range("surveillance_azimuth_deg", 1, 180, t.surveillance_azimuth_deg);
+  t.surveillance_elevation_deg = c.get_range("surveillance_elevation_deg", 1, 90, t.surveillance_elevation_deg);
+  t.eo_acquisition = c.get<bool>("eo_acquisition", t.eo_acquisition);
+  t.eo_lock_timeout_s = c.get_range("eo_lock_timeout_s", 0.05, 60, t.eo_lock_timeout_s);
+  t.eo_lock_max_sigma_deg = c.get_range("eo_lock_max_sigma_deg", 0.01, 10, t.eo_lock_max_sigma_deg);
+  t.eo_corroboration_window_s = c.get_range("eo_corroboration_window_s", 0.05, 5, t.eo_corroboration_window_s);
+  t.eo_corroboration_probability = c.get_range("eo_corroboration_probability", 0.9, 0.99999, t.eo_corroboration_probability);
+  t.eo_corroboration_rate_dps = c.get_range("eo_corroboration_rate_dps", 0, 30, t.eo_corroboration_rate_dps);
+  t.eo_unlock_radar_scans = get_int(c, "eo_unlock_radar_scans", 0, 100, t.eo_unlock_radar_scans);
   t.init_velocity_sigma_mps = c.get_positive("init_velocity_sigma_mps", t.init_velocity_sigma_mps);
   t.init_accel_sigma_mps2 = c.get_positive("init_accel_sigma_mps2", t.init_accel_sigma_mps2);
   t.oosm_window_s = c.get_range("oosm_window_s", 0, 30, t.oosm_window_s);

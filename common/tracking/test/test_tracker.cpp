@@ -51,6 +51,26 @@ TrackerConfig quiet_config() {
   c.bias_min_samples = 1000000;
   return c;
 }
+
+/// n false plots at t, uniform over range [500, 10000] m, azimuth +-60 deg, elevation +-15 deg.
+std::vector<RadarPlotInput> false_plots(std::mt19937& rng, int64_t t, int n) {
+  std::uniform_real_distribution<double> range(500, 10000), az(-deg_to_rad(60), deg_to_rad(60)),
+      el(-deg_to_rad(15), deg_to_rad(15));
+  std::vector<RadarPlotInput> v;
+  for (int i = 0; i < n; ++i) {
+    RadarPlotInput p;
+    p.plot_id = uint64_t(1000 + i);
+    p.t_ns = t;
+    p.range_m = range(rng);
+    p.azimuth_rad = az(rng);
+    p.elevation_rad = el(rng);
+    p.range_sigma_m = kSr;
+    p.azimuth_sigma_rad = kSa;
+    p.elevation_sigma_rad = kSe;
+    v.push_back(p);
+  }
+  return v;
+}
 }  // namespace
 
 TEST(Tracker, FirmAfterThreeHitsInARow) {
@@ -125,34 +145,18 @@ TEST(Tracker, ClutterDoesNotMakeFirmTracks) {
   Encounter enc(EncounterSpec{}, 6);
   ASSERT_TRUE(tr.add_nav(enc.nav_sample()));
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> range(500, 10000), az(-deg_to_rad(60), deg_to_rad(60)),
-      el(-deg_to_rad(15), deg_to_rad(15));
-  auto clutter = [&](int n) {
-    std::vector<RadarPlotInput> v;
-    for (int i = 0; i < n; ++i) {
-      RadarPlotInput p;
-      p.plot_id = uint64_t(1000 + i);
-      p.t_ns = enc.t_ns();
-      p.range_m = range(rng);
-      p.azimuth_rad = az(rng);
-      p.elevation_rad = el(rng);
-      p.range_sigma_m = kSr;
-      p.azimuth_sigma_rad = kSa;
-      p.elevation_sigma_rad = kSe;
-      v.push_back(p);
-    }
-    return v;
-  };
-  // A burst of 300 false plots in one scan (300 tentative tracks), then 10 scans with a
-  // background of 3 false plots each. (Two consecutive bursts of 300 can confirm a few false
-  // tracks: 1.7 deg plots give two-plot velocities too poor to keep the gates small; see
-  // docs/fusion.md.)
+  auto clutter = [&](int n) { return false_plots(rng, enc.t_ns(), n); };
+  // Two consecutive bursts of 300 false plots (300 tentative tracks, each with a second plot
+  // nearby), then 10 scans with a background of 30 false plots each: nothing confirms (with
+  // M of N alone the second burst confirms several; the track score refuses them).
   advance(tr, enc, 50);
   tr.process_scan(scan_at(enc.t_ns(), clutter(300)));
   EXPECT_EQ(tr.track_count(), 300u);
+  advance(tr, enc, 50);
+  tr.process_scan(scan_at(enc.t_ns(), clutter(300)));
   for (int s = 0; s < 10; ++s) {
     advance(tr, enc, 50);
-    tr.process_scan(scan_at(enc.t_ns(), clutter(3)));
+    tr.process_scan(scan_at(enc.t_ns(), clutter(30)));
     EXPECT_EQ(tr.firm_count(), 0u) << "scan " << s;
   }
   // Five empty scans clear every tentative track.
@@ -162,6 +166,96 @@ TEST(Tracker, ClutterDoesNotMakeFirmTracks) {
   }
   EXPECT_EQ(tr.track_count(), 0u);
   EXPECT_EQ(tr.counters().tracks_confirmed, 0u);
+}
+
+namespace {
+struct ClutterRun {
+  uint64_t confirmed = 0;   // tracks ever confirmed
+  std::size_t max_firm = 0; // most firm tracks at once
+  int intruder_firm_scan = -1;   // scan index at which the intruder's track became firm
+  uint64_t scans = 0;
+};
+
+/// `scans` radar scans with `per_scan` false plots uniform over range [500, 10000] m, azimuth
+/// +-60 deg, elevation +-15 deg (the surveillance volume `dense_config` declares), optionally
+/// with one real intruder; counts the confirmations that are not the intruder.
+ClutterRun run_dense_clutter(const TrackerConfig& cfg, int scans, int per_scan, uint32_t seed, bool intruder) {
+  Tracker tr(cfg);
+  Encounter enc(EncounterSpec{}, seed);
+  EXPECT_TRUE(tr.add_nav(enc.nav_sample()));
+  std::mt19937 rng(seed * 31u + 7u);
+  ClutterRun out;
+  uint32_t intruder_id = 0;
+  for (int s = 0; s < scans; ++s) {
+    for (int k = 0; k < 50; ++k) {
+      enc.step();
+      EXPECT_TRUE(tr.add_nav(enc.nav_sample()));
+    }
+    std::vector<RadarPlotInput> plots;
+    if (intruder) plots.push_back(enc.radar_plot(kSr, kSa, kSe));
+    for (const RadarPlotInput& p : false_plots(rng, enc.t_ns(), per_scan)) plots.push_back(p);
+    tr.process_scan(scan_at(enc.t_ns(), plots));
+    std::size_t firm = 0;
+    for (const auto& r : tr.report(enc.t_ns())) {
+      if (r.status != TrackStatus::Firm && r.status != TrackStatus::Coasting) continue;
+      const bool on_intruder = intruder && (r.state.position() - enc.relative().head<3>()).norm() < 500;
+      if (on_intruder && intruder_id == 0) {
+        intruder_id = r.id;
+        out.intruder_firm_scan = s;
+      }
+      if (r.id != intruder_id) ++firm;
+    }
+    out.max_firm = std::max(out.max_firm, firm);
+  }
+  out.confirmed = tr.counters().tracks_confirmed - (intruder_id != 0 ? 1 : 0);
+  out.scans = uint64_t(scans);
+  return out;
+}
+
+TrackerConfig dense_config() {
+  TrackerConfig c = quiet_config();
+  c.min_range_m = 500;
+  c.max_range_m = 10000;
+  c.surveillance_azimuth_deg = 60;
+  c.surveillance_elevation_deg = 15;
+  return c;
+}
+}  // namespace
+
+TEST(Tracker, DenseClutterConfirmsNoFalseTrack) {
+  // 30 false plots per scan, uniform over the surveillance volume, 3 x 200 scans: with the
+  // track score not one false track is confirmed; M of N alone confirms about one per scan.
+  uint64_t with_score = 0, without = 0;
+  std::size_t max_firm = 0;
+  for (uint32_t seed = 1; seed <= 3; ++seed) {
+    const ClutterRun r = run_dense_clutter(dense_config(), 200, 30, seed, false);
+    with_score += r.confirmed;
+    max_firm = std::max(max_firm, r.max_firm);
+    TrackerConfig m_of_n = dense_config();
+    m_of_n.use_track_score = false;
+    without += run_dense_clutter(m_of_n, 200, 30, seed, false).confirmed;
+  }
+  std::printf("dense clutter, 600 scans x 30 plots: %lu false tracks confirmed with the score, %lu with M of N only\n",
+              (unsigned long)with_score, (unsigned long)without);
+  EXPECT_EQ(with_score, 0u);
+  EXPECT_EQ(max_firm, 0u);
+  EXPECT_GT(without, 100u);  // the test can fail: the clutter is dense enough to fool 3 of 5
+}
+
+TEST(Tracker, RealIntruderConfirmedInsideDenseClutter) {
+  // The same clutter plus one intruder (3 km): confirmed within its first 5 scans (3 of 5),
+  // and no other track confirmed. (A run where a clutter plot takes the tentative track's
+  // third plot confirms later, on a new track: allowed for 1 seed in 10.)
+  int in_time = 0;
+  uint64_t others = 0;
+  for (uint32_t seed = 1; seed <= 10; ++seed) {
+    const ClutterRun r = run_dense_clutter(dense_config(), 20, 30, seed, true);
+    EXPECT_GE(r.intruder_firm_scan, 0) << "seed " << seed;
+    in_time += r.intruder_firm_scan >= 0 && r.intruder_firm_scan <= 4 ? 1 : 0;
+    others += r.confirmed;
+  }
+  EXPECT_GE(in_time, 9);
+  EXPECT_EQ(others, 0u);
 }
 
 TEST(Tracker, RealIntruderConfirmedInsideClutter) {
@@ -247,10 +341,24 @@ TEST(Tracker, EoOutsideTheGateIsRejectedInsideIsFused) {
   const TrackReport after = tr.report(enc.t_ns())[0];
   EXPECT_EQ(after.eo_updates, 0u);
   EXPECT_LT((after.state.x - before.state.x).norm(), 1e-9);
+  // Inside the gate: the track has no EO lock yet, so the first answer is held and the next
+  // consistent one (0.2 s later) corroborates it: both are fused.
+  const Status held = tr.process_eo(enc.eo_answer(id, deg_to_rad(0.1)));
+  EXPECT_TRUE(held);  // not refused, but not fused yet
+  EXPECT_NE(held.reason.find("held for corroboration"), std::string::npos) << held.reason;
+  EXPECT_EQ(tr.counters().eo_held, 1u);
+  EXPECT_EQ(tr.report(enc.t_ns())[0].eo_updates, 0u);
+  advance(tr, enc, 10);
   const Status ok = tr.process_eo(enc.eo_answer(id, deg_to_rad(0.1)));
   EXPECT_TRUE(ok) << ok.reason;
-  EXPECT_EQ(tr.report(enc.t_ns())[0].eo_updates, 1u);
-  EXPECT_EQ(tr.counters().eo_fused, 1u);
+  EXPECT_EQ(tr.report(enc.t_ns())[0].eo_updates, 2u);
+  EXPECT_EQ(tr.counters().eo_fused, 2u);
+  EXPECT_EQ(tr.counters().eo_corroborated, 1u);
+  EXPECT_TRUE(tr.report(enc.t_ns())[0].eo_locked);
+  // Locked: the next answer is fused at once.
+  advance(tr, enc, 10);
+  EXPECT_TRUE(tr.process_eo(enc.eo_answer(id, deg_to_rad(0.1))));
+  EXPECT_EQ(tr.counters().eo_fused, 3u);
 }
 
 TEST(Tracker, InvalidInputsAreRejectedWithReasons) {

@@ -15,6 +15,8 @@ class Predictor {
  public:
   explicit Predictor(const MotionModel& model) : model_(&model) {}
   GaussianState predict(const GaussianState& s, int64_t t_ns, const NavHistory& nav) const;
+  /// Only the position and its 3x3 covariance of predict() (what gating needs), cheaper.
+  void predict_position(const GaussianState& s, int64_t t_ns, const NavHistory& nav, Vec3& p, Mat3& P_pos) const;
   const MotionModel& model() const { return *model_; }
 
  private:
@@ -35,6 +37,10 @@ class Updater {
  public:
   /// Innovation of d against the predicted state `pred` (same time as d), attitude att.
   static Innovation innovate(const GaussianState& pred, const Detection& d, const Attitude& att);
+  /// Same with the attitude's DCM precomputed (one per sample time, shared by all tracks).
+  static Innovation innovate(const GaussianState& pred, const Detection& d, const AttitudeFrame& f);
+  /// Same from the predicted position and its covariance only.
+  static Innovation innovate(const Vec3& p, const Mat3& P_pos, const Detection& d, const AttitudeFrame& f);
   /// Kalman update in Joseph form.
   static GaussianState update(const GaussianState& pred, const Innovation& inn);
 };

@@ -13,6 +13,17 @@
 
 namespace dsaa::tracking {
 
+/// An attitude with its DCM (NED -> BRF, M321) and the DCM's partial derivatives, computed once
+/// per sample time and shared by every track a detection is compared with, so the
+/// trigonometry is not repeated per plot-track pair.
+struct AttitudeFrame {
+  Attitude att;
+  Mat3 c = Mat3::Identity();  // M321(heading, pitch, roll)
+  Mat3 dc[3];                 // d c / d heading, d c / d pitch, d c / d roll
+  AttitudeFrame() = default;
+  explicit AttitudeFrame(const Attitude& a);
+};
+
 class MeasurementModel {
  public:
   virtual ~MeasurementModel() = default;
@@ -30,6 +41,9 @@ class MeasurementModel {
   MeasJac3 jacobian_attitude(const Vec3& p_ned, const Attitude& att) const;
   /// R + J_att diag(sigma_att^2) J_att^T.
   MeasMat inflated_noise(const MeasMat& R, const Vec3& p_ned, const Attitude& att) const;
+  /// predict(), jacobian_position() and inflated_noise() in one pass with a precomputed frame.
+  void linearise(const Vec3& p_ned, const AttitudeFrame& f, const MeasMat& R, MeasVec& zhat, MeasJac3& hp,
+                 MeasMat& r_eff) const;
   /// z - zhat with the azimuth wrapped to [-pi, pi).
   MeasVec residual(const MeasVec& z, const MeasVec& zhat) const;
   /// Index of azimuth in the measurement vector.

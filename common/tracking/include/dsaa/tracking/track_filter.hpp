@@ -25,12 +25,21 @@ class TrackFilter {
   /// posterior not newer than t. Fails when t is older than the kept history.
   Status prior_at(int64_t t_ns, const Predictor& pred, const NavHistory& nav, GaussianState& out) const;
 
+  /// The latest posterior predicted to t >= state().t_ns. The last such prediction is cached
+  /// (keyed by t and the navigation history's newest sample) until the filter changes, so the
+  /// report, the EO cue and an EO answer at one time share one prediction.
+  const GaussianState& predicted(int64_t t_ns, const Predictor& pred, const NavHistory& nav) const;
+
   /// Innovation of d (any time inside the window) without changing the filter.
   Innovation innovate(const Detection& d, const Predictor& pred, const NavHistory& nav) const;
   /// Same, reusing `predicted` when it is the prior at d's time (in-sequence d at
   /// predicted.t_ns), which saves a prediction per candidate during gating.
   Innovation innovate(const Detection& d, const Predictor& pred, const NavHistory& nav,
                       const GaussianState& predicted, const Attitude& att) const;
+  /// Innovation of d with the attitude frame at d's time precomputed. An in-sequence d is
+  /// compared with the position-only prediction from the latest posterior (gating needs no
+  /// more); a late one with the prior at its time.
+  Innovation innovate(const Detection& d, const Predictor& pred, const NavHistory& nav, const AttitudeFrame& f) const;
 
   /// Fuses d: rejected (status with reason) when its innovation is invalid, when no attitude is
   /// known at its time, or when `gate` is given and refuses it. `inn_out` gets the innovation.
@@ -51,11 +60,18 @@ class TrackFilter {
   std::size_t first_after(int64_t t_ns) const;
   void prune();
 
+  void changed() { cache_valid_ = false; }
+
   GaussianState base_;    // posterior before entries_.front()
   GaussianState latest_;  // == entries_.back().posterior, or base_
   std::deque<Entry> entries_;
   int64_t window_ns_;
   std::size_t max_entries_;
+  mutable GaussianState cache_;  // predicted(): latest_ predicted to cache_.t_ns
+  mutable int64_t cache_nav_ns_ = 0;
+  mutable const NavHistory* cache_nav_ = nullptr;
+  mutable const Predictor* cache_pred_ = nullptr;
+  mutable bool cache_valid_ = false;
 };
 
 }  // namespace dsaa::tracking

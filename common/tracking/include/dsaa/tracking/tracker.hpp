@@ -31,6 +31,8 @@ struct TrackReport {
   double range_sigma_m = 0, azimuth_sigma_rad = 0, elevation_sigma_rad = 0;
   int64_t last_radar_ns = 0, last_eo_ns = 0, created_ns = 0;
   uint32_t radar_updates = 0, eo_updates = 0, consecutive_misses = 0;
+  double score = 0;        // track score (log-likelihood ratio) [nats]
+  bool eo_locked = false;  // EO answers are fused at once (see TrackerConfig::eo_acquisition)
 };
 
 /// A cue for the EO system (one EoRequest).
@@ -54,11 +56,19 @@ struct ScanResult {
   Status status;                     // the scan as a whole (e.g. older than the previous one)
   std::size_t plots_valid = 0, plots_rejected = 0, associated = 0, initiated = 0;
   std::size_t confirmed = 0, deleted = 0;
+  std::size_t candidates = 0;  // track-plot pairs left by the range band and cone pre-gates
+  std::size_t gated = 0;       // pairs inside the chi-square gate
 };
 
 struct TrackerCounters {
   uint64_t scans = 0, plots = 0, plots_associated = 0;
   uint64_t eo_received = 0, eo_fused = 0, eo_outside_gate = 0;
+  uint64_t eo_held = 0;           // held for corroboration (track without EO lock)
+  uint64_t eo_corroborated = 0;   // pairs of answers that agreed and were fused
+  uint64_t eo_uncorroborated = 0; // held answers dropped: next answer disagreed, or none came in time
+  uint64_t eo_lock_dropped = 0;   // locks dropped because radar plots fell outside the gate
+  uint64_t confirm_deferred = 0;  // scans a tentative track had M of N but too low a score
+  double clutter_density = 0;     // current estimate [plots / (m rad^2) per scan]
   uint64_t tracks_initiated = 0, tracks_confirmed = 0, tracks_deleted = 0;
   std::map<std::string, uint64_t> rejected;  // reason class -> count
 };
@@ -77,6 +87,9 @@ class Tracker {
 
   /// One EO answer with a detection, for the track that cued it. Late answers are fused in
   /// time order (TrackFilter). Rejected with a reason when invalid, unknown or outside the gate.
+  /// For a track without EO lock (TrackerConfig::eo_acquisition) an answer inside the gate is
+  /// held until the next answer corroborates it: the status is then ok with a reason starting
+  /// "eo: held"; counters() tell held, corroborated, fused and dropped answers apart.
   Status process_eo(const EoAnswerInput& eo);
 
   /// All live tracks (and, once, the ones deleted since the last call), predicted to t.
@@ -98,10 +111,20 @@ class Tracker {
     std::deque<bool> window;  // hits of the last N scans
     int64_t created_ns = 0, last_radar_ns = 0, last_eo_ns = 0, last_cue_ns = 0;
     uint32_t radar_updates = 0, eo_updates = 0, consecutive_misses = 0;
+    double score = 0;                 // log-likelihood ratio, target versus clutter
+    bool held_valid = false;          // an EO answer held for corroboration
+    Detection held{};
+    bool eo_blocked = false;          // radar disagreed with the EO lock: EO refused until a radar hit
+    uint32_t radar_outside_scans = 0; // consecutive scans with a nearby plot outside the gate
+    int64_t eo_fused_since_scan = 0;  // an EO answer was fused since the previous scan (time)
   };
 
   void reject(const std::string& cls) { ++counters_.rejected[cls]; }
-  TrackReport make_report(const TrackData& t, int64_t t_ns) const;
+  bool eo_locked(const TrackData& t, int64_t t_ns, const GaussianState& prior, const AttitudeFrame& f) const;
+  void expire_held(TrackData& t, int64_t t_ns);
+  Status fuse_eo_detection(TrackData& t, const Detection& d);
+  TrackReport make_report(const TrackData& t, int64_t t_ns, const AttitudeFrame* frame_at_t = nullptr) const;
+  void frame_at(int64_t t_ns, AttitudeFrame& f) const;  // attitude at t (or the newest)
   void initiate(const Detection& d, const Attitude& att);
   TrackData* find(uint32_t id);
 
@@ -116,6 +139,7 @@ class Tracker {
   uint64_t next_request_ = 1;
   int64_t last_scan_ns_ = 0;
   core::RunningStats bias_az_, bias_el_;
+  double clutter_density_ = 0;  // [1 / (m rad^2)] per scan, 0 until the first scan
   TrackerCounters counters_;
 };
 

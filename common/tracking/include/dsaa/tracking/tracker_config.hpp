@@ -22,6 +22,18 @@ struct TrackerConfig {
   int confirm_window_scans = 5;
   int max_misses_firm = 4;                 // consecutive scans without a plot -> deleted
   double max_position_sigma_m = 1500.0;    // predicted position 1-sigma (largest axis) -> deleted
+  // Track score for confirmation (SPRT-style log-likelihood ratio, docs/fusion.md "Clutter"):
+  // a tentative track becomes firm at confirm_hits of confirm_window_scans AND a score of at
+  // least confirm_min_score. Per scan: hit ln(P_D) - d2/2 - ln det(2 pi S)/2 - ln(lambda),
+  // miss ln(1 - P_D P_G), with lambda the clutter density in radar measurement space
+  // [1/(m rad^2)] estimated from the plots no firm track took, over the surveillance volume.
+  bool use_track_score = true;
+  double confirm_min_score = 8.0;              // [nats]
+  double detection_probability = 0.9;          // P_D in the score
+  double clutter_min_plots_per_scan = 1.0;     // floor of the clutter estimate (plots / scan / volume)
+  double clutter_smoothing_scans = 10.0;       // exponential average of the per-scan estimate
+  double surveillance_azimuth_deg = 110.0;     // half-width of the radar field of regard (BRF)
+  double surveillance_elevation_deg = 15.0;    // half-height
   // Initiation from one radar plot.
   double init_velocity_sigma_mps = 80.0;
   double init_accel_sigma_mps2 = 3.0;
@@ -33,6 +45,22 @@ struct TrackerConfig {
   // EO cueing.
   double eo_request_rate_hz = 5.0;         // [2, 10]
   bool fuse_eo = true;
+  // EO acquisition (docs/fusion.md "EO acquisition"): without an EO lock (no EO fused for
+  // eo_lock_timeout_s, or the predicted angular sigma above eo_lock_max_sigma_deg) an answer is
+  // held, and fused (both, in time order) only when the next answer on the track, within
+  // eo_corroboration_window_s, agrees with it: the difference of their residuals passes a
+  // chi-square test (eo_corroboration_probability, 2 dof) on both EO noises plus
+  // (eo_corroboration_rate_dps * dt)^2. An answer never corroborated is dropped (counted).
+  bool eo_acquisition = true;
+  double eo_lock_timeout_s = 1.0;
+  double eo_lock_max_sigma_deg = 0.5;
+  double eo_corroboration_window_s = 0.5;
+  double eo_corroboration_probability = 0.99;
+  double eo_corroboration_rate_dps = 1.0;
+  // Reverse check: a locked track whose nearby radar plots fall outside its gate for this many
+  // consecutive scans, while EO keeps being fused, loses the lock; EO answers are then refused
+  // until a radar plot is associated again (0 disables).
+  int eo_unlock_radar_scans = 3;
   // Radar misalignment.
   bool estimate_radar_bias = true;
   bool correct_radar_bias = false;
