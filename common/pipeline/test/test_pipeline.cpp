@@ -96,7 +96,9 @@ TEST_F(Runs, FirmTrackAndEoAnswers) {
   // Firm from about the third scan on, cued every report cycle the rate allows: > 50 requests.
   EXPECT_GT(r.eo_requests, 50u);
   EXPECT_GE(r.eo_correct, 10u) << "missed " << r.eo_missed << ", false " << r.eo_false_alarms;
-  EXPECT_GE(r.eo_fused, r.eo_correct);  // every correct answer passes the track gate
+  // Correct answers pass the track gate; the EO acquisition rule (docs/fusion.md) may hold an
+  // answer that is never corroborated, so allow a few.
+  EXPECT_GE(r.eo_fused * 10, r.eo_correct * 9) << "fused " << r.eo_fused << " correct " << r.eo_correct;
   ASSERT_TRUE(r.first_eo_detection_range_m.has_value());
   EXPECT_GT(*r.first_eo_detection_range_m, 250.0);  // the intruder starts 350 m ahead
   EXPECT_LT(*r.first_eo_detection_range_m, 450.0);
