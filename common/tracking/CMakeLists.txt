@@ -4,7 +4,8 @@ dsaa_library(dsaa_tracking
           src/tracker.cpp src/metrics.cpp
   DEPS dsaa_core dsaa_config Eigen3::Eigen)
 
-foreach(_t motion_model measurement_model nav_history assignment metrics track_filter tracker tracker_config)
+foreach(_t motion_model measurement_model nav_history assignment metrics track_filter tracker tracker_config
+    eo_acquisition)
   dsaa_test(test_tracking_${_t} SOURCES test/test_${_t}.cpp DEPS dsaa_tracking)
 endforeach()
 dsaa_test(test_tracking_consistency SOURCES test/test_consistency.cpp DEPS dsaa_tracking TIMEOUT 300)

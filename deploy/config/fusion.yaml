@@ -17,6 +17,13 @@ tracker:
   confirm_window_scans: 5     # ... in 5 radar scans (thesis 3.3)
   max_misses_firm: 4          # firm track deleted after this many scans without a plot
   max_position_sigma_m: 1500  # ... or when its largest position sigma exceeds this
+  use_track_score: true       # confirmation also needs a track score (log-likelihood ratio) ...
+  confirm_min_score: 8.0      # ... of at least this [nats]; refuses false tracks in dense clutter
+  detection_probability: 0.9  # P_D in the score (hit: ln P_D - d2/2 - ln det(2 pi S)/2 - ln lambda; miss: ln(1 - P_D P_G))
+  clutter_min_plots_per_scan: 1.0  # floor of the clutter density estimate (false plots per scan over the volume)
+  clutter_smoothing_scans: 10 # the per-scan estimate (plots no firm track took / volume) is averaged over this many scans
+  surveillance_azimuth_deg: 110   # half-width of the radar field of regard: volume = range x azimuth x elevation span
+  surveillance_elevation_deg: 15  # half-height
   init_velocity_sigma_mps: 80 # one-plot initiation: relative velocity prior 1-sigma
   init_accel_sigma_mps2: 3    # ... and intruder acceleration prior
   oosm_window_s: 3.0          # late measurements up to this old are fused in time order
@@ -25,6 +32,13 @@ tracker:
   nav_max_extrapolation_s: 0.25
   eo_request_rate_hz: 5       # EO cues per firm track [2, 10]
   fuse_eo: true
+  eo_acquisition: true        # without EO lock an answer is held until the next one corroborates it (thesis 6.2)
+  eo_lock_timeout_s: 1.0      # no lock: no EO fused on the track for this long ...
+  eo_lock_max_sigma_deg: 0.5  # ... or its predicted angular sigma above this
+  eo_corroboration_window_s: 0.5     # the corroborating answer must come within this time of the held one
+  eo_corroboration_probability: 0.99 # chi-square (2 dof) on the difference of the two residuals
+  eo_corroboration_rate_dps: 1.0     # angle-rate allowance: adds (rate * dt)^2 to that test
+  eo_unlock_radar_scans: 3    # radar plots outside the gate of an EO-locked track this many scans -> lock dropped (0: off)
   estimate_radar_bias: true   # radar-minus-EO residuals -> residual radar/AHRS misalignment
   correct_radar_bias: false   # subtract the estimate from plots once valid
   bias_max_eo_age_s: 0.5

@@ -111,7 +111,7 @@ GaussianState Updater::update(const GaussianState& pred, const Innovation& inn) 
   const Eigen::Matrix<double, 9, 3> a = k * hp;
   const Mat9 mp = pred.P - a.lazyProduct(pred.P.topRows<3>());
   const MeasMat r = inn.S - hp * pred.P.topLeftCorner<3, 3>() * hp.transpose();
-  out.P = mp - mp.leftCols<3>().lazyProduct(a.transpose()) + k * r * k.transpose();
+  out.P = mp - mp.leftCols<3>().lazyProduct(a.transpose()) + (k * r).lazyProduct(k.transpose());
   out.P = 0.5 * (out.P + out.P.transpose());
   return out;
 }

@@ -306,8 +306,9 @@ bool Tracker::eo_locked(const TrackData& t, int64_t t_ns, const GaussianState& p
   if (!cfg_.eo_acquisition) return true;
   if (t.eo_updates == 0 || t.last_eo_ns <= 0 || std::abs(t_ns - t.last_eo_ns) > core::s_to_ns(cfg_.eo_lock_timeout_s))
     return false;
-  const MeasJac3 h = eo_model().jacobian_position(prior.position(), f.att);
-  const MeasMat c = h * prior.P.topLeftCorner<3, 3>() * h.transpose();
+  const Mat3 j = core::rae_jacobian(f.c * prior.position()) * f.c;  // d (range, az, el) / d p
+  const Eigen::Matrix<double, 2, 3> h = j.bottomRows<2>();
+  const Eigen::Matrix2d c = h * prior.P.topLeftCorner<3, 3>() * h.transpose();
   const double lim = core::deg_to_rad(cfg_.eo_lock_max_sigma_deg);
   return c.diagonal().maxCoeff() <= lim * lim;
 }

@@ -48,3 +48,17 @@ TEST(TrackerConfig, BadValuesNameTheKey) {
   EXPECT_NE(error_of("gate_probabilty: 0.99\n").find("gate_probabilty"), std::string::npos);  // typo
   EXPECT_NE(error_of("jerk_psd_m2ps5: .nan\n").find("jerk_psd_m2ps5"), std::string::npos);
 }
+
+TEST(TrackerConfig, ScoreAndEoAcquisitionKeys) {
+  const TrackerConfig t = load_tracker_config(Config::from_string(
+      "use_track_score: false\nconfirm_min_score: 5\neo_acquisition: false\neo_corroboration_window_s: 0.8\n"
+      "eo_unlock_radar_scans: 0\n"));
+  EXPECT_FALSE(t.use_track_score);
+  EXPECT_DOUBLE_EQ(t.confirm_min_score, 5.0);
+  EXPECT_FALSE(t.eo_acquisition);
+  EXPECT_DOUBLE_EQ(t.eo_corroboration_window_s, 0.8);
+  EXPECT_EQ(t.eo_unlock_radar_scans, 0);
+  EXPECT_TRUE(TrackerConfig{}.eo_acquisition);
+  EXPECT_NE(error_of("eo_corroboration_probability: 1.5\n").find("eo_corroboration_probability"), std::string::npos);
+  EXPECT_NE(error_of("detection_probability: 0\n").find("detection_probability"), std::string::npos);
+}
