@@ -1,2 +1,12 @@
 dsaa_test(test_integration_radar_chain SOURCES test_radar_chain.cpp
   DEPS dsaa_test_support dsaa_runtime dsaa_core TIMEOUT 240 LABELS integration)
+
+# The whole system on a short chase (issue 8): needs every service, the launcher and the report.
+dsaa_test(test_integration_full_system SOURCES test_full_system.cpp
+  DEPS dsaa_test_support dsaa_runtime yaml-cpp TIMEOUT 400 LABELS integration multiprocess)
+if(TARGET test_integration_full_system)
+  add_dependencies(test_integration_full_system dsaa-launch dsaa-report recorder gcs_gateway radar navigation fusion
+                   avoidance eo_detection camera scene_projector radar_sim scenario)
+  # The scene projector serves the cameras on fixed loopback addresses (127.0.0.11-14).
+  set_tests_properties(test_integration_full_system PROPERTIES RESOURCE_LOCK gige_loopback)
+endif()

@@ -155,6 +155,8 @@ TEST(Report, SyntheticEncounterGivesTheConstructedFigures) {
       tr.range_m(rae.range_m);
       tr.azimuth_rad(rae.azimuth_rad + 0.1 * kDeg);
       tr.elevation_rad(rae.elevation_rad - 0.1 * kDeg);
+      // EO updates every 0.2 s from t = 10 s to 29.8 s (the requests above): EO-aided 10..30.8 s.
+      if (t >= 10.0 - 1e-9) tr.last_eo_update_ns(ns(std::min(29.8, 10.0 + 0.2 * std::floor((t - 10.0) / 0.2 + 1e-9))));
       r.put<msg::TrackListPubSubType>("dsaa/tracks", tl, kWall0 + ns(t), kWall0 + ns(t) + 100000);
       msg::ThreatList th;
       th.header().sample_time_ns(ns(t));
@@ -189,6 +191,10 @@ TEST(Report, SyntheticEncounterGivesTheConstructedFigures) {
   EXPECT_EQ(ae["eo"]["azimuth"]["n"].as<int>(), 70);
   EXPECT_NEAR(ae["fused"]["azimuth"]["mean"].as<double>(), 0.1, 1e-6);
   EXPECT_NEAR(ae["fused"]["elevation"]["mean"].as<double>(), -0.1, 1e-6);
+  // 350 fused samples from 5 s to 39.9 s; EO-aided from 10 s to 30.8 s (1 s after the last EO).
+  EXPECT_EQ(ae["fused"]["azimuth"]["n"].as<int>(), 350);
+  EXPECT_EQ(ae["fused_eo_aided"]["azimuth"]["n"].as<int>(), 209);
+  EXPECT_NEAR(ae["fused_eo_aided"]["azimuth"]["mean"].as<double>(), 0.1, 1e-6);
 
   const auto lat = s["eo_latency"]["request_to_measurement_received"];
   EXPECT_EQ(lat["n"].as<int>(), 100);

@@ -284,7 +284,8 @@ std::map<uint32_t, uint32_t> track_to_intruder(const std::vector<TrackSample>& t
   return out;
 }
 
-TrackAccuracy track_accuracy(const std::vector<TrackSample>& tracks, const TruthTrack& truth, double gate_m) {
+TrackAccuracy track_accuracy(const std::vector<TrackSample>& tracks, const TruthTrack& truth, double gate_m,
+                             double eo_aided_window_s) {
   TrackAccuracy acc;
   const auto assoc = track_to_intruder(tracks, truth, gate_m);
   std::vector<double> pe, ve, ne;
@@ -297,6 +298,7 @@ TrackAccuracy track_accuracy(const std::vector<TrackSample>& tracks, const Truth
       continue;
     }
     acc.angles.push_back({t.t_s, t.azimuth_rad, t.elevation_rad, l->azimuth_rad, l->elevation_rad, l->range_m});
+    if (std::isfinite(t.last_eo_s) && t.t_s - t.last_eo_s <= eo_aided_window_s) acc.eo_aided_angles.push_back(acc.angles.back());
     double e[6];
     for (int i = 0; i < 3; ++i) {
       e[i] = t.state_ned[i] - l->rel_position_ned_m(i);

@@ -189,6 +189,17 @@ TEST(Metrics, NeesAndTrackAccuracy) {
   EXPECT_NEAR(angle_errors(acc.angles).azimuth.mean, 0.001, 1e-12);
   EXPECT_EQ(track_to_intruder(tracks, tt, 500).at(3), 1u);
   EXPECT_TRUE(track_to_intruder(tracks, tt, 0.5).empty());  // gate smaller than the offset
+  EXPECT_TRUE(acc.eo_aided_angles.empty());  // no EO update on any sample
+
+  // EO-aided: samples at t = 1..5 s, EO updates at 1.5 s and 4.9 s -> aided at 2 s (0.5 s
+  // after) and 5 s (0.1 s); 3 s and 4 s are 1.5 and 2.5 s after the last one, 1 s has none yet.
+  const double last_eo[5] = {std::nan(""), 1.5, 1.5, 1.5, 4.9};
+  for (int i = 0; i < 5; ++i) tracks[i].last_eo_s = last_eo[i];
+  const auto aided = track_accuracy(tracks, tt, 500, 1.0);
+  ASSERT_EQ(aided.eo_aided_angles.size(), 2u);
+  EXPECT_DOUBLE_EQ(aided.eo_aided_angles[0].t_s, 2.0);
+  EXPECT_DOUBLE_EQ(aided.eo_aided_angles[1].t_s, 5.0);
+  EXPECT_EQ(aided.angles.size(), 5u);
 }
 
 TEST(Metrics, TrueCpaCpaErrorAndAlertTimeline) {

@@ -275,6 +275,7 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
       ts.azimuth_rad = r.azimuth_rad;
       ts.elevation_rad = r.elevation_rad;
       ts.range_m = r.range_m;
+      if (r.last_eo_ns > 0) ts.last_eo_s = core::ns_to_s(r.last_eo_ns);
       for (int i = 0; i < 6; ++i) {
         ts.state_ned[i] = r.state.x(i);
         for (int j = 0; j < 6; ++j) ts.covariance_ned[6 * i + j] = r.state.P(i, j);

@@ -230,6 +230,7 @@ int main(int argc, char** argv) {
         ts.azimuth_rad = t.azimuth_rad();
         ts.elevation_rad = t.elevation_rad();
         ts.range_m = t.range_m();
+        if (t.last_eo_update_ns() != 0) ts.last_eo_s = s_of(t.last_eo_update_ns());
         for (int i = 0; i < 6; ++i) {
           ts.state_ned[i] = t.state_ned()[i];
           for (int j = 0; j < 6; ++j) ts.covariance_ned[i * 6 + j] = t.covariance_ned()[i * 9 + j];
@@ -263,6 +264,7 @@ int main(int argc, char** argv) {
     const auto eo_err = ev::angle_errors(eo.correct_angles);
     const auto acc = ev::track_accuracy(tracks, truth, 1000.0);
     const auto fused_err = ev::angle_errors(acc.angles);
+    const auto fused_eo_err = ev::angle_errors(acc.eo_aided_angles);
     const auto assoc = ev::track_to_intruder(tracks, truth, 1000.0);
     const auto cpa_err = ev::cpa_error(threats, truth, assoc);
     const auto timeline = ev::alert_timeline(max_level);
@@ -341,7 +343,7 @@ int main(int argc, char** argv) {
       j.key("first_detection_time_s").num(eo.first_detection_time_s.value_or(NAN));
       j.close('}');
       j.key("angle_errors_deg").open('{');
-      for (const auto& [name, e] : std::vector<std::pair<std::string, ev::AngleErrors>>{{"radar", radar_err}, {"eo", eo_err}, {"fused", fused_err}}) {
+      for (const auto& [name, e] : std::vector<std::pair<std::string, ev::AngleErrors>>{{"radar", radar_err}, {"eo", eo_err}, {"fused", fused_err}, {"fused_eo_aided", fused_eo_err}}) {
         j.key(name).open('{');
         json_stats(j, "azimuth", e.azimuth, kRad2Deg);
         json_stats(j, "elevation", e.elevation, kRad2Deg);
@@ -414,7 +416,7 @@ int main(int argc, char** argv) {
 
     h << "<h2>Angle errors against truth (thesis tables 5.2, 6.1)</h2><table><tr><th></th><th>n</th><th>az mean [deg]</th><th>az std [deg]</th>"
          "<th>n</th><th>el mean [deg]</th><th>el std [deg]</th></tr>";
-    for (const auto& [name, e] : std::vector<std::pair<std::string, ev::AngleErrors>>{{"radar only (raw plots)", radar_err}, {"EO (correct detections)", eo_err}, {"fused (firm tracks)", fused_err}})
+    for (const auto& [name, e] : std::vector<std::pair<std::string, ev::AngleErrors>>{{"radar only (raw plots)", radar_err}, {"EO (correct detections)", eo_err}, {"fused (firm tracks)", fused_err}, {"fused, EO-aided (an EO update within 1 s)", fused_eo_err}})
       h << "<tr><td>" << name << "</td>" << stat_cells(e.azimuth, kRad2Deg, 3) << stat_cells(e.elevation, kRad2Deg, 3) << "</tr>";
     h << "</table>\n";
 

@@ -171,9 +171,11 @@ struct TrackSample {
   double azimuth_rad = 0, elevation_rad = 0, range_m = 0;
   double state_ned[6] = {0, 0, 0, 0, 0, 0};   // relative pN pE pD vN vE vD
   double covariance_ned[36] = {0};            // row-major 6x6 of that state
+  double last_eo_s = std::numeric_limits<double>::quiet_NaN();  // sample time of the last EO update, NaN: none
 };
 struct TrackAccuracy {
   std::vector<AngleSample> angles;      // firm tracks vs their intruder
+  std::vector<AngleSample> eo_aided_angles;  // the subset with an EO update within eo_aided_window_s
   ErrorStats position_error_m;          // |p - p_true|
   ErrorStats velocity_error_mps;        // |v - v_true|
   ErrorStats nees;                      // 6-dof NEES of (p, v)
@@ -183,7 +185,10 @@ struct TrackAccuracy {
 /// NEES of a 6-state error against a row-major 6x6 covariance; NaN if the covariance is not
 /// positive definite.
 double nees6(const double err[6], const double cov[36]);
-TrackAccuracy track_accuracy(const std::vector<TrackSample>& tracks, const TruthTrack& truth, double gate_m);
+/// eo_aided_window_s: a firm sample counts as EO-aided when its track had an EO update at most
+/// this long before it (the fused accuracy once the cameras contribute).
+TrackAccuracy track_accuracy(const std::vector<TrackSample>& tracks, const TruthTrack& truth, double gate_m,
+                             double eo_aided_window_s = 1.0);
 /// The intruder a track follows (nearest relative position over its samples); nullopt if none
 /// within `gate_m`.
 std::map<uint32_t, uint32_t> track_to_intruder(const std::vector<TrackSample>& tracks, const TruthTrack& truth, double gate_m);
