@@ -1,6 +1,8 @@
 // The multi-sensor tracker of the real-time tracking computer (thesis 2.2.1, 3.3).
 // One radar scan is one cycle:  predict -> gate -> associate (GNN) -> update -> delete -> initiate.
-// EO answers are fused one by one into the track that cued them, if they pass its gate.
+// EO answers are fused one by one into the track that cued them, if they pass its gate; a
+// track without EO lock first needs two consecutive answers that agree (EO acquisition).
+// Confirmation needs M of N hits and a track score (log-likelihood ratio) above a threshold.
 #pragma once
 
 #include "dsaa/tracking/assignment.hpp"
