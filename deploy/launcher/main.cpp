@@ -134,9 +134,12 @@ int main(int argc, char** argv) {
     }
     argv_s.insert(argv_s.end(), s.args.begin(), s.args.end());
     try {
-      Running r{s, runtime::ChildProcess::spawn(argv_s, topo.log_dir + "/" + s.name + ".log", {}, s.nice)};
-      if (s.nice != 0) std::printf("  started %-16s pid %d (nice %d)\n", s.name.c_str(), r.proc.pid(), s.nice);
-      else std::printf("  started %-16s pid %d\n", s.name.c_str(), r.proc.pid());
+      Running r{s, runtime::ChildProcess::spawn(argv_s, topo.log_dir + "/" + s.name + ".log", {}, s.nice,
+                                                s.realtime_priority)};
+      std::string sched;
+      if (s.nice != 0) sched += " nice " + std::to_string(s.nice);
+      if (s.realtime_priority > 0) sched += " SCHED_FIFO " + std::to_string(s.realtime_priority) + " requested";
+      std::printf("  started %-16s pid %d%s\n", s.name.c_str(), r.proc.pid(), sched.c_str());
       procs.push_back(std::move(r));
     } catch (const std::exception& e) {
       std::fprintf(stderr, "dsaa-launch: cannot start %s: %s\n", s.name.c_str(), e.what());

@@ -24,7 +24,7 @@ Topology load_topology(const std::string& path, const std::string& bin_dir, cons
   t.log_dir = (fs::absolute(out_dir) / "logs").lexically_normal().string();
   std::set<std::string> names;
   for (const auto& s : c.list("services")) {
-    s.check_keys({"name", "binary", "config", "args", "start_after_s", "ends_run", "required", "nice"});
+    s.check_keys({"name", "binary", "config", "args", "start_after_s", "ends_run", "required", "nice", "realtime_priority"});
     ServiceSpec spec;
     spec.name = s.get<std::string>("name");
     if (!names.insert(spec.name).second) s.fail("name", "duplicate service name '" + spec.name + "'");
@@ -40,6 +40,9 @@ Topology load_topology(const std::string& path, const std::string& bin_dir, cons
     spec.required = s.get<bool>("required", true);
     spec.nice = static_cast<int>(s.get_range("nice", -20, 19, 0));
     if (spec.nice != s.get_range("nice", -20, 19, 0)) s.fail("nice", "must be an integer");
+    spec.realtime_priority = static_cast<int>(s.get_range("realtime_priority", 0, 99, 0));
+    if (spec.realtime_priority != s.get_range("realtime_priority", 0, 99, 0))
+      s.fail("realtime_priority", "must be an integer");
     t.services.push_back(spec);
   }
   if (t.services.empty()) c.fail("services", "lists no service");

@@ -15,6 +15,7 @@ struct ServiceSpec {
   bool ends_run = false;    // when this service exits with 0 the run is over
   bool required = true;     // its death is reported as a failure
   int nice = 0;             // scheduling niceness of the process and all its threads (-20..19)
+  int realtime_priority = 0;  // 1..99: SCHED_FIFO at this priority (needs CAP_SYS_NICE); 0: normal
 };
 
 struct Topology {

@@ -5,13 +5,15 @@ topology:
   name: main
   status_period_s: 5
   services:
+    # The IP <-> RTT pair runs SCHED_FIFO (as root; otherwise normally): the 5 ms exchange of thesis
+    # table 2.3 must not wait behind the renderer.
     - {name: recorder, binary: recorder, config: ../config/recorder.yaml}
     - {name: gcs_gateway, binary: gcs_gateway, config: ../config/gcs_gateway.yaml}
     - {name: radar, binary: radar, config: ../config/radar.yaml}
     - {name: navigation, binary: navigation, config: ../config/navigation.yaml}
-    - {name: fusion, binary: fusion, config: ../config/fusion.yaml}
+    - {name: fusion, binary: fusion, config: ../config/fusion.yaml, realtime_priority: 20}
     - {name: avoidance, binary: avoidance, config: ../config/avoidance.yaml}
-    - {name: eo_detection, binary: eo_detection, config: ../config/eo_detection.yaml}
+    - {name: eo_detection, binary: eo_detection, config: ../config/eo_detection.yaml, realtime_priority: 20}
     - {name: camera.pan, binary: camera, config: ../config/camera_pan.yaml}
     - {name: camera.color, binary: camera, config: ../config/camera_color.yaml}
     - {name: camera.ir_left, binary: camera, config: ../config/camera_ir_left.yaml}

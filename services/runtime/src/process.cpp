@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <sched.h>
 #include <sys/resource.h>
 
 #include <stdexcept>
@@ -15,9 +16,11 @@
 namespace dsaa::runtime {
 
 ChildProcess ChildProcess::spawn(const std::vector<std::string>& argv, const std::string& log_path,
-                                 const std::vector<std::string>& extra_env, int nice) {
+                                 const std::vector<std::string>& extra_env, int nice, int realtime_priority) {
   if (argv.empty()) throw std::runtime_error("spawn: empty argv");
   if (nice < -20 || nice > 19) throw std::runtime_error("spawn: nice " + std::to_string(nice) + " outside [-20, 19]");
+  if (realtime_priority < 0 || realtime_priority > 99)
+    throw std::runtime_error("spawn: realtime_priority " + std::to_string(realtime_priority) + " outside [0, 99]");
   if (access(argv[0].c_str(), X_OK) != 0)
     throw std::runtime_error("spawn: '" + argv[0] + "' is not executable: " + std::strerror(errno));
   int log_fd = -1;
@@ -41,6 +44,11 @@ ChildProcess ChildProcess::spawn(const std::vector<std::string>& argv, const std
     for (const auto& e : extra_env) putenv(const_cast<char*>(e.c_str()));
     // Best effort: raising priority needs CAP_SYS_NICE; the child then runs at the default.
     if (nice != 0) setpriority(PRIO_PROCESS, 0, nice);
+    if (realtime_priority > 0) {
+      sched_param sp{};
+      sp.sched_priority = realtime_priority;
+      sched_setscheduler(0, SCHED_FIFO, &sp);
+    }
     execv(args[0], args.data());
     _exit(127);
   }

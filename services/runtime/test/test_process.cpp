@@ -40,6 +40,25 @@ TEST(Process, NiceIsSetInTheChild) {
   for (int i = 0; i < 19; ++i) self >> f;
   EXPECT_EQ(child_nice, std::min(19, std::stoi(f) + 7));
   EXPECT_THROW(ChildProcess::spawn({"/bin/true"}, "", {}, 40), std::runtime_error);
+  EXPECT_THROW(ChildProcess::spawn({"/bin/true"}, "", {}, 0, 100), std::runtime_error);
+}
+
+TEST(Process, RealtimePriorityIsSetInTheChild) {
+  // Field 41 of /proc/<pid>/stat is the scheduling policy (1 = SCHED_FIFO), field 40 the RT
+  // priority. Only a process with CAP_SYS_NICE may ask for it; otherwise the child runs normally.
+  const std::string log = ::testing::TempDir() + "/proc_rt.log";
+  std::remove(log.c_str());
+  auto p = ChildProcess::spawn({"/bin/sh", "-c", "cut -d' ' -f40,41 /proc/self/stat"}, log, {}, 0, 5);
+  ASSERT_TRUE(p.wait_for(5000ms).has_value());
+  std::ifstream in(log);
+  int prio = -1, policy = -1;
+  in >> prio >> policy;
+  if (geteuid() != 0) {
+    EXPECT_EQ(policy, 0) << "not root: the normal scheduler";
+    GTEST_SKIP() << "not root: SCHED_FIFO not permitted";
+  }
+  EXPECT_EQ(policy, 1);
+  EXPECT_EQ(prio, 5);
 }
 
 TEST(Process, StopTerminatesAndKillsStubbornChildren) {
