@@ -130,6 +130,7 @@ TEST(Report, SyntheticEncounterGivesTheConstructedFigures) {
       m.header().publish_time_ns(pub + 1'000'000);
       m.request_id(id);
       m.track_id(5);
+      m.request_received_ns(pub + 250000);  // eo_detection's own stamp: 0.25 ms after the publish
       const int c = id % 10;
       m.status(c == 0 ? msg::EO_NO_DETECTION : c == 2 ? msg::EO_OUT_OF_FOV : msg::EO_DETECTED);
       m.azimuth_rad(c == 0 || c == 2 ? NAN : rae.azimuth_rad + (c == 1 ? 2.0 : 0.05) * kDeg);
@@ -202,6 +203,8 @@ TEST(Report, SyntheticEncounterGivesTheConstructedFigures) {
   EXPECT_NEAR(lat["p99_ms"].as<double>(), 1.5, 1e-3);
   EXPECT_NEAR(s["eo_latency"]["request_to_measurement_published"]["max_ms"].as<double>(), 1.0, 1e-3);
   EXPECT_NEAR(s["eo_latency"]["request_hop"]["p50_ms"].as<double>(), 0.3, 1e-3);
+  EXPECT_NEAR(s["eo_latency"]["request_hop_at_eo_detection"]["p50_ms"].as<double>(), 0.25, 1e-3);
+  EXPECT_EQ(s["eo_latency"]["request_hop_at_eo_detection"]["n"].as<int>(), 100);
   EXPECT_EQ(s["eo_latency"]["ip_rtt_messages_over_5ms"].as<int>(), 0);
 
   EXPECT_EQ(s["rates"]["radar_useful_plots"].as<int>(), 40);

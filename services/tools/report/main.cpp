@@ -201,6 +201,7 @@ int main(int argc, char** argv) {
     });
     std::vector<ev::EoAnswerSample> answers;
     std::vector<double> meas_hop_s;
+    std::map<uint64_t, int64_t> req_rx_at_ip_ns;  // request id -> eo_detection's reception stamp
     std::map<std::string, size_t> eo_status;
     decode<msg::EoMeasurementPubSubType>(rec, "dsaa/eo/measurements", bad, [&](const msg::EoMeasurement& m, const recording::Sample& s) {
       ev::EoAnswerSample a;
@@ -218,6 +219,7 @@ int main(int argc, char** argv) {
       ++eo_status[a.status];
       answers.push_back(a);
       meas_hop_s.push_back(s_of(s.receive_time_ns - s.publish_time_ns));
+      if (m.request_received_ns() > 0) req_rx_at_ip_ns[m.request_id()] = m.request_received_ns();
     });
 
     std::vector<ev::TrackSample> tracks;
@@ -278,6 +280,12 @@ int main(int argc, char** argv) {
       lat_rx.push_back(a.receive_time_s - it->second->publish_time_s);
       lat_pub.push_back(a.publish_time_s - it->second->publish_time_s);
     }
+    // The request hop as the IP side saw it: its own DDS reception stamp, not the recorder's.
+    std::vector<double> req_hop_ip_s;
+    for (const auto& q : reqs)
+      if (auto it = req_rx_at_ip_ns.find(q.request_id); it != req_rx_at_ip_ns.end())
+        req_hop_ip_s.push_back(s_of(it->second) - q.publish_time_s);
+    const auto l_req_hop_ip = ev::latency_stats(req_hop_ip_s);
     const auto l_rx = ev::latency_stats(lat_rx), l_pub = ev::latency_stats(lat_pub);
     const auto l_req_hop = ev::latency_stats(req_hop_s), l_meas_hop = ev::latency_stats(meas_hop_s);
     size_t over_5ms = 0;
@@ -361,6 +369,7 @@ int main(int argc, char** argv) {
       lat("request_to_measurement_published", l_pub);
       lat("request_hop", l_req_hop);
       lat("measurement_hop", l_meas_hop);
+      lat("request_hop_at_eo_detection", l_req_hop_ip);
       j.key("ip_rtt_messages_over_5ms").num(static_cast<double>(over_5ms));
       j.close('}');
       j.key("rates").open('{').key("radar_scans").num(static_cast<double>(scans)).key("radar_plots").num(static_cast<double>(plots.size()));
@@ -426,11 +435,15 @@ int main(int argc, char** argv) {
       h << "<table><tr><th></th><th>n</th><th>p50 [ms]</th><th>p90 [ms]</th><th>p99 [ms]</th><th>max [ms]</th><th>mean [ms]</th></tr>";
       for (const auto& [name, s] : std::vector<std::pair<std::string, ev::LatencyStats>>{
                {"request published → measurement received", l_rx}, {"request published → measurement published", l_pub},
-               {"eo/requests hop (RTT→IP)", l_req_hop}, {"eo/measurements hop (IP→RTT)", l_meas_hop}})
+               {"eo/requests hop (RTT→IP), at the recorder", l_req_hop},
+               {"eo/measurements hop (IP→RTT), at the recorder", l_meas_hop},
+               {"eo/requests hop (RTT→IP), at eo_detection (its reception stamp)", l_req_hop_ip}})
         h << "<tr><td>" << name << "</td><td>" << s.n << "</td><td>" << fmt(s.p50 * 1e3) << "</td><td>" << fmt(s.p90 * 1e3) << "</td><td>"
           << fmt(s.p99 * 1e3) << "</td><td>" << fmt(s.max * 1e3) << "</td><td>" << fmt(s.mean * 1e3) << "</td></tr>";
       h << "</table><p>IP↔RTT messages over 5 ms (thesis table 2.3): " << over_5ms << " of " << req_hop_s.size() + meas_hop_s.size()
-        << ". Goal: request → measurement received p99 ≤ 2 ms.</p>";
+        << ". Goal: request → measurement received p99 ≤ 2 ms. \"Received\" and the hops \"at the recorder\" are the "
+           "recorder's DDS reception stamps (the recorder runs at normal priority); the row \"at eo_detection\" is the "
+           "IP service's own stamp of the request (EoMeasurement.request_received_ns).</p>";
       if (have_plots) h << "<img src=latency_hist.png>";
     }
 
