@@ -185,7 +185,7 @@ int main(int argc, char** argv) {
           std::lock_guard<std::mutex> l(m);
           const tracking::Status st = tracker.process_eo(a);
           if (st) {
-            svc.counters().add("eo.fused");
+            svc.counters().add("eo.accepted");  // fused now, or held for corroboration (eo.held)
           } else {
             svc.counters().add("eo.rejected");
             svc.log().debug("eo answer {} rejected: {}", e.request_id(), st.reason);
@@ -245,6 +245,12 @@ int main(int argc, char** argv) {
       svc.counters().set("tracks.confirmed", k.tracks_confirmed);
       svc.counters().set("tracks.deleted", k.tracks_deleted);
       svc.counters().set("eo.outside_gate", k.eo_outside_gate);
+      svc.counters().set("eo.fused", k.eo_fused);
+      svc.counters().set("eo.held", k.eo_held);
+      svc.counters().set("eo.corroborated", k.eo_corroborated);
+      svc.counters().set("eo.uncorroborated", k.eo_uncorroborated);
+      svc.counters().set("eo.lock_dropped", k.eo_lock_dropped);
+      svc.counters().set("tracks.confirm_deferred", k.confirm_deferred);
       for (const auto& [reason, n] : k.rejected) svc.counters().set("rejected." + reason, n);
     });
     (void)nav_reader;
