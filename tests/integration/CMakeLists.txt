@@ -8,5 +8,7 @@ if(TARGET test_integration_full_system)
   add_dependencies(test_integration_full_system dsaa-launch dsaa-report recorder gcs_gateway radar navigation fusion
                    avoidance eo_detection camera scene_projector radar_sim scenario)
   # The scene projector serves the cameras on fixed loopback addresses (127.0.0.11-14).
-  set_tests_properties(test_integration_full_system PROPERTIES RESOURCE_LOCK gige_loopback)
+  # RUN_SERIAL: the whole system on 2 cores must not share them with other multi-process tests
+  # (a starved renderer delivers frames older than eo_detection.max_frame_age_s: NO_FRESH_FRAME).
+  set_tests_properties(test_integration_full_system PROPERTIES RESOURCE_LOCK gige_loopback RUN_SERIAL TRUE)
 endif()

@@ -47,28 +47,21 @@ TEST(FullSystem, ChaseThroughEveryServiceFusedBeatsRadar) {
   for (const char* n : {"navigation", "fusion", "eo_detection", "camera_pan", "camera_color", "camera_ir_left",
                         "camera_ir_right", "scene_projector"})
     cfg[n] = itest::patched_config(n, dir);
-  // The scene projector finds each camera's config next to its own.
+  // The main topology itself (deploy/topologies/main.yaml: services, order, priorities), each
+  // service pointed at its patched config (the scene projector finds the cameras' configs next
+  // to its own) and the whole run on this test's DDS domain.
   const std::string topo = dir + "/topology.yaml";
   {
-    std::ofstream t(topo);
-    t << "topology:\n  name: full_system_test\n  domain_id: " << domain << "\n  status_period_s: 5\n  services:\n";
-    auto svc = [&](const std::string& name, const std::string& bin, const std::string& key, const std::string& extra = "") {
-      t << "    - {name: " << name << ", binary: " << bin << ", config: " << cfg[key] << extra << "}\n";
-    };
-    svc("recorder", "recorder", "recorder");
-    svc("gcs_gateway", "gcs_gateway", "gcs_gateway");
-    svc("radar", "radar", "radar");
-    svc("navigation", "navigation", "navigation");
-    svc("fusion", "fusion", "fusion");
-    svc("avoidance", "avoidance", "avoidance");
-    svc("eo_detection", "eo_detection", "eo_detection");
-    svc("camera.pan", "camera", "camera_pan");
-    svc("camera.color", "camera", "camera_color");
-    svc("camera.ir_left", "camera", "camera_ir_left");
-    svc("camera.ir_right", "camera", "camera_ir_right");
-    svc("scene_projector", "scene_projector", "scene_projector", ", nice: 10");
-    svc("radar_sim", "radar_sim", "radar_sim");
-    svc("scenario", "scenario", "scenario", ", ends_run: true, start_after_s: 1.0");
+    YAML::Node root = YAML::LoadFile(std::string(DSAA_DEPLOY_DIR) + "/topologies/main.yaml");
+    YAML::Node t = root["topology"];
+    t["name"] = "full_system_test";
+    t["domain_id"] = domain;
+    for (auto svc : t["services"]) {
+      const std::string c = fs::path(svc["config"].as<std::string>()).stem().string();
+      ASSERT_TRUE(cfg.count(c)) << "main.yaml names a config this test does not patch: " << c;
+      svc["config"] = cfg[c];
+    }
+    std::ofstream(topo) << root;
   }
   auto launch = runtime::ChildProcess::spawn({std::string(DSAA_BIN_DIR) + "/dsaa-launch", "--topology", topo, "--out", dir},
                                              dir + "/launch.log");
@@ -90,16 +83,15 @@ TEST(FullSystem, ChaseThroughEveryServiceFusedBeatsRadar) {
   // Requests at 5 Hz on the firm track for most of the 40 s, every one answered.
   EXPECT_GT(eo["requests"].as<double>(), 100) << itest::tail(dir + "/launch.log", 30);
   EXPECT_EQ(eo["unanswered"].as<double>(), 0);
-  // Batch gets 583 of 585 on the same geometry; here frames and cues are not aligned in time,
-  // the projector shares 2 cores with 13 processes, and runs gave 44-72 % correct.
-  EXPECT_GT(eo["correct_pct"].as<double>(), 25) << "missed " << eo["missed"].as<double>() << " false "
+  // Batch gets 583 of 585 on the same geometry; runs here give 184 of 184.
+  EXPECT_GT(eo["correct_pct"].as<double>(), 60) << "missed " << eo["missed"].as<double>() << " false "
                                                  << eo["false_alarms"].as<double>();
   EXPECT_LT(eo["false_alarm_pct"].as<double>(), 10);
   const auto ae = s["angle_errors_deg"];
   ASSERT_GE(ae["radar"]["azimuth"]["n"].as<int>(), 20);
   // The fused accuracy once the cameras contribute: firm-track samples with an EO update in
   // the last second (before the first EO fix the track is radar-only, as it should be).
-  ASSERT_GE(ae["fused_eo_aided"]["azimuth"]["n"].as<int>(), 60);
+  ASSERT_GE(ae["fused_eo_aided"]["azimuth"]["n"].as<int>(), 150);
   EXPECT_GT(ae["fused"]["azimuth"]["n"].as<int>(), ae["fused_eo_aided"]["azimuth"]["n"].as<int>());
   const double radar_az = ae["radar"]["azimuth"]["std"].as<double>(), radar_el = ae["radar"]["elevation"]["std"].as<double>();
   const double fused_az = ae["fused_eo_aided"]["azimuth"]["rms"].as<double>();

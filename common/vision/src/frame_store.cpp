@@ -6,10 +6,12 @@
 namespace dsaa::vision {
 
 void FrameStore::push(Frame f) {
+  // The store holds the last `capacity_` frames *received*. Evicting by sample time instead
+  // would keep frames stamped far ahead forever (a camera whose clock jumps back, or a
+  // simulated camera that stamps wall time before the scenario clock starts) and drop every
+  // newer frame at once: the eo_detection service then found no fresh frame for any request.
   std::lock_guard<std::mutex> l(m_);
-  const auto pos = std::upper_bound(frames_.begin(), frames_.end(), f.sample_time_ns,
-                                    [](int64_t t, const Frame& x) { return t < x.sample_time_ns; });
-  frames_.insert(pos, std::move(f));
+  frames_.push_back(std::move(f));
   while (frames_.size() > capacity_) frames_.pop_front();
 }
 

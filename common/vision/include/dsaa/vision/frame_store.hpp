@@ -21,7 +21,7 @@ struct Frame {
 class FrameStore {
  public:
   explicit FrameStore(size_t capacity = 4) : capacity_(capacity < 1 ? 1 : capacity) {}
-  /// Adds a frame (any order of arrival; the oldest is dropped beyond capacity).
+  /// Adds a frame (sample times in any order); beyond capacity the earliest received is dropped.
   void push(Frame f);
   /// The frame nearest t_ns with |frame time - t_ns| <= max_age_ns, if any.
   std::optional<Frame> nearest(int64_t t_ns, int64_t max_age_ns) const;
@@ -30,7 +30,7 @@ class FrameStore {
  private:
   size_t capacity_;
   mutable std::mutex m_;
-  std::deque<Frame> frames_;  // sorted by sample time
+  std::deque<Frame> frames_;  // in order of arrival
 };
 
 }  // namespace dsaa::vision
