@@ -65,6 +65,10 @@ try {
   const row = await page.locator('#alerts tr[data-id="3"]').innerText()
   const cells = row.split('\t')
   check(Math.abs(Number(cells[3]) - 150) <= 1, `track 3 dCPA 150 m in the alert table (row '${row.replace(/\t/g, ' | ')}')`)
+  // The driver publishes the command every fifth cycle, the threats every cycle: the warning
+  // row can be on the page before the command that answers it, so wait for it (bounded).
+  await page.waitForFunction(() => /ESCAPE vs track 3/.test(document.querySelector('#command')?.textContent ?? ''),
+    null, { timeout: 5000 }).catch(() => {})
   const cmd = await page.locator('#command').textContent()
   check(/ESCAPE vs track 3/.test(cmd), `escape command shown ('${cmd.slice(0, 60)}…')`)
 
