@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <set>
 
@@ -38,11 +39,13 @@ Topology load_topology(const std::string& path, const std::string& bin_dir, cons
     spec.start_after_s = s.get_range("start_after_s", 0, 600, 0);
     spec.ends_run = s.get<bool>("ends_run", false);
     spec.required = s.get<bool>("required", true);
-    spec.nice = static_cast<int>(s.get_range("nice", -20, 19, 0));
-    if (spec.nice != s.get_range("nice", -20, 19, 0)) s.fail("nice", "must be an integer");
-    spec.realtime_priority = static_cast<int>(s.get_range("realtime_priority", 0, 99, 0));
-    if (spec.realtime_priority != s.get_range("realtime_priority", 0, 99, 0))
-      s.fail("realtime_priority", "must be an integer");
+    auto int_key = [&](const char* key, double lo, double hi) {
+      const double v = s.get_range(key, lo, hi, 0);
+      if (v != std::floor(v)) s.fail(key, "must be an integer");
+      return static_cast<int>(v);
+    };
+    spec.nice = int_key("nice", -20, 19);
+    spec.realtime_priority = int_key("realtime_priority", 0, 99);
     t.services.push_back(spec);
   }
   if (t.services.empty()) c.fail("services", "lists no service");

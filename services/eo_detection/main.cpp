@@ -295,7 +295,9 @@ class EoDetection {
     out.blob_count(static_cast<uint32_t>(d.blob_count));
     out.threshold(d.threshold);
     if (d.status == vision::DetectionStatus::Detected) {
-      if (const auto off = horizon_offset(q, *chosen->model, d.centroid_px)) {
+      const vision::HorizonGeometry hg{q.ownship_pitch_rad(), q.ownship_roll_rad(),
+                                       q.ownship_alt_m() - ground_elevation_m_};
+      if (const auto off = vision::on_horizon(*chosen->model, hg, d.centroid_px, horizon_band_px_)) {
         out.centroid_u_px(d.centroid_px.x());
         out.centroid_v_px(d.centroid_px.y());
         char why[64];
@@ -315,16 +317,6 @@ class EoDetection {
     }
     answer(to_msg(d.status), d.status == vision::DetectionStatus::Detected ? "" : std::string(vision::to_string(d.status)) + ": " + d.reason);
     if (windows_ && !d.window.empty()) publish_window(q, cam, chosen->frame, d);
-  }
-
-  /// The centroid's offset from the true horizon when it lies within horizon_band_px of it.
-  std::optional<double> horizon_offset(const msg::EoRequest& q, const vision::CameraModel& model,
-                                       const Eigen::Vector2d& uv) const {
-    if (horizon_band_px_ <= 0) return std::nullopt;
-    const vision::HorizonGeometry g{q.ownship_pitch_rad(), q.ownship_roll_rad(), q.ownship_alt_m() - ground_elevation_m_};
-    const auto off = vision::horizon_offset_px(model, g, uv);
-    if (off && std::abs(*off) <= horizon_band_px_) return off;
-    return std::nullopt;
   }
 
   void publish_window(const msg::EoRequest& q, const Camera& cam, const vision::Frame& f, const vision::Detection& d) {

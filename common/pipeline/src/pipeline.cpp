@@ -179,6 +179,9 @@ uint64_t encounter_seed(uint64_t run_seed, const std::string& name) {
 EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& cfg, uint64_t seed,
                               const core::Clock& wall) {
   const int64_t wall0 = wall.now_ns();
+  // Diagnostics (docs/batch.md), read once: every cue on stderr, every search window as a PNG.
+  const bool debug = std::getenv("DSAA_BATCH_DEBUG") != nullptr;
+  const char* const dump_dir = std::getenv("DSAA_BATCH_DUMP");
   EncounterResult res;
   res.encounter = enc.name;
   res.duration_s = enc.duration_s;
@@ -362,15 +365,15 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
                                                                                : dp.saturation_level_8bit);
         const vision::Detection d = chosen->cam->detector->detect(full, m, {chosen->uv, cue.range_m, cfg.target_altitude_m}, sat);
         processing_ns += wall.now_ns() - t0;
-        if (const char* dump = std::getenv("DSAA_BATCH_DUMP")) {
+        if (dump_dir) {
           cv::Mat w8;
           cv::normalize(chosen->frame.image, w8, 0, 255, cv::NORM_MINMAX, CV_8U);
           cv::resize(w8, w8, cv::Size(), 3, 3, cv::INTER_NEAREST);
           char name[256];
-          std::snprintf(name, sizeof name, "%s/%06.2f_%s_%s.png", dump, t_s, chosen->cam->setup->id.c_str(), vision::to_string(d.status));
+          std::snprintf(name, sizeof name, "%s/%06.2f_%s_%s.png", dump_dir, t_s, chosen->cam->setup->id.c_str(), vision::to_string(d.status));
           cv::imwrite(name, w8);
         }
-        if (std::getenv("DSAA_BATCH_DEBUG") && !chosen->frame.truth.empty()) {
+        if (debug && !chosen->frame.truth.empty()) {
           const auto& it = chosen->frame.truth[0];
           std::fprintf(stderr, "  cam %s roi %d,%d %dx%d render truth az %.3f el %.3f proj %.1f,%.1f vis %d | centroid %.1f,%.1f\n",
                        chosen->cam->setup->id.c_str(), chosen->frame.roi.x, chosen->frame.roi.y, chosen->frame.roi.width,
@@ -383,10 +386,7 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
         // was computed with (the fusion service sends it in the request).
         const vision::HorizonGeometry hg{nav.pitch_rad, nav.roll_rad,
                                          enc.origin.alt_m - nav.position_ned_m.z() - enc.ground_alt_m};
-        const auto hoff = d.status == vision::DetectionStatus::Detected && cfg.horizon_band_px > 0
-                              ? vision::horizon_offset_px(m, hg, d.centroid_px)
-                              : std::nullopt;
-        if (hoff && std::abs(*hoff) <= cfg.horizon_band_px) {
+        if (d.status == vision::DetectionStatus::Detected && vision::on_horizon(m, hg, d.centroid_px, cfg.horizon_band_px)) {
           ans.status = "horizon_clutter";
         } else if (d.status == vision::DetectionStatus::Detected) {
           ans.detected = true;
@@ -396,7 +396,7 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
         }
       }
       res.eo_latency_s.push_back(core::ns_to_s(processing_ns));
-      if (std::getenv("DSAA_BATCH_DEBUG")) {
+      if (debug) {
         const auto& o = snap.ownship; const auto& in = snap.intruders[0];
         const core::Vec3 rel = core::m321(o.heading_rad, o.pitch_rad, o.roll_rad) * (in.position_ned_m - o.position_ned_m);
         const auto rae = core::cartesian_to_rae(rel);
@@ -478,7 +478,7 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
     res.radar_az_err.push_back(core::angle_diff(a.azimuth_rad, a.truth_azimuth_rad));
     res.radar_el_err.push_back(a.elevation_rad - a.truth_elevation_rad);
   }
-  if (std::getenv("DSAA_BATCH_DEBUG")) {
+  if (debug) {
     double sa = 0, se = 0;
     for (double v : res.radar_az_err) sa += v;
     for (double v : res.radar_el_err) se += v;

@@ -39,4 +39,12 @@ std::optional<double> horizon_offset_px(const CameraModel& camera, const Horizon
   return (el + dip) / grad;
 }
 
+std::optional<double> on_horizon(const CameraModel& camera, const HorizonGeometry& g, const Eigen::Vector2d& uv,
+                                 double band_px) {
+  if (!(band_px > 0)) return std::nullopt;
+  const auto off = horizon_offset_px(camera, g, uv);
+  if (off && std::abs(*off) <= band_px) return off;
+  return std::nullopt;
+}
+
 }  // namespace dsaa::vision

@@ -12,6 +12,7 @@ using dsaa::vision::CameraModel;
 using dsaa::vision::horizon_dip_rad;
 using dsaa::vision::horizon_offset_px;
 using dsaa::vision::HorizonGeometry;
+using dsaa::vision::on_horizon;
 
 namespace {
 CameraModel pinhole() {
@@ -82,4 +83,16 @@ TEST(Horizon, BadGeometryGivesNothing) {
   EXPECT_FALSE(horizon_offset_px(cam, {0, 0, -5}, {600, 400}).has_value());
   EXPECT_FALSE(horizon_offset_px(cam, {std::nan(""), 0, 1000}, {600, 400}).has_value());
   EXPECT_FALSE(horizon_offset_px(cam, {0, 0, 1000}, {std::nan(""), 400}).has_value());
+}
+
+TEST(Horizon, OnHorizonIsTheBandTest) {
+  const CameraModel cam = pinhole();
+  const HorizonGeometry g{0, 0, 1000};
+  const double v_h = 479.5 + 1434.0 * std::tan(horizon_dip_rad(1000));
+  const auto in = on_horizon(cam, g, {639.5, v_h + 2.5}, 3);
+  ASSERT_TRUE(in.has_value());
+  EXPECT_NEAR(*in, -2.5, 0.05);
+  EXPECT_FALSE(on_horizon(cam, g, {639.5, v_h + 3.5}, 3).has_value());  // outside the band
+  EXPECT_FALSE(on_horizon(cam, g, {639.5, v_h}, 0).has_value());        // filter off
+  EXPECT_FALSE(on_horizon(cam, {std::nan(""), 0, 1000}, {639.5, v_h}, 3).has_value());  // unknown geometry
 }

@@ -4,24 +4,12 @@ well-clear thresholds, and time to violation / TCPA.
 
 usage: /usr/bin/python3 plot_alerts.py ALERTS.csv OUT.png [TITLE]
 """
-import csv
-import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-FT = 0.3048
+from csvplot import FT, load, plt
 
 
 def main():
-    if len(sys.argv) < 3:
-        sys.exit(__doc__)
-    rows = list(csv.DictReader(open(sys.argv[1])))
-    if not rows:
-        sys.exit("no rows in " + sys.argv[1])
-    title = sys.argv[3] if len(sys.argv) > 3 else sys.argv[1]
+    rows, out, title = load(__doc__)
     t0 = float(rows[0]["time_s"])
     t = [float(r["time_s"]) - t0 for r in rows]
     lvl = [int(r["alert_level"]) for r in rows]
@@ -61,7 +49,7 @@ def main():
     ax[2].set_xlabel("time from start of file [s]")
     ax[2].legend(fontsize=7, loc="upper right")
     fig.tight_layout()
-    fig.savefig(sys.argv[2], dpi=90)
+    fig.savefig(out, dpi=90)
 
 
 if __name__ == "__main__":

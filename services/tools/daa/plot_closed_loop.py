@@ -3,23 +3,13 @@
 
 usage: /usr/bin/python3 plot_closed_loop.py TRACE.csv OUT.png [TITLE]
 """
-import csv
 import math
-import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-FT = 0.3048
+from csvplot import FT, load, plt
 
 
 def main():
-    if len(sys.argv) < 3:
-        sys.exit(__doc__)
-    rows = list(csv.DictReader(open(sys.argv[1])))
-    title = sys.argv[3] if len(sys.argv) > 3 else sys.argv[1]
+    rows, out, title = load(__doc__)
     f = lambda k: [float(r[k]) for r in rows]  # noqa: E731
     t0 = float(rows[0]["time_s"])
     t = [x - t0 for x in f("time_s")]
@@ -58,7 +48,7 @@ def main():
     ax[1].legend(fontsize=7)
     ax[1].set_title("separations")
     fig.tight_layout()
-    fig.savefig(sys.argv[2], dpi=85)
+    fig.savefig(out, dpi=85)
 
 
 if __name__ == "__main__":

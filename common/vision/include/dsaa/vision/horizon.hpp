@@ -29,4 +29,10 @@ double horizon_dip_rad(double height_agl_m);
 std::optional<double> horizon_offset_px(const CameraModel& camera, const HorizonGeometry& g,
                                         const Eigen::Vector2d& uv);
 
+/// The horizon clutter filter: uv's offset from the true horizon when it lies within band_px of
+/// it (the detection is clutter), nullopt otherwise, when band_px <= 0 (filter off) or when the
+/// geometry is unknown (NaN).
+std::optional<double> on_horizon(const CameraModel& camera, const HorizonGeometry& g, const Eigen::Vector2d& uv,
+                                 double band_px);
+
 }  // namespace dsaa::vision
