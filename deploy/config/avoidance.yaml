@@ -29,6 +29,12 @@ avoidance:
       flight_path_scale_deg: 5
       speed_scale_mps: 10
       left_turn_penalty: 0.01
+      separation_margin: 1.25      # plan and release against DTHR/HMD/ZTHR x this (alerts keep the standard volume)
+      reversal_penalty: 2.0        # replans: reversing the sense being flown costs this more (= a 60 deg turn)
+      keep_in_view:                # cost of escapes that take an approaching threat out of the cameras' view
+        half_width_deg: 24         # the EO field of regard: +-24.9 deg visible, the IR pair -24..24 deg
+        half_height_deg: 17        # visible +-19.45 deg, IR +-9 deg: a margin inside the visible
+        cost_per_s: 0.0            # per predicted second out of view; 0 = off (docs/avoidance.md: measured)
   autopilot:                       # own-ship limits the manoeuvre must respect
     min_speed_mps: 25
     max_speed_mps: 80

@@ -4,7 +4,7 @@ dds: {domain_id: 0, qos_file: ../qos/dsaa_qos.xml}
 health: {period_s: 1.0}
 log: {level: info}
 scenario:
-  encounter: quasi_frontal    # a built-in name (quasi_frontal, chasing, head_on, crossing) or a .yaml/.daa path relative to this file
+  encounter: quasi_frontal    # a built-in name (quasi_frontal, quasi_frontal_test, chasing, head_on, crossing) or a .yaml/.daa path relative to this file
   rate_hz: 50                 # truth rate [Hz], >= 50
   time_scale: 1.0             # simulated seconds per wall second
   autostart: true             # start without waiting for a SIM_START / GCS start command

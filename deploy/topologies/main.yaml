@@ -1,5 +1,7 @@
-# The main job: the whole system on the default quasi-frontal encounter, every service its own
-# process. Start order: consumers first (recorder, ground station, RTT, IP), then the
+# The main job: the whole system on the thesis's quasi-frontal flight test (5.3), every service
+# its own process. As in those flights, the autonomous avoidance is not engaged: it runs
+# ADVISORY (threats, alerts and the escape it would command go to the GCS and the recording),
+# so the EO chain sees the whole frontal approach. `--set` overrides one config key. Start order: consumers first (recorder, ground station, RTT, IP), then the
 # simulation, the scenario director last (its exit ends the run).
 topology:
   name: main
@@ -12,7 +14,7 @@ topology:
     - {name: radar, binary: radar, config: ../config/radar.yaml}
     - {name: navigation, binary: navigation, config: ../config/navigation.yaml}
     - {name: fusion, binary: fusion, config: ../config/fusion.yaml, realtime_priority: 20}
-    - {name: avoidance, binary: avoidance, config: ../config/avoidance.yaml}
+    - {name: avoidance, binary: avoidance, config: ../config/avoidance.yaml, args: [--set, avoidance.mode=advisory]}
     - {name: eo_detection, binary: eo_detection, config: ../config/eo_detection.yaml, realtime_priority: 20}
     - {name: camera.pan, binary: camera, config: ../config/camera_pan.yaml}
     - {name: camera.color, binary: camera, config: ../config/camera_color.yaml}
@@ -21,4 +23,5 @@ topology:
     # The renderer is the HIL stand-in for the sky, not flight code: it yields the CPU to RTT/IP.
     - {name: scene_projector, binary: scene_projector, config: ../config/scene_projector.yaml, nice: 10}
     - {name: radar_sim, binary: radar_sim, config: ../config/radar_sim.yaml}
-    - {name: scenario, binary: scenario, config: ../config/scenario.yaml, ends_run: true, start_after_s: 1.0}
+    - {name: scenario, binary: scenario, config: ../config/scenario.yaml, ends_run: true, start_after_s: 1.0,
+       args: [--set, scenario.encounter=quasi_frontal_test]}

@@ -78,7 +78,9 @@ Decision AvoidanceLogic::update(double t, const autopilot::AircraftKinematics& o
     if (d.active && t - last_plan_s_ >= cfg_.replan_period_s)
       plan_now = !planner_.evaluate(own, d.reference, states).clear;
     if (plan_now) {
-      d.maneuver = planner_.plan(own, states);
+      // Replanning during an escape keeps its sense unless reversing is worth the penalty.
+      const PlanContext ctx{nominal, d.maneuver.sense};
+      d.maneuver = planner_.plan(own, states, d.active ? &ctx : nullptr);
       last_plan_s_ = t;
       if (d.maneuver.needed) {
         d.active = true;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "dsaa/config/config.hpp"
+#include "dsaa/core/frames.hpp"
 #include "dsaa/core/units.hpp"
 
 namespace dsaa::avoid {
@@ -19,7 +20,8 @@ ManeuverConfig load_maneuver_config(const config::Config& c) {
   c.check_keys({"horizon_s", "step_s", "tail_s", "track_step_deg", "max_track_change_deg",
                 "flight_path_step_deg", "speed_step_mps", "use_track", "use_flight_path",
                 "use_speed", "combine", "track_scale_deg", "flight_path_scale_deg",
-                "speed_scale_mps", "left_turn_penalty"});
+                "speed_scale_mps", "left_turn_penalty", "separation_margin", "reversal_penalty",
+                "keep_in_view"});
   ManeuverConfig m;
   m.horizon_s = c.get_range("horizon_s", 5, 600, m.horizon_s);
   m.step_s = c.get_range("step_s", 0.05, 5, m.step_s);
@@ -36,6 +38,18 @@ ManeuverConfig load_maneuver_config(const config::Config& c) {
   m.flight_path_scale_rad = c.get_angle("flight_path_scale_deg", m.flight_path_scale_rad);
   m.speed_scale_mps = c.get_positive("speed_scale_mps", m.speed_scale_mps);
   m.left_turn_penalty = c.get_range("left_turn_penalty", 0, 10, m.left_turn_penalty);
+  m.separation_margin = c.get_range("separation_margin", 1, 5, m.separation_margin);
+  m.reversal_penalty = c.get_range("reversal_penalty", 0, 100, m.reversal_penalty);
+  if (auto v = c.optional_child("keep_in_view")) {
+    v->check_keys({"half_width_deg", "half_height_deg", "cost_per_s"});
+    m.view_half_width_rad = v->get_angle("half_width_deg", m.view_half_width_rad);
+    m.view_half_height_rad = v->get_angle("half_height_deg", m.view_half_height_rad);
+    m.view_cost_per_s = v->get_range("cost_per_s", 0, 100, m.view_cost_per_s);
+    if (!(m.view_half_width_rad > 0 && m.view_half_width_rad < core::kPi / 2))
+      v->fail("half_width_deg", "must be in (0, 90)");
+    if (!(m.view_half_height_rad > 0 && m.view_half_height_rad < core::kPi / 2))
+      v->fail("half_height_deg", "must be in (0, 90)");
+  }
   if (!(m.track_step_rad > 0)) c.fail("track_step_deg", "must be > 0");
   if (!(m.flight_path_step_rad > 0)) c.fail("flight_path_step_deg", "must be > 0");
   if (!(m.max_track_change_rad > 0 && m.max_track_change_rad <= core::kPi))
@@ -45,9 +59,29 @@ ManeuverConfig load_maneuver_config(const config::Config& c) {
   return m;
 }
 
+namespace {
+Detector with_margin(const Detector& d, double margin) {
+  if (!(margin >= 1.0)) throw std::invalid_argument("maneuver config: separation_margin must be >= 1");
+  if (margin == 1.0) return d;
+  WcvTable t = d.table();
+  t.dthr_m *= margin;
+  t.hmd_m *= margin;
+  t.zthr_m *= margin;
+  return Detector(d.name() + " x" + std::to_string(margin).substr(0, 4), d.kind(), t);
+}
+
+/// Whether the line of sight `s` (NED, intruder - own) is inside the body-frame view box.
+bool in_view(const AircraftKinematics& k, const Vec3& s, double half_w, double half_h) {
+  const Vec3 b = core::m321(k.heading_rad, k.pitch_rad, k.roll_rad) * s;
+  if (!(b.x() > 0)) return false;
+  const core::Rae r = core::cartesian_to_rae(b);
+  return std::abs(r.azimuth_rad) <= half_w && std::abs(r.elevation_rad) <= half_h;
+}
+}  // namespace
+
 ManeuverPlanner::ManeuverPlanner(const autopilot::AutopilotLimits& limits,
                                  const ManeuverConfig& cfg, const Detector& separation)
-    : limits_(limits), cfg_(cfg), separation_(separation) {
+    : limits_(limits), cfg_(cfg), separation_(with_margin(separation, cfg.separation_margin)) {
   autopilot::validate(limits_);
   if (!(cfg_.step_s > 0 && cfg_.horizon_s >= cfg_.step_s))
     throw std::invalid_argument("maneuver config: need 0 < step_s <= horizon_s");
@@ -90,6 +124,10 @@ ManeuverPrediction ManeuverPlanner::evaluate(const AircraftKinematics& own,
       p.min_distance_m = std::min(p.min_distance_m, sc.norm());
       const double now = std::max(horiz(s).norm() / dthr, std::abs(s.z()) / zthr);
       p.violation_s += std::max(0.0, 1.0 - now) * (last ? 0.0 : cfg_.step_s);
+      // Out of view while still approaching (horizontal range closing).
+      if (cfg_.view_cost_per_s > 0 && !last && horiz(s).dot(horiz(v)) < 0 &&
+          !in_view(k, s, cfg_.view_half_width_rad, cfg_.view_half_height_rad))
+        p.out_of_view_s += cfg_.step_s;
     }
     if (!last) k = ap.step(cfg_.step_s);
   }
@@ -128,12 +166,20 @@ std::string describe(const Candidate& c) {
 }  // namespace
 
 Maneuver ManeuverPlanner::plan(const AircraftKinematics& own,
-                               const std::vector<IntruderState>& intruders) const {
+                               const std::vector<IntruderState>& intruders,
+                               const PlanContext* ctx) const {
   const ReferenceSignals base{own.speed_mps, own.flight_path_rad, own.track_rad};
+  const ReferenceSignals& nominal = ctx ? ctx->nominal : base;
+  auto sense_of = [&](const ReferenceSignals& r) {
+    auto sign = [](double x) { return x > 1e-9 ? 1 : (x < -1e-9 ? -1 : 0); };
+    return ManeuverSense{sign(core::angle_diff(r.track_rad, nominal.track_rad)),
+                         sign(r.flight_path_rad - nominal.flight_path_rad)};
+  };
   Maneuver m;
   m.reference = base;
   m.prediction = evaluate(own, base, intruders);
   m.description = "hold";
+  m.sense = sense_of(base);
   if (m.prediction.clear) {
     m.found = true;
     return m;
@@ -166,10 +212,21 @@ Maneuver ManeuverPlanner::plan(const AircraftKinematics& own,
     if (std::abs(limits_.max_speed_mps - own.speed_mps) > 1e-6)
       dspeeds.push_back(limits_.max_speed_mps - own.speed_mps);
   }
+  auto reference_of = [&](const Candidate& c) {
+    return ReferenceSignals{base.speed_mps + c.dspeed, base.flight_path_rad + c.dgamma,
+                            core::wrap_two_pi(base.track_rad + c.dtrack)};
+  };
+  auto reverses = [&](const Candidate& c) {
+    if (!ctx) return false;
+    const ManeuverSense s = sense_of(reference_of(c));
+    return (ctx->sense.track != 0 && s.track == -ctx->sense.track) ||
+           (ctx->sense.vertical != 0 && s.vertical == -ctx->sense.vertical);
+  };
   auto cost = [&](const Candidate& c) {
     return std::abs(c.dtrack) / cfg_.track_scale_rad +
            std::abs(c.dgamma) / cfg_.flight_path_scale_rad +
-           std::abs(c.dspeed) / cfg_.speed_scale_mps + (c.dtrack < 0 ? cfg_.left_turn_penalty : 0);
+           std::abs(c.dspeed) / cfg_.speed_scale_mps + (c.dtrack < 0 ? cfg_.left_turn_penalty : 0) +
+           (reverses(c) ? cfg_.reversal_penalty : 0);
   };
   std::vector<Candidate> cands;
   for (double d : dtracks) cands.push_back({d, 0, 0});
@@ -183,19 +240,26 @@ Maneuver ManeuverPlanner::plan(const AircraftKinematics& own,
   std::stable_sort(cands.begin(), cands.end(),
                    [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; });
 
+  // Cheapest clear candidate; the view cost is only known after the prediction, so search in
+  // manoeuvre-cost order and stop once the manoeuvre cost alone reaches the best total.
   Maneuver best_effort = m;
   for (const Candidate& c : cands) {
-    const ReferenceSignals ref{base.speed_mps + c.dspeed, base.flight_path_rad + c.dgamma,
-                               core::wrap_two_pi(base.track_rad + c.dtrack)};
+    if (m.found && c.cost >= m.cost) break;
+    const ReferenceSignals ref = reference_of(c);
     const ManeuverPrediction p = evaluate(own, ref, intruders);
     if (p.clear) {
-      m.found = true;
-      m.reference = ref;
-      m.cost = c.cost;
-      m.prediction = p;
-      m.description = describe(c);
-      return m;
+      const double total = c.cost + cfg_.view_cost_per_s * p.out_of_view_s;
+      if (!m.found || total < m.cost) {
+        m.found = true;
+        m.reference = ref;
+        m.cost = total;
+        m.prediction = p;
+        m.description = describe(c);
+        m.sense = sense_of(ref);
+      }
+      continue;
     }
+    if (m.found) continue;
     const auto& b = best_effort.prediction;
     if (p.violation_s < b.violation_s - 1e-9 ||
         (p.violation_s <= b.violation_s + 1e-9 && p.min_norm_sep > b.min_norm_sep)) {
@@ -203,8 +267,10 @@ Maneuver ManeuverPlanner::plan(const AircraftKinematics& own,
       best_effort.cost = c.cost;
       best_effort.prediction = p;
       best_effort.description = describe(c) + " (best effort)";
+      best_effort.sense = sense_of(ref);
     }
   }
+  if (m.found) return m;
   best_effort.found = false;
   best_effort.needed = true;
   return best_effort;

@@ -68,6 +68,67 @@ TEST(Maneuver, VerticalOnlyWithinClimbLimits) {
   EXPECT_GE(m.prediction.min_vsep_m, 137.16 - 1.0);
 }
 
+TEST(Maneuver, SeparationMarginWidensTheEscape) {
+  ManeuverConfig cfg;
+  cfg.use_flight_path = cfg.use_speed = false;
+  const std::vector<IntruderState> in = {{7, Vec3(6000, 0, -1000), Vec3(-50, 0, 0)}};
+  const auto plain = ManeuverPlanner({}, cfg, non_coop()).plan(own_north(), in);
+  cfg.separation_margin = 1.5;
+  ManeuverPlanner wide({}, cfg, non_coop());
+  EXPECT_NEAR(wide.separation().table().dthr_m, 1.5 * non_coop().table().dthr_m, 1e-9);
+  EXPECT_NEAR(wide.separation().table().zthr_m, 1.5 * non_coop().table().zthr_m, 1e-9);
+  const auto m = wide.plan(own_north(), in);
+  ASSERT_TRUE(plain.found && m.found);
+  EXPECT_GT(std::abs(core::angle_diff(m.reference.track_rad, 0.0)),
+            std::abs(core::angle_diff(plain.reference.track_rad, 0.0)));
+  EXPECT_GT(m.prediction.min_hsep_m, 1.5 * 670.56 - 1.0);
+  cfg.separation_margin = 0.9;
+  EXPECT_THROW(ManeuverPlanner({}, cfg, non_coop()), std::invalid_argument);
+}
+
+TEST(Maneuver, ReplanKeepsTheSenseBeingFlown) {
+  ManeuverConfig cfg;
+  cfg.use_flight_path = cfg.use_speed = false;
+  cfg.reversal_penalty = 2.0;
+  ManeuverPlanner p({}, cfg, non_coop());
+  // Intruder head-on, offset 150 m to the right: turning left is the cheaper escape.
+  const std::vector<IntruderState> in = {{3, Vec3(6000, 150, -1000), Vec3(-50, 0, 0)}};
+  const auto fresh = p.plan(own_north(), in);
+  ASSERT_TRUE(fresh.found);
+  EXPECT_LT(core::angle_diff(fresh.reference.track_rad, 0.0), 0.0);
+  EXPECT_EQ(fresh.sense.track, -1);
+  // Already escaping to the right of the nominal path: the replan keeps turning right.
+  const PlanContext ctx{{50, 0, 0}, {+1, 0}};
+  const auto kept = p.plan(own_north(), in, &ctx);
+  ASSERT_TRUE(kept.found);
+  EXPECT_GT(core::angle_diff(kept.reference.track_rad, 0.0), 0.0);
+  EXPECT_EQ(kept.sense.track, +1);
+  EXPECT_GT(kept.cost, fresh.cost);
+}
+
+TEST(Maneuver, KeepInViewPrefersAnEscapeThatKeepsTheThreatInTheCameras) {
+  ManeuverConfig cfg;
+  cfg.use_speed = false;
+  cfg.combine = false;
+  const std::vector<IntruderState> in = {{5, Vec3(5000, 0, -1000), Vec3(-50, 0, 0)}};
+  const auto blind = ManeuverPlanner({}, cfg, non_coop()).plan(own_north(), in);
+  cfg.view_cost_per_s = 0.2;
+  ManeuverPlanner p({}, cfg, non_coop());
+  const auto seen = p.plan(own_north(), in);
+  ASSERT_TRUE(blind.found && seen.found);
+  // Without the view term the cheapest escape is a turn that puts the threat outside +-24 deg
+  // for most of the approach; with it, a vertical escape that keeps it in view wins.
+  EXPECT_NE(std::abs(core::angle_diff(blind.reference.track_rad, 0.0)), 0.0);
+  const auto blind_p = p.evaluate(own_north(), blind.reference, in);
+  EXPECT_GT(blind_p.out_of_view_s, 10.0);
+  EXPECT_LT(seen.prediction.out_of_view_s, blind_p.out_of_view_s);
+  EXPECT_NEAR(core::angle_diff(seen.reference.track_rad, 0.0), 0.0, 1e-9);
+  EXPECT_NE(seen.reference.flight_path_rad, 0.0);
+  EXPECT_TRUE(seen.prediction.clear);
+  EXPECT_NEAR(seen.cost, std::abs(seen.reference.flight_path_rad) / cfg.flight_path_scale_rad +
+                             cfg.view_cost_per_s * seen.prediction.out_of_view_s, 1e-9);
+}
+
 TEST(Maneuver, ImpossibleGivesBestEffort) {
   ManeuverPlanner p({}, {}, non_coop());
   // Co-located formation 100 m ahead, same velocity: no reference leaves the volume at once.
@@ -80,9 +141,17 @@ TEST(Maneuver, ImpossibleGivesBestEffort) {
 TEST(Maneuver, ConfigFromYaml) {
   const auto c = config::Config::from_string(
       "trigger_level: 3\nrelease_clear_s: 5\nmaneuver:\n  horizon_s: 60\n  track_step_deg: 10\n"
-      "  use_speed: false\n",
+      "  use_speed: false\n  separation_margin: 1.25\n  reversal_penalty: 2\n"
+      "  keep_in_view: {half_width_deg: 20, half_height_deg: 15, cost_per_s: 0.1}\n",
       "av.yaml");
   const AvoidanceConfig a = load_avoidance_config(c);
+  EXPECT_DOUBLE_EQ(a.maneuver.separation_margin, 1.25);
+  EXPECT_DOUBLE_EQ(a.maneuver.reversal_penalty, 2);
+  EXPECT_NEAR(a.maneuver.view_half_width_rad, core::deg_to_rad(20), 1e-12);
+  EXPECT_NEAR(a.maneuver.view_half_height_rad, core::deg_to_rad(15), 1e-12);
+  EXPECT_DOUBLE_EQ(a.maneuver.view_cost_per_s, 0.1);
+  EXPECT_THROW(load_avoidance_config(config::Config::from_string("maneuver: {keep_in_view: {half_width_deg: 95}}\n", "a.yaml")),
+               config::ConfigError);
   EXPECT_EQ(a.trigger_level, 3);
   EXPECT_DOUBLE_EQ(a.release_clear_s, 5);
   EXPECT_DOUBLE_EQ(a.maneuver.horizon_s, 60);

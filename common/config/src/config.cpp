@@ -39,6 +39,50 @@ Config Config::from_string(const std::string& yaml, const std::string& name) {
 Config::Config(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
 
+void Config::set(const std::string& dotted_key, const std::string& yaml_value) {
+  if (dotted_key.empty() || dotted_key.front() == '.' || dotted_key.back() == '.' ||
+      dotted_key.find("..") != std::string::npos)
+    throw ConfigError(file_ + ": override key '" + dotted_key + "' is not a dotted key path");
+  YAML::Node value;
+  try {
+    value = YAML::Load(yaml_value);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(file_ + ": override '" + dotted_key + "=" + yaml_value + "': value is not YAML: " + e.msg);
+  }
+  if (!node_.IsMap() && !node_.IsNull())
+    throw ConfigError(file_ + ": override '" + dotted_key + "': the document is not a map");
+  YAML::Node cur = node_;
+  std::string done;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = dotted_key.find('.', start);
+    const std::string part = dotted_key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (dot == std::string::npos) {
+      cur[part] = value;
+      return;
+    }
+    done += (done.empty() ? "" : ".") + part;
+    YAML::Node next = cur[part];
+    if (next.IsDefined() && !next.IsNull() && !next.IsMap())
+      throw ConfigError(file_ + ": override '" + dotted_key + "': '" + done + "' is not a map");
+    if (!next.IsDefined() || next.IsNull()) {
+      cur[part] = YAML::Node(YAML::NodeType::Map);
+      next = cur[part];
+    }
+    cur.reset(next);
+    start = dot + 1;
+  }
+}
+
+void Config::apply_overrides(const std::vector<std::string>& assignments) {
+  for (const std::string& a : assignments) {
+    const auto eq = a.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw ConfigError(file_ + ": override '" + a + "' is not KEY=VALUE");
+    set(a.substr(0, eq), a.substr(eq + 1));
+  }
+}
+
 std::string Config::key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
 void Config::fail(const std::string& key, const std::string& reason) const {

@@ -66,3 +66,17 @@ TEST(Config, FileErrors) {
   std::ofstream(p) << "a: [1, 2\n";
   EXPECT_NE(error_of([&] { Config::load_file(p); }).find(p + ": YAML syntax error at line"), std::string::npos);
 }
+
+TEST(Config, OverridesSetDottedKeys) {
+  auto c = Config::from_string("avoidance:\n  mode: auto\n  rate_hz: 10\nlist: [1]\n", "a.yaml");
+  c.apply_overrides({"avoidance.mode=advisory", "avoidance.decision.trigger_level=3", "new_key={x: 2}"});
+  EXPECT_EQ(c.child("avoidance").get<std::string>("mode"), "advisory");
+  EXPECT_EQ(c.child("avoidance").get<int>("rate_hz"), 10);  // siblings untouched
+  EXPECT_EQ(c.child("avoidance").child("decision").get<int>("trigger_level"), 3);
+  EXPECT_EQ(c.child("new_key").get<int>("x"), 2);
+  EXPECT_EQ(error_of([&] { c.apply_overrides({"avoidance.mode"}); }),
+            "a.yaml: override 'avoidance.mode' is not KEY=VALUE");
+  EXPECT_EQ(error_of([&] { c.set("list.x", "1"); }), "a.yaml: override 'list.x': 'list' is not a map");
+  EXPECT_EQ(error_of([&] { c.set("a..b", "1"); }), "a.yaml: override key 'a..b' is not a dotted key path");
+  EXPECT_NE(error_of([&] { c.set("a", "[1, 2"); }).find("value is not YAML"), std::string::npos);
+}

@@ -449,6 +449,16 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
       res.first_alert_level = d.max_alert_level;
     }
     res.max_alert_level = std::max(res.max_alert_level, d.max_alert_level);
+    if (debug && !intruders.empty() && std::fmod(t_s + 1e-6, 2.0) < 0.1) {
+      const auto& P = intruders[0].covariance;
+      std::fprintf(stderr, "t %.2f track sig pos %.0f %.0f %.0f m vel %.1f %.1f %.1f m/s\n", t_s,
+                   std::sqrt(P(0, 0)), std::sqrt(P(1, 1)), std::sqrt(P(2, 2)), std::sqrt(P(3, 3)),
+                   std::sqrt(P(4, 4)), std::sqrt(P(5, 5)));
+    }
+    if (debug && d.changed)
+      std::fprintf(stderr, "t %.2f avoid level %d %s | track %.1f deg fpa %.1f deg speed %.1f m/s\n", t_s,
+                   d.max_alert_level, d.reason.c_str(), core::rad_to_deg(d.reference.track_rad),
+                   core::rad_to_deg(d.reference.flight_path_rad), d.reference.speed_mps);
     if (cfg.closed_loop) {
       if (d.active && (d.changed || !commanded)) {
         engine.command(d.reference);

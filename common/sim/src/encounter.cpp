@@ -170,6 +170,23 @@ const std::map<std::string, std::string>& builtins() {
       type: vla
       initial: {north_m: 5600, east_m: 180, alt_m: 930, speed_mps: 42, heading_deg: 183}
 )"},
+      {"quasi_frontal_test", R"(encounter:
+  # Thesis 5.3's quasi-frontal flight test: parallel routes, the intruder at another flight
+  # level, flown without the autonomous logic engaged (the main job runs avoidance advisory).
+  # Inside DO-365 well clear (so it alerts) but outside an NMAC (152 m / 30 m).
+  name: quasi_frontal_test
+  duration_s: 80
+  origin: {lat_deg: 41.03, lon_deg: 13.94, alt_m: 0}
+  sun: {azimuth_deg: 200, elevation_deg: 40}
+  ownship:
+    name: FLARE
+    type: vla
+    initial: {north_m: 0, east_m: 0, alt_m: 900, speed_mps: 40, heading_deg: 0}
+  intruders:
+    - name: VLA-intruder
+      type: vla
+      initial: {north_m: 5600, east_m: 150, alt_m: 960, speed_mps: 42, heading_deg: 180}
+)"},
       {"chasing", R"(encounter:
   name: chasing
   duration_s: 120
@@ -220,7 +237,7 @@ const std::map<std::string, std::string>& builtins() {
 Encounter builtin_encounter(const std::string& name) {
   const auto& m = builtins();
   auto it = m.find(name);
-  if (it == m.end()) throw std::invalid_argument("unknown built-in encounter '" + name + "' (quasi_frontal, chasing, head_on, crossing)");
+  if (it == m.end()) throw std::invalid_argument("unknown built-in encounter '" + name + "' (quasi_frontal, quasi_frontal_test, chasing, head_on, crossing)");
   return encounter_from_yaml(Config::from_string(it->second, "builtin:" + name));
 }
 

@@ -18,6 +18,12 @@ Options parse_options(int argc, char** argv, const std::string& service) {
     if (a == "--config" || a == "-c") o.config_path = need(i, a);
     else if (a == "--log-level") o.log_level = need(i, a);
     else if (a == "--name") o.name = need(i, a);
+    else if (a == "--set") {
+      const std::string v = need(i, a);
+      if (v.find('=') == std::string::npos || v.front() == '=')
+        throw std::invalid_argument("--set needs KEY=VALUE (got '" + v + "')");
+      o.overrides.push_back(v);
+    }
     else if (a == "--domain") {
       const std::string v = need(i, a);
       try {
@@ -27,7 +33,7 @@ Options parse_options(int argc, char** argv, const std::string& service) {
       }
       if (o.domain_id < 0 || o.domain_id > 232) throw std::invalid_argument("--domain must be in [0, 232]");
     } else if (a == "--help" || a == "-h") {
-      std::cout << "usage: " << service << " --config FILE [--log-level trace|debug|info|warn|error] [--name NAME] [--domain N]\n";
+      std::cout << "usage: " << service << " --config FILE [--set KEY=VALUE]... [--log-level trace|debug|info|warn|error] [--name NAME] [--domain N]\n";
       std::exit(0);
     } else {
       throw std::invalid_argument("unknown argument '" + a + "' (try --help)");

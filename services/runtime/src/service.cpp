@@ -45,6 +45,7 @@ std::string default_qos_file() {
 
 Service::Service(const std::string& default_name, const Options& opts)
     : config_(config::Config::load_file(opts.config_path)), prev_(std::make_unique<HealthPrev>()) {
+  config_.apply_overrides(opts.overrides);
   config_dir_ = fs::absolute(fs::path(opts.config_path)).parent_path().string();
   name_ = !opts.name.empty() ? opts.name : default_name;
   if (opts.name.empty())

@@ -114,3 +114,20 @@ TEST(RuntimeDds, UnknownProfileIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("QoS profile 'no_such_profile'"), std::string::npos);
   }
 }
+
+TEST(RuntimeDds, SetOverridesTheConfigFile) {
+  const std::string path = write_config("rt_set", test_domain() + 3);
+  const char* argv[] = {"svc", "--config", path.c_str(), "--set", "service.name=rt_renamed", "--set", "extra.mode=advisory"};
+  const runtime::Options o = runtime::parse_options(7, const_cast<char**>(argv), "svc");
+  ASSERT_EQ(o.overrides.size(), 2u);
+  runtime::Service svc("rt_set", o);
+  EXPECT_EQ(svc.name(), "rt_renamed");
+  EXPECT_EQ(svc.config().child("extra").get<std::string>("mode"), "advisory");
+  const char* bad[] = {"svc", "--config", path.c_str(), "--set", "novalue"};
+  try {
+    runtime::parse_options(5, const_cast<char**>(bad), "svc");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "--set needs KEY=VALUE (got 'novalue')");
+  }
+}

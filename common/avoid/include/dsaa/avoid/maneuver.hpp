@@ -1,9 +1,10 @@
 // Escape manoeuvre search (thesis 2.1): the smallest change of track angle, flight-path angle
 // and/or speed that restores separation, flown through the own-ship autopilot dynamics and
-// limits. Candidates are evaluated in increasing cost order; the first whose predicted
+// limits. Candidates are evaluated in increasing cost order; the cheapest whose predicted
 // trajectory (own-ship through the autopilot model, intruders straight) stays out of the
-// separation detector's volume over the horizon, and for `tail_s` of straight flight after it,
-// is chosen. When none is clear, the candidate with the smallest integrated violation depth
+// separation detector's volume (scaled by separation_margin) over the horizon, and for
+// `tail_s` of straight flight after it, is chosen — cost counting the manoeuvre, a reversal of
+// the escape being flown, and the time the threat would spend outside the cameras' view. When none is clear, the candidate with the smallest integrated violation depth
 // (then the largest minimum normalised separation) is returned with found = false.
 #pragma once
 
@@ -40,11 +41,39 @@ struct ManeuverConfig {
   double flight_path_scale_rad = 5 * 0.017453292519943295;
   double speed_scale_mps = 10;
   double left_turn_penalty = 0.01;             // [-] prefers right turns at equal magnitude
+  // Hysteresis against track noise: the planner (and the release test) use the separation
+  // detector with DTHR, HMD and ZTHR scaled by this factor (>= 1), while alerting keeps the
+  // standard volume.
+  double separation_margin = 1.0;
+  // Replanning during an escape: a candidate that reverses the sense being flown (turns the
+  // other way, or climbs instead of descending, relative to the nominal path) costs this more.
+  double reversal_penalty = 0;
+  // Keeping the threat in the cameras' field of view (thesis 3.3: the EO sensors are what make
+  // the fused track accurate). While an intruder is still approaching (before its horizontal
+  // CPA), every predicted second its line of sight falls outside the body-frame box
+  // |az| <= view_half_width, |el| <= view_half_height costs view_cost_per_s. 0 disables.
+  double view_half_width_rad = 24 * 0.017453292519943295;
+  double view_half_height_rad = 17 * 0.017453292519943295;
+  double view_cost_per_s = 0;
+};
+
+/// The sense of a manoeuvre relative to the nominal path: -1 left / down, 0 none, +1 right / up.
+struct ManeuverSense {
+  int track = 0;
+  int vertical = 0;
+};
+
+/// What the planner knows of the escape being flown when it replans.
+struct PlanContext {
+  autopilot::ReferenceSignals nominal{};  // the path the escape departs from
+  ManeuverSense sense{};                  // the sense being flown (reversals cost more)
 };
 
 /// YAML keys: horizon_s, step_s, tail_s, track_step_deg, max_track_change_deg,
 /// flight_path_step_deg, speed_step_mps, use_track, use_flight_path, use_speed, combine,
-/// track_scale_deg, flight_path_scale_deg, speed_scale_mps, left_turn_penalty.
+/// track_scale_deg, flight_path_scale_deg, speed_scale_mps, left_turn_penalty,
+/// separation_margin, reversal_penalty, keep_in_view: {half_width_deg, half_height_deg,
+/// cost_per_s}.
 ManeuverConfig load_maneuver_config(const config::Config& c);
 
 struct ManeuverPrediction {
@@ -54,6 +83,7 @@ struct ManeuverPrediction {
   double min_vsep_m = 0;
   double min_distance_m = 0;   // minimum 3-D distance over the prediction
   double violation_s = 0;      // integral of max(0, 1 - normalised separation) dt [s]
+  double out_of_view_s = 0;    // time approaching intruders spend outside the view box [s]
   uint64_t worst_id = 0;
 };
 
@@ -61,7 +91,8 @@ struct Maneuver {
   bool needed = false;  // the current references are not clear
   bool found = false;   // a clear candidate exists
   autopilot::ReferenceSignals reference{};
-  double cost = 0;
+  double cost = 0;              // manoeuvre cost, plus the view cost of its prediction
+  ManeuverSense sense{};        // relative to the nominal path (the context's, else the current)
   ManeuverPrediction prediction;
   std::string description;  // e.g. "track +15 deg", "flight path +3 deg, speed -5 m/s"
 };
@@ -75,9 +106,11 @@ class ManeuverPlanner {
   ManeuverPrediction evaluate(const autopilot::AircraftKinematics& own,
                               const autopilot::ReferenceSignals& ref,
                               const std::vector<IntruderState>& intruders) const;
-  /// Searches the smallest clear change from the current references (own-ship's state).
+  /// Searches the cheapest clear change from the current references (own-ship's state):
+  /// manoeuvre cost, plus the reversal penalty against `ctx`'s sense, plus the view cost.
   Maneuver plan(const autopilot::AircraftKinematics& own,
-                const std::vector<IntruderState>& intruders) const;
+                const std::vector<IntruderState>& intruders,
+                const PlanContext* ctx = nullptr) const;
 
   const Detector& separation() const { return separation_; }
   const ManeuverConfig& config() const { return cfg_; }

@@ -72,6 +72,13 @@ class Config {
                        const std::string& fallback) const;
   std::vector<double> get_numbers(const std::string& key) const;
 
+  /// Sets a dotted key ("avoidance.mode") to a YAML value ("advisory", "2.5", "{a: 1}"),
+  /// creating intermediate maps; the command line's `--set KEY=VALUE`. Throws ConfigError
+  /// naming the key when the path runs through a non-map or the value is not YAML.
+  void set(const std::string& dotted_key, const std::string& yaml_value);
+  /// Applies "KEY=VALUE" assignments in order (ConfigError on a missing '=').
+  void apply_overrides(const std::vector<std::string>& assignments);
+
   /// Fails on any key not in `known` (catches typos that would silently use a default).
   void check_keys(const std::set<std::string>& known) const;
 

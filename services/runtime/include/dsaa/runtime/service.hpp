@@ -27,6 +27,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 #include <thread>
 
 #include "dsaa/config/config.hpp"
@@ -41,6 +42,7 @@ struct Options {
   std::string log_level;   // empty: from config
   std::string name;        // empty: from config or the default
   int domain_id = -1;      // <0: from config/env
+  std::vector<std::string> overrides;  // --set KEY=VALUE, applied to the config in order
 };
 
 /// Parses the common command line; throws std::invalid_argument with a one-line reason.
