@@ -60,6 +60,9 @@ TEST(FullSystem, ChaseThroughEveryServiceFusedBeatsRadar) {
       const std::string c = fs::path(svc["config"].as<std::string>()).stem().string();
       ASSERT_TRUE(cfg.count(c)) << "main.yaml names a config this test does not patch: " << c;
       svc["config"] = cfg[c];
+      // The main job's `--set` overrides (its flight-test encounter, avoidance advisory) give
+      // way to this test's patched configs (its own chase encounter, the own-ship not obeying).
+      svc.remove("args");
     }
     std::ofstream(topo) << root;
   }
