@@ -10,7 +10,7 @@ topics:
   windows: dsaa/eo/windows            # EoWindow out (search-window crops, best effort)
 
 eo_detection:
-  max_frame_age_s: 0.25        # a frame older (or newer) than this from the request time is not used
+  max_frame_age_s: 1.0         # a frame older (or newer) than this from the request time is not used (the HIL projector stamps the time its scene shows: its 1280x960 renders lag 0.3-0.75 s on 2 cores; a fresh IR frame must not win over the panchromatic for that)
   frame_history: 4             # frames kept per camera to pick the one nearest the request time
   publish_windows: true
   dark_window_mean: 25         # [-] 8-bit mean: a visible window darker than this hands over to IR

@@ -205,7 +205,7 @@ void DeviceServer::fill(void* arv_buffer, uint32_t exposure_us, uint32_t pixel_f
   r.height = static_cast<int>(read_reg(fc, ARV_FAKE_CAMERA_REGISTER_HEIGHT));
   r.exposure_s = exposure_us * 1e-6;
   r.device_time_ns = clock_.now_ns();
-  arv_buffer_set_timestamp(buffer, static_cast<guint64>(r.device_time_ns));
+  arv_buffer_set_timestamp(buffer, static_cast<guint64>(r.device_time_ns));  // the source may restamp
   if (data == nullptr) return;
   const std::size_t payload = static_cast<std::size_t>(r.width) * r.height *
                               ARV_PIXEL_FORMAT_BIT_PER_PIXEL(pixel_format) / 8;
@@ -218,6 +218,7 @@ void DeviceServer::fill(void* arv_buffer, uint32_t exposure_us, uint32_t pixel_f
   }
   r.pixel_format = *format;
   source_(r, data, payload);
+  arv_buffer_set_timestamp(buffer, static_cast<guint64>(r.device_time_ns));
   frames_served_.fetch_add(1);
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -138,6 +139,32 @@ TEST(GigeLoopback, Mono16RegionIsBitExactWithCountersAndStamps) {
   EXPECT_EQ(delivered, 10);
   EXPECT_EQ(client.stats().frames, 10u);
   EXPECT_EQ(client.stats().link, LinkState::Streaming);
+}
+
+TEST(GigeLoopback, SourceMayStampTheTimeItsContentShows) {
+  // A scene projector stamps each frame with the time of the scene it rendered.
+  core::SystemClock clock;
+  const int64_t scene_base = 42'000'000'000;
+  DeviceServer server(small_server(PixelFormat::Mono8, 64, 48),
+                      [&](FrameRequest& r, uint8_t* data, std::size_t size) {
+                        std::memset(data, 7, size);
+                        r.device_time_ns = scene_base + static_cast<int64_t>(r.frame_id) * 1000;
+                      },
+                      clock);
+  CaptureConfig cc = client_for(PixelFormat::Mono8);
+  cc.device_clock = DeviceClock::Synchronized;
+  CaptureClient client(cc, clock);
+  client.connect();
+  int delivered = 0;
+  for (int i = 0; i < 40 && delivered < 5; ++i)
+    client.grab(
+        [&](const Frame& f) {
+          EXPECT_EQ(f.device_timestamp_ns, scene_base + static_cast<int64_t>(f.frame_id) * 1000);
+          EXPECT_EQ(f.device_time_host_ns, f.device_timestamp_ns);  // synchronized: passed through
+          ++delivered;
+        },
+        0.5);
+  EXPECT_EQ(delivered, 5);
 }
 
 TEST(GigeLoopback, BayerFullFrameAtPanResolution) {

@@ -219,14 +219,14 @@ TEST_F(Pipeline, FrameOverDdsEqualsRendererOutput) {
     std::size_t differing = 0;
     for (std::size_t i = 0; i < bytes.size(); ++i) differing += bytes[i] != mt->first[i];
     EXPECT_EQ(differing, 0u) << settings.id << " frame " << mt->second.frame_id();
-    // The intruder is in the pan camera's view and its truth says so. The frame is stamped in
-    // scenario time (projector device_clock: scenario): the truth's 1 ns plus the seconds since.
+    // The intruder is in the pan camera's view and its truth says so. The frame is stamped with
+    // the time of the scene it shows (projector device_clock: scenario): exactly the truth's
+    // stamp, however long after it the frame was rendered and served.
     if (is_pan) {
       std::lock_guard<std::mutex> l(m);
       ASSERT_TRUE(image_stamps.count(mt->second.frame_id()));
       EXPECT_EQ(image_stamps[mt->second.frame_id()], mt->second.device_timestamp_ns());
-      EXPECT_GT(mt->second.device_timestamp_ns(), 0);
-      EXPECT_LT(mt->second.device_timestamp_ns(), 120'000'000'000LL);
+      EXPECT_EQ(mt->second.device_timestamp_ns(), truth.header().sample_time_ns());
       ASSERT_EQ(mt->second.intruders().size(), 1u);
       EXPECT_TRUE(mt->second.intruders()[0].in_fov());
       EXPECT_NEAR(mt->second.intruders()[0].range_m(), std::hypot(1500.0, 40.0), 1.0);

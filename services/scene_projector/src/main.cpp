@@ -28,21 +28,26 @@ namespace {
 // The scene every camera renders: the latest truth, or the default scene before any arrives.
 class SceneSource {
  public:
-  SceneSource(render::Scene initial) : scene_(std::move(initial)) {}
-  void set(render::Scene s, double sim_time_s) {
+  SceneSource(render::Scene initial) { snap_.scene = std::move(initial); }
+  struct Snapshot {
+    render::Scene scene;
+    double sim_time_s = NAN;
+    int64_t sample_time_ns = 0;  // the truth's stamp (scenario time base); 0 = default scene
+  };
+  void set(render::Scene s, double sim_time_s, int64_t sample_time_ns) {
     std::lock_guard<std::mutex> lock(m_);
-    scene_ = std::move(s);
-    sim_time_s_ = sim_time_s;
+    snap_.scene = std::move(s);
+    snap_.sim_time_s = sim_time_s;
+    snap_.sample_time_ns = sample_time_ns;
   }
-  std::pair<render::Scene, double> get() const {
+  Snapshot get() const {
     std::lock_guard<std::mutex> lock(m_);
-    return {scene_, sim_time_s_};
+    return snap_;
   }
 
  private:
   mutable std::mutex m_;
-  render::Scene scene_;
-  double sim_time_s_ = NAN;
+  Snapshot snap_;
 };
 
 // The projector's device clock in simulation: scenario time, extrapolated at rate 1 from the
@@ -76,6 +81,7 @@ class ScenarioClock final : public core::Clock {
 struct Rendered {
   render::RenderResult result;
   double sim_time_s = NAN;
+  int64_t scene_time_ns = 0;  // stamp of the truth rendered (0 = the default scene)
   uint64_t render_index = 0;
 };
 
@@ -99,10 +105,11 @@ struct ProjectedCamera {
     return latest;
   }
   void render_once(const SceneSource& scenes, uint64_t index) {
-    const auto [scene, sim_time_s] = scenes.get();
+    const SceneSource::Snapshot snap = scenes.get();
     auto r = std::make_shared<Rendered>();
-    r->result = renderer->render(scene, index);
-    r->sim_time_s = sim_time_s;
+    r->result = renderer->render(snap.scene, index);
+    r->sim_time_s = snap.sim_time_s;
+    r->scene_time_ns = snap.sample_time_ns;
     r->render_index = index;
     std::lock_guard<std::mutex> lock(m);
     latest = std::move(r);
@@ -126,8 +133,8 @@ int main(int argc, char** argv) {
     const auto p = svc.config().child("projector");
     p.check_keys({"ground_elevation_m", "default_height_agl_m", "truth_topic_prefix",
                   "device_clock", "environment", "cameras"});
-    ScenarioClock device_clock(svc.wall_clock(),
-                               p.get_enum("device_clock", {"scenario", "wall"}, "scenario") == "scenario");
+    const bool stamp_scene = p.get_enum("device_clock", {"scenario", "wall"}, "scenario") == "scenario";
+    ScenarioClock device_clock(svc.wall_clock(), stamp_scene);
     const double ground_elevation_m = p.get_range("ground_elevation_m", -500, 9000, 0.0);
     const double default_height_m = p.get_range("default_height_agl_m", 0, 20000, 1000.0);
     const std::string truth_prefix = p.get<std::string>("truth_topic_prefix", "dsaa/sim/camera");
@@ -172,9 +179,13 @@ int main(int argc, char** argv) {
       ProjectedCamera* raw = cam.get();
       const std::string frames_name = "out.frames." + cam->settings.id;
       cam->render_once(scenes, 0);  // the device never serves an unrendered frame
-      auto source = [raw, &svc, frames_name](const gige::FrameRequest& r, uint8_t* data,
-                                             std::size_t size) {
+      auto source = [raw, &svc, frames_name, stamp_scene](gige::FrameRequest& r, uint8_t* data,
+                                                          std::size_t size) {
         const auto frame = raw->newest();
+        // The frame shows the world at its truth's time, not at the (later) moment it is
+        // served: rendering four cameras on a loaded box lags the device clock by up to a few
+        // hundred ms, and a stamp at serve time put every EO answer that far behind truth.
+        if (stamp_scene && frame->scene_time_ns > 0) r.device_time_ns = frame->scene_time_ns;
         const cv::Rect roi(r.x, r.y, r.width, r.height);
         if ((roi & cv::Rect(0, 0, frame->result.image.cols, frame->result.image.rows)) != roi ||
             !projector::copy_image(frame->result.image(roi), data, size)) {
@@ -216,7 +227,8 @@ int main(int argc, char** argv) {
         svc.topic("truth", "dsaa/sim/truth"), "truth",
         [&](const msg::SimTruth& t, const runtime::SampleMeta& meta) {
           try {
-            scenes.set(projector::scene_from_truth(t, environment, ground_elevation_m), t.sim_time_s());
+            scenes.set(projector::scene_from_truth(t, environment, ground_elevation_m), t.sim_time_s(),
+                       t.header().sample_time_ns());
             device_clock.anchor(t.header().sample_time_ns(), meta.reception_timestamp_ns);
             last_truth_ns = meta.reception_timestamp_ns;
           } catch (const std::invalid_argument& e) {

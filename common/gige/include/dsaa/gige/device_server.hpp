@@ -57,8 +57,11 @@ struct FrameRequest {
 };
 
 /// Fills `size` bytes (width * height * bytes_per_pixel, row-major, no padding) at `data` with
-/// the requested region. Runs on the device's streaming thread.
-using FrameSource = std::function<void(const FrameRequest& request, uint8_t* data, std::size_t size)>;
+/// the requested region. Runs on the device's streaming thread. The source may overwrite
+/// `request.device_time_ns` with the time its content shows (a scene projector whose rendering
+/// lags the device clock stamps the scene's time, as a camera stamps its exposure); the frame
+/// carries that stamp.
+using FrameSource = std::function<void(FrameRequest& request, uint8_t* data, std::size_t size)>;
 
 /// Copies the requested region out of a full sensor frame (row-major, sensor width stride).
 void copy_region(const uint8_t* sensor, int sensor_width, const FrameRequest& request,
