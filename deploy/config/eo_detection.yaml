@@ -8,6 +8,7 @@ topics:
   requests: dsaa/eo/requests          # EoRequest in
   measurements: dsaa/eo/measurements  # EoMeasurement out, exactly one per request
   windows: dsaa/eo/windows            # EoWindow out (search-window crops, best effort)
+  nav: dsaa/nav/state                 # NavState in (attitude history for motion compensation)
 
 eo_detection:
   max_frame_age_s: 1.0         # a frame older (or newer) than this from the request time is not used (the HIL projector stamps the time its scene shows: its 1280x960 renders lag 0.3-0.75 s on 2 cores; a fresh IR frame must not win over the panchromatic for that)
@@ -17,6 +18,7 @@ eo_detection:
   target_altitude_m: 1000      # [m] intruder altitude for the haze attenuation of the span filter
   ground_elevation_m: 0        # [m WGS84] flat ground under the own-ship: places the true horizon
   horizon_band_px: 3           # [px] a detection this close to the true horizon is clutter; 0 = off
+  motion_compensation: true    # rotate the cue from the request's BRF into the frame's (navigation attitude at both times)
 
 # Cameras in order of preference (panchromatic by day, thesis 3.3). The model is used until the
 # camera's info (dsaa/camera/<id>/info) arrives, then the info wins.

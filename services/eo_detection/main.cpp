@@ -23,9 +23,12 @@
 #include "dsaa/vision/detector.hpp"
 #include "dsaa/vision/frame_store.hpp"
 #include "dsaa/vision/horizon.hpp"
+#include "dsaa/vision/motion.hpp"
 #include "dsaa_msgs/Camera.h"
 #include "dsaa_msgs/CameraPubSubTypes.h"
 #include "dsaa_msgs/Eo.h"
+#include "dsaa_msgs/Navigation.h"
+#include "dsaa_msgs/NavigationPubSubTypes.h"
 #include "dsaa_msgs/EoPubSubTypes.h"
 
 using namespace dsaa;
@@ -138,7 +141,8 @@ class EoDetection {
     c.check_keys({"service", "log", "dds", "health", "topics", "eo_detection", "cameras", "detector", "detector_thermal"});
     const auto e = c.child("eo_detection");
     e.check_keys({"max_frame_age_s", "frame_history", "publish_windows", "dark_window_mean", "target_altitude_m",
-                  "ground_elevation_m", "horizon_band_px"});
+                  "ground_elevation_m", "horizon_band_px", "motion_compensation"});
+    motion_compensation_ = e.get<bool>("motion_compensation", true);
     max_age_ns_ = core::s_to_ns(e.get_range("max_frame_age_s", 0.001, 10, 0.25));
     const size_t history = static_cast<size_t>(e.get_range("frame_history", 1, 64, 4));
     publish_windows_ = e.get<bool>("publish_windows", true);
@@ -178,6 +182,14 @@ class EoDetection {
     if (cameras_.empty()) c.fail("cameras", "needs at least one camera");
     measurements_ = svc.writer<msg::EoMeasurementPubSubType>(svc.topic("measurements", "dsaa/eo/measurements"), "event_reliable");
     if (publish_windows_) windows_ = svc.writer<msg::EoWindowPubSubType>(svc.topic("windows", "dsaa/eo/windows"), "image");
+    if (motion_compensation_)
+      nav_reader_ = svc.reader<msg::NavStatePubSubType>(
+          svc.topic("nav", "dsaa/nav/state"), "sensor_fast", [this](const msg::NavState& n, const runtime::SampleMeta&) {
+            if (!n.valid()) return;
+            std::lock_guard<std::mutex> l(attitude_m_);
+            if (!attitudes_.add({n.header().sample_time_ns(), n.heading_rad(), n.pitch_rad(), n.roll_rad()}))
+              svc_.counters().add("err.nav");
+          });
     requests_ = svc.reader<msg::EoRequestPubSubType>(
         svc.topic("requests", "dsaa/eo/requests"), "event_reliable",
         [this](const msg::EoRequest& q, const runtime::SampleMeta& meta) { on_request(q, meta); });
@@ -242,6 +254,14 @@ class EoDetection {
     if (candidates.empty()) return answer(msg::EO_BAD_REQUEST, "unknown camera '" + hint + "'");
 
     const core::Vec3 los = core::los_unit(q.azimuth_rad(), q.elevation_rad());
+    // The own-ship attitude at the cue's time and at each frame's: the window goes where the
+    // cue lies in the frame's BRF (vision/motion.hpp).
+    auto attitude_at = [&](int64_t t) -> std::optional<vision::AttitudeSample> {
+      if (!motion_compensation_) return std::nullopt;
+      std::lock_guard<std::mutex> l(attitude_m_);
+      return attitudes_.at(t);
+    };
+    const auto att_q = attitude_at(q.header().sample_time_ns());
     bool any_fov = false;
     std::string stale;
     struct Pending {
@@ -249,6 +269,7 @@ class EoDetection {
       std::shared_ptr<const vision::CameraModel> model;
       vision::Frame frame;
       Eigen::Vector2d uv;
+      std::optional<vision::AttitudeSample> att;  // the own-ship attitude at the frame's time
     };
     std::optional<Pending> chosen, dark_fallback;
     for (Camera* c : candidates) {
@@ -261,7 +282,12 @@ class EoDetection {
         stale += (stale.empty() ? "" : ", ") + c->id + (c->last_frame_error.empty() ? "" : " (" + c->last_frame_error + ")");
         continue;
       }
-      Pending p{c, model, std::move(*frame), *model->project_brf(los)};
+      std::optional<vision::AttitudeSample> att_f;
+      core::Vec3 los_f = los;
+      if (att_q && (att_f = attitude_at(frame->sample_time_ns))) los_f = vision::rebase_los(los, *att_q, *att_f);
+      const auto uv = model->project_brf(los_f);
+      if (!uv) continue;  // the own-ship turned the cue out of this camera by the frame's time
+      Pending p{c, model, std::move(*frame), *uv, att_f};
       if (!c->thermal && dark_mean_ > 0) {
         const auto& dp = c->detector->params();
         const vision::Window w = vision::search_window(dp.window, p.uv, q.range_m(), model->width(), model->height());
@@ -279,6 +305,7 @@ class EoDetection {
       return answer(msg::EO_NO_FRESH_FRAME, "no frame within max_frame_age_s: " + stale);
     }
     Camera& cam = *chosen->cam;
+    if (att_q && chosen->att) svc_.counters().add("eo.motion_compensated");
     out.camera_id(cam.id);
     out.frame_time_ns(chosen->frame.sample_time_ns);
     out.header().sample_time_ns(chosen->frame.sample_time_ns);
@@ -295,7 +322,9 @@ class EoDetection {
     out.blob_count(static_cast<uint32_t>(d.blob_count));
     out.threshold(d.threshold);
     if (d.status == vision::DetectionStatus::Detected) {
-      const vision::HorizonGeometry hg{q.ownship_pitch_rad(), q.ownship_roll_rad(),
+      // The horizon as the frame saw it: the frame-time attitude when known, else the cue's.
+      const vision::HorizonGeometry hg{chosen->att ? chosen->att->pitch_rad : q.ownship_pitch_rad(),
+                                       chosen->att ? chosen->att->roll_rad : q.ownship_roll_rad(),
                                        q.ownship_alt_m() - ground_elevation_m_};
       if (const auto off = vision::on_horizon(*chosen->model, hg, d.centroid_px, horizon_band_px_)) {
         out.centroid_u_px(d.centroid_px.x());
@@ -353,6 +382,10 @@ class EoDetection {
   double target_alt_m_ = 1000;
   double ground_elevation_m_ = 0;  // flat ground for the horizon filter [m WGS84]
   double horizon_band_px_ = 3;     // detections this close to the true horizon are clutter; 0 = off
+  bool motion_compensation_ = true;
+  std::mutex attitude_m_;
+  vision::AttitudeHistory attitudes_{5.0, 0.1};
+  std::shared_ptr<void> nav_reader_;
   std::vector<std::unique_ptr<Camera>> cameras_;
   std::shared_ptr<runtime::Writer<msg::EoMeasurement>> measurements_;
   std::shared_ptr<runtime::Writer<msg::EoWindow>> windows_;

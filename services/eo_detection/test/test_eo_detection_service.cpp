@@ -18,10 +18,13 @@
 #include "dsaa/runtime/service.hpp"
 #include "dsaa/vision/camera_model.hpp"
 #include "dsaa/vision/horizon.hpp"
+#include "dsaa/vision/motion.hpp"
 #include "dsaa_msgs/Camera.h"
 #include "dsaa_msgs/CameraPubSubTypes.h"
 #include "dsaa_msgs/Eo.h"
 #include "dsaa_msgs/EoPubSubTypes.h"
+#include "dsaa_msgs/Navigation.h"
+#include "dsaa_msgs/NavigationPubSubTypes.h"
 
 using namespace dsaa;
 using namespace std::chrono_literals;
@@ -217,6 +220,48 @@ TEST(EoDetectionService, OneAnswerPerRequestWithCorrectAngles) {
   EXPECT_TRUE(std::isnan(answers[8].front().azimuth_rad()));
   EXPECT_NEAR(answers[8].front().centroid_v_px(), 300, 0.5);
   EXPECT_EQ(answers[9].front().status(), msg::EO_DETECTED) << answers[9].front().reason().to_string();
+
+  // Motion compensation: the own-ship yaws right at 20 deg/s; a request 200 ms after the frame
+  // carries the cue where the target lies at the request time, 4 deg (~100 px) left of where
+  // the frame shows it: a window placed on that cue (150 px wide) would miss the blob. With
+  // the navigation attitude the service rotates the cue into the frame's BRF and finds it.
+  auto nav = peer.writer<msg::NavStatePubSubType>("dsaa/nav/state", "sensor_fast");
+  for (int i = 0; i < 500 && nav->matched_readers() == 0; ++i) std::this_thread::sleep_for(10ms);
+  ASSERT_GT(nav->matched_readers(), 0) << "eo_detection does not read the navigation; see " << log;
+  auto heading_at = [](int64_t t) { return core::deg_to_rad(10.0 + 20.0 * (t - kFrameTime) * 1e-9); };
+  for (int64_t t = kFrameTime - 100000000; t <= kFrameTime + 300000000; t += 10000000) {
+    msg::NavState n;
+    n.header().sample_time_ns(t);
+    n.valid(true);
+    n.heading_rad(heading_at(t));
+    n.pitch_rad(0);
+    n.roll_rad(0);
+    nav->publish(n);
+    std::this_thread::sleep_for(1ms);
+  }
+  std::this_thread::sleep_for(200ms);
+  const int64_t t10 = kFrameTime + 200000000;
+  const vision::AttitudeSample a_frame{kFrameTime, heading_at(kFrameTime), 0, 0}, a_req{t10, heading_at(t10), 0, 0};
+  const core::Rae moved = core::cartesian_to_rae(vision::rebase_los(cam.pixel_to_brf_ray({900, 300}), a_frame, a_req));
+  const auto uncompensated_uv = cam.project_brf(core::los_unit(moved.azimuth_rad, moved.elevation_rad));
+  ASSERT_TRUE(uncompensated_uv.has_value());
+  EXPECT_GT(900 - uncompensated_uv->x(), 90);  // outside a 150 px window centred there
+  m.unlock();
+  request(10, moved.azimuth_rad, moved.elevation_rad, 800, t10);
+  for (int i = 0; i < 300; ++i) {
+    {
+      std::lock_guard<std::mutex> l2(m);
+      if (answers.count(10)) break;
+    }
+    std::this_thread::sleep_for(10ms);
+  }
+  m.lock();
+  ASSERT_TRUE(answers.count(10)) << "see " << log;
+  const msg::EoMeasurement& mc = answers[10].front();
+  ASSERT_EQ(mc.status(), msg::EO_DETECTED) << mc.reason().to_string();
+  EXPECT_EQ(mc.frame_time_ns(), kFrameTime);
+  EXPECT_NEAR(mc.centroid_u_px(), 900, 0.5);
+  EXPECT_NEAR(mc.azimuth_rad(), truth.azimuth_rad, 0.5 / 1434.0);  // in the frame's BRF, stamped at the frame
 
   // The window crop of the detection (best effort, so only checked when it arrived).
   if (windows.count(1)) {
