@@ -1,15 +1,17 @@
 # The main job: the whole system on the thesis's quasi-frontal flight test (5.3), every service
 # its own process. As in those flights, the autonomous avoidance is not engaged: it runs
 # ADVISORY (threats, alerts and the escape it would command go to the GCS and the recording),
-# so the EO chain sees the whole frontal approach. `--set` overrides one config key. Start order: consumers first (recorder, ground station, RTT, IP), then the
-# simulation, the scenario director last (its exit ends the run).
+# so the EO chain sees the whole frontal approach. `--set` overrides one config key.
+# Start order: consumers first (recorder, ground station, RTT, IP), then the simulation, the
+# scenario director last (its exit ends the run).
 topology:
   name: main
   status_period_s: 5
   services:
     # The IP <-> RTT pair runs SCHED_FIFO (as root; otherwise normally): the 5 ms exchange of thesis
-    # table 2.3 must not wait behind the renderer.
-    - {name: recorder, binary: recorder, config: ../config/recorder.yaml}
+    # table 2.3 must not wait behind the renderer. The recorder runs FIFO 10, below them: it
+    # stamps the bus for the report (and loses nothing), using ~7 % of a core.
+    - {name: recorder, binary: recorder, config: ../config/recorder.yaml, realtime_priority: 10}
     - {name: gcs_gateway, binary: gcs_gateway, config: ../config/gcs_gateway.yaml}
     - {name: radar, binary: radar, config: ../config/radar.yaml}
     - {name: navigation, binary: navigation, config: ../config/navigation.yaml}

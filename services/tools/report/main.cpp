@@ -442,7 +442,8 @@ int main(int argc, char** argv) {
           << fmt(s.p99 * 1e3) << "</td><td>" << fmt(s.max * 1e3) << "</td><td>" << fmt(s.mean * 1e3) << "</td></tr>";
       h << "</table><p>IP↔RTT messages over 5 ms (thesis table 2.3): " << over_5ms << " of " << req_hop_s.size() + meas_hop_s.size()
         << ". Goal: request → measurement received p99 ≤ 2 ms. \"Received\" and the hops \"at the recorder\" are the "
-           "recorder's DDS reception stamps (the recorder runs at normal priority); the row \"at eo_detection\" is the "
+           "recorder's DDS reception stamps (the main topology runs the recorder SCHED_FIFO 10, below the IP/RTT pair, "
+           "so they time the bus, not the recorder's wait for a CPU); the row \"at eo_detection\" is the "
            "IP service's own stamp of the request (EoMeasurement.request_received_ns).</p>";
       if (have_plots) h << "<img src=latency_hist.png>";
     }
