@@ -5,3 +5,4 @@ target_compile_definitions(dsaa-launch PRIVATE DSAA_BIN_DIR="${CMAKE_BINARY_DIR}
 
 dsaa_test(test_launcher_topology SOURCES launcher/topology.cpp launcher/test_topology.cpp DEPS dsaa_config)
 target_include_directories(test_launcher_topology PRIVATE launcher)
+dsaa_test(test_launcher_restart SOURCES launcher/test_restart.cpp DEPS dsaa_process TIMEOUT 120 LABELS multiprocess)

@@ -18,10 +18,17 @@ done
 rm -rf "$out"
 mkdir -p "$out"
 export DSAA_RECORDING_PATH="$out/recording.db"
-"$build/bin/dsaa-launch" --topology "$topology" --out "$out"
+# A failed run (a service died beyond its restarts) still gets its report: the recording says
+# what happened; the script then exits with the launcher's code.
+rc=0
+"$build/bin/dsaa-launch" --topology "$topology" --out "$out" || rc=$?
 if [ -x "$build/bin/dsaa-report" ] && [ -f "$out/recording.db" ]; then
   "$build/bin/dsaa-report" --recording "$out/recording.db" --out "$out/report"
   echo "report: $out/report/index.html"
 else
   echo "run logs: $out/logs, health summary: $out/health_summary.csv"
 fi
+if [ "$rc" -ne 0 ]; then
+  echo "run_main: the launcher reported failures (exit $rc): see $out/logs" >&2
+fi
+exit "$rc"

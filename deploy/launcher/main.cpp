@@ -7,7 +7,8 @@
 //               [--bin DIR] [--duration S]
 //
 // Exit code: 0 when the run ended normally (the ends_run service finished, or SIGINT), 1 when
-// a required service died, 2 on a startup error. Writes DIR/health_summary.csv (per service:
+// a required service died beyond its max_restarts (a restarted death is reported, not a
+// failure), 2 on a startup error. Writes DIR/health_summary.csv (per service:
 // mean CPU %, peak RSS MB, final state) and each service's log under DIR/logs/.
 #include <signal.h>
 #include <unistd.h>
@@ -32,7 +33,9 @@ void on_signal(int) { g_stop = 1; }
 struct Running {
   launch::ServiceSpec spec;
   runtime::ChildProcess proc;
+  std::vector<std::string> argv;
   bool reported = false;
+  int restarts = 0;
 };
 
 void print_status(const launch::Topology& t, std::vector<Running>& procs, const launch::Monitor& mon, double wall_s) {
@@ -135,7 +138,8 @@ int main(int argc, char** argv) {
     argv_s.insert(argv_s.end(), s.args.begin(), s.args.end());
     try {
       Running r{s, runtime::ChildProcess::spawn(argv_s, topo.log_dir + "/" + s.name + ".log", {}, s.nice,
-                                                s.realtime_priority)};
+                                                s.realtime_priority),
+                argv_s};
       std::string sched;
       if (s.nice != 0) sched += " nice " + std::to_string(s.nice);
       if (s.realtime_priority > 0) sched += " SCHED_FIFO " + std::to_string(s.realtime_priority) + " requested";
@@ -170,7 +174,24 @@ int main(int argc, char** argv) {
           if (lines.size() > 3) lines.erase(lines.begin());
         }
         for (const auto& l : lines) std::fprintf(stderr, "    | %s\n", l.c_str());
-        if (r.spec.required) rc = 1;
+        if (r.restarts < r.spec.max_restarts) {
+          // Restart policy (docker-compose's restart: on-failure): the new process logs to
+          // <name>.restart<k>.log, the dead one's log stays as it was.
+          ++r.restarts;
+          const std::string log_path =
+              topo.log_dir + "/" + r.spec.name + ".restart" + std::to_string(r.restarts) + ".log";
+          try {
+            r.proc = runtime::ChildProcess::spawn(r.argv, log_path, {}, r.spec.nice, r.spec.realtime_priority);
+            r.reported = false;
+            std::fprintf(stderr, "dsaa-launch: RESTARTED %s (%d of %d), pid %d, log %s\n", r.spec.name.c_str(),
+                         r.restarts, r.spec.max_restarts, r.proc.pid(), log_path.c_str());
+          } catch (const std::exception& e) {
+            std::fprintf(stderr, "dsaa-launch: cannot restart %s: %s\n", r.spec.name.c_str(), e.what());
+            if (r.spec.required) rc = 1;
+          }
+        } else if (r.spec.required) {
+          rc = 1;
+        }
       }
     }
     if (topo.max_duration_s > 0 && wall() > topo.max_duration_s) {
@@ -197,15 +218,15 @@ int main(int argc, char** argv) {
   // Per-service resource summary (docs/performance.md quotes it).
   const auto h = mon->health();
   std::ofstream sum(fs::path(out_dir) / "health_summary.csv");
-  sum << "service,samples,mean_cpu_percent,peak_rss_mb,last_state\n";
+  sum << "service,samples,mean_cpu_percent,peak_rss_mb,last_state,restarts\n";
   for (const auto& r : procs) {
     auto it = h.find(r.spec.name);
     if (it == h.end()) {
-      sum << r.spec.name << ",0,,,\n";
+      sum << r.spec.name << ",0,,,," << r.restarts << "\n";
       continue;
     }
     sum << r.spec.name << "," << it->second.samples << "," << (it->second.samples ? it->second.cpu_sum / it->second.samples : 0.0) << ","
-        << it->second.max_rss_mb << "," << it->second.state << "\n";
+        << it->second.max_rss_mb << "," << it->second.state << "," << r.restarts << "\n";
   }
   std::printf("dsaa-launch: %s (health summary %s/health_summary.csv)\n", rc == 0 ? "clean stop" : "FAILURES reported above",
               out_dir.c_str());

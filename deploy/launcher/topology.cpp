@@ -25,7 +25,8 @@ Topology load_topology(const std::string& path, const std::string& bin_dir, cons
   t.log_dir = (fs::absolute(out_dir) / "logs").lexically_normal().string();
   std::set<std::string> names;
   for (const auto& s : c.list("services")) {
-    s.check_keys({"name", "binary", "config", "args", "start_after_s", "ends_run", "required", "nice", "realtime_priority"});
+    s.check_keys({"name", "binary", "config", "args", "start_after_s", "ends_run", "required", "nice", "realtime_priority",
+                  "max_restarts"});
     ServiceSpec spec;
     spec.name = s.get<std::string>("name");
     if (!names.insert(spec.name).second) s.fail("name", "duplicate service name '" + spec.name + "'");
@@ -46,6 +47,7 @@ Topology load_topology(const std::string& path, const std::string& bin_dir, cons
     };
     spec.nice = int_key("nice", -20, 19);
     spec.realtime_priority = int_key("realtime_priority", 0, 99);
+    spec.max_restarts = int_key("max_restarts", 0, 100);
     t.services.push_back(spec);
   }
   if (t.services.empty()) c.fail("services", "lists no service");

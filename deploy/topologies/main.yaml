@@ -18,10 +18,13 @@ topology:
     - {name: fusion, binary: fusion, config: ../config/fusion.yaml, realtime_priority: 20}
     - {name: avoidance, binary: avoidance, config: ../config/avoidance.yaml, args: [--set, avoidance.mode=advisory]}
     - {name: eo_detection, binary: eo_detection, config: ../config/eo_detection.yaml, realtime_priority: 20}
-    - {name: camera.pan, binary: camera, config: ../config/camera_pan.yaml}
-    - {name: camera.color, binary: camera, config: ../config/camera_color.yaml}
-    - {name: camera.ir_left, binary: camera, config: ../config/camera_ir_left.yaml}
-    - {name: camera.ir_right, binary: camera, config: ../config/camera_ir_right.yaml}
+    - {name: camera.pan, binary: camera, config: ../config/camera_pan.yaml, max_restarts: 2}
+    - {name: camera.color, binary: camera, config: ../config/camera_color.yaml, max_restarts: 2}
+    - {name: camera.ir_left, binary: camera, config: ../config/camera_ir_left.yaml, max_restarts: 2}
+    - {name: camera.ir_right, binary: camera, config: ../config/camera_ir_right.yaml, max_restarts: 2}
+    # Cameras restart on a crash (max_restarts): once in the session-3 runs Aravis's client
+    # aborted allocating 34 GB when it connected while the projector was still bringing up
+    # its other devices; a restarted camera service reconnects in ~2 s.
     # The renderer is the HIL stand-in for the sky, not flight code: it yields the CPU to RTT/IP.
     - {name: scene_projector, binary: scene_projector, config: ../config/scene_projector.yaml, nice: 10}
     - {name: radar_sim, binary: radar_sim, config: ../config/radar_sim.yaml}

@@ -1,0 +1,82 @@
+// Multi-process: dsaa-launch's restart policy. A service that dies is restarted up to its
+// max_restarts (new log <name>.restart<k>.log, the dead one's kept), the run still ends when the
+// ends_run service finishes, and a death beyond the budget is a failure (exit 1).
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "dsaa/runtime/process.hpp"
+
+using namespace dsaa;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+namespace {
+std::string dir() {
+  static const std::string d = ::testing::TempDir() + "/launch_restart_" + std::to_string(getpid());
+  fs::create_directories(d);
+  return d;
+}
+std::string script(const std::string& name, const std::string& body) {
+  const std::string p = dir() + "/" + name;
+  std::ofstream(p) << "#!/bin/sh\n" << body << "\n";
+  chmod(p.c_str(), 0755);
+  return p;
+}
+std::string slurp(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+int run(const std::string& topo, const std::string& out) {
+  auto p = runtime::ChildProcess::spawn({std::string(DSAA_BIN_DIR) + "/dsaa-launch", "--topology", topo, "--out", out,
+                                         "--domain", std::to_string(180 + getpid() % 40)},
+                                        out + ".log");
+  const auto rc = p.wait_for(60s);
+  return rc.value_or(-1);
+}
+}  // namespace
+
+TEST(LaunchRestart, ADeadServiceIsRestartedAndTheRunEndsNormally) {
+  std::ofstream(dir() + "/svc.yaml") << "service: {name: x}\n";
+  // Fails the first time (leaves a marker), then runs until stopped.
+  const auto flaky = script("flaky.sh", "if [ -f " + dir() + "/marker ]; then echo second life; exec sleep 30; fi\n"
+                                        "touch " + dir() + "/marker; echo dying; exit 3");
+  const auto ender = script("ender.sh", "sleep 3; exit 0");
+  const std::string topo = dir() + "/topo.yaml";
+  std::ofstream(topo) << "topology:\n  name: restart_test\n  status_period_s: 1\n  services:\n"
+                      << "    - {name: flaky, binary: " << flaky << ", config: svc.yaml, max_restarts: 2}\n"
+                      << "    - {name: ender, binary: " << ender << ", config: svc.yaml, ends_run: true}\n";
+  const std::string out = dir() + "/out1";
+  EXPECT_EQ(run(topo, out), 0) << slurp(out + ".log");
+  const std::string log = slurp(out + ".log");
+  EXPECT_NE(log.find("SERVICE DIED: flaky"), std::string::npos) << log;
+  EXPECT_NE(log.find("RESTARTED flaky (1 of 2)"), std::string::npos) << log;
+  EXPECT_EQ(log.find("RESTARTED flaky (2 of 2)"), std::string::npos) << log;
+  EXPECT_NE(slurp(out + "/logs/flaky.log").find("dying"), std::string::npos);
+  EXPECT_NE(slurp(out + "/logs/flaky.restart1.log").find("second life"), std::string::npos);
+  EXPECT_NE(slurp(out + "/health_summary.csv").find("flaky,0,,,,1"), std::string::npos) << slurp(out + "/health_summary.csv");
+}
+
+TEST(LaunchRestart, DeathsBeyondTheBudgetFailTheRun) {
+  std::ofstream(dir() + "/svc.yaml") << "service: {name: x}\n";
+  const auto always = script("always.sh", "echo dying again; exit 4");
+  const auto ender = script("ender2.sh", "sleep 3; exit 0");
+  const std::string topo = dir() + "/topo2.yaml";
+  std::ofstream(topo) << "topology:\n  name: restart_test2\n  status_period_s: 1\n  services:\n"
+                      << "    - {name: always, binary: " << always << ", config: svc.yaml, max_restarts: 2}\n"
+                      << "    - {name: ender, binary: " << ender << ", config: svc.yaml, ends_run: true}\n";
+  const std::string out = dir() + "/out2";
+  EXPECT_EQ(run(topo, out), 1) << slurp(out + ".log");
+  const std::string log = slurp(out + ".log");
+  EXPECT_NE(log.find("RESTARTED always (2 of 2)"), std::string::npos) << log;
+  EXPECT_NE(slurp(out + "/logs/always.restart2.log").find("dying again"), std::string::npos);
+  EXPECT_NE(log.find("FAILURES reported above"), std::string::npos) << log;
+}
