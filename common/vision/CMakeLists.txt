@@ -1,7 +1,7 @@
 dsaa_library(dsaa_vision
   SOURCES src/camera_model.cpp src/search_window.cpp src/thresholds.cpp src/segmentation.cpp
           src/labeling.cpp src/false_alarm.cpp src/detector.cpp src/evaluation.cpp src/frame_store.cpp
-          src/horizon.cpp src/motion.cpp
+          src/horizon.cpp
   DEPS dsaa_core dsaa_config opencv_core opencv_imgproc)
 
 dsaa_test(test_vision_camera_model SOURCES test/test_camera_model.cpp DEPS dsaa_vision)
@@ -18,4 +18,3 @@ set_source_files_properties(src/segmentation.cpp src/labeling.cpp src/false_alar
 dsaa_test(test_vision_frame_store SOURCES test/test_frame_store.cpp DEPS dsaa_vision)
 
 dsaa_test(test_vision_horizon SOURCES test/test_horizon.cpp DEPS dsaa_vision)
-dsaa_test(test_vision_motion SOURCES test/test_motion.cpp DEPS dsaa_vision)

@@ -35,6 +35,16 @@ std::string slurp(const std::string& p) {
   ss << in.rdbuf();
   return ss.str();
 }
+// A topology of `service` (a YAML flow map) and a service that ends the run after 3 s.
+std::string topology(const std::string& name, const std::string& service) {
+  std::ofstream(dir() + "/svc.yaml") << "service: {name: x}\n";
+  const auto ender = script(name + "_ender.sh", "sleep 3; exit 0");
+  const std::string topo = dir() + "/" + name + ".yaml";
+  std::ofstream(topo) << "topology:\n  name: " << name << "\n  status_period_s: 1\n  services:\n"
+                      << "    - " << service << "\n"
+                      << "    - {name: ender, binary: " << ender << ", config: svc.yaml, ends_run: true}\n";
+  return topo;
+}
 int run(const std::string& topo, const std::string& out) {
   auto p = runtime::ChildProcess::spawn({std::string(DSAA_BIN_DIR) + "/dsaa-launch", "--topology", topo, "--out", out,
                                          "--domain", std::to_string(180 + getpid() % 40)},
@@ -45,15 +55,10 @@ int run(const std::string& topo, const std::string& out) {
 }  // namespace
 
 TEST(LaunchRestart, ADeadServiceIsRestartedAndTheRunEndsNormally) {
-  std::ofstream(dir() + "/svc.yaml") << "service: {name: x}\n";
   // Fails the first time (leaves a marker), then runs until stopped.
   const auto flaky = script("flaky.sh", "if [ -f " + dir() + "/marker ]; then echo second life; exec sleep 30; fi\n"
                                         "touch " + dir() + "/marker; echo dying; exit 3");
-  const auto ender = script("ender.sh", "sleep 3; exit 0");
-  const std::string topo = dir() + "/topo.yaml";
-  std::ofstream(topo) << "topology:\n  name: restart_test\n  status_period_s: 1\n  services:\n"
-                      << "    - {name: flaky, binary: " << flaky << ", config: svc.yaml, max_restarts: 2}\n"
-                      << "    - {name: ender, binary: " << ender << ", config: svc.yaml, ends_run: true}\n";
+  const std::string topo = topology("restart_test", "{name: flaky, binary: " + flaky + ", config: svc.yaml, max_restarts: 2}");
   const std::string out = dir() + "/out1";
   EXPECT_EQ(run(topo, out), 0) << slurp(out + ".log");
   const std::string log = slurp(out + ".log");
@@ -66,13 +71,8 @@ TEST(LaunchRestart, ADeadServiceIsRestartedAndTheRunEndsNormally) {
 }
 
 TEST(LaunchRestart, DeathsBeyondTheBudgetFailTheRun) {
-  std::ofstream(dir() + "/svc.yaml") << "service: {name: x}\n";
   const auto always = script("always.sh", "echo dying again; exit 4");
-  const auto ender = script("ender2.sh", "sleep 3; exit 0");
-  const std::string topo = dir() + "/topo2.yaml";
-  std::ofstream(topo) << "topology:\n  name: restart_test2\n  status_period_s: 1\n  services:\n"
-                      << "    - {name: always, binary: " << always << ", config: svc.yaml, max_restarts: 2}\n"
-                      << "    - {name: ender, binary: " << ender << ", config: svc.yaml, ends_run: true}\n";
+  const std::string topo = topology("restart_test2", "{name: always, binary: " + always + ", config: svc.yaml, max_restarts: 2}");
   const std::string out = dir() + "/out2";
   EXPECT_EQ(run(topo, out), 1) << slurp(out + ".log");
   const std::string log = slurp(out + ".log");

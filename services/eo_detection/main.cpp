@@ -18,12 +18,13 @@
 #include <string>
 #include <vector>
 
+#include "dsaa/core/frames.hpp"
 #include "dsaa/core/units.hpp"
 #include "dsaa/runtime/service.hpp"
+#include "dsaa/tracking/nav_history.hpp"
 #include "dsaa/vision/detector.hpp"
 #include "dsaa/vision/frame_store.hpp"
 #include "dsaa/vision/horizon.hpp"
-#include "dsaa/vision/motion.hpp"
 #include "dsaa_msgs/Camera.h"
 #include "dsaa_msgs/CameraPubSubTypes.h"
 #include "dsaa_msgs/Eo.h"
@@ -186,9 +187,14 @@ class EoDetection {
       nav_reader_ = svc.reader<msg::NavStatePubSubType>(
           svc.topic("nav", "dsaa/nav/state"), "sensor_fast", [this](const msg::NavState& n, const runtime::SampleMeta&) {
             if (!n.valid()) return;
+            tracking::NavSample s;  // attitude only: the IP side needs no own-ship dynamics
+            s.t_ns = n.header().sample_time_ns();
+            s.attitude.heading_rad = n.heading_rad();
+            s.attitude.pitch_rad = n.pitch_rad();
+            s.attitude.roll_rad = n.roll_rad();
             std::lock_guard<std::mutex> l(attitude_m_);
-            if (!attitudes_.add({n.header().sample_time_ns(), n.heading_rad(), n.pitch_rad(), n.roll_rad()}))
-              svc_.counters().add("err.nav");
+            if (s.t_ns == attitudes_.newest_ns()) return;  // a repeated sample
+            if (!attitudes_.add(s)) svc_.counters().add("err.nav");
           });
     requests_ = svc.reader<msg::EoRequestPubSubType>(
         svc.topic("requests", "dsaa/eo/requests"), "event_reliable",
@@ -255,12 +261,15 @@ class EoDetection {
 
     const core::Vec3 los = core::los_unit(q.azimuth_rad(), q.elevation_rad());
     // The own-ship attitude at the cue's time and at each frame's: the window goes where the
-    // cue lies in the frame's BRF (vision/motion.hpp).
-    auto attitude_at = [&](int64_t t) -> std::optional<vision::AttitudeSample> {
+    // cue lies in the frame's BRF (core::rebase_brf).
+    auto attitude_at = [&](int64_t t) -> std::optional<tracking::Attitude> {
       if (!motion_compensation_) return std::nullopt;
+      tracking::Attitude a;
       std::lock_guard<std::mutex> l(attitude_m_);
-      return attitudes_.at(t);
+      if (!attitudes_.attitude_at(t, a)) return std::nullopt;
+      return a;
     };
+    auto dcm = [](const tracking::Attitude& a) { return core::m321(a.heading_rad, a.pitch_rad, a.roll_rad); };
     const auto att_q = attitude_at(q.header().sample_time_ns());
     bool any_fov = false;
     std::string stale;
@@ -269,7 +278,7 @@ class EoDetection {
       std::shared_ptr<const vision::CameraModel> model;
       vision::Frame frame;
       Eigen::Vector2d uv;
-      std::optional<vision::AttitudeSample> att;  // the own-ship attitude at the frame's time
+      std::optional<tracking::Attitude> att;  // the own-ship attitude at the frame's time
     };
     std::optional<Pending> chosen, dark_fallback;
     for (Camera* c : candidates) {
@@ -282,9 +291,9 @@ class EoDetection {
         stale += (stale.empty() ? "" : ", ") + c->id + (c->last_frame_error.empty() ? "" : " (" + c->last_frame_error + ")");
         continue;
       }
-      std::optional<vision::AttitudeSample> att_f;
+      std::optional<tracking::Attitude> att_f;
       core::Vec3 los_f = los;
-      if (att_q && (att_f = attitude_at(frame->sample_time_ns))) los_f = vision::rebase_los(los, *att_q, *att_f);
+      if (att_q && (att_f = attitude_at(frame->sample_time_ns))) los_f = core::rebase_brf(los, dcm(*att_q), dcm(*att_f));
       const auto uv = model->project_brf(los_f);
       if (!uv) continue;  // the own-ship turned the cue out of this camera by the frame's time
       Pending p{c, model, std::move(*frame), *uv, att_f};
@@ -321,30 +330,30 @@ class EoDetection {
     out.blob_extent_px(d.blob_extent_px);
     out.blob_count(static_cast<uint32_t>(d.blob_count));
     out.threshold(d.threshold);
+    msg::EoStatus status = to_msg(d.status);
+    std::string reason = d.status == vision::DetectionStatus::Detected ? "" : std::string(vision::to_string(d.status)) + ": " + d.reason;
     if (d.status == vision::DetectionStatus::Detected) {
       // The horizon as the frame saw it: the frame-time attitude when known, else the cue's.
       const vision::HorizonGeometry hg{chosen->att ? chosen->att->pitch_rad : q.ownship_pitch_rad(),
                                        chosen->att ? chosen->att->roll_rad : q.ownship_roll_rad(),
                                        q.ownship_alt_m() - ground_elevation_m_};
       if (const auto off = vision::on_horizon(*chosen->model, hg, d.centroid_px, horizon_band_px_)) {
-        out.centroid_u_px(d.centroid_px.x());
-        out.centroid_v_px(d.centroid_px.y());
         char why[64];
         std::snprintf(why, sizeof why, "on the horizon: centroid %.1f px from it", *off);
-        answer(msg::EO_HORIZON_CLUTTER, why);
-        if (windows_ && !d.window.empty()) publish_window(q, cam, chosen->frame, d);
-        return;
+        status = msg::EO_HORIZON_CLUTTER;
+        reason = why;
+      } else {
+        out.azimuth_rad(d.azimuth_rad);
+        out.elevation_rad(d.elevation_rad);
+        out.covariance_rad2({d.covariance_rad2(0, 0), d.covariance_rad2(0, 1), d.covariance_rad2(1, 0), d.covariance_rad2(1, 1)});
       }
-      out.azimuth_rad(d.azimuth_rad);
-      out.elevation_rad(d.elevation_rad);
-      out.covariance_rad2({d.covariance_rad2(0, 0), d.covariance_rad2(0, 1), d.covariance_rad2(1, 0), d.covariance_rad2(1, 1)});
     }
     if (d.status != vision::DetectionStatus::SunGlare && d.status != vision::DetectionStatus::BadInput &&
         d.status != vision::DetectionStatus::OutOfImage) {
       out.centroid_u_px(d.centroid_px.x());
       out.centroid_v_px(d.centroid_px.y());
     }
-    answer(to_msg(d.status), d.status == vision::DetectionStatus::Detected ? "" : std::string(vision::to_string(d.status)) + ": " + d.reason);
+    answer(status, reason);
     if (windows_ && !d.window.empty()) publish_window(q, cam, chosen->frame, d);
   }
 
@@ -384,7 +393,7 @@ class EoDetection {
   double horizon_band_px_ = 3;     // detections this close to the true horizon are clutter; 0 = off
   bool motion_compensation_ = true;
   std::mutex attitude_m_;
-  vision::AttitudeHistory attitudes_{5.0, 0.1};
+  tracking::NavHistory attitudes_{5.0, 0.1};
   std::shared_ptr<void> nav_reader_;
   std::vector<std::unique_ptr<Camera>> cameras_;
   std::shared_ptr<runtime::Writer<msg::EoMeasurement>> measurements_;

@@ -159,3 +159,20 @@ TEST(CameraAlignment, BoresightMapsToCrfX) {
   // Orthonormal.
   EXPECT_LT((a * a.transpose() - Mat3::Identity()).norm(), 1e-14);
 }
+
+TEST(RebaseBrf, ATurnMovesTheCueTheOtherWay) {
+  // A target dead ahead at the cue time; the own-ship has yawed 5 deg right by the frame time:
+  // in the frame it lies 5 deg left. Pitching up 3 deg puts a level target 3 deg low.
+  auto att = [](double h_deg, double p_deg = 0, double r_deg = 0) {
+    return m321(deg_to_rad(h_deg), deg_to_rad(p_deg), deg_to_rad(r_deg));
+  };
+  const Vec3 ahead(1, 0, 0);
+  const auto yawed = cartesian_to_rae(rebase_brf(ahead, att(30), att(35)));
+  EXPECT_NEAR(rad_to_deg(yawed.azimuth_rad), -5.0, 1e-9);
+  EXPECT_NEAR(rad_to_deg(yawed.elevation_rad), 0.0, 1e-9);
+  const auto pitched = cartesian_to_rae(rebase_brf(ahead, att(30), att(30, 3)));
+  EXPECT_NEAR(rad_to_deg(pitched.elevation_rad), -3.0, 1e-9);
+  // Same attitude: unchanged.
+  const Vec3 v = los_unit(0.2, -0.1);
+  EXPECT_LT((rebase_brf(v, att(12, 3, 20), att(12, 3, 20)) - v).norm(), 1e-12);
+}

@@ -153,82 +153,34 @@ Encounter load_encounter(const std::string& path) {
 }
 
 namespace {
-// Thesis 5.3: flights from Castelvolturno (Caserta); FLARE (a TECNAM P92) and a VLA intruder.
+// Thesis 5.3: flights from Castelvolturno (Caserta); FLARE (a TECNAM P92) at 900 m, 40 m/s,
+// and one VLA intruder. `sun` and `intruder` are YAML flow maps.
+std::string flare_vs_vla(const std::string& name, int duration_s, const std::string& sun, int own_heading_deg,
+                         const std::string& intruder_name, const std::string& intruder) {
+  return "encounter:\n  name: " + name + "\n  duration_s: " + std::to_string(duration_s) +
+         "\n  origin: {lat_deg: 41.03, lon_deg: 13.94, alt_m: 0}\n  sun: " + sun +
+         "\n  ownship:\n    name: FLARE\n    type: vla\n"
+         "    initial: {north_m: 0, east_m: 0, alt_m: 900, speed_mps: 40, heading_deg: " +
+         std::to_string(own_heading_deg) + "}\n  intruders:\n    - name: " + intruder_name +
+         "\n      type: vla\n      initial: " + intruder + "\n";
+}
+
 const std::map<std::string, std::string>& builtins() {
+  const std::string sun = "{azimuth_deg: 200, elevation_deg: 40}";
   static const std::map<std::string, std::string> m = {
-      {"quasi_frontal", R"(encounter:
-  name: quasi_frontal
-  duration_s: 80
-  origin: {lat_deg: 41.03, lon_deg: 13.94, alt_m: 0}
-  sun: {azimuth_deg: 200, elevation_deg: 40}
-  ownship:
-    name: FLARE
-    type: vla
-    initial: {north_m: 0, east_m: 0, alt_m: 900, speed_mps: 40, heading_deg: 0}
-  intruders:
-    - name: VLA-intruder
-      type: vla
-      initial: {north_m: 5600, east_m: 180, alt_m: 930, speed_mps: 42, heading_deg: 183}
-)"},
-      {"quasi_frontal_test", R"(encounter:
-  # Thesis 5.3's quasi-frontal flight test: parallel routes, the intruder at another flight
-  # level, flown without the autonomous logic engaged (the main job runs avoidance advisory).
-  # Inside DO-365 well clear (so it alerts) but outside an NMAC (152 m / 30 m).
-  name: quasi_frontal_test
-  duration_s: 80
-  origin: {lat_deg: 41.03, lon_deg: 13.94, alt_m: 0}
-  sun: {azimuth_deg: 200, elevation_deg: 40}
-  ownship:
-    name: FLARE
-    type: vla
-    initial: {north_m: 0, east_m: 0, alt_m: 900, speed_mps: 40, heading_deg: 0}
-  intruders:
-    - name: VLA-intruder
-      type: vla
-      initial: {north_m: 5600, east_m: 150, alt_m: 960, speed_mps: 42, heading_deg: 180}
-)"},
-      {"chasing", R"(encounter:
-  name: chasing
-  duration_s: 120
-  origin: {lat_deg: 41.03, lon_deg: 13.94, alt_m: 0}
-  sun: {azimuth_deg: 160, elevation_deg: 45}
-  ownship:
-    name: FLARE
-    type: vla
-    initial: {north_m: 0, east_m: 0, alt_m: 900, speed_mps: 40, heading_deg: 90}
-  intruders:
-    - name: VLA-chased
-      type: vla
-      initial: {north_m: 15, east_m: 350, alt_m: 915, speed_mps: 43, heading_deg: 90}
-)"},
-      {"head_on", R"(encounter:
-  name: head_on
-  duration_s: 70
-  origin: {lat_deg: 41.03, lon_deg: 13.94, alt_m: 0}
-  sun: {azimuth_deg: 200, elevation_deg: 40}
-  ownship:
-    name: FLARE
-    type: vla
-    initial: {north_m: 0, east_m: 0, alt_m: 900, speed_mps: 40, heading_deg: 0}
-  intruders:
-    - name: VLA-head-on
-      type: vla
-      initial: {north_m: 4800, east_m: 0, alt_m: 905, speed_mps: 40, heading_deg: 180}
-)"},
-      {"crossing", R"(encounter:
-  name: crossing
-  duration_s: 80
-  origin: {lat_deg: 41.03, lon_deg: 13.94, alt_m: 0}
-  sun: {azimuth_deg: 200, elevation_deg: 40}
-  ownship:
-    name: FLARE
-    type: vla
-    initial: {north_m: 0, east_m: 0, alt_m: 900, speed_mps: 40, heading_deg: 0}
-  intruders:
-    - name: VLA-crossing
-      type: vla
-      initial: {north_m: 2400, east_m: 2400, alt_m: 900, speed_mps: 40, heading_deg: 270}
-)"},
+      {"quasi_frontal", flare_vs_vla("quasi_frontal", 80, sun, 0, "VLA-intruder",
+                                     "{north_m: 5600, east_m: 180, alt_m: 930, speed_mps: 42, heading_deg: 183}")},
+      // The thesis's quasi-frontal flight test: parallel routes, the intruder at another flight
+      // level, flown without the autonomous logic engaged (the main job runs avoidance advisory).
+      // Inside DO-365 well clear (so it alerts) but outside an NMAC (152 m / 30 m).
+      {"quasi_frontal_test", flare_vs_vla("quasi_frontal_test", 80, sun, 0, "VLA-intruder",
+                                          "{north_m: 5600, east_m: 150, alt_m: 960, speed_mps: 42, heading_deg: 180}")},
+      {"chasing", flare_vs_vla("chasing", 120, "{azimuth_deg: 160, elevation_deg: 45}", 90, "VLA-chased",
+                               "{north_m: 15, east_m: 350, alt_m: 915, speed_mps: 43, heading_deg: 90}")},
+      {"head_on", flare_vs_vla("head_on", 70, sun, 0, "VLA-head-on",
+                               "{north_m: 4800, east_m: 0, alt_m: 905, speed_mps: 40, heading_deg: 180}")},
+      {"crossing", flare_vs_vla("crossing", 80, sun, 0, "VLA-crossing",
+                                "{north_m: 2400, east_m: 2400, alt_m: 900, speed_mps: 40, heading_deg: 270}")},
   };
   return m;
 }
@@ -237,7 +189,11 @@ const std::map<std::string, std::string>& builtins() {
 Encounter builtin_encounter(const std::string& name) {
   const auto& m = builtins();
   auto it = m.find(name);
-  if (it == m.end()) throw std::invalid_argument("unknown built-in encounter '" + name + "' (quasi_frontal, quasi_frontal_test, chasing, head_on, crossing)");
+  if (it == m.end()) {
+    std::string known;
+    for (const auto& n : builtin_encounter_names()) known += (known.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("unknown built-in encounter '" + name + "' (" + known + ")");
+  }
   return encounter_from_yaml(Config::from_string(it->second, "builtin:" + name));
 }
 

@@ -55,13 +55,6 @@ Innovation TrackFilter::innovate(const Detection& d, const Predictor& pred, cons
 }
 
 Innovation TrackFilter::innovate(const Detection& d, const Predictor& pred, const NavHistory& nav,
-                                 const GaussianState& predicted, const Attitude& att) const {
-  if (predicted.t_ns == d.t_ns && d.t_ns >= latest_.t_ns && predicted.t_ns >= latest_.t_ns)
-    return Updater::innovate(predicted, d, att);
-  return innovate(d, pred, nav);
-}
-
-Innovation TrackFilter::innovate(const Detection& d, const Predictor& pred, const NavHistory& nav,
                                  const AttitudeFrame& f) const {
   if (d.t_ns >= latest_.t_ns) {
     Vec3 p;

@@ -321,8 +321,10 @@ void Tracker::expire_held(TrackData& t, int64_t t_ns) {
   }
 }
 
-Status Tracker::fuse_eo_detection(TrackData& t, const Detection& d) {
-  Status s = t.filter.fuse(d, predictor_, nav_, &gate_);
+Status Tracker::fuse_eo_detection(TrackData& t, const Detection& d, const GatedEo* gated) {
+  // Already gated by the caller: fuse its innovation instead of computing it again.
+  Status s = gated ? t.filter.fuse_gated(d, gated->inn, gated->prior, predictor_, nav_)
+                   : t.filter.fuse(d, predictor_, nav_, &gate_);
   if (!s) {
     if (s.reason.rfind("outside the gate", 0) == 0) {
       ++counters_.eo_outside_gate;
@@ -388,7 +390,10 @@ Status Tracker::process_eo(const EoAnswerInput& eo) {
     os << "eo: outside the gate (d2 " << inn.d2 << " > " << gate_.threshold(2) << ")";
     return Status::bad(os.str());
   }
-  if (eo_locked(*t, d.t_ns, prior, f)) return fuse_eo_detection(*t, d);
+  if (eo_locked(*t, d.t_ns, prior, f)) {
+    const GatedEo gated{prior, inn};
+    return fuse_eo_detection(*t, d, &gated);
+  }
 
   // No EO lock: corroborate with the held answer, or hold this one.
   expire_held(*t, d.t_ns);

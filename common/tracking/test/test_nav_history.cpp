@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 using namespace dsaa::tracking;
 using dsaa::core::deg_to_rad;
 
@@ -64,4 +66,40 @@ TEST(NavHistory, OwnshipDeltaOfConstantAccelerationAndAdditivity) {
   const OwnshipDelta a = h.delta(1'500'000'000, 2'300'000'000), b = h.delta(2'300'000'000, 3'000'000'000);
   EXPECT_LT((e.dp - (a.dp + a.dv * 0.7 + b.dp)).norm(), 1e-12);
   EXPECT_LT((e.dv - (a.dv + b.dv)).norm(), 1e-12);
+}
+
+// The attitude eo_detection reads for motion compensation (5 s kept, 0.1 s extrapolation).
+TEST(NavHistory, AttitudeThroughNorthAndRollFlipHoldsOnlyNearItsEnds) {
+  constexpr int64_t kS = 1000000000;
+  auto att = [](int64_t t, double h_deg, double p_deg = 0, double r_deg = 0) {
+    NavSample s;
+    s.t_ns = t;
+    s.attitude.heading_rad = deg_to_rad(h_deg);
+    s.attitude.pitch_rad = deg_to_rad(p_deg);
+    s.attitude.roll_rad = deg_to_rad(r_deg);
+    return s;
+  };
+  NavHistory h(5.0, 0.1);
+  Attitude a;
+  EXPECT_FALSE(h.attitude_at(kS, a));
+  ASSERT_TRUE(h.add(att(10 * kS, 350, 2, -170)));
+  ASSERT_TRUE(h.add(att(11 * kS, 10, 4, 170)));
+  ASSERT_TRUE(h.attitude_at(10 * kS + kS / 2, a));
+  EXPECT_NEAR(dsaa::core::rad_to_deg(a.heading_rad), 0.0, 1e-9);                   // through north
+  EXPECT_NEAR(dsaa::core::rad_to_deg(a.pitch_rad), 3.0, 1e-9);
+  EXPECT_NEAR(std::abs(dsaa::core::rad_to_deg(dsaa::core::wrap_pi(a.roll_rad))), 180.0, 1e-9);  // through +-180
+  EXPECT_TRUE(h.attitude_at(11 * kS + kS / 20, a));                                 // 50 ms past: held
+  EXPECT_FALSE(h.attitude_at(11 * kS + kS / 5, a));                                 // 200 ms past: unknown
+  EXPECT_FALSE(h.attitude_at(9 * kS, a));
+  EXPECT_FALSE(h.add(att(10 * kS, 0)));                                             // older than the newest
+  NavSample nan = att(12 * kS, 0);
+  nan.attitude.heading_rad = std::nan("");
+  EXPECT_FALSE(h.add(nan));                                                         // not finite
+  EXPECT_EQ(h.size(), 2u);
+
+  NavHistory k(1.0, 0.1);
+  for (int i = 1; i <= 50; ++i) ASSERT_TRUE(k.add(att(i * kS / 10, i)));  // 5 s at 10 Hz
+  EXPECT_LE(k.size(), 12u);
+  EXPECT_TRUE(k.attitude_at(4 * kS, a));
+  EXPECT_FALSE(k.attitude_at(2 * kS, a));
 }

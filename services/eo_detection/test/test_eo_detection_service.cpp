@@ -18,7 +18,7 @@
 #include "dsaa/runtime/service.hpp"
 #include "dsaa/vision/camera_model.hpp"
 #include "dsaa/vision/horizon.hpp"
-#include "dsaa/vision/motion.hpp"
+#include "dsaa/core/frames.hpp"
 #include "dsaa_msgs/Camera.h"
 #include "dsaa_msgs/CameraPubSubTypes.h"
 #include "dsaa_msgs/Eo.h"
@@ -241,8 +241,8 @@ TEST(EoDetectionService, OneAnswerPerRequestWithCorrectAngles) {
   }
   std::this_thread::sleep_for(200ms);
   const int64_t t10 = kFrameTime + 200000000;
-  const vision::AttitudeSample a_frame{kFrameTime, heading_at(kFrameTime), 0, 0}, a_req{t10, heading_at(t10), 0, 0};
-  const core::Rae moved = core::cartesian_to_rae(vision::rebase_los(cam.pixel_to_brf_ray({900, 300}), a_frame, a_req));
+  const core::Rae moved = core::cartesian_to_rae(
+      core::rebase_brf(cam.pixel_to_brf_ray({900, 300}), core::m321(heading_at(kFrameTime), 0, 0), core::m321(heading_at(t10), 0, 0)));
   const auto uncompensated_uv = cam.project_brf(core::los_unit(moved.azimuth_rad, moved.elevation_rad));
   ASSERT_TRUE(uncompensated_uv.has_value());
   EXPECT_GT(900 - uncompensated_uv->x(), 90);  // outside a 150 px window centred there

@@ -50,33 +50,6 @@ class SceneSource {
   Snapshot snap_;
 };
 
-// The projector's device clock in simulation: scenario time, extrapolated at rate 1 from the
-// latest truth sample (so image sample times share the time base of all other messages), or
-// wall time before any truth arrives / when device_clock is "wall".
-class ScenarioClock final : public core::Clock {
- public:
-  explicit ScenarioClock(const core::Clock& wall, bool follow_truth) : wall_(wall), follow_(follow_truth) {}
-  void anchor(int64_t truth_ns, int64_t wall_ns) {
-    if (!follow_) return;
-    std::lock_guard<std::mutex> lock(m_);
-    truth_ns_ = truth_ns;
-    wall_ns_ = wall_ns;
-    anchored_ = true;
-  }
-  int64_t now_ns() const override {
-    const int64_t w = wall_.now_ns();
-    std::lock_guard<std::mutex> lock(m_);
-    return anchored_ ? truth_ns_ + (w - wall_ns_) : w;
-  }
-
- private:
-  const core::Clock& wall_;
-  bool follow_;
-  mutable std::mutex m_;
-  bool anchored_ = false;
-  int64_t truth_ns_ = 0, wall_ns_ = 0;
-};
-
 // One rendered full frame and what it shows.
 struct Rendered {
   render::RenderResult result;
@@ -133,8 +106,9 @@ int main(int argc, char** argv) {
     const auto p = svc.config().child("projector");
     p.check_keys({"ground_elevation_m", "default_height_agl_m", "truth_topic_prefix",
                   "device_clock", "environment", "cameras"});
+    // device_clock scenario: a frame carries the stamp of the truth it shows (below); the device
+    // clock itself is the wall clock, which stamps the default scene before the first truth.
     const bool stamp_scene = p.get_enum("device_clock", {"scenario", "wall"}, "scenario") == "scenario";
-    ScenarioClock device_clock(svc.wall_clock(), stamp_scene);
     const double ground_elevation_m = p.get_range("ground_elevation_m", -500, 9000, 0.0);
     const double default_height_m = p.get_range("default_height_agl_m", 0, 20000, 1000.0);
     const std::string truth_prefix = p.get<std::string>("truth_topic_prefix", "dsaa/sim/camera");
@@ -197,7 +171,7 @@ int main(int argc, char** argv) {
         raw->truth_writer->publish(truth);
         svc.counters().add(frames_name);
       };
-      cam->server = std::make_unique<gige::DeviceServer>(sc, source, device_clock);
+      cam->server = std::make_unique<gige::DeviceServer>(sc, source, svc.wall_clock());
       svc.log().info("serving {} ({} {}x{} {} at {} Hz, packet loss {}) on {}", cam->settings.id,
                      camera::to_string(cam->settings.modality), sc.width, sc.height,
                      gige::to_string(sc.pixel_format), sc.frame_rate_hz, sc.packet_loss, sc.address);
@@ -229,7 +203,6 @@ int main(int argc, char** argv) {
           try {
             scenes.set(projector::scene_from_truth(t, environment, ground_elevation_m), t.sim_time_s(),
                        t.header().sample_time_ns());
-            device_clock.anchor(t.header().sample_time_ns(), meta.reception_timestamp_ns);
             last_truth_ns = meta.reception_timestamp_ns;
           } catch (const std::invalid_argument& e) {
             svc.counters().add("err.truth");

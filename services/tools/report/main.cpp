@@ -267,6 +267,15 @@ int main(int argc, char** argv) {
     const auto acc = ev::track_accuracy(tracks, truth, 1000.0);
     const auto fused_err = ev::angle_errors(acc.angles);
     const auto fused_eo_err = ev::angle_errors(acc.eo_aided_angles);
+    struct AngleRow {
+      const char* key;    // summary.json
+      const char* label;  // index.html
+      const ev::AngleErrors& e;
+    };
+    const std::vector<AngleRow> angle_rows = {{"radar", "radar only (raw plots)", radar_err},
+                                              {"eo", "EO (correct detections)", eo_err},
+                                              {"fused", "fused (firm tracks)", fused_err},
+                                              {"fused_eo_aided", "fused, EO-aided (an EO update within 1 s)", fused_eo_err}};
     const auto assoc = ev::track_to_intruder(tracks, truth, 1000.0);
     const auto cpa_err = ev::cpa_error(threats, truth, assoc);
     const auto timeline = ev::alert_timeline(max_level);
@@ -351,10 +360,10 @@ int main(int argc, char** argv) {
       j.key("first_detection_time_s").num(eo.first_detection_time_s.value_or(NAN));
       j.close('}');
       j.key("angle_errors_deg").open('{');
-      for (const auto& [name, e] : std::vector<std::pair<std::string, ev::AngleErrors>>{{"radar", radar_err}, {"eo", eo_err}, {"fused", fused_err}, {"fused_eo_aided", fused_eo_err}}) {
-        j.key(name).open('{');
-        json_stats(j, "azimuth", e.azimuth, kRad2Deg);
-        json_stats(j, "elevation", e.elevation, kRad2Deg);
+      for (const auto& row : angle_rows) {
+        j.key(row.key).open('{');
+        json_stats(j, "azimuth", row.e.azimuth, kRad2Deg);
+        json_stats(j, "elevation", row.e.elevation, kRad2Deg);
         j.close('}');
       }
       j.close('}');
@@ -425,8 +434,8 @@ int main(int argc, char** argv) {
 
     h << "<h2>Angle errors against truth (thesis tables 5.2, 6.1)</h2><table><tr><th></th><th>n</th><th>az mean [deg]</th><th>az std [deg]</th>"
          "<th>n</th><th>el mean [deg]</th><th>el std [deg]</th></tr>";
-    for (const auto& [name, e] : std::vector<std::pair<std::string, ev::AngleErrors>>{{"radar only (raw plots)", radar_err}, {"EO (correct detections)", eo_err}, {"fused (firm tracks)", fused_err}, {"fused, EO-aided (an EO update within 1 s)", fused_eo_err}})
-      h << "<tr><td>" << name << "</td>" << stat_cells(e.azimuth, kRad2Deg, 3) << stat_cells(e.elevation, kRad2Deg, 3) << "</tr>";
+    for (const auto& row : angle_rows)
+      h << "<tr><td>" << row.label << "</td>" << stat_cells(row.e.azimuth, kRad2Deg, 3) << stat_cells(row.e.elevation, kRad2Deg, 3) << "</tr>";
     h << "</table>\n";
 
     h << "<h2>EO latency</h2>";

@@ -59,6 +59,13 @@ class LocalNed {
 /// M321(heading γ, pitch β, roll α): NED -> BRF direction cosine matrix, thesis eq. 3.3.
 Mat3 m321(double heading_rad, double pitch_rad, double roll_rad);
 
+/// A BRF direction seen at attitude `from` (its NED -> BRF matrix, m321), expressed in the BRF
+/// at attitude `to` (same NED direction): to * from^T * v. eo_detection moves a cue from the
+/// request's BRF into the BRF of the (older) frame it searches.
+inline Vec3 rebase_brf(const Vec3& v_brf, const Mat3& from_ned_to_brf, const Mat3& to_ned_to_brf) {
+  return to_ned_to_brf * (from_ned_to_brf.transpose() * v_brf);
+}
+
 /// Euler angles (heading, pitch, roll) of an NED -> BRF matrix, the inverse of m321.
 Vec3 m321_to_euler(const Mat3& m);
 

@@ -32,10 +32,6 @@ class TrackFilter {
 
   /// Innovation of d (any time inside the window) without changing the filter.
   Innovation innovate(const Detection& d, const Predictor& pred, const NavHistory& nav) const;
-  /// Same, reusing `predicted` when it is the prior at d's time (in-sequence d at
-  /// predicted.t_ns), which saves a prediction per candidate during gating.
-  Innovation innovate(const Detection& d, const Predictor& pred, const NavHistory& nav,
-                      const GaussianState& predicted, const Attitude& att) const;
   /// Innovation of d with the attitude frame at d's time precomputed. An in-sequence d is
   /// compared with the position-only prediction from the latest posterior (gating needs no
   /// more); a late one with the prior at its time.

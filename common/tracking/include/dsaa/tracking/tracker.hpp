@@ -124,7 +124,11 @@ class Tracker {
   void reject(const std::string& cls) { ++counters_.rejected[cls]; }
   bool eo_locked(const TrackData& t, int64_t t_ns, const GaussianState& prior, const AttitudeFrame& f) const;
   void expire_held(TrackData& t, int64_t t_ns);
-  Status fuse_eo_detection(TrackData& t, const Detection& d);
+  struct GatedEo {
+    const GaussianState& prior;  // the prior at the answer's time
+    const Innovation& inn;       // its innovation, inside the gate
+  };
+  Status fuse_eo_detection(TrackData& t, const Detection& d, const GatedEo* gated = nullptr);
   TrackReport make_report(const TrackData& t, int64_t t_ns, const AttitudeFrame* frame_at_t = nullptr) const;
   void frame_at(int64_t t_ns, AttitudeFrame& f) const;  // attitude at t (or the newest)
   void initiate(const Detection& d, const Attitude& att);
