@@ -99,22 +99,41 @@ TEST(AvoidanceService, HeadOnTrackGivesThreatAndCommand) {
     tracks_w->publish(tl);
   };
   bool active = false;
+  int64_t active_sample_ns = 0;
   for (int k = 0; k < 60 && !active; ++k) {
     publish_step(k);
     std::this_thread::sleep_for(100ms);
     std::lock_guard<std::mutex> l(m);
-    for (const auto& c : commands) active |= c.active();
+    for (const auto& c : commands)
+      if (c.active() && !active) {
+        active = true;
+        active_sample_ns = c.header().sample_time_ns();
+      }
+  }
+  ASSERT_TRUE(active) << "no active manoeuvre command";
+  // The threat list of the same tick travels on its own topic: it may land after the command.
+  // Wait (bounded) for it and check the threat that caused the command, not whichever came last.
+  auto same_tick = [&]() -> const msg::ThreatList* {
+    for (const auto& t : threats)
+      if (t.header().sample_time_ns() == active_sample_ns) return &t;
+    return nullptr;
+  };
+  for (int i = 0; i < 200; ++i) {
+    {
+      std::lock_guard<std::mutex> l(m);
+      if (same_tick()) break;
+    }
+    std::this_thread::sleep_for(10ms);
   }
   {
     std::lock_guard<std::mutex> l(m);
-    ASSERT_FALSE(threats.empty());
-    const auto& last = threats.back();
+    ASSERT_NE(same_tick(), nullptr) << "no threat list for the tick that commanded the escape";
+    const auto& last = *same_tick();
     ASSERT_EQ(last.threats().size(), 1u);
     EXPECT_EQ(last.threats()[0].track_id(), 42u);
     EXPECT_GE(last.max_alert_level(), 2);
     EXPECT_EQ(std::string(last.threats()[0].alerter()), "DWC_Non_Coop");
     EXPECT_GT(last.threats()[0].dcpa_sigma_m(), 0.0);  // covariance propagated
-    ASSERT_TRUE(active) << "no active manoeuvre command";
     const auto& c = commands.back();
     EXPECT_EQ(c.mode(), msg::AVOID_AUTO);
     EXPECT_EQ(c.track_id(), 42u);
