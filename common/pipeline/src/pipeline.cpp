@@ -262,6 +262,20 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
         plots.push_back({core::ns_to_s(p.sample_time_ns), p.range_m, p.azimuth_rad, p.elevation_rad});
       }
       tracker.process_scan(in);
+      if (debug) {  // every scan: each intruder's true BRF geometry and Pd, then every plot
+        for (std::size_t i = 0; i < rs.targets.size(); ++i) {
+          const auto g = radar::RadarModel::geometry(rs.ownship, rs.targets[i]);
+          std::fprintf(stderr, "scan t %.1f intruder %u truth r %.0f az %.1f el %.1f roll %.1f pd %.2f\n", t_s,
+                       rs.targets[i].id, g.rae.range_m, core::rad_to_deg(g.rae.azimuth_rad),
+                       core::rad_to_deg(g.rae.elevation_rad), core::rad_to_deg(snap.ownship.roll_rad),
+                       radar_model.detection_probability(g.rae.range_m, rs.targets[i].rcs_m2));
+        }
+        std::fprintf(stderr, "scan t %.1f plots %zu:", t_s, batch->plots.size());
+        for (const auto& p : batch->plots)
+          std::fprintf(stderr, " [r %.0f az %.1f el %.1f]", p.range_m, core::rad_to_deg(p.azimuth_rad),
+                       core::rad_to_deg(p.elevation_rad));
+        std::fprintf(stderr, "\n");
+      }
     }
 
     if (t_s + 1e-9 < next_report_s) continue;

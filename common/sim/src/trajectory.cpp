@@ -132,6 +132,16 @@ SampledTrajectory::SampledTrajectory(std::vector<Sample> samples) : s_(std::move
     if (i > 0 && !(s.time_s > s_[i - 1].time_s))
       throw std::invalid_argument("sampled trajectory: times must be strictly ascending (sample " + std::to_string(i) + ")");
   }
+  // Acceleration at each sample from the recorded velocities (central difference inside, one
+  // sided at the ends). Never from the positions: a real record's positions and velocities
+  // disagree by a few tenths of a m/s (quantised coordinates, separate sensors), and the second
+  // derivative of a spline through both turns that into tens of m/s^2 at 10 Hz, which the
+  // bank-to-turn attitude makes a roll whipping +-45 deg from one sample to the next.
+  accel_.resize(s_.size());
+  for (size_t i = 0; i < s_.size(); ++i) {
+    const size_t lo = i == 0 ? 0 : i - 1, hi = i + 1 == s_.size() ? i : i + 1;
+    accel_[i] = (s_[hi].velocity_ned_mps - s_[lo].velocity_ned_mps) / (s_[hi].time_s - s_[lo].time_s);
+  }
 }
 
 KinematicState SampledTrajectory::at(double t) const {
@@ -146,15 +156,21 @@ KinematicState SampledTrajectory::at(double t) const {
     return k;
   }
   const auto it = std::upper_bound(s_.begin(), s_.end(), t, [](double v, const Sample& s) { return v < s.time_s; });
-  const Sample& b = *it;
-  const Sample& a = *(it - 1);
+  const size_t ib = static_cast<size_t>(it - s_.begin()), ia = ib - 1;
+  const Sample& b = s_[ib];
+  const Sample& a = s_[ia];
   const double h = b.time_s - a.time_s;
   const double f = (t - a.time_s) / h, f2 = f * f, f3 = f2 * f;
-  const Vec3 &p0 = a.position_ned_m, &p1 = b.position_ned_m;
-  const Vec3 m0 = a.velocity_ned_mps * h, m1 = b.velocity_ned_mps * h;
-  k.position_ned_m = (2 * f3 - 3 * f2 + 1) * p0 + (f3 - 2 * f2 + f) * m0 + (-2 * f3 + 3 * f2) * p1 + (f3 - f2) * m1;
-  k.velocity_ned_mps = ((6 * f2 - 6 * f) * p0 + (3 * f2 - 4 * f + 1) * m0 + (-6 * f2 + 6 * f) * p1 + (3 * f2 - 2 * f) * m1) / h;
-  k.accel_ned_mps2 = ((12 * f - 6) * p0 + (6 * f - 4) * m0 + (-12 * f + 6) * p1 + (6 * f - 2) * m1) / (h * h);
+  const double h00 = 2 * f3 - 3 * f2 + 1, h10 = f3 - 2 * f2 + f, h01 = -2 * f3 + 3 * f2, h11 = f3 - f2;
+  // Position: Hermite on the recorded positions and velocities.
+  k.position_ned_m = h00 * a.position_ned_m + h10 * h * a.velocity_ned_mps + h01 * b.position_ned_m +
+                     h11 * h * b.velocity_ned_mps;
+  // Velocity: Hermite on the recorded velocities and the sample accelerations; acceleration
+  // its derivative (so the two agree, and neither depends on the positions' noise).
+  const Vec3 &v0 = a.velocity_ned_mps, &v1 = b.velocity_ned_mps;
+  const Vec3 m0 = accel_[ia] * h, m1 = accel_[ib] * h;
+  k.velocity_ned_mps = h00 * v0 + h10 * m0 + h01 * v1 + h11 * m1;
+  k.accel_ned_mps2 = ((6 * f2 - 6 * f) * v0 + (3 * f2 - 4 * f + 1) * m0 + (-6 * f2 + 6 * f) * v1 + (3 * f2 - 2 * f) * m1) / h;
   derive_attitude(k);
   return k;
 }

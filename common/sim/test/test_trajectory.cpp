@@ -63,3 +63,36 @@ TEST(SampledTrajectory, ExactOnCubic) {
   EXPECT_THROW(SampledTrajectory({{0, Vec3::Zero(), Vec3::Zero()}, {0, Vec3::Zero(), Vec3::Zero()}}), std::invalid_argument);
   EXPECT_THROW(SampledTrajectory({{0, Vec3::Zero(), Vec3::Zero()}, {1, Vec3(NAN, 0, 0), Vec3::Zero()}}), std::invalid_argument);
 }
+
+// A real record (NRC intercepts: 10 Hz, coordinates quantised to 1e-6 deg, ~0.11 m) has
+// positions and velocities that disagree by tenths of a m/s. The attitude must follow the
+// smooth recorded velocities: a level turn at 3 deg/s and 40 m/s banks atan(v w / g) = 12.1
+// deg, steadily, however the positions jitter. (Differentiating the position spline twice gave
+// a roll of +-45 deg from one sample to the next.)
+TEST(SampledTrajectory, AttitudeFollowsTheVelocitiesNotThePositionJitter) {
+  const double v = 40, w = core::deg_to_rad(3), dt = 0.1;
+  std::vector<Sample> s;
+  uint32_t lcg = 12345;
+  auto jitter = [&] {  // uniform in +-0.06 m: a coordinate quantised to 0.11 m
+    lcg = lcg * 1664525u + 1013904223u;
+    return (static_cast<double>(lcg >> 8) / 16777216.0 - 0.5) * 0.11;
+  };
+  for (int i = 0; i <= 300; ++i) {
+    const double t = i * dt, trk = w * t;
+    const Vec3 p(v / w * std::sin(trk) + jitter(), v / w * (1 - std::cos(trk)) + jitter(), -1000);
+    s.push_back({t, p, Vec3(v * std::cos(trk), v * std::sin(trk), 0)});
+  }
+  SampledTrajectory tr(s);
+  const double bank = std::atan(v * w / core::kStandardGravity);
+  double worst = 0;
+  for (double t = 1.0; t < 29.0; t += 0.013) {
+    const auto k = tr.at(t);
+    worst = std::max(worst, std::abs(k.roll_rad - bank));
+    EXPECT_NEAR(k.accel_ned_mps2.norm(), v * w, 0.05) << "t " << t;
+    EXPECT_NEAR(k.pitch_rad, 0, 1e-9);
+  }
+  EXPECT_LT(core::rad_to_deg(worst), 0.1);
+  // Positions and velocities still equal the record at the sample times.
+  EXPECT_NEAR((tr.at(12.0).position_ned_m - s[120].position_ned_m).norm(), 0, 1e-9);
+  EXPECT_NEAR((tr.at(12.0).velocity_ned_mps - s[120].velocity_ned_mps).norm(), 0, 1e-9);
+}

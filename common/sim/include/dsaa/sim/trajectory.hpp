@@ -68,9 +68,13 @@ struct Sample {
   Vec3 velocity_ned_mps;
 };
 
-/// Recorded samples (strictly ascending times) interpolated by cubic Hermite splines on
-/// position and velocity: the position is C1, the velocity continuous, and at the sample times
-/// both equal the record. Outside the record the state is extrapolated at constant velocity.
+/// Recorded samples (strictly ascending times) interpolated by cubic Hermite splines: the
+/// position on the recorded positions and velocities, the velocity on the recorded velocities
+/// and their central differences, the acceleration (and from it the bank-to-turn attitude) the
+/// velocity's derivative. At the sample times position and velocity equal the record; the
+/// acceleration never differentiates the positions twice (a real record's positions and
+/// velocities disagree by tenths of a m/s, which that would turn into tens of m/s^2). Outside
+/// the record the state is extrapolated at constant velocity.
 class SampledTrajectory final : public Trajectory {
  public:
   explicit SampledTrajectory(std::vector<Sample> samples);
@@ -80,6 +84,7 @@ class SampledTrajectory final : public Trajectory {
 
  private:
   std::vector<Sample> s_;
+  std::vector<Vec3> accel_;  // at each sample, from the recorded velocities
 };
 
 }  // namespace dsaa::sim
