@@ -155,3 +155,36 @@ TEST_F(Runs, CsvHeaderAndRows) {
   EXPECT_EQ(arow[15], "0");  // encounters with an NMAC
   EXPECT_EQ(all.radar_az_err.size(), a_->radar_az_err.size() + c_->radar_az_err.size());
 }
+
+// Two real NRC intercepts that are NMACs in the record (a beam encounter from the left at
+// -90 deg and a crossing at -50 deg), closed loop with the deploy configs: a firm radar track,
+// the first alert at least the thesis's 19 s (table 1.1) before the recorded closest approach,
+// no NMAC, and fused angles no worse than the plots. Until session 4 both formed no track at
+// all: the Bell 205's simulated roll whipped +-45 deg between samples (docs/batch.md), so each
+// scan saw the intruder tens of degrees off the last.
+TEST(RecordedEncounters, NrcBeamAndCrossingAreTrackedAndAlertedInTime) {
+  const auto cfg = pipeline::load_pipeline_config(kConfig);
+  for (const char* name : {"NRC_Intercept5", "NRC_Intercept9"}) {
+    SCOPED_TRACE(name);
+    const sim::Encounter e =
+        sim::load_encounter(std::string(DSAA_SHARED_DATA) + "/encounters/nrc/" + name + ".daa");
+    // Recorded closest approach (no avoidance): the truth trajectories sampled at 10 Hz.
+    double cpa_t = 0, cpa_d = 1e12;
+    for (double t = 0; t <= e.duration_s; t += 0.1) {
+      const double d = (e.intruders.at(0).trajectory->at(t).position_ned_m - e.ownship.trajectory->at(t).position_ned_m).norm();
+      if (d < cpa_d) cpa_d = d, cpa_t = t;
+    }
+    ASSERT_LT(cpa_d, 152.0) << "the record is not the near-collision the test is about";
+    core::MonotonicClock wall;
+    const auto r = pipeline::run_encounter(e, cfg, 1, wall);
+    EXPECT_GE(r.firm_tracks, 1u);
+    ASSERT_TRUE(r.first_alert_time_s.has_value()) << "never alerted";
+    EXPECT_GE(r.first_alert_level, 1);
+    EXPECT_LE(*r.first_alert_time_s, cpa_t - 19.0) << "recorded CPA at " << cpa_t << " s";
+    EXPECT_FALSE(r.nmac) << "closest " << r.min_true_sep_m << " m";
+    EXPECT_GT(r.min_true_sep_m, cpa_d);
+    ASSERT_GE(r.fused_az_err.size(), 100u);
+    EXPECT_LT(pipeline::std_deg(r.fused_az_err), 1.2 * pipeline::std_deg(r.radar_az_err));
+    EXPECT_LT(pipeline::std_deg(r.fused_el_err), 1.2 * pipeline::std_deg(r.radar_el_err));
+  }
+}
