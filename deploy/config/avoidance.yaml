@@ -12,6 +12,7 @@ avoidance:
     trigger_level: 2               # 1 preventive, 2 corrective, 3 warning
     release_clear_s: 3.0           # nominal path predicted clear this long before release
     replan_period_s: 1.0
+    lost_threat_hold_s: 20.0       # an alerting intruder whose track disappears is dead-reckoned this long
     separation_detector: ""        # "" = trigger level's detector of the default alerter
     maneuver:
       horizon_s: 90

@@ -200,6 +200,8 @@ int main(int argc, char** argv) {
         list.threats().push_back(to_msg(th));
       }
       threats_w->publish(list);
+      const auto lost = std::count_if(d.threats.begin(), d.threats.end(), [](const avoid::IntruderThreat& th) { return th.remembered; });
+      if (lost > 0) svc.counters().add("threats_dead_reckoned", static_cast<uint64_t>(lost));
 
       const int md = mode.load();
       const bool active = d.active && md != msg::AVOID_OFF;

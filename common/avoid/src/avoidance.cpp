@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "dsaa/config/config.hpp"
@@ -10,12 +11,13 @@
 namespace dsaa::avoid {
 
 AvoidanceConfig load_avoidance_config(const config::Config& c) {
-  c.check_keys({"trigger_level", "release_clear_s", "replan_period_s", "separation_detector",
-                "maneuver"});
+  c.check_keys({"trigger_level", "release_clear_s", "replan_period_s", "lost_threat_hold_s",
+                "separation_detector", "maneuver"});
   AvoidanceConfig a;
   a.trigger_level = static_cast<int>(c.get_range("trigger_level", 1, 3, a.trigger_level));
   a.release_clear_s = c.get_range("release_clear_s", 0, 600, a.release_clear_s);
   a.replan_period_s = c.get_range("replan_period_s", 0, 60, a.replan_period_s);
+  a.lost_threat_hold_s = c.get_range("lost_threat_hold_s", 0, 300, a.lost_threat_hold_s);
   a.separation_detector = c.get<std::string>("separation_detector", "");
   if (auto m = c.optional_child("maneuver")) a.maneuver = load_maneuver_config(*m);
   return a;
@@ -41,6 +43,48 @@ bool same_ref(const autopilot::ReferenceSignals& a, const autopilot::ReferenceSi
 }
 }  // namespace
 
+std::vector<Intruder> AvoidanceLogic::with_remembered(double t, const Vec3& own_p, const Vec3& own_v,
+                                                      const Vec3& nominal_v,
+                                                      const std::vector<Intruder>& intruders,
+                                                      std::vector<double>& age_s) {
+  std::vector<Intruder> out = intruders;
+  age_s.assign(out.size(), 0.0);
+  for (auto it = memory_.begin(); it != memory_.end();) {
+    const Remembered& m = it->second;
+    const double dt = t - m.seen_s;
+    const bool tracked = std::any_of(intruders.begin(), intruders.end(),
+                                     [&](const Intruder& in) { return in.id == it->first; });
+    if (tracked || dt < 0) {
+      ++it;
+      continue;
+    }
+    Intruder ghost = m.last;
+    ghost.position_ned_m += ghost.velocity_ned_mps * dt;
+    // Constant-velocity covariance: F P F^T with F = [I dt I; 0 I].
+    Mat6 f = Mat6::Identity();
+    f.block<3, 3>(0, 3) = core::Mat3::Identity() * dt;
+    ghost.covariance = f * ghost.covariance * f.transpose();
+    const Vec3 rel = ghost.position_ned_m - own_p;
+    // Passed: its range opens both on the path flown and on the nominal one (an escape alone
+    // opens the range for a while; the threat is back once the own-ship returns).
+    const bool passed = rel.dot(ghost.velocity_ned_mps - own_v) > 0 && rel.dot(ghost.velocity_ned_mps - nominal_v) > 0;
+    // Forgotten when held long enough, when it has passed, or when a new track lies where it
+    // is predicted (the sensors found it again: no double).
+    const double sigma = std::sqrt(std::max(0.0, ghost.covariance.block<3, 3>(0, 0).trace()));
+    const bool refound = std::any_of(intruders.begin(), intruders.end(), [&](const Intruder& in) {
+      return (in.position_ned_m - ghost.position_ned_m).norm() < 3.0 * sigma + 300.0;
+    });
+    if (dt > cfg_.lost_threat_hold_s || passed || refound) {
+      it = memory_.erase(it);
+      continue;
+    }
+    out.push_back(ghost);
+    age_s.push_back(dt);
+    ++it;
+  }
+  return out;
+}
+
 Decision AvoidanceLogic::update(double t, const autopilot::AircraftKinematics& own,
                                 const Mat6& own_cov, const std::vector<Intruder>& intruders,
                                 const autopilot::ReferenceSignals& nominal) {
@@ -53,12 +97,27 @@ Decision AvoidanceLogic::update(double t, const autopilot::AircraftKinematics& o
   d.maneuver = last_.maneuver;
   std::vector<IntruderState> states;
   double worst_ttv = INFINITY;
-  for (const Intruder& in : intruders) {
+  std::vector<double> age_s;
+  const double vh = nominal.speed_mps * std::cos(nominal.flight_path_rad);
+  const Vec3 nominal_v(vh * std::cos(nominal.track_rad), vh * std::sin(nominal.track_rad),
+                       -nominal.speed_mps * std::sin(nominal.flight_path_rad));
+  const std::vector<Intruder> all =
+      with_remembered(t, own.position_ned_m, own.velocity_ned_mps, nominal_v, intruders, age_s);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const Intruder& in = all[i];
     if (!in.position_ned_m.allFinite() || !in.velocity_ned_mps.allFinite()) continue;
     const RelativeState r = relative_state(own.position_ned_m, own.velocity_ned_mps,
                                            in.position_ned_m, in.velocity_ned_mps, own_cov,
                                            in.covariance);
     IntruderThreat th{in.id, assessor_.assess(t, in.id, r, in.alerter)};
+    th.remembered = i >= intruders.size();
+    th.remembered_age_s = age_s[i];
+    // A tracked intruder that alerts is remembered (its latest state) in case its track
+    // disappears; one that no longer alerts is not a threat to remember.
+    if (!th.remembered) {
+      if (th.assessment.alert_level > 0 && cfg_.lost_threat_hold_s > 0) memory_[in.id] = Remembered{in, t};
+      else memory_.erase(in.id);
+    }
     const double ttv = th.assessment.time_to_violation_s.value_or(INFINITY);
     if (th.assessment.alert_level > d.max_alert_level ||
         (th.assessment.alert_level == d.max_alert_level && th.assessment.alert_level > 0 &&
@@ -108,6 +167,13 @@ Decision AvoidanceLogic::update(double t, const autopilot::AircraftKinematics& o
       }
     }
   }
+  // Say when the threat acted on has no track now (operators see it in the command's reason).
+  for (const IntruderThreat& th : d.threats)
+    if (th.remembered && th.id == d.cause_id && d.max_alert_level > 0 && !d.reason.empty()) {
+      char age[48];
+      std::snprintf(age, sizeof age, " [track lost %.1f s]", th.remembered_age_s);
+      d.reason += age;
+    }
   d.changed = d.active != last_.active || (d.active && !same_ref(d.reference, last_.reference));
   if (!d.active) d.reference = nominal;
   last_ = d;

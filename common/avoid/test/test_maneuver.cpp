@@ -164,7 +164,9 @@ TEST(Maneuver, ConfigFromYaml) {
 }
 
 TEST(AvoidanceLogic, TriggersHoldsAndReportsChange) {
-  AvoidanceLogic logic(default_daidalus_config(), {}, {});
+  AvoidanceConfig cfg;
+  cfg.lost_threat_hold_s = 0;  // a vanished track is forgotten at once (the memory: below)
+  AvoidanceLogic logic(default_daidalus_config(), {}, cfg);
   const auto own = own_north();
   const autopilot::ReferenceSignals nominal{50, 0, 0};
   // Far away: no alert, nothing commanded; the reference is the nominal.
@@ -195,4 +197,81 @@ TEST(AvoidanceLogic, TriggersHoldsAndReportsChange) {
   EXPECT_FALSE(d3.active);
   EXPECT_TRUE(d3.changed);
   EXPECT_NEAR(d3.reference.track_rad, 0.0, 1e-12);
+}
+
+namespace {
+// Head-on at 5 km, closing at 100 m/s: corrective on the second update (t = 1.5 s).
+AvoidanceLogic escaping_head_on(const AvoidanceConfig& cfg, const autopilot::ReferenceSignals& nominal) {
+  AvoidanceLogic logic(default_daidalus_config(), {}, cfg);
+  const Intruder threat{2, Vec3(5000, 0, -1000), Vec3(-50, 0, 0), Mat6::Identity() * 25.0, ""};
+  logic.update(1.0, own_north(), Mat6::Zero(), {threat}, nominal);
+  const auto d = logic.update(1.5, own_north(), Mat6::Zero(), {threat}, nominal);
+  EXPECT_TRUE(d.active);
+  return logic;
+}
+}  // namespace
+
+// The radar loses the threat's track during the escape (out of its field of regard, or missed
+// scans): the threat is dead-reckoned from its last state, still alerts, and the escape is held
+// rather than released back towards it; after lost_threat_hold_s it is forgotten.
+TEST(AvoidanceLogic, ALostThreatIsDeadReckonedAndTheEscapeHeld) {
+  const autopilot::ReferenceSignals nominal{50, 0, 0};
+  AvoidanceConfig cfg;  // lost_threat_hold_s 20
+  AvoidanceLogic logic = escaping_head_on(cfg, nominal);
+  for (double t = 2.0; t <= 21.0; t += 0.5) {
+    const auto d = logic.update(t, own_north(), Mat6::Zero(), {}, nominal);
+    ASSERT_TRUE(d.active) << "released at t " << t << ": " << d.reason;
+    ASSERT_EQ(d.threats.size(), 1u);
+    EXPECT_TRUE(d.threats[0].remembered);
+    EXPECT_EQ(d.threats[0].id, 2u);
+    EXPECT_NEAR(d.threats[0].remembered_age_s, t - 1.5, 1e-9);
+    EXPECT_GE(d.max_alert_level, 2) << "t " << t;
+    EXPECT_NE(d.reason.find("[track lost"), std::string::npos) << d.reason;
+    // Dead-reckoned: 5000 m - 50 m/s of its own motion per second (the own-ship is held at the
+    // origin in this test).
+    EXPECT_NEAR(d.threats[0].assessment.hsep_m, 5000 - 50 * (t - 1.5), 1e-6);
+  }
+  // Held longer than 20 s: forgotten, the nominal path is clear, released after 3 s.
+  auto d = logic.update(21.6, own_north(), Mat6::Zero(), {}, nominal);
+  EXPECT_TRUE(d.threats.empty());
+  d = logic.update(25.0, own_north(), Mat6::Zero(), {}, nominal);
+  EXPECT_FALSE(d.active) << d.reason;
+  EXPECT_NEAR(d.reference.track_rad, 0.0, 1e-12);
+}
+
+// A new track where the lost one is predicted is the same aircraft found again: the memory
+// gives way (one threat, the new id). A remembered threat whose range opens has passed.
+TEST(AvoidanceLogic, ALostThreatGivesWayToANewTrackAndEndsWhenPassed) {
+  const autopilot::ReferenceSignals nominal{50, 0, 0};
+  AvoidanceConfig cfg;
+  AvoidanceLogic logic = escaping_head_on(cfg, nominal);
+  auto d = logic.update(3.0, own_north(), Mat6::Zero(), {}, nominal);
+  ASSERT_EQ(d.threats.size(), 1u);
+  EXPECT_TRUE(d.threats[0].remembered);
+  const Intruder again{7, Vec3(4900, 40, -1000), Vec3(-50, 0, 0), Mat6::Identity() * 25.0, ""};
+  d = logic.update(4.0, own_north(), Mat6::Zero(), {again}, nominal);
+  ASSERT_EQ(d.threats.size(), 1u);
+  EXPECT_EQ(d.threats[0].id, 7u);
+  EXPECT_FALSE(d.threats[0].remembered);
+  EXPECT_TRUE(d.active);
+
+  // Passed: lost 200 m ahead and 300 m to the side, closing; once its predicted range opens
+  // it is forgotten.
+  AvoidanceLogic passing(default_daidalus_config(), {}, cfg);
+  const Intruder close{3, Vec3(200, 300, -1000), Vec3(-50, 0, 0), Mat6::Identity() * 25.0, ""};
+  passing.update(0.0, own_north(), Mat6::Zero(), {close}, nominal);
+  d = passing.update(0.5, own_north(), Mat6::Zero(), {close}, nominal);
+  ASSERT_GE(d.max_alert_level, 1);
+  d = passing.update(1.0, own_north(), Mat6::Zero(), {}, nominal);
+  ASSERT_EQ(d.threats.size(), 1u);  // 150 m ahead, still closing
+  EXPECT_TRUE(d.threats[0].remembered);
+  d = passing.update(5.0, own_north(), Mat6::Zero(), {}, nominal);  // 0 m ahead -> abeam: opening
+  EXPECT_TRUE(d.threats.empty());
+}
+
+TEST(AvoidanceLogic, LostThreatHoldFromYaml) {
+  EXPECT_DOUBLE_EQ(load_avoidance_config(config::Config::from_string("lost_threat_hold_s: 12\n", "a.yaml")).lost_threat_hold_s, 12.0);
+  EXPECT_DOUBLE_EQ(load_avoidance_config(config::Config::from_string("{}\n", "a.yaml")).lost_threat_hold_s, 20.0);
+  EXPECT_THROW(load_avoidance_config(config::Config::from_string("lost_threat_hold_s: -1\n", "a.yaml")),
+               config::ConfigError);
 }

@@ -75,7 +75,7 @@ TEST(AvoidanceService, HeadOnTrackGivesThreatAndCommand) {
   ASSERT_GT(tracks_w->matched_readers(), 0) << "avoidance service did not come up";
 
   // Own-ship north at 50 m/s; intruder 5 km ahead, co-altitude, closing at 100 m/s (relative).
-  auto publish_step = [&](int k) {
+  auto publish_nav = [&](int k) {
     const int64_t t_ns = 1000000000LL + k * 100000000LL;
     msg::NavState n;
     n.header().sample_time_ns(t_ns);
@@ -83,6 +83,10 @@ TEST(AvoidanceService, HeadOnTrackGivesThreatAndCommand) {
     n.position_ned_m(runtime::to_msg(50.0 * k * 0.1, 0, -1000));
     n.velocity_ned_mps(runtime::to_msg(50, 0, 0));
     nav_w->publish(n);
+    return t_ns;
+  };
+  auto publish_step = [&](int k) {
+    const int64_t t_ns = publish_nav(k);
     msg::TrackList tl;
     tl.header().sample_time_ns(t_ns);
     msg::Track t;
@@ -141,13 +145,38 @@ TEST(AvoidanceService, HeadOnTrackGivesThreatAndCommand) {
     EXPECT_GE(c.demanded_speed_mps(), 25.0);
     EXPECT_LE(c.demanded_speed_mps(), 80.0);
   }
+  // The radar loses the track (empty track lists): the threat is dead-reckoned, still listed
+  // and alerting, and the escape is held, not released towards it.
+  std::size_t threats_before = 0, commands_before = 0;
+  {
+    std::lock_guard<std::mutex> l(m);
+    threats_before = threats.size();
+    commands_before = commands.size();
+  }
+  for (int k = 60; k < 75; ++k) {
+    msg::TrackList empty;
+    empty.header().sample_time_ns(publish_nav(k));
+    tracks_w->publish(empty);
+    std::this_thread::sleep_for(100ms);
+  }
+  {
+    std::lock_guard<std::mutex> l(m);
+    ASSERT_GT(threats.size(), threats_before + 5) << "no threat lists while the track was lost";
+    for (std::size_t i = threats_before + 2; i < threats.size(); ++i) {
+      ASSERT_EQ(threats[i].threats().size(), 1u) << "the lost threat was dropped";
+      EXPECT_EQ(threats[i].threats()[0].track_id(), 42u);
+      EXPECT_GE(threats[i].max_alert_level(), 2);
+    }
+    for (std::size_t i = commands_before; i < commands.size(); ++i)
+      EXPECT_TRUE(commands[i].active()) << "escape released while the threat was only lost: " << commands[i].reason();
+  }
   // GCS switches avoidance off: the command becomes inactive with mode OFF.
   msg::GcsCommand g;
   g.command(msg::GCS_SET_AVOID_MODE);
   g.int_param(msg::AVOID_OFF);
   gcs_w->publish(g);
   bool off = false;
-  for (int k = 60; k < 100 && !off; ++k) {
+  for (int k = 75; k < 115 && !off; ++k) {
     publish_step(k);
     std::this_thread::sleep_for(100ms);
     std::lock_guard<std::mutex> l(m);

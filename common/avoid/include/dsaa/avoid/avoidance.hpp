@@ -2,10 +2,14 @@
 // alert reaches the trigger level, command the smallest escape manoeuvre (maneuver.hpp) as
 // reference signals; keep it while it stays clear (re-plan when it does not), and release it
 // (back to the nominal path) once the alert has dropped and the nominal references have been
-// predicted clear for `release_clear_s`.
+// predicted clear for `release_clear_s`. An alerting intruder whose track disappears (it left
+// the radar's field of regard during the escape, or the radar missed it) is not taken as
+// resolved: it is remembered and dead-reckoned for up to `lost_threat_hold_s`, so the escape is
+// neither released nor reversed towards an aircraft the sensors merely lost.
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -22,12 +26,15 @@ struct AvoidanceConfig {
   int trigger_level = 2;          // [-] alert level that triggers a manoeuvre (2 = corrective)
   double release_clear_s = 3.0;   // [s] nominal predicted clear this long before release
   double replan_period_s = 1.0;   // [s] minimum time between plans while active
+  double lost_threat_hold_s = 20.0;  // [s] an alerting intruder whose track disappears is
+                                     // dead-reckoned this long (0 = forgotten at once)
   std::string separation_detector;  // detector restored by the manoeuvre ("" = the trigger
                                     // level's detector of the default alerter)
   ManeuverConfig maneuver;
 };
 
-/// YAML: trigger_level, release_clear_s, replan_period_s, separation_detector, maneuver: {...}.
+/// YAML: trigger_level, release_clear_s, replan_period_s, lost_threat_hold_s,
+/// separation_detector, maneuver: {...}.
 AvoidanceConfig load_avoidance_config(const config::Config& c);
 
 struct Intruder {
@@ -41,6 +48,8 @@ struct Intruder {
 struct IntruderThreat {
   uint64_t id = 0;
   ThreatAssessment assessment;
+  bool remembered = false;  // no track this cycle: dead-reckoned from its last state
+  double remembered_age_s = 0;  // [s] since its track was last seen (when remembered)
 };
 
 struct Decision {
@@ -75,6 +84,21 @@ class AvoidanceLogic {
   ThreatAssessor assessor_;
   AvoidanceConfig cfg_;
   ManeuverPlanner planner_;
+  /// The intruders to assess at t: the tracked ones, plus every remembered alerting intruder
+  /// with no track now, dead-reckoned (see lost_threat_hold_s); updates the memory. A
+  /// remembered one is forgotten after the hold, once its range opens on both the flown
+  /// (own_v) and the nominal (nominal_v) velocity, or when a new track lies where it is
+  /// predicted.
+  std::vector<Intruder> with_remembered(double t, const Vec3& own_p, const Vec3& own_v,
+                                        const Vec3& nominal_v,
+                                        const std::vector<Intruder>& intruders,
+                                        std::vector<double>& age_s);
+
+  struct Remembered {
+    Intruder last;        // its last tracked state
+    double seen_s = 0;    // [s] when
+  };
+  std::map<uint64_t, Remembered> memory_;  // intruders that alerted
   Decision last_;
   double last_plan_s_ = -1e300;
   double nominal_clear_since_s_ = -1;
