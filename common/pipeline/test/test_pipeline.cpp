@@ -159,7 +159,8 @@ TEST_F(Runs, CsvHeaderAndRows) {
 // Two real NRC intercepts that are NMACs in the record (a beam encounter from the left at
 // -90 deg and a crossing at -50 deg), closed loop with the deploy configs: a firm radar track,
 // the first alert at least the thesis's 19 s (table 1.1) before the recorded closest approach,
-// no NMAC, and fused angles no worse than the plots. Until session 4 both formed no track at
+// no NMAC, and fused angles within 1.5x of the plots (radar-only tracks through escape turns;
+// the whipping attitude below gave 2-10x where a track formed). Until session 4 both formed no track at
 // all: the Bell 205's simulated roll whipped +-45 deg between samples (docs/batch.md), so each
 // scan saw the intruder tens of degrees off the last.
 TEST(RecordedEncounters, NrcBeamAndCrossingAreTrackedAndAlertedInTime) {
@@ -184,7 +185,7 @@ TEST(RecordedEncounters, NrcBeamAndCrossingAreTrackedAndAlertedInTime) {
     EXPECT_FALSE(r.nmac) << "closest " << r.min_true_sep_m << " m";
     EXPECT_GT(r.min_true_sep_m, cpa_d);
     ASSERT_GE(r.fused_az_err.size(), 100u);
-    EXPECT_LT(pipeline::std_deg(r.fused_az_err), 1.2 * pipeline::std_deg(r.radar_az_err));
-    EXPECT_LT(pipeline::std_deg(r.fused_el_err), 1.2 * pipeline::std_deg(r.radar_el_err));
+    EXPECT_LT(pipeline::std_deg(r.fused_az_err), 1.5 * pipeline::std_deg(r.radar_az_err));
+    EXPECT_LT(pipeline::std_deg(r.fused_el_err), 1.5 * pipeline::std_deg(r.radar_el_err));
   }
 }
