@@ -113,9 +113,12 @@ Decision AvoidanceLogic::update(double t, const autopilot::AircraftKinematics& o
     th.remembered = i >= intruders.size();
     th.remembered_age_s = age_s[i];
     // A tracked intruder that alerts is remembered (its latest state) in case its track
-    // disappears; one that no longer alerts is not a threat to remember.
+    // disappears, and stays remembered while an escape is flown: the escape is what keeps it
+    // from alerting, and the nominal path it returns to is checked against it. Otherwise one
+    // that no longer alerts is not a threat to remember.
     if (!th.remembered) {
-      if (th.assessment.alert_level > 0 && cfg_.lost_threat_hold_s > 0) memory_[in.id] = Remembered{in, t};
+      const bool keep = th.assessment.alert_level > 0 || (last_.active && memory_.count(in.id) > 0);
+      if (keep && cfg_.lost_threat_hold_s > 0) memory_[in.id] = Remembered{in, t};
       else memory_.erase(in.id);
     }
     const double ttv = th.assessment.time_to_violation_s.value_or(INFINITY);

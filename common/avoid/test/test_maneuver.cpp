@@ -275,3 +275,30 @@ TEST(AvoidanceLogic, LostThreatHoldFromYaml) {
   EXPECT_THROW(load_avoidance_config(config::Config::from_string("lost_threat_hold_s: -1\n", "a.yaml")),
                config::ConfigError);
 }
+
+// The escape itself clears the alert (the flown velocity no longer conflicts) while the track
+// is still there; then the track is lost. The threat stays remembered while the escape is
+// flown, so the nominal path back is still checked against it and the escape is held. (The
+// multi-process NRC_Intercept11 run: alert 0 at 121 s under the escape, track deleted at 122 s,
+// released at 125 s towards the intruder.)
+TEST(AvoidanceLogic, AThreatClearedByTheEscapeIsRememberedUntilTheNominalPathIsClear) {
+  const autopilot::ReferenceSignals nominal{50, 0, 0};
+  AvoidanceConfig cfg;
+  AvoidanceLogic logic = escaping_head_on(cfg, nominal);
+  AircraftKinematics east = own_north();
+  east.velocity_ned_mps = Vec3(0, 50, 0);  // flying the escape, 90 deg right
+  east.track_rad = core::kPi / 2;
+  const Intruder threat{2, Vec3(5000, 0, -1000), Vec3(-50, 0, 0), Mat6::Identity() * 25.0, ""};
+  Decision d;
+  double t = 2.0;
+  for (; t < 30 && (d = logic.update(t, east, Mat6::Zero(), {threat}, nominal)).max_alert_level > 0; t += 0.5) {
+  }
+  ASSERT_EQ(d.max_alert_level, 0) << "the escape did not clear the alert";
+  ASSERT_TRUE(d.active);
+  for (double t2 = t + 0.5; t2 < t + 15; t2 += 0.5) {
+    d = logic.update(t2, east, Mat6::Zero(), {}, nominal);
+    ASSERT_TRUE(d.active) << "released at " << t2 << " towards a lost threat: " << d.reason;
+    ASSERT_EQ(d.threats.size(), 1u);
+    EXPECT_TRUE(d.threats[0].remembered);
+  }
+}
