@@ -57,6 +57,9 @@ struct Camera {
   }
 };
 
+// An answer slower than this is logged with where its time went, and counted (slow_answers).
+constexpr double kSlowAnswerMs = 10.0;
+
 msg::EoStatus to_msg(vision::DetectionStatus s) {
   using S = vision::DetectionStatus;
   switch (s) {
@@ -245,12 +248,24 @@ class EoDetection {
     out.centroid_v_px(core::kNaN);
     out.header().sample_time_ns(q.header().sample_time_ns());
     out.technique(to_msg(cameras_.front()->detector->technique()));
+    // Where the time of a slow answer went (a request should take well under a millisecond):
+    // frame selection, detection, then the publication.
+    auto t_selected = t0, t_detected = t0;
     auto answer = [&](msg::EoStatus s, const std::string& reason) {
       out.status(s);
       out.reason(reason.substr(0, 95));
-      out.processing_time_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count());
+      const auto t_answer = std::chrono::steady_clock::now();
+      out.processing_time_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(t_answer - t0).count());
       measurements_->publish(out);
       svc_.counters().add(std::string("status.") + std::to_string(static_cast<int>(s)));
+      const auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+      const auto t_published = std::chrono::steady_clock::now();
+      if (ms(t0, t_published) > kSlowAnswerMs) {
+        svc_.counters().add("slow_answers");
+        svc_.log().warn("request {}: answered in {:.1f} ms (frame selection {:.1f}, detection {:.1f}, publication {:.1f})",
+                        q.request_id(), ms(t0, t_published), ms(t0, std::max(t0, t_selected)),
+                        ms(std::max(t0, t_selected), std::max(t_selected, t_detected)), ms(t_answer, t_published));
+      }
     };
     if (const std::string bad = check_request(q); !bad.empty()) return answer(msg::EO_BAD_REQUEST, bad);
     const std::string hint = q.camera_hint().to_string();
@@ -314,6 +329,7 @@ class EoDetection {
       return answer(msg::EO_NO_FRESH_FRAME, "no frame within max_frame_age_s: " + stale);
     }
     Camera& cam = *chosen->cam;
+    t_selected = std::chrono::steady_clock::now();
     if (att_q && chosen->att) svc_.counters().add("eo.motion_compensated");
     out.camera_id(cam.id);
     out.frame_time_ns(chosen->frame.sample_time_ns);
@@ -322,6 +338,7 @@ class EoDetection {
     const vision::Detection d = cam.detector->detect(chosen->frame.image, *chosen->model,
                                                      {chosen->uv, q.range_m(), target_alt_m_},
                                                      chosen->frame.saturated_fraction);
+    t_detected = std::chrono::steady_clock::now();
     out.window_x(d.window.x);
     out.window_y(d.window.y);
     out.window_width(d.window.width);
