@@ -84,7 +84,7 @@ class AvoidanceLogic {
   ThreatAssessor assessor_;
   AvoidanceConfig cfg_;
   ManeuverPlanner planner_;
-  /// The intruders to assess at t: the tracked ones, plus every remembered alerting intruder
+  /// The intruders to assess at t: the tracked ones, plus every remembered intruder
   /// with no track now, dead-reckoned (see lost_threat_hold_s); updates the memory. A
   /// remembered one is forgotten after the hold, once its range opens on both the flown
   /// (own_v) and the nominal (nominal_v) velocity, or when a new track lies where it is
@@ -98,7 +98,7 @@ class AvoidanceLogic {
     Intruder last;        // its last tracked state
     double seen_s = 0;    // [s] when
   };
-  std::map<uint64_t, Remembered> memory_;  // intruders that alerted
+  std::map<uint64_t, Remembered> memory_;  // intruders that alerted (kept while an escape is flown)
   Decision last_;
   double last_plan_s_ = -1e300;
   double nominal_clear_since_s_ = -1;
