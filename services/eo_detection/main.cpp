@@ -249,7 +249,7 @@ class EoDetection {
     out.header().sample_time_ns(q.header().sample_time_ns());
     out.technique(to_msg(cameras_.front()->detector->technique()));
     // Where the time of a slow answer went (a request should take well under a millisecond):
-    // frame selection, detection, then the publication.
+    // frame selection, detection, then the publication. Stamps not reached stay at t0 (0 ms).
     auto t_selected = t0, t_detected = t0;
     auto answer = [&](msg::EoStatus s, const std::string& reason) {
       out.status(s);
@@ -263,8 +263,8 @@ class EoDetection {
       if (ms(t0, t_published) > kSlowAnswerMs) {
         svc_.counters().add("slow_answers");
         svc_.log().warn("request {}: answered in {:.1f} ms (frame selection {:.1f}, detection {:.1f}, publication {:.1f})",
-                        q.request_id(), ms(t0, t_published), ms(t0, std::max(t0, t_selected)),
-                        ms(std::max(t0, t_selected), std::max(t_selected, t_detected)), ms(t_answer, t_published));
+                        q.request_id(), ms(t0, t_published), ms(t0, t_selected), ms(t_selected, t_detected),
+                        ms(t_answer, t_published));
       }
     };
     if (const std::string bad = check_request(q); !bad.empty()) return answer(msg::EO_BAD_REQUEST, bad);

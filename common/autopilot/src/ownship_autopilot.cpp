@@ -53,6 +53,11 @@ void validate(const AutopilotLimits& l) {
        "max_vertical_accel_mps2 must be > 0");
 }
 
+core::Vec3 velocity_ned(double speed_mps, double flight_path_rad, double track_rad) {
+  const double h = speed_mps * std::cos(flight_path_rad);
+  return {h * std::cos(track_rad), h * std::sin(track_rad), -speed_mps * std::sin(flight_path_rad)};
+}
+
 OwnshipAutopilot::OwnshipAutopilot(const AutopilotLimits& limits) : limits_(limits) {
   validate(limits_);
 }
@@ -60,9 +65,7 @@ OwnshipAutopilot::OwnshipAutopilot(const AutopilotLimits& limits) : limits_(limi
 void OwnshipAutopilot::refresh_derived() {
   AircraftKinematics& s = state_;
   s.track_rad = core::wrap_two_pi(s.track_rad);
-  const double h = s.speed_mps * std::cos(s.flight_path_rad);
-  s.velocity_ned_mps = {h * std::cos(s.track_rad), h * std::sin(s.track_rad),
-                        -s.speed_mps * std::sin(s.flight_path_rad)};
+  s.velocity_ned_mps = velocity_ned(s.speed_mps, s.flight_path_rad, s.track_rad);
   s.heading_rad = s.track_rad;
   s.pitch_rad = s.flight_path_rad;
   s.roll_rad = std::atan(s.speed_mps * s.turn_rate_rad_s / core::kStandardGravity);

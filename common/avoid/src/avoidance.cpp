@@ -98,9 +98,7 @@ Decision AvoidanceLogic::update(double t, const autopilot::AircraftKinematics& o
   std::vector<IntruderState> states;
   double worst_ttv = INFINITY;
   std::vector<double> age_s;
-  const double vh = nominal.speed_mps * std::cos(nominal.flight_path_rad);
-  const Vec3 nominal_v(vh * std::cos(nominal.track_rad), vh * std::sin(nominal.track_rad),
-                       -nominal.speed_mps * std::sin(nominal.flight_path_rad));
+  const Vec3 nominal_v = autopilot::velocity_ned(nominal.speed_mps, nominal.flight_path_rad, nominal.track_rad);
   const std::vector<Intruder> all =
       with_remembered(t, own.position_ned_m, own.velocity_ned_mps, nominal_v, intruders, age_s);
   for (std::size_t i = 0; i < all.size(); ++i) {

@@ -52,6 +52,10 @@ struct ReferenceSignals {
   double track_rad = 0;        // [rad] demanded true track, clockwise from north
 };
 
+/// NED velocity [m/s] of a ground speed flown at a flight-path angle (climb positive) along a
+/// true track.
+core::Vec3 velocity_ned(double speed_mps, double flight_path_rad, double track_rad);
+
 struct AircraftKinematics {
   double time_s = 0;                                // [s] model time
   core::Vec3 position_ned_m = core::Vec3::Zero();   // [m] in the model's NED frame
