@@ -315,7 +315,7 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
       ri.heading_rad = snap.intruders[i].heading_rad;
       scene.intruders.push_back(ri);
     }
-    for (const tracking::EoCue& cue : tracker.eo_cues(t_ns)) {
+    for (const tracking::EoCue& cue : cfg.eo_enabled ? tracker.eo_cues(t_ns) : std::vector<tracking::EoCue>{}) {
       evaluation::EoRequestSample rq;
       rq.request_id = cue.request_id;
       rq.track_id = cue.track_id;
@@ -514,6 +514,15 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
     res.fused_az_err.push_back(core::angle_diff(a.azimuth_rad, a.truth_azimuth_rad));
     res.fused_el_err.push_back(a.elevation_rad - a.truth_elevation_rad);
   }
+  for (const auto& a : ta.eo_aided_angles) {
+    res.fused_eo_aided_az_err.push_back(core::angle_diff(a.azimuth_rad, a.truth_azimuth_rad));
+    res.fused_eo_aided_el_err.push_back(a.elevation_rad - a.truth_elevation_rad);
+  }
+  res.track_samples = ta.position_error_m.n;
+  res.track_pos_sq_sum_m2 = static_cast<double>(ta.position_error_m.n) * ta.position_error_m.rms * ta.position_error_m.rms;
+  res.track_vel_sq_sum_m2ps2 = static_cast<double>(ta.velocity_error_mps.n) * ta.velocity_error_mps.rms * ta.velocity_error_mps.rms;
+  res.nees_samples = ta.nees.n;
+  res.nees_sum = static_cast<double>(ta.nees.n) * ta.nees.mean;
   if (!std::isfinite(res.min_true_sep_m)) res.min_true_sep_m = core::kNaN;
   res.wall_s = core::ns_to_s(wall.now_ns() - wall0);
   return res;
@@ -549,6 +558,13 @@ EncounterResult combine(const std::vector<EncounterResult>& rs) {
     cat(a.eo_az_err, r.eo_az_err);
     cat(a.eo_el_err, r.eo_el_err);
     cat(a.eo_latency_s, r.eo_latency_s);
+    cat(a.fused_eo_aided_az_err, r.fused_eo_aided_az_err);
+    cat(a.fused_eo_aided_el_err, r.fused_eo_aided_el_err);
+    a.track_samples += r.track_samples;
+    a.track_pos_sq_sum_m2 += r.track_pos_sq_sum_m2;
+    a.track_vel_sq_sum_m2ps2 += r.track_vel_sq_sum_m2ps2;
+    a.nees_samples += r.nees_samples;
+    a.nees_sum += r.nees_sum;
     if (std::isfinite(r.min_true_sep_m) && !(a.min_true_sep_m <= r.min_true_sep_m)) a.min_true_sep_m = r.min_true_sep_m;
     a.first_alert_level = std::max(a.first_alert_level, r.first_alert_level);
     a.max_alert_level = std::max(a.max_alert_level, r.max_alert_level);
@@ -563,7 +579,8 @@ EncounterResult combine(const std::vector<EncounterResult>& rs) {
 std::string csv_header() {
   return "encounter,duration_s,eo_requests,eo_correct,eo_missed,eo_false_alarms,first_eo_detection_range_m,"
          "radar_az_err_std_deg,radar_el_err_std_deg,fused_az_err_std_deg,fused_el_err_std_deg,eo_latency_p99_ms,"
-         "min_true_sep_m,first_alert_time_s,first_alert_level,nmac";
+         "min_true_sep_m,first_alert_time_s,first_alert_level,nmac,"
+         "fused_eo_aided_az_err_std_deg,fused_eo_aided_el_err_std_deg,track_pos_rmse_m,track_vel_rmse_mps,track_nees_mean";
 }
 
 std::string csv_row(const EncounterResult& r, bool all_row) {
@@ -589,6 +606,12 @@ std::string csv_row(const EncounterResult& r, bool all_row) {
   num(all_row ? core::kNaN : r.first_alert_time_s.value_or(core::kNaN), 2);
   o << ',' << r.first_alert_level;
   o << ',' << (all_row ? r.nmac_count : (r.nmac ? std::size_t{1} : std::size_t{0}));
+  num(std_deg(r.fused_eo_aided_az_err), 4);
+  num(std_deg(r.fused_eo_aided_el_err), 4);
+  const auto root_mean = [](double sum, std::size_t n) { return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : core::kNaN; };
+  num(root_mean(r.track_pos_sq_sum_m2, r.track_samples), 2);
+  num(root_mean(r.track_vel_sq_sum_m2ps2, r.track_samples), 3);
+  num(r.nees_samples > 0 ? r.nees_sum / static_cast<double>(r.nees_samples) : core::kNaN, 3);
   return o.str();
 }
 

@@ -139,21 +139,30 @@ TEST_F(Runs, CsvHeaderAndRows) {
   EXPECT_EQ(pipeline::csv_header(),
             "encounter,duration_s,eo_requests,eo_correct,eo_missed,eo_false_alarms,first_eo_detection_range_m,"
             "radar_az_err_std_deg,radar_el_err_std_deg,fused_az_err_std_deg,fused_el_err_std_deg,eo_latency_p99_ms,"
-            "min_true_sep_m,first_alert_time_s,first_alert_level,nmac");
+            "min_true_sep_m,first_alert_time_s,first_alert_level,nmac,"
+            "fused_eo_aided_az_err_std_deg,fused_eo_aided_el_err_std_deg,track_pos_rmse_m,track_vel_rmse_mps,track_nees_mean");
   const auto row = fields(pipeline::csv_row(*a_));
-  ASSERT_EQ(row.size(), 16u);
+  ASSERT_EQ(row.size(), 21u);
   EXPECT_EQ(row[0], "chasing");
   EXPECT_EQ(row[1], "30.00");
   EXPECT_EQ(std::stoul(row[2]), a_->eo_requests);
   const auto all = pipeline::combine({*a_, *c_});
   const auto arow = fields(pipeline::csv_row(all, true));
-  ASSERT_EQ(arow.size(), 16u);
+  ASSERT_EQ(arow.size(), 21u);
   EXPECT_EQ(arow[0], "ALL");
   EXPECT_EQ(arow[1], "60.00");
   EXPECT_EQ(std::stoul(arow[2]), a_->eo_requests + c_->eo_requests);
   EXPECT_EQ(arow[13], "");   // no first-alert time in ALL
   EXPECT_EQ(arow[15], "0");  // encounters with an NMAC
   EXPECT_EQ(all.radar_az_err.size(), a_->radar_az_err.size() + c_->radar_az_err.size());
+  // Track accuracy: pooled sums, so the ALL RMS lies between the two encounters'.
+  EXPECT_GT(a_->track_samples, 100u);
+  EXPECT_EQ(all.track_samples, a_->track_samples + c_->track_samples);
+  const double ra = std::stod(row[18]), rall = std::stod(arow[18]);
+  const double rc = std::stod(fields(pipeline::csv_row(*c_))[18]);
+  EXPECT_GE(rall, std::min(ra, rc) - 0.01);
+  EXPECT_LE(rall, std::max(ra, rc) + 0.01);
+  EXPECT_GT(std::stod(row[20]), 0.0);  // mean NEES
 }
 
 // Two real NRC intercepts that are NMACs in the record (a beam encounter from the left at

@@ -22,7 +22,10 @@ using namespace dsaa;
 namespace {
 int usage(const std::string& why) {
   std::cerr << "dsaa-batch: " << why << "\n"
-            << "usage: dsaa-batch [--encounters DIR | --builtin a,b] --out SUMMARY.csv [--seed N] [--jobs J] [--config FILE]\n";
+            << "usage: dsaa-batch [--encounters DIR | --builtin a,b] --out SUMMARY.csv [--seed N] [--jobs J] [--config FILE]\n"
+            << "                  [--open-loop] [--no-eo]\n"
+            << "  --open-loop  the own-ship flies its record (batch.closed_loop: false)\n"
+            << "  --no-eo      radar only: no EO cue is answered (the same radar plots in open loop)\n";
   return 2;
 }
 bool parse_u64(const std::string& s, uint64_t& v) {
@@ -37,6 +40,7 @@ int main(int argc, char** argv) {
   std::optional<uint64_t> seed;
   uint64_t jobs = 1;
   std::vector<std::string> builtins;
+  bool open_loop = false, no_eo = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](std::string& dst) {
@@ -62,6 +66,10 @@ int main(int argc, char** argv) {
       seed = s;
     } else if (a == "--jobs") {
       if (!value(v) || !parse_u64(v, jobs) || jobs < 1 || jobs > 64) return usage("--jobs needs an integer in [1, 64]");
+    } else if (a == "--open-loop") {
+      open_loop = true;
+    } else if (a == "--no-eo") {
+      no_eo = true;
     } else if (a == "-h" || a == "--help") {
       usage("help");
       return 0;
@@ -76,6 +84,8 @@ int main(int argc, char** argv) {
   try {
     cfg = pipeline::load_pipeline_config(cfg_path);
     if (seed) cfg.seed = *seed;
+    if (open_loop) cfg.closed_loop = false;
+    if (no_eo) cfg.eo_enabled = false;
     if (!dir.empty() && !builtins.empty()) return usage("--encounters and --builtin exclude each other");
     if (dir.empty() && builtins.empty()) builtins = {"chasing", "quasi_frontal"};
     if (dir.empty()) {

@@ -42,12 +42,37 @@ TEST(BatchCli, RowsHeaderAndReproducibility) {
   EXPECT_EQ(la[0],
             "encounter,duration_s,eo_requests,eo_correct,eo_missed,eo_false_alarms,first_eo_detection_range_m,"
             "radar_az_err_std_deg,radar_el_err_std_deg,fused_az_err_std_deg,fused_el_err_std_deg,eo_latency_p99_ms,"
-            "min_true_sep_m,first_alert_time_s,first_alert_level,nmac");
+            "min_true_sep_m,first_alert_time_s,first_alert_level,nmac,"
+            "fused_eo_aided_az_err_std_deg,fused_eo_aided_el_err_std_deg,track_pos_rmse_m,track_vel_rmse_mps,track_nees_mean");
   EXPECT_EQ(la[1].rfind("crossing,80.00,", 0), 0u) << la[1];
   EXPECT_EQ(la[2].rfind("head_on,70.00,", 0), 0u) << la[2];
   EXPECT_EQ(la[3].rfind("ALL,150.00,", 0), 0u) << la[3];
   ASSERT_EQ(lb.size(), 4u);
   for (size_t i = 0; i < 4; ++i) EXPECT_EQ(without_latency(la[i]), without_latency(lb[i])) << "line " << i;
+}
+
+// --open-loop --no-eo: the radar-only run of the same plots. Open loop the own-ship flies its
+// script whatever the tracks say, so the radar columns equal those of the run with EO; no EO
+// request is made.
+TEST(BatchCli, NoEoIsTheRadarOnlyRunOfTheSamePlots) {
+  const std::string a = ::testing::TempDir() + "/batch_eo.csv", b = ::testing::TempDir() + "/batch_noeo.csv";
+  ASSERT_EQ(run("--builtin head_on --seed 3 --open-loop --out " + a), 0);
+  ASSERT_EQ(run("--builtin head_on --seed 3 --open-loop --no-eo --out " + b), 0);
+  const auto la = lines(a), lb = lines(b);
+  ASSERT_EQ(la.size(), 3u);
+  ASSERT_EQ(lb.size(), 3u);
+  auto field = [](const std::string& row, int k) {
+    std::stringstream s(row);
+    std::string x;
+    for (int i = 0; std::getline(s, x, ','); ++i)
+      if (i == k) return x;
+    return std::string();
+  };
+  EXPECT_NE(field(la[1], 2), "0");  // EO requests with EO
+  EXPECT_EQ(field(lb[1], 2), "0");  // none without
+  EXPECT_EQ(field(la[1], 7), field(lb[1], 7));  // the same radar plots: az error
+  EXPECT_EQ(field(la[1], 8), field(lb[1], 8));  // el error
+  EXPECT_EQ(field(la[1], 12), field(lb[1], 12));  // open loop: the same truth separation
 }
 
 TEST(BatchCli, BadArgumentsAreRefused) {

@@ -47,6 +47,7 @@ struct PipelineConfig {
   double radar_angle_gate_rad = 6.0 * 3.14159265358979323846 / 180.0;
   double track_gate_m = 500;           // firm track -> intruder association
   bool closed_loop = true;             // the own-ship flies the avoidance commands
+  bool eo_enabled = true;              // false: radar-only (no EO cue is answered; dsaa-batch --no-eo)
   double rcs_vla_m2 = 1, rcs_airliner_m2 = 100, rcs_helicopter_m2 = 10, rcs_generic_m2 = 2;
   std::vector<CameraSetup> cameras;    // in order of preference
   radar::RadarModelConfig radar;
@@ -74,7 +75,13 @@ struct EncounterResult {
   std::vector<double> radar_az_err, radar_el_err;  // [rad] useful plots minus truth
   std::vector<double> fused_az_err, fused_el_err;  // [rad] firm tracks minus truth (10 Hz)
   std::vector<double> eo_az_err, eo_el_err;        // [rad] correct EO answers minus truth
+  std::vector<double> fused_eo_aided_az_err, fused_eo_aided_el_err;  // [rad] the firm samples with an EO update < 1 s old
   std::vector<double> eo_latency_s;                // wall time of EO processing per request
+  // Firm-track accuracy of the relative state (evaluation::track_accuracy), pooled by sums.
+  std::size_t track_samples = 0;                   // firm samples associated to an intruder
+  double track_pos_sq_sum_m2 = 0, track_vel_sq_sum_m2ps2 = 0;  // sums of |p err|^2, |v err|^2
+  std::size_t nees_samples = 0;                    // samples with a positive definite covariance
+  double nees_sum = 0;                             // sum of the 6-dof NEES
   double min_true_sep_m = 0;
   std::optional<double> first_alert_time_s;
   int first_alert_level = 0;
