@@ -17,7 +17,7 @@ eo_detection:
   dark_window_mean: 25         # [-] 8-bit mean: a visible window darker than this hands over to IR
   target_altitude_m: 1000      # [m] intruder altitude for the haze attenuation of the span filter
   ground_elevation_m: 0        # [m WGS84] flat ground under the own-ship: places the true horizon
-  horizon_band_px: 3           # [px] a detection this close to the true horizon is clutter; 0 = off
+  horizon: {band_px: 3, min_elongation: -1, max_angle_deg: 20}  # [px] segments this close to the true horizon are examined; min_elongation < 0: every one is clutter (the band test)
   motion_compensation: true    # rotate the cue from the request's BRF into the frame's (navigation attitude at both times)
 
 # Cameras in order of preference (panchromatic by day, thesis 3.3). The model is used until the

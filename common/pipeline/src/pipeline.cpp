@@ -1,4 +1,5 @@
 #include "dsaa/pipeline/pipeline.hpp"
+#include "dsaa/pipeline/render_frame_source.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -75,23 +76,6 @@ autopilot::AircraftKinematics own_from_nav(double t_s, const sim::NavSolution& n
   return k;
 }
 
-constexpr int kReadMarginPx = 4;  // pixels read around a search window (Sobel, pre-smoothing)
-
-struct Camera {
-  const CameraSetup* setup;
-  std::unique_ptr<render::Renderer> renderer;
-  std::unique_ptr<vision::Detector> detector;
-};
-
-/// The outcome of one EO request (the eo_detection service's answer, in plain types).
-struct EoAnswer {
-  bool detected = false;
-  bool scoreable = true;
-  double azimuth_rad = core::kNaN, elevation_rad = core::kNaN;
-  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
-  std::string status;
-};
-
 }  // namespace
 
 PipelineConfig load_pipeline_config(const std::string& path) {
@@ -145,28 +129,15 @@ PipelineConfig load_pipeline_config(const std::string& path) {
   if (auto a = av.optional_child("autopilot")) c.limits = autopilot::load_limits(*a);
 
   const auto eo = load("eo_detection");
-  if (auto e = eo.optional_child("eo_detection")) {
-    c.dark_window_mean = e->get_range("dark_window_mean", 0, 255, c.dark_window_mean);
-    c.target_altitude_m = e->get_range("target_altitude_m", -500, 20000, c.target_altitude_m);
-    c.horizon_band_px = e->get_range("horizon_band_px", 0, 50, c.horizon_band_px);
+  c.eo = eo::load_eo_config(eo);
+  for (const auto& cam : c.eo.cameras) {
+    render::SensorModel sensor;
+    sensor.modality = cam.modality == eo::Modality::ThermalIr ? render::Modality::kThermal
+                      : cam.modality == eo::Modality::Color   ? render::Modality::kColor
+                                                              : render::Modality::kPanchromatic;
+    render::validate(sensor);
+    c.sensors.push_back(sensor);
   }
-  vision::DetectorParams vis =
-      eo.has("detector") ? vision::detector_params_from_config(eo.child("detector")) : vision::DetectorParams{};
-  vision::DetectorParams ir = vis;
-  if (eo.has("detector_thermal")) ir = vision::detector_params_from_config(eo.child("detector_thermal"), vis);
-  for (const auto& cc : eo.list("cameras")) {
-    const std::string modality = cc.get_enum("modality", {"panchromatic", "color", "thermal_ir"});
-    const bool thermal = modality == "thermal_ir";
-    CameraSetup s{cc.get<std::string>("id"), thermal, vision::CameraModel::from_config(cc.child("model")),
-                  thermal ? ir : vis, render::SensorModel{}, c.camera_frame_rate_hz};
-    if (cc.has("detector")) s.detector = vision::detector_params_from_config(cc.child("detector"), s.detector);
-    s.sensor.modality = thermal ? render::Modality::kThermal
-                        : modality == "color" ? render::Modality::kColor
-                                              : render::Modality::kPanchromatic;
-    render::validate(s.sensor);
-    c.cameras.push_back(std::move(s));
-  }
-  if (c.cameras.empty()) eo.fail("cameras", "needs at least one camera");
   return c;
 }
 
@@ -196,9 +167,20 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
   env.seed = seed ^ 0x72656EULL;
   env.sun.azimuth_ned_rad = enc.sun_azimuth_rad;
   env.sun.elevation_rad = enc.sun_elevation_rad;
-  std::vector<Camera> cams;
-  for (const auto& s : cfg.cameras)
-    cams.push_back({&s, std::make_unique<render::Renderer>(s.model, s.sensor), std::make_unique<vision::Detector>(s.detector)});
+  // The EO processor of the eo_detection service on frames rendered for its regions only.
+  eo::EoConfig eo_cfg = cfg.eo;
+  eo_cfg.ground_elevation_m = enc.ground_alt_m;  // the encounter's ground places the true horizon
+  eo::Processor eo_proc(eo_cfg);
+  std::vector<std::unique_ptr<render::Renderer>> renderers;
+  std::vector<RenderFrameSource::Camera> source_cams;
+  double keep_s = core::ns_to_s(eo_cfg.max_frame_age_ns);
+  for (std::size_t i = 0; i < eo_cfg.cameras.size(); ++i) {
+    const auto& cam = eo_cfg.cameras[i];
+    renderers.push_back(std::make_unique<render::Renderer>(cam.model, cfg.sensors.at(i)));
+    source_cams.push_back({renderers.back().get(), cam.thermal() ? cam.detector.saturation_level_16bit : cam.detector.saturation_level_8bit});
+    keep_s = std::max(keep_s, core::ns_to_s(eo_cfg.max_frame_age_ns) + cam.detector.small_target.integration_window_s);
+  }
+  RenderFrameSource frames(std::move(source_cams), cfg.camera_frame_rate_hz, keep_s + 0.2);
 
   std::vector<evaluation::TruthFrame> truth;
   std::vector<evaluation::RadarPlotSample> plots;
@@ -242,6 +224,23 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
     ns.accel_ned_mps2 = core::m321(nav.heading_rad, nav.pitch_rad, nav.roll_rad).transpose() * nav.accel_body_mps2 +
                         core::Vec3(0, 0, core::kStandardGravity);
     tracker.add_nav(ns);
+    eo_proc.add_attitude(t_ns, nav.heading_rad, nav.pitch_rad, nav.roll_rad);
+
+    // The scene each camera sees at this instant (kept for the frames of the EO processor).
+    render::Scene scene;
+    scene.environment = env;
+    scene.pose = {snap.ownship.position_ned_m, snap.ownship.heading_rad, snap.ownship.pitch_rad, snap.ownship.roll_rad,
+                  std::max(0.0, agl)};
+    for (std::size_t i = 0; i < snap.intruders.size(); ++i) {
+      render::Intruder ri;
+      ri.id = static_cast<int>(enc.intruders[i].id);
+      ri.type = render_type(enc.intruders[i].spec.type);
+      ri.position_ned_m = snap.intruders[i].position_ned_m;
+      ri.velocity_ned_mps = snap.intruders[i].velocity_ned_mps;
+      ri.heading_rad = snap.intruders[i].heading_rad;
+      scene.intruders.push_back(ri);
+    }
+    if (cfg.eo_enabled) frames.add_scene(t_ns, scene);
 
     // Radar (radar_sim: truth -> scans; radar + fusion: plots -> tracker).
     radar::Scene rs;
@@ -301,20 +300,7 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
     }
     res.firm_tracks = std::max(res.firm_tracks, static_cast<std::size_t>(tracker.counters().tracks_confirmed));
 
-    // EO cues of firm tracks, answered on the window rendered at the cue time (eo_detection).
-    render::Scene scene;
-    scene.environment = env;
-    scene.pose = {snap.ownship.position_ned_m, snap.ownship.heading_rad, snap.ownship.pitch_rad, snap.ownship.roll_rad,
-                  std::max(0.0, agl)};
-    for (std::size_t i = 0; i < snap.intruders.size(); ++i) {
-      render::Intruder ri;
-      ri.id = static_cast<int>(enc.intruders[i].id);
-      ri.type = render_type(enc.intruders[i].spec.type);
-      ri.position_ned_m = snap.intruders[i].position_ned_m;
-      ri.velocity_ned_mps = snap.intruders[i].velocity_ned_mps;
-      ri.heading_rad = snap.intruders[i].heading_rad;
-      scene.intruders.push_back(ri);
-    }
+    // EO cues of firm tracks, answered by the eo_detection service's processor.
     for (const tracking::EoCue& cue : cfg.eo_enabled ? tracker.eo_cues(t_ns) : std::vector<tracking::EoCue>{}) {
       evaluation::EoRequestSample rq;
       rq.request_id = cue.request_id;
@@ -325,118 +311,73 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
       requests.push_back(rq);
       ++res.eo_requests;
 
-      EoAnswer ans;
-      int64_t processing_ns = 0;
-      const core::Vec3 los = core::los_unit(cue.azimuth_rad, cue.elevation_rad);
-      struct Pending {
-        const Camera* cam;
-        render::RenderResult frame;
-        Eigen::Vector2d uv;
-        vision::Window w;
-      };
-      std::optional<Pending> chosen, dark;
-      bool any_fov = false;
-      for (const Camera& c : cams) {
-        const auto& m = c.setup->model;
-        if (!m.in_fov_brf(cue.azimuth_rad, cue.elevation_rad)) continue;
-        const auto uv = m.project_brf(los);
-        if (!uv) continue;
-        const vision::Window w = vision::search_window(c.detector->params().window, *uv, cue.range_m, m.width(), m.height());
-        if (w.empty()) continue;
-        any_fov = true;
-        const auto fidx = static_cast<uint64_t>(std::llround(rq.t_s * c.setup->frame_rate_hz));
-        // Render only what the detector reads: the window (same pixels as the full frame).
-        // The detector's Sobel reads a pixel around the window: render a margin too (clipped).
-        const cv::Rect roi = cv::Rect(w.x - kReadMarginPx, w.y - kReadMarginPx, w.width + 2 * kReadMarginPx,
-                                      w.height + 2 * kReadMarginPx) &
-                             cv::Rect(0, 0, m.width(), m.height());
-        Pending p{&c, c.renderer->render_window(scene, fidx, roi), *uv, w};
-        const int64_t t0 = wall.now_ns();
-        const cv::Rect in_roi(w.x - roi.x, w.y - roi.y, w.width, w.height);
-        const bool too_dark = !c.setup->thermal && cfg.dark_window_mean > 0 && cv::mean(p.frame.image(in_roi))[0] < cfg.dark_window_mean;
-        processing_ns += wall.now_ns() - t0;
-        if (too_dark) {
-          if (!dark) dark = std::move(p);
-          continue;  // hand over to IR (thesis 3.3)
+      // The own-ship geometry the fusion service sends with the request: its navigation solution.
+      const eo::Request q = eo::request_from_cue(cue, enc.origin.alt_m - nav.position_ned_m.z(), nav.pitch_rad, nav.roll_rad);
+      const int64_t w0 = wall.now_ns(), r0 = frames.render_ns();
+      const eo::Answer ans = eo_proc.answer(q, frames);
+      const int64_t processing_ns = (wall.now_ns() - w0) - (frames.render_ns() - r0);
+      const vision::Detection& det = ans.detection;
+      if (det.frames_used > 1) ++res.eo_multi_frame;
+      // The search region against the truth of the frame it was placed in.
+      if (ans.camera >= 0 && !det.window.empty()) {
+        if (const auto* truth_px = frames.truth(static_cast<std::size_t>(ans.camera), ans.frame_time_ns)) {
+          const render::IntruderTruth* cued = nullptr;
+          double best = eo_cfg.cameras.empty() ? 0 : 10 * core::kPi / 180;  // the cue's intruder: nearest in angle, within 10 deg
+          for (const auto& it : *truth_px) {
+            const double dist = std::hypot(core::angle_diff(it.azimuth_brf_rad, cue.azimuth_rad), it.elevation_brf_rad - cue.elevation_rad);
+            if (it.visible && dist < best) {
+              best = dist;
+              cued = &it;
+            }
+          }
+          if (cued) {
+            ++res.eo_truth_in_view;
+            if (det.window.contains(cued->projected_px)) {
+              ++res.eo_region_has_truth;
+              if (ans.status == eo::Status::HorizonClutter) ++res.eo_horizon_clutter_on_truth;
+            }
+          }
         }
-        chosen = std::move(p);
-        break;
       }
-      if (!chosen) chosen = std::move(dark);
-      if (!chosen) {
-        ans.scoreable = false;
-        ans.status = any_fov ? "no_window" : "out_of_fov";
-      } else {
-        const int64_t t0 = wall.now_ns();
-        const auto& m = chosen->cam->setup->model;
-        const auto& dp = chosen->cam->detector->params();
-        // The detector reads a full-size image; only the window holds rendered pixels.
-        cv::Mat full(m.height(), m.width(), chosen->frame.image.type(), cv::Scalar(0));
-        chosen->frame.image.copyTo(full(chosen->frame.roi));
-        const cv::Rect in_roi(chosen->w.x - chosen->frame.roi.x, chosen->w.y - chosen->frame.roi.y, chosen->w.width, chosen->w.height);
-        const double sat = vision::saturated_fraction(chosen->frame.image(in_roi), chosen->cam->setup->thermal
-                                                                               ? dp.saturation_level_16bit
-                                                                               : dp.saturation_level_8bit);
-        const vision::Detection d = chosen->cam->detector->detect(full, m, {chosen->uv, cue.range_m, cfg.target_altitude_m}, sat);
-        processing_ns += wall.now_ns() - t0;
-        if (dump_dir) {
-          cv::Mat w8;
-          cv::normalize(chosen->frame.image, w8, 0, 255, cv::NORM_MINMAX, CV_8U);
-          cv::resize(w8, w8, cv::Size(), 3, 3, cv::INTER_NEAREST);
-          char name[256];
-          std::snprintf(name, sizeof name, "%s/%06.2f_%s_%s.png", dump_dir, t_s, chosen->cam->setup->id.c_str(), vision::to_string(d.status));
-          cv::imwrite(name, w8);
-        }
-        if (debug && !chosen->frame.truth.empty()) {
-          const auto& it = chosen->frame.truth[0];
-          std::fprintf(stderr, "  cam %s roi %d,%d %dx%d render truth az %.3f el %.3f proj %.1f,%.1f vis %d | centroid %.1f,%.1f\n",
-                       chosen->cam->setup->id.c_str(), chosen->frame.roi.x, chosen->frame.roi.y, chosen->frame.roi.width,
-                       chosen->frame.roi.height, core::rad_to_deg(it.azimuth_brf_rad), core::rad_to_deg(it.elevation_brf_rad),
-                       it.projected_px.x(), it.projected_px.y(), int(it.visible), d.centroid_px.x(), d.centroid_px.y());
-        }
-        ans.status = vision::to_string(d.status);
-        ans.scoreable = d.status != vision::DetectionStatus::OutOfImage && d.status != vision::DetectionStatus::BadInput;
-        // The horizon filter of the eo_detection service, on the navigation solution the cue
-        // was computed with (the fusion service sends it in the request).
-        const vision::HorizonGeometry hg{nav.pitch_rad, nav.roll_rad,
-                                         enc.origin.alt_m - nav.position_ned_m.z() - enc.ground_alt_m};
-        if (d.status == vision::DetectionStatus::Detected && vision::on_horizon(m, hg, d.centroid_px, cfg.horizon_band_px)) {
-          ans.status = "horizon_clutter";
-        } else if (d.status == vision::DetectionStatus::Detected) {
-          ans.detected = true;
-          ans.azimuth_rad = d.azimuth_rad;
-          ans.elevation_rad = d.elevation_rad;
-          ans.covariance = d.covariance_rad2;
-        }
+      if (dump_dir && ans.camera >= 0 && !det.window.empty() && !ans.frame.image.empty()) {
+        const cv::Rect r = cv::Rect(det.window.x, det.window.y, det.window.width, det.window.height) - ans.frame.origin;
+        cv::Mat w8;
+        cv::normalize(ans.frame.image(r & cv::Rect(0, 0, ans.frame.image.cols, ans.frame.image.rows)), w8, 0, 255, cv::NORM_MINMAX, CV_8U);
+        cv::resize(w8, w8, cv::Size(), 3, 3, cv::INTER_NEAREST);
+        char name[256];
+        std::snprintf(name, sizeof name, "%s/%06.2f_%s_%s.png", dump_dir, t_s, ans.camera_id.c_str(), eo::to_string(ans.status));
+        cv::imwrite(name, w8);
       }
       res.eo_latency_s.push_back(core::ns_to_s(processing_ns));
       if (debug) {
         const auto& o = snap.ownship; const auto& in = snap.intruders[0];
         const core::Vec3 rel = core::m321(o.heading_rad, o.pitch_rad, o.roll_rad) * (in.position_ned_m - o.position_ned_m);
         const auto rae = core::cartesian_to_rae(rel);
-        std::fprintf(stderr, "t %.2f cue az %.3f el %.3f r %.0f sig %.2f %.2f | truth az %.3f el %.3f r %.0f | %s az %.3f el %.3f\n", t_s,
+        std::fprintf(stderr, "t %.2f cue az %.3f el %.3f r %.0f sig %.2f %.2f | truth az %.3f el %.3f r %.0f | %s az %.3f el %.3f | %s "
+                     "region %d,%d %dx%d frames %d z %.1f d2 %.1f %s\n", t_s,
                      core::rad_to_deg(cue.azimuth_rad), core::rad_to_deg(cue.elevation_rad), cue.range_m,
                      core::rad_to_deg(cue.azimuth_sigma_rad), core::rad_to_deg(cue.elevation_sigma_rad),
-                     core::rad_to_deg(rae.azimuth_rad), core::rad_to_deg(rae.elevation_rad), rae.range_m, ans.status.c_str(),
-                     core::rad_to_deg(ans.azimuth_rad), core::rad_to_deg(ans.elevation_rad));
+                     core::rad_to_deg(rae.azimuth_rad), core::rad_to_deg(rae.elevation_rad), rae.range_m, eo::to_string(ans.status),
+                     core::rad_to_deg(ans.azimuth_rad), core::rad_to_deg(ans.elevation_rad), ans.camera_id.c_str(), det.window.x,
+                     det.window.y, det.window.width, det.window.height, det.frames_used, det.peak_z, det.mahalanobis2, ans.reason.c_str());
       }
       evaluation::EoAnswerSample as;
       as.request_id = cue.request_id;
-      as.t_s = rq.t_s;
-      as.detected = ans.detected;
-      as.scoreable = ans.scoreable;
+      as.t_s = ans.frame_time_ns > 0 ? core::ns_to_s(ans.frame_time_ns) : rq.t_s;
+      as.detected = ans.status == eo::Status::Detected;
+      as.scoreable = ans.status != eo::Status::OutOfFov && ans.status != eo::Status::BadRequest;
       as.azimuth_rad = ans.azimuth_rad;
       as.elevation_rad = ans.elevation_rad;
-      as.status = ans.status;
+      as.status = eo::to_string(ans.status);
       answers.push_back(as);
-      if (ans.detected) {
+      if (as.detected) {
         tracking::EoAnswerInput a;
         a.request_id = cue.request_id;
         a.track_id = cue.track_id;
-        a.t_ns = cue.t_ns;
+        a.t_ns = ans.frame_time_ns;  // fused at the frame's time (the service's header sample time)
         a.azimuth_rad = ans.azimuth_rad;
         a.elevation_rad = ans.elevation_rad;
-        a.covariance_rad2 = ans.covariance;
+        a.covariance_rad2 = ans.covariance_rad2;
         if (tracker.process_eo(a)) ++res.eo_fused;
       }
     }
@@ -493,6 +434,14 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
   res.eo_missed = score.missed;
   res.eo_false_alarms = score.false_alarms;
   res.first_eo_detection_range_m = score.first_detection_range_m;
+  for (const auto& sa : score.answers) {
+    if (!sa.truth || !(sa.truth->range_m <= 3000)) continue;
+    if (sa.outcome == evaluation::EoOutcome::Correct) ++res.eo_correct_3km;
+    if (sa.outcome == evaluation::EoOutcome::FalseAlarm) ++res.eo_false_3km;
+    if (sa.outcome == evaluation::EoOutcome::Correct || sa.outcome == evaluation::EoOutcome::FalseAlarm ||
+        sa.outcome == evaluation::EoOutcome::Missed)
+      ++res.eo_scored_3km;
+  }
   for (const auto& a : score.correct_angles) {
     res.eo_az_err.push_back(core::angle_diff(a.azimuth_rad, a.truth_azimuth_rad));
     res.eo_el_err.push_back(a.elevation_rad - a.truth_elevation_rad);
@@ -565,6 +514,13 @@ EncounterResult combine(const std::vector<EncounterResult>& rs) {
     a.track_vel_sq_sum_m2ps2 += r.track_vel_sq_sum_m2ps2;
     a.nees_samples += r.nees_samples;
     a.nees_sum += r.nees_sum;
+    a.eo_truth_in_view += r.eo_truth_in_view;
+    a.eo_region_has_truth += r.eo_region_has_truth;
+    a.eo_horizon_clutter_on_truth += r.eo_horizon_clutter_on_truth;
+    a.eo_scored_3km += r.eo_scored_3km;
+    a.eo_correct_3km += r.eo_correct_3km;
+    a.eo_false_3km += r.eo_false_3km;
+    a.eo_multi_frame += r.eo_multi_frame;
     if (std::isfinite(r.min_true_sep_m) && !(a.min_true_sep_m <= r.min_true_sep_m)) a.min_true_sep_m = r.min_true_sep_m;
     a.first_alert_level = std::max(a.first_alert_level, r.first_alert_level);
     a.max_alert_level = std::max(a.max_alert_level, r.max_alert_level);
@@ -580,7 +536,9 @@ std::string csv_header() {
   return "encounter,duration_s,eo_requests,eo_correct,eo_missed,eo_false_alarms,first_eo_detection_range_m,"
          "radar_az_err_std_deg,radar_el_err_std_deg,fused_az_err_std_deg,fused_el_err_std_deg,eo_latency_p99_ms,"
          "min_true_sep_m,first_alert_time_s,first_alert_level,nmac,"
-         "fused_eo_aided_az_err_std_deg,fused_eo_aided_el_err_std_deg,track_pos_rmse_m,track_vel_rmse_mps,track_nees_mean";
+         "fused_eo_aided_az_err_std_deg,fused_eo_aided_el_err_std_deg,track_pos_rmse_m,track_vel_rmse_mps,track_nees_mean,"
+         "eo_truth_in_view,eo_region_has_truth_pct,eo_horizon_clutter_on_truth_pct,eo_scored_3km,eo_correct_3km_pct,"
+         "eo_false_3km_pct,eo_multi_frame";
 }
 
 std::string csv_row(const EncounterResult& r, bool all_row) {
@@ -612,6 +570,14 @@ std::string csv_row(const EncounterResult& r, bool all_row) {
   num(root_mean(r.track_pos_sq_sum_m2, r.track_samples), 2);
   num(root_mean(r.track_vel_sq_sum_m2ps2, r.track_samples), 3);
   num(r.nees_samples > 0 ? r.nees_sum / static_cast<double>(r.nees_samples) : core::kNaN, 3);
+  const auto pct = [](std::size_t k, std::size_t n) { return n > 0 ? 100.0 * static_cast<double>(k) / static_cast<double>(n) : core::kNaN; };
+  o << ',' << r.eo_truth_in_view;
+  num(pct(r.eo_region_has_truth, r.eo_truth_in_view), 2);
+  num(pct(r.eo_horizon_clutter_on_truth, r.eo_region_has_truth), 2);
+  o << ',' << r.eo_scored_3km;
+  num(pct(r.eo_correct_3km, r.eo_scored_3km), 2);
+  num(pct(r.eo_false_3km, r.eo_scored_3km), 2);
+  o << ',' << r.eo_multi_frame;
   return o.str();
 }
 

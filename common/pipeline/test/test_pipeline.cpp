@@ -48,7 +48,7 @@ struct Runs : ::testing::Test {
     // is rejected as too small by the deploy span filter (docs/batch.md, findings).
     cfg_->closed_loop = false;
     cfg_->environment.cloud_cover = 0;
-    for (auto& c : cfg_->cameras) c.detector.span_filter = false;
+    for (auto& c : cfg_->eo.cameras) c.detector.span_filter = false;
     core::MonotonicClock wall;
     a_ = new pipeline::EncounterResult(pipeline::run_encounter(short_chasing(), *cfg_, 11, wall));
     b_ = new pipeline::EncounterResult(pipeline::run_encounter(short_chasing(), *cfg_, 11, wall));
@@ -71,9 +71,11 @@ pipeline::EncounterResult* Runs::c_ = nullptr;
 
 TEST(PipelineConfig, ReadsTheServicesConfigs) {
   const auto c = pipeline::load_pipeline_config(kConfig);
-  ASSERT_EQ(c.cameras.size(), 4u);  // deploy/config/eo_detection.yaml: pan, color, ir_left, ir_right
-  EXPECT_EQ(c.cameras[0].id, "pan");
-  EXPECT_TRUE(c.cameras[2].thermal);
+  ASSERT_EQ(c.eo.cameras.size(), 4u);  // deploy/config/eo_detection.yaml: pan, color, ir_left, ir_right
+  ASSERT_EQ(c.sensors.size(), 4u);
+  EXPECT_EQ(c.eo.cameras[0].id, "pan");
+  EXPECT_TRUE(c.eo.cameras[2].thermal());
+  EXPECT_EQ(c.sensors[2].modality, render::Modality::kThermal);
   EXPECT_NEAR(c.radar.azimuth_sigma_rad, core::deg_to_rad(1.7), 1e-12);  // radar_sim.yaml
   EXPECT_DOUBLE_EQ(c.tracker.eo_request_rate_hz, 5.0);                     // fusion.yaml
   EXPECT_DOUBLE_EQ(c.report_rate_hz, 10.0);
@@ -140,15 +142,17 @@ TEST_F(Runs, CsvHeaderAndRows) {
             "encounter,duration_s,eo_requests,eo_correct,eo_missed,eo_false_alarms,first_eo_detection_range_m,"
             "radar_az_err_std_deg,radar_el_err_std_deg,fused_az_err_std_deg,fused_el_err_std_deg,eo_latency_p99_ms,"
             "min_true_sep_m,first_alert_time_s,first_alert_level,nmac,"
-            "fused_eo_aided_az_err_std_deg,fused_eo_aided_el_err_std_deg,track_pos_rmse_m,track_vel_rmse_mps,track_nees_mean");
+            "fused_eo_aided_az_err_std_deg,fused_eo_aided_el_err_std_deg,track_pos_rmse_m,track_vel_rmse_mps,track_nees_mean,"
+            "eo_truth_in_view,eo_region_has_truth_pct,eo_horizon_clutter_on_truth_pct,eo_scored_3km,eo_correct_3km_pct,"
+            "eo_false_3km_pct,eo_multi_frame");
   const auto row = fields(pipeline::csv_row(*a_));
-  ASSERT_EQ(row.size(), 21u);
+  ASSERT_EQ(row.size(), 28u);
   EXPECT_EQ(row[0], "chasing");
   EXPECT_EQ(row[1], "30.00");
   EXPECT_EQ(std::stoul(row[2]), a_->eo_requests);
   const auto all = pipeline::combine({*a_, *c_});
   const auto arow = fields(pipeline::csv_row(all, true));
-  ASSERT_EQ(arow.size(), 21u);
+  ASSERT_EQ(arow.size(), 28u);
   EXPECT_EQ(arow[0], "ALL");
   EXPECT_EQ(arow[1], "60.00");
   EXPECT_EQ(std::stoul(arow[2]), a_->eo_requests + c_->eo_requests);

@@ -35,7 +35,7 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
                 "saturation_level_8bit", "saturation_level_16bit", "intensity_scale_16bit",
                 "span_filter", "competitor_check", "min_blob_pixels", "merge_gap_px",
                 "comparable_ratio", "centroid_sigma_px", "presmooth_sigma_px", "selection", "ignore_border_segments",
-                "clutter_ring_px", "max_clutter_fraction", "span"});
+                "clutter_ring_px", "max_clutter_fraction", "span", "gate_probability", "small_target", "search_region"});
   DetectorParams p = base;
   std::vector<std::string> names;
   for (Technique t : all_techniques()) names.push_back(to_string(t));
@@ -90,6 +90,38 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
   p.ignore_border_segments = c.get<bool>("ignore_border_segments", p.ignore_border_segments);
   p.clutter_ring_px = static_cast<int>(c.get_range("clutter_ring_px", 0, 100, p.clutter_ring_px));
   p.max_clutter_fraction = c.get_range("max_clutter_fraction", 0, 1, p.max_clutter_fraction);
+  if (auto r = c.optional_child("search_region")) {
+    r->check_keys({"mode", "k_sigma", "min_half_width_px", "min_half_height_px", "target_span_m"});
+    auto& g = p.region;
+    g.mode = r->get_enum("mode", {"thesis_window", "covariance"}, g.mode == RegionMode::ThesisWindow ? "thesis_window" : "covariance") ==
+                     "thesis_window"
+                 ? RegionMode::ThesisWindow
+                 : RegionMode::Covariance;
+    g.k_sigma = r->get_range("k_sigma", 0.5, 10, g.k_sigma);
+    g.min_half_width_px = r->get_range("min_half_width_px", 1, 4096, g.min_half_width_px);
+    g.min_half_height_px = r->get_range("min_half_height_px", 1, 4096, g.min_half_height_px);
+    g.target_span_m = r->get_range("target_span_m", 0, 200, g.target_span_m);
+  }
+  p.gate_probability = c.get_range("gate_probability", 0.5, 0.999999, p.gate_probability);
+  if (auto st = c.optional_child("small_target")) {
+    st->check_keys({"max_span_px", "filter_sigma_px", "guard_half_px", "background_half_px", "noise_half_px",
+                    "detect_z", "extend_z", "max_frames", "integration_window_s", "min_noise", "max_elongation"});
+    auto& t = p.small_target;
+    t.max_span_px = st->get_range("max_span_px", 0, 1000, t.max_span_px);
+    t.filter_sigma_px = st->get_range("filter_sigma_px", 0, 10, t.filter_sigma_px);
+    t.guard_half_px = static_cast<int>(st->get_range("guard_half_px", 0, 32, t.guard_half_px));
+    t.background_half_px = static_cast<int>(st->get_range("background_half_px", 1, 64, t.background_half_px));
+    if (t.background_half_px <= t.guard_half_px) st->fail("background_half_px", "must be > guard_half_px");
+    t.noise_half_px = static_cast<int>(st->get_range("noise_half_px", 1, 128, t.noise_half_px));
+    if (t.noise_half_px <= t.guard_half_px) st->fail("noise_half_px", "must be > guard_half_px");
+    t.detect_z = st->get_positive("detect_z", t.detect_z);
+    t.extend_z = st->get_positive("extend_z", t.extend_z);
+    if (t.extend_z > t.detect_z) st->fail("extend_z", "must be <= detect_z");
+    t.max_frames = static_cast<int>(st->get_range("max_frames", 1, 64, t.max_frames));
+    t.integration_window_s = st->get_range("integration_window_s", 0, 10, t.integration_window_s);
+    t.min_noise = st->get_positive("min_noise", t.min_noise);
+    t.max_elongation = st->get_range("max_elongation", 1, 100, t.max_elongation);
+  }
   if (auto sp = c.optional_child("span")) {
     sp->check_keys({"min_wingspan_m", "max_wingspan_m", "sigma_v0_per_m", "scale_height_m",
                     "tolerance", "edge_margin_px", "min_extent_px", "max_window_fraction"});
@@ -111,25 +143,76 @@ Detector::Detector(DetectorParams p) : p_(std::move(p)), seg_(make_segmenter(p_.
 
 namespace {
 
-// The float window (8-bit scale) into out, reusing its buffer when the size repeats.
-void float_window(const cv::Mat& image, const Window& w, double scale_16bit, double presmooth_sigma_px,
-                  cv::Mat1f& out) {
-  const cv::Mat roi = image(cv::Rect(w.x, w.y, w.width, w.height));
-  roi.convertTo(out, CV_32F, image.depth() == CV_16U ? scale_16bit : 1.0);
+// The float window (8-bit scale) of an ROI into out, reusing its buffer when the size repeats.
+void float_window(const cv::Mat& roi, double scale_16bit, double presmooth_sigma_px, cv::Mat1f& out) {
+  roi.convertTo(out, CV_32F, roi.depth() == CV_16U ? scale_16bit : 1.0);
   if (presmooth_sigma_px > 0)
     cv::GaussianBlur(out, out, cv::Size(0, 0), presmooth_sigma_px, presmooth_sigma_px, cv::BORDER_REPLICATE);
+}
+
+// Strength-weighted second moments of the pixels of `box` (window coordinates) whose strength
+// passes `keep`: elongation, major-axis direction and length (Detection fields).
+template <typename Strength>
+void shape_of(const cv::Rect& box, Strength strength, Detection& d) {
+  double w = 0, wx = 0, wy = 0, wxx = 0, wyy = 0, wxy = 0;
+  for (int r = box.y; r < box.y + box.height; ++r)
+    for (int c = box.x; c < box.x + box.width; ++c) {
+      const double v = strength(r, c);
+      if (v <= 0) continue;
+      w += v;
+      wx += v * c;
+      wy += v * r;
+      wxx += v * c * c;
+      wyy += v * r * r;
+      wxy += v * c * r;
+    }
+  if (w <= 0) return;
+  const double mx = wx / w, my = wy / w;
+  Eigen::Matrix2d cov;
+  cov << wxx / w - mx * mx, wxy / w - mx * my, wxy / w - mx * my, wyy / w - my * my;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
+  const double l1 = std::max(es.eigenvalues()(1), 0.0), l2 = std::max(es.eigenvalues()(0), 0.0);
+  d.elongation = std::sqrt((l1 + 1.0 / 12.0) / (l2 + 1.0 / 12.0));
+  d.axis_rad = std::atan2(es.eigenvectors()(1, 1), es.eigenvectors()(0, 1));
+  d.length_px = std::max(std::sqrt(12.0 * l1), 1.0);
 }
 
 }  // namespace
 
 cv::Mat1f Detector::window_image(const cv::Mat& image, const Window& w) const {
   cv::Mat1f out;
-  float_window(image, w, p_.intensity_scale_16bit, p_.presmooth_sigma_px, out);
+  float_window(image(cv::Rect(w.x, w.y, w.width, w.height)), p_.intensity_scale_16bit, p_.presmooth_sigma_px, out);
   return out;
+}
+
+bool Detector::uses_small_target(double range_m, const CameraModel& cam) const {
+  if (!(p_.small_target.max_span_px > 0) || !std::isfinite(range_m) || range_m <= 0) return false;
+  return cam.intrinsics().fx * p_.span.min_wingspan_m / range_m < p_.small_target.max_span_px;
 }
 
 Detection Detector::detect(const cv::Mat& image, const CameraModel& cam, const Cue& cue,
                            std::optional<double> sat) const {
+  Detection d;
+  d.technique = p_.technique;
+  auto reject = [&](const std::string& why) {
+    d.status = DetectionStatus::BadInput;
+    d.reason = why;
+    return d;
+  };
+  if (image.empty()) return reject("empty image");
+  if (image.type() != CV_8UC1 && image.type() != CV_16UC1) return reject("image must be 8-bit or 16-bit single channel");
+  if (image.cols != cam.width() || image.rows != cam.height()) {
+    std::ostringstream os;
+    os << "image " << image.cols << "x" << image.rows << " does not match camera " << cam.width() << "x" << cam.height();
+    return reject(os.str());
+  }
+  const double fraction =
+      sat ? *sat : saturated_fraction(image, image.depth() == CV_16U ? p_.saturation_level_16bit : p_.saturation_level_8bit);
+  return detect_frames(std::vector<FrameView>{FrameView{image, {0, 0}, {0, 0}}}, cam, cue, fraction);
+}
+
+Detection Detector::detect_frames(const std::vector<FrameView>& frames, const CameraModel& cam, const Cue& cue,
+                           double sat) const {
   Detection d;
   d.technique = p_.technique;
   auto reject = [&](DetectionStatus s, const std::string& why) {
@@ -137,61 +220,103 @@ Detection Detector::detect(const cv::Mat& image, const CameraModel& cam, const C
     d.reason = why;
     return d;
   };
-  if (image.empty()) return reject(DetectionStatus::BadInput, "empty image");
-  if (image.type() != CV_8UC1 && image.type() != CV_16UC1)
+  if (frames.empty() || frames.front().image.empty()) return reject(DetectionStatus::BadInput, "no frame");
+  const FrameView& ref = frames.front();
+  if (ref.image.type() != CV_8UC1 && ref.image.type() != CV_16UC1)
     return reject(DetectionStatus::BadInput, "image must be 8-bit or 16-bit single channel");
-  if (image.cols != cam.width() || image.rows != cam.height()) {
-    std::ostringstream os;
-    os << "image " << image.cols << "x" << image.rows << " does not match camera " << cam.width()
-       << "x" << cam.height();
-    return reject(DetectionStatus::BadInput, os.str());
-  }
   if (!cue.uv.allFinite()) return reject(DetectionStatus::BadInput, "cue pixel is not finite");
   const bool range_unknown = std::isnan(cue.range_m);
   if (!range_unknown && !(std::isfinite(cue.range_m) && cue.range_m > 0))
     return reject(DetectionStatus::BadInput, "cue range must be > 0 or NaN (unknown)");
   if (!std::isfinite(cue.target_altitude_m)) return reject(DetectionStatus::BadInput, "target altitude is not finite");
 
-  const bool sixteen = image.depth() == CV_16U;
-  d.saturated_fraction =
-      sat ? *sat : saturated_fraction(image, sixteen ? p_.saturation_level_16bit : p_.saturation_level_8bit);
+  const bool sixteen = ref.image.depth() == CV_16U;
+  d.saturated_fraction = sat;
   if (p_.sun_detector && d.saturated_fraction > p_.sun_saturated_fraction) {
     std::ostringstream os;
     os << "sun presence: " << std::lround(100 * d.saturated_fraction) << " % of the image saturated";
     return reject(DetectionStatus::SunGlare, os.str());
   }
-  d.window = search_window(p_.window, cue.uv, cue.range_m, image.cols, image.rows);
+  if (cue.region.empty()) {
+    d.window = search_window(p_.window, cue.uv, cue.range_m, cam.width(), cam.height());
+  } else {
+    const cv::Rect r = cv::Rect(cue.region.x, cue.region.y, cue.region.width, cue.region.height) &
+                       cv::Rect(0, 0, cam.width(), cam.height());
+    d.window = Window{r.x, r.y, r.width, r.height};
+  }
   if (d.window.empty()) return reject(DetectionStatus::OutOfImage, "search window outside the image");
+  const cv::Rect wrect(d.window.x, d.window.y, d.window.width, d.window.height);
+  const cv::Rect have(ref.origin.x, ref.origin.y, ref.image.cols, ref.image.rows);
+  if ((wrect & have) != wrect) return reject(DetectionStatus::BadInput, "the frame does not cover the search region");
+  const cv::Mat roi = ref.image(wrect - ref.origin);
+  const bool mahalanobis = cue.cov_px.allFinite();
+  d.small_target = uses_small_target(cue.range_m, cam);
 
   std::vector<Blob> blobs;
+  std::vector<SmallBlob> small;  // the small-target stage's blobs, in the order of `blobs`
   cv::Mat1b mask;      // the segmentation's mask (generic path), or
   cv::Mat1f response;  // the fused path's magnitude, edge where > threshold
-  if (p_.technique == Technique::EdgeLabeling || p_.technique == Technique::EdgeLabelingRayleigh) {
+  if (d.small_target) {
+    SmallTargetResult st = detect_small_targets(frames, d.window, p_.small_target, p_.intensity_scale_16bit);
+    d.frames_used = st.frames_used;
+    d.threshold = p_.small_target.detect_z;
+    for (const auto& b : st.blobs) {
+      small.push_back(b);
+      blobs.push_back(b.blob);
+    }
+  } else if (p_.technique == Technique::EdgeLabeling || p_.technique == Technique::EdgeLabelingRayleigh) {
     // Fused Sobel, threshold and labeling; an 8-bit window without pre-filter is read in place.
     EdgeLabels e;
     if (!sixteen && p_.presmooth_sigma_px <= 0) {
-      e = sobel_segment_and_label(image(cv::Rect(d.window.x, d.window.y, d.window.width, d.window.height)),
-                                  p_.technique, p_.segmentation, cue.range_m, p_.min_blob_pixels);
+      e = sobel_segment_and_label(roi, p_.technique, p_.segmentation, cue.range_m, p_.min_blob_pixels);
     } else {
       thread_local cv::Mat1f win;
-      float_window(image, d.window, p_.intensity_scale_16bit, p_.presmooth_sigma_px, win);
+      float_window(roi, p_.intensity_scale_16bit, p_.presmooth_sigma_px, win);
       e = sobel_segment_and_label(win, p_.technique, p_.segmentation, cue.range_m, p_.min_blob_pixels);
     }
     d.threshold = e.threshold;
     blobs = std::move(e.blobs);
     response = e.response;
   } else {
-    const cv::Mat1f win = window_image(image, d.window);
+    cv::Mat1f win;
+    float_window(roi, p_.intensity_scale_16bit, p_.presmooth_sigma_px, win);
     const Segmentation s = seg_->segment(win, cue.range_m);
     d.threshold = s.threshold;
     blobs = label_blobs(s.mask, s.response, p_.min_blob_pixels);
     mask = s.mask;
   }
-  if (p_.selection == Selection::Strongest)
+  const Eigen::Vector2d origin(d.window.x, d.window.y);
+  // The cue's spread plus the centroid's own noise: the Mahalanobis distance of a candidate.
+  const Eigen::Matrix2d cov_c =
+      cue.cov_px + Eigen::Matrix2d::Identity() * (p_.centroid_sigma_px * p_.centroid_sigma_px);
+  auto d2_of = [&](const Blob& b) { return mahalanobis2(b.centroid + origin, cue.uv, cov_c); };
+  auto strength = [&](const Blob& b, std::size_t i) {
+    return d.small_target ? std::abs(small[i].peak_z) : b.weight;
+  };
+  if (mahalanobis && !blobs.empty()) {
+    // The candidate with the highest ln(strength) - d^2 / 2 first.
+    std::vector<std::size_t> order(blobs.size());
+    std::vector<double> score(blobs.size());
+    for (std::size_t i = 0; i < blobs.size(); ++i) {
+      order[i] = i;
+      const double d2 = d2_of(blobs[i]);
+      score[i] = std::log(std::max(strength(blobs[i], i), 1e-12)) - 0.5 * (std::isfinite(d2) ? d2 : 0.0);
+    }
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return score[a] > score[b]; });
+    std::vector<Blob> bs;
+    std::vector<SmallBlob> ss;
+    for (std::size_t i : order) {
+      bs.push_back(blobs[i]);
+      if (d.small_target) ss.push_back(small[i]);
+    }
+    blobs = std::move(bs);
+    small = std::move(ss);
+  } else if (p_.selection == Selection::Strongest && !d.small_target) {
     std::stable_sort(blobs.begin(), blobs.end(), [](const Blob& a, const Blob& b) { return a.weight > b.weight; });
+  }
   d.blob_count = static_cast<int>(blobs.size());
   if (blobs.empty()) return reject(DetectionStatus::NoDetection, "nothing above the threshold");
-  if (p_.ignore_border_segments) {
+  if (p_.ignore_border_segments && !d.small_target) {
     const cv::Rect inner(1, 1, d.window.width - 2, d.window.height - 2);
     const auto touches = [&](const Blob& b) { return (b.bbox & inner) != b.bbox; };
     blobs.erase(std::remove_if(blobs.begin(), blobs.end(), touches), blobs.end());
@@ -199,15 +324,28 @@ Detection Detector::detect(const cv::Mat& image, const CameraModel& cam, const C
   }
 
   std::vector<Blob> others;
-  const Blob target = gather_largest(blobs, p_.merge_gap_px, others);
+  Blob target;
+  if (d.small_target) {
+    target = blobs.front();
+    others.assign(blobs.begin() + 1, blobs.end());
+    const SmallBlob& sb = small.front();
+    d.peak_z = sb.peak_z;
+    d.elongation = sb.elongation;
+    d.axis_rad = sb.axis_rad;
+    d.length_px = sb.length_px;
+  } else {
+    target = gather_largest(blobs, p_.merge_gap_px, others);
+  }
   d.blob_pixels = target.pixels;
   d.blob_extent_px = target.extent_px();
-  d.centroid_px = target.centroid + Eigen::Vector2d(d.window.x, d.window.y);
+  d.centroid_px = target.centroid + origin;
+  if (mahalanobis) d.mahalanobis2 = mahalanobis2(d.centroid_px, cue.uv, cov_c);
   d.span = expected_span_px(p_.span, cam.intrinsics().fx, cue.range_m, cue.target_altitude_m, d.window);
   if (p_.span_filter) {
     std::ostringstream os;
     os.precision(3);
-    if (d.blob_extent_px < d.span.min_px) {
+    // A point target has no lower bound: its span is below the blur at these ranges.
+    if (!d.small_target && d.blob_extent_px < d.span.min_px) {
       os << "largest edge " << d.blob_extent_px << " px < expected " << d.span.min_px << " px";
       return reject(DetectionStatus::ExtentTooSmall, os.str());
     }
@@ -216,15 +354,21 @@ Detection Detector::detect(const cv::Mat& image, const CameraModel& cam, const C
       return reject(DetectionStatus::ExtentTooLarge, os.str());
     }
   }
-  auto size_of = [&](const Blob& b) { return p_.selection == Selection::Largest ? double(b.pixels) : b.weight; };
+  auto size_of = [&](const Blob& b) {
+    return p_.selection == Selection::Largest && !d.small_target ? double(b.pixels) : b.weight;
+  };
+  const double gate_d2 = -2.0 * std::log(1.0 - p_.gate_probability);  // chi-square quantile, 2 dof
   double rival = 0;
-  for (const Blob& o : others) rival = std::max(rival, size_of(o));
-  if (p_.competitor_check && !others.empty() && rival >= p_.comparable_ratio * size_of(target)) {
+  for (const Blob& o : others) {
+    if (mahalanobis && !(d2_of(o) <= gate_d2)) continue;  // outside the gate: not a competitor
+    rival = std::max(rival, size_of(o));
+  }
+  if (p_.competitor_check && rival > 0 && rival >= p_.comparable_ratio * size_of(target)) {
     std::ostringstream os;
     os << "a rival segment (" << rival << ") competes with the largest (" << size_of(target) << ")";
     return reject(DetectionStatus::ComparableSegment, os.str());
   }
-  if (p_.clutter_ring_px > 0) {
+  if (p_.clutter_ring_px > 0 && !d.small_target) {
     const cv::Rect box = target.bbox;
     const cv::Rect ring = cv::Rect(box.x - p_.clutter_ring_px, box.y - p_.clutter_ring_px,
                                    box.width + 2 * p_.clutter_ring_px, box.height + 2 * p_.clutter_ring_px) &
@@ -242,6 +386,11 @@ Detection Detector::detect(const cv::Mat& image, const CameraModel& cam, const C
       os << "cluttered surroundings: " << 100 * d.clutter_fraction << " % edge pixels around the segment";
       return reject(DetectionStatus::BorderClutter, os.str());
     }
+  }
+  if (!d.small_target) {
+    const float tf = static_cast<float>(d.threshold);
+    if (mask.empty()) shape_of(target.bbox, [&](int r, int c) { return response(r, c) > tf ? double(response(r, c)) : 0.0; }, d);
+    else shape_of(target.bbox, [&](int r, int c) { return mask(r, c) ? 1.0 : 0.0; }, d);
   }
   const core::Rae rae = core::cartesian_to_rae(cam.pixel_to_brf_ray(d.centroid_px));
   d.azimuth_rad = rae.azimuth_rad;

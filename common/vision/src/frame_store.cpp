@@ -30,6 +30,21 @@ std::optional<Frame> FrameStore::nearest(int64_t t_ns, int64_t max_age_ns) const
   return *best;  // cv::Mat header copy; the pixels are shared and never written after push
 }
 
+std::vector<int64_t> FrameStore::times(int64_t t_ns, int64_t max_age_ns) const {
+  std::lock_guard<std::mutex> l(m_);
+  std::vector<int64_t> out;
+  for (const Frame& f : frames_)
+    if (std::llabs(f.sample_time_ns - t_ns) <= max_age_ns) out.push_back(f.sample_time_ns);
+  return out;
+}
+
+std::optional<Frame> FrameStore::at(int64_t sample_time_ns) const {
+  std::lock_guard<std::mutex> l(m_);
+  for (auto it = frames_.rbegin(); it != frames_.rend(); ++it)
+    if (it->sample_time_ns == sample_time_ns) return *it;
+  return std::nullopt;
+}
+
 size_t FrameStore::size() const {
   std::lock_guard<std::mutex> l(m_);
   return frames_.size();

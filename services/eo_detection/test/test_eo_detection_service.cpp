@@ -120,6 +120,8 @@ TEST(EoDetectionService, OneAnswerPerRequestWithCorrectAngles) {
   cv::Mat img(960, 1280, CV_8UC1, cv::Scalar(170));
   cv::rectangle(img, {892, 299}, {908, 301}, cv::Scalar(60), cv::FILLED);
   cv::rectangle(img, {898, 294}, {902, 306}, cv::Scalar(60), cv::FILLED);
+  // A fragment of a horizon: a 41 x 2 px dark bar at (300, 600), long along the image rows.
+  cv::rectangle(img, {280, 600}, {320, 601}, cv::Scalar(110), cv::FILLED);
   auto frame = std::make_unique<msg::ImageVisible>();
   frame->header().sample_time_ns(kFrameTime);
   std::strncpy(frame->camera_id().data(), "pan", 16);
@@ -169,26 +171,33 @@ TEST(EoDetectionService, OneAnswerPerRequestWithCorrectAngles) {
   request(5, cue.azimuth_rad, cue.elevation_rad, 800, kFrameTime, "nope");
   request(6, empty.azimuth_rad, empty.elevation_rad, 2000, kFrameTime);
   request(7, cue.azimuth_rad, core::deg_to_rad(95), 800, kFrameTime);
-  // The same cue, with the own-ship pitched so that the true horizon (1000 m above the ground)
-  // runs through the blob: horizon clutter. And pitched 5 deg away from that: detected.
-  double lo = -0.5, hi = 0.5;
-  for (int i = 0; i < 60; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (*vision::horizon_offset_px(cam, {mid, 0, 1000}, {900, 300}) > 0 ? hi : lo) = mid;
-  }
-  request(8, cue.azimuth_rad, cue.elevation_rad, 800, kFrameTime, "", {1000, 0.5 * (lo + hi), 0});
-  request(9, cue.azimuth_rad, cue.elevation_rad, 800, kFrameTime, "", {1000, 0.5 * (lo + hi) + core::deg_to_rad(5), 0});
+  // The pitch (1000 m above the ground, wings level) that puts the true horizon through a pixel.
+  auto pitch_through = [&](const Eigen::Vector2d& uv) {
+    double lo = -0.5, hi = 0.5;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (*vision::horizon_offset_px(cam, {mid, 0, 1000}, uv) > 0 ? hi : lo) = mid;
+    }
+    return 0.5 * (lo + hi);
+  };
+  // The same cue with the true horizon through the aircraft: a compact segment on the horizon is
+  // an aircraft, detected (the horizon test looks at the shape, issue 13). And pitched 5 deg away.
+  request(8, cue.azimuth_rad, cue.elevation_rad, 800, kFrameTime, "", {1000, pitch_through({900, 300}), 0});
+  request(9, cue.azimuth_rad, cue.elevation_rad, 800, kFrameTime, "", {1000, pitch_through({900, 300}) + core::deg_to_rad(5), 0});
+  // The bar with the true horizon along it: a horizon fragment, horizon clutter.
+  const core::Rae bar = core::cartesian_to_rae(cam.pixel_to_brf_ray({300, 600}));
+  request(11, bar.azimuth_rad, bar.elevation_rad, 800, kFrameTime, "", {1000, pitch_through({300, 600.5}), 0});
 
   for (int i = 0; i < 1000; ++i) {
     {
       std::lock_guard<std::mutex> l(m);
-      if (answers.size() == 9) break;
+      if (answers.size() == 10) break;
     }
     std::this_thread::sleep_for(10ms);
   }
   std::this_thread::sleep_for(300ms);  // would catch a duplicate answer
   std::lock_guard<std::mutex> l(m);
-  ASSERT_EQ(answers.size(), 9u) << "see " << log;
+  ASSERT_EQ(answers.size(), 10u) << "see " << log;
   for (const auto& [id, v] : answers) EXPECT_EQ(v.size(), 1u) << "request " << id << " answered " << v.size() << " times";
 
   const msg::EoMeasurement& d = answers[1].front();
@@ -215,11 +224,13 @@ TEST(EoDetectionService, OneAnswerPerRequestWithCorrectAngles) {
   EXPECT_EQ(answers[6].front().status(), msg::EO_NO_DETECTION) << answers[6].front().reason().to_string();
   EXPECT_EQ(answers[7].front().status(), msg::EO_BAD_REQUEST);
   EXPECT_TRUE(std::isnan(answers[2].front().azimuth_rad()));
-  EXPECT_EQ(answers[8].front().status(), msg::EO_HORIZON_CLUTTER) << answers[8].front().reason().to_string();
-  EXPECT_NE(answers[8].front().reason().to_string().find("horizon"), std::string::npos);
-  EXPECT_TRUE(std::isnan(answers[8].front().azimuth_rad()));
+  EXPECT_EQ(answers[8].front().status(), msg::EO_DETECTED) << answers[8].front().reason().to_string();
   EXPECT_NEAR(answers[8].front().centroid_v_px(), 300, 0.5);
   EXPECT_EQ(answers[9].front().status(), msg::EO_DETECTED) << answers[9].front().reason().to_string();
+  EXPECT_EQ(answers[11].front().status(), msg::EO_HORIZON_CLUTTER) << answers[11].front().reason().to_string();
+  EXPECT_NE(answers[11].front().reason().to_string().find("horizon fragment"), std::string::npos);
+  EXPECT_TRUE(std::isnan(answers[11].front().azimuth_rad()));
+  EXPECT_NEAR(answers[11].front().centroid_v_px(), 600.5, 1.0);
 
   // Motion compensation: the own-ship yaws right at 20 deg/s; a request 200 ms after the frame
   // carries the cue where the target lies at the request time, 4 deg (~100 px) left of where

@@ -43,7 +43,9 @@ TEST(BatchCli, RowsHeaderAndReproducibility) {
             "encounter,duration_s,eo_requests,eo_correct,eo_missed,eo_false_alarms,first_eo_detection_range_m,"
             "radar_az_err_std_deg,radar_el_err_std_deg,fused_az_err_std_deg,fused_el_err_std_deg,eo_latency_p99_ms,"
             "min_true_sep_m,first_alert_time_s,first_alert_level,nmac,"
-            "fused_eo_aided_az_err_std_deg,fused_eo_aided_el_err_std_deg,track_pos_rmse_m,track_vel_rmse_mps,track_nees_mean");
+            "fused_eo_aided_az_err_std_deg,fused_eo_aided_el_err_std_deg,track_pos_rmse_m,track_vel_rmse_mps,track_nees_mean,"
+            "eo_truth_in_view,eo_region_has_truth_pct,eo_horizon_clutter_on_truth_pct,eo_scored_3km,eo_correct_3km_pct,"
+            "eo_false_3km_pct,eo_multi_frame");
   EXPECT_EQ(la[1].rfind("crossing,80.00,", 0), 0u) << la[1];
   EXPECT_EQ(la[2].rfind("head_on,70.00,", 0), 0u) << la[2];
   EXPECT_EQ(la[3].rfind("ALL,150.00,", 0), 0u) << la[3];

@@ -21,27 +21,17 @@
 #include "dsaa/sim/nav_errors.hpp"
 #include "dsaa/tracking/tracker_config.hpp"
 #include "dsaa/vision/camera_model.hpp"
+#include "dsaa/eo/processor.hpp"
 #include "dsaa/vision/detector.hpp"
 
 namespace dsaa::pipeline {
 
-struct CameraSetup {
-  std::string id;
-  bool thermal = false;
-  vision::CameraModel model;
-  vision::DetectorParams detector;
-  render::SensorModel sensor;
-  double frame_rate_hz = 10;  // frame index for the renderer's noise = round(t * rate)
-};
 
 struct PipelineConfig {
   uint64_t seed = 1;
   double truth_rate_hz = 50;
   double report_rate_hz = 10;          // tracker reports, EO cues and avoidance cycles
   double camera_frame_rate_hz = 10;    // renderer frame index = round(t * rate)
-  double dark_window_mean = 25;        // visible window darker than this hands over to IR
-  double target_altitude_m = 1000;     // haze attenuation of the detector's span filter
-  double horizon_band_px = 3;          // detections this close to the true horizon are clutter; 0 = off
   double eo_tolerance_rad = 0.5 * 3.14159265358979323846 / 180.0;
   double radar_range_gate_m = 300;     // radar plot -> intruder association for its error
   double radar_angle_gate_rad = 6.0 * 3.14159265358979323846 / 180.0;
@@ -49,7 +39,8 @@ struct PipelineConfig {
   bool closed_loop = true;             // the own-ship flies the avoidance commands
   bool eo_enabled = true;              // false: radar-only (no EO cue is answered; dsaa-batch --no-eo)
   double rcs_vla_m2 = 1, rcs_airliner_m2 = 100, rcs_helicopter_m2 = 10, rcs_generic_m2 = 2;
-  std::vector<CameraSetup> cameras;    // in order of preference
+  eo::EoConfig eo;                     // eo_detection.yaml: cameras (in order of preference), detectors, EO rules
+  std::vector<render::SensorModel> sensors;  // the renderer's sensor of each EO camera, same order
   radar::RadarModelConfig radar;
   sim::NavErrorConfig nav;
   tracking::TrackerConfig tracker;
@@ -76,7 +67,13 @@ struct EncounterResult {
   std::vector<double> fused_az_err, fused_el_err;  // [rad] firm tracks minus truth (10 Hz)
   std::vector<double> eo_az_err, eo_el_err;        // [rad] correct EO answers minus truth
   std::vector<double> fused_eo_aided_az_err, fused_eo_aided_el_err;  // [rad] the firm samples with an EO update < 1 s old
-  std::vector<double> eo_latency_s;                // wall time of EO processing per request
+  std::vector<double> eo_latency_s;                // wall time of EO processing per request (rendering excluded)
+  // The search region against truth: cues answered on a camera whose frame shows the cued
+  // intruder (visible, in the image), how many regions held its truth pixel, and how many of
+  // those were answered horizon clutter.
+  std::size_t eo_truth_in_view = 0, eo_region_has_truth = 0, eo_horizon_clutter_on_truth = 0;
+  std::size_t eo_scored_3km = 0, eo_correct_3km = 0, eo_false_3km = 0;  // scored answers with the truth within 3 km
+  std::size_t eo_multi_frame = 0;                  // answers that integrated more than one frame
   // Firm-track accuracy of the relative state (evaluation::track_accuracy), pooled by sums.
   std::size_t track_samples = 0;                   // firm samples associated to an intruder
   double track_pos_sq_sum_m2 = 0, track_vel_sq_sum_m2ps2 = 0;  // sums of |p err|^2, |v err|^2

@@ -18,6 +18,7 @@
 #include "dsaa/vision/labeling.hpp"
 #include "dsaa/vision/search_window.hpp"
 #include "dsaa/vision/segmentation.hpp"
+#include "dsaa/vision/small_target.hpp"
 
 namespace dsaa::vision {
 
@@ -31,7 +32,7 @@ enum class DetectionStatus {
   BorderClutter,      // every segment touches the window border (ground, trees, horizon running out of
                       // it), or the intruder's surroundings are cluttered (clutter_ring_px)
   OutOfImage,         // the cue's window lies outside the image
-  BadInput            // wrong image type or size, NaN cue
+  BadInput            // wrong image type or size, NaN cue, a frame not covering the region
 };
 const char* to_string(DetectionStatus s);
 
@@ -42,7 +43,8 @@ enum class Selection { Largest, Strongest };
 struct DetectorParams {
   Technique technique = Technique::EdgeLabeling;
   Selection selection = Selection::Largest;
-  WindowParams window;
+  WindowParams window;                         // the thesis window law (RegionMode::ThesisWindow)
+  RegionParams region;                         // how the searched region is sized (search_region)
   SegmentationParams segmentation;
   SpanParams span;
   bool sun_detector = true;
@@ -63,6 +65,13 @@ struct DetectorParams {
   // is texture of ground, trees or structures, not an aircraft against the sky. 0 = off.
   int clutter_ring_px = 0;                     // [px]
   double max_clutter_fraction = 0.05;          // [-]
+  // Candidate choice when the cue carries a pixel covariance (Cue::cov_px): the candidate with
+  // the highest ln(strength) - d^2 / 2 (d: Mahalanobis distance to the cue); only rivals inside
+  // the gate_probability ellipse count for the competitor check.
+  double gate_probability = 0.99;              // [-] chi-square, 2 dof
+  // The small-target stage (small_target.hpp): used instead of `technique` when the smallest
+  // intruder's span at the cue range is below small_target.max_span_px.
+  SmallTargetParams small_target;
 };
 
 /// Reads a `detector` block (see deploy/config/eo_detection.yaml); every key is optional and
@@ -74,7 +83,14 @@ struct Cue {
   Eigen::Vector2d uv = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());  // [px]
   double range_m = std::numeric_limits<double>::quiet_NaN();  // [m] NaN: unknown (far window)
   double target_altitude_m = 0;                               // [m] for the haze attenuation
+  Window region;     // [px] the region to search; empty: the thesis window around uv (6.1.1)
+  Eigen::Matrix2d cov_px = Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());  // [px^2]
+                     // cue pixel covariance; NaN: the thesis's choice (largest/strongest edge)
 };
+
+/// A frame for detect(): its pixels may be a part of the full frame (origin: the full-frame
+/// pixel of image(0, 0)); shift: where the reference frame's pixel (x, y) lies in this one.
+using FrameView = ShiftedFrame;
 
 struct Detection {
   DetectionStatus status = DetectionStatus::BadInput;
@@ -92,6 +108,15 @@ struct Detection {
   int blob_count = 0;
   double clutter_fraction = 0;  // [-] edge share of the ring around the intruder (clutter_ring_px > 0)
   SpanBand span;
+  // Shape of the chosen segment (its strength-weighted second moments): the horizon test tells a
+  // fragment of the horizon (long, along it) from an aircraft (compact).
+  double elongation = 1;        // [-] sqrt of the ratio of the principal moments
+  double axis_rad = 0;          // [rad] major axis direction in the image (u right, v down)
+  double length_px = 0;         // [px] length along the major axis
+  double peak_z = 0;            // [-] small-target stage: signed peak statistic (0 for edges)
+  double mahalanobis2 = std::numeric_limits<double>::quiet_NaN();  // [-] of the centroid from the cue
+  int frames_used = 1;          // [-] frames integrated
+  bool small_target = false;    // the small-target stage was used
 };
 
 class Detector {
@@ -105,6 +130,16 @@ class Detector {
   /// once per frame; otherwise it is computed here.
   Detection detect(const cv::Mat& image, const CameraModel& camera, const Cue& cue,
                    std::optional<double> saturated_fraction = std::nullopt) const;
+
+  /// The same on frames that may be parts of the full frame: frames[0] is the reference (the
+  /// answer's frame; it must cover the region, else BadInput); the small-target stage
+  /// integrates the others (older first or not: each carries its own shift). The saturated
+  /// fraction is the caller's (the whole frame's when it has it).
+  Detection detect_frames(const std::vector<FrameView>& frames, const CameraModel& camera, const Cue& cue,
+                          double saturated_fraction) const;
+
+  /// Whether the small-target stage applies at this cue range (smallest span below its limit).
+  bool uses_small_target(double range_m, const CameraModel& camera) const;
 
   /// The float window (8-bit scale) the segmenter sees.
   cv::Mat1f window_image(const cv::Mat& image, const Window& w) const;

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <opencv2/core.hpp>
 #include <optional>
+#include <vector>
 
 namespace dsaa::vision {
 
@@ -16,6 +17,7 @@ struct Frame {
   int64_t sample_time_ns = 0;     // [ns]
   cv::Mat image;                  // CV_8UC1 or CV_16UC1, owned (not shared with the DDS sample)
   double saturated_fraction = 0;  // [-] whole image, computed once per frame
+  cv::Point origin{0, 0};         // [px] full-frame pixel of image(0, 0): a part of a frame (batch)
 };
 
 class FrameStore {
@@ -25,6 +27,10 @@ class FrameStore {
   void push(Frame f);
   /// The frame nearest t_ns with |frame time - t_ns| <= max_age_ns, if any.
   std::optional<Frame> nearest(int64_t t_ns, int64_t max_age_ns) const;
+  /// Sample times of the frames with |frame time - t_ns| <= max_age_ns, in order of arrival.
+  std::vector<int64_t> times(int64_t t_ns, int64_t max_age_ns) const;
+  /// The frame with exactly this sample time (the latest received of equal times), if held.
+  std::optional<Frame> at(int64_t sample_time_ns) const;
   size_t size() const;
 
  private:

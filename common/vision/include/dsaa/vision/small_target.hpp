@@ -1,0 +1,73 @@
+// Small-target detection for intruders a few pixels across (issue 13: a VLA head-on at 3 km is
+// about 1 px of area in the panchromatic camera, 15 DN of signal in 1.9 DN of pixel noise): the
+// edge detector of thesis 6.1 needs an extended, high-contrast silhouette; a point target needs a
+// detector matched to the optics and integration over the frames the camera gives between cues.
+//
+//  1. Multi-frame integration: the region is read from up to N frames, each shifted by where the
+//     cued line of sight lies in that frame (the own-ship's rotation between the frames and the
+//     line of sight's own rate, computed by the caller), and averaged. Sensor noise falls by
+//     sqrt(N); the target and the sky, both fixed to their directions, stay put.
+//  2. Matched filter: a Gaussian of the optics' blur (plus the target's own size) on the average.
+//  3. Background: the mean of four sectors around each pixel (left, right, above, below; a guard
+//     square at the pixel is excluded). The residual is how far the pixel lies beyond the range
+//     of the four sector means: zero on an edge lying along a sector (the horizon at small roll,
+//     a cloud's border), the whole contrast on a compact object, brighter or darker than the sky.
+//  4. Detection statistic: the residual over its local RMS (an annulus around the pixel, so the
+//     target does not raise its own noise estimate). A pixel with |z| >= detect_z seeds a blob,
+//     grown over |z| >= extend_z pixels of the same sign.
+#pragma once
+
+#include <Eigen/Dense>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "dsaa/vision/labeling.hpp"
+#include "dsaa/vision/search_window.hpp"
+
+namespace dsaa::vision {
+
+struct SmallTargetParams {
+  double max_span_px = 0;          // [px] the detector uses this stage when the smallest expected
+                                   //      intruder span at the cue range is below it; 0 = never
+  double filter_sigma_px = 1.0;    // [px] matched Gaussian (PSF 0.7 px plus the target's size)
+  int guard_half_px = 3;           // [px] half-size of the square excluded from the background
+  int background_half_px = 9;      // [px] half-size of the background square
+  int noise_half_px = 16;          // [px] half-size of the local noise square (guard excluded)
+  double detect_z = 6.0;           // [-] a blob needs a pixel this many local RMS from background
+  double extend_z = 3.0;           // [-] pixels of a blob (hysteresis)
+  int max_frames = 8;              // [-] frames integrated, the reference included
+  double integration_window_s = 0.8;  // [s] frames this much older than the reference at most
+  double min_noise = 0.25;         // [8-bit DN] floor of the local RMS (a noiseless synthetic sky)
+  double max_elongation = 4.0;     // [-] a blob whose axis ratio exceeds this AND whose length
+                                   //      exceeds the expected span is a line (edge, horizon)
+};
+
+/// One frame's pixels and where the reference frame's region lies in it.
+struct ShiftedFrame {
+  cv::Mat image;                    // CV_8UC1 or CV_16UC1 (16-bit scaled by scale_16bit)
+  cv::Point origin{0, 0};           // [px] full-frame pixel of image(0, 0)
+  cv::Point shift{0, 0};            // [px] reference pixel (x, y) is (x + shift.x, y + shift.y) here
+};
+
+struct SmallBlob {
+  Blob blob;                         // region coordinates; weight = sum of |z|
+  double peak_z = 0;                 // [-] signed: > 0 brighter than the background
+  double elongation = 1;             // [-] sqrt of the ratio of the |z|-weighted second moments
+  double axis_rad = 0;               // [rad] direction of the major axis in the image (u right, v down)
+  double length_px = 0;              // [px] extent along the major axis
+};
+
+struct SmallTargetResult {
+  cv::Mat1f z;                       // signed statistic over the region (region coordinates)
+  std::vector<SmallBlob> blobs;      // strongest first (|peak_z|)
+  int frames_used = 0;
+  double noise_dn = 0;               // [8-bit DN] median local RMS over the region
+};
+
+/// Runs steps 1-4 over `region` (reference-frame pixel coordinates). Frames whose shifted region
+/// leaves their image are read with the border replicated; frames[0] is the reference. Throws
+/// std::invalid_argument for an empty region, no frame or a pixel type other than 8/16-bit.
+SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, const Window& region,
+                                       const SmallTargetParams& p, double scale_16bit);
+
+}  // namespace dsaa::vision
