@@ -30,10 +30,17 @@ else()
 endif()
 add_custom_target(gcs_web ALL DEPENDS ${_web_outputs})
 
-add_executable(gcs_gateway main.cpp gateway.cpp gateway_config.cpp udp_link.cpp web_server.cpp)
+# The web monitor's server and its request rules (web_policy: no sockets), a library of their
+# own so the tests drive the real server.
+add_library(dsaa_gcs_web STATIC web_policy.cpp web_server.cpp)
+target_include_directories(dsaa_gcs_web PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${WEBSOCKETPP_INCLUDE} ${ASIO_INCLUDE})
+target_compile_definitions(dsaa_gcs_web PRIVATE ASIO_STANDALONE)
+target_link_libraries(dsaa_gcs_web PUBLIC spdlog::spdlog Threads::Threads)
+
+add_executable(gcs_gateway main.cpp gateway.cpp gateway_config.cpp udp_link.cpp)
 target_include_directories(gcs_gateway PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${WEBSOCKETPP_INCLUDE} ${ASIO_INCLUDE})
 target_compile_definitions(gcs_gateway PRIVATE ASIO_STANDALONE DSAA_GCS_WEB_ROOT="${GCS_WEB_OUT}")
-target_link_libraries(gcs_gateway PRIVATE dsaa_runtime dsaa_mavlink Threads::Threads)
+target_link_libraries(gcs_gateway PRIVATE dsaa_gcs_web dsaa_runtime dsaa_mavlink Threads::Threads)
 add_dependencies(gcs_gateway gcs_web)
 
 # Integration tests (tests/gcs): a C++ DDS driver feeds the gateway realistic samples and
@@ -67,4 +74,22 @@ endif()
 dsaa_test(test_gcs_json_writer SOURCES test/test_json_writer.cpp DEPS Threads::Threads)
 if(TARGET test_gcs_json_writer)
   target_include_directories(test_gcs_json_writer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
+dsaa_test(test_gcs_web_policy SOURCES test/test_web_policy.cpp DEPS dsaa_gcs_web)
+# The real server on loopback, raw sockets: traversal forms, Host/Origin, a bounded fuzz loop.
+dsaa_test(test_gcs_web_server SOURCES test/test_web_server.cpp DEPS dsaa_gcs_web LABELS gcs TIMEOUT 180)
+
+# Optional libFuzzer target for the request-target rules (never run by ctest). Needs clang:
+#   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14 -DDSAA_GCS_FUZZ=ON
+#   cmake --build build-fuzz --target fuzz_gcs_web_policy && build-fuzz/tests/fuzz_gcs_web_policy -max_total_time=60
+option(DSAA_GCS_FUZZ "Build the libFuzzer target fuzz_gcs_web_policy (clang only)" OFF)
+if(DSAA_GCS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DSAA_GCS_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++-14), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_executable(fuzz_gcs_web_policy test/fuzz_web_policy.cpp web_policy.cpp)
+  target_include_directories(fuzz_gcs_web_policy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(fuzz_gcs_web_policy PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
+  target_link_options(fuzz_gcs_web_policy PRIVATE -fsanitize=fuzzer,address,undefined)
+  set_target_properties(fuzz_gcs_web_policy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 endif()

@@ -94,8 +94,12 @@ Gateway::Gateway(runtime::Service& svc, GatewayConfig cfg)
   command_writer_ = svc_.writer<msg::GcsCommandPubSubType>(svc_.topic("gcs_commands", "dsaa/gcs/commands"), "event_reliable");
   subscribe();
   if (cfg_.web_enabled) {
-    web_ = std::make_unique<WebServer>(cfg_.web_address, cfg_.web_port, cfg_.web_root, svc_.logger());
-    svc_.log().info("web monitor on http://{}:{}/ (files from {})", cfg_.web_address, web_->port(), cfg_.web_root);
+    web_ = std::make_unique<WebServer>(
+        WebServerOptions{cfg_.web_address, cfg_.web_port, cfg_.web_root, cfg_.web_allowed_origins}, svc_.logger());
+    std::string origins = "same origin";
+    for (const auto& o : cfg_.web_allowed_origins) origins += ", " + o;
+    svc_.log().info("web monitor on http://{}:{}/ (files from {}; WebSocket from {})", cfg_.web_address, web_->port(),
+                    cfg_.web_root, origins);
   }
   svc_.log().info("MAVLink v2 sys {} comp {}: udp {}:{} -> GCS {}:{}, commands only from {}{}", cfg_.system_id,
                   cfg_.component_id, cfg_.bind_address, udp_.local_port(), cfg_.gcs_address, cfg_.gcs_port,
@@ -401,6 +405,11 @@ void Gateway::update_counters() {
   if (web_) {
     k.set("web.clients", web_->clients());
     k.set("web.ws_sent", web_->ws_messages_sent());
+    k.set("web.http", web_->http_requests());
+    const auto refused = web_->refusals();
+    for (size_t i = 1; i < refused.size(); ++i) {
+      if (refused[i] > 0) k.set(std::string("web.refused.") + refusal_name(static_cast<Refusal>(i)), refused[i]);
+    }
   }
 }
 

@@ -48,6 +48,7 @@ struct GatewayConfig {
   std::map<std::string, uint32_t> sensor_bits;  // service name -> MAV_SYS_STATUS_SENSOR bits
   bool web_enabled = true;
   std::string web_address = "127.0.0.1", web_root;
+  std::vector<std::string> web_allowed_origins;  // besides the same origin
   uint16_t web_port = 8080;
   double web_rate_hz = 5;
   size_t max_eo_answers = 40, max_windows = 4;

@@ -101,11 +101,18 @@ GatewayConfig load_gateway_config(const runtime::Service& svc) {
                      {"eo_detection", 0x80}, {"avoidance", 0x20000000}};
   }
   if (auto w = c.optional_child("web")) {
-    w->check_keys({"enabled", "address", "port", "root", "rate_hz", "max_eo_answers", "max_windows", "range_rings_m"});
+    w->check_keys({"enabled", "address", "port", "root", "allowed_origins", "rate_hz", "max_eo_answers", "max_windows",
+                   "range_rings_m"});
     g.web_enabled = w->get<bool>("enabled", true);
     g.web_address = w->get<std::string>("address", g.web_address);
     g.web_port = port_of(*w, "port", g.web_port);
     g.web_root = w->has("root") ? svc.resolve_path(w->get<std::string>("root")) : "";
+    if (w->has("allowed_origins")) {
+      g.web_allowed_origins = w->get<std::vector<std::string>>("allowed_origins");
+      for (const auto& o : g.web_allowed_origins) {
+        if (!parse_origin(o)) w->fail("allowed_origins", "'" + o + "' is not an origin: http[s]://host[:port], no path");
+      }
+    }
     g.web_rate_hz = w->get_range("rate_hz", 0.5, 30, g.web_rate_hz);
     g.max_eo_answers = static_cast<size_t>(w->get_range("max_eo_answers", 1, 500, 40));
     g.max_windows = static_cast<size_t>(w->get_range("max_windows", 1, 16, 4));
