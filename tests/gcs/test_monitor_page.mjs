@@ -3,11 +3,13 @@
 // display and move, the alert table climbs to a warning, health rows, EO answers and search-
 // window crops show up; a screenshot is saved for docs/images/gcs_monitor.png.
 import { chromium } from 'playwright-core'
+import { createServer } from 'node:http'
 import { mkdtempSync, rmSync, statSync } from 'node:fs'
 import { tmpdir } from 'node:os'
 import { join } from 'node:path'
 import {
-  parseArgs, freeTcpPort, freeUdpPort, workDir, gatewayConfig, startDriver, startGateway, stop, check, failed,
+  parseArgs, freeTcpPort, freeUdpPort, workDir, gatewayConfig, startDriver, startGateway, stop, check, failed, status,
+  waitFor,
 } from './harness.mjs'
 import { Gcs } from './mavlink_gcs.mjs'
 
@@ -94,6 +96,31 @@ try {
 
   await page.screenshot({ path: screenshot, fullPage: true })
   check(statSync(screenshot).size > 20000, `screenshot saved to ${screenshot}`)
+
+  // The page's own use of the server is never refused; a page from another origin (a second
+  // local server, as any site the operator opens would be) cannot open the live feed.
+  const webCounters = async () => Object.fromEntries(((await status(webPort)).health
+    .find((h) => h.service === 'gcs_gateway')?.counters ?? []).map((c) => [c.name, c.value]))
+  const refusedByPage = Object.keys(await webCounters()).filter((k) => k.startsWith('web.refused.'))
+  check(refusedByPage.length === 0, `the page caused no refusals (${refusedByPage.join(', ')})`)
+  const foreign = createServer((req, res) => {
+    res.writeHead(200, { 'Content-Type': 'text/html' })
+    res.end(`<script>const ws = new WebSocket('ws://127.0.0.1:${webPort}/ws')
+      ws.onopen = () => { window.result = 'open' }
+      ws.onerror = () => { window.result = 'refused' }</script>`)
+  })
+  await new Promise((r) => foreign.listen(0, '127.0.0.1', r))
+  try {
+    const other = await context.newPage()
+    await other.goto(`http://127.0.0.1:${foreign.address().port}/`, { timeout: 5000 })
+    await other.waitForFunction(() => window.result !== undefined, null, { timeout: 10000 })
+    const result = await other.evaluate(() => window.result)
+    check(result === 'refused', `WebSocket from a foreign origin refused (got ${result})`)
+    await waitFor('web.refused.origin in the gateway health', async () => (await webCounters())['web.refused.origin'] >= 1)
+    check(true, 'foreign origin counted as web.refused.origin')
+  } finally {
+    foreign.close()
+  }
 } catch (e) {
   check(false, `test error: ${e.message}`)
 } finally {
