@@ -41,6 +41,7 @@ gcs_gateway:
     enabled: true
     address: 127.0.0.1        # loopback by default: open it to the ground LAN deliberately
     port: 8080
+    allowed_origins: []       # http[s]://host[:port] of other pages that may open /ws (default: same origin only)
     rate_hz: 5
     max_eo_answers: 40
     max_windows: 4

@@ -230,7 +230,7 @@ TEST_F(GcsWebServer, OnlyGetAndOnlyToThisServersHost) {
   EXPECT_EQ(post.header("Allow"), "GET");
   EXPECT_EQ(refused(Refusal::kMethod), 1u);
   const Reply body = talk(port_, "POST / HTTP/1.1\r\nHost: " + host() + "\r\nContent-Length: 5\r\n\r\nabcde");
-  EXPECT_GE(body.status, 400);  // no request bodies at all
+  EXPECT_EQ(body.status, 413);  // no request bodies at all
   // DNS rebinding: a foreign name resolved to 127.0.0.1 still carries its own Host header.
   const Reply rebound = talk(port_, "GET /status.json HTTP/1.1\r\nHost: evil.example:" + std::to_string(port_) + "\r\n\r\n");
   EXPECT_EQ(rebound.status, 403);
@@ -259,6 +259,42 @@ TEST_F(GcsWebServer, WebSocketOnlyFromTheSameOriginOrNoBrowser) {
   const Reply elsewhere = talk(port_, upgrade("/status.json", "Host: " + host() + "\r\n"), true);
   EXPECT_EQ(elsewhere.status, 404);
   EXPECT_EQ(refused(Refusal::kWsPath), 1u);
+}
+
+TEST_F(GcsWebServer, AClientMessageOverOneKibCloses) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(port_);
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  const std::string hs = upgrade("/ws", "Host: " + host() + "\r\n");
+  ASSERT_EQ(::send(fd, hs.data(), hs.size(), MSG_NOSIGNAL), static_cast<ssize_t>(hs.size()));
+  // A masked text frame of 2000 bytes (RFC 6455 5.2: 126 = 16-bit length follows).
+  std::string frame = {'\x81', static_cast<char>(0x80 | 126), static_cast<char>(2000 >> 8), static_cast<char>(2000 & 0xff),
+                       1, 2, 3, 4};
+  for (int i = 0; i < 2000; ++i) frame += static_cast<char>('x' ^ (i % 4 + 1));
+  ASSERT_EQ(::send(fd, frame.data(), frame.size(), MSG_NOSIGNAL), static_cast<ssize_t>(frame.size()));
+  // Read the 101, the first snapshot and then the server's close frame.
+  std::string in;
+  char buf[4096];
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  for (;;) {
+    pollfd p{fd, POLLIN, 0};
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now());
+    if (left.count() <= 0 || ::poll(&p, 1, static_cast<int>(left.count())) <= 0) break;
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    if (n <= 0) break;
+    in.append(buf, static_cast<size_t>(n));
+  }
+  ::close(fd);
+  ASSERT_EQ(in.rfind("HTTP/1.1 101", 0), 0u) << in;
+  // Unmasked server close frame: 0x88, payload length, then the status code 1009 (0x03F1).
+  const size_t close = in.find('\x88', in.find("\r\n\r\n"));
+  ASSERT_NE(close, std::string::npos) << "no close frame after an oversize message";
+  EXPECT_EQ(in.substr(close + 2, 2), std::string("\x03\xf1", 2)) << "close status is not 1009 (message too big)";
+  EXPECT_EQ(get("/").status, 200);
 }
 
 TEST_F(GcsWebServer, AllowedOriginsAreAcceptedAndOthersStillRefused) {
