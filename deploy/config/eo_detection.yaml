@@ -12,12 +12,12 @@ topics:
 
 eo_detection:
   max_frame_age_s: 1.0         # a frame older (or newer) than this from the request time is not used (the HIL projector stamps the time its scene shows: its 1280x960 renders lag 0.3-0.75 s on 2 cores; a fresh IR frame must not win over the panchromatic for that)
-  frame_history: 4             # frames kept per camera to pick the one nearest the request time
+  frame_history: 18            # frames kept per camera: the one nearest the request time, and the older ones the small-target stage integrates (detector.small_target.max_frames)
   publish_windows: true
   dark_window_mean: 25         # [-] 8-bit mean: a visible window darker than this hands over to IR
   target_altitude_m: 1000      # [m] intruder altitude for the haze attenuation of the span filter
   ground_elevation_m: 0        # [m WGS84] flat ground under the own-ship: places the true horizon
-  horizon: {band_px: 3, min_elongation: -1, max_angle_deg: 20}  # [px] segments this close to the true horizon are examined; min_elongation < 0: every one is clutter (the band test)
+  horizon: {band_px: 15, min_elongation: 2, max_angle_deg: 20}  # a segment within band_px of the true horizon, at least min_elongation long along it (within max_angle_deg) is a horizon fragment; a compact one is an aircraft (min_elongation < 0: the band test)
   motion_compensation: true    # rotate the cue from the request's BRF into the frame's (navigation attitude at both times)
 
 # Cameras in order of preference (panchromatic by day, thesis 3.3). The model is used until the
@@ -46,6 +46,10 @@ cameras:
 # shared/data/real_aircraft with dsaa-eo-eval (docs/eo_detection.md).
 detector:
   technique: edge_labeling
+  search_region: {mode: covariance, k_sigma: 3, min_half_width_px: 16, min_half_height_px: 16, target_span_m: 34.3}
+  gate_probability: 0.99             # Mahalanobis gate of the competitor check (covariance mode)
+  small_target: {max_span_px: 20, filter_sigma_px: 1.0, background_sigma_px: 2.0, guard_half_px: 3, noise_half_px: 16,
+                 detect_z: 5.5, extend_z: 3.0, max_frames: 16, integration_window_s: 1.6, min_noise: 0.05}
   sobel_magnitude: l1
   window_width_px: 150
   window_height_px: 100

@@ -9,7 +9,6 @@
 
 #include "dsaa/core/frames.hpp"
 #include "dsaa/core/units.hpp"
-#include "dsaa/vision/horizon.hpp"
 
 namespace dsaa::eo {
 
@@ -30,7 +29,8 @@ EoConfig load_eo_config(const config::Config& c) {
   EoConfig cfg;
   if (auto e = c.optional_child("eo_detection")) {
     e->check_keys({"max_frame_age_s", "frame_history", "publish_windows", "dark_window_mean", "target_altitude_m",
-                   "ground_elevation_m", "horizon", "motion_compensation", "cue_floor_sigma_deg", "rate_memory_s"});
+                   "ground_elevation_m", "horizon", "motion_compensation", "cue_floor_sigma_deg", "rate_memory_s",
+                   "rate_max_cue_sigma_deg", "rate_min_span_s"});
     cfg.motion_compensation = e->get<bool>("motion_compensation", cfg.motion_compensation);
     cfg.max_frame_age_ns = core::s_to_ns(e->get_range("max_frame_age_s", 0.001, 10, core::ns_to_s(cfg.max_frame_age_ns)));
     cfg.frame_history = static_cast<std::size_t>(e->get_range("frame_history", 1, 64, static_cast<double>(cfg.frame_history)));
@@ -40,11 +40,14 @@ EoConfig load_eo_config(const config::Config& c) {
     cfg.ground_elevation_m = e->get_range("ground_elevation_m", -500, 9000, cfg.ground_elevation_m);
     cfg.cue_floor_sigma_rad = core::deg_to_rad(e->get_range("cue_floor_sigma_deg", 0, 10, core::rad_to_deg(cfg.cue_floor_sigma_rad)));
     cfg.rate_memory_s = e->get_range("rate_memory_s", 0, 60, cfg.rate_memory_s);
+    cfg.rate_max_cue_sigma_rad =
+        core::deg_to_rad(e->get_range("rate_max_cue_sigma_deg", 0, 30, core::rad_to_deg(cfg.rate_max_cue_sigma_rad)));
+    cfg.rate_min_span_s = e->get_range("rate_min_span_s", 0, 60, cfg.rate_min_span_s);
     if (auto h = e->optional_child("horizon")) {
       h->check_keys({"band_px", "min_elongation", "max_angle_deg"});
       cfg.horizon.band_px = h->get_range("band_px", 0, 100, cfg.horizon.band_px);
       cfg.horizon.min_elongation = h->get_range("min_elongation", -1, 100, cfg.horizon.min_elongation);
-      cfg.horizon.max_angle_deg = h->get_range("max_angle_deg", 0, 90, cfg.horizon.max_angle_deg);
+      cfg.horizon.max_angle_rad = core::deg_to_rad(h->get_range("max_angle_deg", 0, 90, core::rad_to_deg(cfg.horizon.max_angle_rad)));
     }
   }
   vision::DetectorParams vis = c.has("detector") ? vision::detector_params_from_config(c.child("detector")) : vision::DetectorParams{};
@@ -170,25 +173,39 @@ std::optional<tracking::Attitude> Processor::attitude_at(int64_t t_ns) const {
   return a;
 }
 
-void Processor::remember(uint32_t track, int64_t t_ns, const core::Vec3& los_ned) {
-  auto& v = fixes_[track];
-  if (!v.empty() && t_ns <= v.back().t_ns) return;  // fixes in time order only
-  v.push_back({t_ns, los_ned});
-  if (v.size() > 4) v.erase(v.begin());
-  // Forget tracks not fixed for a while (track ids are not reused within a run).
-  const int64_t horizon = t_ns - core::s_to_ns(10 * std::max(cfg_.rate_memory_s, 1.0));
-  for (auto it = fixes_.begin(); it != fixes_.end();)
-    it = it->second.back().t_ns < horizon ? fixes_.erase(it) : std::next(it);
+void Processor::remember_cue(uint32_t track, int64_t t_ns, const core::Vec3& los_ned, double sigma_rad) {
+  auto& v = cues_[track];
+  if (!v.empty() && t_ns <= v.back().t_ns) return;  // cues in time order only
+  v.push_back({t_ns, los_ned, sigma_rad});
+  const int64_t keep = t_ns - core::s_to_ns(cfg_.rate_memory_s);
+  while (!v.empty() && v.front().t_ns < keep) v.erase(v.begin());
+  // Forget tracks no longer cued (track ids are not reused within a run).
+  const int64_t gone = t_ns - core::s_to_ns(10 * std::max(cfg_.rate_memory_s, 1.0));
+  for (auto it = cues_.begin(); it != cues_.end();) it = it->second.back().t_ns < gone ? cues_.erase(it) : std::next(it);
 }
 
 std::optional<core::Vec3> Processor::los_rate_ned(uint32_t track, int64_t t_ns) const {
-  const auto it = fixes_.find(track);
-  if (it == fixes_.end() || it->second.size() < 2) return std::nullopt;
-  const Fix& b = it->second.back();
-  const Fix& a = it->second[it->second.size() - 2];
-  const double dt = core::ns_to_s(b.t_ns - a.t_ns);
-  if (dt < 0.05 || core::ns_to_s(t_ns - a.t_ns) > cfg_.rate_memory_s) return std::nullopt;
-  return core::Vec3((b.los_ned - a.los_ned) / dt);
+  const auto it = cues_.find(track);
+  if (it == cues_.end()) return std::nullopt;
+  // Least-squares slope of each component over the precise cues of the memory.
+  double n = 0, st = 0, stt = 0;
+  core::Vec3 sy = core::Vec3::Zero(), sty = core::Vec3::Zero();
+  int64_t t0 = 0, t1 = 0;
+  for (const CueSample& c : it->second) {
+    if (c.sigma_rad > cfg_.rate_max_cue_sigma_rad || t_ns - c.t_ns > core::s_to_ns(cfg_.rate_memory_s)) continue;
+    const double t = core::ns_to_s(c.t_ns - t_ns);
+    if (n == 0) t0 = c.t_ns;
+    t1 = c.t_ns;
+    n += 1;
+    st += t;
+    stt += t * t;
+    sy += c.los_ned;
+    sty += t * c.los_ned;
+  }
+  if (n < 3 || core::ns_to_s(t1 - t0) < cfg_.rate_min_span_s) return std::nullopt;
+  const double den = n * stt - st * st;
+  if (!(den > 0)) return std::nullopt;
+  return core::Vec3((n * sty - st * sy) / den);
 }
 
 namespace {
@@ -202,6 +219,7 @@ Status from_detector(vision::DetectionStatus s) {
     case S::ExtentTooSmall:
     case S::ExtentTooLarge:
     case S::ComparableSegment:
+    case S::HorizonFragment:
     case S::BorderClutter: return Status::HorizonClutter;
     case S::OutOfImage: return Status::OutOfFov;
     case S::BadInput: return Status::BadRequest;
@@ -211,11 +229,11 @@ Status from_detector(vision::DetectionStatus s) {
 
 core::Mat3 dcm(const tracking::Attitude& a) { return core::m321(a.heading_rad, a.pitch_rad, a.roll_rad); }
 
-// The pixels the detector reads around a region: the small-target stage's background and noise
-// squares and its matched filter; the edge techniques read inside the region only.
+// The pixels the detector reads around a region: the small-target stage's noise square and its
+// filters; the edge techniques read inside the region only.
 int read_margin(const vision::DetectorParams& p) {
   const auto& s = p.small_target;
-  return s.background_half_px + s.noise_half_px + static_cast<int>(std::ceil(3 * s.filter_sigma_px)) + 1;
+  return s.noise_half_px + static_cast<int>(std::ceil(3 * std::max(s.filter_sigma_px, s.background_sigma_px))) + 1;
 }
 
 }  // namespace
@@ -247,7 +265,12 @@ Answer Processor::answer(const Request& q, FrameSource& src) {
 
   const core::Vec3 los = core::los_unit(q.azimuth_rad, q.elevation_rad);
   const auto att_q = attitude_at(q.t_ns);
-  const std::optional<core::Vec3> rate = att_q ? los_rate_ned(q.track_id, q.t_ns) : std::nullopt;
+  std::optional<core::Vec3> rate;
+  if (att_q) {
+    remember_cue(q.track_id, q.t_ns, dcm(*att_q).transpose() * core::los_unit(q.azimuth_rad, q.elevation_rad),
+                 std::max(q.azimuth_sigma_rad, q.elevation_sigma_rad));
+    rate = los_rate_ned(q.track_id, q.t_ns);
+  }
   // The cued line of sight in the BRF of a frame taken at t (own-ship rotation; the line of
   // sight's own rate once the track has two EO fixes).
   auto los_at = [&](int64_t t, const std::optional<tracking::Attitude>& att_t) -> core::Vec3 {
@@ -369,43 +392,21 @@ Answer Processor::answer(const Request& q, FrameSource& src) {
   cue.target_altitude_m = cfg_.target_altitude_m;
   cue.region = c.region;
   if (dp.region.mode == vision::RegionMode::Covariance) cue.cov_px = c.cov_px;
+  // The horizon as the frame saw it: the frame-time attitude when known, else the request's.
+  cue.horizon = vision::HorizonTest{{c.att ? c.att->pitch_rad : q.ownship_pitch_rad, c.att ? c.att->roll_rad : q.ownship_roll_rad,
+                                     q.ownship_alt_m - cfg_.ground_elevation_m},
+                                    cfg_.horizon};
   a.detection = det.detect_frames(views, *c.model, cue, c.frame.saturated_fraction);
   const vision::Detection& d = a.detection;
+  counters_.horizon_fragments += static_cast<uint64_t>(d.horizon_fragments);
   a.small_target = d.small_target;
   a.status = from_detector(d.status);
   a.reason = d.status == vision::DetectionStatus::Detected ? "" : std::string(vision::to_string(d.status)) + ": " + d.reason;
   a.frame = c.frame;  // header copy: the pixels are shared
   if (d.status == vision::DetectionStatus::Detected) {
-    // The horizon test on the horizon as the frame saw it (frame-time attitude when known).
-    const vision::HorizonGeometry hg{c.att ? c.att->pitch_rad : q.ownship_pitch_rad, c.att ? c.att->roll_rad : q.ownship_roll_rad,
-                                     q.ownship_alt_m - cfg_.ground_elevation_m};
-    const auto& h = cfg_.horizon;
-    if (const auto off = vision::on_horizon(*c.model, hg, d.centroid_px, h.band_px)) {
-      bool fragment = h.min_elongation < 0;  // the band test: every segment in the band
-      double along_deg = core::kNaN;
-      if (!fragment) {
-        // The horizon's direction at the centroid: perpendicular to the gradient of the offset.
-        const auto ou = vision::horizon_offset_px(*c.model, hg, d.centroid_px + Eigen::Vector2d(1, 0));
-        const auto ov = vision::horizon_offset_px(*c.model, hg, d.centroid_px + Eigen::Vector2d(0, 1));
-        if (ou && ov) {
-          const Eigen::Vector2d grad(*ou - *off, *ov - *off);
-          const double horizon_dir = std::atan2(grad.x(), -grad.y());  // grad rotated by -90 deg
-          along_deg = core::rad_to_deg(std::abs(std::remainder(d.axis_rad - horizon_dir, core::kPi)));
-          fragment = d.elongation >= h.min_elongation && along_deg <= h.max_angle_deg;
-        }
-      }
-      if (fragment) {
-        char why[96];
-        std::snprintf(why, sizeof why, "horizon fragment: %.1f px from it, elongation %.1f, %.0f deg from its direction", *off,
-                      d.elongation, along_deg);
-        ++counters_.horizon_shape_rejected;
-        return done(Status::HorizonClutter, why);
-      }
-    }
     a.azimuth_rad = d.azimuth_rad;
     a.elevation_rad = d.elevation_rad;
     a.covariance_rad2 = d.covariance_rad2;
-    if (c.att) remember(q.track_id, a.frame_time_ns, dcm(*c.att).transpose() * core::los_unit(d.azimuth_rad, d.elevation_rad));
   }
   return a;
 }

@@ -354,12 +354,13 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
         const core::Vec3 rel = core::m321(o.heading_rad, o.pitch_rad, o.roll_rad) * (in.position_ned_m - o.position_ned_m);
         const auto rae = core::cartesian_to_rae(rel);
         std::fprintf(stderr, "t %.2f cue az %.3f el %.3f r %.0f sig %.2f %.2f | truth az %.3f el %.3f r %.0f | %s az %.3f el %.3f | %s "
-                     "region %d,%d %dx%d frames %d z %.1f d2 %.1f %s\n", t_s,
+                     "region %d,%d %dx%d frames %d z %.1f d2 %.1f frag %d elong %.1f axis %.0f len %.1f px %.1f,%.1f %s\n", t_s,
                      core::rad_to_deg(cue.azimuth_rad), core::rad_to_deg(cue.elevation_rad), cue.range_m,
                      core::rad_to_deg(cue.azimuth_sigma_rad), core::rad_to_deg(cue.elevation_sigma_rad),
                      core::rad_to_deg(rae.azimuth_rad), core::rad_to_deg(rae.elevation_rad), rae.range_m, eo::to_string(ans.status),
                      core::rad_to_deg(ans.azimuth_rad), core::rad_to_deg(ans.elevation_rad), ans.camera_id.c_str(), det.window.x,
-                     det.window.y, det.window.width, det.window.height, det.frames_used, det.peak_z, det.mahalanobis2, ans.reason.c_str());
+                     det.window.y, det.window.width, det.window.height, det.frames_used, det.peak_z, det.mahalanobis2, det.horizon_fragments,
+                     det.elongation, core::rad_to_deg(det.axis_rad), det.length_px, det.centroid_px.x(), det.centroid_px.y(), ans.reason.c_str());
       }
       evaluation::EoAnswerSample as;
       as.request_id = cue.request_id;

@@ -19,6 +19,7 @@ const char* to_string(DetectionStatus s) {
     case DetectionStatus::ExtentTooSmall: return "extent_too_small";
     case DetectionStatus::ExtentTooLarge: return "extent_too_large";
     case DetectionStatus::ComparableSegment: return "comparable_segment";
+    case DetectionStatus::HorizonFragment: return "horizon_fragment";
     case DetectionStatus::BorderClutter: return "border_clutter";
     case DetectionStatus::OutOfImage: return "out_of_image";
     case DetectionStatus::BadInput: return "bad_input";
@@ -104,14 +105,14 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
   }
   p.gate_probability = c.get_range("gate_probability", 0.5, 0.999999, p.gate_probability);
   if (auto st = c.optional_child("small_target")) {
-    st->check_keys({"max_span_px", "filter_sigma_px", "guard_half_px", "background_half_px", "noise_half_px",
-                    "detect_z", "extend_z", "max_frames", "integration_window_s", "min_noise", "max_elongation"});
+    st->check_keys({"max_span_px", "filter_sigma_px", "background_sigma_px", "guard_half_px", "noise_half_px",
+                    "detect_z", "extend_z", "max_frames", "integration_window_s", "min_noise"});
     auto& t = p.small_target;
     t.max_span_px = st->get_range("max_span_px", 0, 1000, t.max_span_px);
     t.filter_sigma_px = st->get_range("filter_sigma_px", 0, 10, t.filter_sigma_px);
+    t.background_sigma_px = st->get_range("background_sigma_px", 0.1, 20, t.background_sigma_px);
+    if (!(t.background_sigma_px > t.filter_sigma_px)) st->fail("background_sigma_px", "must be > filter_sigma_px");
     t.guard_half_px = static_cast<int>(st->get_range("guard_half_px", 0, 32, t.guard_half_px));
-    t.background_half_px = static_cast<int>(st->get_range("background_half_px", 1, 64, t.background_half_px));
-    if (t.background_half_px <= t.guard_half_px) st->fail("background_half_px", "must be > guard_half_px");
     t.noise_half_px = static_cast<int>(st->get_range("noise_half_px", 1, 128, t.noise_half_px));
     if (t.noise_half_px <= t.guard_half_px) st->fail("noise_half_px", "must be > guard_half_px");
     t.detect_z = st->get_positive("detect_z", t.detect_z);
@@ -120,7 +121,6 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
     t.max_frames = static_cast<int>(st->get_range("max_frames", 1, 64, t.max_frames));
     t.integration_window_s = st->get_range("integration_window_s", 0, 10, t.integration_window_s);
     t.min_noise = st->get_positive("min_noise", t.min_noise);
-    t.max_elongation = st->get_range("max_elongation", 1, 100, t.max_elongation);
   }
   if (auto sp = c.optional_child("span")) {
     sp->check_keys({"min_wingspan_m", "max_wingspan_m", "sigma_v0_per_m", "scale_height_m",
@@ -286,6 +286,42 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     mask = s.mask;
   }
   const Eigen::Vector2d origin(d.window.x, d.window.y);
+  // The shape of a candidate (its strength-weighted moments), for the horizon test.
+  const float edge_t = static_cast<float>(d.threshold);
+  auto edge_shape = [&](const cv::Rect& box, Detection& out) {
+    if (mask.empty()) shape_of(box, [&](int r, int c) { return response(r, c) > edge_t ? double(response(r, c)) : 0.0; }, out);
+    else shape_of(box, [&](int r, int c) { return mask(r, c) ? 1.0 : 0.0; }, out);
+  };
+  auto fragment_reason = [&](const Eigen::Vector2d& centroid, double elongation, double axis) {
+    return cue.horizon ? horizon_fragment(cam, *cue.horizon, centroid + origin, elongation, axis) : std::string();
+  };
+  std::string fragment_why;
+  if (cue.horizon) {
+    // Drop the fragments of the horizon before choosing: the intruder is among the others.
+    std::vector<Blob> kept;
+    std::vector<SmallBlob> kept_small;
+    for (std::size_t i = 0; i < blobs.size(); ++i) {
+      std::string why;
+      if (!on_horizon(cam, cue.horizon->geometry, blobs[i].centroid + origin, cue.horizon->params.band_px)) {
+      } else if (d.small_target) {
+        why = fragment_reason(blobs[i].centroid, small[i].elongation, small[i].axis_rad);
+      } else {
+        Detection shape;
+        edge_shape(blobs[i].bbox, shape);
+        why = fragment_reason(blobs[i].centroid, shape.elongation, shape.axis_rad);
+      }
+      if (!why.empty()) {
+        ++d.horizon_fragments;
+        if (fragment_why.empty()) fragment_why = why;
+        continue;
+      }
+      kept.push_back(blobs[i]);
+      if (d.small_target) kept_small.push_back(small[i]);
+    }
+    if (kept.empty() && !blobs.empty()) return reject(DetectionStatus::HorizonFragment, fragment_why);
+    blobs = std::move(kept);
+    small = std::move(kept_small);
+  }
   // The cue's spread plus the centroid's own noise: the Mahalanobis distance of a candidate.
   const Eigen::Matrix2d cov_c =
       cue.cov_px + Eigen::Matrix2d::Identity() * (p_.centroid_sigma_px * p_.centroid_sigma_px);
@@ -387,10 +423,11 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
       return reject(DetectionStatus::BorderClutter, os.str());
     }
   }
-  if (!d.small_target) {
-    const float tf = static_cast<float>(d.threshold);
-    if (mask.empty()) shape_of(target.bbox, [&](int r, int c) { return response(r, c) > tf ? double(response(r, c)) : 0.0; }, d);
-    else shape_of(target.bbox, [&](int r, int c) { return mask(r, c) ? 1.0 : 0.0; }, d);
+  if (!d.small_target) edge_shape(target.bbox, d);
+  // The merged segment may lie along the horizon although its parts did not.
+  if (const std::string why = fragment_reason(target.centroid, d.elongation, d.axis_rad); !why.empty()) {
+    ++d.horizon_fragments;
+    return reject(DetectionStatus::HorizonFragment, why);
   }
   const core::Rae rae = core::cartesian_to_rae(cam.pixel_to_brf_ray(d.centroid_px));
   d.azimuth_rad = rae.azimuth_rad;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "dsaa/core/frames.hpp"
@@ -45,6 +46,35 @@ std::optional<double> on_horizon(const CameraModel& camera, const HorizonGeometr
   const auto off = horizon_offset_px(camera, g, uv);
   if (off && std::abs(*off) <= band_px) return off;
   return std::nullopt;
+}
+
+std::optional<double> horizon_direction_rad(const CameraModel& camera, const HorizonGeometry& g, const Eigen::Vector2d& uv) {
+  const auto o = horizon_offset_px(camera, g, uv);
+  const auto ou = horizon_offset_px(camera, g, uv + Eigen::Vector2d(1, 0));
+  const auto ov = horizon_offset_px(camera, g, uv + Eigen::Vector2d(0, 1));
+  if (!o || !ou || !ov) return std::nullopt;
+  // The offset grows towards the sky: the horizon runs perpendicular to its gradient.
+  const Eigen::Vector2d grad(*ou - *o, *ov - *o);
+  if (!(grad.norm() > 1e-9)) return std::nullopt;
+  return std::atan2(grad.x(), -grad.y());
+}
+
+std::string horizon_fragment(const CameraModel& camera, const HorizonTest& t, const Eigen::Vector2d& uv,
+                             double elongation, double axis_rad) {
+  const auto off = on_horizon(camera, t.geometry, uv, t.params.band_px);
+  if (!off) return "";
+  char why[112];
+  if (t.params.min_elongation < 0) {
+    std::snprintf(why, sizeof why, "on the horizon: centroid %.1f px from it", *off);
+    return why;
+  }
+  const auto dir = horizon_direction_rad(camera, t.geometry, uv);
+  if (!dir) return "";
+  const double along = std::abs(std::remainder(axis_rad - *dir, 3.14159265358979323846));
+  if (elongation < t.params.min_elongation || along > t.params.max_angle_rad) return "";
+  std::snprintf(why, sizeof why, "horizon fragment: %.1f px from it, elongation %.1f, %.0f deg from its direction", *off,
+                elongation, along * 180.0 / 3.14159265358979323846);
+  return why;
 }
 
 }  // namespace dsaa::vision

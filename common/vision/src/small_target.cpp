@@ -50,10 +50,9 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
     if (f.image.empty() || (f.image.type() != CV_8UC1 && f.image.type() != CV_16UC1))
       throw std::invalid_argument("small target: frames must be 8-bit or 16-bit single channel");
   const int g = std::max(0, p.guard_half_px);
-  const int b = std::max(g + 1, p.background_half_px);
   const int n = std::max(g + 1, p.noise_half_px);
-  const int blur = static_cast<int>(std::ceil(3 * p.filter_sigma_px)) + 1;
-  const int pad = b + n + blur;
+  const int blur = static_cast<int>(std::ceil(3 * std::max(p.filter_sigma_px, p.background_sigma_px))) + 1;
+  const int pad = n + blur;
   const cv::Rect padded(region.x - pad, region.y - pad, region.width + 2 * pad, region.height + 2 * pad);
 
   // 1. Average of the shifted frames.
@@ -67,34 +66,15 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
   acc *= 1.0f / static_cast<float>(use);
   res.frames_used = use;
 
-  // 2. Matched filter.
-  cv::Mat1f s;
-  if (p.filter_sigma_px > 0) cv::GaussianBlur(acc, s, cv::Size(0, 0), p.filter_sigma_px, p.filter_sigma_px, cv::BORDER_REPLICATE);
-  else s = acc;
-
-  // 3. Residual beyond the four sector means, over the region grown by the noise half-size.
-  cv::Mat1d I;
-  cv::integral(s, I, CV_64F);
-  const int ew = region.width + 2 * n, eh = region.height + 2 * n;
-  const int e0 = pad - n;  // e(0, 0) is s(e0, e0)
-  cv::Mat1f e(eh, ew);
-  const double side_count = double(b - g) * (2 * b + 1);
-  for (int r = 0; r < eh; ++r) {
-    const int y = e0 + r;
-    const float* srow = s.ptr<float>(y);
-    float* erow = e.ptr<float>(r);
-    for (int c = 0; c < ew; ++c) {
-      const int x = e0 + c;
-      const double left = box_sum(I, x - b, y - b, x - g - 1, y + b);
-      const double right = box_sum(I, x + g + 1, y - b, x + b, y + b);
-      const double up = box_sum(I, x - b, y - b, x + b, y - g - 1);
-      const double down = box_sum(I, x - b, y + g + 1, x + b, y + b);
-      const double hi = std::max(std::max(left, right), std::max(up, down)) / side_count;
-      const double lo = std::min(std::min(left, right), std::min(up, down)) / side_count;
-      const double v = srow[x];
-      erow[c] = static_cast<float>(v > hi ? v - hi : (v < lo ? v - lo : 0.0));
-    }
-  }
+  // 2-3. Band-pass: the matched Gaussian minus the wider background Gaussian (a difference of
+  // Gaussians: a point target keeps most of its peak, the sky's texture and gradients and the
+  // horizon's step far less), over the region grown by the noise half-size.
+  cv::Mat1f s1, s2;
+  cv::GaussianBlur(acc, s1, cv::Size(0, 0), p.filter_sigma_px, p.filter_sigma_px, cv::BORDER_REPLICATE);
+  cv::GaussianBlur(acc, s2, cv::Size(0, 0), p.background_sigma_px, p.background_sigma_px, cv::BORDER_REPLICATE);
+  const int e0 = pad - n;  // e(0, 0) is acc(e0, e0)
+  const cv::Rect inner(e0, e0, region.width + 2 * n, region.height + 2 * n);
+  cv::Mat1f e = s1(inner) - s2(inner);
 
   // 4. z = residual / local RMS of the residual on the annulus between the guard and n.
   cv::Mat1f e2 = e.mul(e);

@@ -13,8 +13,8 @@
 //      shifted by where the cued line of sight lies in it (own-ship rotation; the line of
 //      sight's own rate once two EO fixes of the track exist),
 //   6. runs the detector (vision::Detector) with the cue's pixel covariance,
-//   7. applies the horizon test: a segment close to the true horizon AND long along it is a
-//      fragment of the horizon; a compact one is an aircraft,
+//   7. has the detector drop the horizon's fragments (a segment close to the true horizon AND
+//      long along it; a compact one there is an aircraft): vision::horizon_fragment,
 //   8. returns the answer with the angles in the request's frame convention (BRF at the frame's
 //      time) and their covariance.
 #pragma once
@@ -54,14 +54,6 @@ struct CameraConfig {
   std::string image_topic, info_topic;  // the service's topics (defaults dsaa/camera/<id>/image, /info)
 };
 
-/// The horizon test (step 7).
-struct HorizonParams {
-  double band_px = 3;            // [px] a segment's centroid this close to the true horizon is examined; 0 = off
-  double min_elongation = 2.0;   // [-] ... and rejected when at least this elongated ...
-  double max_angle_deg = 20.0;   // [deg] ... along a direction within this of the horizon's;
-                                 //       a negative min_elongation rejects every segment in the band (the band test)
-};
-
 struct EoConfig {
   int64_t max_frame_age_ns = 250'000'000;  // [ns] frames farther from the request time are not used
   std::size_t frame_history = 4;           // frames kept per camera (the service's store)
@@ -72,8 +64,14 @@ struct EoConfig {
   bool motion_compensation = true;         // rotate the cue into the frame's BRF
   double cue_floor_sigma_rad = 0;          // [rad] added in quadrature to the cue's angle sigmas
                                            //       (AHRS, alignment and time-tag errors)
-  double rate_memory_s = 2.0;              // [s] EO fixes of a track this recent give its LOS rate
-  HorizonParams horizon;
+  // The line of sight's own rate for the multi-frame shifts: the least-squares slope of the
+  // track's recent cues (in NED), from the cues at most rate_max_cue_sigma_rad uncertain (an
+  // EO-aided track's cues are smooth; a radar-only track's jump by degrees at each scan: rate 0,
+  // the collision course's constant bearing).
+  double rate_memory_s = 2.0;              // [s] cues this recent
+  double rate_max_cue_sigma_rad = 0.00873; // [rad] 0.5 deg
+  double rate_min_span_s = 0.6;            // [s] the cues used must span this long
+  vision::HorizonParams horizon;           // the horizon test (vision/horizon.hpp)
   std::vector<CameraConfig> cameras;       // in order of preference
 };
 
@@ -172,14 +170,14 @@ class Processor {
 
   /// Answers that used a multi-frame integration, requests answered, per-track memories held.
   struct Counters {
-    uint64_t answered = 0, motion_compensated = 0, multi_frame = 0, horizon_shape_rejected = 0;
+    uint64_t answered = 0, motion_compensated = 0, multi_frame = 0, horizon_fragments = 0;
   };
   const Counters& counters() const { return counters_; }
 
  private:
   struct Pending;
   std::optional<tracking::Attitude> attitude_at(int64_t t_ns) const;
-  void remember(uint32_t track, int64_t t_ns, const core::Vec3& los_ned);
+  void remember_cue(uint32_t track, int64_t t_ns, const core::Vec3& los_ned, double sigma_rad);
   std::optional<core::Vec3> los_rate_ned(uint32_t track, int64_t t_ns) const;
 
   EoConfig cfg_;
@@ -188,11 +186,12 @@ class Processor {
   std::vector<std::shared_ptr<const vision::CameraModel>> models_;
   mutable std::mutex attitude_m_;
   tracking::NavHistory attitudes_{5.0, 0.1};
-  struct Fix {
+  struct CueSample {
     int64_t t_ns;
     core::Vec3 los_ned;
+    double sigma_rad;
   };
-  std::map<uint32_t, std::vector<Fix>> fixes_;  // the last EO fixes per track (LOS rate)
+  std::map<uint32_t, std::vector<CueSample>> cues_;  // recent cues per track (LOS rate)
   Counters counters_;
 };
 

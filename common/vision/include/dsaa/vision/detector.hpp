@@ -15,6 +15,7 @@
 #include "dsaa/config/config.hpp"
 #include "dsaa/vision/camera_model.hpp"
 #include "dsaa/vision/false_alarm.hpp"
+#include "dsaa/vision/horizon.hpp"
 #include "dsaa/vision/labeling.hpp"
 #include "dsaa/vision/search_window.hpp"
 #include "dsaa/vision/segmentation.hpp"
@@ -29,6 +30,7 @@ enum class DetectionStatus {
   ExtentTooSmall,     // largest edge smaller than the smallest expected intruder span
   ExtentTooLarge,     // largest edge larger than a B737 at that range (horizon, cloud edge)
   ComparableSegment,  // another segment competes with the largest edge
+  HorizonFragment,    // every candidate lies on the true horizon and along it (Cue::horizon)
   BorderClutter,      // every segment touches the window border (ground, trees, horizon running out of
                       // it), or the intruder's surroundings are cluttered (clutter_ring_px)
   OutOfImage,         // the cue's window lies outside the image
@@ -86,6 +88,7 @@ struct Cue {
   Window region;     // [px] the region to search; empty: the thesis window around uv (6.1.1)
   Eigen::Matrix2d cov_px = Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());  // [px^2]
                      // cue pixel covariance; NaN: the thesis's choice (largest/strongest edge)
+  std::optional<HorizonTest> horizon;  // candidates that are horizon fragments are dropped (horizon.hpp)
 };
 
 /// A frame for detect(): its pixels may be a part of the full frame (origin: the full-frame
@@ -116,6 +119,7 @@ struct Detection {
   double peak_z = 0;            // [-] small-target stage: signed peak statistic (0 for edges)
   double mahalanobis2 = std::numeric_limits<double>::quiet_NaN();  // [-] of the centroid from the cue
   int frames_used = 1;          // [-] frames integrated
+  int horizon_fragments = 0;    // [-] candidates dropped as horizon fragments
   bool small_target = false;    // the small-target stage was used
 };
 

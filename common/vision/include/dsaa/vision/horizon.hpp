@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <string>
 
 #include "dsaa/vision/camera_model.hpp"
 
@@ -34,5 +35,29 @@ std::optional<double> horizon_offset_px(const CameraModel& camera, const Horizon
 /// geometry is unknown (NaN).
 std::optional<double> on_horizon(const CameraModel& camera, const HorizonGeometry& g, const Eigen::Vector2d& uv,
                                  double band_px);
+
+/// The horizon test by shape (issue 13): a segment whose centroid lies within band_px of the
+/// true horizon AND that is at least min_elongation elongated along a direction within
+/// max_angle_rad of the horizon's is a fragment of the horizon; a compact segment there is an
+/// aircraft. A negative min_elongation makes every segment in the band a fragment (the band
+/// test); band_px <= 0 switches the test off.
+struct HorizonParams {
+  double band_px = 3;              // [px]
+  double min_elongation = 2.0;     // [-] sqrt of the ratio of the principal moments
+  double max_angle_rad = 0.349066; // [rad] 20 deg
+};
+
+struct HorizonTest {
+  HorizonGeometry geometry;        // NaN fields: no test
+  HorizonParams params;
+};
+
+/// The horizon's direction in the image at uv [rad] (u right, v down), nullopt when unknown.
+std::optional<double> horizon_direction_rad(const CameraModel& camera, const HorizonGeometry& g, const Eigen::Vector2d& uv);
+
+/// Why a segment at `uv` with this shape is a horizon fragment ("" when it is not, or when the
+/// geometry is unknown).
+std::string horizon_fragment(const CameraModel& camera, const HorizonTest& t, const Eigen::Vector2d& uv,
+                             double elongation, double axis_rad);
 
 }  // namespace dsaa::vision

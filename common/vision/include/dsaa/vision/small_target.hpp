@@ -7,14 +7,18 @@
 //     cued line of sight lies in that frame (the own-ship's rotation between the frames and the
 //     line of sight's own rate, computed by the caller), and averaged. Sensor noise falls by
 //     sqrt(N); the target and the sky, both fixed to their directions, stay put.
-//  2. Matched filter: a Gaussian of the optics' blur (plus the target's own size) on the average.
-//  3. Background: the mean of four sectors around each pixel (left, right, above, below; a guard
-//     square at the pixel is excluded). The residual is how far the pixel lies beyond the range
-//     of the four sector means: zero on an edge lying along a sector (the horizon at small roll,
-//     a cloud's border), the whole contrast on a compact object, brighter or darker than the sky.
-//  4. Detection statistic: the residual over its local RMS (an annulus around the pixel, so the
-//     target does not raise its own noise estimate). A pixel with |z| >= detect_z seeds a blob,
-//     grown over |z| >= extend_z pixels of the same sign.
+//  2. Band-pass: a Gaussian matched to the optics' blur and the target's size, minus a wider
+//     Gaussian (the local background): a difference of Gaussians, close to a scale-normalised
+//     Laplacian of Gaussian. A point target keeps most of its peak; the sky's texture, its
+//     gradients and the horizon's step (all broader than the target) keep far less.
+//  3. Detection statistic: that residual over its local RMS (a square annulus around the pixel,
+//     so the target does not raise its own noise estimate): where the texture is strong the
+//     threshold rises with it. A pixel with |z| >= detect_z seeds a blob, grown over
+//     |z| >= extend_z pixels of the same sign (brighter or darker than the sky).
+// Measured on rendered skies (docs/eo_detection.md, "Small targets"): the sector-mean background
+// first tried here left the texture's 14-28 px cells as compact blobs with |z| 8-9 in every
+// 200 x 200 region; the difference of Gaussians keeps the largest |z| of target-free regions
+// near 5.
 #pragma once
 
 #include <Eigen/Dense>
@@ -30,16 +34,14 @@ struct SmallTargetParams {
   double max_span_px = 0;          // [px] the detector uses this stage when the smallest expected
                                    //      intruder span at the cue range is below it; 0 = never
   double filter_sigma_px = 1.0;    // [px] matched Gaussian (PSF 0.7 px plus the target's size)
-  int guard_half_px = 3;           // [px] half-size of the square excluded from the background
-  int background_half_px = 9;      // [px] half-size of the background square
-  int noise_half_px = 16;          // [px] half-size of the local noise square (guard excluded)
+  double background_sigma_px = 2.0;  // [px] the wider Gaussian subtracted as background
+  int guard_half_px = 3;           // [px] half-size of the square left out of the noise estimate
+  int noise_half_px = 16;          // [px] half-size of the local noise square
   double detect_z = 6.0;           // [-] a blob needs a pixel this many local RMS from background
   double extend_z = 3.0;           // [-] pixels of a blob (hysteresis)
   int max_frames = 8;              // [-] frames integrated, the reference included
   double integration_window_s = 0.8;  // [s] frames this much older than the reference at most
   double min_noise = 0.25;         // [8-bit DN] floor of the local RMS (a noiseless synthetic sky)
-  double max_elongation = 4.0;     // [-] a blob whose axis ratio exceeds this AND whose length
-                                   //      exceeds the expected span is a line (edge, horizon)
 };
 
 /// One frame's pixels and where the reference frame's region lies in it.
