@@ -2,3 +2,4 @@
 dsaa_library(dsaa_eo
   SOURCES src/processor.cpp
   DEPS dsaa_core dsaa_config dsaa_vision dsaa_tracking opencv_core)
+dsaa_benchmark(bench_eo_processor SOURCES bench/bench_processor.cpp DEPS dsaa_eo)

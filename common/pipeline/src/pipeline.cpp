@@ -319,9 +319,9 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
       const vision::Detection& det = ans.detection;
       if (det.frames_used > 1) ++res.eo_multi_frame;
       // The search region against the truth of the frame it was placed in.
+      const render::IntruderTruth* cued = nullptr;
       if (ans.camera >= 0 && !det.window.empty()) {
         if (const auto* truth_px = frames.truth(static_cast<std::size_t>(ans.camera), ans.frame_time_ns)) {
-          const render::IntruderTruth* cued = nullptr;
           double best = eo_cfg.cameras.empty() ? 0 : 10 * core::kPi / 180;  // the cue's intruder: nearest in angle, within 10 deg
           for (const auto& it : *truth_px) {
             const double dist = std::hypot(core::angle_diff(it.azimuth_brf_rad, cue.azimuth_rad), it.elevation_brf_rad - cue.elevation_rad);
@@ -354,13 +354,16 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
         const core::Vec3 rel = core::m321(o.heading_rad, o.pitch_rad, o.roll_rad) * (in.position_ned_m - o.position_ned_m);
         const auto rae = core::cartesian_to_rae(rel);
         std::fprintf(stderr, "t %.2f cue az %.3f el %.3f r %.0f sig %.2f %.2f | truth az %.3f el %.3f r %.0f | %s az %.3f el %.3f | %s "
-                     "region %d,%d %dx%d frames %d z %.1f d2 %.1f frag %d elong %.1f axis %.0f len %.1f px %.1f,%.1f %s\n", t_s,
+                     "region %d,%d %dx%d frames %d z %.1f d2 %.1f frag %d elong %.1f axis %.0f len %.1f px %.1f,%.1f | truth px %.1f,%.1f "
+                     "area %.2f C_R %.2f | %s\n", t_s,
                      core::rad_to_deg(cue.azimuth_rad), core::rad_to_deg(cue.elevation_rad), cue.range_m,
                      core::rad_to_deg(cue.azimuth_sigma_rad), core::rad_to_deg(cue.elevation_sigma_rad),
                      core::rad_to_deg(rae.azimuth_rad), core::rad_to_deg(rae.elevation_rad), rae.range_m, eo::to_string(ans.status),
                      core::rad_to_deg(ans.azimuth_rad), core::rad_to_deg(ans.elevation_rad), ans.camera_id.c_str(), det.window.x,
                      det.window.y, det.window.width, det.window.height, det.frames_used, det.peak_z, det.mahalanobis2, det.horizon_fragments,
-                     det.elongation, core::rad_to_deg(det.axis_rad), det.length_px, det.centroid_px.x(), det.centroid_px.y(), ans.reason.c_str());
+                     det.elongation, core::rad_to_deg(det.axis_rad), det.length_px, det.centroid_px.x(), det.centroid_px.y(),
+                     cued ? cued->projected_px.x() : core::kNaN, cued ? cued->projected_px.y() : core::kNaN, cued ? cued->area_px : 0.0,
+                     cued ? cued->contrast_transmittance : 0.0, ans.reason.c_str());
       }
       evaluation::EoAnswerSample as;
       as.request_id = cue.request_id;
@@ -475,6 +478,10 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
   res.nees_sum = static_cast<double>(ta.nees.n) * ta.nees.mean;
   if (!std::isfinite(res.min_true_sep_m)) res.min_true_sep_m = core::kNaN;
   res.wall_s = core::ns_to_s(wall.now_ns() - wall0);
+  res.render_wall_s = core::ns_to_s(frames.render_ns());
+  if (debug)
+    std::fprintf(stderr, "rendering: %llu regions, %.1f Mpx, %.2f s\n", static_cast<unsigned long long>(frames.renders()),
+                 1e-6 * static_cast<double>(frames.rendered_px()), res.render_wall_s);
   return res;
 }
 
@@ -527,6 +534,7 @@ EncounterResult combine(const std::vector<EncounterResult>& rs) {
     a.max_alert_level = std::max(a.max_alert_level, r.max_alert_level);
     nmacs += r.nmac ? 1 : 0;
     a.wall_s += r.wall_s;
+    a.render_wall_s += r.render_wall_s;
   }
   a.nmac = nmacs > 0;
   a.nmac_count = static_cast<std::size_t>(nmacs);

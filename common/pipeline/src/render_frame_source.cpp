@@ -34,15 +34,19 @@ std::optional<vision::Frame> RenderFrameSource::frame(std::size_t i, int64_t t, 
   if (i >= cameras_.size() || s == scenes_.end() || roi.empty()) return std::nullopt;
   Rendered& r = rendered_[{i, t}];
   if ((r.roi & roi) != roi) {
-    // Render the union with what this frame already has (consecutive cues ask for nearly the
-    // same region); the pixels of render_window are those of the full frame, so a larger
-    // render is the same image.
+    // Render the region with a margin (consecutive cues ask for nearly the same region, moved
+    // a little); the pixels of render_window are those of the full frame, so a larger render is
+    // the same image.
     const render::Renderer& ren = *cameras_[i].renderer;
-    const cv::Rect want = (r.roi.empty() ? roi : (r.roi | roi)) & cv::Rect(0, 0, ren.camera().width(), ren.camera().height());
+    const int mx = roi.width / 4 + 8, my = roi.height / 4 + 8;
+    const cv::Rect want = cv::Rect(roi.x - mx, roi.y - my, roi.width + 2 * mx, roi.height + 2 * my) &
+                          cv::Rect(0, 0, ren.camera().width(), ren.camera().height());
     const auto frame_index = static_cast<uint64_t>(std::llround(core::ns_to_s(t) * rate_hz_));
     const int64_t t0 = wall_.now_ns();
     render::RenderResult res = ren.render_window(s->second, frame_index, want);
     render_ns_ += wall_.now_ns() - t0;
+    ++renders_;
+    rendered_px_ += static_cast<uint64_t>(want.area());
     r.roi = res.roi;
     r.image = res.image;
     r.truth = std::move(res.truth);

@@ -106,7 +106,7 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
   p.gate_probability = c.get_range("gate_probability", 0.5, 0.999999, p.gate_probability);
   if (auto st = c.optional_child("small_target")) {
     st->check_keys({"max_span_px", "filter_sigma_px", "background_sigma_px", "guard_half_px", "noise_half_px",
-                    "detect_z", "extend_z", "max_frames", "integration_window_s", "min_noise"});
+                    "detect_z", "extend_z", "max_frames", "integration_window_s", "min_noise", "fallback_extra_z"});
     auto& t = p.small_target;
     t.max_span_px = st->get_range("max_span_px", 0, 1000, t.max_span_px);
     t.filter_sigma_px = st->get_range("filter_sigma_px", 0, 10, t.filter_sigma_px);
@@ -121,6 +121,7 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
     t.max_frames = static_cast<int>(st->get_range("max_frames", 1, 64, t.max_frames));
     t.integration_window_s = st->get_range("integration_window_s", 0, 10, t.integration_window_s);
     t.min_noise = st->get_positive("min_noise", t.min_noise);
+    t.fallback_extra_z = st->get_range("fallback_extra_z", 0, 10, t.fallback_extra_z);
   }
   if (auto sp = c.optional_child("span")) {
     sp->check_keys({"min_wingspan_m", "max_wingspan_m", "sigma_v0_per_m", "scale_height_m",
@@ -257,13 +258,22 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
   cv::Mat1b mask;      // the segmentation's mask (generic path), or
   cv::Mat1f response;  // the fused path's magnitude, edge where > threshold
   if (d.small_target) {
+    // The integration over the frames first; the reference frame alone when the integration
+    // finds nothing: the shifts assume the line of sight's rate the caller knows (zero for a
+    // radar-only cue), and a target crossing the view faster smears over the integration.
     SmallTargetResult st = detect_small_targets(frames, d.window, p_.small_target, p_.intensity_scale_16bit);
-    d.frames_used = st.frames_used;
     d.threshold = p_.small_target.detect_z;
-    for (const auto& b : st.blobs) {
-      small.push_back(b);
-      blobs.push_back(b.blob);
+    small = std::move(st.blobs);
+    // Then the newest quarter of the frames (a quarter of the smear), then the reference alone;
+    // each further look must pass a higher threshold (more looks, more false alarms).
+    SmallTargetParams again = p_.small_target;
+    for (std::size_t k : {static_cast<std::size_t>(st.frames_used) / 4, std::size_t{1}}) {
+      if (!small.empty() || k < 1 || k >= static_cast<std::size_t>(st.frames_used)) continue;
+      again.detect_z += p_.small_target.fallback_extra_z;
+      const std::vector<FrameView> few(frames.begin(), frames.begin() + static_cast<std::ptrdiff_t>(k));
+      small = detect_small_targets(few, d.window, again, p_.intensity_scale_16bit).blobs;
     }
+    for (const auto& b : small) blobs.push_back(b.blob);
   } else if (p_.technique == Technique::EdgeLabeling || p_.technique == Technique::EdgeLabelingRayleigh) {
     // Fused Sobel, threshold and labeling; an 8-bit window without pre-filter is read in place.
     EdgeLabels e;
@@ -365,6 +375,7 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     target = blobs.front();
     others.assign(blobs.begin() + 1, blobs.end());
     const SmallBlob& sb = small.front();
+    d.frames_used = sb.frames;
     d.peak_z = sb.peak_z;
     d.elongation = sb.elongation;
     d.axis_rad = sb.axis_rad;

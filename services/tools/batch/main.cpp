@@ -121,9 +121,10 @@ int main(int argc, char** argv) {
         results[i] = pipeline::run_encounter(encounters[i], cfg, pipeline::encounter_seed(cfg.seed, encounters[i].name), wall);
         std::lock_guard<std::mutex> l(log_m);
         const auto& r = results[i];
-        std::fprintf(stderr, "%-22s %7.1f s simulated in %6.2f s wall (%.0fx real time): %zu EO requests, %zu correct, "
+        std::fprintf(stderr, "%-22s %7.1f s simulated in %6.2f s wall (%.0fx real time, %.0f %% rendering): %zu EO requests, %zu correct, "
                      "EO error std az %.3f el %.3f deg\n",
-                     r.encounter.c_str(), r.duration_s, r.wall_s, r.duration_s / std::max(r.wall_s, 1e-9), r.eo_requests,
+                     r.encounter.c_str(), r.duration_s, r.wall_s, r.duration_s / std::max(r.wall_s, 1e-9),
+                     100 * r.render_wall_s / std::max(r.wall_s, 1e-9), r.eo_requests,
                      r.eo_correct, pipeline::std_deg(r.eo_az_err), pipeline::std_deg(r.eo_el_err));
       } catch (const std::exception& e) {
         errors[i] = e.what();

@@ -86,6 +86,7 @@ struct EncounterResult {
   bool nmac = false;
   std::size_t nmac_count = 0;                      // encounters with an NMAC (ALL row)
   double wall_s = 0;                               // wall time of the whole run
+  double render_wall_s = 0;                        // of which rendering the cameras' regions
 };
 
 /// Runs one encounter to its end. `wall` times the EO processing and the run.

@@ -37,6 +37,8 @@ class RenderFrameSource : public eo::FrameSource {
 
   /// Wall time spent rendering, for the batch's latency column (which excludes it).
   int64_t render_ns() const { return render_ns_; }
+  uint64_t renders() const { return renders_; }            // render_window calls
+  uint64_t rendered_px() const { return rendered_px_; }    // pixels they rendered
 
  private:
   struct Rendered {
@@ -52,6 +54,7 @@ class RenderFrameSource : public eo::FrameSource {
   std::map<std::pair<std::size_t, int64_t>, Rendered> rendered_;    // by camera and frame time
   core::MonotonicClock wall_;
   int64_t render_ns_ = 0;
+  uint64_t renders_ = 0, rendered_px_ = 0;
 };
 
 }  // namespace dsaa::pipeline

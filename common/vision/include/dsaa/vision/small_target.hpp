@@ -42,6 +42,8 @@ struct SmallTargetParams {
   int max_frames = 8;              // [-] frames integrated, the reference included
   double integration_window_s = 0.8;  // [s] frames this much older than the reference at most
   double min_noise = 0.25;         // [8-bit DN] floor of the local RMS (a noiseless synthetic sky)
+  double fallback_extra_z = 0.5;   // [-] the detector's fallback looks (a quarter of the frames,
+                                   //     then the reference alone) need detect_z plus this each
 };
 
 /// One frame's pixels and where the reference frame's region lies in it.
@@ -57,6 +59,7 @@ struct SmallBlob {
   double elongation = 1;             // [-] sqrt of the ratio of the |z|-weighted second moments
   double axis_rad = 0;               // [rad] direction of the major axis in the image (u right, v down)
   double length_px = 0;              // [px] extent along the major axis
+  int frames = 1;                    // frames integrated where it was found
 };
 
 struct SmallTargetResult {

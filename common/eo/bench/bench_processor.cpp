@@ -1,0 +1,120 @@
+// The EO answer's cost (issue 13): one request through eo::Processor on frames held in its
+// frame store, as the eo_detection service runs it. Goals: the answer incl. multi-frame work
+// <= 1 ms CPU per cue; whole-frame detection <= 2 ms per 1280 x 960 frame on one core.
+//   - acquisition: a radar-only cue (1.5 deg sigma: a ~250 px region), 16 frames integrated
+//   - locked: an EO-aided cue (0.05 deg sigma: the minimum region), 16 frames
+//   - thesis window: the 150 x 100 window law, edge labeling, one frame
+//   - whole frame: the small-target stage over the whole 1280 x 960 frame, one frame
+// Frames: sky at 150 DN with a smooth gradient, Gaussian noise of 2 DN, a faint 3 x 2 px target.
+#include <benchmark/benchmark.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "dsaa/core/frames.hpp"
+#include "dsaa/core/units.hpp"
+#include "dsaa/eo/processor.hpp"
+
+using namespace dsaa;
+
+namespace {
+
+constexpr int64_t kT0 = 1'000'000'000'000LL;
+constexpr int64_t kFrameNs = 100'000'000;  // 10 Hz
+
+eo::EoConfig config(vision::RegionMode mode, double max_span_px) {
+  eo::EoConfig c;
+  c.max_frame_age_ns = 250'000'000;
+  c.frame_history = 18;
+  c.dark_window_mean = 0;
+  c.horizon.band_px = 0;
+  eo::CameraConfig cam;
+  cam.id = "pan";
+  cam.model = vision::CameraModel::panchromatic_default();
+  cam.detector.region.mode = mode;
+  cam.detector.small_target.max_span_px = max_span_px;
+  cam.detector.small_target.max_frames = 16;
+  cam.detector.small_target.integration_window_s = 1.6;
+  c.cameras.push_back(cam);
+  return c;
+}
+
+std::shared_ptr<eo::StoreFrameSource> frames() {
+  static std::shared_ptr<eo::StoreFrameSource> src = [] {
+    auto s = std::make_shared<eo::StoreFrameSource>(1, 18);
+    for (int k = 0; k < 16; ++k) {
+      cv::Mat1f f(960, 1280);
+      for (int r = 0; r < f.rows; ++r)
+        for (int c = 0; c < f.cols; ++c) f(r, c) = 150.0f + 0.01f * c - 0.02f * r;
+      cv::Mat1f noise(f.size());
+      cv::RNG(k + 1).fill(noise, cv::RNG::NORMAL, 0, 2);
+      f += noise;
+      f(cv::Rect(700, 420, 3, 2)) += 6.0f;
+      vision::Frame fr;
+      f.convertTo(fr.image, CV_8U);
+      fr.sample_time_ns = kT0 - (15 - k) * kFrameNs;
+      s->push(0, fr);
+    }
+    return s;
+  }();
+  return src;
+}
+
+eo::Request cue(double sigma_deg, double range_m) {
+  const auto cam = vision::CameraModel::panchromatic_default();
+  const core::Rae rae = core::cartesian_to_rae(cam.pixel_to_brf_ray({701, 420.5}));
+  eo::Request q;
+  q.request_id = 1;
+  q.track_id = 1;
+  q.t_ns = kT0;
+  q.range_m = range_m;
+  q.azimuth_rad = rae.azimuth_rad;
+  q.elevation_rad = rae.elevation_rad;
+  q.range_sigma_m = 20;
+  q.azimuth_sigma_rad = q.elevation_sigma_rad = core::deg_to_rad(sigma_deg);
+  return q;
+}
+
+void run(benchmark::State& st, eo::Processor& p, const eo::Request& q) {
+  auto src = frames();
+  int detected = 0;
+  for (auto _ : st) {
+    const eo::Answer a = p.answer(q, *src);
+    detected += a.status == eo::Status::Detected;
+    benchmark::DoNotOptimize(a.azimuth_rad);
+  }
+  st.counters["detected"] = benchmark::Counter(detected, benchmark::Counter::kAvgIterations);
+}
+
+void BM_Answer_Acquisition(benchmark::State& st) {
+  eo::Processor p(config(vision::RegionMode::Covariance, 20));
+  run(st, p, cue(1.5, 2800));
+}
+BENCHMARK(BM_Answer_Acquisition)->Unit(benchmark::kMicrosecond);
+
+void BM_Answer_Locked(benchmark::State& st) {
+  eo::Processor p(config(vision::RegionMode::Covariance, 20));
+  run(st, p, cue(0.05, 2800));
+}
+BENCHMARK(BM_Answer_Locked)->Unit(benchmark::kMicrosecond);
+
+void BM_Answer_ThesisWindow(benchmark::State& st) {
+  eo::Processor p(config(vision::RegionMode::ThesisWindow, 0));
+  run(st, p, cue(1.5, 1500));
+}
+BENCHMARK(BM_Answer_ThesisWindow)->Unit(benchmark::kMicrosecond);
+
+void BM_SmallTarget_WholeFrame(benchmark::State& st) {
+  vision::SmallTargetParams sp;
+  const vision::Window whole{0, 0, 1280, 960};
+  std::vector<vision::ShiftedFrame> f{{frames()->frame(0, kT0, {})->image, {0, 0}, {0, 0}}};
+  for (auto _ : st) {
+    auto r = vision::detect_small_targets(f, whole, sp, 1.0);
+    benchmark::DoNotOptimize(r.blobs.data());
+  }
+}
+BENCHMARK(BM_SmallTarget_WholeFrame)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
