@@ -1,7 +1,7 @@
 add_executable(dsaa-launch launcher/main.cpp launcher/topology.cpp launcher/monitor.cpp)
 target_include_directories(dsaa-launch PRIVATE launcher)
 target_link_libraries(dsaa-launch PRIVATE dsaa_runtime dsaa_process dsaa_config)
-target_compile_definitions(dsaa-launch PRIVATE DSAA_BIN_DIR="${CMAKE_BINARY_DIR}/bin" DSAA_QOS_FILE="${CMAKE_SOURCE_DIR}/deploy/qos/dsaa_qos.xml")
+target_compile_definitions(dsaa-launch PRIVATE DSAA_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 
 dsaa_test(test_launcher_topology SOURCES launcher/topology.cpp launcher/test_topology.cpp DEPS dsaa_config)
 target_include_directories(test_launcher_topology PRIVATE launcher)

@@ -1,6 +1,7 @@
 # IDL -> C++ with fastddsgen at build time, into the build tree only (never committed).
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 set(DSAA_IDLS Header Navigation Radar Camera Eo Tracks Avoid Gcs Health Sim)
+set(DSAA_IDLS ${DSAA_IDLS} PARENT_SCOPE)  # tests/interop generates the Cyclone DDS types from the same files
 set(_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/gen/dsaa_msgs)
 file(MAKE_DIRECTORY ${_gen_dir})
 set(_gen_sources)

@@ -1,7 +1,8 @@
 # The simulated system as containers: the IP role (cameras, eo_detection) and the RTT role
 # (radar, fusion, navigation, avoidance) in separate containers on one bridge network, the
 # simulation (scenario, radar_sim, scene_projector) and the ground station in theirs.
-# Every container runs the UDP-only participant profile (env DSAA_PARTICIPANT_PROFILE), the
+# Every container runs the UDP-only participant profile (env DSAA_PARTICIPANT_PROFILE) on its
+# bridge interface eth0 (env DSAA_DDS_INTERFACES: the profile sends only where it is told), the
 # same profile tests/netns exercises with network namespaces on a machine without a Docker
 # engine. Only the radar link (host radar_sim) and the gateway's addresses differ from the
 # one-machine configs: deploy/config/compose/.
@@ -13,6 +14,7 @@ x-dsaa: &dsaa
   environment:
     DSAA_DOMAIN_ID: "0"
     DSAA_PARTICIPANT_PROFILE: dsaa_participant_udp
+    DSAA_DDS_INTERFACES: eth0
   networks: [dsaa]
   shm_size: "512m"
 

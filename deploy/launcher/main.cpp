@@ -10,6 +10,8 @@
 // a required service died beyond its max_restarts (a restarted death is reported, not a
 // failure), 2 on a startup error. Writes DIR/health_summary.csv (per service:
 // mean CPU %, peak RSS MB, final state) and each service's log under DIR/logs/.
+// Its own participant (the monitor) takes the services' environment: DSAA_QOS_FILE,
+// DSAA_PARTICIPANT_PROFILE, DSAA_DDS_INTERFACES (services/runtime/include/dsaa/runtime/service.hpp).
 #include <signal.h>
 #include <unistd.h>
 
@@ -20,6 +22,7 @@
 #include <thread>
 
 #include "dsaa/runtime/process.hpp"
+#include "dsaa/runtime/service.hpp"
 #include "monitor.hpp"
 #include "topology.hpp"
 
@@ -111,10 +114,10 @@ int main(int argc, char** argv) {
   std::unique_ptr<runtime::Participant> part;
   std::unique_ptr<launch::Monitor> mon;
   try {
-    const char* qos = std::getenv("DSAA_QOS_FILE");
-    part = std::make_unique<runtime::Participant>("dsaa-launch", dds_domain,
-                                                  qos ? std::string(qos) : std::string(DSAA_QOS_FILE),
-                                                  "dsaa_participant");
+    // The services' own settings from the environment (a container's profile and interfaces),
+    // so the launcher hears their heartbeats on the transports they use.
+    const runtime::DdsSettings dds = runtime::dds_settings(std::nullopt);
+    part = std::make_unique<runtime::Participant>("dsaa-launch", dds_domain, dds.qos_file, dds.profile, dds.interfaces);
     mon = std::make_unique<launch::Monitor>(*part);
   } catch (const std::exception& e) {
     std::cerr << "dsaa-launch: error: " << e.what() << "\n";

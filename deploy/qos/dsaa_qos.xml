@@ -10,23 +10,56 @@
     latched         camera info, manoeuvre command, sim status: reliable, transient local, last 1
     health          heartbeats: reliable, transient local, keep last 1 per service (keyed)
     recorder        what the recorder's readers use: keep last 200 (images: recorder_image, 4)
-  Deployment variants (other boxes, containers) change only the participant profile.
+  Deployment variants (other boxes, containers) change only the participant profile:
+    dsaa_participant      one box: shared memory + UDP on the loopback (the default)
+    dsaa_participant_udp  separate boxes: UDP only, on the interfaces of dds.interfaces
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <!-- Transports. No profile sends on an interface it does not list: Fast DDS's built-in
+         transports (UDP on every interface) are never used, and the runtime refuses a UDP
+         transport without an interface whitelist (services/runtime, dds.interfaces). Fast DDS
+         2.9 whitelists take IPv4 addresses, not interface names: the runtime resolves names. -->
     <transport_descriptors>
+      <!-- shared memory between the processes of one box (the plain image types go by data
+           sharing, which needs no transport) -->
+      <transport_descriptor>
+        <transport_id>dsaa_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+      <!-- UDP on the loopback only: how foreign participants on the box (Cyclone, ROS 2 tools)
+           and SPDP multicast discovery reach the services -->
+      <transport_descriptor>
+        <transport_id>dsaa_udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+      </transport_descriptor>
+      <!-- UDP on the box's link: the whitelist is dds.interfaces (env DSAA_DDS_INTERFACES),
+           which the runtime requires with this transport -->
       <transport_descriptor>
         <transport_id>dsaa_udp</transport_id>
         <type>UDPv4</type>
       </transport_descriptor>
     </transport_descriptors>
 
-    <!-- UDP only: for roles on separate boxes / network namespaces / containers, so traffic
-         really crosses the link instead of shared memory (deploy/compose, tests/netns). -->
-    <participant profile_name="dsaa_participant_udp">
+    <!-- Both participant profiles: a 6 s lease (1 s announcements), so a dead peer is noticed
+         within seconds; no multicast locators of remote participants (max_multicast_locators
+         0): user traffic to every remote reader goes to its unicast locators. Fast DDS 2.9.1
+         aborts a writer (OutputTrafficManager.hpp:87) that sends to a reader's unicast locator
+         it never opened a channel for, which its multicast selection causes when two foreign
+         readers share a multicast locator (docs/qos.md, "Foreign readers"). -->
+
+    <!-- One box: shared memory, and UDP on the loopback. The default. -->
+    <participant profile_name="dsaa_participant" is_default_profile="true">
       <rtps>
-        <userTransports><transport_id>dsaa_udp</transport_id></userTransports>
+        <userTransports>
+          <transport_id>dsaa_shm</transport_id>
+          <transport_id>dsaa_udp_loopback</transport_id>
+        </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
+        <allocation>
+          <remote_locators><max_unicast_locators>4</max_unicast_locators><max_multicast_locators>0</max_multicast_locators></remote_locators>
+        </allocation>
         <builtin>
           <discovery_config>
             <leaseDuration><sec>6</sec></leaseDuration>
@@ -36,8 +69,15 @@
       </rtps>
     </participant>
 
-    <participant profile_name="dsaa_participant" is_default_profile="true">
+    <!-- Separate boxes (network namespaces, containers): UDP only, on the interfaces named in
+         dds.interfaces, so traffic really crosses the link (deploy/compose, tests/netns). -->
+    <participant profile_name="dsaa_participant_udp">
       <rtps>
+        <userTransports><transport_id>dsaa_udp</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <allocation>
+          <remote_locators><max_unicast_locators>4</max_unicast_locators><max_multicast_locators>0</max_multicast_locators></remote_locators>
+        </allocation>
         <builtin>
           <discovery_config>
             <leaseDuration><sec>6</sec></leaseDuration>

@@ -37,11 +37,41 @@ msg::ServiceState to_msg(State s) {
   return msg::SERVICE_ERROR;
 }
 
-std::string default_qos_file() {
-  if (const char* env = std::getenv("DSAA_QOS_FILE")) return env;
-  return DSAA_DEFAULT_QOS_FILE;
+/// "eth1, 10.0.0.2" -> {"eth1", "10.0.0.2"} (DSAA_DDS_INTERFACES).
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s + ",") {
+    if (c == ',' || c == ' ') {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  return out;
 }
 }  // namespace
+
+DdsSettings dds_settings(const std::optional<config::Config>& dds, const std::function<std::string(const std::string&)>& resolve) {
+  DdsSettings s;
+  const char* env_qos = std::getenv("DSAA_QOS_FILE");
+  s.qos_file = env_qos ? env_qos : DSAA_DEFAULT_QOS_FILE;
+  if (dds) {
+    dds->check_keys({"domain_id", "qos_file", "participant_profile", "interfaces"});
+    s.domain_id = static_cast<int>(dds->get_range("domain_id", 0, 232, 0));
+    if (dds->has("qos_file")) {
+      const auto q = dds->get<std::string>("qos_file");
+      s.qos_file = resolve ? resolve(q) : q;
+    }
+    s.profile = dds->get<std::string>("participant_profile", s.profile);
+    if (dds->has("interfaces")) s.interfaces = dds->get<std::vector<std::string>>("interfaces");
+  }
+  if (const char* env = std::getenv("DSAA_DOMAIN_ID")) s.domain_id = std::atoi(env);
+  if (const char* env = std::getenv("DSAA_PARTICIPANT_PROFILE")) s.profile = env;  // deployments (compose)
+  if (const char* env = std::getenv("DSAA_DDS_INTERFACES")) s.interfaces = split_list(env);
+  return s;
+}
 
 Service::Service(const std::string& default_name, const Options& opts)
     : config_(config::Config::load_file(opts.config_path)), prev_(std::make_unique<HealthPrev>()) {
@@ -59,25 +89,17 @@ Service::Service(const std::string& default_name, const Options& opts)
   log_->set_level(spdlog::level::from_str(level));
   log_->set_pattern("[%H:%M:%S.%e] [%n] [%^%l%$] %v");
 
-  int domain = 0;
-  std::string qos_file = default_qos_file();
-  std::string pprofile = "dsaa_participant";
-  if (auto d = config_.optional_child("dds")) {
-    domain = static_cast<int>(d->get_range("domain_id", 0, 232, 0));
-    if (d->has("qos_file")) qos_file = resolve_path(d->get<std::string>("qos_file"));
-    pprofile = d->get<std::string>("participant_profile", pprofile);
-  }
-  if (const char* env = std::getenv("DSAA_DOMAIN_ID")) domain = std::atoi(env);
-  if (const char* env = std::getenv("DSAA_PARTICIPANT_PROFILE")) pprofile = env;  // deployments (compose)
-  if (opts.domain_id >= 0) domain = opts.domain_id;
+  DdsSettings dds = dds_settings(config_.optional_child("dds"), [this](const std::string& p) { return resolve_path(p); });
+  if (opts.domain_id >= 0) dds.domain_id = opts.domain_id;
   if (auto h = config_.optional_child("health")) health_period_s_ = h->get_range("period_s", 0.05, 60, 1.0);
 
-  participant_ = std::make_unique<Participant>(name_, domain, qos_file, pprofile);
+  participant_ = std::make_unique<Participant>(name_, dds.domain_id, dds.qos_file, dds.profile, dds.interfaces);
   health_writer_ = participant_->writer<msg::HealthPubSubType>("dsaa/health", "health", nullptr);
   start_ns_ = wall_.now_ns();
   prev_->proc = sample_process(getpid());
   prev_->t_ns = start_ns_;
-  log_->info("started: pid {}, domain {}, qos '{}'", getpid(), domain, qos_file);
+  log_->info("started: pid {}, domain {}, qos '{}', profile '{}' ({})", getpid(), dds.domain_id, dds.qos_file, dds.profile,
+             participant_->transports());
   health_thread_ = std::thread([this] { health_loop(); });
 }
 

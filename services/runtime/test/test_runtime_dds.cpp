@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <functional>
 #include <thread>
 
 #include "dsaa/runtime/service.hpp"
@@ -130,4 +131,72 @@ TEST(RuntimeDds, SetOverridesTheConfigFile) {
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()), "--set needs KEY=VALUE (got 'novalue')");
   }
+}
+
+// Issue 12: a participant never sends on an interface its profile does not list.
+namespace {
+const std::string kQos = std::string(DSAA_DEPLOY_DIR) + "/qos/dsaa_qos.xml";
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const runtime::DdsError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(RuntimeTransports, DefaultProfileIsSharedMemoryAndLoopback) {
+  runtime::Participant p("rt_default", test_domain(), kQos);
+  EXPECT_EQ(p.transports(), "SHM, UDPv4 on 127.0.0.1");
+  runtime::Participant q("rt_named", test_domain(), kQos, "dsaa_participant");
+  EXPECT_EQ(q.transports(), "SHM, UDPv4 on 127.0.0.1");
+}
+
+TEST(RuntimeTransports, UdpProfileNeedsItsInterfacesNamed) {
+  const std::string e = error_of([] { runtime::Participant p("rt_udp", test_domain(), kQos, "dsaa_participant_udp"); });
+  EXPECT_NE(e.find("without an interface whitelist"), std::string::npos) << e;
+  EXPECT_NE(e.find("dds.interfaces"), std::string::npos) << e;
+  // Names resolve to their IPv4 addresses (Fast DDS 2.9 whitelists take addresses only).
+  runtime::Participant named("rt_udp_lo", test_domain(), kQos, "dsaa_participant_udp", {"lo"});
+  EXPECT_EQ(named.transports().rfind("UDPv4 on 127.0.0.1", 0), 0u) << named.transports();
+  runtime::Participant addr("rt_udp_addr", test_domain(), kQos, "dsaa_participant_udp", {"127.0.0.1"});
+  EXPECT_EQ(addr.transports(), "UDPv4 on 127.0.0.1");
+}
+
+TEST(RuntimeTransports, BadInterfacesAreNamedInTheError) {
+  EXPECT_NE(error_of([] { runtime::Participant p("rt_x", test_domain(), kQos, "dsaa_participant_udp", {"nosuch0"}); })
+                .find("no network interface 'nosuch0'"),
+            std::string::npos);
+}
+
+TEST(RuntimeTransports, BuiltinTransportsAreRefused) {
+  // A profile as Fast DDS has it by default: built-in SHM + UDP on every interface.
+  const std::string xml = ::testing::TempDir() + "/rt_builtin.xml";
+  std::ofstream(xml) << "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n"
+                        "<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\"><profiles>"
+                        "<participant profile_name=\"rt_everywhere\"><rtps/></participant></profiles></dds>\n";
+  const std::string e = error_of([&] { runtime::Participant p("rt_b", test_domain(), xml, "rt_everywhere"); });
+  EXPECT_NE(e.find("built-in transports"), std::string::npos) << e;
+}
+
+TEST(RuntimeTransports, ServiceTakesInterfacesFromConfigAndEnvironment) {
+  const std::string path = ::testing::TempDir() + "/rt_ifaces.yaml";
+  std::ofstream(path) << "service: {name: rt_ifaces}\ndds: {domain_id: " << test_domain() << ", qos_file: " << kQos
+                      << ", participant_profile: dsaa_participant_udp, interfaces: [lo]}\n";
+  runtime::Options o;
+  o.config_path = path;
+  {
+    runtime::Service s("rt_ifaces", o);
+    EXPECT_EQ(s.dds().transports().rfind("UDPv4 on 127.0.0.1", 0), 0u) << s.dds().transports();
+  }
+  setenv("DSAA_DDS_INTERFACES", "127.0.0.1", 1);
+  {
+    runtime::Service s("rt_ifaces", o);
+    EXPECT_EQ(s.dds().transports(), "UDPv4 on 127.0.0.1");
+  }
+  unsetenv("DSAA_DDS_INTERFACES");
+  std::ofstream(path) << "service: {name: rt_ifaces}\ndds: {domain_id: " << test_domain() << ", qos_file: " << kQos
+                      << ", interface: [lo]}\n";
+  EXPECT_THROW(runtime::Service("rt_ifaces", o), std::exception);  // a misspelt key is refused
 }

@@ -22,6 +22,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "dsaa/core/clock.hpp"
 #include "dsaa/runtime/health.hpp"
@@ -164,12 +165,19 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   std::function<void(const std::string&, const std::string&)> on_error_;
 };
 
+/// The participant profile of deploy/qos/dsaa_qos.xml a participant gets unless told otherwise.
+inline constexpr const char* kDefaultParticipantProfile = "dsaa_participant";
+
 /// Owns the DomainParticipant, one Publisher, one Subscriber and the topics.
 class Participant {
  public:
-  /// Loads `qos_file` (Fast DDS XML profiles) and joins `domain_id`.
+  /// Loads `qos_file` (Fast DDS XML profiles) and joins `domain_id` with `participant_profile`
+  /// (empty: kDefaultParticipantProfile). `interfaces` (names like "eth1", or IPv4 addresses)
+  /// become the whitelist of every UDPv4 transport of the profile. The participant never sends
+  /// on an interface it does not list: a profile with Fast DDS's built-in transports, or with a
+  /// UDP transport that has no whitelist once `interfaces` applied, is refused (DdsError).
   Participant(const std::string& name, int domain_id, const std::string& qos_file,
-              const std::string& participant_profile = "");
+              const std::string& participant_profile = "", const std::vector<std::string>& interfaces = {});
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -215,6 +223,8 @@ class Participant {
 
   const std::string& name() const { return name_; }
   int domain_id() const { return domain_id_; }
+  /// Where the participant's traffic goes, e.g. "SHM, UDPv4 on 127.0.0.1" (for the start-up log).
+  const std::string& transports() const { return transports_; }
   eprosima::fastdds::dds::DomainParticipant* raw() { return participant_; }
 
  private:
@@ -222,6 +232,7 @@ class Participant {
 
   std::string name_;
   int domain_id_;
+  std::string transports_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -14,6 +14,9 @@
 //                         (default deploy/qos/dsaa_qos.xml of the source tree, env DSAA_QOS_FILE)
 //   dds.participant_profile  participant profile in that file (default "dsaa_participant";
 //                         env DSAA_PARTICIPANT_PROFILE overrides, e.g. in containers)
+//   dds.interfaces        network interfaces (names or IPv4 addresses) the profile's UDP
+//                         transports may use (default: the profile's own whitelist; required by
+//                         dsaa_participant_udp; env DSAA_DDS_INTERFACES, comma-separated, overrides)
 //   health.period_s       heartbeat period (default 1.0)
 //   log.level             trace|debug|info|warn|error (default info; --log-level overrides)
 //   topics.<key>          topic names (each service documents its keys and defaults)
@@ -26,6 +29,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 #include <thread>
@@ -47,6 +51,19 @@ struct Options {
 
 /// Parses the common command line; throws std::invalid_argument with a one-line reason.
 Options parse_options(int argc, char** argv, const std::string& service);
+
+/// How a process joins the bus: the `dds.*` keys above, then the environment over them
+/// (DSAA_DOMAIN_ID, DSAA_PARTICIPANT_PROFILE, DSAA_DDS_INTERFACES; DSAA_QOS_FILE when the
+/// config names no file). `dds` is the config's `dds` section, if any; `resolve` makes its
+/// qos_file absolute.
+struct DdsSettings {
+  int domain_id = 0;
+  std::string qos_file;
+  std::string profile = kDefaultParticipantProfile;
+  std::vector<std::string> interfaces;
+};
+DdsSettings dds_settings(const std::optional<config::Config>& dds,
+                         const std::function<std::string(const std::string&)>& resolve = {});
 
 class Service {
  public:
