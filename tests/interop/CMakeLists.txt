@@ -36,7 +36,8 @@ dsaa_test(test_bus_boundaries SOURCES test_bus_boundaries.cpp
 if(TARGET test_bus_boundaries)
   add_dependencies(test_bus_boundaries dsaa-cyclone-probe dsaa-launch recorder gcs_gateway radar navigation fusion
                    avoidance eo_detection camera scene_projector radar_sim scenario)
-  set_tests_properties(test_bus_boundaries PROPERTIES RESOURCE_LOCK gige_loopback RUN_SERIAL TRUE)
+  # Its GigE cameras live on the namespace's own loopback: no lock with the camera tests needed.
+  set_tests_properties(test_bus_boundaries PROPERTIES RUN_SERIAL TRUE)
 endif()
 
 # The crash of issue 12 in seconds: two Cyclone readers of a latched topic, one writer in-process.

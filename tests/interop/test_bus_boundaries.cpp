@@ -20,6 +20,7 @@
 // Needs root (ip netns); skipped otherwise.
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -54,8 +55,10 @@ struct Published {
 using BySource = std::map<std::string, std::vector<Published>>;  // source -> samples, in publish order
 
 struct MainRun {
-  std::string skip;  // why the run could not be made (the tests skip)
+  std::string skip;   // why the run cannot be made here (no root, no network namespaces): skip
+  std::string error;  // why the run failed to be made: every check fails with it
   std::string dir;
+  size_t services = 0;  // in deploy/topologies/main.yaml
   std::optional<int> launch_rc;
   std::map<std::string, itest::InterfaceCounters> before, after;
   std::vector<itest::ProbeReader> early_readers, late_readers;
@@ -91,10 +94,18 @@ class BusBoundaries : public ::testing::Test {
       run_->skip = "needs root for ip netns";
       return;
     }
+    const std::string id = std::to_string(getpid() % 100000);
     try {
-      make_run(*run_);
+      box_ = std::make_unique<itest::NetNamespace>("dsaa_box_" + id);
+      peer_ = std::make_unique<itest::NetNamespace>("dsaa_peer_" + id);
     } catch (const std::exception& e) {
-      run_->skip = std::string("the run could not be made: ") + e.what();
+      run_->skip = std::string("ip netns unavailable on this machine: ") + e.what();
+      return;
+    }
+    try {
+      make_run(*run_, id);
+    } catch (const std::exception& e) {
+      run_->error = std::string("the run could not be made: ") + e.what();
     }
   }
   static void TearDownTestSuite() {
@@ -106,13 +117,11 @@ class BusBoundaries : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!run_->skip.empty()) GTEST_SKIP() << run_->skip;
+    ASSERT_TRUE(run_->error.empty()) << run_->error;
   }
 
  private:
-  static void make_run(MainRun& r) {
-    const std::string id = std::to_string(getpid() % 100000);
-    box_ = std::make_unique<itest::NetNamespace>("dsaa_box_" + id);
-    peer_ = std::make_unique<itest::NetNamespace>("dsaa_peer_" + id);
+  static void make_run(MainRun& r, const std::string& id) {
     // The box's "Ethernet": a link with an address, so a transport without a whitelist uses it.
     itest::link_namespaces({box_.get(), "vbox" + id, "10.213.9.1/24"}, {peer_.get(), "vpeer" + id, "10.213.9.2/24"});
     box_->add_loopback_addresses(11, 4);  // the scene projector's GigE cameras (deploy/config/camera_*.yaml)
@@ -138,8 +147,10 @@ class BusBoundaries : public ::testing::Test {
       throw std::runtime_error("the early probe did not start: " + itest::tail(r.dir + "/early.log"));
 
     const std::string recording = r.dir + "/recording.db";
+    const std::string topology = std::string(DSAA_DEPLOY_DIR) + "/topologies/main.yaml";
+    r.services = YAML::LoadFile(topology)["topology"]["services"].size();
     auto launch = runtime::ChildProcess::spawn(
-        box_->exec({std::string(DSAA_BIN_DIR) + "/dsaa-launch", "--topology", std::string(DSAA_DEPLOY_DIR) + "/topologies/main.yaml",
+        box_->exec({std::string(DSAA_BIN_DIR) + "/dsaa-launch", "--topology", topology,
                     "--out", r.dir, "--domain", std::to_string(domain)}),
         r.dir + "/launch.log", {"DSAA_RECORDING_PATH=" + recording});
 
@@ -205,7 +216,7 @@ TEST_F(BusBoundaries, NoServiceDies) {
     ++services;
     EXPECT_EQ(line.substr(line.rfind(',') + 1), "0") << "restarted: " << line;
   }
-  EXPECT_EQ(services, 14);
+  EXPECT_EQ(services, static_cast<int>(run().services));
 }
 
 /// Compares what one probe received with the recording, per topic and writer (source), over
@@ -284,8 +295,8 @@ TEST_F(BusBoundaries, LatchedValuesReachEveryReader) {
       }
     }
   }
-  // Camera info of four cameras, the manoeuvre command, sim status and 14 heartbeats, twice.
-  EXPECT_GE(checked, 2 * (4 + 1 + 1 + 14));
+  // Camera info of four cameras, the manoeuvre command, sim status and every heartbeat, twice.
+  EXPECT_GE(checked, static_cast<int>(2 * (4 + 1 + 1 + run().services)));
 }
 
 TEST_F(BusBoundaries, CycloneGcsCommandIsAccepted) {
