@@ -64,7 +64,7 @@ struct MainRun {
   std::vector<itest::ProbeReader> early_readers, late_readers;
   itest::ProbeOutput early, late;
   std::map<std::string, BySource> recorded;  // topic -> source -> samples
-  std::set<std::string> image_topics, latched_topics;
+  std::set<std::string> latched_topics;
   std::string launch_log, avoidance_log, gcs_log;
 };
 
@@ -131,10 +131,8 @@ class BusBoundaries : public ::testing::Test {
     const std::string qos = std::string(DSAA_DEPLOY_DIR) + "/qos/dsaa_qos.xml";
     r.early_readers = itest::catalogue_readers(qos, true);
     r.late_readers = itest::catalogue_readers(qos, false);
-    for (const auto& pr : r.early_readers) {
-      if (pr.image) r.image_topics.insert(pr.topic);
+    for (const auto& pr : r.early_readers)
       if (pr.transient_local) r.latched_topics.insert(pr.topic);
-    }
     itest::write_probe_spec(r.dir + "/early.spec", r.early_readers);
     itest::write_probe_spec(r.dir + "/late.spec", r.late_readers);
     std::ofstream(r.dir + "/gcs.spec") << "# no readers: only the GcsCommand writer\n";
@@ -165,7 +163,7 @@ class BusBoundaries : public ::testing::Test {
                                        {"--gcs-avoid-mode", "1", "--gcs-min-readers", "5"})),
           r.dir + "/gcs.log", cyclone_env);
     }
-    r.launch_rc = launch.wait_for(300s);
+    r.launch_rc = launch.wait_for(200s);  // the encounter is 80 s; the whole run about 100 s
     if (!r.launch_rc) launch.stop(std::chrono::milliseconds(30000));
     for (auto* p : {&gcs, &late, &early})
       if (p->started()) p->stop(std::chrono::milliseconds(10000));
