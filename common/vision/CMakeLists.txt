@@ -18,3 +18,4 @@ set_source_files_properties(src/segmentation.cpp src/labeling.cpp src/false_alar
 dsaa_test(test_vision_frame_store SOURCES test/test_frame_store.cpp DEPS dsaa_vision)
 
 dsaa_test(test_vision_horizon SOURCES test/test_horizon.cpp DEPS dsaa_vision)
+dsaa_test(test_vision_small_target SOURCES test/test_small_target.cpp DEPS dsaa_vision)

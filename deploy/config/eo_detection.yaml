@@ -49,7 +49,7 @@ detector:
   search_region: {mode: covariance, k_sigma: 3, min_half_width_px: 16, min_half_height_px: 16, target_span_m: 34.3}
   gate_probability: 0.99             # Mahalanobis gate of the competitor check (covariance mode)
   small_target: {max_span_px: 20, filter_sigma_px: 1.0, background_sigma_px: 2.0, guard_half_px: 3, noise_half_px: 16,
-                 detect_z: 5.5, extend_z: 3.0, max_frames: 16, integration_window_s: 1.6, min_noise: 0.05, fallback_extra_z: 1.0}
+                 detect_z: 5.5, extend_z: 3.0, max_frames: 16, integration_window_s: 1.6, min_noise: 0.02, fallback_extra_z: 1.0}
   sobel_magnitude: l1
   window_width_px: 150
   window_height_px: 100

@@ -312,17 +312,22 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     std::vector<SmallBlob> kept_small;
     for (std::size_t i = 0; i < blobs.size(); ++i) {
       std::string why;
-      if (!on_horizon(cam, cue.horizon->geometry, blobs[i].centroid + origin, cue.horizon->params.band_px)) {
-      } else if (d.small_target) {
-        why = fragment_reason(blobs[i].centroid, small[i].elongation, small[i].axis_rad);
-      } else {
-        Detection shape;
-        edge_shape(blobs[i].bbox, shape);
-        why = fragment_reason(blobs[i].centroid, shape.elongation, shape.axis_rad);
+      // Only candidates in the band are shaped (an edge blob's moments cost a pass over its box).
+      if (on_horizon(cam, cue.horizon->geometry, blobs[i].centroid + origin, cue.horizon->params.band_px)) {
+        if (d.small_target) {
+          why = fragment_reason(blobs[i].centroid, small[i].elongation, small[i].axis_rad);
+        } else {
+          Detection shape;
+          edge_shape(blobs[i].bbox, shape);
+          why = fragment_reason(blobs[i].centroid, shape.elongation, shape.axis_rad);
+        }
       }
       if (!why.empty()) {
         ++d.horizon_fragments;
-        if (fragment_why.empty()) fragment_why = why;
+        if (fragment_why.empty()) {
+          fragment_why = why;
+          d.centroid_px = blobs[i].centroid + origin;  // where the (first) fragment lies
+        }
         continue;
       }
       kept.push_back(blobs[i]);

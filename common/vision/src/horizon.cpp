@@ -48,6 +48,21 @@ std::optional<double> on_horizon(const CameraModel& camera, const HorizonGeometr
   return std::nullopt;
 }
 
+double pitch_through(const CameraModel& camera, double roll_rad, double height_agl_m, const Eigen::Vector2d& uv) {
+  double lo = -0.5, hi = 0.5;
+  const auto off = [&](double pitch) { return horizon_offset_px(camera, {pitch, roll_rad, height_agl_m}, uv); };
+  const auto a = off(lo), b = off(hi);
+  if (!a || !b || (*a > 0) == (*b > 0)) return std::numeric_limits<double>::quiet_NaN();
+  // Pitching up moves the horizon down the image: the offset of uv (sky positive) falls.
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    const auto o = off(mid);
+    if (!o) return std::numeric_limits<double>::quiet_NaN();
+    ((*o > 0) == (*a > 0) ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 std::optional<double> horizon_direction_rad(const CameraModel& camera, const HorizonGeometry& g, const Eigen::Vector2d& uv) {
   const auto o = horizon_offset_px(camera, g, uv);
   const auto ou = horizon_offset_px(camera, g, uv + Eigen::Vector2d(1, 0));

@@ -13,6 +13,11 @@ using dsaa::vision::horizon_dip_rad;
 using dsaa::vision::horizon_offset_px;
 using dsaa::vision::HorizonGeometry;
 using dsaa::vision::on_horizon;
+using dsaa::vision::HorizonTest;
+using dsaa::vision::horizon_direction_rad;
+using dsaa::vision::horizon_fragment;
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kPi = 3.14159265358979323846;
 
 namespace {
 CameraModel pinhole() {
@@ -95,4 +100,46 @@ TEST(Horizon, OnHorizonIsTheBandTest) {
   EXPECT_FALSE(on_horizon(cam, g, {639.5, v_h + 3.5}, 3).has_value());  // outside the band
   EXPECT_FALSE(on_horizon(cam, g, {639.5, v_h}, 0).has_value());        // filter off
   EXPECT_FALSE(on_horizon(cam, {std::nan(""), 0, 1000}, {639.5, v_h}, 3).has_value());  // unknown geometry
+}
+
+// The shape test (issue 13): in the band, a segment long along the horizon is a fragment of it;
+// a compact one, or one across it, is not; outside the band nothing is; min_elongation < 0 is
+// the band test.
+TEST(Horizon, FragmentsAreLongAlongTheHorizon) {
+  const CameraModel cam = CameraModel::from_fov(1280, 960, 50 * kDeg, 38 * kDeg);
+  // Level camera 1000 m above the ground, rolled 10 deg: the horizon tilts by 10 deg.
+  HorizonTest t{{0.0, 10 * kDeg, 1000.0}, {}};
+  t.params.band_px = 5;
+  t.params.min_elongation = 2;
+  t.params.max_angle_rad = 20 * kDeg;
+  // A point on the horizon: bisect the offset along the column through the centre.
+  double lo = 300, hi = 700;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (*horizon_offset_px(cam, t.geometry, {640, mid}) > 0 ? lo : hi) = mid;
+  }
+  const Eigen::Vector2d on(640, 0.5 * (lo + hi));
+  const auto dir = horizon_direction_rad(cam, t.geometry, on);
+  ASSERT_TRUE(dir.has_value());
+  // Rolled right wing down: the horizon rises to the right in the image (v decreases with u),
+  // by the roll angle at the centre.
+  EXPECT_NEAR(std::abs(std::remainder(*dir - (-10 * kDeg), kPi)), 0.0, 0.5 * kDeg);
+  EXPECT_NE(horizon_fragment(cam, t, on, 6.0, *dir).find("horizon fragment"), std::string::npos);
+  EXPECT_EQ(horizon_fragment(cam, t, on, 1.2, *dir), "");                 // compact: an aircraft
+  EXPECT_EQ(horizon_fragment(cam, t, on, 6.0, *dir + 90 * kDeg), "");     // across the horizon
+  EXPECT_EQ(horizon_fragment(cam, t, on + Eigen::Vector2d(0, 30), 6.0, *dir), "");  // outside the band
+  t.params.min_elongation = -1;  // the band test
+  EXPECT_NE(horizon_fragment(cam, t, on, 1.2, *dir).find("on the horizon"), std::string::npos);
+  t.geometry.pitch_rad = NAN;  // unknown geometry: no test
+  EXPECT_EQ(horizon_fragment(cam, t, on, 6.0, 0.0), "");
+}
+
+TEST(Horizon, PitchThroughPutsTheHorizonOnThePixel) {
+  const CameraModel cam = CameraModel::from_fov(1280, 960, 50 * kDeg, 38 * kDeg);
+  for (double v : {300.0, 480.0, 700.0}) {
+    const double p = dsaa::vision::pitch_through(cam, 0.05, 1000, {640, v});
+    ASSERT_TRUE(std::isfinite(p));
+    EXPECT_NEAR(*horizon_offset_px(cam, {p, 0.05, 1000}, {640, v}), 0.0, 1e-6);
+  }
+  EXPECT_TRUE(std::isnan(dsaa::vision::pitch_through(cam, 0, -5, {640, 480})));  // no horizon below ground
 }

@@ -45,3 +45,53 @@ TEST(SearchWindow, OutsideOrInvalidIsEmpty) {
   EXPECT_TRUE(search_window({}, {std::nan(""), 10}, 1000.0, 1280, 960).empty());
   EXPECT_TRUE(search_window({}, {640, 480}, 1000.0, 0, 960).empty());
 }
+
+// The region that follows the cue's uncertainty (issue 13): k sigma of the pixel covariance
+// plus half the largest intruder at the cue range, per axis; a floor; clipped to the image.
+TEST(SearchRegion, FollowsTheCueCovariance) {
+  RegionParams rp;
+  rp.mode = RegionMode::Covariance;
+  rp.k_sigma = 3;
+  rp.min_half_width_px = rp.min_half_height_px = 16;
+  rp.target_span_m = 34.3;
+  Eigen::Matrix2d cov = Eigen::Vector2d(40.0 * 40.0, 20.0 * 20.0).asDiagonal();
+  // Target half at 3430 m and f = 1000 px: 0.5 * 1000 * 34.3 / 3430 = 5 px.
+  const Window w = search_region(rp, {}, {640, 480}, cov, 3430, 1000, 1280, 960);
+  // Half-sizes 3 * 40 + 5 = 125 and 3 * 20 + 5 = 65: columns 515..765, rows 415..545.
+  EXPECT_EQ(w.x, 515);
+  EXPECT_EQ(w.width, 251);
+  EXPECT_EQ(w.y, 415);
+  EXPECT_EQ(w.height, 131);
+  EXPECT_TRUE(w.contains({640 + 2 * 40, 480 - 2 * 20}));  // a 2-sigma cue error is inside
+  // Tiny covariance: the floor.
+  const Window f = search_region(rp, {}, {640, 480}, Eigen::Matrix2d::Identity() * 0.01, 3430, 1000, 1280, 960);
+  EXPECT_EQ(f.width, 2 * 16 + 1);
+  EXPECT_EQ(f.height, 2 * 16 + 1);
+  // Larger than the image: the whole image.
+  const Window big = search_region(rp, {}, {640, 480}, Eigen::Matrix2d::Identity() * 1e6, 3430, 1000, 1280, 960);
+  EXPECT_EQ(big.x, 0);
+  EXPECT_EQ(big.y, 0);
+  EXPECT_EQ(big.width, 1280);
+  EXPECT_EQ(big.height, 960);
+  // Not finite, or outside the image: empty.
+  EXPECT_TRUE(search_region(rp, {}, {640, 480}, Eigen::Matrix2d::Constant(NAN), 3430, 1000, 1280, 960).empty());
+  EXPECT_TRUE(search_region(rp, {}, {-500, 480}, cov, 3430, 1000, 1280, 960).empty());
+}
+
+TEST(SearchRegion, ThesisModeIsTheWindowLaw) {
+  RegionParams rp;  // ThesisWindow by default
+  const Eigen::Matrix2d cov = Eigen::Matrix2d::Identity() * 1e4;
+  const Window a = search_region(rp, {}, {640, 480}, cov, 1000, 1000, 1280, 960);
+  const Window b = search_window({}, {640, 480}, 1000, 1280, 960);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.width, b.width);
+  EXPECT_EQ(a.height, b.height);
+}
+
+TEST(SearchRegion, MahalanobisDistance) {
+  const Eigen::Matrix2d cov = Eigen::Vector2d(4.0, 16.0).asDiagonal();
+  EXPECT_NEAR(mahalanobis2({12, 10}, {10, 10}, cov), 1.0, 1e-12);   // 2 px / 2 px sigma
+  EXPECT_NEAR(mahalanobis2({10, 18}, {10, 10}, cov), 4.0, 1e-12);   // 8 px / 4 px sigma
+  EXPECT_TRUE(std::isnan(mahalanobis2({0, 0}, {1, 1}, Eigen::Matrix2d::Zero())));
+}

@@ -172,14 +172,7 @@ TEST(EoDetectionService, OneAnswerPerRequestWithCorrectAngles) {
   request(6, empty.azimuth_rad, empty.elevation_rad, 2000, kFrameTime);
   request(7, cue.azimuth_rad, core::deg_to_rad(95), 800, kFrameTime);
   // The pitch (1000 m above the ground, wings level) that puts the true horizon through a pixel.
-  auto pitch_through = [&](const Eigen::Vector2d& uv) {
-    double lo = -0.5, hi = 0.5;
-    for (int i = 0; i < 60; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      (*vision::horizon_offset_px(cam, {mid, 0, 1000}, uv) > 0 ? hi : lo) = mid;
-    }
-    return 0.5 * (lo + hi);
-  };
+  auto pitch_through = [&](const Eigen::Vector2d& uv) { return vision::pitch_through(cam, 0, 1000, uv); };
   // The same cue with the true horizon through the aircraft: a compact segment on the horizon is
   // an aircraft, detected (the horizon test looks at the shape, issue 13). And pitched 5 deg away.
   request(8, cue.azimuth_rad, cue.elevation_rad, 800, kFrameTime, "", {1000, pitch_through({900, 300}), 0});

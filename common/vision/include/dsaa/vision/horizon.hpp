@@ -52,6 +52,11 @@ struct HorizonTest {
   HorizonParams params;
 };
 
+/// The own-ship pitch [rad] that puts the true horizon through pixel uv at this roll and height
+/// (bisection over [-0.5, 0.5] rad); NaN when the horizon cannot pass there. For tests, tools and
+/// calibration views.
+double pitch_through(const CameraModel& camera, double roll_rad, double height_agl_m, const Eigen::Vector2d& uv);
+
 /// The horizon's direction in the image at uv [rad] (u right, v down), nullopt when unknown.
 std::optional<double> horizon_direction_rad(const CameraModel& camera, const HorizonGeometry& g, const Eigen::Vector2d& uv);
 

@@ -41,7 +41,8 @@ struct SmallTargetParams {
   double extend_z = 3.0;           // [-] pixels of a blob (hysteresis)
   int max_frames = 8;              // [-] frames integrated, the reference included
   double integration_window_s = 0.8;  // [s] frames this much older than the reference at most
-  double min_noise = 0.25;         // [8-bit DN] floor of the local RMS (a noiseless synthetic sky)
+  double min_noise = 0.02;         // [8-bit DN] floor of the local RMS (a noiseless synthetic sky); the
+                                   //     residual of 2 DN white noise over 16 frames is 0.1 DN
   double fallback_extra_z = 0.5;   // [-] the detector's fallback looks (a quarter of the frames,
                                    //     then the reference alone) need detect_z plus this each
 };
