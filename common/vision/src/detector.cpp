@@ -445,11 +445,35 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     ++d.horizon_fragments;
     return reject(DetectionStatus::HorizonFragment, why);
   }
+  // The centroid's pixel covariance: the configured sigma, and for an integrated small target
+  // that the reference frame alone cannot place, its smear along the major axis.
+  Eigen::Matrix2d cov_px = Eigen::Matrix2d::Identity() * (p_.centroid_sigma_px * p_.centroid_sigma_px);
+  if (d.small_target && d.frames_used > 1) {
+    // Found in the integration; placed in the reference frame: the integrated blob may be the
+    // target's track over the frames (a line-of-sight rate the shifts did not know), its centroid
+    // then the target at the middle of the integration, not at the frame's time.
+    const cv::Rect box = target.bbox;
+    const Window sub{d.window.x + box.x - 4, d.window.y + box.y - 4, box.width + 8, box.height + 8};
+    SmallTargetParams one = p_.small_target;
+    one.detect_z = one.extend_z;
+    const SmallTargetResult r = detect_small_targets({frames.front()}, sub, one, p_.intensity_scale_16bit);
+    const SmallBlob* best = nullptr;
+    for (const SmallBlob& b : r.blobs)
+      if ((b.peak_z > 0) == (d.peak_z > 0) && (!best || std::abs(b.peak_z) > std::abs(best->peak_z))) best = &b;
+    if (best) {
+      d.centroid_px = best->blob.centroid + Eigen::Vector2d(sub.x, sub.y);
+      d.refined_in_reference = true;
+    } else {
+      const Eigen::Vector2d axis(std::cos(d.axis_rad), std::sin(d.axis_rad));
+      const double half = 0.5 * d.length_px;
+      cov_px += half * half * axis * axis.transpose();
+    }
+  }
   const core::Rae rae = core::cartesian_to_rae(cam.pixel_to_brf_ray(d.centroid_px));
   d.azimuth_rad = rae.azimuth_rad;
   d.elevation_rad = rae.elevation_rad;
   const Eigen::Matrix2d j = cam.angle_jacobian(d.centroid_px);
-  d.covariance_rad2 = j * (p_.centroid_sigma_px * p_.centroid_sigma_px) * j.transpose();
+  d.covariance_rad2 = j * cov_px * j.transpose();
   d.status = DetectionStatus::Detected;
   return d;
 }

@@ -121,6 +121,7 @@ struct Detection {
   int frames_used = 1;          // [-] frames integrated
   int horizon_fragments = 0;    // [-] candidates dropped as horizon fragments
   bool small_target = false;    // the small-target stage was used
+  bool refined_in_reference = false;  // an integrated small target placed in the reference frame alone
 };
 
 class Detector {
