@@ -61,23 +61,33 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
     cv::Mat1i labels, stats;
     cv::Mat centroids;
     cv::Mat1b mask, seeds;
+    cv::Mat sum16;
   };
   thread_local Work w;
   cv::Mat1f& acc = w.acc;
   cv::Mat1f& one = w.one;
   acc.create(padded.size());
   acc.setTo(0.0f);
+  // 8-bit frames add up in 16-bit integers (up to 257 frames), vectorised, and are converted
+  // once; 16-bit frames accumulate in float.
+  const bool eight = frames[0].image.depth() == CV_8U && use <= 257;
+  if (eight) {
+    w.sum16.create(padded.size(), CV_16U);
+    w.sum16.setTo(0);
+  }
   for (int k = 0; k < use; ++k) {
     const ShiftedFrame& f = frames[k];
     const cv::Rect want = padded + f.shift;
     const cv::Rect have(f.origin.x, f.origin.y, f.image.cols, f.image.rows);
     if ((want & have) == want) {
-      cv::accumulate(f.image(want - f.origin), acc);
+      if (eight) cv::add(w.sum16, f.image(want - f.origin), w.sum16, cv::noArray(), CV_16U);
+      else cv::accumulate(f.image(want - f.origin), acc);
     } else {
       read_replicated(f, want, 1.0, one);
       acc += one;
     }
   }
+  if (eight) cv::accumulate(w.sum16, acc);
   const double depth_scale = frames[0].image.depth() == CV_16U ? scale_16bit : 1.0;
   acc *= static_cast<float>(depth_scale / use);
   res.frames_used = use;
