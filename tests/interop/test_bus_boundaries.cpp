@@ -244,16 +244,20 @@ void expect_counts_equal(const std::string& probe_name, const itest::ProbeOutput
       std::vector<uint64_t> missing;
       for (uint64_t s : r_seqs)
         if (!p_seqs.count(s)) missing.push_back(s);
-      EXPECT_TRUE(missing.empty()) << probe_name << " " << reader.topic << " from " << source << ": " << missing.size()
-                                   << " of the recorded samples never arrived (first seq " << missing.front() << ")";
-      if (reader.image) {
-        if (!p_seqs.empty()) {
-          EXPECT_EQ(*p_seqs.rbegin() - *p_seqs.begin() + 1, p_seqs.size())
-              << probe_name << " " << reader.topic << " from " << source << ": images missing between seq " << *p_seqs.begin()
-              << " and " << *p_seqs.rbegin();
-        }
-      } else {
+      if (reader.reliable) {
+        // Reliable: every sample the recorder stored reached the foreign reader, and no other.
+        EXPECT_TRUE(missing.empty()) << probe_name << " " << reader.topic << " from " << source << ": " << missing.size()
+                                     << " of the recorded samples never arrived (first seq " << missing.front() << ")";
         EXPECT_EQ(p_seqs.size(), r_seqs.size()) << probe_name << " " << reader.topic << " from " << source;
+      } else {
+        // Best effort drops by contract when a reader or the machine falls behind (the recorder's
+        // own best-effort readers too): at least 95 % of what the recorder stored (images: of the
+        // writer's sequence numbers in the window, since the recorder keeps 1 in 10).
+        const double have = static_cast<double>(p_seqs.size());
+        const double want = reader.image && !p_seqs.empty() ? static_cast<double>(*p_seqs.rbegin() - *p_seqs.begin() + 1)
+                                                            : static_cast<double>(r_seqs.size());
+        EXPECT_GE(have, 0.95 * want) << probe_name << " " << reader.topic << " from " << source << ": " << have << " of " << want;
+        if (!reader.image) EXPECT_LE(missing.size(), static_cast<std::size_t>(0.05 * static_cast<double>(r_seqs.size())) + 1);
       }
       ++compared;
     }
