@@ -1,7 +1,8 @@
 // The EO answer's cost (issue 13): one request through eo::Processor on frames held in its
 // frame store, as the eo_detection service runs it. Goals: the answer incl. multi-frame work
 // <= 1 ms CPU per cue; whole-frame detection <= 2 ms per 1280 x 960 frame on one core.
-//   - acquisition: a radar-only cue (1.5 deg sigma: a ~250 px region), 16 frames integrated
+//   - acquisition: a radar-only cue (1.5 deg sigma: a ~250 px region), 16 frames integrated;
+//     on empty sky the single-frame fallback look runs as well
 //   - locked: an EO-aided cue (0.05 deg sigma: the minimum region), 16 frames
 //   - thesis window: the 150 x 100 window law, edge labeling, one frame
 //   - whole frame: the small-target stage over the whole 1280 x 960 frame, one frame
@@ -91,6 +92,15 @@ void BM_Answer_Acquisition(benchmark::State& st) {
   run(st, p, cue(1.5, 2800));
 }
 BENCHMARK(BM_Answer_Acquisition)->Unit(benchmark::kMicrosecond);
+
+// The same region on empty sky: the integration finds nothing, so the single-frame look runs too.
+void BM_Answer_AcquisitionEmptySky(benchmark::State& st) {
+  eo::Processor p(config(vision::RegionMode::Covariance, 20));
+  auto q = cue(1.5, 2800);
+  q.elevation_rad -= dsaa::core::deg_to_rad(8);  // 8 deg below the target: sky only
+  run(st, p, q);
+}
+BENCHMARK(BM_Answer_AcquisitionEmptySky)->Unit(benchmark::kMicrosecond);
 
 void BM_Answer_Locked(benchmark::State& st) {
   eo::Processor p(config(vision::RegionMode::Covariance, 20));

@@ -264,14 +264,13 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     SmallTargetResult st = detect_small_targets(frames, d.window, p_.small_target, p_.intensity_scale_16bit);
     d.threshold = p_.small_target.detect_z;
     small = std::move(st.blobs);
-    // Then the newest quarter of the frames (a quarter of the smear), then the reference alone;
-    // each further look must pass a higher threshold (more looks, more false alarms).
-    SmallTargetParams again = p_.small_target;
-    for (std::size_t k : {static_cast<std::size_t>(st.frames_used) / 4, std::size_t{1}}) {
-      if (!small.empty() || k < 1 || k >= static_cast<std::size_t>(st.frames_used)) continue;
+    // Then the reference frame alone, at a higher threshold (a second look, more false alarms).
+    // A quarter of the frames as an intermediate look found nothing more on the NRC and built-in
+    // sets and cost a third more per acquisition cue (CHANGELOG.md).
+    if (small.empty() && st.frames_used > 1) {
+      SmallTargetParams again = p_.small_target;
       again.detect_z += p_.small_target.fallback_extra_z;
-      const std::vector<FrameView> few(frames.begin(), frames.begin() + static_cast<std::ptrdiff_t>(k));
-      small = detect_small_targets(few, d.window, again, p_.intensity_scale_16bit).blobs;
+      small = detect_small_targets({frames.front()}, d.window, again, p_.intensity_scale_16bit).blobs;
     }
     for (const auto& b : small) blobs.push_back(b.blob);
   } else if (p_.technique == Technique::EdgeLabeling || p_.technique == Technique::EdgeLabelingRayleigh) {

@@ -43,8 +43,8 @@ struct SmallTargetParams {
   double integration_window_s = 0.8;  // [s] frames this much older than the reference at most
   double min_noise = 0.02;         // [8-bit DN] floor of the local RMS (a noiseless synthetic sky); the
                                    //     residual of 2 DN white noise over 16 frames is 0.1 DN
-  double fallback_extra_z = 0.5;   // [-] the detector's fallback looks (a quarter of the frames,
-                                   //     then the reference alone) need detect_z plus this each
+  double fallback_extra_z = 0.5;   // [-] the detector's fallback look (the reference frame alone,
+                                   //     when the integration finds nothing) needs detect_z plus this
 };
 
 /// One frame's pixels and where the reference frame's region lies in it.
