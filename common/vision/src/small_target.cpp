@@ -61,7 +61,6 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
     cv::Mat1i labels, stats;
     cv::Mat centroids;
     cv::Mat1b mask, seeds;
-    cv::Mat1f small_e2, small_outer, small_inner, small_var;
   };
   thread_local Work w;
   cv::Mat1f& acc = w.acc;
@@ -95,30 +94,19 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
   cv::Mat1f& e = w.e;
   cv::subtract(s1(inner), s2(inner), e);
 
-  // 4. z = residual / local RMS of the residual on the annulus between the guard and n. The
-  // RMS varies over tens of pixels: it is computed on 4 x 4 blocks (block means of e^2, the
-  // annulus in block units) and interpolated back, a quarter of the full-resolution cost.
-  cv::Mat1f &e2 = w.e2, &var = w.var, &rms = w.rms;
+  // 4. z = residual / local RMS of the residual on the annulus between the guard and n (full
+  // resolution: a 4 x 4 block estimate let the target's own residual into its neighbours' noise,
+  // 16 -> 12 z at 1.5 km, and lost 9 % of the NRC detections).
+  cv::Mat1f &e2 = w.e2, &outer = w.outer, &inner_sum = w.inner_sum, &var = w.var, &rms = w.rms;
   cv::multiply(e, e, e2);
-  constexpr int kBlock = 4;
-  const int bw = (e2.cols + kBlock - 1) / kBlock, bh = (e2.rows + kBlock - 1) / kBlock;
-  cv::resize(e2, w.small_e2, cv::Size(bw, bh), 0, 0, cv::INTER_AREA);
-  const int nb = std::max(1, (2 * n + 1) / kBlock), gb = std::max(0, (2 * g + 1) / kBlock);
-  cv::boxFilter(w.small_e2, w.small_outer, CV_32F, cv::Size(nb | 1, nb | 1), cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
-  const float outer_n = static_cast<float>((nb | 1) * (nb | 1));
-  if (gb >= 1) {
-    cv::boxFilter(w.small_e2, w.small_inner, CV_32F, cv::Size(gb | 1, gb | 1), cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
-    const float inner_n = static_cast<float>((gb | 1) * (gb | 1));
-    cv::subtract(w.small_outer, w.small_inner, w.small_var);
-    w.small_var *= 1.0f / (outer_n - inner_n);
-  } else {
-    w.small_var = w.small_outer * (1.0f / outer_n);
-  }
-  cv::resize(w.small_var, var, e2.size(), 0, 0, cv::INTER_LINEAR);
+  cv::boxFilter(e2, outer, CV_32F, cv::Size(2 * n + 1, 2 * n + 1), cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
+  cv::boxFilter(e2, inner_sum, CV_32F, cv::Size(2 * g + 1, 2 * g + 1), cv::Point(-1, -1), false, cv::BORDER_REPLICATE);
   const cv::Rect core(n, n, region.width, region.height);
-  cv::Mat1f var_core = var(core);
-  cv::max(var_core, static_cast<float>(p.min_noise * p.min_noise), var_core);
-  cv::sqrt(var_core, rms);
+  const float ring_count = static_cast<float>((2 * n + 1) * (2 * n + 1) - (2 * g + 1) * (2 * g + 1));
+  cv::subtract(outer(core), inner_sum(core), var);
+  var *= 1.0f / ring_count;
+  cv::max(var, static_cast<float>(p.min_noise * p.min_noise), var);
+  cv::sqrt(var, rms);
   cv::divide(e(core), rms, res.z);
   std::vector<float> rms_sample;
   for (int r = 0; r < rms.rows; r += 4)
