@@ -8,10 +8,14 @@ fusion:
   camera_hint: ""             # EoRequest.camera_hint ("" lets eo_detection choose)
   max_nav_age_s: 0.5          # navigation older than this (wall clock) -> DEGRADED
 tracker:
-  motion_model: white_jerk    # white_jerk | singer
+  motion_model: imm           # white_jerk | singer (one model, the three keys below) | imm (the modes of imm_modes)
   jerk_psd_m2ps5: 0.5         # white jerk power spectral density
   singer_tau_s: 20            # singer manoeuvre time constant
   singer_sigma_accel_mps2: 3  # singer stationary acceleration 1-sigma
+  imm_modes:                  # imm: each mode a white_jerk or singer model (docs/fusion.md "Dynamics")
+    - {model: singer, singer_tau_s: 2, singer_sigma_accel_mps2: 0.5, mean_sojourn_s: 30, initial_probability: 0.5}  # quiet: ~ constant velocity
+    - {model: singer, singer_tau_s: 5, singer_sigma_accel_mps2: 4, mean_sojourn_s: 10, initial_probability: 0.5}    # manoeuvring: turns to ~0.4 g
+  vertical_noise_scale: 0.1   # down-axis process noise = this x the horizontal (aircraft turn more than they climb)
   gate_probability: 0.99      # chi-square gate (radar 3 dof, EO 2 dof)
   confirm_hits: 3             # firm after 3 detections ...
   confirm_window_scans: 5     # ... in 5 radar scans (thesis 3.3)
@@ -19,13 +23,17 @@ tracker:
   max_position_sigma_m: 1500  # ... or when its largest position sigma exceeds this
   use_track_score: true       # confirmation also needs a track score (log-likelihood ratio) ...
   confirm_min_score: 8.0      # ... of at least this [nats]; refuses false tracks in dense clutter
+  confirm_max_speed_mps: 150  # ... and an intruder ground speed (relative + own-ship velocity) at most this ...
+  confirm_max_vertical_speed_mps: 15  # ... and a climb or descent rate at most this (else deferred)
   detection_probability: 0.9  # P_D in the score (hit: ln P_D - d2/2 - ln det(2 pi S)/2 - ln lambda; miss: ln(1 - P_D P_G))
   clutter_min_plots_per_scan: 1.0  # floor of the clutter density estimate (false plots per scan over the volume)
   clutter_smoothing_scans: 10 # the per-scan estimate (plots no firm track took / volume) is averaged over this many scans
   surveillance_azimuth_deg: 110   # half-width of the radar field of regard: volume = range x azimuth x elevation span
   surveillance_elevation_deg: 15  # half-height
-  init_velocity_sigma_mps: 80 # one-plot initiation: relative velocity prior 1-sigma
-  init_accel_sigma_mps2: 3    # ... and intruder acceleration prior
+  init_velocity_prior: relative  # one-plot initiation: zero-mean prior on the relative velocity | intruder (its own velocity)
+  init_velocity_sigma_mps: 50 # ... 1-sigma on each horizontal axis
+  init_vertical_velocity_sigma_mps: 5  # ... and on the vertical one
+  init_accel_sigma_mps2: 0.5  # ... and intruder acceleration prior
   oosm_window_s: 3.0          # late measurements up to this old are fused in time order
   oosm_max_entries: 64
   nav_history_s: 10           # navigation kept for attitude at each sample time

@@ -190,7 +190,11 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
   const core::LocalNed frame(enc.origin);
   sim::NavErrorModel nav_model(cfg.nav, seed ^ 0x6E6176ULL);
   radar::RadarModel radar_model(cfg.radar, seed ^ 0x726164ULL);
-  tracking::Tracker tracker(cfg.tracker);
+  // The DSAA tracker, or the textbook one it is compared with (radar only: it makes no cue).
+  const std::unique_ptr<tracking::MultiTargetTracker> tracker_owner =
+      cfg.reference_tracker ? std::unique_ptr<tracking::MultiTargetTracker>(std::make_unique<tracking::ReferenceTracker>(cfg.reference))
+                            : std::make_unique<tracking::Tracker>(cfg.tracker);
+  tracking::MultiTargetTracker& tracker = *tracker_owner;
   avoid::AvoidanceLogic logic(avoid::load_alerting_config(cfg.alerting_config_path), cfg.limits, cfg.decision);
   render::Environment env = cfg.environment;
   env.seed = seed ^ 0x72656EULL;
@@ -241,6 +245,8 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
     ns.attitude = {nav.heading_rad, nav.pitch_rad, nav.roll_rad, nav.attitude_sigma_rad};
     ns.accel_ned_mps2 = core::m321(nav.heading_rad, nav.pitch_rad, nav.roll_rad).transpose() * nav.accel_body_mps2 +
                         core::Vec3(0, 0, core::kStandardGravity);
+    ns.position_ned_m = nav.position_ned_m;
+    ns.velocity_ned_mps = nav.velocity_ned_mps;
     tracker.add_nav(ns);
 
     // Radar (radar_sim: truth -> scans; radar + fusion: plots -> tracker).

@@ -198,3 +198,36 @@ TEST(RecordedEncounters, NrcBeamAndCrossingAreTrackedAndAlertedInTime) {
     EXPECT_LT(pipeline::std_deg(r.fused_el_err), 1.5 * pipeline::std_deg(r.radar_el_err));
   }
 }
+
+// Issue 13 section 5: radar only, open loop, the DSAA tracker against the textbook reference
+// tracker (Stone Soup's standard constant-velocity tracker, tracking::ReferenceTracker) on the
+// same plots of a recorded beam encounter: better angles, position and velocity, and a
+// covariance nearer its NEES (the whole NRC set: docs/fusion.md, "Against a textbook tracker").
+TEST(RecordedEncounters, RadarOnlyTrackBeatsTheTextbookTracker) {
+  auto cfg = pipeline::load_pipeline_config(kConfig);
+  cfg.closed_loop = false;
+  cfg.eo_enabled = false;
+  const sim::Encounter e = sim::load_encounter(std::string(DSAA_SHARED_DATA) + "/encounters/nrc/NRC_Intercept5.daa");
+  core::MonotonicClock wall;
+  const auto ours = pipeline::run_encounter(e, cfg, pipeline::encounter_seed(1, e.name), wall);
+  cfg.reference_tracker = true;
+  cfg.eo_enabled = true;  // the reference makes no cue anyway
+  const auto ref = pipeline::run_encounter(e, cfg, pipeline::encounter_seed(1, e.name), wall);
+  EXPECT_EQ(ref.eo_requests, 0u);
+  EXPECT_EQ(ours.radar_az_err, ref.radar_az_err);  // the same plots
+  ASSERT_GE(ours.track_samples, 500u);
+  ASSERT_GE(ref.track_samples, 500u);
+  auto rms = [](double sum, std::size_t n) { return std::sqrt(sum / double(n)); };
+  std::printf("NRC_Intercept5 radar only: DSAA az %.2f el %.2f deg, %.1f m, %.2f m/s, NEES %.2f; "
+              "reference az %.2f el %.2f deg, %.1f m, %.2f m/s, NEES %.2f\n",
+              pipeline::std_deg(ours.fused_az_err), pipeline::std_deg(ours.fused_el_err),
+              rms(ours.track_pos_sq_sum_m2, ours.track_samples), rms(ours.track_vel_sq_sum_m2ps2, ours.track_samples),
+              ours.nees_sum / double(ours.nees_samples), pipeline::std_deg(ref.fused_az_err),
+              pipeline::std_deg(ref.fused_el_err), rms(ref.track_pos_sq_sum_m2, ref.track_samples),
+              rms(ref.track_vel_sq_sum_m2ps2, ref.track_samples), ref.nees_sum / double(ref.nees_samples));
+  EXPECT_LT(pipeline::std_deg(ours.fused_az_err), pipeline::std_deg(ref.fused_az_err));
+  EXPECT_LT(pipeline::std_deg(ours.fused_el_err), pipeline::std_deg(ref.fused_el_err));
+  EXPECT_LT(rms(ours.track_pos_sq_sum_m2, ours.track_samples), rms(ref.track_pos_sq_sum_m2, ref.track_samples));
+  EXPECT_LT(rms(ours.track_vel_sq_sum_m2ps2, ours.track_samples), rms(ref.track_vel_sq_sum_m2ps2, ref.track_samples));
+  EXPECT_LT(std::abs(ours.nees_sum / double(ours.nees_samples) - 6.0), std::abs(ref.nees_sum / double(ref.nees_samples) - 6.0));
+}

@@ -35,7 +35,7 @@ GaussianState Predictor::predict(const GaussianState& s, int64_t t, const NavHis
     for (int k = 0; k < 3; ++k) {
       Mat3 acc = Mat3::Zero();
       for (int j = 0; j < 3; ++j) acc += f(k, j) * fp.block<3, 3>(3 * i, 3 * j);
-      acc.diagonal().array() += q(i, k);
+      acc.diagonal() += q(i, k) * model_->axis_scale();
       out.P.block<3, 3>(3 * i, 3 * k) = acc;
     }
   out.P = 0.5 * (out.P + out.P.transpose());
@@ -57,7 +57,7 @@ void Predictor::predict_position(const GaussianState& s, int64_t t, const NavHis
   Mat3 acc = Mat3::Zero();
   for (int j = 0; j < 3; ++j)
     for (int k = 0; k < 3; ++k) acc += (f(0, j) * f(0, k)) * s.P.block<3, 3>(3 * j, 3 * k);
-  acc.diagonal().array() += q(0, 0);
+  acc.diagonal() += q(0, 0) * model_->axis_scale();
   P_pos = 0.5 * (acc + acc.transpose());
 }
 

@@ -7,20 +7,25 @@
 namespace dsaa::tracking {
 
 namespace {
-Mat9 expand(const Mat3& a) {
+Mat9 expand(const Mat3& a, const Vec3& axis_scale) {
   // State layout [pN pE pD vN vE vD aN aE aD]: element (i, j) of the axis matrix couples
   // derivative orders i and j on each of the three axes.
   Mat9 m = Mat9::Zero();
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) m.block<3, 3>(3 * i, 3 * j) = a(i, j) * Mat3::Identity();
+    for (int j = 0; j < 3; ++j) m.block<3, 3>(3 * i, 3 * j) = a(i, j) * Mat3(axis_scale.asDiagonal());
   return m;
 }
 }  // namespace
 
-Mat9 MotionModel::transition(double dt_s) const { return expand(axis_transition(dt_s)); }
-Mat9 MotionModel::noise(double dt_s) const { return expand(axis_noise(dt_s)); }
+MotionModel::MotionModel(double vertical_noise_scale) : axis_scale_(1.0, 1.0, vertical_noise_scale) {
+  if (!(vertical_noise_scale > 0) || !std::isfinite(vertical_noise_scale))
+    throw std::invalid_argument("MotionModel: vertical noise scale must be > 0");
+}
 
-WhiteJerkModel::WhiteJerkModel(double q) : q_(q) {
+Mat9 MotionModel::transition(double dt_s) const { return expand(axis_transition(dt_s), Vec3::Ones()); }
+Mat9 MotionModel::noise(double dt_s) const { return expand(axis_noise(dt_s), axis_scale_); }
+
+WhiteJerkModel::WhiteJerkModel(double q, double vertical_noise_scale) : MotionModel(vertical_noise_scale), q_(q) {
   if (!(q > 0) || !std::isfinite(q)) throw std::invalid_argument("WhiteJerkModel: jerk PSD must be > 0");
 }
 
@@ -39,7 +44,7 @@ Mat3 WhiteJerkModel::axis_noise(double t) const {
   return q_ * q;
 }
 
-SingerModel::SingerModel(double tau_s, double sigma_a) {
+SingerModel::SingerModel(double tau_s, double sigma_a, double vertical_noise_scale) : MotionModel(vertical_noise_scale) {
   if (!(tau_s > 0) || !std::isfinite(tau_s)) throw std::invalid_argument("SingerModel: tau must be > 0");
   if (!(sigma_a > 0) || !std::isfinite(sigma_a)) throw std::invalid_argument("SingerModel: sigma_accel must be > 0");
   alpha_ = 1.0 / tau_s;

@@ -22,6 +22,11 @@ Status NavHistory::add(const NavSample& s) {
   if (std::abs(a.pitch_rad) > core::kPi / 2) return Status::bad("nav: pitch outside [-pi/2, pi/2]");
   if (!s.accel_ned_mps2.allFinite() || s.accel_ned_mps2.norm() > 200)
     return Status::bad("nav: acceleration not finite or above 200 m/s^2");
+  // Position and velocity are optional, but whole: all three components or none (NaN).
+  if (!s.position_ned_m.allFinite() && !s.position_ned_m.array().isNaN().all())
+    return Status::bad("nav: position partly set (all three components finite, or all NaN)");
+  if (!s.velocity_ned_mps.allFinite() && !s.velocity_ned_mps.array().isNaN().all())
+    return Status::bad("nav: velocity partly set (all three components finite, or all NaN)");
   if (!samples_.empty() && s.t_ns <= samples_.back().s.t_ns) return Status::bad("nav: sample not newer than the last one");
   Entry e{s, Vec3::Zero(), Vec3::Zero()};
   if (samples_.empty()) {
@@ -43,7 +48,7 @@ std::size_t NavHistory::index_at(int64_t t) const {
   return it == samples_.begin() ? 0 : std::size_t(it - samples_.begin()) - 1;
 }
 
-Status NavHistory::attitude_at(int64_t t, Attitude& out) const {
+Status NavHistory::reach(int64_t t) const {
   if (samples_.empty()) return Status::bad("no navigation data");
   const int64_t first = samples_.front().s.t_ns, last = samples_.back().s.t_ns;
   if (t < first - max_extrap_ns_ || t > last + max_extrap_ns_) {
@@ -51,6 +56,12 @@ Status NavHistory::attitude_at(int64_t t, Attitude& out) const {
     os << "no navigation data at t=" << ns_to_s(t) << " s (history " << ns_to_s(first) << " .. " << ns_to_s(last) << " s)";
     return Status::bad(os.str());
   }
+  return Status::good();
+}
+
+Status NavHistory::attitude_at(int64_t t, Attitude& out) const {
+  if (Status s = reach(t); !s) return s;
+  const int64_t first = samples_.front().s.t_ns, last = samples_.back().s.t_ns;
   if (t <= first) { out = samples_.front().s.attitude; return Status::good(); }
   if (t >= last) { out = samples_.back().s.attitude; return Status::good(); }
   const std::size_t k = index_at(t);
@@ -61,6 +72,23 @@ Status NavHistory::attitude_at(int64_t t, Attitude& out) const {
   out.pitch_rad = a.pitch_rad + f * (b.pitch_rad - a.pitch_rad);
   out.roll_rad = a.roll_rad + f * core::angle_diff(b.roll_rad, a.roll_rad);
   out.sigma_rad = a.sigma_rad + f * (b.sigma_rad - a.sigma_rad);
+  return Status::good();
+}
+
+Status NavHistory::ownship_at(int64_t t, Vec3& p, Vec3& v) const {
+  if (Status s = reach(t); !s) return s;
+  const std::size_t k = index_at(t);
+  const NavSample& a = samples_[k].s;
+  if (t > a.t_ns && k + 1 < samples_.size()) {  // between two samples: linear
+    const NavSample& b = samples_[k + 1].s;
+    const double f = double(t - a.t_ns) / double(b.t_ns - a.t_ns);
+    p = a.position_ned_m + f * (b.position_ned_m - a.position_ned_m);
+    v = a.velocity_ned_mps + f * (b.velocity_ned_mps - a.velocity_ned_mps);
+  } else {  // outside the history: the nearest sample, moved along its velocity
+    v = a.velocity_ned_mps;
+    p = a.position_ned_m + v * ns_to_s(t - a.t_ns);
+  }
+  if (!p.allFinite() || !v.allFinite()) return Status::bad("nav: no own-ship position or velocity at this time");
   return Status::good();
 }
 

@@ -20,10 +20,26 @@ const char* to_string(TrackStatus s) {
   return "?";
 }
 
+void set_line_of_sight(TrackReport& r, const AttitudeFrame& f) {
+  const Vec3 p = r.state.position();
+  MeasVec z;
+  MeasJac3 h;
+  MeasMat c;
+  radar_model().linearise(p, f, MeasMat::Zero(3, 3), z, h, c);
+  r.range_m = z(0);
+  r.azimuth_rad = z(1);
+  r.elevation_rad = z(2);
+  r.range_rate_mps = p.norm() > 0 ? p.dot(r.state.velocity()) / p.norm() : 0.0;
+  c += h * r.state.P.topLeftCorner<3, 3>() * h.transpose();
+  r.range_sigma_m = std::sqrt(c(0, 0));
+  r.azimuth_sigma_rad = std::sqrt(c(1, 1));
+  r.elevation_sigma_rad = std::sqrt(c(2, 2));
+}
+
 Tracker::Tracker(const TrackerConfig& cfg)
     : cfg_((cfg.validate(), cfg)),
-      motion_(cfg_.make_motion_model()),
-      predictor_(*motion_),
+      models_(cfg_.make_motion_models()),
+      imm_(cfg_.make_imm(models_)),
       gate_(cfg_.gate_probability),
       nav_(cfg_.nav_history_s, cfg_.nav_max_extrapolation_s) {}
 
@@ -55,10 +71,18 @@ void Tracker::initiate(const Detection& d, const Attitude& att) {
   s.x.segment<3>(0) = p;
   s.P.setZero();
   s.P.topLeftCorner<3, 3>() = pp;
-  s.P.block<3, 3>(3, 3) = Mat3::Identity() * (cfg_.init_velocity_sigma_mps * cfg_.init_velocity_sigma_mps);
+  const double sh = cfg_.init_velocity_sigma_mps, sv = cfg_.init_vertical_velocity_sigma_mps;
+  Vec3 own_p, own_v;
+  if (cfg_.init_velocity_prior == "intruder" && nav_.ownship_at(d.t_ns, own_p, own_v)) {
+    // Prior on the intruder's own velocity, zero mean: v_rel = v_int - v_own.
+    s.x.segment<3>(3) = -own_v;
+    s.P.block<3, 3>(3, 3) = Vec3(sh * sh, sh * sh, sv * sv).asDiagonal();
+  } else {
+    s.P.block<3, 3>(3, 3) = Vec3(sh * sh, sh * sh, sv * sv).asDiagonal();
+  }
   s.P.block<3, 3>(6, 6) = Mat3::Identity() * (cfg_.init_accel_sigma_mps2 * cfg_.init_accel_sigma_mps2);
   TrackData t{next_id_++, TrackStatus::Tentative,
-              TrackFilter(s, cfg_.oosm_window_s, std::size_t(cfg_.oosm_max_entries)), {}};
+              TrackFilter(s, imm_, cfg_.oosm_window_s, std::size_t(cfg_.oosm_max_entries)), {}};
   t.window.push_back(true);
   t.created_ns = t.last_radar_ns = d.t_ns;
   t.radar_updates = 1;
@@ -142,7 +166,7 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     const TrackData& t = tracks_[i];
     const GaussianState& s = t.filter.state();
-    const GaussianState& ps = predicted[i] = t.filter.predicted(scan.t_ns, predictor_, nav_);
+    const GaussianState& ps = predicted[i] = t.filter.predicted(scan.t_ns, imm_, nav_);
     const Vec3 p = ps.position();
     const double r = p.norm();
     if (!(r > 0)) continue;
@@ -165,7 +189,7 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
       const Detection& d = dets[std::size_t(j)];
       Innovation inn = (d.t_ns == ps.t_ns && d.t_ns >= s.t_ns)
                            ? Updater::innovate(ps, d, frames[std::size_t(j)])
-                           : t.filter.innovate(d, predictor_, nav_, frames[std::size_t(j)]);
+                           : t.filter.innovate(d, imm_, nav_, frames[std::size_t(j)]);
       if (!gate_.accepts(inn)) {
         near_outside[i] = 1;
         continue;
@@ -205,6 +229,7 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
 
   // 4. Update hits, count misses, score, confirm.
   const std::size_t n_existing = tracks_.size();
+  std::vector<int> took(n_existing, -1);  // the plot each track fused this scan
   for (std::size_t i = 0; i < n_existing; ++i) {
     TrackData& t = tracks_[i];
     const int j = assign[i];
@@ -212,9 +237,10 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
     if (j >= 0) {
       const Detection& d = dets[std::size_t(j)];
       const Innovation& inn = innovations[std::size_t(pair_of[i])];
-      if (t.filter.fuse_gated(d, inn, predicted[i], predictor_, nav_)) {
+      if (t.filter.fuse_gated(d, inn, predicted[i], imm_, nav_)) {
         hit = true;
         used[std::size_t(j)] = 1;
+        took[i] = j;
         ++res.associated;
         ++counters_.plots_associated;
         ++t.radar_updates;
@@ -249,7 +275,9 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
     t.consecutive_misses = hit ? 0 : t.consecutive_misses + 1;
     const int hits = int(std::count(t.window.begin(), t.window.end(), true));
     if (t.status == TrackStatus::Tentative && hits >= cfg_.confirm_hits) {
-      if (!cfg_.use_track_score || t.score >= cfg_.confirm_min_score) {
+      if (!plausible(t)) {
+        ++counters_.confirm_implausible;
+      } else if (!cfg_.use_track_score || t.score >= cfg_.confirm_min_score) {
         t.status = TrackStatus::Firm;
         ++counters_.tracks_confirmed;
         ++res.confirmed;
@@ -280,6 +308,12 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
       // The largest eigenvalue is at most the trace: solve only when the trace could exceed.
       drop = pp.trace() > lim && pp.selfadjointView<Eigen::Lower>().eigenvalues().maxCoeff() > lim;
     }
+    if (drop && t.status == TrackStatus::Tentative && i < took.size() && took[i] >= 0) {
+      // A tentative track that fails its window in the scan it took a plot: the plot starts
+      // a new track (step 6) instead of dying with it.
+      used[std::size_t(took[i])] = 0;
+      ++counters_.plots_released;
+    }
     if (drop) {
       TrackReport r = make_report(t, std::max(scan.t_ns, t.filter.state().t_ns));
       r.status = TrackStatus::Deleted;
@@ -300,6 +334,17 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
       ++res.initiated;
     }
   return res;
+}
+
+bool Tracker::plausible(const TrackData& t) const {
+  // The intruder's own velocity (relative plus own-ship) must be one an aircraft can fly: a
+  // confirmation on a velocity made of one plot far off the others (an elevation error of 3
+  // sigma at 5 km over two scans is a 50 m/s climb) is deferred until more plots correct it.
+  const GaussianState& s = t.filter.state();
+  Vec3 own_p, own_v;
+  if (!nav_.ownship_at(s.t_ns, own_p, own_v)) return true;  // no own-ship velocity: no test
+  const Vec3 v = s.velocity() + own_v;
+  return v.head<2>().norm() <= cfg_.confirm_max_speed_mps && std::abs(v.z()) <= cfg_.confirm_max_vertical_speed_mps;
 }
 
 bool Tracker::eo_locked(const TrackData& t, int64_t t_ns, const GaussianState& prior, const AttitudeFrame& f) const {
@@ -323,8 +368,8 @@ void Tracker::expire_held(TrackData& t, int64_t t_ns) {
 
 Status Tracker::fuse_eo_detection(TrackData& t, const Detection& d, const GatedEo* gated) {
   // Already gated by the caller: fuse its innovation instead of computing it again.
-  Status s = gated ? t.filter.fuse_gated(d, gated->inn, gated->prior, predictor_, nav_)
-                   : t.filter.fuse(d, predictor_, nav_, &gate_);
+  Status s = gated ? t.filter.fuse_gated(d, gated->inn, gated->prior, imm_, nav_)
+                   : t.filter.fuse(d, imm_, nav_, &gate_);
   if (!s) {
     if (s.reason.rfind("outside the gate", 0) == 0) {
       ++counters_.eo_outside_gate;
@@ -368,7 +413,7 @@ Status Tracker::process_eo(const EoAnswerInput& eo) {
   }
   // Gate first (a false alarm outside the gate is refused at once, held or not).
   GaussianState prior;
-  if (Status s = t->filter.prior_at(d.t_ns, predictor_, nav_, prior); !s) {
+  if (Status s = t->filter.prior_at(d.t_ns, imm_, nav_, prior); !s) {
     reject("eo_filter");
     return Status::bad("eo: " + s.reason);
   }
@@ -400,7 +445,7 @@ Status Tracker::process_eo(const EoAnswerInput& eo) {
   if (t->held_valid && t->held.t_ns <= d.t_ns + core::s_to_ns(cfg_.eo_corroboration_window_s)) {
     // Residual of each answer against the track's prediction at its own time: a true pair
     // differs by the noise and the unknown angle rate only, a false fix by its offset.
-    const Innovation held = t->filter.innovate(t->held, predictor_, nav_);
+    const Innovation held = t->filter.innovate(t->held, imm_, nav_);
     if (held.valid) {
       const double dt = core::ns_to_s(std::abs(d.t_ns - t->held.t_ns));
       const double rate = core::deg_to_rad(cfg_.eo_corroboration_rate_dps) * dt;
@@ -441,26 +486,16 @@ TrackReport Tracker::make_report(const TrackData& t, int64_t t_ns, const Attitud
   r.id = t.id;
   r.status = t.status;
   r.sensors = uint8_t((t.radar_updates ? uint8_t(Sensor::Radar) : 0) | (t.eo_updates ? uint8_t(Sensor::Eo) : 0));
-  r.state = t.filter.predicted(t_ns, predictor_, nav_);
+  const ImmState& pr = t.filter.predicted_imm(t_ns, imm_, nav_);
+  r.state = pr.combined;
+  r.mode_probability = pr.mu;
   AttitudeFrame own;
   const AttitudeFrame* f = frame_at_t;
   if (!f || r.state.t_ns != t_ns) {
     frame_at(r.state.t_ns, own);
     f = &own;
   }
-  const Vec3 p = r.state.position();
-  MeasVec z;
-  MeasJac3 h;
-  MeasMat c;
-  radar_model().linearise(p, *f, MeasMat::Zero(3, 3), z, h, c);
-  r.range_m = z(0);
-  r.azimuth_rad = z(1);
-  r.elevation_rad = z(2);
-  r.range_rate_mps = p.norm() > 0 ? p.dot(r.state.velocity()) / p.norm() : 0.0;
-  c += h * r.state.P.topLeftCorner<3, 3>() * h.transpose();
-  r.range_sigma_m = std::sqrt(c(0, 0));
-  r.azimuth_sigma_rad = std::sqrt(c(1, 1));
-  r.elevation_sigma_rad = std::sqrt(c(2, 2));
+  set_line_of_sight(r, *f);
   r.last_radar_ns = t.last_radar_ns;
   r.last_eo_ns = t.last_eo_ns;
   r.created_ns = t.created_ns;

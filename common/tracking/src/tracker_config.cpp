@@ -17,18 +17,48 @@ int get_int(const config::Config& c, const std::string& key, int lo, int hi, int
   if (v != std::floor(v)) c.fail(key, "must be an integer (got " + std::to_string(v) + ")");
   return int(v);
 }
+void validate_mode(const MotionModelConfig& m) {
+  require(m.model == "white_jerk" || m.model == "singer", "imm_modes.model", "must be white_jerk or singer");
+  require(m.jerk_psd_m2ps5 > 0, "imm_modes.jerk_psd_m2ps5", "must be > 0");
+  require(m.singer_tau_s > 0, "imm_modes.singer_tau_s", "must be > 0");
+  require(m.singer_sigma_accel_mps2 > 0, "imm_modes.singer_sigma_accel_mps2", "must be > 0");
+  require(m.mean_sojourn_s > 0, "imm_modes.mean_sojourn_s", "must be > 0");
+  require(m.initial_probability >= 0 && m.initial_probability <= 1, "imm_modes.initial_probability", "must be in [0, 1]");
+  require(m.vertical_noise_scale >= 0 && m.vertical_noise_scale <= 100, "imm_modes.vertical_noise_scale", "must be in [0, 100]");
+}
+
+std::unique_ptr<MotionModel> make_model(const MotionModelConfig& m, double vertical_scale) {
+  if (m.model == "singer") return std::make_unique<SingerModel>(m.singer_tau_s, m.singer_sigma_accel_mps2, vertical_scale);
+  return std::make_unique<WhiteJerkModel>(m.jerk_psd_m2ps5, vertical_scale);
+}
 }  // namespace
 
 void TrackerConfig::validate() const {
-  require(motion_model == "white_jerk" || motion_model == "singer", "motion_model", "must be white_jerk or singer");
+  require(motion_model == "white_jerk" || motion_model == "singer" || motion_model == "imm", "motion_model",
+          "must be white_jerk, singer or imm");
+  if (motion_model == "imm") {
+    require(imm_modes.size() >= 2 && imm_modes.size() <= 8, "imm_modes", "needs 2 to 8 modes with motion_model imm");
+    double sum = 0;
+    for (const auto& m : imm_modes) {
+      validate_mode(m);
+      sum += m.initial_probability;
+    }
+    require(sum > 0, "imm_modes.initial_probability", "must not all be 0");
+  }
   require(jerk_psd_m2ps5 > 0, "jerk_psd_m2ps5", "must be > 0");
   require(singer_tau_s > 0, "singer_tau_s", "must be > 0");
   require(singer_sigma_accel_mps2 > 0, "singer_sigma_accel_mps2", "must be > 0");
+  require(vertical_noise_scale > 0 && vertical_noise_scale <= 100, "vertical_noise_scale", "must be in (0, 100]");
+  require(init_velocity_prior == "relative" || init_velocity_prior == "intruder", "init_velocity_prior",
+          "must be relative or intruder");
+  require(init_vertical_velocity_sigma_mps > 0, "init_vertical_velocity_sigma_mps", "must be > 0");
   require(gate_probability > 0.5 && gate_probability < 1, "gate_probability", "must be in (0.5, 1)");
   require(confirm_window_scans >= 1 && confirm_window_scans <= 32, "confirm_window_scans", "must be in [1, 32]");
   require(confirm_hits >= 1 && confirm_hits <= confirm_window_scans, "confirm_hits", "must be in [1, confirm_window_scans]");
   require(max_misses_firm >= 1, "max_misses_firm", "must be >= 1");
   require(max_position_sigma_m > 0, "max_position_sigma_m", "must be > 0");
+  require(confirm_max_speed_mps > 0, "confirm_max_speed_mps", "must be > 0");
+  require(confirm_max_vertical_speed_mps > 0, "confirm_max_vertical_speed_mps", "must be > 0");
   require(confirm_min_score > -1000 && confirm_min_score < 1000, "confirm_min_score", "must be in (-1000, 1000)");
   require(detection_probability > 0 && detection_probability < 1, "detection_probability", "must be in (0, 1)");
   require(clutter_min_plots_per_scan > 0, "clutter_min_plots_per_scan", "must be > 0");
@@ -55,9 +85,32 @@ void TrackerConfig::validate() const {
   require(min_range_m > 0 && max_range_m > min_range_m, "min_range_m/max_range_m", "need 0 < min < max");
 }
 
-std::unique_ptr<MotionModel> TrackerConfig::make_motion_model() const {
-  if (motion_model == "singer") return std::make_unique<SingerModel>(singer_tau_s, singer_sigma_accel_mps2);
-  return std::make_unique<WhiteJerkModel>(jerk_psd_m2ps5);
+std::vector<std::unique_ptr<MotionModel>> TrackerConfig::make_motion_models() const {
+  std::vector<std::unique_ptr<MotionModel>> out;
+  if (motion_model == "imm") {
+    for (const auto& m : imm_modes)
+      out.push_back(make_model(m, m.vertical_noise_scale > 0 ? m.vertical_noise_scale : vertical_noise_scale));
+    return out;
+  }
+  MotionModelConfig one;
+  one.model = motion_model;
+  one.jerk_psd_m2ps5 = jerk_psd_m2ps5;
+  one.singer_tau_s = singer_tau_s;
+  one.singer_sigma_accel_mps2 = singer_sigma_accel_mps2;
+  out.push_back(make_model(one, vertical_noise_scale));
+  return out;
+}
+
+Imm TrackerConfig::make_imm(const std::vector<std::unique_ptr<MotionModel>>& models) const {
+  if (models.size() == 1) return Imm(*models.front());
+  std::vector<const MotionModel*> ms;
+  std::vector<double> sojourn, mu0;
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    ms.push_back(models[i].get());
+    sojourn.push_back(imm_modes.at(i).mean_sojourn_s);
+    mu0.push_back(imm_modes.at(i).initial_probability);
+  }
+  return Imm(std::move(ms), std::move(sojourn), std::move(mu0));
 }
 
 TrackerConfig load_tracker_config(const config::Config& c) {
@@ -71,8 +124,26 @@ TrackerConfig load_tracker_config(const config::Config& c) {
                 "clutter_min_plots_per_scan", "clutter_smoothing_scans", "surveillance_azimuth_deg",
                 "surveillance_elevation_deg", "eo_acquisition", "eo_lock_timeout_s", "eo_lock_max_sigma_deg",
                 "eo_corroboration_window_s", "eo_corroboration_probability", "eo_corroboration_rate_dps",
-                "eo_unlock_radar_scans"});
-  t.motion_model = c.get_enum("motion_model", {"white_jerk", "singer"}, t.motion_model);
+                "eo_unlock_radar_scans", "vertical_noise_scale", "init_velocity_prior",
+                "init_vertical_velocity_sigma_mps", "imm_modes", "confirm_max_speed_mps",
+                "confirm_max_vertical_speed_mps"});
+  t.motion_model = c.get_enum("motion_model", {"white_jerk", "singer", "imm"}, t.motion_model);
+  if (c.has("imm_modes")) {
+    t.imm_modes.clear();
+    for (const auto& m : c.list("imm_modes")) {
+      m.check_keys({"model", "jerk_psd_m2ps5", "singer_tau_s", "singer_sigma_accel_mps2", "mean_sojourn_s",
+                    "initial_probability", "vertical_noise_scale"});
+      MotionModelConfig mc;
+      mc.model = m.get_enum("model", {"white_jerk", "singer"}, mc.model);
+      mc.jerk_psd_m2ps5 = m.get_positive("jerk_psd_m2ps5", mc.jerk_psd_m2ps5);
+      mc.singer_tau_s = m.get_positive("singer_tau_s", mc.singer_tau_s);
+      mc.singer_sigma_accel_mps2 = m.get_positive("singer_sigma_accel_mps2", mc.singer_sigma_accel_mps2);
+      mc.mean_sojourn_s = m.get_positive("mean_sojourn_s", mc.mean_sojourn_s);
+      mc.initial_probability = m.get_range("initial_probability", 0, 1, mc.initial_probability);
+      if (m.has("vertical_noise_scale")) mc.vertical_noise_scale = m.get_range("vertical_noise_scale", 1e-4, 100, 1.0);
+      t.imm_modes.push_back(mc);
+    }
+  }
   t.jerk_psd_m2ps5 = c.get_positive("jerk_psd_m2ps5", t.jerk_psd_m2ps5);
   t.singer_tau_s = c.get_positive("singer_tau_s", t.singer_tau_s);
   t.singer_sigma_accel_mps2 = c.get_positive("singer_sigma_accel_mps2", t.singer_sigma_accel_mps2);
@@ -83,6 +154,8 @@ TrackerConfig load_tracker_config(const config::Config& c) {
   t.max_position_sigma_m = c.get_positive("max_position_sigma_m", t.max_position_sigma_m);
   t.use_track_score = c.get<bool>("use_track_score", t.use_track_score);
   t.confirm_min_score = c.get_range("confirm_min_score", -100, 100, t.confirm_min_score);
+  t.confirm_max_speed_mps = c.get_positive("confirm_max_speed_mps", t.confirm_max_speed_mps);
+  t.confirm_max_vertical_speed_mps = c.get_positive("confirm_max_vertical_speed_mps", t.confirm_max_vertical_speed_mps);
   t.detection_probability = c.get_range("detection_probability", 0.05, 0.999, t.detection_probability);
   t.clutter_min_plots_per_scan = c.get_range("clutter_min_plots_per_scan", 1e-6, 1e6, t.clutter_min_plots_per_scan);
   t.clutter_smoothing_scans = c.get_range("clutter_smoothing_scans", 1, 1000, t.clutter_smoothing_scans);
@@ -95,7 +168,10 @@ TrackerConfig load_tracker_config(const config::Config& c) {
   t.eo_corroboration_probability = c.get_range("eo_corroboration_probability", 0.9, 0.99999, t.eo_corroboration_probability);
   t.eo_corroboration_rate_dps = c.get_range("eo_corroboration_rate_dps", 0, 30, t.eo_corroboration_rate_dps);
   t.eo_unlock_radar_scans = get_int(c, "eo_unlock_radar_scans", 0, 100, t.eo_unlock_radar_scans);
+  t.vertical_noise_scale = c.get_range("vertical_noise_scale", 1e-4, 100, t.vertical_noise_scale);
+  t.init_velocity_prior = c.get_enum("init_velocity_prior", {"relative", "intruder"}, t.init_velocity_prior);
   t.init_velocity_sigma_mps = c.get_positive("init_velocity_sigma_mps", t.init_velocity_sigma_mps);
+  t.init_vertical_velocity_sigma_mps = c.get_positive("init_vertical_velocity_sigma_mps", t.init_vertical_velocity_sigma_mps);
   t.init_accel_sigma_mps2 = c.get_positive("init_accel_sigma_mps2", t.init_accel_sigma_mps2);
   t.oosm_window_s = c.get_range("oosm_window_s", 0, 30, t.oosm_window_s);
   t.oosm_max_entries = get_int(c, "oosm_max_entries", 1, 1000, t.oosm_max_entries);

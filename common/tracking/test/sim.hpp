@@ -76,6 +76,8 @@ class Encounter {
     s.t_ns = t_;
     s.attitude = nav_attitude();
     s.accel_ned_mps2 = own_.a;
+    s.position_ned_m = own_.p;
+    s.velocity_ned_mps = own_.v;
     return s;
   }
 

@@ -103,3 +103,37 @@ TEST(NavHistory, AttitudeThroughNorthAndRollFlipHoldsOnlyNearItsEnds) {
   EXPECT_TRUE(k.attitude_at(4 * kS, a));
   EXPECT_FALSE(k.attitude_at(2 * kS, a));
 }
+
+TEST(NavHistory, OwnshipPositionAndVelocityInterpolatedAndExtrapolated) {
+  NavHistory h(10.0, 0.25);
+  NavSample a, b;
+  a.t_ns = 1'000'000'000;
+  a.position_ned_m = Vec3(0, 0, -100);
+  a.velocity_ned_mps = Vec3(40, 0, 0);
+  b.t_ns = 1'020'000'000;
+  b.position_ned_m = Vec3(0.8, 0.02, -100);
+  b.velocity_ned_mps = Vec3(40, 2, 0);
+  ASSERT_TRUE(h.add(a));
+  ASSERT_TRUE(h.add(b));
+  Vec3 p, v;
+  ASSERT_TRUE(h.ownship_at(1'010'000'000, p, v));
+  EXPECT_NEAR(p.x(), 0.4, 1e-12);
+  EXPECT_NEAR(v.y(), 1.0, 1e-12);
+  ASSERT_TRUE(h.ownship_at(1'120'000'000, p, v));  // 0.1 s after the newest: along its velocity
+  EXPECT_NEAR(p.x(), 0.8 + 4.0, 1e-9);
+  EXPECT_NEAR(p.y(), 0.02 + 0.2, 1e-9);
+  EXPECT_FALSE(h.ownship_at(2'000'000'000, p, v));  // beyond the extrapolation margin
+  // Attitude-only navigation (the IP side) has no own-ship position: refused with a reason.
+  NavHistory att_only;
+  NavSample c;
+  c.t_ns = 1'000'000'000;
+  ASSERT_TRUE(att_only.add(c));
+  const Status s = att_only.ownship_at(1'000'000'000, p, v);
+  EXPECT_FALSE(s);
+  EXPECT_NE(s.reason.find("position"), std::string::npos);
+  // Half a vector is refused.
+  NavSample d = c;
+  d.t_ns = 1'020'000'000;
+  d.position_ned_m = Vec3(1, std::nan(""), 0);
+  EXPECT_FALSE(att_only.add(d));
+}

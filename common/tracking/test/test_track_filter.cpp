@@ -41,22 +41,25 @@ RunData make_run() {
   }
   return r;
 }
+/// Each EO answer that precedes a radar plot delivered after that plot (0.14 s late).
+std::vector<Detection> late_order(std::vector<Detection> dets) {
+  for (std::size_t i = 0; i + 1 < dets.size(); ++i)
+    if (dets[i].model->sensor() == Sensor::Eo && dets[i + 1].model->sensor() == Sensor::Radar) {
+      std::swap(dets[i], dets[i + 1]);
+      ++i;
+    }
+  return dets;
+}
 }  // namespace
 
 TEST(TrackFilter, OutOfOrderEqualsInOrder) {
   const RunData r = make_run();
   ASSERT_GT(r.dets.size(), 20u);
   const WhiteJerkModel model(0.5);
-  const Predictor pred(model);
-  TrackFilter in_order(r.initial, 10.0, 100), late(r.initial, 10.0, 100);
+  const Imm pred(model);
+  TrackFilter in_order(r.initial, pred, 10.0, 100), late(r.initial, pred, 10.0, 100);
   for (const auto& d : r.dets) ASSERT_TRUE(in_order.fuse(d, pred, r.nav, nullptr));
-  // Deliver each EO answer that precedes a radar plot after that plot (0.14 s late).
-  std::vector<Detection> shuffled = r.dets;
-  for (std::size_t i = 0; i + 1 < shuffled.size(); ++i)
-    if (shuffled[i].model->sensor() == Sensor::Eo && shuffled[i + 1].model->sensor() == Sensor::Radar) {
-      std::swap(shuffled[i], shuffled[i + 1]);
-      ++i;
-    }
+  const std::vector<Detection> shuffled = late_order(r.dets);
   int late_count = 0;
   int64_t newest = 0;
   for (const auto& d : shuffled) {
@@ -75,11 +78,33 @@ TEST(TrackFilter, OutOfOrderEqualsInOrder) {
 TEST(TrackFilter, TooLateIsRefusedWithReason) {
   const RunData r = make_run();
   const WhiteJerkModel model(0.5);
-  const Predictor pred(model);
-  TrackFilter f(r.initial, 1.0, 100);  // 1 s window
+  const Imm pred(model);
+  TrackFilter f(r.initial, pred, 1.0, 100);  // 1 s window
   for (const auto& d : r.dets) ASSERT_TRUE(f.fuse(d, pred, r.nav, nullptr));
   Detection old = r.dets[1];  // ~4 s older than the newest
   const Status s = f.fuse(old, pred, r.nav, nullptr);
   EXPECT_FALSE(s);
   EXPECT_NE(s.reason.find("older than the track's history"), std::string::npos);
+}
+
+TEST(TrackFilter, OutOfOrderEqualsInOrderWithTwoModes) {
+  // The IMM cycle depends only on the posterior before a detection, so re-running the later
+  // detections in time order after a late one gives the in-order modes and probabilities.
+  const RunData r = make_run();
+  const SingerModel quiet(2.0, 0.5);
+  const WhiteJerkModel turn(1.0);
+  const Imm imm({&quiet, &turn}, {30.0, 10.0}, {0.5, 0.5});
+  TrackFilter in_order(r.initial, imm, 10.0, 100), late(r.initial, imm, 10.0, 100);
+  for (const auto& d : r.dets) ASSERT_TRUE(in_order.fuse(d, imm, r.nav, nullptr));
+  const std::vector<Detection> shuffled = late_order(r.dets);
+  for (const auto& d : shuffled) ASSERT_TRUE(late.fuse(d, imm, r.nav, nullptr));
+  const ImmState& a = in_order.imm_state();
+  const ImmState& b = late.imm_state();
+  ASSERT_EQ(a.modes.size(), 2u);
+  EXPECT_LT((a.combined.x - b.combined.x).norm(), 1e-6 * a.combined.x.norm());
+  EXPECT_LT((a.combined.P - b.combined.P).norm(), 1e-8 * a.combined.P.norm());
+  for (std::size_t j = 0; j < 2; ++j) {
+    EXPECT_NEAR(a.mu[j], b.mu[j], 1e-9);
+    EXPECT_LT((a.modes[j].x - b.modes[j].x).norm(), 1e-6 * a.modes[j].x.norm());
+  }
 }

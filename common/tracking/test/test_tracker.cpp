@@ -94,12 +94,15 @@ TEST(Tracker, TwoOfFiveIsDeletedNeverFirm) {
   Encounter enc(EncounterSpec{}, 3);
   ASSERT_TRUE(tr.add_nav(enc.nav_sample()));
   EXPECT_EQ(run_pattern(tr, enc, {true, false, false, false, true}), (std::vector<std::size_t>{0, 0, 0, 0, 0}));
-  EXPECT_EQ(tr.track_count(), 0u);
   EXPECT_EQ(tr.counters().tracks_deleted, 1u);
+  // The fifth plot, taken by the track as its window failed, starts a new tentative track.
+  EXPECT_EQ(tr.track_count(), 1u);
   const auto reports = tr.report(enc.t_ns());
-  ASSERT_EQ(reports.size(), 1u);
-  EXPECT_EQ(reports[0].status, TrackStatus::Deleted);
-  EXPECT_TRUE(tr.report(enc.t_ns()).empty());  // reported once
+  ASSERT_EQ(reports.size(), 2u);
+  EXPECT_EQ(reports[0].status, TrackStatus::Tentative);
+  EXPECT_EQ(reports[0].radar_updates, 1u);
+  EXPECT_EQ(reports[1].status, TrackStatus::Deleted);
+  EXPECT_EQ(tr.report(enc.t_ns()).size(), 1u);  // the deleted one is reported once
 }
 
 TEST(Tracker, FirmTrackCoastsThenIsDeletedAfterMaxMisses) {
@@ -432,4 +435,85 @@ TEST(Tracker, EoCuesForFirmTracksAtTheConfiguredRate) {
     }
   }
   EXPECT_EQ(cues, 10);
+}
+
+namespace {
+/// A noise-free plot of the encounter's intruder, elevation offset by `el_offset_rad`.
+RadarPlotInput exact_plot(const Encounter& enc, double el_offset_rad = 0) {
+  const dsaa::core::Rae r = enc.true_rae_brf(enc.nav_attitude());
+  static uint64_t id = 5000;
+  return {++id, enc.t_ns(), r.range_m, r.azimuth_rad, r.elevation_rad + el_offset_rad, kSr, kSa, kSe};
+}
+}  // namespace
+
+// Issue 13 defect (NRC_Intercept16, 95.3 s): a tentative track with one hit in four scans took
+// the intruder's plot in the scan its 3-of-5 window failed, died, and the plot started
+// nothing, so the intruder was confirmed two scans later than it could be. Now the plot is
+// released and starts a new track, firm on the third plot in a row.
+TEST(Tracker, PlotOfATentativeTrackFailingItsWindowStartsANewTrack) {
+  Tracker tr(quiet_config());
+  Encounter enc(EncounterSpec{}, 14);
+  ASSERT_TRUE(tr.add_nav(enc.nav_sample()));
+  // Hit, three misses, then three hits: the fifth scan's plot is taken by the dying track.
+  const std::vector<std::size_t> firm = run_pattern(tr, enc, {true, false, false, false, true, true, true});
+  EXPECT_EQ(firm, (std::vector<std::size_t>{0, 0, 0, 0, 0, 0, 1}));  // was firm one scan later
+  EXPECT_EQ(tr.counters().plots_released, 1u);
+  EXPECT_EQ(tr.counters().tracks_initiated, 2u);
+  EXPECT_EQ(tr.counters().tracks_deleted, 1u);
+}
+
+// Issue 13 defect (NRC_Intercept4): a track confirmed on three plots, the third 2.9 sigma off
+// in elevation at 5 km, took a 50 m/s vertical velocity from it (the relative-velocity prior of
+// 80 m/s on every axis lets one plot set the climb rate), lost the next plots and coasted out.
+// The velocity gate at confirmation defers it; the intruder-velocity prior (quiet vertically)
+// keeps the climb rate small from the start.
+TEST(Tracker, ConfirmationRefusesAnImplausibleClimbRate) {
+  EncounterSpec spec;
+  spec.intruder_p0 = Vec3(5000, 300, -100);
+  spec.intruder_v0 = Vec3(-40, 0, 0);
+  spec.intruder_jerk_psd = 1e-8;  // a straight, level intruder
+  auto fly = [&](const TrackerConfig& cfg, std::vector<double>* vz_at_confirm) {
+    Tracker tr(cfg);
+    Encounter enc(spec, 15);
+    EXPECT_TRUE(tr.add_nav(enc.nav_sample()));
+    std::vector<std::size_t> firm;
+    for (int s = 0; s < 8; ++s) {
+      advance(tr, enc, 50);
+      // The third plot 2.9 sigma low in elevation, the others exact.
+      tr.process_scan(scan_at(enc.t_ns(), {exact_plot(enc, s == 2 ? -2.9 * kSe : 0.0)}));
+      for (const auto& r : tr.report(enc.t_ns()))
+        if (r.status == TrackStatus::Firm && vz_at_confirm->empty())
+          vz_at_confirm->push_back(r.state.velocity().z() + enc.own().v.z());
+      firm.push_back(tr.firm_count());
+    }
+    return std::make_pair(firm, tr.counters());
+  };
+  TrackerConfig old_cfg = quiet_config();  // relative-velocity prior, no gate
+  std::vector<double> vz_old;
+  const auto [firm_old, c_old] = fly(old_cfg, &vz_old);
+  ASSERT_FALSE(vz_old.empty());
+  EXPECT_GT(std::abs(vz_old.front()), 30.0) << "the defect: a climb rate made of one plot";
+  EXPECT_EQ(firm_old[2], 1u);
+
+  TrackerConfig gated = old_cfg;
+  gated.confirm_max_vertical_speed_mps = 15;
+  std::vector<double> vz_gated;
+  const auto [firm_gated, c_gated] = fly(gated, &vz_gated);
+  EXPECT_EQ(firm_gated[2], 0u);  // deferred on the third plot
+  EXPECT_GE(c_gated.confirm_implausible, 1u);
+  ASSERT_FALSE(vz_gated.empty());
+  EXPECT_LE(std::abs(vz_gated.front()), 15.0);
+
+  TrackerConfig prior = gated;  // the intruder's own velocity as prior, 5 m/s vertically
+  prior.init_velocity_prior = "intruder";
+  prior.init_velocity_sigma_mps = 50;
+  prior.init_vertical_velocity_sigma_mps = 5;
+  std::vector<double> vz_prior;
+  const auto [firm_prior, c_prior] = fly(prior, &vz_prior);
+  EXPECT_EQ(firm_prior[2], 1u);  // confirmed on the third plot, as 3 of 5 allows
+  ASSERT_FALSE(vz_prior.empty());
+  EXPECT_LT(std::abs(vz_prior.front()), 5.0);
+  EXPECT_EQ(c_prior.confirm_implausible, 0u);
+  EXPECT_EQ(c_prior.tracks_initiated, 1u);  // and it keeps the later plots: no second track
+  EXPECT_EQ(firm_prior.back(), 1u);
 }

@@ -35,7 +35,7 @@ TEST(TrackerConfig, ValuesAndDefaults) {
   const TrackerConfig t = load_tracker_config(Config::from_string("motion_model: singer\nsinger_tau_s: 7\n"));
   EXPECT_EQ(t.motion_model, "singer");
   EXPECT_DOUBLE_EQ(t.singer_tau_s, 7.0);
-  EXPECT_EQ(t.make_motion_model()->name(), "singer");
+  EXPECT_EQ(t.make_motion_models().front()->name(), "singer");
   EXPECT_EQ(t.confirm_hits, TrackerConfig{}.confirm_hits);
 }
 
@@ -61,4 +61,33 @@ TEST(TrackerConfig, ScoreAndEoAcquisitionKeys) {
   EXPECT_TRUE(TrackerConfig{}.eo_acquisition);
   EXPECT_NE(error_of("eo_corroboration_probability: 1.5\n").find("eo_corroboration_probability"), std::string::npos);
   EXPECT_NE(error_of("detection_probability: 0\n").find("detection_probability"), std::string::npos);
+}
+
+TEST(TrackerConfig, ImmModesAndInitiationKeys) {
+  const TrackerConfig t = load_tracker_config(Config::from_string(
+      "motion_model: imm\n"
+      "imm_modes:\n"
+      "  - {model: singer, singer_tau_s: 2, singer_sigma_accel_mps2: 0.5, mean_sojourn_s: 30, initial_probability: 0.6}\n"
+      "  - {model: white_jerk, jerk_psd_m2ps5: 1, mean_sojourn_s: 8, initial_probability: 0.4, vertical_noise_scale: 0.01}\n"
+      "vertical_noise_scale: 0.1\ninit_velocity_prior: intruder\ninit_vertical_velocity_sigma_mps: 5\n"
+      "confirm_max_vertical_speed_mps: 15\n"));
+  ASSERT_EQ(t.imm_modes.size(), 2u);
+  EXPECT_EQ(t.imm_modes[1].model, "white_jerk");
+  EXPECT_DOUBLE_EQ(t.imm_modes[1].mean_sojourn_s, 8.0);
+  const auto models = t.make_motion_models();
+  ASSERT_EQ(models.size(), 2u);
+  EXPECT_DOUBLE_EQ(models[0]->vertical_noise_scale(), 0.1);   // the tracker's
+  EXPECT_DOUBLE_EQ(models[1]->vertical_noise_scale(), 0.01);  // the mode's own
+  const Imm imm = t.make_imm(models);
+  EXPECT_EQ(imm.size(), 2u);
+  EXPECT_NEAR(imm.initial(GaussianState{}).mu[0], 0.6, 1e-12);
+  EXPECT_EQ(t.init_velocity_prior, "intruder");
+  EXPECT_DOUBLE_EQ(t.confirm_max_vertical_speed_mps, 15.0);
+  EXPECT_NE(error_of("motion_model: imm\n").find("imm_modes"), std::string::npos);  // needs modes
+  EXPECT_NE(error_of("motion_model: imm\nimm_modes:\n  - {model: singer, mean_sojourn_s: 0}\n  - {model: singer}\n")
+                .find("mean_sojourn_s"), std::string::npos);
+  EXPECT_NE(error_of("imm_modes:\n  - {model: kalman}\n").find("model"), std::string::npos);
+  EXPECT_NE(error_of("imm_modes:\n  - {modell: singer}\n").find("modell"), std::string::npos);  // typo
+  EXPECT_NE(error_of("init_velocity_prior: absolute\n").find("init_velocity_prior"), std::string::npos);
+  EXPECT_NE(error_of("vertical_noise_scale: 0\n").find("vertical_noise_scale"), std::string::npos);
 }

@@ -1,7 +1,8 @@
 // dsaa-batch — runs encounters through the single-process chain of common/pipeline and writes one
 // summary row per encounter plus an ALL row (issue 8 section 4, docs/batch.md).
 //   dsaa-batch --encounters DIR --out SUMMARY.csv [--seed N] [--jobs J] [--config batch.yaml]
-// Without --encounters: the built-in chasing and quasi-frontal encounters (or those of --builtin).
+//              [--builtin a,b] [--open-loop] [--no-eo] [--tracker dsaa|reference]
+// Without --encounters or --builtin: the built-in chasing and quasi-frontal encounters.
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
@@ -22,10 +23,13 @@ using namespace dsaa;
 namespace {
 int usage(const std::string& why) {
   std::cerr << "dsaa-batch: " << why << "\n"
-            << "usage: dsaa-batch [--encounters DIR | --builtin a,b] --out SUMMARY.csv [--seed N] [--jobs J] [--config FILE]\n"
-            << "                  [--open-loop] [--no-eo]\n"
+            << "usage: dsaa-batch [--encounters DIR] [--builtin a,b] --out SUMMARY.csv [--seed N] [--jobs J] [--config FILE]\n"
+            << "                  [--open-loop] [--no-eo] [--tracker dsaa|reference]\n"
+            << "  --encounters and --builtin together: the folder's encounters, then the built-in ones\n"
             << "  --open-loop  the own-ship flies its record (batch.closed_loop: false)\n"
-            << "  --no-eo      radar only: no EO cue is answered (the same radar plots in open loop)\n";
+            << "  --no-eo      radar only: no EO cue is answered (the same radar plots in open loop)\n"
+            << "  --tracker    dsaa (default: fusion.yaml's tracker) or reference (the textbook\n"
+            << "               constant-velocity tracker of docs/fusion.md; radar only)\n";
   return 2;
 }
 bool parse_u64(const std::string& s, uint64_t& v) {
@@ -41,6 +45,7 @@ int main(int argc, char** argv) {
   uint64_t jobs = 1;
   std::vector<std::string> builtins;
   bool open_loop = false, no_eo = false;
+  std::string tracker = "dsaa";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](std::string& dst) {
@@ -70,6 +75,9 @@ int main(int argc, char** argv) {
       open_loop = true;
     } else if (a == "--no-eo") {
       no_eo = true;
+    } else if (a == "--tracker") {
+      if (!value(tracker) || (tracker != "dsaa" && tracker != "reference"))
+        return usage("--tracker needs dsaa or reference");
     } else if (a == "-h" || a == "--help") {
       usage("help");
       return 0;
@@ -86,11 +94,9 @@ int main(int argc, char** argv) {
     if (seed) cfg.seed = *seed;
     if (open_loop) cfg.closed_loop = false;
     if (no_eo) cfg.eo_enabled = false;
-    if (!dir.empty() && !builtins.empty()) return usage("--encounters and --builtin exclude each other");
+    cfg.reference_tracker = tracker == "reference";
     if (dir.empty() && builtins.empty()) builtins = {"chasing", "quasi_frontal"};
-    if (dir.empty()) {
-      for (const auto& n : builtins) encounters.push_back(sim::builtin_encounter(n));
-    } else {
+    if (!dir.empty()) {
       namespace fs = std::filesystem;
       if (!fs::is_directory(dir)) return usage("--encounters '" + dir + "' is not a folder");
       std::vector<fs::path> files;
@@ -104,6 +110,7 @@ int main(int argc, char** argv) {
         encounters.push_back(std::move(e));
       }
     }
+    for (const auto& n : builtins) encounters.push_back(sim::builtin_encounter(n));
   } catch (const std::exception& e) {
     std::cerr << "dsaa-batch: " << e.what() << "\n";
     return 1;

@@ -23,6 +23,15 @@ std::vector<std::string> lines(const std::string& path) {
   return v;
 }
 
+/// Field k (0-based) of a CSV row.
+std::string field(const std::string& row, int k) {
+  std::stringstream s(row);
+  std::string x;
+  for (int i = 0; std::getline(s, x, ','); ++i)
+    if (i == k) return x;
+  return std::string();
+}
+
 /// The line without its 12th field (eo_latency_p99_ms, a wall time).
 std::string without_latency(const std::string& l) {
   std::stringstream s(l);
@@ -61,18 +70,35 @@ TEST(BatchCli, NoEoIsTheRadarOnlyRunOfTheSamePlots) {
   const auto la = lines(a), lb = lines(b);
   ASSERT_EQ(la.size(), 3u);
   ASSERT_EQ(lb.size(), 3u);
-  auto field = [](const std::string& row, int k) {
-    std::stringstream s(row);
-    std::string x;
-    for (int i = 0; std::getline(s, x, ','); ++i)
-      if (i == k) return x;
-    return std::string();
-  };
   EXPECT_NE(field(la[1], 2), "0");  // EO requests with EO
   EXPECT_EQ(field(lb[1], 2), "0");  // none without
   EXPECT_EQ(field(la[1], 7), field(lb[1], 7));  // the same radar plots: az error
   EXPECT_EQ(field(la[1], 8), field(lb[1], 8));  // el error
   EXPECT_EQ(field(la[1], 12), field(lb[1], 12));  // open loop: the same truth separation
+}
+
+// --tracker reference: the textbook tracker of docs/fusion.md on the same plots, radar only (no
+// EO request even without --no-eo). --encounters and --builtin together: the folder's
+// encounters, then the built-in ones.
+TEST(BatchCli, ReferenceTrackerAndMixedEncounterSources) {
+  const std::string dir = ::testing::TempDir() + "/batch_mixed";
+  ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir + " && ln -s " + std::string(DSAA_SHARED_DATA) +
+                         "/encounters/nrc/NRC_Intercept1.daa " + dir + "/").c_str()),
+            0);
+  const std::string a = ::testing::TempDir() + "/batch_dsaa.csv", b = ::testing::TempDir() + "/batch_ref.csv";
+  ASSERT_EQ(run("--encounters " + dir + " --builtin head_on --open-loop --no-eo --out " + a), 0);
+  ASSERT_EQ(run("--encounters " + dir + " --builtin head_on --open-loop --tracker reference --out " + b), 0);
+  const auto la = lines(a), lb = lines(b);
+  ASSERT_EQ(la.size(), 4u);  // header, NRC_Intercept1, head_on, ALL
+  ASSERT_EQ(lb.size(), 4u);
+  EXPECT_EQ(la[1].rfind("NRC_Intercept1,", 0), 0u) << la[1];
+  EXPECT_EQ(la[2].rfind("head_on,", 0), 0u) << la[2];
+  for (std::size_t i = 1; i < 4; ++i) {
+    EXPECT_EQ(field(lb[i], 2), "0") << lb[i];              // no EO request
+    EXPECT_EQ(field(la[i], 7), field(lb[i], 7)) << lb[i];  // the same plots
+    EXPECT_FALSE(field(lb[i], 18).empty()) << lb[i];       // firm-track position error
+    EXPECT_NE(field(la[i], 18), field(lb[i], 18)) << lb[i];  // from another tracker
+  }
 }
 
 TEST(BatchCli, BadArgumentsAreRefused) {
@@ -83,4 +109,6 @@ TEST(BatchCli, BadArgumentsAreRefused) {
   EXPECT_EQ(run("--builtin chasing"), 2);  // no --out
   EXPECT_EQ(run("--builtin no_such_encounter --out " + o), 1);
   EXPECT_EQ(run("--config /nonexistent/batch.yaml --out " + o), 1);
+  EXPECT_EQ(run("--tracker kalman --out " + o), 2);
+  EXPECT_EQ(run("--tracker --out " + o), 2);
 }

@@ -19,6 +19,7 @@
 #include "dsaa/sim/encounter.hpp"
 #include "dsaa/sim/engine.hpp"
 #include "dsaa/sim/nav_errors.hpp"
+#include "dsaa/tracking/reference_tracker.hpp"
 #include "dsaa/tracking/tracker_config.hpp"
 #include "dsaa/vision/camera_model.hpp"
 #include "dsaa/vision/detector.hpp"
@@ -53,6 +54,8 @@ struct PipelineConfig {
   radar::RadarModelConfig radar;
   sim::NavErrorConfig nav;
   tracking::TrackerConfig tracker;
+  bool reference_tracker = false;      // true: the textbook ReferenceTracker instead (dsaa-batch --tracker reference)
+  tracking::ReferenceTrackerConfig reference;
   render::Environment environment;
   std::string alerting_config_path;    // DAIDALUS .conf
   avoid::AvoidanceConfig decision;

@@ -13,22 +13,31 @@ namespace dsaa::tracking {
 
 class MotionModel {
  public:
+  /// vertical_noise_scale: the down axis gets this times the horizontal axes' process noise
+  /// (aircraft manoeuvre mostly in the horizontal plane: turns, not climbs). 1 = isotropic.
+  explicit MotionModel(double vertical_noise_scale = 1.0);
   virtual ~MotionModel() = default;
   /// Per-axis 3x3 transition of (p, v, a) over dt [s] >= 0.
   virtual Mat3 axis_transition(double dt_s) const = 0;
-  /// Per-axis 3x3 discrete process noise over dt [s] >= 0.
+  /// Per-axis 3x3 discrete process noise over dt [s] >= 0 (north and east; down scaled).
   virtual Mat3 axis_noise(double dt_s) const = 0;
   virtual std::string name() const = 0;
+  double vertical_noise_scale() const { return axis_scale_(2); }
+  /// Noise scale of the N, E, D axes: (1, 1, vertical_noise_scale).
+  const Vec3& axis_scale() const { return axis_scale_; }
 
   /// Full 9x9 transition / noise for the state layout [p(3), v(3), a(3)].
   Mat9 transition(double dt_s) const;
   Mat9 noise(double dt_s) const;
+
+ private:
+  Vec3 axis_scale_;
 };
 
 /// Wiener-process acceleration (white jerk of power spectral density q [m^2/s^5]).
 class WhiteJerkModel final : public MotionModel {
  public:
-  explicit WhiteJerkModel(double jerk_psd_m2ps5);
+  explicit WhiteJerkModel(double jerk_psd_m2ps5, double vertical_noise_scale = 1.0);
   Mat3 axis_transition(double dt_s) const override;
   Mat3 axis_noise(double dt_s) const override;
   std::string name() const override { return "white_jerk"; }
@@ -43,7 +52,7 @@ class WhiteJerkModel final : public MotionModel {
 /// quadrature of F(s) G q G^T F(s)^T (the closed form loses all digits for dt << tau).
 class SingerModel final : public MotionModel {
  public:
-  SingerModel(double tau_s, double sigma_accel_mps2);
+  SingerModel(double tau_s, double sigma_accel_mps2, double vertical_noise_scale = 1.0);
   Mat3 axis_transition(double dt_s) const override;
   Mat3 axis_noise(double dt_s) const override;
   std::string name() const override { return "singer"; }

@@ -10,6 +10,7 @@
 #include "dsaa/tracking/types.hpp"
 
 #include <deque>
+#include <limits>
 
 namespace dsaa::tracking {
 
@@ -17,6 +18,11 @@ struct NavSample {
   int64_t t_ns = 0;             // [ns] sample time
   Attitude attitude;            // NED -> BRF is core::m321(heading, pitch, roll)
   Vec3 accel_ned_mps2 = Vec3::Zero();  // [m/s^2] own-ship inertial acceleration (not specific force)
+  // Own-ship position and velocity in the scenario NED frame (GPS / INS). Optional: NaN when the
+  // source gives none. The relative-state Tracker needs neither; the reference tracker's state
+  // is absolute, and the intruder-velocity prior of a new track needs the own-ship velocity.
+  Vec3 position_ned_m = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());    // [m]
+  Vec3 velocity_ned_mps = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());  // [m/s]
 };
 
 /// Own-ship contribution to the relative position and velocity over an interval.
@@ -43,6 +49,11 @@ class NavHistory {
   /// max_extrapolation_s outside the history.
   Status attitude_at(int64_t t_ns, Attitude& out) const;
 
+  /// Own-ship position and velocity at t: linear interpolation; outside the history (within
+  /// the extrapolation margin) the nearest sample moved along its velocity. Fails when t is out
+  /// of reach or the samples carry none (NaN).
+  Status ownship_at(int64_t t_ns, Vec3& position_ned_m, Vec3& velocity_ned_mps) const;
+
   /// Own-ship delta over [t0, t1] (t1 >= t0). Zero without samples.
   OwnshipDelta delta(int64_t t0_ns, int64_t t1_ns) const;
 
@@ -53,6 +64,7 @@ class NavHistory {
     Vec3 cum_w;  // int_{ref}^{t} (s - ref) a ds  so a delta costs two look-ups)
   };
   std::size_t index_at(int64_t t_ns) const;  // last entry with time <= t (0 if before all)
+  Status reach(int64_t t_ns) const;          // t within the history (with the extrapolation margin)
   void integrals(int64_t t_ns, Vec3& v, Vec3& w) const;
 
   std::deque<Entry> samples_;

@@ -35,7 +35,13 @@ struct TrackReport {
   uint32_t radar_updates = 0, eo_updates = 0, consecutive_misses = 0;
   double score = 0;        // track score (log-likelihood ratio) [nats]
   bool eo_locked = false;  // EO answers are fused at once (see TrackerConfig::eo_acquisition)
+  std::vector<double> mode_probability;  // IMM mode probabilities at the report time ({1}: one model)
 };
+
+/// Fills the report's BRF line of sight (range, azimuth, elevation, range rate) and its 1-sigma
+/// from r.state (relative position and velocity, covariance) at the attitude f; the attitude's
+/// own sigma (f.att.sigma_rad) adds its term to the angles' sigma.
+void set_line_of_sight(TrackReport& r, const AttitudeFrame& f);
 
 /// A cue for the EO system (one EoRequest).
 struct EoCue {
@@ -70,38 +76,53 @@ struct TrackerCounters {
   uint64_t eo_uncorroborated = 0; // held answers dropped: next answer disagreed, or none came in time
   uint64_t eo_lock_dropped = 0;   // locks dropped because radar plots fell outside the gate
   uint64_t confirm_deferred = 0;  // scans a tentative track had M of N but too low a score
+  uint64_t confirm_implausible = 0;  // scans a tentative track had M of N but an implausible velocity
+  uint64_t plots_released = 0;    // plots of tentative tracks deleted in that scan, re-used to initiate
   double clutter_density = 0;     // current estimate [plots / (m rad^2) per scan]
   uint64_t tracks_initiated = 0, tracks_confirmed = 0, tracks_deleted = 0;
   std::map<std::string, uint64_t> rejected;  // reason class -> count
 };
 
-class Tracker {
+/// What a runner (the batch chain) needs of a multi-target tracker: the DSAA Tracker below, or
+/// the textbook ReferenceTracker it is compared with (reference_tracker.hpp).
+class MultiTargetTracker {
+ public:
+  virtual ~MultiTargetTracker() = default;
+  virtual Status add_nav(const NavSample& s) = 0;
+  virtual ScanResult process_scan(const RadarScanInput& scan) = 0;
+  virtual Status process_eo(const EoAnswerInput& eo) = 0;
+  virtual std::vector<TrackReport> report(int64_t t_ns) = 0;
+  virtual std::vector<EoCue> eo_cues(int64_t t_ns) = 0;
+  virtual const TrackerCounters& counters() const = 0;
+};
+
+class Tracker final : public MultiTargetTracker {
  public:
   explicit Tracker(const TrackerConfig& cfg);
 
   const TrackerConfig& config() const { return cfg_; }
 
   /// Own-ship navigation sample (50 Hz in flight). Must precede the measurements it serves.
-  Status add_nav(const NavSample& s);
+  Status add_nav(const NavSample& s) override;
 
   /// One radar scan: every plot of the scan (a scan without a plot for a track is a miss).
-  ScanResult process_scan(const RadarScanInput& scan);
+  ScanResult process_scan(const RadarScanInput& scan) override;
 
   /// One EO answer with a detection, for the track that cued it. Late answers are fused in
   /// time order (TrackFilter). Rejected with a reason when invalid, unknown or outside the gate.
   /// For a track without EO lock (TrackerConfig::eo_acquisition) an answer inside the gate is
   /// held until the next answer corroborates it: the status is then ok with a reason starting
   /// "eo: held"; counters() tell held, corroborated, fused and dropped answers apart.
-  Status process_eo(const EoAnswerInput& eo);
+  Status process_eo(const EoAnswerInput& eo) override;
 
   /// All live tracks (and, once, the ones deleted since the last call), predicted to t.
-  std::vector<TrackReport> report(int64_t t_ns);
+  std::vector<TrackReport> report(int64_t t_ns) override;
 
   /// EO cues due at t for firm (and coasting) tracks, at the configured rate per track.
-  std::vector<EoCue> eo_cues(int64_t t_ns);
+  std::vector<EoCue> eo_cues(int64_t t_ns) override;
 
   BiasEstimate radar_bias() const;
-  const TrackerCounters& counters() const { return counters_; }
+  const TrackerCounters& counters() const override { return counters_; }
   std::size_t track_count() const { return tracks_.size(); }
   std::size_t firm_count() const;
 
@@ -122,6 +143,7 @@ class Tracker {
   };
 
   void reject(const std::string& cls) { ++counters_.rejected[cls]; }
+  bool plausible(const TrackData& t) const;  // the confirmation velocity gate
   bool eo_locked(const TrackData& t, int64_t t_ns, const GaussianState& prior, const AttitudeFrame& f) const;
   void expire_held(TrackData& t, int64_t t_ns);
   struct GatedEo {
@@ -135,8 +157,8 @@ class Tracker {
   TrackData* find(uint32_t id);
 
   TrackerConfig cfg_;
-  std::unique_ptr<MotionModel> motion_;
-  Predictor predictor_;
+  std::vector<std::unique_ptr<MotionModel>> models_;
+  Imm imm_;  // over models_: the predictor and updater of every track
   ChiSquareGate gate_;
   NavHistory nav_;
   std::vector<TrackData> tracks_;

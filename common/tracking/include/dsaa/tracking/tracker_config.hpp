@@ -1,21 +1,36 @@
 // Tracker settings (deploy/config/fusion.yaml, section "tracker"; keys in docs/fusion.md).
 #pragma once
 
+#include "dsaa/tracking/imm.hpp"
 #include "dsaa/tracking/motion_model.hpp"
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace dsaa::config { class Config; }
 
 namespace dsaa::tracking {
 
+/// One motion model: the tracker's single model, or one mode of its IMM.
+struct MotionModelConfig {
+  std::string model = "white_jerk";      // white_jerk | singer
+  double jerk_psd_m2ps5 = 0.5;           // white_jerk: jerk power spectral density
+  double singer_tau_s = 20.0;            // singer: manoeuvre time constant
+  double singer_sigma_accel_mps2 = 3.0;  // singer: stationary acceleration 1-sigma
+  double mean_sojourn_s = 20.0;          // IMM: mean time spent in this mode
+  double initial_probability = 0.5;      // IMM: the mode's probability for a new track
+  double vertical_noise_scale = 0;       // IMM: this mode's down-axis scale (0: TrackerConfig's)
+};
+
 struct TrackerConfig {
-  // Process model.
-  std::string motion_model = "white_jerk";  // white_jerk | singer
+  // Process model: one model (white_jerk, singer) or an IMM of the modes in imm_modes.
+  std::string motion_model = "white_jerk";  // white_jerk | singer | imm
   double jerk_psd_m2ps5 = 0.5;              // white_jerk: jerk power spectral density
   double singer_tau_s = 20.0;               // singer: manoeuvre time constant
   double singer_sigma_accel_mps2 = 3.0;     // singer: stationary acceleration 1-sigma
+  std::vector<MotionModelConfig> imm_modes; // imm: at least two
+  double vertical_noise_scale = 1.0;        // down-axis process noise = this x the horizontal one (every model)
   // Gating and track management (thesis 3.3: firm after 3 detections in 5 scans).
   double gate_probability = 0.997;
   int confirm_hits = 3;
@@ -29,13 +44,23 @@ struct TrackerConfig {
   // [1/(m rad^2)] estimated from the plots no firm track took, over the surveillance volume.
   bool use_track_score = true;
   double confirm_min_score = 8.0;              // [nats]
+  // Velocity gate at confirmation (needs the own-ship velocity in NavSample): a tentative track
+  // with M of N whose intruder velocity (relative + own-ship) is faster than these stays
+  // tentative (counted confirm_implausible).
+  double confirm_max_speed_mps = 1000.0;           // horizontal ground speed
+  double confirm_max_vertical_speed_mps = 1000.0;  // climb or descent
   double detection_probability = 0.9;          // P_D in the score
   double clutter_min_plots_per_scan = 1.0;     // floor of the clutter estimate (plots / scan / volume)
   double clutter_smoothing_scans = 10.0;       // exponential average of the per-scan estimate
   double surveillance_azimuth_deg = 110.0;     // half-width of the radar field of regard (BRF)
   double surveillance_elevation_deg = 15.0;    // half-height
-  // Initiation from one radar plot.
+  // Initiation from one radar plot. The velocity prior is on the relative velocity (zero mean),
+  // or, with init_velocity_prior "intruder" and navigation carrying the own-ship velocity, on
+  // the intruder's own velocity (zero mean; horizontal sigma init_velocity_sigma_mps, vertical
+  // init_vertical_velocity_sigma_mps): v_rel = -v_own.
+  std::string init_velocity_prior = "relative";  // relative | intruder
   double init_velocity_sigma_mps = 80.0;
+  double init_vertical_velocity_sigma_mps = 80.0;
   double init_accel_sigma_mps2 = 3.0;
   // Late measurements and navigation.
   double oosm_window_s = 3.0;
@@ -73,7 +98,10 @@ struct TrackerConfig {
 
   /// Checks every value; throws std::invalid_argument naming the field.
   void validate() const;
-  std::unique_ptr<MotionModel> make_motion_model() const;
+  /// The single model, or the IMM's modes in order.
+  std::vector<std::unique_ptr<MotionModel>> make_motion_models() const;
+  /// The estimator over `models` (from make_motion_models()): a plain EKF for one.
+  Imm make_imm(const std::vector<std::unique_ptr<MotionModel>>& models) const;
 };
 
 /// Reads a TrackerConfig from a config node (unknown keys are errors; missing keys keep the

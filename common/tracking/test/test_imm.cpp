@@ -1,0 +1,236 @@
+// Interacting multiple models: the switching matrix, the mixing, the single-model case being
+// the plain EKF, and the mode probabilities on a known manoeuvre (straight, 3 m/s^2 turn,
+// straight) through the Tracker.
+#include "dsaa/tracking/imm.hpp"
+#include "dsaa/tracking/tracker.hpp"
+
+#include <dsaa/core/frames.hpp>
+#include <dsaa/core/units.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace dsaa::tracking;
+using dsaa::core::deg_to_rad;
+
+namespace {
+constexpr int64_t kT0 = 1'000'000'000'000LL;
+
+NavHistory level_nav(int64_t t0, int64_t t1) {
+  NavHistory nav(1000.0, 0.25);
+  for (int64_t t = t0; t <= t1; t += 20'000'000) {
+    NavSample s;
+    s.t_ns = t;
+    EXPECT_TRUE(nav.add(s));
+  }
+  return nav;
+}
+}  // namespace
+
+TEST(Imm, SwitchingMatrixIsAMarkovChain) {
+  const WhiteJerkModel a(0.1), b(1.0), c(5.0);
+  // Two modes: closed form of exp(Lambda dt) with exit rates p = 1/20, q = 1/5.
+  const Imm two({&a, &b}, {20.0, 5.0}, {0.5, 0.5});
+  const double p = 1.0 / 20, q = 1.0 / 5, dt = 3.0, e = std::exp(-(p + q) * dt);
+  const Eigen::MatrixXd pi = two.switching(dt);
+  EXPECT_NEAR(pi(0, 0), (q + p * e) / (p + q), 1e-12);
+  EXPECT_NEAR(pi(1, 1), (p + q * e) / (p + q), 1e-12);
+  EXPECT_NEAR(pi(0, 1), 1 - pi(0, 0), 1e-12);
+  // Three modes: rows sum to one, no negative entry, and Pi(t1 + t2) = Pi(t1) Pi(t2).
+  const Imm three({&a, &b, &c}, {30.0, 8.0, 3.0}, {1, 1, 1});
+  const Eigen::MatrixXd p1 = three.switching(0.7), p2 = three.switching(2.1), p12 = three.switching(2.8);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(p12.row(i).sum(), 1.0, 1e-12);
+  EXPECT_GE(p12.minCoeff(), 0.0);
+  EXPECT_LT((p1 * p2 - p12).norm(), 1e-12);
+  EXPECT_LT((three.switching(0.0) - Eigen::MatrixXd::Identity(3, 3)).norm(), 1e-15);
+  EXPECT_THROW(Imm({&a, &b}, {20.0, 0.0}, {0.5, 0.5}), std::invalid_argument);
+  EXPECT_THROW(Imm({&a, &b}, {20.0, 5.0}, {0.0, 0.0}), std::invalid_argument);
+}
+
+TEST(Imm, OneModelIsThePlainEkf) {
+  const WhiteJerkModel m(0.5);
+  const Imm imm(m);
+  const Predictor pred(m);
+  const NavHistory nav = level_nav(kT0, kT0 + 3'000'000'000LL);
+  GaussianState s;
+  s.t_ns = kT0;
+  s.x << 2000, 300, -50, -40, 5, 0, 0.1, 0, 0;
+  s.P = Mat9::Identity() * 50;
+  const int64_t t = kT0 + 1'500'000'000LL;
+  const ImmState p = imm.predict(imm.initial(s), t, nav);
+  const GaussianState q = pred.predict(s, t, nav);
+  EXPECT_EQ((p.combined.x - q.x).norm(), 0.0);
+  EXPECT_EQ((p.combined.P - q.P).norm(), 0.0);
+  EXPECT_TRUE(p.modes.empty());
+  const Detection d = make_radar_detection(t, 1950, 0.16, -0.02, 20, 0.03, 0.03);
+  const AttitudeFrame f{Attitude{}};
+  ImmState u;
+  ASSERT_TRUE(imm.update(p, d, f, u));
+  const GaussianState v = Updater::update(q, Updater::innovate(q, d, f));
+  EXPECT_EQ((u.combined.x - v.x).norm(), 0.0);
+  EXPECT_EQ((u.combined.P - v.P).norm(), 0.0);
+}
+
+TEST(Imm, MixingWeighsTheModesByTheirSwitchingProbabilities) {
+  // Two identical models, modes 10 m apart in north: the mixing alone separates them. Mode j
+  // starts from x0_j = sum_i mu_i|j x_i, and the combined prediction keeps the mean of the
+  // mixture: 10 m x P(mode 2) = 2 m north.
+  const WhiteJerkModel m(0.2);
+  const Imm imm({&m, &m}, {10.0, 4.0}, {0.8, 0.2});
+  const NavHistory nav = level_nav(kT0, kT0 + 2'000'000'000LL);
+  GaussianState a;
+  a.t_ns = kT0;
+  a.x.setZero();
+  a.x(0) = 3000;
+  a.P = Mat9::Identity();
+  GaussianState b = a;
+  b.x(0) = 3010;
+  ImmState s;
+  s.modes = {a, b};
+  s.mu = {0.8, 0.2};
+  s.combined = a;
+  s.combined.x(0) = 3002;
+  const int64_t t = kT0 + 1'000'000'000LL;
+  const ImmState p = imm.predict(s, t, nav);
+  const Eigen::MatrixXd pi = imm.switching(1.0);
+  for (int j = 0; j < 2; ++j) {
+    const double c = pi(0, j) * 0.8 + pi(1, j) * 0.2;
+    EXPECT_NEAR(p.mu[std::size_t(j)], c, 1e-12);
+    const double mu2 = pi(1, j) * 0.2 / c;  // P(was mode 2 | is mode j)
+    EXPECT_NEAR(p.modes[std::size_t(j)].x(0), 3000 + 10 * mu2, 1e-9);
+  }
+  EXPECT_NEAR(p.combined.x(0), 3002, 1e-9);
+  // The spread of the means enters the combined covariance: 10^2 * 0.8 * 0.2 = 16 m^2.
+  const GaussianState one = Predictor(m).predict(a, t, nav);
+  EXPECT_NEAR(p.combined.P(0, 0), one.P(0, 0) + 16.0, 1e-9);
+}
+
+namespace {
+/// Own-ship north at 40 m/s, level; an intruder 2.5 km ahead flying west at 50 m/s: straight
+/// for 40 s, a level 3 m/s^2 turn to the right for 20 s, then straight again. Returns the
+/// manoeuvre-mode probability and the position error of the firm track, once per scan.
+struct ManoeuvreRun {
+  std::vector<double> p_manoeuvre, pos_err;  // index = scan (second)
+};
+ManoeuvreRun fly_manoeuvre(const TrackerConfig& cfg, uint32_t seed) {
+  Tracker tr(cfg);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0, 1);
+  const double sr = 10, sa = deg_to_rad(0.5);
+  Vec3 own(0, 0, 0), own_v(40, 0, 0), p(2500, 1500, -100), v(0, -50, 0);
+  ManoeuvreRun out;
+  int64_t t = kT0;
+  NavSample s0;
+  s0.t_ns = t;
+  s0.velocity_ned_mps = own_v;
+  s0.position_ned_m = own;
+  EXPECT_TRUE(tr.add_nav(s0));
+  for (int scan = 1; scan <= 100; ++scan) {
+    for (int k = 0; k < 50; ++k) {
+      const double dt = 0.02, ts = dsaa::core::ns_to_s(t - kT0);
+      // Turn to the right: acceleration 3 m/s^2 perpendicular to the velocity.
+      const Vec3 a = (ts >= 40 && ts < 60) ? Vec3(Vec3(-v.y(), v.x(), 0).normalized() * 3.0) : Vec3(Vec3::Zero());
+      p += v * dt + 0.5 * a * dt * dt;
+      v += a * dt;
+      own += own_v * dt;
+      t += 20'000'000;
+      NavSample s;
+      s.t_ns = t;
+      s.position_ned_m = own;
+      s.velocity_ned_mps = own_v;
+      EXPECT_TRUE(tr.add_nav(s));
+    }
+    const dsaa::core::Rae r = dsaa::core::cartesian_to_rae(p - own);
+    RadarScanInput in;
+    in.scan_id = uint32_t(scan);
+    in.t_ns = t;
+    in.plots.push_back({uint64_t(scan), t, r.range_m + sr * n(rng), r.azimuth_rad + sa * n(rng),
+                        r.elevation_rad + sa * n(rng), sr, sa, sa});
+    tr.process_scan(in);
+    double pm = std::nan(""), err = std::nan("");
+    for (const auto& rep : tr.report(t))
+      if (rep.status == TrackStatus::Firm) {
+        pm = rep.mode_probability.size() > 1 ? rep.mode_probability[1] : 0.0;
+        err = (rep.state.position() - (p - own)).norm();
+      }
+    out.p_manoeuvre.push_back(pm);
+    out.pos_err.push_back(err);
+  }
+  return out;
+}
+
+TrackerConfig manoeuvre_config() {
+  TrackerConfig c;
+  c.bias_min_samples = 1000000;
+  c.init_accel_sigma_mps2 = 0.5;
+  c.init_velocity_sigma_mps = 50;
+  c.init_vertical_velocity_sigma_mps = 5;
+  c.motion_model = "imm";
+  MotionModelConfig quiet, turn;
+  quiet.model = turn.model = "singer";
+  quiet.singer_tau_s = 2;
+  quiet.singer_sigma_accel_mps2 = 0.5;
+  quiet.mean_sojourn_s = 30;
+  turn.singer_tau_s = 5;
+  turn.singer_sigma_accel_mps2 = 4;
+  turn.mean_sojourn_s = 10;
+  c.imm_modes = {quiet, turn};
+  return c;
+}
+
+double mean_over(const std::vector<double>& v, int from, int to) {
+  double s = 0;
+  int n = 0;
+  for (int i = from; i < to; ++i)
+    if (std::isfinite(v[std::size_t(i)])) {
+      s += v[std::size_t(i)];
+      ++n;
+    }
+  return n ? s / n : std::nan("");
+}
+double rms_over(const std::vector<double>& v, int from, int to) {
+  std::vector<double> sq;
+  for (int i = from; i < to; ++i) sq.push_back(v[std::size_t(i)] * v[std::size_t(i)]);
+  return std::sqrt(mean_over(sq, 0, int(sq.size())));
+}
+}  // namespace
+
+TEST(Imm, ManoeuvreModeRisesInTheTurnAndTheImmFollowsItBetter) {
+  const TrackerConfig imm = manoeuvre_config();
+  TrackerConfig quiet_only = imm;  // the quiet mode alone
+  quiet_only.motion_model = "singer";
+  quiet_only.singer_tau_s = 2;
+  quiet_only.singer_sigma_accel_mps2 = 0.5;
+  TrackerConfig turn_only = imm;   // the manoeuvring mode alone
+  turn_only.motion_model = "singer";
+  turn_only.singer_tau_s = 5;
+  turn_only.singer_sigma_accel_mps2 = 4;
+  double p_straight = 0, p_turn = 0, p_after = 0;
+  double e_imm_turn = 0, e_quiet_turn = 0, e_imm_straight = 0, e_turn_straight = 0;
+  const int runs = 6;
+  for (uint32_t seed = 1; seed <= uint32_t(runs); ++seed) {
+    const ManoeuvreRun a = fly_manoeuvre(imm, seed), q = fly_manoeuvre(quiet_only, seed), m = fly_manoeuvre(turn_only, seed);
+    p_straight += mean_over(a.p_manoeuvre, 15, 40) / runs;  // scans 16-40: straight, converged
+    p_turn += mean_over(a.p_manoeuvre, 45, 60) / runs;      // the turn, 5 s after it began
+    p_after += mean_over(a.p_manoeuvre, 80, 100) / runs;    // straight again, 20 s after it ended
+    e_imm_turn += rms_over(a.pos_err, 42, 62) / runs;
+    e_quiet_turn += rms_over(q.pos_err, 42, 62) / runs;
+    e_imm_straight += rms_over(a.pos_err, 15, 40) / runs;
+    e_turn_straight += rms_over(m.pos_err, 15, 40) / runs;
+  }
+  std::printf("manoeuvre-mode probability: straight %.3f, turn %.3f, after %.3f\n", p_straight, p_turn, p_after);
+
+  std::printf("position RMS in the turn: IMM %.1f m, quiet model alone %.1f m; straight: IMM %.1f m, "
+              "manoeuvring model alone %.1f m\n", e_imm_turn, e_quiet_turn, e_imm_straight, e_turn_straight);
+  // A 3 m/s^2 turn moves the intruder 1.5 m off the quiet prediction in a 1 s scan, against
+  // 22 m of plot noise across the line of sight: the evidence builds over several scans, and
+  // the probability settles near 0.4 in the turn (4x the straight-line value), not at 1.
+  EXPECT_LT(p_straight, 0.15);
+  EXPECT_GT(p_turn, 0.3);
+  EXPECT_GT(p_turn, 3 * p_straight);
+  EXPECT_LT(p_after, 0.15);
+  EXPECT_LT(e_imm_turn, 0.8 * e_quiet_turn);       // the quiet model lags the turn
+  EXPECT_LT(e_imm_straight, 0.9 * e_turn_straight); // the manoeuvring model is noisy on a straight line
+}
