@@ -5,6 +5,7 @@
 // (300 m radius, ~45 m/s, ~6.5 m/s^2); clutter is uniform over 0.5-15 km in the same sector.
 #include "dsaa/tracking/tracker.hpp"
 
+#include <dsaa/config/config.hpp>
 #include <dsaa/core/frames.hpp>
 #include <dsaa/core/units.hpp>
 
@@ -109,10 +110,17 @@ ScanResult cycle(Tracker& tr, Scenario& sc, int k, int clutter_per_scan, bool eo
   return res;
 }
 
+/// The tracker settings of the benchmarks: the code defaults (one white-jerk model), or
+/// deploy/config/fusion.yaml's (the IMM of two models the fusion service runs).
+TrackerConfig bench_config(bool deployed) {
+  if (!deployed) return TrackerConfig{};
+  return load_tracker_config(dsaa::config::Config::load_file(std::string(DSAA_DEPLOY_DIR) + "/config/fusion.yaml").child("tracker"));
+}
+
 struct Setup {
   Scenario sc;
   Tracker tr;
-  Setup(int n, int clutter, bool eo) : sc(n), tr(TrackerConfig{}) {
+  Setup(int n, int clutter, bool eo, bool deployed = false) : sc(n), tr(bench_config(deployed)) {
     tr.add_nav(nav(sc.t));
     for (int k = 0; k < 100; ++k) cycle(tr, sc, k, clutter, eo);  // 10 s: intruders firm
   }
@@ -157,7 +165,7 @@ void BM_ScanCycle(benchmark::State& state) {
 // samples, the EO cues due and their answers, and the report (the other 9 cycles untimed).
 void BM_WorstCycle(benchmark::State& state) {
   const int clutter = int(state.range(1));
-  Setup s(int(state.range(0)), clutter, true);
+  Setup s(int(state.range(0)), clutter, true, state.range(2) != 0);
   int k = 100;
   for (auto _ : state) {
     state.PauseTiming();
@@ -205,7 +213,10 @@ BENCHMARK(BM_ScanCycle)
     ->Args({1, 20})->Args({10, 20})->Args({100, 0})->Args({100, 20})->Args({100, 100})->Args({200, 20})
     ->Args({400, 20})
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_WorstCycle)->Args({100, 20})->Args({100, 100})->Unit(benchmark::kMicrosecond);
+// Args: intruders, clutter plots per radar scan, tracker settings (0 code defaults: one model;
+// 1 deploy/config/fusion.yaml: the IMM).
+BENCHMARK(BM_WorstCycle)->Args({100, 20, 0})->Args({100, 100, 0})->Args({100, 20, 1})->Args({100, 100, 1})
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PlotScaling)->Args({100, 0})->Args({100, 100})->Args({100, 300})->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

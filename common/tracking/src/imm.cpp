@@ -10,13 +10,13 @@
 namespace dsaa::tracking {
 
 Imm::Imm(const MotionModel& model) : models_{&model}, predictors_{Predictor(model)}, mu0_{1.0} {
-  generator_ = Eigen::MatrixXd::Zero(1, 1);
+  generator_ = ModeMatrix::Zero(1, 1);
 }
 
 Imm::Imm(std::vector<const MotionModel*> models, std::vector<double> sojourn_s, std::vector<double> mu0)
     : models_(std::move(models)), mu0_(std::move(mu0)) {
   const std::size_t m = models_.size();
-  if (m == 0) throw std::invalid_argument("Imm: needs at least one model");
+  if (m == 0 || m > std::size_t(kMaxModes)) throw std::invalid_argument("Imm: needs 1 to 8 models");
   if (sojourn_s.size() != m || mu0_.size() != m)
     throw std::invalid_argument("Imm: one mean sojourn time and one initial probability per model");
   double sum = 0;
@@ -30,7 +30,7 @@ Imm::Imm(std::vector<const MotionModel*> models, std::vector<double> sojourn_s, 
   }
   if (!(sum > 0)) throw std::invalid_argument("Imm: initial probabilities sum to 0");
   for (double& p : mu0_) p /= sum;
-  generator_ = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m));
+  generator_ = ModeMatrix::Zero(Eigen::Index(m), Eigen::Index(m));
   if (m > 1)
     for (std::size_t i = 0; i < m; ++i) {
       const double rate = 1.0 / sojourn_s[i];
@@ -39,14 +39,24 @@ Imm::Imm(std::vector<const MotionModel*> models, std::vector<double> sojourn_s, 
     }
 }
 
-Eigen::MatrixXd Imm::switching(double dt) const {
+ModeMatrix Imm::switching(double dt) const {
+  const Eigen::Index m = generator_.rows();
+  if (m == 2) {
+    // Two modes, exit rates p and q: P(stay in 1) = (q + p e^{-(p+q) dt}) / (p + q), etc.
+    const double p = -generator_(0, 0), q = -generator_(1, 1), e = std::exp(-(p + q) * std::max(0.0, dt));
+    ModeMatrix out(2, 2);
+    out(0, 0) = (q + p * e) / (p + q);
+    out(1, 1) = (p + q * e) / (p + q);
+    out(0, 1) = 1 - out(0, 0);
+    out(1, 0) = 1 - out(1, 1);
+    return out;
+  }
   // Uniformisation: with r >= every exit rate, B = I + Lambda / r is a stochastic matrix and
   // exp(Lambda dt) = sum_k Poisson(k; r dt) B^k, a sum of non-negative terms.
-  const Eigen::Index m = generator_.rows();
   const double r = std::max(1e-12, -generator_.diagonal().minCoeff());
-  const Eigen::MatrixXd b = Eigen::MatrixXd::Identity(m, m) + generator_ / r;
+  const ModeMatrix b = ModeMatrix::Identity(m, m) + generator_ / r;
   const double lt = r * std::max(0.0, dt);
-  Eigen::MatrixXd bk = Eigen::MatrixXd::Identity(m, m), out = Eigen::MatrixXd::Zero(m, m);
+  ModeMatrix bk = ModeMatrix::Identity(m, m), out = ModeMatrix::Zero(m, m);
   double w = std::exp(-lt), cum = 0;
   for (int k = 0; k < 10000 && cum < 1.0 - 1e-15; ++k) {
     out += w * bk;
@@ -83,7 +93,7 @@ ImmState Imm::initial(const GaussianState& s) const {
 
 namespace {
 /// Mixed initial conditions of every mode and the predicted mode probabilities c.
-void mix(const ImmState& s, const Eigen::MatrixXd& pi, std::vector<GaussianState>& mixed, std::vector<double>& c) {
+void mix(const ImmState& s, const ModeMatrix& pi, std::vector<GaussianState>& mixed, std::vector<double>& c) {
   const std::size_t m = s.modes.size();
   c.assign(m, 0.0);
   for (std::size_t j = 0; j < m; ++j)

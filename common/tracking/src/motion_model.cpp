@@ -63,22 +63,23 @@ Mat3 SingerModel::axis_transition(double t) const {
 }
 
 Mat3 SingerModel::axis_noise(double t) const {
-  // Q = q * int_0^t phi(s) phi(s)^T ds with phi(s) = F(s) e3 (the response to a jerk impulse).
-  static const double x[8] = {0.0950125098376374, 0.2816035507792589, 0.4580167776572274,
-                              0.6178762444026438, 0.7554044083550030, 0.8656312023878318,
-                              0.9445750230732326, 0.9894009349916499};
-  static const double w[8] = {0.1894506104550685, 0.1826034150449236, 0.1691565193950025,
-                              0.1495959888165767, 0.1246289712555339, 0.0951585116824928,
-                              0.0622535239386479, 0.0271524594117541};
-  // Composite rule: sub-intervals no longer than tau / 2 keep the exponential well resolved.
-  const int n = std::clamp(int(std::ceil(2.0 * alpha_ * t)), 1, 256);
+  // Q = q * int_0^t phi(s) phi(s)^T ds with phi(s) = F(s) e3 (the response to a jerk impulse):
+  // phi = ((e^{-as} - 1 + as) / a^2, (1 - e^{-as}) / a, e^{-as}), one expm1 per node.
+  static const double x[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363};
+  static const double w[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+  // Composite 8-point Gauss-Legendre: sub-intervals no longer than tau / 2 keep the
+  // exponential well resolved (error far below 1e-12 relative, tested against the closed forms).
+  const double a = alpha_;
+  const int n = std::clamp(int(std::ceil(2.0 * a * t)), 1, 256);
   const double len = t / n, h = 0.5 * len;
   Mat3 acc = Mat3::Zero();
   for (int m = 0; m < n; ++m) {
     const double mid = (m + 0.5) * len;
-    for (int k = 0; k < 8; ++k)
+    for (int k = 0; k < 4; ++k)
       for (int sgn = -1; sgn <= 1; sgn += 2) {
-        const Eigen::Vector3d phi = axis_transition(mid + sgn * h * x[k]).col(2);
+        const double sv = mid + sgn * h * x[k];
+        const double em = std::expm1(-a * sv);
+        const Eigen::Vector3d phi((em + a * sv) / (a * a), -em / a, 1.0 + em);
         acc += w[k] * (phi * phi.transpose());
       }
   }

@@ -75,6 +75,8 @@ Innovation TrackFilter::innovate(const Detection& d, const Imm& imm, const NavHi
 Innovation TrackFilter::innovate(const Detection& d, const Imm& imm, const NavHistory& nav,
                                  const AttitudeFrame& f) const {
   if (d.t_ns >= latest_.t_ns()) {
+    if (imm.size() > 1)  // the whole prediction, cached: fuse_gated at the same time reuses it
+      return Updater::innovate(predicted(d.t_ns, imm, nav), d, f);
     Vec3 p;
     Mat3 pp;
     imm.predict_position(latest_, d.t_ns, nav, p, pp);

@@ -38,6 +38,10 @@ TEST(Imm, SwitchingMatrixIsAMarkovChain) {
   EXPECT_NEAR(pi(0, 0), (q + p * e) / (p + q), 1e-12);
   EXPECT_NEAR(pi(1, 1), (p + q * e) / (p + q), 1e-12);
   EXPECT_NEAR(pi(0, 1), 1 - pi(0, 0), 1e-12);
+  EXPECT_LT((Eigen::MatrixXd(two.switching(1.0)) * Eigen::MatrixXd(two.switching(2.0)) - pi).norm(), 1e-12);
+  // Long run: the stationary distribution, time shares in proportion to the sojourn times.
+  EXPECT_NEAR(two.switching(1e4)(0, 0), 20.0 / 25.0, 1e-12);
+  EXPECT_NEAR(two.switching(1e4)(1, 0), 20.0 / 25.0, 1e-12);
   // Three modes: rows sum to one, no negative entry, and Pi(t1 + t2) = Pi(t1) Pi(t2).
   const Imm three({&a, &b, &c}, {30.0, 8.0, 3.0}, {1, 1, 1});
   const Eigen::MatrixXd p1 = three.switching(0.7), p2 = three.switching(2.1), p12 = three.switching(2.8);

@@ -70,3 +70,32 @@ TEST(MotionModels, RefuseBadParameters) {
   EXPECT_THROW(SingerModel(-1.0, 1.0), std::invalid_argument);
   EXPECT_THROW(SingerModel(1.0, 0.0), std::invalid_argument);
 }
+
+TEST(Singer, QuadratureMatchesEveryClosedFormTerm) {
+  // Singer (1970) closed forms, well conditioned at a T = 0.4 (they cancel for a T << 1, where
+  // the quadrature is needed): q = 2 sigma^2 a is the jerk PSD.
+  const double tau = 5.0, sigma = 3.0, a = 1.0 / tau, T = 2.0, q = 2 * sigma * sigma * a;
+  const double e1 = std::exp(-a * T), e2 = std::exp(-2 * a * T), x = a * T;
+  Mat3 c;
+  c(0, 0) = q / (2 * std::pow(a, 5)) * (1 - e2 + 2 * x + 2 * x * x * x / 3 - 2 * x * x - 4 * x * e1);
+  c(0, 1) = q / (2 * std::pow(a, 4)) * (e2 + 1 - 2 * e1 + 2 * x * e1 - 2 * x + x * x);
+  c(0, 2) = q / (2 * std::pow(a, 3)) * (1 - e2 - 2 * x * e1);
+  c(1, 1) = q / (2 * std::pow(a, 3)) * (4 * e1 - 3 - e2 + 2 * x);
+  c(1, 2) = q / (2 * a * a) * (e2 + 1 - 2 * e1);
+  c(2, 2) = q / (2 * a) * (1 - e2);
+  const Mat3 m = SingerModel(tau, sigma).axis_noise(T);
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) EXPECT_NEAR(m(i, j), c(i, j), 1e-9 * std::abs(c(i, j))) << i << j;
+}
+
+TEST(MotionModels, VerticalNoiseScaleActsOnTheDownAxisOnly) {
+  const SingerModel m(2.0, 0.5, 0.1);
+  const Mat9 q = m.noise(1.0);
+  const Mat3 a = m.axis_noise(1.0);
+  EXPECT_DOUBLE_EQ(q(0, 0), a(0, 0));        // north position
+  EXPECT_DOUBLE_EQ(q(1, 1), a(0, 0));        // east
+  EXPECT_DOUBLE_EQ(q(2, 2), 0.1 * a(0, 0));  // down
+  EXPECT_DOUBLE_EQ(q(5, 8), 0.1 * a(1, 2));  // down velocity-acceleration
+  EXPECT_DOUBLE_EQ(m.transition(1.0)(2, 5), 1.0);  // the transition is not scaled
+  EXPECT_THROW(WhiteJerkModel(1.0, 0.0), std::invalid_argument);
+}

@@ -24,6 +24,10 @@
 
 namespace dsaa::tracking {
 
+constexpr int kMaxModes = 8;
+/// Mode-by-mode matrices (switching probabilities), fixed capacity: no allocation per step.
+using ModeMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxModes, kMaxModes>;
+
 /// An estimate under the model set: per-mode Gaussians (empty with a single model), the mode
 /// probabilities, and their moment-matched combination.
 struct ImmState {
@@ -39,8 +43,9 @@ class Imm {
  public:
   /// A single model: the plain EKF.
   explicit Imm(const MotionModel& model);
-  /// models[i] (not owned, must outlive this) with its mean sojourn time [s] and the initial
-  /// probability of a new track (normalised). Throws std::invalid_argument on bad values.
+  /// models[i] (not owned, must outlive this; at most kMaxModes) with its mean sojourn time [s]
+  /// and the initial probability of a new track (normalised). Throws std::invalid_argument on
+  /// bad values.
   Imm(std::vector<const MotionModel*> models, std::vector<double> mean_sojourn_s, std::vector<double> initial_mu);
 
   std::size_t size() const { return models_.size(); }
@@ -58,7 +63,7 @@ class Imm {
   Status update(const ImmState& prior, const Detection& d, const AttitudeFrame& f, ImmState& out,
                 const Innovation* gated = nullptr) const;
   /// Switching probabilities over dt: element (i, j) is P(mode j at t + dt | mode i at t).
-  Eigen::MatrixXd switching(double dt_s) const;
+  ModeMatrix switching(double dt_s) const;
 
  private:
   /// Moment-matched Gaussian of the modes with weights w.
@@ -66,7 +71,7 @@ class Imm {
 
   std::vector<const MotionModel*> models_;
   std::vector<Predictor> predictors_;
-  Eigen::MatrixXd generator_;  // Lambda: rows sum to 0
+  ModeMatrix generator_;  // Lambda: rows sum to 0
   std::vector<double> mu0_;
 };
 
