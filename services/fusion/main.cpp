@@ -255,6 +255,8 @@ int main(int argc, char** argv) {
       svc.counters().set("eo.uncorroborated", k.eo_uncorroborated);
       svc.counters().set("eo.lock_dropped", k.eo_lock_dropped);
       svc.counters().set("tracks.confirm_deferred", k.confirm_deferred);
+      svc.counters().set("tracks.confirm_implausible", k.confirm_implausible);
+      svc.counters().set("tracks.plots_released", k.plots_released);
       for (const auto& [reason, n] : k.rejected) svc.counters().set("rejected." + reason, n);
     });
     (void)nav_reader;

@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 #include "dsaa/core/clock.hpp"
+#include "dsaa/core/stats.hpp"
 #include "dsaa/pipeline/pipeline.hpp"
 #include "dsaa/sim/encounter.hpp"
 
@@ -167,6 +168,14 @@ int main(int argc, char** argv) {
   }
   std::fprintf(stderr, "ALL: EO error std az %.3f el %.3f deg over %zu correct answers\n", pipeline::std_deg(all.eo_az_err),
                pipeline::std_deg(all.eo_el_err), all.eo_az_err.size());
+  if (all.nees_samples > 0) {
+    // N * mean ~ chi2(6 N) for N independent consistent samples (10 Hz samples of a 1 Hz radar
+    // are not independent: the band is the tightest it can be).
+    const double n = double(all.nees_samples);
+    const int dof = int(std::min<double>(6.0 * n, 2e9));
+    std::fprintf(stderr, "ALL: firm-track NEES mean %.3f over %zu samples; 95 %% band for independent samples [%.3f, %.3f]\n",
+                 all.nees_sum / n, all.nees_samples, core::chi2_quantile(0.025, dof) / n, core::chi2_quantile(0.975, dof) / n);
+  }
   std::fprintf(stderr,
                "%zu encounters, %.1f s simulated: %.2f s wall with %zu job(s) (%.0fx real time overall; "
                "per encounter %.0fx single-thread)\nsummary: %s\n",
