@@ -284,11 +284,25 @@ std::map<uint32_t, uint32_t> track_to_intruder(const std::vector<TrackSample>& t
   return out;
 }
 
+namespace {
+bool eo_aided(const TrackSample& t, double window_s) { return std::isfinite(t.last_eo_s) && t.t_s - t.last_eo_s <= window_s; }
+
+// |p - p_true| and |v - v_true| of a track sample against the intruder's relative state.
+std::pair<double, double> state_errors(const TrackSample& t, const Los& l) {
+  double p2 = 0, v2 = 0;
+  for (int i = 0; i < 3; ++i) {
+    p2 += std::pow(t.state_ned[i] - l.rel_position_ned_m(i), 2);
+    v2 += std::pow(t.state_ned[i + 3] - l.rel_velocity_ned_mps(i), 2);
+  }
+  return {std::sqrt(p2), std::sqrt(v2)};
+}
+}  // namespace
+
 TrackAccuracy track_accuracy(const std::vector<TrackSample>& tracks, const TruthTrack& truth, double gate_m,
                              double eo_aided_window_s) {
   TrackAccuracy acc;
   const auto assoc = track_to_intruder(tracks, truth, gate_m);
-  std::vector<double> pe, ve, ne;
+  std::vector<double> pe, ve, ne, ne_aided;
   for (const auto& t : tracks) {
     if (!t.firm) continue;
     auto it = assoc.find(t.track_id);
@@ -298,7 +312,8 @@ TrackAccuracy track_accuracy(const std::vector<TrackSample>& tracks, const Truth
       continue;
     }
     acc.angles.push_back({t.t_s, t.azimuth_rad, t.elevation_rad, l->azimuth_rad, l->elevation_rad, l->range_m});
-    if (std::isfinite(t.last_eo_s) && t.t_s - t.last_eo_s <= eo_aided_window_s) acc.eo_aided_angles.push_back(acc.angles.back());
+    const bool aided = eo_aided(t, eo_aided_window_s);
+    if (aided) acc.eo_aided_angles.push_back(acc.angles.back());
     double e[6];
     for (int i = 0; i < 3; ++i) {
       e[i] = t.state_ned[i] - l->rel_position_ned_m(i);
@@ -307,7 +322,9 @@ TrackAccuracy track_accuracy(const std::vector<TrackSample>& tracks, const Truth
     pe.push_back(std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]));
     ve.push_back(std::sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]));
     ne.push_back(nees6(e, t.covariance_ned));
+    if (aided) ne_aided.push_back(ne.back());
   }
+  acc.eo_aided_nees = error_stats(ne_aided);
   acc.position_error_m = error_stats(pe);
   acc.velocity_error_mps = error_stats(ve);
   acc.nees = error_stats(ne);
@@ -318,6 +335,47 @@ TrackAccuracy track_accuracy(const std::vector<TrackSample>& tracks, const Truth
     acc.nees_hi = core::chi2_quantile(0.975, static_cast<int>(6 * acc.nees.n)) / n;
   }
   return acc;
+}
+
+PairedAccuracy eo_aided_against_radar_only(const std::vector<TrackSample>& fused,
+                                           const std::vector<TrackSample>& radar_only, const TruthTrack& truth,
+                                           double gate_m, double eo_aided_window_s) {
+  // The radar-only errors by (intruder, time in ms): the sample closest to the truth.
+  const auto assoc_r = track_to_intruder(radar_only, truth, gate_m);
+  std::map<std::pair<uint32_t, int64_t>, std::pair<double, double>> radar;
+  for (const auto& t : radar_only) {
+    if (!t.firm) continue;
+    const auto it = assoc_r.find(t.track_id);
+    if (it == assoc_r.end()) continue;
+    const auto l = truth.los(it->second, t.t_s);
+    if (!l) continue;
+    const auto e = state_errors(t, *l);
+    const auto key = std::make_pair(it->second, std::llround(1e3 * t.t_s));
+    const auto have = radar.find(key);
+    if (have == radar.end() || e.first < have->second.first) radar[key] = e;
+  }
+  const auto assoc_f = track_to_intruder(fused, truth, gate_m);
+  std::vector<double> fp, fv, rp, rv;
+  for (const auto& t : fused) {
+    if (!t.firm || !eo_aided(t, eo_aided_window_s)) continue;
+    const auto it = assoc_f.find(t.track_id);
+    if (it == assoc_f.end()) continue;
+    const auto r = radar.find(std::make_pair(it->second, std::llround(1e3 * t.t_s)));
+    const auto l = truth.los(it->second, t.t_s);
+    if (r == radar.end() || !l) continue;
+    const auto e = state_errors(t, *l);
+    fp.push_back(e.first);
+    fv.push_back(e.second);
+    rp.push_back(r->second.first);
+    rv.push_back(r->second.second);
+  }
+  PairedAccuracy out;
+  out.pairs = fp.size();
+  out.fused_position_m = error_stats(fp);
+  out.fused_velocity_mps = error_stats(fv);
+  out.radar_only_position_m = error_stats(rp);
+  out.radar_only_velocity_mps = error_stats(rv);
+  return out;
 }
 
 std::optional<Cpa> true_cpa(const TruthTrack& truth, uint32_t intruder) {

@@ -202,6 +202,49 @@ TEST(Metrics, NeesAndTrackAccuracy) {
   EXPECT_EQ(aided.angles.size(), 5u);
 }
 
+TEST(Metrics, EoAidedSamplesArePairedWithTheRadarOnlyTrackAtTheSameInstants) {
+  const auto tt = head_on();
+  // Fused track 3: 1 m north and 0.5 m/s east of the truth at t = 1..5 s, EO-aided at 2..4 s
+  // (updates at 1.8, 2.9 and 3.5 s). Radar-only tracks 7 (20 m, 4 m/s off, firm at 1..4 s) and
+  // 8 (30 m, 6 m/s off at 3 s: the closer 7 counts). No radar-only sample at 5 s.
+  auto sample = [](double t, uint32_t id, double dn, double ve, double last_eo) {
+    TrackSample s;
+    s.t_s = t;
+    s.track_id = id;
+    s.firm = true;
+    const auto truth_n = 1000.0;  // head_on(): the intruder's relative north position is tested below
+    s.state_ned[0] = truth_n + dn;
+    s.state_ned[4] = ve;
+    for (int k = 0; k < 6; ++k) s.covariance_ned[k * 7] = 1.0;
+    s.last_eo_s = last_eo;
+    return s;
+  };
+  ASSERT_TRUE(tt.los(1, 1.0));
+  ASSERT_NEAR(tt.los(1, 1.0)->rel_position_ned_m.x(), 1000.0, 1e-9);
+  ASSERT_NEAR(tt.los(1, 4.0)->rel_position_ned_m.x(), 1000.0, 1e-9);
+  ASSERT_NEAR(tt.los(1, 1.0)->rel_velocity_ned_mps.norm(), 0.0, 1e-9);
+  std::vector<TrackSample> fused, radar;
+  const double eo[5] = {std::nan(""), 1.8, 2.9, 3.5, 3.5};
+  for (int i = 0; i < 5; ++i) fused.push_back(sample(1.0 + i, 3, 1, 0.5, eo[i]));
+  for (int i = 0; i < 4; ++i) radar.push_back(sample(1.0 + i, 7, 20, 4, std::nan("")));
+  radar.push_back(sample(3.0, 8, 30, 6, std::nan("")));
+  TrackSample tentative = sample(4.0, 9, 0, 0, std::nan(""));
+  tentative.firm = false;  // only firm samples count
+  radar.push_back(tentative);
+  const auto pa = eo_aided_against_radar_only(fused, radar, tt, 500, 1.0);
+  // Aided: 2 s (0.2 s after), 3 s (0.1 s), 4 s (0.5 s); 5 s is 1.5 s after and 1 s has none.
+  ASSERT_EQ(pa.pairs, 3u);
+  EXPECT_NEAR(pa.fused_position_m.rms, 1.0, 1e-9);
+  EXPECT_NEAR(pa.fused_velocity_mps.rms, 0.5, 1e-9);
+  EXPECT_NEAR(pa.radar_only_position_m.rms, 20.0, 1e-9);
+  EXPECT_NEAR(pa.radar_only_velocity_mps.rms, 4.0, 1e-9);
+  // A radar-only track following nobody within the gate pairs with nothing.
+  EXPECT_EQ(eo_aided_against_radar_only(fused, radar, tt, 10, 1.0).pairs, 0u);
+  const auto acc = track_accuracy(fused, tt, 500, 1.0);
+  EXPECT_EQ(acc.eo_aided_nees.n, 3u);
+  EXPECT_NEAR(acc.eo_aided_nees.mean, 1.0 + 0.25, 1e-9);
+}
+
 TEST(Metrics, TrueCpaCpaErrorAndAlertTimeline) {
   // Intruder crosses 300 m north, 50 m above, eastbound at 100 m/s: CPA 300 m at t = 10 s.
   std::vector<TruthFrame> f;

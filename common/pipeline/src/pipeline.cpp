@@ -147,6 +147,28 @@ uint64_t encounter_seed(uint64_t run_seed, const std::string& name) {
   return h ^ (run_seed * 0x9E3779B97F4A7C15ULL);
 }
 
+namespace {
+// The firm tracks of one report as evaluation samples.
+void firm_samples(const std::vector<tracking::TrackReport>& reports, double t_s, std::vector<evaluation::TrackSample>& out) {
+  for (const auto& r : reports) {
+    if (r.status != tracking::TrackStatus::Firm) continue;
+    evaluation::TrackSample ts;
+    ts.t_s = t_s;
+    ts.track_id = r.id;
+    ts.firm = true;
+    ts.azimuth_rad = r.azimuth_rad;
+    ts.elevation_rad = r.elevation_rad;
+    ts.range_m = r.range_m;
+    if (r.last_eo_ns > 0) ts.last_eo_s = core::ns_to_s(r.last_eo_ns);
+    for (int i = 0; i < 6; ++i) {
+      ts.state_ned[i] = r.state.x(i);
+      for (int j = 0; j < 6; ++j) ts.covariance_ned[6 * i + j] = r.state.P(i, j);
+    }
+    out.push_back(ts);
+  }
+}
+}  // namespace
+
 EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& cfg, uint64_t seed,
                               const core::Clock& wall) {
   const int64_t wall0 = wall.now_ns();
@@ -166,6 +188,10 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
       cfg.reference_tracker ? std::unique_ptr<tracking::MultiTargetTracker>(std::make_unique<tracking::ReferenceTracker>(cfg.reference))
                             : std::make_unique<tracking::Tracker>(cfg.tracker);
   tracking::MultiTargetTracker& tracker = *tracker_owner;
+  // The radar-only shadow: the same tracker on the same plots without the cameras, for the
+  // EO-aided state's gain at the same instants (it makes no cue and gets no EO answer).
+  std::unique_ptr<tracking::Tracker> shadow;
+  if (cfg.eo_enabled && !cfg.reference_tracker) shadow = std::make_unique<tracking::Tracker>(cfg.tracker);
   avoid::AvoidanceLogic logic(avoid::load_alerting_config(cfg.alerting_config_path), cfg.limits, cfg.decision);
   render::Environment env = cfg.environment;
   env.seed = seed ^ 0x72656EULL;
@@ -188,7 +214,7 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
 
   std::vector<evaluation::TruthFrame> truth;
   std::vector<evaluation::RadarPlotSample> plots;
-  std::vector<evaluation::TrackSample> tracks;
+  std::vector<evaluation::TrackSample> tracks, shadow_tracks;
   std::vector<evaluation::EoRequestSample> requests;
   std::vector<evaluation::EoAnswerSample> answers;
   res.min_true_sep_m = std::numeric_limits<double>::infinity();
@@ -230,6 +256,7 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
     ns.position_ned_m = nav.position_ned_m;
     ns.velocity_ned_mps = nav.velocity_ned_mps;
     tracker.add_nav(ns);
+    if (shadow) shadow->add_nav(ns);
     eo_proc.add_attitude(t_ns, nav.heading_rad, nav.pitch_rad, nav.roll_rad);
 
     // The scene each camera sees at this instant (kept for the frames of the EO processor).
@@ -267,6 +294,7 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
         plots.push_back({core::ns_to_s(p.sample_time_ns), p.range_m, p.azimuth_rad, p.elevation_rad});
       }
       tracker.process_scan(in);
+      if (shadow) shadow->process_scan(in);
       if (debug) {  // every scan: each intruder's true BRF geometry and Pd, then every plot
         for (std::size_t i = 0; i < rs.targets.size(); ++i) {
           const auto g = radar::RadarModel::geometry(rs.ownship, rs.targets[i]);
@@ -288,22 +316,8 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
 
     // Fusion report at 10 Hz; firm tracks are the fused estimate.
     const auto reports = tracker.report(t_ns);
-    for (const auto& r : reports) {
-      if (r.status != tracking::TrackStatus::Firm) continue;
-      evaluation::TrackSample ts;
-      ts.t_s = t_s;
-      ts.track_id = r.id;
-      ts.firm = true;
-      ts.azimuth_rad = r.azimuth_rad;
-      ts.elevation_rad = r.elevation_rad;
-      ts.range_m = r.range_m;
-      if (r.last_eo_ns > 0) ts.last_eo_s = core::ns_to_s(r.last_eo_ns);
-      for (int i = 0; i < 6; ++i) {
-        ts.state_ned[i] = r.state.x(i);
-        for (int j = 0; j < 6; ++j) ts.covariance_ned[6 * i + j] = r.state.P(i, j);
-      }
-      tracks.push_back(ts);
-    }
+    firm_samples(reports, t_s, tracks);
+    if (shadow) firm_samples(shadow->report(t_ns), t_s, shadow_tracks);
     res.firm_tracks = std::max(res.firm_tracks, static_cast<std::size_t>(tracker.counters().tracks_confirmed));
 
     // EO cues of firm tracks, answered by the eo_detection service's processor.
@@ -482,6 +496,17 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
   res.track_vel_sq_sum_m2ps2 = static_cast<double>(ta.velocity_error_mps.n) * ta.velocity_error_mps.rms * ta.velocity_error_mps.rms;
   res.nees_samples = ta.nees.n;
   res.nees_sum = static_cast<double>(ta.nees.n) * ta.nees.mean;
+  res.eo_aided_nees_samples = ta.eo_aided_nees.n;
+  res.eo_aided_nees_sum = static_cast<double>(ta.eo_aided_nees.n) * ta.eo_aided_nees.mean;
+  if (shadow) {
+    const auto pa = evaluation::eo_aided_against_radar_only(tracks, shadow_tracks, tt, cfg.track_gate_m);
+    const auto sq = [](const evaluation::ErrorStats& e) { return static_cast<double>(e.n) * e.rms * e.rms; };
+    res.eo_aided_pairs = pa.pairs;
+    res.eo_aided_pos_sq_sum_m2 = sq(pa.fused_position_m);
+    res.eo_aided_vel_sq_sum_m2ps2 = sq(pa.fused_velocity_mps);
+    res.radar_only_pos_sq_sum_m2 = sq(pa.radar_only_position_m);
+    res.radar_only_vel_sq_sum_m2ps2 = sq(pa.radar_only_velocity_mps);
+  }
   if (!std::isfinite(res.min_true_sep_m)) res.min_true_sep_m = core::kNaN;
   res.wall_s = core::ns_to_s(wall.now_ns() - wall0);
   res.render_wall_s = core::ns_to_s(frames.render_ns());
@@ -528,6 +553,13 @@ EncounterResult combine(const std::vector<EncounterResult>& rs) {
     a.track_vel_sq_sum_m2ps2 += r.track_vel_sq_sum_m2ps2;
     a.nees_samples += r.nees_samples;
     a.nees_sum += r.nees_sum;
+    a.eo_aided_pairs += r.eo_aided_pairs;
+    a.eo_aided_pos_sq_sum_m2 += r.eo_aided_pos_sq_sum_m2;
+    a.eo_aided_vel_sq_sum_m2ps2 += r.eo_aided_vel_sq_sum_m2ps2;
+    a.radar_only_pos_sq_sum_m2 += r.radar_only_pos_sq_sum_m2;
+    a.radar_only_vel_sq_sum_m2ps2 += r.radar_only_vel_sq_sum_m2ps2;
+    a.eo_aided_nees_samples += r.eo_aided_nees_samples;
+    a.eo_aided_nees_sum += r.eo_aided_nees_sum;
     a.eo_truth_in_view += r.eo_truth_in_view;
     a.eo_region_has_truth += r.eo_region_has_truth;
     a.eo_horizon_clutter_on_truth += r.eo_horizon_clutter_on_truth;
@@ -553,7 +585,8 @@ std::string csv_header() {
          "min_true_sep_m,first_alert_time_s,first_alert_level,nmac,"
          "fused_eo_aided_az_err_std_deg,fused_eo_aided_el_err_std_deg,track_pos_rmse_m,track_vel_rmse_mps,track_nees_mean,"
          "eo_truth_in_view,eo_region_has_truth_pct,eo_horizon_clutter_on_truth_pct,eo_scored_3km,eo_correct_3km_pct,"
-         "eo_false_3km_pct,eo_multi_frame";
+         "eo_false_3km_pct,eo_multi_frame,eo_aided_pairs,eo_aided_pos_rmse_m,eo_aided_vel_rmse_mps,"
+         "radar_only_paired_pos_rmse_m,radar_only_paired_vel_rmse_mps,eo_aided_nees_mean";
 }
 
 std::string csv_row(const EncounterResult& r, bool all_row) {
@@ -593,6 +626,12 @@ std::string csv_row(const EncounterResult& r, bool all_row) {
   num(pct(r.eo_correct_3km, r.eo_scored_3km), 2);
   num(pct(r.eo_false_3km, r.eo_scored_3km), 2);
   o << ',' << r.eo_multi_frame;
+  o << ',' << r.eo_aided_pairs;
+  num(root_mean(r.eo_aided_pos_sq_sum_m2, r.eo_aided_pairs), 2);
+  num(root_mean(r.eo_aided_vel_sq_sum_m2ps2, r.eo_aided_pairs), 3);
+  num(root_mean(r.radar_only_pos_sq_sum_m2, r.eo_aided_pairs), 2);
+  num(root_mean(r.radar_only_vel_sq_sum_m2ps2, r.eo_aided_pairs), 3);
+  num(r.eo_aided_nees_samples > 0 ? r.eo_aided_nees_sum / static_cast<double>(r.eo_aided_nees_samples) : core::kNaN, 3);
   return o.str();
 }
 

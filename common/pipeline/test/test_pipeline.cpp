@@ -122,6 +122,21 @@ TEST_F(Runs, FusedAnglesSeveralTimesBetterThanRadar) {
   EXPECT_LT(fused_el * 4, radar_el) << "fused " << fused_el << " radar " << radar_el;
 }
 
+TEST_F(Runs, EoAidedStateAgainstTheRadarOnlyShadowAtTheSameInstants) {
+  // The shadow tracker runs on the same plots without the cameras: the EO-aided samples pair
+  // with it. In the chase (350 m ahead) the radar's 1.7 deg are 10 m across the line of sight
+  // against 0.1 m for the cameras; the range error (radar only) is common to both.
+  const auto& r = *a_;
+  ASSERT_GE(r.eo_aided_pairs, 50u);
+  const double n = static_cast<double>(r.eo_aided_pairs);
+  const double fused_pos = std::sqrt(r.eo_aided_pos_sq_sum_m2 / n), radar_pos = std::sqrt(r.radar_only_pos_sq_sum_m2 / n);
+  EXPECT_LT(1.3 * fused_pos, radar_pos) << "EO-aided " << fused_pos << " m, radar-only " << radar_pos << " m";
+  EXPECT_GT(r.eo_aided_nees_samples, 0u);
+  const auto row = fields(pipeline::csv_row(r));
+  ASSERT_EQ(row.size(), 34u);
+  EXPECT_EQ(row[28], std::to_string(r.eo_aided_pairs));
+}
+
 TEST_F(Runs, SeparationIsTheTruthGeometry) {
   // Chasing: 15 m north, 350 m east, 15 m up, closing at 3 m/s -> about 260 m after 30 s at
   // the latest, and never below 100 m in 30 s; no NMAC (500 ft / 100 ft).
@@ -144,15 +159,16 @@ TEST_F(Runs, CsvHeaderAndRows) {
             "min_true_sep_m,first_alert_time_s,first_alert_level,nmac,"
             "fused_eo_aided_az_err_std_deg,fused_eo_aided_el_err_std_deg,track_pos_rmse_m,track_vel_rmse_mps,track_nees_mean,"
             "eo_truth_in_view,eo_region_has_truth_pct,eo_horizon_clutter_on_truth_pct,eo_scored_3km,eo_correct_3km_pct,"
-            "eo_false_3km_pct,eo_multi_frame");
+            "eo_false_3km_pct,eo_multi_frame,eo_aided_pairs,eo_aided_pos_rmse_m,eo_aided_vel_rmse_mps,"
+            "radar_only_paired_pos_rmse_m,radar_only_paired_vel_rmse_mps,eo_aided_nees_mean");
   const auto row = fields(pipeline::csv_row(*a_));
-  ASSERT_EQ(row.size(), 28u);
+  ASSERT_EQ(row.size(), 34u);
   EXPECT_EQ(row[0], "chasing");
   EXPECT_EQ(row[1], "30.00");
   EXPECT_EQ(std::stoul(row[2]), a_->eo_requests);
   const auto all = pipeline::combine({*a_, *c_});
   const auto arow = fields(pipeline::csv_row(all, true));
-  ASSERT_EQ(arow.size(), 28u);
+  ASSERT_EQ(arow.size(), 34u);
   EXPECT_EQ(arow[0], "ALL");
   EXPECT_EQ(arow[1], "60.00");
   EXPECT_EQ(std::stoul(arow[2]), a_->eo_requests + c_->eo_requests);

@@ -180,6 +180,7 @@ struct TrackAccuracy {
   ErrorStats velocity_error_mps;        // |v - v_true|
   ErrorStats nees;                      // 6-dof NEES of (p, v)
   double nees_lo = 0, nees_hi = 0;      // 95 % band of the mean NEES for this many samples
+  ErrorStats eo_aided_nees;             // the same on the EO-aided samples only
   size_t unassociated = 0;              // firm track samples with no intruder within the gate
 };
 /// NEES of a 6-state error against a row-major 6x6 covariance; NaN if the covariance is not
@@ -189,6 +190,20 @@ double nees6(const double err[6], const double cov[36]);
 /// this long before it (the fused accuracy once the cameras contribute).
 TrackAccuracy track_accuracy(const std::vector<TrackSample>& tracks, const TruthTrack& truth, double gate_m,
                              double eo_aided_window_s = 1.0);
+/// The EO-aided firm samples of `fused` (an EO update at most eo_aided_window_s before) paired
+/// with a firm sample of `radar_only` (the same radar plots tracked without the cameras) following
+/// the same intruder at the same time (within 1 ms); where several radar-only tracks follow it, the
+/// one closest to the truth (the comparison favours the radar-only track). Errors of the relative
+/// position and velocity against the truth, both trackers on the same instants.
+struct PairedAccuracy {
+  std::size_t pairs = 0;
+  ErrorStats fused_position_m, fused_velocity_mps;            // |p - p_true|, |v - v_true|, EO-aided
+  ErrorStats radar_only_position_m, radar_only_velocity_mps;  // the radar-only track at those times
+};
+PairedAccuracy eo_aided_against_radar_only(const std::vector<TrackSample>& fused,
+                                           const std::vector<TrackSample>& radar_only, const TruthTrack& truth,
+                                           double gate_m, double eo_aided_window_s = 1.0);
+
 /// The intruder a track follows (nearest relative position over its samples); nullopt if none
 /// within `gate_m`.
 std::map<uint32_t, uint32_t> track_to_intruder(const std::vector<TrackSample>& tracks, const TruthTrack& truth, double gate_m);

@@ -82,6 +82,14 @@ struct EncounterResult {
   double track_pos_sq_sum_m2 = 0, track_vel_sq_sum_m2ps2 = 0;  // sums of |p err|^2, |v err|^2
   std::size_t nees_samples = 0;                    // samples with a positive definite covariance
   double nees_sum = 0;                             // sum of the 6-dof NEES
+  // The gain of the cameras on the state (evaluation::eo_aided_against_radar_only): the EO-aided
+  // firm samples against a radar-only shadow tracker (same config, same plots, no EO) at the same
+  // instants; sums of squares pooled like the others. The shadow runs whenever EO does.
+  std::size_t eo_aided_pairs = 0;
+  double eo_aided_pos_sq_sum_m2 = 0, eo_aided_vel_sq_sum_m2ps2 = 0;
+  double radar_only_pos_sq_sum_m2 = 0, radar_only_vel_sq_sum_m2ps2 = 0;
+  std::size_t eo_aided_nees_samples = 0;           // EO-aided samples with a positive definite covariance
+  double eo_aided_nees_sum = 0;
   double min_true_sep_m = 0;
   std::optional<double> first_alert_time_s;
   int first_alert_level = 0;
