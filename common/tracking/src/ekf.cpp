@@ -95,6 +95,27 @@ Innovation Updater::innovate(const Vec3& p, const Mat3& P_pos, const Detection& 
   return inn;
 }
 
+void apply_attitude_floor(GaussianState& s, const AttitudeFrame& f) {
+  if (f.att.sigma_rad.isZero()) return;
+  const Vec3 p = s.position();
+  // A measured direction that the attitude error rotates by delta: C p' = (C + dC_k delta) p, so
+  // p' - p = C^T dC_k p delta for each axis k.
+  Mat3 a = Mat3::Zero();
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 g = f.c.transpose() * (f.dc[k] * p) * f.att.sigma_rad(k);
+    a += g * g.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(a);
+  if (es.info() != Eigen::Success) return;
+  for (int i = 0; i < 3; ++i) {
+    const double floor = es.eigenvalues()(i);
+    if (!(floor > 0)) continue;
+    const Vec3 v = es.eigenvectors().col(i);
+    const double have = v.dot(s.P.topLeftCorner<3, 3>() * v);
+    if (have < floor) s.P.topLeftCorner<3, 3>() += (floor - have) * v * v.transpose();
+  }
+}
+
 GaussianState Updater::update(const GaussianState& pred, const Innovation& inn) {
   // H has non-zero columns only for position, so P H^T = P(:, 0:3) Hp^T and K H = [K Hp, 0].
   using Gain = Eigen::Matrix<double, 9, Eigen::Dynamic, 0, 9, kMaxMeasDim>;

@@ -147,6 +147,7 @@ Status Imm::update(const ImmState& prior, const Detection& d, const AttitudeFram
     const Innovation inn = gated && gated->valid ? *gated : Updater::innovate(prior.combined, d, f);
     if (!inn.valid) return Status::bad(inn.reason);
     out.combined = Updater::update(prior.combined, inn);
+    if (attitude_floor_) apply_attitude_floor(out.combined, f);
     out.modes.clear();
     out.mu = prior.mu;
     return Status::good();
@@ -163,6 +164,7 @@ Status Imm::update(const ImmState& prior, const Detection& d, const AttitudeFram
       continue;
     }
     out.modes[j] = Updater::update(prior.modes[j], inn);
+    if (attitude_floor_) apply_attitude_floor(out.modes[j], f);
     loglik[j] = -0.5 * inn.d2 - 0.5 * std::log((2 * core::kPi * inn.S).determinant());
   }
   const double best = *std::max_element(loglik.begin(), loglik.end());

@@ -102,15 +102,19 @@ std::vector<std::unique_ptr<MotionModel>> TrackerConfig::make_motion_models() co
 }
 
 Imm TrackerConfig::make_imm(const std::vector<std::unique_ptr<MotionModel>>& models) const {
-  if (models.size() == 1) return Imm(*models.front());
-  std::vector<const MotionModel*> ms;
-  std::vector<double> sojourn, mu0;
-  for (std::size_t i = 0; i < models.size(); ++i) {
-    ms.push_back(models[i].get());
-    sojourn.push_back(imm_modes.at(i).mean_sojourn_s);
-    mu0.push_back(imm_modes.at(i).initial_probability);
-  }
-  return Imm(std::move(ms), std::move(sojourn), std::move(mu0));
+  Imm imm = [&] {
+    if (models.size() == 1) return Imm(*models.front());
+    std::vector<const MotionModel*> ms;
+    std::vector<double> sojourn, mu0;
+    for (std::size_t i = 0; i < models.size(); ++i) {
+      ms.push_back(models[i].get());
+      sojourn.push_back(imm_modes.at(i).mean_sojourn_s);
+      mu0.push_back(imm_modes.at(i).initial_probability);
+    }
+    return Imm(std::move(ms), std::move(sojourn), std::move(mu0));
+  }();
+  imm.set_attitude_floor(attitude_floor);
+  return imm;
 }
 
 TrackerConfig load_tracker_config(const config::Config& c) {
@@ -126,7 +130,7 @@ TrackerConfig load_tracker_config(const config::Config& c) {
                 "eo_corroboration_window_s", "eo_corroboration_probability", "eo_corroboration_rate_dps",
                 "eo_unlock_radar_scans", "vertical_noise_scale", "init_velocity_prior",
                 "init_vertical_velocity_sigma_mps", "imm_modes", "confirm_max_speed_mps",
-                "confirm_max_vertical_speed_mps"});
+                "confirm_max_vertical_speed_mps", "attitude_floor"});
   t.motion_model = c.get_enum("motion_model", {"white_jerk", "singer", "imm"}, t.motion_model);
   if (c.has("imm_modes")) {
     t.imm_modes.clear();
@@ -169,6 +173,7 @@ TrackerConfig load_tracker_config(const config::Config& c) {
   t.eo_corroboration_rate_dps = c.get_range("eo_corroboration_rate_dps", 0, 30, t.eo_corroboration_rate_dps);
   t.eo_unlock_radar_scans = get_int(c, "eo_unlock_radar_scans", 0, 100, t.eo_unlock_radar_scans);
   t.vertical_noise_scale = c.get_range("vertical_noise_scale", 1e-4, 100, t.vertical_noise_scale);
+  t.attitude_floor = c.get<bool>("attitude_floor", t.attitude_floor);
   t.init_velocity_prior = c.get_enum("init_velocity_prior", {"relative", "intruder"}, t.init_velocity_prior);
   t.init_velocity_sigma_mps = c.get_positive("init_velocity_sigma_mps", t.init_velocity_sigma_mps);
   t.init_vertical_velocity_sigma_mps = c.get_positive("init_vertical_velocity_sigma_mps", t.init_vertical_velocity_sigma_mps);

@@ -77,6 +77,65 @@ TEST(Imm, OneModelIsThePlainEkf) {
   EXPECT_EQ((u.combined.P - v.P).norm(), 0.0);
 }
 
+TEST(AttitudeFloor, RaisesThePositionAcrossTheLineOfSightToTheAttitudeSigma) {
+  // Level own-ship, intruder 2000 m north: a heading error turns the line of sight east, a pitch
+  // error turns it down, roll (about the north axis) does nothing to it.
+  const AttitudeFrame f{Attitude{0, 0, 0, Vec3(deg_to_rad(0.2), deg_to_rad(0.1), deg_to_rad(0.1))}};
+  GaussianState s;
+  s.x << 2000, 0, 0, -40, 0, 0, 0, 0, 0;
+  s.P = Mat9::Identity() * 0.01;
+  s.P(0, 3) = s.P(3, 0) = 0.005;
+  const Mat9 before = s.P;
+  apply_attitude_floor(s, f);
+  const double east = 2000 * deg_to_rad(0.2), down = 2000 * deg_to_rad(0.1);
+  EXPECT_NEAR(s.P(1, 1), east * east, 1e-6 * east * east);
+  EXPECT_NEAR(s.P(2, 2), down * down, 1e-6 * down * down);
+  EXPECT_NEAR(s.P(0, 0), 0.01, 1e-9);  // along the line of sight: untouched
+  EXPECT_EQ((s.P.bottomRightCorner<6, 6>() - before.bottomRightCorner<6, 6>()).norm(), 0.0);
+  EXPECT_EQ((s.P.topRightCorner<3, 6>() - before.topRightCorner<3, 6>()).norm(), 0.0);
+  EXPECT_EQ(Eigen::LLT<Mat9>(s.P).info(), Eigen::Success);
+  // A covariance already above the floor is left as it is; no attitude sigma, no floor.
+  GaussianState wide = s;
+  wide.P = Mat9::Identity() * 1e4;
+  const Mat9 w0 = wide.P;
+  apply_attitude_floor(wide, f);
+  EXPECT_EQ((wide.P - w0).norm(), 0.0);
+  GaussianState exact = s;
+  exact.P = before;
+  apply_attitude_floor(exact, AttitudeFrame{Attitude{}});
+  EXPECT_EQ((exact.P - before).norm(), 0.0);
+}
+
+TEST(AttitudeFloor, ManyPreciseAnglesCannotAverageTheAttitudeAway) {
+  // 50 EO angles of 0.005 deg at 2 km with a 0.2 deg heading sigma: without the floor the east
+  // variance shrinks as if the attitude error were new each time; with it, it stays at the
+  // attitude's (2000 m x 0.2 deg)^2.
+  const WhiteJerkModel m(0.5);
+  const NavHistory nav = level_nav(kT0, kT0 + 30'000'000'000LL);
+  const AttitudeFrame f{Attitude{0, 0, 0, Vec3(deg_to_rad(0.2), deg_to_rad(0.1), deg_to_rad(0.1))}};
+  Imm plain(m), floored(m);
+  floored.set_attitude_floor(true);
+  EXPECT_TRUE(floored.attitude_floor());
+  GaussianState s;
+  s.t_ns = kT0;
+  s.x << 2000, 0, 0, 0, 0, 0, 0, 0, 0;
+  s.P = Mat9::Identity() * 100;
+  ImmState a = plain.initial(s), b = floored.initial(s);
+  const Eigen::Matrix2d r = Eigen::Matrix2d::Identity() * std::pow(deg_to_rad(0.005), 2);
+  for (int i = 1; i <= 50; ++i) {
+    const int64_t t = kT0 + i * 200'000'000LL;
+    const Detection d = make_eo_detection(t, 0.0, 0.0, r, i);
+    ImmState ua, ub;
+    ASSERT_TRUE(plain.update(plain.predict(a, t, nav), d, f, ua));
+    ASSERT_TRUE(floored.update(floored.predict(b, t, nav), d, f, ub));
+    a = ua;
+    b = ub;
+  }
+  const double east = 2000 * deg_to_rad(0.2);
+  EXPECT_LT(a.combined.P(1, 1), 0.3 * east * east);
+  EXPECT_GE(b.combined.P(1, 1), (1 - 1e-9) * east * east);
+}
+
 TEST(Imm, MixingWeighsTheModesByTheirSwitchingProbabilities) {
   // Two identical models, modes 10 m apart in north: the mixing alone separates them. Mode j
   // starts from x0_j = sum_i mu_i|j x_i, and the combined prediction keeps the mean of the

@@ -45,6 +45,14 @@ class Updater {
   static GaussianState update(const GaussianState& pred, const Innovation& inn);
 };
 
+/// The attitude floor (docs/fusion.md, "Attitude error is not white"): the navigation's attitude
+/// error is mostly bias and slow drift, common to every measurement a track receives, so no
+/// number of updates can place the intruder across the line of sight better than it does. Raises
+/// the position covariance, along each eigenvector of A = sum_k g_k g_k^T (g_k = the position
+/// displacement that attitude axis k's sigma, f.att.sigma_rad(k), makes at s's position), to at
+/// least A's eigenvalue there. Adds only positive semi-definite terms to the position block.
+void apply_attitude_floor(GaussianState& s, const AttitudeFrame& f);
+
 /// Chi-square gate: accepted when d2 <= chi2_quantile(probability, dim).
 class ChiSquareGate {
  public:

@@ -64,6 +64,10 @@ class Imm {
                 const Innovation* gated = nullptr) const;
   /// Switching probabilities over dt: element (i, j) is P(mode j at t + dt | mode i at t).
   ModeMatrix switching(double dt_s) const;
+  /// With the floor on, every updated mode gets apply_attitude_floor with the detection's
+  /// attitude (TrackerConfig::attitude_floor).
+  void set_attitude_floor(bool on) { attitude_floor_ = on; }
+  bool attitude_floor() const { return attitude_floor_; }
 
  private:
   /// Moment-matched Gaussian of the modes with weights w.
@@ -73,6 +77,7 @@ class Imm {
   std::vector<Predictor> predictors_;
   ModeMatrix generator_;  // Lambda: rows sum to 0
   std::vector<double> mu0_;
+  bool attitude_floor_ = false;
 };
 
 }  // namespace dsaa::tracking

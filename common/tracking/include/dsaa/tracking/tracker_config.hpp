@@ -62,6 +62,11 @@ struct TrackerConfig {
   double init_velocity_sigma_mps = 80.0;
   double init_vertical_velocity_sigma_mps = 80.0;
   double init_accel_sigma_mps2 = 3.0;
+  // The attitude floor (apply_attitude_floor): after each update the position covariance across
+  // the line of sight is at least what the navigation's attitude sigma makes there, because that
+  // error is bias and slow drift, common to all of a track's measurements (an EO-locked track
+  // otherwise averages it away and its NEES grows).
+  bool attitude_floor = false;
   // Late measurements and navigation.
   double oosm_window_s = 3.0;
   int oosm_max_entries = 64;
