@@ -90,4 +90,9 @@ TEST(TrackerConfig, ImmModesAndInitiationKeys) {
   EXPECT_NE(error_of("imm_modes:\n  - {modell: singer}\n").find("modell"), std::string::npos);  // typo
   EXPECT_NE(error_of("init_velocity_prior: absolute\n").find("init_velocity_prior"), std::string::npos);
   EXPECT_NE(error_of("vertical_noise_scale: 0\n").find("vertical_noise_scale"), std::string::npos);
+  // The attitude floor: off by default, passed to the estimator (one mode or several).
+  EXPECT_FALSE(imm.attitude_floor());
+  const TrackerConfig fl = load_tracker_config(Config::from_string("attitude_floor: true\n"));
+  EXPECT_TRUE(fl.make_imm(fl.make_motion_models()).attitude_floor());
+  EXPECT_NE(error_of("attitude_floor: maybe\n").find("attitude_floor"), std::string::npos);
 }
