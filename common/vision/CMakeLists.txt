@@ -1,7 +1,7 @@
 dsaa_library(dsaa_vision
   SOURCES src/camera_model.cpp src/search_window.cpp src/thresholds.cpp src/segmentation.cpp
           src/labeling.cpp src/false_alarm.cpp src/detector.cpp src/evaluation.cpp src/frame_store.cpp
-          src/horizon.cpp src/small_target.cpp
+          src/horizon.cpp src/small_target.cpp src/candidates.cpp
   DEPS dsaa_core dsaa_config opencv_core opencv_imgproc)
 
 dsaa_test(test_vision_camera_model SOURCES test/test_camera_model.cpp DEPS dsaa_vision)

@@ -36,7 +36,8 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
                 "saturation_level_8bit", "saturation_level_16bit", "intensity_scale_16bit",
                 "span_filter", "competitor_check", "min_blob_pixels", "merge_gap_px",
                 "comparable_ratio", "centroid_sigma_px", "presmooth_sigma_px", "selection", "ignore_border_segments",
-                "clutter_ring_px", "max_clutter_fraction", "span", "gate_probability", "small_target", "search_region"});
+                "clutter_ring_px", "max_clutter_fraction", "span", "gate_probability", "small_target", "search_region",
+                "screening", "hot_spot", "exclude_px"});
   DetectorParams p = base;
   std::vector<std::string> names;
   for (Technique t : all_techniques()) names.push_back(to_string(t));
@@ -123,6 +124,52 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
     t.min_noise = st->get_positive("min_noise", t.min_noise);
     t.fallback_extra_z = st->get_range("fallback_extra_z", 0, 10, t.fallback_extra_z);
   }
+  if (auto sc = c.optional_child("screening")) {
+    sc->check_keys({"enabled", "seed_ratio", "connect_ratio", "connect_peak_ratio", "connect_noise_k", "contrail", "line"});
+    auto& q = p.screening;
+    q.seed_ratio = sc->get_range("seed_ratio", 0, 100, q.seed_ratio);
+    q.enabled = sc->get<bool>("enabled", q.enabled);
+    q.connect_ratio = sc->get_range("connect_ratio", 0, 1, q.connect_ratio);
+    q.connect_peak_ratio = sc->get_range("connect_peak_ratio", 0, 1, q.connect_peak_ratio);
+    q.connect_noise_k = sc->get_range("connect_noise_k", 0, 100, q.connect_noise_k);
+    q.contrail = sc->get<bool>("contrail", q.contrail);
+    if (auto l = sc->optional_child("line")) {
+      l->check_keys({"min_elongation", "max_width_px", "end_px", "min_ridge"});
+      q.line.min_elongation = l->get_range("min_elongation", 1, 1000, q.line.min_elongation);
+      q.line.max_width_px = l->get_positive("max_width_px", q.line.max_width_px);
+      q.line.end_px = l->get_positive("end_px", q.line.end_px);
+      q.line.min_ridge = l->get_range("min_ridge", -255, 255, q.line.min_ridge);
+    }
+    if (q.contrail && !(q.connect_ratio > 0)) sc->fail("contrail", "needs connect_ratio > 0 (the line is a low-threshold structure)");
+  }
+  if (c.has("exclude_px")) {
+    p.exclude_px.clear();
+    for (const auto& e : c.list("exclude_px")) {
+      e.check_keys({"x", "y", "width", "height"});
+      p.exclude_px.push_back(Window{static_cast<int>(e.get_range("x", 0, 1e5)), static_cast<int>(e.get_range("y", 0, 1e5)),
+                                    static_cast<int>(e.get_range("width", 1, 1e5)), static_cast<int>(e.get_range("height", 1, 1e5))});
+    }
+  }
+  if (auto hs = c.optional_child("hot_spot")) {
+    hs->check_keys({"min_noise_ratio", "polarity", "filter_sigma_px", "background_sigma_px", "guard_half_px",
+                    "noise_half_px", "detect_z", "extend_z", "min_noise"});
+    auto& h = p.hot_spot;
+    h.min_noise_ratio = hs->get_range("min_noise_ratio", 0, 100, h.min_noise_ratio);
+    const std::string pol = hs->get_enum("polarity", {"bright", "dark", "both"},
+                                         h.polarity > 0 ? "bright" : h.polarity < 0 ? "dark" : "both");
+    h.polarity = pol == "bright" ? 1 : pol == "dark" ? -1 : 0;
+    auto& t = h.stage;
+    t.filter_sigma_px = hs->get_range("filter_sigma_px", 0.3, 10, t.filter_sigma_px);
+    t.background_sigma_px = hs->get_range("background_sigma_px", 0.5, 30, t.background_sigma_px);
+    if (t.background_sigma_px <= t.filter_sigma_px) hs->fail("background_sigma_px", "must be > filter_sigma_px");
+    t.guard_half_px = static_cast<int>(hs->get_range("guard_half_px", 1, 30, t.guard_half_px));
+    t.noise_half_px = static_cast<int>(hs->get_range("noise_half_px", 2, 100, t.noise_half_px));
+    if (t.noise_half_px <= t.guard_half_px) hs->fail("noise_half_px", "must be > guard_half_px");
+    t.detect_z = hs->get_positive("detect_z", t.detect_z);
+    t.extend_z = hs->get_positive("extend_z", t.extend_z);
+    if (t.extend_z > t.detect_z) hs->fail("extend_z", "must be <= detect_z");
+    t.min_noise = hs->get_positive("min_noise", t.min_noise);
+  }
   if (auto sp = c.optional_child("span")) {
     sp->check_keys({"min_wingspan_m", "max_wingspan_m", "sigma_v0_per_m", "scale_height_m",
                     "tolerance", "edge_margin_px", "min_extent_px", "max_window_fraction"});
@@ -178,12 +225,29 @@ void shape_of(const cv::Rect& box, Strength strength, Detection& d) {
   d.length_px = std::max(std::sqrt(12.0 * l1), 1.0);
 }
 
+// The answer for a chosen centroid: the undistorted ray's BRF angles, covariance J sigma^2 J^T.
+Detection detected(Detection d, const CameraModel& cam, double centroid_sigma_px) {
+  const core::Rae rae = core::cartesian_to_rae(cam.pixel_to_brf_ray(d.centroid_px));
+  d.azimuth_rad = rae.azimuth_rad;
+  d.elevation_rad = rae.elevation_rad;
+  const Eigen::Matrix2d j = cam.angle_jacobian(d.centroid_px);
+  d.covariance_rad2 = j * (centroid_sigma_px * centroid_sigma_px) * j.transpose();
+  d.status = DetectionStatus::Detected;
+  return d;
+}
+
 }  // namespace
 
 cv::Mat1f Detector::window_image(const cv::Mat& image, const Window& w) const {
   cv::Mat1f out;
   float_window(image(cv::Rect(w.x, w.y, w.width, w.height)), p_.intensity_scale_16bit, p_.presmooth_sigma_px, out);
   return out;
+}
+
+bool Detector::excluded(const Eigen::Vector2d& uv) const {
+  for (const Window& w : p_.exclude_px)
+    if (w.contains(uv)) return true;
+  return false;
 }
 
 bool Detector::uses_small_target(double range_m, const CameraModel& cam) const {
@@ -257,43 +321,66 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
   std::vector<SmallBlob> small;  // the small-target stage's blobs, in the order of `blobs`
   cv::Mat1b mask;      // the segmentation's mask (generic path), or
   cv::Mat1f response;  // the fused path's magnitude, edge where > threshold
-  if (d.small_target) {
-    // The integration over the frames first; the reference frame alone when the integration
-    // finds nothing: the shifts assume the line of sight's rate the caller knows (zero for a
-    // radar-only cue), and a target crossing the view faster smears over the integration.
-    SmallTargetResult st = detect_small_targets(frames, d.window, p_.small_target, p_.intensity_scale_16bit);
-    d.threshold = p_.small_target.detect_z;
-    small = std::move(st.blobs);
-    // Then the newest quarter of the frames (a quarter of the smear), then the reference alone;
-    // each further look must pass a higher threshold (more looks, more false alarms).
-    SmallTargetParams again = p_.small_target;
-    for (std::size_t k : {static_cast<std::size_t>(st.frames_used) / 4, std::size_t{1}}) {
-      if (!small.empty() || k < 1 || k >= static_cast<std::size_t>(st.frames_used)) continue;
-      again.detect_z += p_.small_target.fallback_extra_z;
-      const std::vector<FrameView> few(frames.begin(), frames.begin() + static_cast<std::ptrdiff_t>(k));
-      small = detect_small_targets(few, d.window, again, p_.intensity_scale_16bit).blobs;
-    }
-    for (const auto& b : small) blobs.push_back(b.blob);
-  } else if (p_.technique == Technique::EdgeLabeling || p_.technique == Technique::EdgeLabelingRayleigh) {
+  cv::Mat1i labels;    // screening: the blobs' label map
+  bool screen = p_.screening.enabled && !d.small_target;
+  if (!d.small_target && (p_.technique == Technique::EdgeLabeling || p_.technique == Technique::EdgeLabelingRayleigh)) {
     // Fused Sobel, threshold and labeling; an 8-bit window without pre-filter is read in place.
     EdgeLabels e;
     if (!sixteen && p_.presmooth_sigma_px <= 0) {
-      e = sobel_segment_and_label(roi, p_.technique, p_.segmentation, cue.range_m, p_.min_blob_pixels);
+      e = sobel_segment_and_label(roi, p_.technique, p_.segmentation, cue.range_m, p_.min_blob_pixels, screen);
     } else {
       thread_local cv::Mat1f win;
       float_window(roi, p_.intensity_scale_16bit, p_.presmooth_sigma_px, win);
-      e = sobel_segment_and_label(win, p_.technique, p_.segmentation, cue.range_m, p_.min_blob_pixels);
+      e = sobel_segment_and_label(win, p_.technique, p_.segmentation, cue.range_m, p_.min_blob_pixels, screen);
     }
+    labels = e.labels;
     d.threshold = e.threshold;
     blobs = std::move(e.blobs);
     response = e.response;
-  } else {
+  } else if (!d.small_target) {
     cv::Mat1f win;
     float_window(roi, p_.intensity_scale_16bit, p_.presmooth_sigma_px, win);
     const Segmentation s = seg_->segment(win, cue.range_m);
     d.threshold = s.threshold;
-    blobs = label_blobs(s.mask, s.response, p_.min_blob_pixels);
+    blobs = label_blobs(s.mask, s.response, p_.min_blob_pixels, screen ? &labels : nullptr);
     mask = s.mask;
+    response = s.response;
+  }
+  if (!d.small_target && p_.hot_spot.min_noise_ratio > 0 && !response.empty() &&
+      rayleigh_sigma_from_median(response, 2) > p_.hot_spot.min_noise_ratio * d.threshold) {
+    // The threshold lies inside the pixel noise: the gradient cannot show the target, its
+    // intensity can (the hot-spot stage).
+    d.small_target = d.hot_spot = true;
+    screen = false;
+    blobs.clear();
+    mask.release();
+    response.release();
+  }
+  if (d.small_target) {
+    const SmallTargetParams& stp = d.hot_spot ? p_.hot_spot.stage : p_.small_target;
+    // The integration over the frames first; the reference frame alone when the integration
+    // finds nothing: the shifts assume the line of sight's rate the caller knows (zero for a
+    // radar-only cue), and a target crossing the view faster smears over the integration.
+    SmallTargetResult st = detect_small_targets(frames, d.window, stp, p_.intensity_scale_16bit);
+    d.threshold = stp.detect_z;
+    small = std::move(st.blobs);
+    // Then the newest quarter of the frames (a quarter of the smear), then the reference alone;
+    // each further look must pass a higher threshold (more looks, more false alarms).
+    SmallTargetParams again = stp;
+    for (std::size_t k : {static_cast<std::size_t>(st.frames_used) / 4, std::size_t{1}}) {
+      if (!small.empty() || k < 1 || k >= static_cast<std::size_t>(st.frames_used)) continue;
+      again.detect_z += stp.fallback_extra_z;
+      const std::vector<FrameView> few(frames.begin(), frames.begin() + static_cast<std::ptrdiff_t>(k));
+      small = detect_small_targets(few, d.window, again, p_.intensity_scale_16bit).blobs;
+    }
+    const Eigen::Vector2d at(d.window.x, d.window.y);
+    small.erase(std::remove_if(small.begin(), small.end(),
+                               [&](const SmallBlob& b) {
+                                 // hot (or cold) spots only; none in an excluded rectangle
+                                 return (d.hot_spot && b.peak_z * p_.hot_spot.polarity < 0) || excluded(b.blob.centroid + at);
+                               }),
+                small.end());
+    for (const auto& b : small) blobs.push_back(b.blob);
   }
   const Eigen::Vector2d origin(d.window.x, d.window.y);
   // The shape of a candidate (its strength-weighted moments), for the horizon test.
@@ -310,6 +397,7 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     // Drop the fragments of the horizon before choosing: the intruder is among the others.
     std::vector<Blob> kept;
     std::vector<SmallBlob> kept_small;
+    std::vector<int> relabel(blobs.size() + 1, 0);  // the label map's old index -> new (0: dropped)
     for (std::size_t i = 0; i < blobs.size(); ++i) {
       std::string why;
       if (!on_horizon(cam, cue.horizon->geometry, blobs[i].centroid + origin, cue.horizon->params.band_px)) {
@@ -326,9 +414,13 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
         continue;
       }
       kept.push_back(blobs[i]);
+      relabel[i + 1] = static_cast<int>(kept.size());
       if (d.small_target) kept_small.push_back(small[i]);
     }
     if (kept.empty() && !blobs.empty()) return reject(DetectionStatus::HorizonFragment, fragment_why);
+    if (!labels.empty() && kept.size() != blobs.size())
+      for (int r = 0; r < labels.rows; ++r)
+        for (int c = 0; c < labels.cols; ++c) labels(r, c) = relabel[labels(r, c)];
     blobs = std::move(kept);
     small = std::move(kept_small);
   }
@@ -336,6 +428,7 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
   const Eigen::Matrix2d cov_c =
       cue.cov_px + Eigen::Matrix2d::Identity() * (p_.centroid_sigma_px * p_.centroid_sigma_px);
   auto d2_of = [&](const Blob& b) { return mahalanobis2(b.centroid + origin, cue.uv, cov_c); };
+  if (screen) return choose_screened(std::move(d), blobs, labels, mask, response, roi, cam, cue);
   auto strength = [&](const Blob& b, std::size_t i) {
     return d.small_target ? std::abs(small[i].peak_z) : b.weight;
   };
@@ -440,13 +533,181 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     ++d.horizon_fragments;
     return reject(DetectionStatus::HorizonFragment, why);
   }
-  const core::Rae rae = core::cartesian_to_rae(cam.pixel_to_brf_ray(d.centroid_px));
-  d.azimuth_rad = rae.azimuth_rad;
-  d.elevation_rad = rae.elevation_rad;
-  const Eigen::Matrix2d j = cam.angle_jacobian(d.centroid_px);
-  d.covariance_rad2 = j * (p_.centroid_sigma_px * p_.centroid_sigma_px) * j.transpose();
-  d.status = DetectionStatus::Detected;
-  return d;
+  return detected(std::move(d), cam, p_.centroid_sigma_px);
+}
+
+Detection Detector::choose_screened(Detection d, const std::vector<Blob>& blobs, cv::Mat1i& labels,
+                                    const cv::Mat1b& mask, const cv::Mat1f& response, const cv::Mat& roi,
+                                    const CameraModel& cam, const Cue& cue) const {
+  const ScreeningParams& sp = p_.screening;
+  const int w = d.window.width, h = d.window.height;
+  const Eigen::Vector2d origin(d.window.x, d.window.y);
+  const float t = static_cast<float>(d.threshold);
+  auto is_edge = [&](int r, int c) { return mask.empty() ? response(r, c) > t : mask(r, c) != 0; };
+  std::vector<Blob> objects = group_blobs(blobs, labels, p_.merge_gap_px);
+  d.blob_count = static_cast<int>(objects.size());
+  if (objects.empty()) {
+    d.status = DetectionStatus::NoDetection;
+    d.reason = "nothing above the threshold";
+    return d;
+  }
+  const bool connect = sp.connect_ratio > 0 && !response.empty();
+  const double noise_low = connect && sp.connect_noise_k > 0 ? sp.connect_noise_k * rayleigh_sigma_from_median(response) : 0.0;
+  const int max_structure_px = 8 * (w + h);
+  d.span = expected_span_px(p_.span, cam.intrinsics().fx, cue.range_m, cue.target_altitude_m, d.window);
+
+  // Each object's verdict: Detected (a candidate) or the test that explains it as background.
+  struct Verdict {
+    DetectionStatus status = DetectionStatus::Detected;
+    std::string reason;
+    double clutter = 0;
+    bool tip = false;
+  };
+  std::vector<Verdict> verdicts(objects.size());
+  std::vector<Eigen::Vector2d> centroids;  // before a contrail's tip replaces one
+  for (const Blob& o : objects) centroids.push_back(o.centroid);
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    Blob& o = objects[i];
+    Verdict& v = verdicts[i];
+    std::ostringstream os;
+    os.precision(3);
+    // The structure the object belongs to: grown over the pixels above the low threshold (or
+    // the object itself).
+    if (excluded(o.centroid + origin)) {
+      v.status = DetectionStatus::BorderClutter;
+      v.reason = "in an excluded image region";
+      continue;
+    }
+    const int id = static_cast<int>(i) + 1;
+    const double peak = response.empty() ? 0.0 : peak_response(response, labels, id, o.bbox);
+    if (sp.seed_ratio > 0 && peak < sp.seed_ratio * d.threshold) {
+      os << "weak edge: peak " << peak << " < " << sp.seed_ratio << " x threshold";
+      v.status = DetectionStatus::NoDetection;
+      v.reason = os.str();
+      continue;
+    }
+    Structure st;
+    if (connect) {
+      const double lt = std::min(d.threshold, std::max({sp.connect_ratio * d.threshold, sp.connect_peak_ratio * peak, noise_low}));
+      st = grow_structure(response, labels, id, o.bbox, lt, max_structure_px);
+    }
+    const cv::Rect structure = st.pixels.empty() ? o.bbox : (st.bbox | o.bbox);
+    const bool leaves = touches_border(structure, w, h) || st.truncated;
+    // A contrail: a thin straight bright structure with this object at its free end (the other
+    // end on the border, or the whole trail inside the region); the aircraft is the tip.
+    std::optional<LineTip> tip;
+    if (sp.contrail && connect && !st.truncated) {
+      tip = line_free_end(st.pixels, response, w, h, sp.line);
+      const double scale = roi.depth() == CV_16U ? p_.intensity_scale_16bit : 1.0;
+      if (tip && !(ridge_contrast(roi, scale, *tip) >= sp.line.min_ridge)) tip.reset();  // not a bright trail
+      const double reach = sp.line.end_px + p_.merge_gap_px;
+      if (tip && !(tip->tip.x() >= o.bbox.x - reach && tip->tip.x() <= o.bbox.x + o.bbox.width - 1 + reach &&
+                   tip->tip.y() >= o.bbox.y - reach && tip->tip.y() <= o.bbox.y + o.bbox.height - 1 + reach))
+        tip.reset();  // the tip belongs to another part of the trail
+      if (tip) {  // another segment ahead on the axis: the trail goes on, this is not its end
+        std::vector<Eigen::Vector2d> others;
+        for (std::size_t j = 0; j < objects.size(); ++j)
+          if (j != i) others.push_back(centroids[j]);
+        if (line_continues(*tip, others, p_.merge_gap_px)) tip.reset();
+      }
+    }
+    if (tip) {
+      o.centroid = tip->tip;
+      v.tip = true;
+    } else if (leaves && (p_.ignore_border_segments || connect)) {
+      v.status = DetectionStatus::BorderClutter;
+      v.reason = touches_border(o.bbox, w, h) ? "every segment touches the window border"
+                                              : "joined above the low threshold to a structure leaving the region";
+      continue;
+    }
+    if (p_.span_filter && !v.tip) {
+      const double joined = std::max(structure.width, structure.height);
+      if (o.extent_px() < d.span.min_px) {
+        os << "largest edge " << o.extent_px() << " px < expected " << d.span.min_px << " px";
+        v.status = DetectionStatus::ExtentTooSmall;
+        v.reason = os.str();
+        continue;
+      }
+      if (joined > d.span.max_px) {
+        os << (joined > o.extent_px() ? "joined edge " : "largest edge ") << joined << " px > expected " << d.span.max_px << " px";
+        v.status = DetectionStatus::ExtentTooLarge;
+        v.reason = os.str();
+        continue;
+      }
+    }
+    if (p_.clutter_ring_px > 0) {
+      v.clutter = ring_fraction(o.bbox, p_.clutter_ring_px, w, h, is_edge);
+      if (v.clutter > p_.max_clutter_fraction) {
+        os << "cluttered surroundings: " << 100 * v.clutter << " % edge pixels around the segment";
+        v.status = DetectionStatus::BorderClutter;
+        v.reason = os.str();
+        continue;
+      }
+    }
+  }
+  std::vector<std::size_t> kept;
+  for (std::size_t i = 0; i < objects.size(); ++i)
+    if (verdicts[i].status == DetectionStatus::Detected) kept.push_back(i);
+  d.candidates_rejected = static_cast<int>(objects.size() - kept.size());
+  if (kept.empty()) {
+    // The strongest object's verdict explains the region.
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < objects.size(); ++i)
+      if (objects[i].weight > objects[best].weight) best = i;
+    d.status = verdicts[best].status;
+    d.reason = verdicts[best].reason;
+    d.blob_pixels = objects[best].pixels;
+    d.blob_extent_px = objects[best].extent_px();
+    d.clutter_fraction = verdicts[best].clutter;
+    return d;
+  }
+  // The choice: the highest ln(strength) - d^2 / 2 with the cue's covariance, else the strongest
+  // (or largest) candidate.
+  const bool mahalanobis = cue.cov_px.allFinite();
+  const Eigen::Matrix2d cov_c =
+      cue.cov_px + Eigen::Matrix2d::Identity() * (p_.centroid_sigma_px * p_.centroid_sigma_px);
+  auto d2_of = [&](std::size_t i) { return mahalanobis2(objects[i].centroid + origin, cue.uv, cov_c); };
+  auto size_of = [&](std::size_t i) {
+    return p_.selection == Selection::Largest ? double(objects[i].pixels) : objects[i].weight;
+  };
+  auto score = [&](std::size_t i) {
+    if (!mahalanobis) return size_of(i);
+    const double d2 = d2_of(i);
+    return std::log(std::max(objects[i].weight, 1e-12)) - 0.5 * (std::isfinite(d2) ? d2 : 0.0);
+  };
+  std::stable_sort(kept.begin(), kept.end(), [&](std::size_t a, std::size_t b) { return score(a) > score(b); });
+  const std::size_t ti = kept.front();
+  const Blob& target = objects[ti];
+  d.blob_pixels = target.pixels;
+  d.blob_extent_px = target.extent_px();
+  d.centroid_px = target.centroid + origin;
+  d.clutter_fraction = verdicts[ti].clutter;
+  d.contrail_tip = verdicts[ti].tip;
+  if (mahalanobis) d.mahalanobis2 = d2_of(ti);
+  const double gate_d2 = -2.0 * std::log(1.0 - p_.gate_probability);  // chi-square quantile, 2 dof
+  double rival = 0;
+  for (std::size_t k = 1; k < kept.size(); ++k) {
+    if (mahalanobis && !(d2_of(kept[k]) <= gate_d2)) continue;  // outside the gate: not a competitor
+    rival = std::max(rival, size_of(kept[k]));
+  }
+  if (p_.competitor_check && rival > 0 && rival >= p_.comparable_ratio * size_of(ti)) {
+    std::ostringstream os;
+    os << "a rival segment (" << rival << ") competes with the largest (" << size_of(ti) << ")";
+    d.status = DetectionStatus::ComparableSegment;
+    d.reason = os.str();
+    return d;
+  }
+  if (mask.empty()) shape_of(target.bbox, [&](int r, int c) { return response(r, c) > t ? double(response(r, c)) : 0.0; }, d);
+  else shape_of(target.bbox, [&](int r, int c) { return mask(r, c) ? 1.0 : 0.0; }, d);
+  if (cue.horizon && !d.contrail_tip) {
+    if (const std::string why = horizon_fragment(cam, *cue.horizon, d.centroid_px, d.elongation, d.axis_rad); !why.empty()) {
+      ++d.horizon_fragments;
+      d.status = DetectionStatus::HorizonFragment;
+      d.reason = why;
+      return d;
+    }
+  }
+  return detected(std::move(d), cam, p_.centroid_sigma_px);
 }
 
 }  // namespace dsaa::vision

@@ -64,7 +64,8 @@ void RunLabeler::add_row(int r, const uchar* m, int cols) {
   prev_end_ = runs_.size();
 }
 
-std::vector<Blob> RunLabeler::blobs(const cv::Mat1f& response, int min_pixels) {
+std::vector<Blob> RunLabeler::blobs(const cv::Mat1f& response, int min_pixels, cv::Mat1i* labels, int rows,
+                                    int cols) {
   slot_.assign(runs_.size(), -1);
   acc_.clear();
   const bool weighted = !response.empty();
@@ -94,8 +95,11 @@ std::vector<Blob> RunLabeler::blobs(const cv::Mat1f& response, int min_pixels) {
     }
   }
   std::vector<Blob> out;
-  for (const Acc& a : acc_) {
+  std::vector<int> order;  // acc_ index of each blob of out
+  for (std::size_t k = 0; k < acc_.size(); ++k) {
+    const Acc& a = acc_[k];
     if (a.pixels < min_pixels) continue;
+    order.push_back(static_cast<int>(k));
     Blob b;
     b.pixels = a.pixels;
     b.bbox = {a.x0, a.y0, a.x1 - a.x0 + 1, a.y1 - a.y0 + 1};
@@ -108,19 +112,42 @@ std::vector<Blob> RunLabeler::blobs(const cv::Mat1f& response, int min_pixels) {
     }
     out.push_back(b);
   }
-  std::sort(out.begin(), out.end(), [](const Blob& a, const Blob& b) {
-    return a.pixels != b.pixels ? a.pixels > b.pixels : a.weight > b.weight;
+  if (!labels) {
+    std::sort(out.begin(), out.end(), [](const Blob& a, const Blob& b) {
+      return a.pixels != b.pixels ? a.pixels > b.pixels : a.weight > b.weight;
+    });
+    return out;
+  }
+  // The same order, and the map of each kept blob's runs to its 1-based index in it.
+  std::vector<int> idx(out.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<int>(i);
+  std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) {
+    return out[a].pixels != out[b].pixels ? out[a].pixels > out[b].pixels : out[a].weight > out[b].weight;
   });
-  return out;
+  std::vector<int> label_of_acc(acc_.size(), 0);
+  std::vector<Blob> sorted(out.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) {
+    sorted[i] = out[idx[i]];
+    label_of_acc[order[idx[i]]] = static_cast<int>(i) + 1;
+  }
+  labels->create(rows, cols);
+  labels->setTo(0);
+  for (std::size_t i = 0; i < runs_.size(); ++i) {
+    const int l = label_of_acc[slot_[find_root(static_cast<int>(i))]];
+    if (l == 0) continue;
+    int* row = (*labels)[runs_[i].row];
+    for (int c = runs_[i].c0; c <= runs_[i].c1; ++c) row[c] = l;
+  }
+  return sorted;
 }
 
 }  // namespace detail
 
-std::vector<Blob> label_blobs(const cv::Mat1b& mask, const cv::Mat1f& response, int min_pixels) {
+std::vector<Blob> label_blobs(const cv::Mat1b& mask, const cv::Mat1f& response, int min_pixels, cv::Mat1i* labels) {
   detail::RunLabeler& l = detail::RunLabeler::local();
   l.begin();
   for (int r = 0; r < mask.rows; ++r) l.add_row(r, mask[r], mask.cols);
-  return l.blobs(response, min_pixels);
+  return l.blobs(response, min_pixels, labels, mask.rows, mask.cols);
 }
 
 int box_gap(const cv::Rect& a, const cv::Rect& b) {

@@ -17,8 +17,10 @@ class RunLabeler {
   /// Appends the runs of row r (m[c] != 0 = object, cols bytes) and unions them with the
   /// previous row's runs; rows must come in increasing order, one call per row.
   void add_row(int r, const uchar* m, int cols);
-  /// The blobs of everything added, as label_blobs() returns them (response may be empty).
-  std::vector<Blob> blobs(const cv::Mat1f& response, int min_pixels);
+  /// The blobs of everything added, as label_blobs() returns them (response may be empty);
+  /// labels, when given, becomes the label map of a rows x cols image (see label_blobs).
+  std::vector<Blob> blobs(const cv::Mat1f& response, int min_pixels, cv::Mat1i* labels = nullptr, int rows = 0,
+                          int cols = 0);
 
   /// The calling thread's labeler.
   static RunLabeler& local();

@@ -90,7 +90,7 @@ void sobel_magnitude(const cv::Mat1f& image, SobelMagnitude kind, cv::Mat1f& out
 }
 
 EdgeLabels sobel_segment_and_label(const cv::Mat& window, Technique t, const SegmentationParams& p,
-                                   double range_m, int min_pixels) {
+                                   double range_m, int min_pixels, bool want_labels) {
   if (window.empty() || window.channels() != 1 || (window.depth() != CV_8U && window.depth() != CV_32F))
     throw std::invalid_argument("sobel_segment_and_label: window must be CV_8UC1 or CV_32FC1");
   if (t != Technique::EdgeLabeling && t != Technique::EdgeLabelingRayleigh)
@@ -135,7 +135,13 @@ EdgeLabels sobel_segment_and_label(const cv::Mat& window, Technique t, const Seg
       lab.add_row(r, mask_row.data(), cols);
     }
   }
-  out.blobs = lab.blobs(response, min_pixels);
+  if (want_labels) {
+    thread_local cv::Mat1i labels;
+    out.blobs = lab.blobs(response, min_pixels, &labels, rows, cols);
+    out.labels = labels;
+  } else {
+    out.blobs = lab.blobs(response, min_pixels);
+  }
   out.response = response;
   return out;
 }

@@ -47,6 +47,20 @@ double rayleigh_sigma_from_median(const cv::Mat1f& magnitude, const cv::Mat1b& m
   return *mid / std::sqrt(2.0 * std::log(2.0));
 }
 
+double rayleigh_sigma_from_median(const cv::Mat1f& magnitude, int step) {
+  if (step <= 1) return rayleigh_sigma_from_median(magnitude);
+  std::vector<float> v;
+  v.reserve(magnitude.total() / (step * step) + 1);
+  for (int r = 0; r < magnitude.rows; r += step) {
+    const float* m = magnitude[r];
+    for (int c = 0; c < magnitude.cols; c += step) v.push_back(m[c]);
+  }
+  if (v.empty()) return 0.0;
+  auto mid = v.begin() + v.size() / 2;
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid / std::sqrt(2.0 * std::log(2.0));
+}
+
 double rayleigh_sigma_ml(const cv::Mat1f& magnitude) {
   if (magnitude.empty()) return 0.0;
   double s2 = 0;

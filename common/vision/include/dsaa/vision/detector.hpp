@@ -14,6 +14,7 @@
 
 #include "dsaa/config/config.hpp"
 #include "dsaa/vision/camera_model.hpp"
+#include "dsaa/vision/candidates.hpp"
 #include "dsaa/vision/false_alarm.hpp"
 #include "dsaa/vision/horizon.hpp"
 #include "dsaa/vision/labeling.hpp"
@@ -37,6 +38,46 @@ enum class DetectionStatus {
   BadInput            // wrong image type or size, NaN cue, a frame not covering the region
 };
 const char* to_string(DetectionStatus s);
+
+/// Candidate screening (candidates.hpp): the clutter tests judge every candidate object (the
+/// segments grouped by merge_gap_px) before the choice, and a rejected candidate competes with
+/// nobody. Off: the thesis order (the largest or strongest segment is chosen, then tested).
+struct ScreeningParams {
+  bool enabled = false;
+  // Hysteresis seed: a candidate's strongest pixel must reach seed_ratio x the threshold (the
+  // threshold grows it; an aircraft against the sky has a strong edge, texture and cloud wisps
+  // barely pass). 0 = none.
+  double seed_ratio = 0;           // [-]
+  // Connectivity: a candidate's structure is grown from its pixels over those above the low
+  // threshold max(connect_ratio x threshold, connect_peak_ratio x the candidate's peak,
+  // connect_noise_k x the region's Rayleigh gradient scale), at most the threshold; a structure
+  // reaching the region border is background (BorderClutter), one larger than the span band is
+  // ExtentTooLarge. connect_ratio 0 = no connectivity test.
+  double connect_ratio = 0;        // [-]
+  double connect_peak_ratio = 0;   // [-]
+  double connect_noise_k = 0;      // [-]
+  // The line model: a structure that is a thin straight line with one end on the region border
+  // and the candidate at its free end is a contrail; the aircraft is the tip (the centroid).
+  bool contrail = false;
+  LineParams line;
+};
+
+/// The hot-spot stage for noisy thermal regions: where the region's gradient noise (the Rayleigh
+/// scale of its Sobel magnitudes) exceeds min_noise_ratio x the threshold, the edge threshold lies
+/// inside the pixel noise and the region is searched by intensity instead (small_target.hpp on the
+/// given frames with `stage`'s filters; only spots of `polarity`).
+struct HotSpotParams {
+  double min_noise_ratio = 0;      // [-] 0 = never
+  int polarity = 1;                // +1 brighter than the background (white-hot), -1 darker, 0 both
+  SmallTargetParams stage = [] {
+    SmallTargetParams t;           // one frame's intensity: a spot of a few pixels in coarse noise
+    t.filter_sigma_px = 1.5;
+    t.background_sigma_px = 3.0;
+    t.detect_z = 5.5;
+    t.max_frames = 1;
+    return t;
+  }();
+};
 
 /// Which blob is the intruder: the largest (most pixels, thesis 6.1) or the strongest (largest
 /// sum of the technique's response, e.g. of the gradient magnitude).
@@ -74,6 +115,11 @@ struct DetectorParams {
   // The small-target stage (small_target.hpp): used instead of `technique` when the smallest
   // intruder's span at the cue range is below small_target.max_span_px.
   SmallTargetParams small_target;
+  ScreeningParams screening;
+  HotSpotParams hot_spot;
+  // Image rectangles never searched (a camera's burned-in overlay, the airframe in view): a
+  // candidate whose centroid lies in one is dropped (screening and the small-target stage).
+  std::vector<Window> exclude_px;
 };
 
 /// Reads a `detector` block (see deploy/config/eo_detection.yaml); every key is optional and
@@ -121,6 +167,9 @@ struct Detection {
   int frames_used = 1;          // [-] frames integrated
   int horizon_fragments = 0;    // [-] candidates dropped as horizon fragments
   bool small_target = false;    // the small-target stage was used
+  bool hot_spot = false;        // ... as the hot-spot stage of a noisy region (HotSpotParams)
+  int candidates_rejected = 0;  // [-] screening: candidate objects explained as background
+  bool contrail_tip = false;    // screening: the centroid is the free end of a contrail
 };
 
 class Detector {
@@ -149,6 +198,14 @@ class Detector {
   cv::Mat1f window_image(const cv::Mat& image, const Window& w) const;
 
  private:
+  bool excluded(const Eigen::Vector2d& uv) const;  // inside one of exclude_px
+  // The screened choice (ScreeningParams) over the segments of the region; d carries the window,
+  // threshold and saturation already; `labels` is the blobs' label map. `mask` is the
+  // segmentation's (empty on the fused edge path, where an edge pixel is response > threshold).
+  Detection choose_screened(Detection d, const std::vector<Blob>& blobs, cv::Mat1i& labels, const cv::Mat1b& mask,
+                            const cv::Mat1f& response, const cv::Mat& roi, const CameraModel& cam,
+                            const Cue& cue) const;
+
   DetectorParams p_;
   std::unique_ptr<Segmenter> seg_;
 };

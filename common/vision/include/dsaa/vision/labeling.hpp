@@ -18,8 +18,11 @@ struct Blob {
 
 /// 8-connected components of mask (non-zero = object), with at least min_pixels pixels, sorted
 /// by pixel count, largest first (ties: larger weight first). The centroid weights each pixel
-/// by response (when response is empty or a blob's weight is 0: plain mean).
-std::vector<Blob> label_blobs(const cv::Mat1b& mask, const cv::Mat1f& response, int min_pixels);
+/// by response (when response is empty or a blob's weight is 0: plain mean). `labels`, when
+/// given, becomes the label map: each pixel of a returned blob holds its 1-based index in the
+/// result, every other pixel 0.
+std::vector<Blob> label_blobs(const cv::Mat1b& mask, const cv::Mat1f& response, int min_pixels,
+                              cv::Mat1i* labels = nullptr);
 
 /// Gap between two boxes: 0 when they touch or overlap, else the Chebyshev distance [px].
 int box_gap(const cv::Rect& a, const cv::Rect& b);

@@ -70,8 +70,9 @@ struct EdgeLabels {
   double threshold = 0;
   std::vector<Blob> blobs;
   cv::Mat1f response;  // the magnitude; a per-thread buffer, valid until the next call on this thread
+  cv::Mat1i labels;    // with want_labels: the label map of the blobs (label_blobs), else empty
 };
 EdgeLabels sobel_segment_and_label(const cv::Mat& window, Technique t, const SegmentationParams& p,
-                                   double range_m, int min_pixels);
+                                   double range_m, int min_pixels, bool want_labels = false);
 
 }  // namespace dsaa::vision

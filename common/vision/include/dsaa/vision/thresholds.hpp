@@ -31,6 +31,9 @@ class RangeThresholdTable {
 /// are used (empty mask: all). Returns 0 for an empty set.
 double rayleigh_sigma_from_median(const cv::Mat1f& magnitude, const cv::Mat1b& mask = cv::Mat1b());
 
+/// The same from every step-th row and column (a quarter of the work for step 2).
+double rayleigh_sigma_from_median(const cv::Mat1f& magnitude, int step);
+
 /// Maximum-likelihood Rayleigh scale: s^2 = sum(g^2) / (2N).
 double rayleigh_sigma_ml(const cv::Mat1f& magnitude);
 
