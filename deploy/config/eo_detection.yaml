@@ -55,7 +55,7 @@ detector:
   screening: {enabled: true, seed_ratio: 3, connect_ratio: 0.35, connect_peak_ratio: 0, connect_noise_k: 2,
               contrail: true, line: {min_elongation: 4, max_width_px: 10, end_px: 3, min_ridge: 3}}
   small_target: {max_span_px: 20, filter_sigma_px: 1.0, background_sigma_px: 2.0, guard_half_px: 3, noise_half_px: 16,
-                 detect_z: 5.5, extend_z: 3.0, max_frames: 16, integration_window_s: 1.6, min_noise: 0.05, fallback_extra_z: 1.0}
+                 detect_z: 5.5, extend_z: 3.0, max_frames: 16, integration_window_s: 1.6, min_noise: 0.02, fallback_extra_z: 1.0}
   sobel_magnitude: l1
   window_width_px: 150
   window_height_px: 100

@@ -364,14 +364,13 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     SmallTargetResult st = detect_small_targets(frames, d.window, stp, p_.intensity_scale_16bit);
     d.threshold = stp.detect_z;
     small = std::move(st.blobs);
-    // Then the newest quarter of the frames (a quarter of the smear), then the reference alone;
-    // each further look must pass a higher threshold (more looks, more false alarms).
-    SmallTargetParams again = stp;
-    for (std::size_t k : {static_cast<std::size_t>(st.frames_used) / 4, std::size_t{1}}) {
-      if (!small.empty() || k < 1 || k >= static_cast<std::size_t>(st.frames_used)) continue;
+    // Then the reference frame alone, at a higher threshold (a second look, more false alarms).
+    // A quarter of the frames as an intermediate look found nothing more on the NRC and built-in
+    // sets and cost a third more per acquisition cue (CHANGELOG.md).
+    if (small.empty() && st.frames_used > 1) {
+      SmallTargetParams again = stp;
       again.detect_z += stp.fallback_extra_z;
-      const std::vector<FrameView> few(frames.begin(), frames.begin() + static_cast<std::ptrdiff_t>(k));
-      small = detect_small_targets(few, d.window, again, p_.intensity_scale_16bit).blobs;
+      small = detect_small_targets({frames.front()}, d.window, again, p_.intensity_scale_16bit).blobs;
     }
     const Eigen::Vector2d at(d.window.x, d.window.y);
     small.erase(std::remove_if(small.begin(), small.end(),
@@ -400,17 +399,22 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     std::vector<int> relabel(blobs.size() + 1, 0);  // the label map's old index -> new (0: dropped)
     for (std::size_t i = 0; i < blobs.size(); ++i) {
       std::string why;
-      if (!on_horizon(cam, cue.horizon->geometry, blobs[i].centroid + origin, cue.horizon->params.band_px)) {
-      } else if (d.small_target) {
-        why = fragment_reason(blobs[i].centroid, small[i].elongation, small[i].axis_rad);
-      } else {
-        Detection shape;
-        edge_shape(blobs[i].bbox, shape);
-        why = fragment_reason(blobs[i].centroid, shape.elongation, shape.axis_rad);
+      // Only candidates in the band are shaped (an edge blob's moments cost a pass over its box).
+      if (on_horizon(cam, cue.horizon->geometry, blobs[i].centroid + origin, cue.horizon->params.band_px)) {
+        if (d.small_target) {
+          why = fragment_reason(blobs[i].centroid, small[i].elongation, small[i].axis_rad);
+        } else {
+          Detection shape;
+          edge_shape(blobs[i].bbox, shape);
+          why = fragment_reason(blobs[i].centroid, shape.elongation, shape.axis_rad);
+        }
       }
       if (!why.empty()) {
         ++d.horizon_fragments;
-        if (fragment_why.empty()) fragment_why = why;
+        if (fragment_why.empty()) {
+          fragment_why = why;
+          d.centroid_px = blobs[i].centroid + origin;  // where the (first) fragment lies
+        }
         continue;
       }
       kept.push_back(blobs[i]);
@@ -533,7 +537,37 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     ++d.horizon_fragments;
     return reject(DetectionStatus::HorizonFragment, why);
   }
-  return detected(std::move(d), cam, p_.centroid_sigma_px);
+  // The centroid's pixel covariance: the configured sigma, and for an integrated small target
+  // that the reference frame alone cannot place, its smear along the major axis.
+  Eigen::Matrix2d cov_px = Eigen::Matrix2d::Identity() * (p_.centroid_sigma_px * p_.centroid_sigma_px);
+  if (d.small_target && d.frames_used > 1) {
+    // Found in the integration; placed in the reference frame: the integrated blob may be the
+    // target's track over the frames (a line-of-sight rate the shifts did not know), its centroid
+    // then the target at the middle of the integration, not at the frame's time.
+    const cv::Rect box = target.bbox;
+    const Window sub{d.window.x + box.x - 4, d.window.y + box.y - 4, box.width + 8, box.height + 8};
+    SmallTargetParams one = d.hot_spot ? p_.hot_spot.stage : p_.small_target;
+    one.detect_z = one.extend_z;
+    const SmallTargetResult r = detect_small_targets({frames.front()}, sub, one, p_.intensity_scale_16bit);
+    const SmallBlob* best = nullptr;
+    for (const SmallBlob& b : r.blobs)
+      if ((b.peak_z > 0) == (d.peak_z > 0) && (!best || std::abs(b.peak_z) > std::abs(best->peak_z))) best = &b;
+    if (best) {
+      d.centroid_px = best->blob.centroid + Eigen::Vector2d(sub.x, sub.y);
+      d.refined_in_reference = true;
+    } else {
+      const Eigen::Vector2d axis(std::cos(d.axis_rad), std::sin(d.axis_rad));
+      const double half = 0.5 * d.length_px;
+      cov_px += half * half * axis * axis.transpose();
+    }
+  }
+  const core::Rae rae = core::cartesian_to_rae(cam.pixel_to_brf_ray(d.centroid_px));
+  d.azimuth_rad = rae.azimuth_rad;
+  d.elevation_rad = rae.elevation_rad;
+  const Eigen::Matrix2d j = cam.angle_jacobian(d.centroid_px);
+  d.covariance_rad2 = j * cov_px * j.transpose();
+  d.status = DetectionStatus::Detected;
+  return d;
 }
 
 Detection Detector::choose_screened(Detection d, const std::vector<Blob>& blobs, cv::Mat1i& labels,

@@ -72,7 +72,7 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
     const cv::Rect want = padded + f.shift;
     const cv::Rect have(f.origin.x, f.origin.y, f.image.cols, f.image.rows);
     if ((want & have) == want) {
-      cv::accumulate(f.image(want - f.origin), acc);
+      cv::accumulate(f.image(want - f.origin), acc);  // 8 or 16 bit into float, vectorised
     } else {
       read_replicated(f, want, 1.0, one);
       acc += one;
@@ -94,7 +94,9 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
   cv::Mat1f& e = w.e;
   cv::subtract(s1(inner), s2(inner), e);
 
-  // 4. z = residual / local RMS of the residual on the annulus between the guard and n.
+  // 4. z = residual / local RMS of the residual on the annulus between the guard and n (full
+  // resolution: a 4 x 4 block estimate let the target's own residual into its neighbours' noise,
+  // 16 -> 12 z at 1.5 km, and lost 9 % of the NRC detections).
   cv::Mat1f &e2 = w.e2, &outer = w.outer, &inner_sum = w.inner_sum, &var = w.var, &rms = w.rms;
   cv::multiply(e, e, e2);
   cv::boxFilter(e2, outer, CV_32F, cv::Size(2 * n + 1, 2 * n + 1), cv::Point(-1, -1), false, cv::BORDER_REPLICATE);

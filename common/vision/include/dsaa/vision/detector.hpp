@@ -170,6 +170,7 @@ struct Detection {
   bool hot_spot = false;        // ... as the hot-spot stage of a noisy region (HotSpotParams)
   int candidates_rejected = 0;  // [-] screening: candidate objects explained as background
   bool contrail_tip = false;    // screening: the centroid is the free end of a contrail
+  bool refined_in_reference = false;  // an integrated small target placed in the reference frame alone
 };
 
 class Detector {
