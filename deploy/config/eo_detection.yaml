@@ -49,10 +49,11 @@ detector:
   search_region: {mode: covariance, k_sigma: 3, min_half_width_px: 16, min_half_height_px: 16, target_span_m: 34.3}
   gate_probability: 0.99             # Mahalanobis gate of the competitor check (covariance mode)
   # Candidate screening (docs/eo_detection.md): every candidate is tested before the choice. Seed:
-  # its peak gradient >= 3 x the threshold; connectivity: grown over the pixels above 0.35 x the
+  # its peak gradient >= 3 x the threshold when the cue has no range (with a range, a faint
+  # aircraft seen from behind stays: dsaa-batch --builtin chasing); connectivity: grown over the pixels above 0.35 x the
   # threshold (and 2 x the region's gradient noise), a candidate joined to a structure leaving the
   # region is background; a thin bright line with a free end is a contrail, its tip the aircraft.
-  screening: {enabled: true, seed_ratio: 3, connect_ratio: 0.35, connect_peak_ratio: 0, connect_noise_k: 2,
+  screening: {enabled: true, seed_ratio: 3, seed_without_range_only: true, connect_ratio: 0.35, connect_peak_ratio: 0, connect_noise_k: 2,
               contrail: true, line: {min_elongation: 4, max_width_px: 10, end_px: 3, min_ridge: 3}}
   small_target: {max_span_px: 20, filter_sigma_px: 1.0, background_sigma_px: 2.0, guard_half_px: 3, noise_half_px: 16,
                  detect_z: 5.5, extend_z: 3.0, max_frames: 16, integration_window_s: 1.6, min_noise: 0.02, fallback_extra_z: 1.0}

@@ -125,9 +125,10 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
     t.fallback_extra_z = st->get_range("fallback_extra_z", 0, 10, t.fallback_extra_z);
   }
   if (auto sc = c.optional_child("screening")) {
-    sc->check_keys({"enabled", "seed_ratio", "connect_ratio", "connect_peak_ratio", "connect_noise_k", "contrail", "line"});
+    sc->check_keys({"enabled", "seed_ratio", "seed_without_range_only", "connect_ratio", "connect_peak_ratio", "connect_noise_k", "contrail", "line"});
     auto& q = p.screening;
     q.seed_ratio = sc->get_range("seed_ratio", 0, 100, q.seed_ratio);
+    q.seed_without_range_only = sc->get<bool>("seed_without_range_only", q.seed_without_range_only);
     q.enabled = sc->get<bool>("enabled", q.enabled);
     q.connect_ratio = sc->get_range("connect_ratio", 0, 1, q.connect_ratio);
     q.connect_peak_ratio = sc->get_range("connect_peak_ratio", 0, 1, q.connect_peak_ratio);
@@ -588,6 +589,7 @@ Detection Detector::choose_screened(Detection d, const std::vector<Blob>& blobs,
   const bool connect = sp.connect_ratio > 0 && !response.empty();
   const double noise_low = connect && sp.connect_noise_k > 0 ? sp.connect_noise_k * rayleigh_sigma_from_median(response) : 0.0;
   const int max_structure_px = 8 * (w + h);
+  const bool seeded = sp.seed_ratio > 0 && !(sp.seed_without_range_only && std::isfinite(cue.range_m));
   d.span = expected_span_px(p_.span, cam.intrinsics().fx, cue.range_m, cue.target_altitude_m, d.window);
 
   // Each object's verdict: Detected (a candidate) or the test that explains it as background.
@@ -614,7 +616,7 @@ Detection Detector::choose_screened(Detection d, const std::vector<Blob>& blobs,
     }
     const int id = static_cast<int>(i) + 1;
     const double peak = response.empty() ? 0.0 : peak_response(response, labels, id, o.bbox);
-    if (sp.seed_ratio > 0 && peak < sp.seed_ratio * d.threshold) {
+    if (seeded && peak < sp.seed_ratio * d.threshold) {
       os << "weak edge: peak " << peak << " < " << sp.seed_ratio << " x threshold";
       v.status = DetectionStatus::NoDetection;
       v.reason = os.str();

@@ -48,6 +48,10 @@ struct ScreeningParams {
   // threshold grows it; an aircraft against the sky has a strong edge, texture and cloud wisps
   // barely pass). 0 = none.
   double seed_ratio = 0;           // [-]
+  // The seed only for a cue without range (Cue::range_m NaN). With a range the threshold table
+  // and the span band are those of that range, and a faint aircraft stays a candidate: seen from
+  // behind at 360-700 m (dsaa-batch --builtin chasing) its edges peak at 1.2-2 x the threshold.
+  bool seed_without_range_only = false;
   // Connectivity: a candidate's structure is grown from its pixels over those above the low
   // threshold max(connect_ratio x threshold, connect_peak_ratio x the candidate's peak,
   // connect_noise_k x the region's Rayleigh gradient scale), at most the threshold; a structure
