@@ -76,3 +76,31 @@ TEST(Labeling, MatchesOpenCvOnRandomMasks) {
     EXPECT_EQ(a, b) << "density " << density;
   }
 }
+
+TEST(Labeling, LabelMapHoldsEachBlobsIndex) {
+  // Blobs of 3 and 2 pixels and a single pixel dropped by min_pixels = 2: the map holds the
+  // 1-based index in the result (largest first), 0 elsewhere; without it the result is the same.
+  cv::Mat1b m(10, 10, uchar(0));
+  m(8, 0) = m(8, 1) = 255;
+  m(0, 0) = m(1, 1) = m(2, 2) = 255;
+  m(5, 7) = 255;
+  cv::Mat1i labels;
+  const auto blobs = label_blobs(m, cv::Mat1f(), 2, &labels);
+  ASSERT_EQ(blobs.size(), 2u);
+  ASSERT_EQ(labels.size(), m.size());
+  EXPECT_EQ(labels(1, 1), 1);
+  EXPECT_EQ(labels(8, 1), 2);
+  EXPECT_EQ(labels(5, 7), 0);
+  EXPECT_EQ(cv::countNonZero(labels), 5);
+  const auto plain = label_blobs(m, cv::Mat1f(), 2);
+  ASSERT_EQ(plain.size(), blobs.size());
+  for (std::size_t i = 0; i < blobs.size(); ++i) EXPECT_EQ(plain[i].bbox, blobs[i].bbox);
+  // On random masks every blob's pixels carry its index.
+  cv::RNG rng(5);
+  cv::Mat1f u(40, 50);
+  rng.fill(u, cv::RNG::UNIFORM, 0.0, 1.0);
+  const cv::Mat1b r = u < 0.3;
+  const auto many = label_blobs(r, cv::Mat1f(), 3, &labels);
+  for (std::size_t i = 0; i < many.size(); ++i)
+    EXPECT_EQ(cv::countNonZero(labels == static_cast<int>(i) + 1), many[i].pixels) << i;
+}

@@ -43,3 +43,23 @@ TEST(Rayleigh, FitsQuantileSample) {
   EXPECT_GT(rayleigh_sigma_ml(g), 20.0);
   EXPECT_EQ(rayleigh_sigma_from_median(cv::Mat1f()), 0.0);
 }
+
+TEST(Rayleigh, EveryStepthPixelEstimatesTheSameScale) {
+  // Rayleigh samples of scale 5 over 300 x 300 pixels: every 2nd row and column (22500 of them)
+  // gives the scale within 3 %; step 1 is the full estimate exactly.
+  cv::Mat1f g(300, 300);
+  cv::RNG rng(11);
+  for (int r = 0; r < g.rows; ++r)
+    for (int c = 0; c < g.cols; ++c) g(r, c) = static_cast<float>(5.0 * std::sqrt(-2.0 * std::log(1.0 - rng.uniform(0.0, 1.0))));
+  const double full = rayleigh_sigma_from_median(g);
+  EXPECT_NEAR(full, 5.0, 0.1);
+  EXPECT_DOUBLE_EQ(rayleigh_sigma_from_median(g, 1), full);
+  EXPECT_NEAR(rayleigh_sigma_from_median(g, 2), 5.0, 0.15);
+  EXPECT_NEAR(rayleigh_sigma_from_median(g, 3), 5.0, 0.2);
+  // The sample is every step-th pixel: a value only at odd rows is never seen with step 2.
+  cv::Mat1f odd(10, 10, 0.f);
+  for (int r = 1; r < 10; r += 2) odd.row(r).setTo(7.f);
+  EXPECT_DOUBLE_EQ(rayleigh_sigma_from_median(odd, 2), 0.0);
+  EXPECT_GT(rayleigh_sigma_from_median(odd), 0.0);
+  EXPECT_EQ(rayleigh_sigma_from_median(cv::Mat1f(), 2), 0.0);
+}
