@@ -20,3 +20,4 @@ dsaa_test(test_vision_frame_store SOURCES test/test_frame_store.cpp DEPS dsaa_vi
 dsaa_test(test_vision_horizon SOURCES test/test_horizon.cpp DEPS dsaa_vision)
 dsaa_test(test_vision_small_target SOURCES test/test_small_target.cpp DEPS dsaa_vision)
 dsaa_test(test_vision_candidates SOURCES test/test_candidates.cpp DEPS dsaa_vision)
+dsaa_test(test_vision_screening SOURCES test/test_screening.cpp DEPS dsaa_vision)
