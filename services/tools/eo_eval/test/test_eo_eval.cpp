@@ -56,8 +56,8 @@ TEST(EoEval, RunsOnSharedClips) {
       EXPECT_EQ(num(f, 3), num(f, 4) + num(f, 5) + num(f, 6)) << tech << " " << key;
       EXPECT_EQ(f[12], "15");
       EXPECT_EQ(f[13], "covariance");  // the deployed config sizes the region from the sigma
-      if (num(f, 3) > 0) EXPECT_GT(std::stod(f[14]), 0) << key;
-      if (num(f, 7) > 0) EXPECT_GT(std::stod(f[15]), 0) << key;
+      if (num(f, 3) > 0) { EXPECT_GT(std::stod(f[14]), 0) << key; }
+      if (num(f, 7) > 0) { EXPECT_GT(std::stod(f[15]), 0) << key; }
       if (f[1].rfind("ALL", 0) == 0 || f[1].find("_AIRPLANE_") == std::string::npos) continue;
       cues[0] += num(f, 3);
       cues[f[2] == "thermal" ? 2 : 1] += num(f, 3);
