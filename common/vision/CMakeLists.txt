@@ -1,7 +1,7 @@
 dsaa_library(dsaa_vision
   SOURCES src/camera_model.cpp src/search_window.cpp src/thresholds.cpp src/segmentation.cpp
           src/labeling.cpp src/false_alarm.cpp src/detector.cpp src/evaluation.cpp src/frame_store.cpp
-          src/horizon.cpp src/small_target.cpp
+          src/horizon.cpp src/small_target.cpp src/candidates.cpp
   DEPS dsaa_core dsaa_config opencv_core opencv_imgproc)
 
 dsaa_test(test_vision_camera_model SOURCES test/test_camera_model.cpp DEPS dsaa_vision)
@@ -19,3 +19,5 @@ dsaa_test(test_vision_frame_store SOURCES test/test_frame_store.cpp DEPS dsaa_vi
 
 dsaa_test(test_vision_horizon SOURCES test/test_horizon.cpp DEPS dsaa_vision)
 dsaa_test(test_vision_small_target SOURCES test/test_small_target.cpp DEPS dsaa_vision)
+dsaa_test(test_vision_candidates SOURCES test/test_candidates.cpp DEPS dsaa_vision)
+dsaa_test(test_vision_screening SOURCES test/test_screening.cpp DEPS dsaa_vision)
