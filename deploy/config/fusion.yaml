@@ -34,6 +34,7 @@ tracker:
   init_velocity_sigma_mps: 50 # ... 1-sigma on each horizontal axis
   init_vertical_velocity_sigma_mps: 5  # ... and on the vertical one
   attitude_floor: true        # position across the LOS never below what the attitude sigma makes there (bias, not white)
+  fuse_range_rate: false      # Doppler range rate into the velocity: off (NRC: NEES 5.85 -> 7.86, docs/fusion.md "Range rate")
   init_accel_sigma_mps2: 0.5  # ... and intruder acceleration prior
   oosm_window_s: 3.0          # late measurements up to this old are fused in time order
   oosm_max_entries: 64

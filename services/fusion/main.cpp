@@ -56,6 +56,8 @@ tracking::RadarScanInput to_scan(const msg::RadarScan& m) {
     q.range_sigma_m = p.range_sigma_m();
     q.azimuth_sigma_rad = p.azimuth_sigma_rad();
     q.elevation_sigma_rad = p.elevation_sigma_rad();
+    q.range_rate_mps = p.range_rate_mps();  // NaN (the IDL's invalid value): not measured
+    q.range_rate_sigma_mps = p.range_rate_sigma_mps();
     s.plots.push_back(q);
   }
   return s;

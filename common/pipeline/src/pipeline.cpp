@@ -290,7 +290,7 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
       in.t_ns = batch->scan_end_ns;
       for (const auto& p : batch->plots) {
         in.plots.push_back({p.plot_id, p.sample_time_ns, p.range_m, p.azimuth_rad, p.elevation_rad, p.range_sigma_m,
-                            p.azimuth_sigma_rad, p.elevation_sigma_rad});
+                            p.azimuth_sigma_rad, p.elevation_sigma_rad, p.range_rate_mps, p.range_rate_sigma_mps});
         plots.push_back({core::ns_to_s(p.sample_time_ns), p.range_m, p.azimuth_rad, p.elevation_rad});
       }
       tracker.process_scan(in);

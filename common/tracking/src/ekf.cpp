@@ -1,6 +1,7 @@
 #include "dsaa/tracking/ekf.hpp"
 
 #include <dsaa/core/stats.hpp>
+#include <dsaa/core/units.hpp>
 
 #include <cmath>
 #include <stdexcept>
@@ -93,6 +94,30 @@ Innovation Updater::innovate(const Vec3& p, const Mat3& P_pos, const Detection& 
   inn.valid = std::isfinite(inn.d2);
   if (!inn.valid) inn.reason = "innovation not finite";
   return inn;
+}
+
+bool Updater::update_range_rate(GaussianState& s, double range_rate_mps, double var, double gate_d2, double* loglik) {
+  if (loglik) *loglik = 0;
+  const Vec3 p = s.position(), v = s.velocity();
+  const double r = p.norm();
+  if (!(r > 1e-3) || !(var > 0) || !std::isfinite(range_rate_mps)) return false;
+  const Vec3 u = p / r;
+  const double h = u.dot(v);
+  Eigen::Matrix<double, 1, 9> H = Eigen::Matrix<double, 1, 9>::Zero();
+  H.segment<3>(0) = ((v - h * u) / r).transpose();
+  H.segment<3>(3) = u.transpose();
+  const Vec9 pht = s.P * H.transpose();
+  const double S = H.dot(pht) + var;
+  const double nu = range_rate_mps - h;
+  const double d2 = nu * nu / S;
+  if (!(S > 0) || !(d2 <= gate_d2)) return false;
+  const Vec9 k = pht / S;
+  s.x += k * nu;
+  const Mat9 a = Mat9::Identity() - k * H;
+  s.P = a * s.P * a.transpose() + var * k * k.transpose();
+  s.P = 0.5 * (s.P + s.P.transpose());
+  if (loglik) *loglik = -0.5 * d2 - 0.5 * std::log(2 * core::kPi * S);
+  return true;
 }
 
 void apply_attitude_floor(GaussianState& s, const AttitudeFrame& f) {

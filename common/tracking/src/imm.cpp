@@ -147,6 +147,7 @@ Status Imm::update(const ImmState& prior, const Detection& d, const AttitudeFram
     const Innovation inn = gated && gated->valid ? *gated : Updater::innovate(prior.combined, d, f);
     if (!inn.valid) return Status::bad(inn.reason);
     out.combined = Updater::update(prior.combined, inn);
+    if (d.has_range_rate()) Updater::update_range_rate(out.combined, d.range_rate_mps, d.range_rate_var, range_rate_gate_d2_);
     if (attitude_floor_) apply_attitude_floor(out.combined, f);
     out.modes.clear();
     out.mu = prior.mu;
@@ -164,8 +165,11 @@ Status Imm::update(const ImmState& prior, const Detection& d, const AttitudeFram
       continue;
     }
     out.modes[j] = Updater::update(prior.modes[j], inn);
-    if (attitude_floor_) apply_attitude_floor(out.modes[j], f);
     loglik[j] = -0.5 * inn.d2 - 0.5 * std::log((2 * core::kPi * inn.S).determinant());
+    double ll_rate = 0;
+    if (d.has_range_rate()) Updater::update_range_rate(out.modes[j], d.range_rate_mps, d.range_rate_var, range_rate_gate_d2_, &ll_rate);
+    loglik[j] += ll_rate;
+    if (attitude_floor_) apply_attitude_floor(out.modes[j], f);
   }
   const double best = *std::max_element(loglik.begin(), loglik.end());
   if (!std::isfinite(best)) return Status::bad(reason.empty() ? "no mode has a valid innovation" : reason);

@@ -4,6 +4,7 @@
 #include <dsaa/core/units.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -81,6 +82,9 @@ void Tracker::initiate(const Detection& d, const Attitude& att) {
     s.P.block<3, 3>(3, 3) = Vec3(sh * sh, sh * sh, sv * sv).asDiagonal();
   }
   s.P.block<3, 3>(6, 6) = Mat3::Identity() * (cfg_.init_accel_sigma_mps2 * cfg_.init_accel_sigma_mps2);
+  // The plot's range rate sets the velocity along the line of sight (no gate: the prior is vague).
+  if (d.has_range_rate())
+    Updater::update_range_rate(s, d.range_rate_mps, d.range_rate_var, std::numeric_limits<double>::infinity());
   TrackData t{next_id_++, TrackStatus::Tentative,
               TrackFilter(s, imm_, cfg_.oosm_window_s, std::size_t(cfg_.oosm_max_entries)), {}};
   t.window.push_back(true);
@@ -129,6 +133,10 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
     const double el = correct ? p.elevation_rad - bias.elevation_rad : p.elevation_rad;
     dets.push_back(make_radar_detection(p.t_ns, p.range_m, az, el, p.range_sigma_m, p.azimuth_sigma_rad,
                                         p.elevation_sigma_rad, p.plot_id));
+    if (cfg_.fuse_range_rate && std::isfinite(p.range_rate_mps)) {
+      dets.back().range_rate_mps = p.range_rate_mps;
+      dets.back().range_rate_var = p.range_rate_sigma_mps * p.range_rate_sigma_mps;
+    }
     frames.emplace_back(att);
     los.push_back(frames.back().c.transpose() * core::los_unit(az, el));
     max_dt = std::max<int64_t>(max_dt, std::abs(p.t_ns - scan.t_ns));

@@ -130,7 +130,7 @@ TrackerConfig load_tracker_config(const config::Config& c) {
                 "eo_corroboration_window_s", "eo_corroboration_probability", "eo_corroboration_rate_dps",
                 "eo_unlock_radar_scans", "vertical_noise_scale", "init_velocity_prior",
                 "init_vertical_velocity_sigma_mps", "imm_modes", "confirm_max_speed_mps",
-                "confirm_max_vertical_speed_mps", "attitude_floor"});
+                "confirm_max_vertical_speed_mps", "attitude_floor", "fuse_range_rate"});
   t.motion_model = c.get_enum("motion_model", {"white_jerk", "singer", "imm"}, t.motion_model);
   if (c.has("imm_modes")) {
     t.imm_modes.clear();
@@ -174,6 +174,7 @@ TrackerConfig load_tracker_config(const config::Config& c) {
   t.eo_unlock_radar_scans = get_int(c, "eo_unlock_radar_scans", 0, 100, t.eo_unlock_radar_scans);
   t.vertical_noise_scale = c.get_range("vertical_noise_scale", 1e-4, 100, t.vertical_noise_scale);
   t.attitude_floor = c.get<bool>("attitude_floor", t.attitude_floor);
+  t.fuse_range_rate = c.get<bool>("fuse_range_rate", t.fuse_range_rate);
   t.init_velocity_prior = c.get_enum("init_velocity_prior", {"relative", "intruder"}, t.init_velocity_prior);
   t.init_velocity_sigma_mps = c.get_positive("init_velocity_sigma_mps", t.init_velocity_sigma_mps);
   t.init_vertical_velocity_sigma_mps = c.get_positive("init_vertical_velocity_sigma_mps", t.init_vertical_velocity_sigma_mps);

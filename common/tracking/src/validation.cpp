@@ -30,6 +30,13 @@ Status validate_plot(const RadarPlotInput& p, double min_r, double max_r, std::s
     return fail(cls, "sigma", "radar plot: azimuth sigma outside (0, 0.5] rad or NaN", p.azimuth_sigma_rad);
   if (!(in(p.elevation_sigma_rad, 0, 0.5) && p.elevation_sigma_rad > 0))
     return fail(cls, "sigma", "radar plot: elevation sigma outside (0, 0.5] rad or NaN", p.elevation_sigma_rad);
+  // Range rate is optional (NaN: not measured); when given it must be whole and plausible.
+  if (!std::isnan(p.range_rate_mps) || !std::isnan(p.range_rate_sigma_mps)) {
+    if (!in(p.range_rate_mps, -600, 600))
+      return fail(cls, "range_rate", "radar plot: range rate outside [-600, 600] m/s", p.range_rate_mps);
+    if (!(in(p.range_rate_sigma_mps, 0, 100) && p.range_rate_sigma_mps > 0))
+      return fail(cls, "sigma", "radar plot: range rate sigma outside (0, 100] m/s or NaN", p.range_rate_sigma_mps);
+  }
   return Status::good();
 }
 

@@ -21,6 +21,7 @@ struct RunOptions {
   double radar_range_sigma_m = 20, radar_angle_sigma_rad = core::deg_to_rad(1.7);
   double radar_bias_az_rad = 0, radar_bias_el_rad = 0;
   int sample_every_steps = 5;  // 10 Hz evaluation
+  double radar_range_rate_sigma_mps = std::numeric_limits<double>::quiet_NaN();  // NaN: plots without range rate
 };
 
 struct RunSample {
@@ -53,7 +54,7 @@ inline RunResult run_encounter(const EncounterSpec& spec, uint32_t seed, const T
       scan.scan_id = uint32_t(k / 50);
       scan.t_ns = enc.t_ns();
       scan.plots.push_back(enc.radar_plot(opt.radar_range_sigma_m, opt.radar_angle_sigma_rad, opt.radar_angle_sigma_rad,
-                                          opt.radar_bias_az_rad, opt.radar_bias_el_rad));
+                                          opt.radar_bias_az_rad, opt.radar_bias_el_rad, opt.radar_range_rate_sigma_mps));
       tr.process_scan(scan);
     }
     if (opt.eo) {

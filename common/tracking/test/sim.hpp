@@ -12,6 +12,8 @@
 #include <dsaa/core/frames.hpp>
 #include <dsaa/core/units.hpp>
 
+#include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -113,7 +115,9 @@ class Encounter {
     return core::cartesian_to_rae(core::m321(att.heading_rad, att.pitch_rad, att.roll_rad) * p);
   }
 
-  RadarPlotInput radar_plot(double sr, double sa, double se, double bias_az = 0, double bias_el = 0) {
+  /// srr: the range-rate sigma of a Doppler measurement (NaN: the plot has none).
+  RadarPlotInput radar_plot(double sr, double sa, double se, double bias_az = 0, double bias_el = 0,
+                            double srr = std::numeric_limits<double>::quiet_NaN()) {
     const core::Rae r = true_rae_brf(true_attitude(radar_rng_));
     std::normal_distribution<double> n(0, 1);
     RadarPlotInput p;
@@ -125,6 +129,11 @@ class Encounter {
     p.range_sigma_m = sr;
     p.azimuth_sigma_rad = sa;
     p.elevation_sigma_rad = se;
+    if (std::isfinite(srr)) {
+      const Vec3 rel = intruder_.p - own_.p, rel_v = intruder_.v - own_.v;
+      p.range_rate_mps = rel.dot(rel_v) / rel.norm() + srr * n(radar_rng_);
+      p.range_rate_sigma_mps = srr;
+    }
     return p;
   }
 

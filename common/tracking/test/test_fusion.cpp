@@ -86,6 +86,48 @@ TEST(Fusion, EoAnswersCutTheAngularErrorFiveTimes) {
   EXPECT_GE(worst_ratio, 5.0);
 }
 
+TEST(Fusion, RangeRateCutsTheRadarOnlyVelocityErrorAlongTheLineOfSight) {
+  // The same plots with a 1 m/s Doppler range rate, fused or not (fuse_range_rate), radar only:
+  // along the line of sight the velocity comes from the rate instead of differenced ranges
+  // (20 m at 1 Hz); across it nothing changes. 8 seeds, after 15 s.
+  TrackerConfig off;
+  off.fuse_range_rate = false;
+  TrackerConfig on = off;
+  on.fuse_range_rate = true;
+  RunOptions opt;
+  opt.eo = false;
+  opt.radar_range_rate_sigma_mps = 1.0;
+  double along_off = 0, along_on = 0, nees_on = 0;
+  std::size_t n_off = 0, n_on = 0;
+  for (uint32_t seed = 1; seed <= 8; ++seed) {
+    for (const bool fuse : {false, true}) {
+      const RunResult r = run_encounter(approach(), seed, fuse ? on : off, opt);
+      for (const RunSample& s : r.samples) {
+        if (s.step < 15 * 50) continue;
+        const Vec3 u = s.truth.head<3>().normalized();
+        const double e = u.dot(s.est.velocity() - s.truth.segment<3>(3));
+        if (fuse) {
+          along_on += e * e;
+          ++n_on;
+          nees_on += e * e / u.dot(s.est.P.block<3, 3>(3, 3) * u);
+        } else {
+          along_off += e * e;
+          ++n_off;
+        }
+      }
+    }
+  }
+  ASSERT_GT(n_off, 200u);
+  ASSERT_GT(n_on, 200u);
+  const double rms_off = std::sqrt(along_off / double(n_off)), rms_on = std::sqrt(along_on / double(n_on));
+  std::printf("velocity along the line of sight, RMS: without the rate %.2f m/s, with it %.2f m/s; its NEES %.2f\n",
+              rms_off, rms_on, nees_on / double(n_on));
+  EXPECT_LT(3 * rms_on, rms_off);
+  EXPECT_LT(rms_on, 1.5);  // the rate's 1 m/s, plus the drift between the 1 Hz plots
+  EXPECT_GT(nees_on / double(n_on), 0.3);  // 1 dof: consistent within a factor of 3
+  EXPECT_LT(nees_on / double(n_on), 3.0);
+}
+
 TEST(Fusion, ChasingTestEstimatesRadarMisalignment) {
   // FLARE chases the intruder, which flies a little faster (thesis 5.3): 10 minutes of
   // smooth relative motion. The radar is misaligned by +1.0 deg in azimuth, -0.6 deg in

@@ -3,6 +3,7 @@
 // straight) through the Tracker.
 #include "dsaa/tracking/imm.hpp"
 #include "dsaa/tracking/tracker.hpp"
+#include "dsaa/tracking/validation.hpp"
 
 #include <dsaa/core/frames.hpp>
 #include <dsaa/core/units.hpp>
@@ -134,6 +135,64 @@ TEST(AttitudeFloor, ManyPreciseAnglesCannotAverageTheAttitudeAway) {
   const double east = 2000 * deg_to_rad(0.2);
   EXPECT_LT(a.combined.P(1, 1), 0.3 * east * east);
   EXPECT_GE(b.combined.P(1, 1), (1 - 1e-9) * east * east);
+}
+
+TEST(RangeRate, ScalarUpdateAlongTheLineOfSight) {
+  // Intruder 1000 m north closing at 50 m/s; velocity prior 50 m/s per axis. A rate of -60 m/s
+  // with sigma 1 m/s sets the north velocity near -60 and its sigma near 1; east and down stay.
+  GaussianState s;
+  s.x << 1000, 0, 0, -50, 0, 0, 0, 0, 0;
+  s.P = Mat9::Identity() * 100;
+  s.P.block<3, 3>(3, 3) = Mat3::Identity() * 2500;
+  GaussianState u = s;
+  double ll = 1;
+  ASSERT_TRUE(Updater::update_range_rate(u, -60, 1.0, 10.83, &ll));
+  EXPECT_NEAR(u.x(3), -60 * 2500.0 / 2501.0 - 50 / 2501.0, 1e-9);
+  EXPECT_NEAR(u.P(3, 3), 2500.0 / 2501.0, 1e-9);
+  EXPECT_NEAR(u.P(4, 4), 2500.0, 1e-9);
+  EXPECT_NEAR(u.P(5, 5), 2500.0, 1e-9);
+  EXPECT_NEAR(ll, -0.5 * 100 / 2501.0 - 0.5 * std::log(2 * dsaa::core::kPi * 2501.0), 1e-12);
+  EXPECT_EQ(Eigen::LLT<Mat9>(u.P).info(), Eigen::Success);
+  // An innovation outside the gate, a rate at the origin or a bad variance: nothing changes.
+  GaussianState g = s;
+  g.P.block<3, 3>(3, 3) = Mat3::Identity();
+  EXPECT_FALSE(Updater::update_range_rate(g, +500, 1.0, 10.83, &ll));
+  EXPECT_EQ(ll, 0.0);
+  EXPECT_EQ(g.x(3), -50.0);
+  GaussianState o = s;
+  o.x.head<3>().setZero();
+  EXPECT_FALSE(Updater::update_range_rate(o, -60, 1.0, 10.83));
+  EXPECT_FALSE(Updater::update_range_rate(o = s, -60, 0.0, 10.83));
+  EXPECT_FALSE(Updater::update_range_rate(o = s, std::nan(""), 1.0, 10.83));
+  // Across the line of sight the rate depends on the position through (v - h u) / r: an
+  // east velocity makes the rate sensitive to the east position.
+  GaussianState c = s;
+  c.x(4) = 30;
+  GaussianState cu = c;
+  ASSERT_TRUE(Updater::update_range_rate(cu, -50, 1.0, 10.83));
+  EXPECT_LT(cu.P(1, 1), c.P(1, 1));
+}
+
+TEST(RangeRate, PlotValidation) {
+  RadarPlotInput p;
+  p.t_ns = 1;
+  p.range_m = 1000;
+  p.range_sigma_m = 10;
+  p.azimuth_sigma_rad = p.elevation_sigma_rad = 0.03;
+  EXPECT_TRUE(validate_plot(p, 10, 10000));  // no rate: fine
+  p.range_rate_mps = -80;
+  p.range_rate_sigma_mps = 1;
+  EXPECT_TRUE(validate_plot(p, 10, 10000));
+  std::string cls;
+  p.range_rate_mps = 700;
+  const Status s = validate_plot(p, 10, 10000, &cls);
+  EXPECT_FALSE(s);
+  EXPECT_NE(s.reason.find("range rate"), std::string::npos);
+  EXPECT_EQ(cls, "range_rate");
+  p.range_rate_mps = -80;
+  p.range_rate_sigma_mps = std::nan("");
+  EXPECT_FALSE(validate_plot(p, 10, 10000, &cls));
+  EXPECT_EQ(cls, "sigma");
 }
 
 TEST(Imm, MixingWeighsTheModesByTheirSwitchingProbabilities) {

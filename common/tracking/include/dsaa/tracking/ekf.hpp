@@ -43,6 +43,13 @@ class Updater {
   static Innovation innovate(const Vec3& p, const Mat3& P_pos, const Detection& d, const AttitudeFrame& f);
   /// Kalman update in Joseph form.
   static GaussianState update(const GaussianState& pred, const Innovation& inn);
+  /// The scalar range-rate update h(x) = p . v / |p| (positive opening; H = [(v - h u) / |p|,
+  /// u, 0] with u = p / |p|), Joseph form, after the position update of the same plot (the
+  /// components are independent, so sequential = joint). Skipped (s unchanged, false) when
+  /// |p| is ~0 or the innovation fails the chi-square gate of `gate_d2` (1 dof); `loglik` gets
+  /// the Gaussian log-likelihood of the innovation when applied (0 when skipped).
+  static bool update_range_rate(GaussianState& s, double range_rate_mps, double var, double gate_d2,
+                                double* loglik = nullptr);
 };
 
 /// The attitude floor (docs/fusion.md, "Attitude error is not white"): the navigation's attitude

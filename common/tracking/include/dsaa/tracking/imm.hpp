@@ -67,6 +67,9 @@ class Imm {
   /// With the floor on, every updated mode gets apply_attitude_floor with the detection's
   /// attitude (TrackerConfig::attitude_floor).
   void set_attitude_floor(bool on) { attitude_floor_ = on; }
+  /// A detection's range rate (Detection::has_range_rate) is fused after its position in every
+  /// mode (Updater::update_range_rate with this 1-dof gate) and enters the mode likelihood.
+  void set_range_rate_gate(double d2) { range_rate_gate_d2_ = d2; }
   bool attitude_floor() const { return attitude_floor_; }
 
  private:
@@ -78,6 +81,7 @@ class Imm {
   ModeMatrix generator_;  // Lambda: rows sum to 0
   std::vector<double> mu0_;
   bool attitude_floor_ = false;
+  double range_rate_gate_d2_ = 10.83;  // chi2(0.999, 1)
 };
 
 }  // namespace dsaa::tracking

@@ -9,6 +9,10 @@
 //   R_eff = R + J_att Sigma_att J_att^T,  J_att = d h / d (heading, pitch, roll).
 #pragma once
 
+#include <limits>
+
+#include <cmath>
+
 #include "dsaa/tracking/types.hpp"
 
 namespace dsaa::tracking {
@@ -82,6 +86,11 @@ struct Detection {
   MeasMat R;               // sensor noise covariance (before attitude inflation)
   uint64_t source_id = 0;  // radar plot id / EO request id
   uint32_t cue_track_id = 0;  // EO: the track that cued it (0 for radar)
+  // Radar: the Doppler range rate fused after the position (Updater::update_range_rate);
+  // NaN when the plot has none or TrackerConfig::fuse_range_rate is off.
+  double range_rate_mps = std::numeric_limits<double>::quiet_NaN();
+  double range_rate_var = std::numeric_limits<double>::quiet_NaN();  // [m^2/s^2]
+  bool has_range_rate() const { return std::isfinite(range_rate_mps) && range_rate_var > 0; }
 };
 
 Detection make_radar_detection(int64_t t_ns, double range_m, double az_rad, double el_rad, double range_sigma_m,

@@ -67,6 +67,10 @@ struct TrackerConfig {
   // error is bias and slow drift, common to all of a track's measurements (an EO-locked track
   // otherwise averages it away and its NEES grows).
   bool attitude_floor = false;
+  // Fuse the radar plots' Doppler range rate (RadarPlotInput::range_rate_mps, when given) after
+  // their position, and into a new track's velocity; a rate whose innovation fails the 0.999
+  // chi-square gate is dropped (the position is still used).
+  bool fuse_range_rate = false;
   // Late measurements and navigation.
   double oosm_window_s = 3.0;
   int oosm_max_entries = 64;

@@ -1,6 +1,8 @@
 // Input types of the tracker and their validation. Every refusal names the field and value.
 #pragma once
 
+#include <limits>
+
 #include "dsaa/tracking/measurement_model.hpp"
 
 #include <vector>
@@ -12,6 +14,9 @@ struct RadarPlotInput {
   int64_t t_ns = 0;                 // [ns] detection time
   double range_m = 0, azimuth_rad = 0, elevation_rad = 0;  // BRF
   double range_sigma_m = 0, azimuth_sigma_rad = 0, elevation_sigma_rad = 0;
+  // Doppler range rate (positive opening) and its 1-sigma; NaN: the plot has none.
+  double range_rate_mps = std::numeric_limits<double>::quiet_NaN();
+  double range_rate_sigma_mps = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct RadarScanInput {
