@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "dsaa/core/clock.hpp"
+#include "dsaa/core/log_limiter.hpp"
 #include "dsaa/core/units.hpp"
 #include "dsaa/radar/protocol.hpp"
 #include "dsaa/radar/tcp.hpp"
@@ -59,7 +60,7 @@ struct LinkConfig {
   int connect_timeout_ms;
   double link_timeout_s;
   double backoff_initial_s, backoff_max_s, backoff_factor;
-  int log_every_n_errors;
+  double log_rate_hz, log_burst;
 };
 
 }  // namespace
@@ -68,7 +69,7 @@ int main(int argc, char** argv) {
   return runtime::run_service(argc, argv, "radar", [](runtime::Service& svc) {
     const auto c = svc.config().child("radar");
     c.check_keys({"host", "port", "connect_timeout_s", "link_timeout_s", "reconnect_initial_s", "reconnect_max_s",
-                  "reconnect_factor", "log_every_n_errors"});
+                  "reconnect_factor", "log_rate_hz", "log_burst"});
     LinkConfig lc;
     lc.host = c.get<std::string>("host", "127.0.0.1");
     lc.port = static_cast<uint16_t>(c.get_range("port", 1, 65535, 47100));
@@ -77,7 +78,8 @@ int main(int argc, char** argv) {
     lc.backoff_initial_s = c.get_range("reconnect_initial_s", 0.01, 60, 0.2);
     lc.backoff_max_s = c.get_range("reconnect_max_s", lc.backoff_initial_s, 600, 5.0);
     lc.backoff_factor = c.get_range("reconnect_factor", 1.0, 10.0, 2.0);
-    lc.log_every_n_errors = static_cast<int>(c.get_range("log_every_n_errors", 1, 1e6, 100));
+    lc.log_rate_hz = c.get_range("log_rate_hz", 0.01, 1000, 2);
+    lc.log_burst = c.get_range("log_burst", 1, 1e6, 20);
 
     auto writer = svc.writer<msg::RadarScanPubSubType>(svc.topic("plots", "dsaa/radar/plots"), "event_reliable");
     auto& ctr = svc.counters();
@@ -96,12 +98,15 @@ int main(int argc, char** argv) {
     std::string down_reason = "not connected yet";
     svc.set_state(runtime::State::Degraded, "radar link down: " + down_reason);
 
+    // Every bad frame is counted; the log gets log_burst lines at once and log_rate_hz on
+    // average, each carrying the counts of what it held back (a flood of junk cannot flood it).
+    core::LogLimiter limiter(lc.log_rate_hz, lc.log_burst);
     auto on_error = [&](const radar::DecodeError& e) {
       ctr.add(std::string("err.") + radar::to_string(e.kind));
-      // Every bad frame is counted; the first ones and then one in N are logged with the reason.
-      if (errors_seen++ < 20 || errors_seen % static_cast<uint64_t>(lc.log_every_n_errors) == 0) {
-        svc.log().warn("bad radar frame ({}): {} [{} bytes dropped, {} bad frames so far]", radar::to_string(e.kind),
-                       e.reason, e.bytes_skipped, errors_seen);
+      ++errors_seen;
+      if (const auto held = limiter.admit(mono.now_ns(), radar::to_string(e.kind))) {
+        svc.log().warn("bad radar frame ({}): {} [{} bytes dropped, {} bad frames so far]{}{}", radar::to_string(e.kind),
+                       e.reason, e.bytes_skipped, errors_seen, held->empty() ? "" : "; ", *held);
       }
     };
 
@@ -175,6 +180,7 @@ int main(int argc, char** argv) {
         }
       }
       if (auto e = decoder.finish()) on_error(*e);
+      if (const std::string held = limiter.flush(mono.now_ns()); !held.empty()) svc.log().warn("bad radar frames: {}", held);
       link.close();
       ctr.set("link_up", 0);
       if (svc.stopping()) break;

@@ -1,11 +1,23 @@
 #include "dsaa/config/config.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
 
 #include "dsaa/core/units.hpp"
 
 namespace dsaa::config {
+
+struct Config::ReadLog {
+  std::mutex m;
+  std::set<std::string> paths;  // dotted key paths asked for
+};
 
 namespace {
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -16,28 +28,142 @@ std::string num(double v) {
   os << v;
   return os.str();
 }
+
+// Walks the parser's events (aliases are not expanded, so a "billion laughs" document costs
+// its own size) and refuses what yaml-cpp would load silently: a key repeated in one map
+// (yaml-cpp keeps both and every lookup finds the first), a non-scalar key, a second document
+// (LoadFile ignores it).
+class StrictnessCheck : public YAML::EventHandler {
+ public:
+  explicit StrictnessCheck(std::string name) : name_(std::move(name)) {}
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents_ > 1) fail(mark, "a second YAML document ('---'): a config file holds one");
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { value(mark, nullptr); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { value(mark, nullptr); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string& v) override {
+    value(mark, &v);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    open(mark, false);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    open(mark, true);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  struct Level {
+    bool map = false;
+    bool expect_key = true;           // maps alternate key, value
+    std::string path;                 // dotted path of this container
+    std::string key;                  // maps: the key whose value comes next
+    std::map<std::string, int> keys;  // maps: key -> line of its first appearance
+    std::size_t index = 0;            // sequences: next element
+  };
+
+  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& reason) const {
+    throw ConfigError(name_ + ": line " + std::to_string(mark.line + 1) + ": " + reason);
+  }
+  std::string child_path() const {
+    if (stack_.empty()) return "";
+    const Level& l = stack_.back();
+    if (l.map) return l.path.empty() ? l.key : l.path + "." + l.key;
+    return l.path + "[" + std::to_string(l.index) + "]";
+  }
+  // The parent container has one more complete element.
+  void advance() {
+    if (stack_.empty()) return;
+    Level& l = stack_.back();
+    if (l.map) l.expect_key = !l.expect_key;
+    else ++l.index;
+  }
+  // A scalar, null or alias: a key when the enclosing map expects one.
+  void value(const YAML::Mark& mark, const std::string* scalar) {
+    if (!stack_.empty() && stack_.back().map && stack_.back().expect_key) {
+      Level& l = stack_.back();
+      if (!scalar) fail(mark, "a key of '" + (l.path.empty() ? std::string("<root>") : l.path) +
+                                  "' is null or an alias: keys must be plain names");
+      const auto [it, fresh] = l.keys.emplace(*scalar, mark.line + 1);
+      if (!fresh) {
+        fail(mark, "key '" + (l.path.empty() ? *scalar : l.path + "." + *scalar) + "' appears twice (first at line " +
+                       std::to_string(it->second) + ")");
+      }
+      l.key = *scalar;
+    }
+    advance();
+  }
+  void open(const YAML::Mark& mark, bool map) {
+    if (!stack_.empty() && stack_.back().map && stack_.back().expect_key)
+      fail(mark, std::string("a ") + (map ? "map" : "list") + " used as a key: keys must be plain names");
+    Level l;
+    l.map = map;
+    l.path = child_path();
+    stack_.push_back(std::move(l));
+  }
+  void close() {
+    stack_.pop_back();
+    advance();
+  }
+
+  std::string name_;
+  int documents_ = 0;
+  std::vector<Level> stack_;
+};
+
+YAML::Node parse_strict(const std::string& yaml, const std::string& name) {
+  try {
+    {
+      std::istringstream in(yaml);
+      YAML::Parser parser(in);
+      StrictnessCheck check(name);
+      while (parser.HandleNextDocument(check)) {
+      }
+    }
+    return YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(name + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(name + ": YAML error: " + e.msg);
+  }
+}
 }  // namespace
 
 Config Config::load_file(const std::string& path) {
-  std::ifstream in(path);
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw ConfigError(path + ": cannot open file (it does not exist)");
+  if (fs::is_directory(st)) throw ConfigError(path + ": is a folder, not a YAML file");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path + ": cannot open file");
-  try {
-    return Config(YAML::LoadFile(path), path, "");
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(path + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  std::string text;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxConfigBytes)
+      throw ConfigError(path + ": larger than " + std::to_string(kMaxConfigBytes >> 20) + " MiB: not a config file");
   }
+  if (in.bad()) throw ConfigError(path + ": read error");
+  return from_string(text, path);
 }
 
 Config Config::from_string(const std::string& yaml, const std::string& name) {
-  try {
-    return Config(YAML::Load(yaml), name, "");
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(name + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
+  YAML::Node root = parse_strict(yaml, name);
+  if (root.IsDefined() && !root.IsNull() && !root.IsMap())
+    throw ConfigError(name + ": the document must be a map of keys (it is a " + (root.IsSequence() ? "list" : "single value") +
+                      ")");
+  return Config(root, name, "");
 }
 
 Config::Config(YAML::Node node, std::string file, std::string path)
-    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+    : Config(std::move(node), std::move(file), std::move(path), std::make_shared<ReadLog>()) {}
+
+Config::Config(YAML::Node node, std::string file, std::string path, std::shared_ptr<ReadLog> read)
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)), read_(std::move(read)) {}
 
 void Config::set(const std::string& dotted_key, const std::string& yaml_value) {
   if (dotted_key.empty() || dotted_key.front() == '.' || dotted_key.back() == '.' ||
@@ -45,9 +171,9 @@ void Config::set(const std::string& dotted_key, const std::string& yaml_value) {
     throw ConfigError(file_ + ": override key '" + dotted_key + "' is not a dotted key path");
   YAML::Node value;
   try {
-    value = YAML::Load(yaml_value);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(file_ + ": override '" + dotted_key + "=" + yaml_value + "': value is not YAML: " + e.msg);
+    value = parse_strict(yaml_value, "override");
+  } catch (const ConfigError& e) {
+    throw ConfigError(file_ + ": override '" + dotted_key + "=" + yaml_value + "': value is not YAML: " + e.what());
   }
   if (!node_.IsMap() && !node_.IsNull())
     throw ConfigError(file_ + ": override '" + dotted_key + "': the document is not a map");
@@ -89,9 +215,46 @@ void Config::fail(const std::string& key, const std::string& reason) const {
   throw ConfigError(file_ + ": key '" + key_path(key) + "': " + reason);
 }
 
+void Config::fail_value(const YAML::Node& n, const std::string& key, const std::string& want) const {
+  fail(key, "must be " + want + " (got '" + (n.IsScalar() ? n.Scalar() : std::string("<non-scalar>")) + "')");
+}
+
+void Config::mark_read(const std::string& key) const {
+  std::lock_guard<std::mutex> l(read_->m);
+  read_->paths.insert(key_path(key));
+}
+
 YAML::Node Config::lookup(const std::string& key) const {
+  mark_read(key);
   if (!node_.IsMap()) return YAML::Node();
   return node_[key];
+}
+
+std::optional<int64_t> Config::parse_integer(const YAML::Node& n) {
+  if (!n.IsScalar()) return std::nullopt;
+  const std::string& s = n.Scalar();
+  // Decimal digits are read exactly (beyond 2^53 too), "0x.." as hexadecimal.
+  std::size_t i = (!s.empty() && (s[0] == '+' || s[0] == '-')) ? 1 : 0;
+  const bool hex = s.size() > i + 2 && s[i] == '0' && (s[i + 1] == 'x' || s[i + 1] == 'X');
+  const std::size_t digits = hex ? i + 2 : i;
+  const char* set = hex ? "0123456789abcdefABCDEF" : "0123456789";
+  if (s.size() > digits && s.find_first_not_of(set, digits) == std::string::npos) {
+    errno = 0;
+    char* end = nullptr;
+    const long long v = std::strtoll(s.c_str(), &end, hex ? 16 : 10);
+    if (errno == ERANGE || end != s.c_str() + s.size()) return std::nullopt;
+    return static_cast<int64_t>(v);
+  }
+  // Otherwise a number whose value is an integer ("1e3", "1000.0"), exactly representable.
+  double d = 0;
+  try {
+    d = n.as<double>();
+  } catch (const YAML::Exception&) {
+    return std::nullopt;
+  }
+  constexpr double kExact = 9007199254740992.0;  // 2^53
+  if (!std::isfinite(d) || d != std::floor(d) || std::abs(d) > kExact) return std::nullopt;
+  return static_cast<int64_t>(d);
 }
 
 bool Config::has(const std::string& key) const {
@@ -103,14 +266,14 @@ Config Config::child(const std::string& key) const {
   const YAML::Node n = lookup(key);
   if (!n) fail(key, "is required but missing");
   if (!n.IsMap()) fail(key, "must be a map");
-  return Config(n, file_, key_path(key));
+  return Config(n, file_, key_path(key), read_);
 }
 
 std::optional<Config> Config::optional_child(const std::string& key) const {
   const YAML::Node n = lookup(key);
   if (!n || n.IsNull()) return std::nullopt;
   if (!n.IsMap()) fail(key, "must be a map");
-  return Config(n, file_, key_path(key));
+  return Config(n, file_, key_path(key), read_);
 }
 
 std::vector<Config> Config::list(const std::string& key) const {
@@ -119,14 +282,15 @@ std::vector<Config> Config::list(const std::string& key) const {
   if (!n.IsSequence()) fail(key, "must be a list");
   std::vector<Config> out;
   for (std::size_t i = 0; i < n.size(); ++i)
-    out.emplace_back(n[i], file_, key_path(key) + "[" + std::to_string(i) + "]");
+    out.emplace_back(Config(n[i], file_, key_path(key) + "[" + std::to_string(i) + "]", read_));
   return out;
 }
 
 std::vector<std::string> Config::keys() const {
   std::vector<std::string> out;
   if (!node_.IsMap()) return out;
-  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  // Keys are plain scalars (from_string refuses others); a node built in code may differ.
+  for (const auto& kv : node_) out.push_back(kv.first.IsScalar() ? kv.first.Scalar() : std::string("<non-scalar>"));
   return out;
 }
 
@@ -138,6 +302,20 @@ double Config::get_range(const std::string& key, double lo, double hi) const {
 
 double Config::get_range(const std::string& key, double lo, double hi, double fallback) const {
   return has(key) ? get_range(key, lo, hi) : fallback;
+}
+
+int64_t Config::get_int(const std::string& key, int64_t lo, int64_t hi) const {
+  const YAML::Node n = lookup(key);
+  if (!n) fail(key, "is required but missing");
+  const auto v = parse_integer(n);
+  if (!v) fail_value(n, key, "an integer");
+  if (*v < lo || *v > hi)
+    fail(key, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "] (got " + std::to_string(*v) + ")");
+  return *v;
+}
+
+int64_t Config::get_int(const std::string& key, int64_t lo, int64_t hi, int64_t fallback) const {
+  return has(key) ? get_int(key, lo, hi) : fallback;
 }
 
 double Config::get_positive(const std::string& key) const {
@@ -195,6 +373,33 @@ std::vector<double> Config::get_numbers(const std::string& key) const {
 void Config::check_keys(const std::set<std::string>& known) const {
   for (const auto& k : keys())
     if (!known.count(k)) fail(k, "unknown key (misspelt?)");
+  for (const auto& k : keys()) mark_read(k);
+}
+
+std::vector<std::string> Config::unread_keys() const {
+  std::vector<std::string> out;
+  std::lock_guard<std::mutex> l(read_->m);
+  for (const auto& k : keys())
+    if (!read_->paths.count(key_path(k))) out.push_back(k);
+  return out;
+}
+
+void Config::check_all_read(const std::string& reader) const {
+  const auto unread = unread_keys();
+  if (unread.empty()) return;
+  // The keys of this map something asked for (present or not): what the reader knows.
+  std::string asked;
+  {
+    const std::string prefix = path_.empty() ? "" : path_ + ".";
+    std::lock_guard<std::mutex> l(read_->m);
+    for (const auto& p : read_->paths) {
+      if (p.compare(0, prefix.size(), prefix) != 0) continue;
+      const std::string k = p.substr(prefix.size());
+      if (k.find_first_of(".[") == std::string::npos) asked += (asked.empty() ? "" : ", ") + k;
+    }
+  }
+  fail(unread.front(), "not read by " + reader + " (misspelt? here it reads " +
+                           (asked.empty() ? std::string("no key") : asked) + ")");
 }
 
 }  // namespace dsaa::config

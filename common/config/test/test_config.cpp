@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "dsaa/config/config.hpp"
 
@@ -61,7 +63,8 @@ TEST(Config, ListsAndNumbers) {
 }
 
 TEST(Config, FileErrors) {
-  EXPECT_EQ(error_of([] { Config::load_file("/nonexistent/x.yaml"); }), "/nonexistent/x.yaml: cannot open file");
+  EXPECT_EQ(error_of([] { Config::load_file("/nonexistent/x.yaml"); }),
+            "/nonexistent/x.yaml: cannot open file (it does not exist)");
   const std::string p = ::testing::TempDir() + "/bad.yaml";
   std::ofstream(p) << "a: [1, 2\n";
   EXPECT_NE(error_of([&] { Config::load_file(p); }).find(p + ": YAML syntax error at line"), std::string::npos);
@@ -79,4 +82,90 @@ TEST(Config, OverridesSetDottedKeys) {
   EXPECT_EQ(error_of([&] { c.set("list.x", "1"); }), "a.yaml: override 'list.x': 'list' is not a map");
   EXPECT_EQ(error_of([&] { c.set("a..b", "1"); }), "a.yaml: override key 'a..b' is not a dotted key path");
   EXPECT_NE(error_of([&] { c.set("a", "[1, 2"); }).find("value is not YAML"), std::string::npos);
+}
+
+// Issue 14: what yaml-cpp loads silently is refused, with the file and the line.
+TEST(Config, RepeatedKeysAreRefusedWithBothLines) {
+  EXPECT_EQ(error_of([] { Config::from_string("radar:\n  port: 1\n  host: a\n  port: 2\n", "r.yaml"); }),
+            "r.yaml: line 4: key 'radar.port' appears twice (first at line 2)");
+  EXPECT_EQ(error_of([] { Config::from_string("a: 1\nb: 2\na: 3\n", "t.yaml"); }),
+            "t.yaml: line 3: key 'a' appears twice (first at line 1)");
+  EXPECT_NE(error_of([] { Config::from_string("l:\n  - {x: 1, x: 2}\n", "l.yaml"); }).find("key 'l[0].x' appears twice"),
+            std::string::npos);
+  // The same key in sibling maps, or in list elements, is fine.
+  EXPECT_EQ(error_of([] { Config::from_string("a: {x: 1}\nb: {x: 2}\nl: [{x: 1}, {x: 2}]\n"); }), "");
+  // Quoting does not make a second key.
+  EXPECT_NE(error_of([] { Config::from_string("a: 1\n'a': 2\n"); }).find("appears twice"), std::string::npos);
+}
+
+TEST(Config, SecondDocumentsAndStructuredKeysAreRefused) {
+  EXPECT_EQ(error_of([] { Config::from_string("a: 1\n---\nb: 2\n", "d.yaml"); }),
+            "d.yaml: line 2: a second YAML document ('---'): a config file holds one");
+  EXPECT_NE(error_of([] { Config::from_string("? [a, b]\n: 1\n", "k.yaml"); }).find("k.yaml: line 1: a list used as a key"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { Config::from_string("x: &k a\n*k : 1\n", "k.yaml"); }).find("null or an alias"),
+            std::string::npos);
+  EXPECT_EQ(error_of([] { Config::from_string("- 1\n- 2\n", "s.yaml"); }),
+            "s.yaml: the document must be a map of keys (it is a list)");
+  EXPECT_EQ(error_of([] { Config::from_string("hello\n", "s.yaml"); }),
+            "s.yaml: the document must be a map of keys (it is a single value)");
+  EXPECT_EQ(error_of([] { Config::from_string("", "e.yaml"); }), "");  // an empty file: all defaults
+}
+
+TEST(Config, AFolderOrAHugeFileIsRefusedByName) {
+  const std::string dir = ::testing::TempDir() + "/config_dir.yaml";
+  std::filesystem::create_directories(dir);
+  EXPECT_EQ(error_of([&] { Config::load_file(dir); }), dir + ": is a folder, not a YAML file");
+  EXPECT_EQ(error_of([] { Config::load_file("/dev/zero"); }), "/dev/zero: larger than 16 MiB: not a config file");
+}
+
+TEST(Config, IntegersAreReadExactly) {
+  const auto c = Config::from_string(
+      "port: 47100.5\nwhole: 47100.0\nsci: 1e3\nneg: -1\nbig: 70000\noct: 017\nhex: 0x10\nhuge: 1e20\n"
+      "exact: 9007199254740993\nword: abc\nnan: .nan\ninf: .inf\n",
+      "n.yaml");
+  EXPECT_EQ(error_of([&] { c.get_int("port", 1, 65535); }), "n.yaml: key 'port': must be an integer (got '47100.5')");
+  EXPECT_EQ(error_of([&] { c.get<uint16_t>("port"); }), "n.yaml: key 'port': must be an integer (got '47100.5')");
+  EXPECT_EQ(error_of([&] { c.get<int>("port"); }), "n.yaml: key 'port': must be an integer (got '47100.5')");
+  EXPECT_EQ(c.get_int("whole", 1, 65535), 47100);
+  EXPECT_EQ(c.get<int>("sci"), 1000);
+  EXPECT_EQ(error_of([&] { c.get<unsigned>("neg"); }), "n.yaml: key 'neg': must be an integer in [0, 4294967295] (got -1)");
+  EXPECT_EQ(error_of([&] { c.get<uint16_t>("big"); }), "n.yaml: key 'big': must be an integer in [0, 65535] (got 70000)");
+  EXPECT_EQ(error_of([&] { c.get<uint8_t>("big"); }), "n.yaml: key 'big': must be an integer in [0, 255] (got 70000)");
+  EXPECT_EQ(error_of([&] { c.get_int("big", 1, 65535); }),
+            "n.yaml: key 'big': must be an integer in [1, 65535] (got 70000)");
+  EXPECT_EQ(c.get<int>("oct"), 17);  // decimal, as YAML 1.2 reads it (yaml-cpp alone says 15)
+  EXPECT_EQ(c.get<int>("hex"), 16);
+  EXPECT_EQ(error_of([&] { c.get<int64_t>("huge"); }), "n.yaml: key 'huge': must be an integer (got '1e20')");
+  EXPECT_EQ(c.get<int64_t>("exact"), 9007199254740993);  // digits are read exactly, beyond 2^53
+  EXPECT_EQ(error_of([&] { c.get_int("word", 0, 10); }), "n.yaml: key 'word': must be an integer (got 'abc')");
+  EXPECT_EQ(error_of([&] { c.get<int>("nan"); }), "n.yaml: key 'nan': must be an integer (got '.nan')");
+  EXPECT_EQ(error_of([&] { c.get<double>("nan"); }), "n.yaml: key 'nan': is not a number (NaN)");
+  EXPECT_TRUE(std::isinf(c.get<double>("inf")));  // get_range and get_positive refuse it
+  EXPECT_EQ(c.get_int("missing", 0, 10, 7), 7);
+}
+
+TEST(Config, UnreadKeysAreFoundAcrossChildren) {
+  const auto c = Config::from_string("service: {name: x}\nradr: {port: 1}\ntopics: {plots: a, plot: b}\nradar: {}\n", "u.yaml");
+  c.optional_child("service");
+  c.optional_child("radar");
+  const auto t = c.child("topics");
+  (void)t.get<std::string>("plots", "dflt");
+  (void)t.get<std::string>("status", "dflt");  // asked for, absent
+  EXPECT_EQ(c.unread_keys(), (std::vector<std::string>{"radr"}));
+  EXPECT_EQ(t.unread_keys(), (std::vector<std::string>{"plot"}));
+  EXPECT_EQ(error_of([&] { c.check_all_read("radar"); }),
+            "u.yaml: key 'radr': not read by radar (misspelt? here it reads radar, service, topics)");
+  EXPECT_EQ(error_of([&] { t.check_all_read("radar"); }),
+            "u.yaml: key 'topics.plot': not read by radar (misspelt? here it reads plots, status)");
+  // check_keys declares keys known: they count as read.
+  c.check_keys({"service", "radr", "topics", "radar"});
+  EXPECT_TRUE(c.unread_keys().empty());
+}
+
+TEST(Config, OverrideValuesAreStrictToo) {
+  auto c = Config::from_string("a: {b: 1}\n", "o.yaml");
+  EXPECT_NE(error_of([&] { c.set("a.c", "{x: 1, x: 2}"); }).find("appears twice"), std::string::npos);
+  c.set("a.c", "{x: 1, y: 2}");
+  EXPECT_EQ(c.child("a").child("c").get<int>("y"), 2);
 }

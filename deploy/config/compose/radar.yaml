@@ -15,4 +15,5 @@ radar:
   reconnect_initial_s: 0.2   # exponential backoff: 0.2, 0.4, 0.8, ... capped at reconnect_max_s
   reconnect_max_s: 5.0
   reconnect_factor: 2.0
-  log_every_n_errors: 100    # the first 20 bad frames are logged, then one in this many
+  log_rate_hz: 2             # bad-frame log lines per second on average (each with the counts held back)
+  log_burst: 20              # ... and at most this many at once

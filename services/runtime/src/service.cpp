@@ -59,7 +59,7 @@ DdsSettings dds_settings(const std::optional<config::Config>& dds, const std::fu
   s.qos_file = env_qos ? env_qos : DSAA_DEFAULT_QOS_FILE;
   if (dds) {
     dds->check_keys({"domain_id", "qos_file", "participant_profile", "interfaces"});
-    s.domain_id = static_cast<int>(dds->get_range("domain_id", 0, 232, 0));
+    s.domain_id = static_cast<int>(dds->get_int("domain_id", 0, 232, 0));
     if (dds->has("qos_file")) {
       const auto q = dds->get<std::string>("qos_file");
       s.qos_file = resolve ? resolve(q) : q;
@@ -67,7 +67,13 @@ DdsSettings dds_settings(const std::optional<config::Config>& dds, const std::fu
     s.profile = dds->get<std::string>("participant_profile", s.profile);
     if (dds->has("interfaces")) s.interfaces = dds->get<std::vector<std::string>>("interfaces");
   }
-  if (const char* env = std::getenv("DSAA_DOMAIN_ID")) s.domain_id = std::atoi(env);
+  if (const char* env = std::getenv("DSAA_DOMAIN_ID")) {
+    char* end = nullptr;
+    const long v = std::strtol(env, &end, 10);
+    if (!*env || *end || v < 0 || v > 232)
+      throw std::invalid_argument(std::string("DSAA_DOMAIN_ID must be an integer in [0, 232] (got '") + env + "')");
+    s.domain_id = static_cast<int>(v);
+  }
   if (const char* env = std::getenv("DSAA_PARTICIPANT_PROFILE")) s.profile = env;  // deployments (compose)
   if (const char* env = std::getenv("DSAA_DDS_INTERFACES")) s.interfaces = split_list(env);
   return s;
@@ -78,12 +84,18 @@ Service::Service(const std::string& default_name, const Options& opts)
   config_.apply_overrides(opts.overrides);
   config_dir_ = fs::absolute(fs::path(opts.config_path)).parent_path().string();
   name_ = !opts.name.empty() ? opts.name : default_name;
-  if (opts.name.empty())
-    if (auto svc = config_.optional_child("service")) name_ = svc->get<std::string>("name", name_);
+  if (auto svc = config_.optional_child("service")) {
+    svc->check_keys({"name"});
+    const auto configured = svc->get<std::string>("name", name_);
+    if (opts.name.empty()) name_ = configured;
+  }
   if (name_.size() > 31) config_.fail("service.name", "must be at most 31 characters");
 
   std::string level = "info";
-  if (auto l = config_.optional_child("log")) level = l->get_enum("level", {"trace", "debug", "info", "warn", "error", "off"}, "info");
+  if (auto l = config_.optional_child("log")) {
+    l->check_keys({"level"});
+    level = l->get_enum("level", {"trace", "debug", "info", "warn", "error", "off"}, "info");
+  }
   if (!opts.log_level.empty()) level = opts.log_level;
   log_ = spdlog::stderr_color_mt(name_);
   log_->set_level(spdlog::level::from_str(level));
@@ -91,7 +103,11 @@ Service::Service(const std::string& default_name, const Options& opts)
 
   DdsSettings dds = dds_settings(config_.optional_child("dds"), [this](const std::string& p) { return resolve_path(p); });
   if (opts.domain_id >= 0) dds.domain_id = opts.domain_id;
-  if (auto h = config_.optional_child("health")) health_period_s_ = h->get_range("period_s", 0.05, 60, 1.0);
+  if (auto h = config_.optional_child("health")) {
+    h->check_keys({"period_s"});
+    health_period_s_ = h->get_range("period_s", 0.05, 60, 1.0);
+  }
+  (void)config_.optional_child("topics");  // topics.<key> are read by topic(); must be a map
 
   participant_ = std::make_unique<Participant>(name_, dds.domain_id, dds.qos_file, dds.profile, dds.interfaces);
   health_writer_ = participant_->writer<msg::HealthPubSubType>("dsaa/health", "health", nullptr);
@@ -104,6 +120,7 @@ Service::Service(const std::string& default_name, const Options& opts)
 }
 
 Service::~Service() {
+  config_checked_.store(true);  // never from a destructor
   request_stop();
   set_state(State::Stopping);
   if (health_thread_.joinable()) health_thread_.join();
@@ -119,12 +136,21 @@ std::string Service::resolve_path(const std::string& p) const {
   return (fs::path(config_dir_) / p).lexically_normal().string();
 }
 
+void Service::check_config_read() {
+  // A service stopped during its setup may not have read everything: nothing to report then.
+  if (std::this_thread::get_id() != owner_ || stopping() || config_checked_.exchange(true)) return;
+  const std::string reader = "service " + name_;
+  config_.check_all_read(reader);
+  if (auto t = config_.optional_child("topics")) t->check_all_read(reader);
+}
+
 std::string Service::topic(const std::string& key, const std::string& default_name) const {
   if (auto t = config_.optional_child("topics")) return t->get<std::string>(key, default_name);
   return default_name;
 }
 
 void Service::set_state(State s, const std::string& message) {
+  check_config_read();
   bool changed = false;
   {
     std::lock_guard<std::mutex> l(m_);
@@ -152,12 +178,14 @@ void Service::request_stop() {
 }
 
 bool Service::sleep_for(double seconds) {
+  check_config_read();
   std::unique_lock<std::mutex> l(m_);
   return !cv_.wait_for(l, std::chrono::duration<double>(seconds), [this] { return stop_.load(); });
 }
 
 void Service::run_at(double rate_hz, const std::function<void()>& tick) {
   if (!(rate_hz > 0)) throw std::invalid_argument("run_at: rate must be > 0");
+  check_config_read();
   const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
   auto next = std::chrono::steady_clock::now();
   while (!stopping()) {
@@ -171,6 +199,7 @@ void Service::run_at(double rate_hz, const std::function<void()>& tick) {
 }
 
 void Service::wait() {
+  check_config_read();
   std::unique_lock<std::mutex> l(m_);
   cv_.wait(l, [this] { return stop_.load(); });
 }
@@ -247,6 +276,7 @@ int run_service(int argc, char** argv, const std::string& default_name, const st
     svc = &service;
     if (signalled) service.request_stop();
     body(service);
+    service.check_config_read();  // a body that ended by itself, without a loop
     service.request_stop();
     g_service = nullptr;
     svc = nullptr;

@@ -20,6 +20,9 @@
 //   health.period_s       heartbeat period (default 1.0)
 //   log.level             trace|debug|info|warn|error (default info; --log-level overrides)
 //   topics.<key>          topic names (each service documents its keys and defaults)
+// Strict: service, health and log accept only the keys above, dds its four; a top-level key or
+// a topics key the service never reads (a misspelling, or a section of another service) ends
+// the service with exit code 2 when it starts its loop (see check_config_read).
 #pragma once
 
 #include <spdlog/spdlog.h>
@@ -116,6 +119,13 @@ class Service {
   /// Publishes a heartbeat now (also done every health.period_s by a background thread).
   void publish_health();
 
+  /// Throws config::ConfigError on the first top-level or `topics` key of the config that
+  /// nothing has read (a misspelt key would otherwise silently keep its default). Runs once,
+  /// by itself, the first time the thread that built the Service calls run_at, wait,
+  /// sleep_for or set_state (the service has then read its config), or when the body
+  /// returns; a key read only later (in a tick) must be read before. Other threads never run it.
+  void check_config_read();
+
  private:
   void health_loop();
 
@@ -134,6 +144,8 @@ class Service {
   double health_period_s_ = 1.0;
   std::shared_ptr<void> health_writer_;  // Writer<msg::Health>, type-erased to keep this header light
   std::thread health_thread_;
+  std::thread::id owner_ = std::this_thread::get_id();
+  std::atomic<bool> config_checked_{false};
   int64_t start_ns_ = 0;
   struct HealthPrev;
   std::unique_ptr<HealthPrev> prev_;
