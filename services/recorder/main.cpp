@@ -78,7 +78,12 @@ int main(int argc, char** argv) {
 
     const auto parent = std::filesystem::path(path).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);
+    // A file already at the path (an earlier run, this recorder before a restart) is never
+    // replaced: the recording goes to the next segment beside it.
+    wo.existing = recording::Existing::NewSegment;
     recording::Writer writer(path, wo);
+    if (writer.path() != path) svc.log().warn("{} exists (never overwritten): recording to the new segment {}", path, writer.path());
+    path = writer.path();
     svc.log().info("recording to {} (images: {})", path, keep_every == 0 ? std::string("none") : "1 in " + std::to_string(keep_every));
 
     std::vector<std::unique_ptr<TopicState>> topics;

@@ -1,3 +1,4 @@
+#include <filesystem>
 #include "dsaa/recording/recording.hpp"
 
 #include <sqlite3.h>
@@ -61,30 +62,48 @@ int64_t wall_ns() {
 
 // ---------------------------------------------------------------------------------- Writer
 
-Writer::Writer(const std::string& path, WriterOptions opts) : path_(path), opts_(opts) {
+namespace {
+bool taken(const std::string& p) {
+  std::error_code ec;
+  return std::filesystem::exists(p, ec) || std::filesystem::exists(p + "-wal", ec) || ec;
+}
+// The path to record to: `path` when free, else per `existing`.
+std::string free_path(const std::string& path, Existing existing) {
+  if (!taken(path)) return path;
+  if (existing == Existing::Refuse)
+    throw RecordingError(path + ": a file is already there; a recording is never overwritten (move it, or choose another path)");
+  const std::filesystem::path p(path);
+  for (int n = 1; n < 10000; ++n) {
+    const std::string c = (p.parent_path() / (p.stem().string() + "." + std::to_string(n) + p.extension().string())).string();
+    if (!taken(c)) return c;
+  }
+  throw RecordingError(path + ": no free segment name beside it (" + p.stem().string() + ".1 .. .9999 taken)");
+}
+}  // namespace
+
+Writer::Writer(const std::string& path, WriterOptions opts) : opts_(opts) {
   if (opts_.batch_size == 0) fail(path, "batch_size must be at least 1");
   if (!(opts_.flush_period_s > 0)) fail(path, "flush_period_s must be positive");
-  std::remove(path.c_str());
-  std::remove((path + "-wal").c_str());
-  std::remove((path + "-shm").c_str());
-  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX, nullptr) != SQLITE_OK) {
+  path_ = free_path(path, opts_.existing);
+  const std::string& target = path_;
+  if (sqlite3_open_v2(target.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX, nullptr) != SQLITE_OK) {
     std::string e = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
     db_ = nullptr;
-    throw RecordingError(path + ": cannot create recording: " + e);
+    throw RecordingError(target + ": cannot create recording: " + e);
   }
   try {
-    exec(db_, path, "PRAGMA journal_mode=WAL;");
-    exec(db_, path, "PRAGMA synchronous=NORMAL;");
-    exec(db_, path, kSchema);
-    Stmt m(db_, path, "INSERT INTO meta(key, value) VALUES (?, ?)");
+    exec(db_, target, "PRAGMA journal_mode=WAL;");
+    exec(db_, target, "PRAGMA synchronous=NORMAL;");
+    exec(db_, target, kSchema);
+    Stmt m(db_, target, "INSERT INTO meta(key, value) VALUES (?, ?)");
     const std::pair<std::string, std::string> rows[] = {{"schema_version", std::to_string(kSchemaVersion)},
                                                         {"creator", "dsaa_recording"},
                                                         {"created_ns", std::to_string(wall_ns())}};
     for (const auto& [k, v] : rows) {
       sqlite3_bind_text(m.get(), 1, k.c_str(), -1, SQLITE_TRANSIENT);
       sqlite3_bind_text(m.get(), 2, v.c_str(), -1, SQLITE_TRANSIENT);
-      if (sqlite3_step(m.get()) != SQLITE_DONE) fail(path, "cannot write meta", db_);
+      if (sqlite3_step(m.get()) != SQLITE_DONE) fail(target, "cannot write meta", db_);
       sqlite3_reset(m.get());
     }
   } catch (...) {

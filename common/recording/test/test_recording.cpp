@@ -28,6 +28,49 @@ Sample make(const std::string& topic, uint64_t seq, int64_t pub_ns, std::vector<
 }
 }  // namespace
 
+TEST(Recording, AnExistingFileIsNeverOverwritten) {
+  const auto path = tmp_path("existing");
+  const auto seg1 = "/tmp/dsaa_test_recording_" + std::to_string(::getpid()) + "_existing.1.db";
+  const auto seg2 = "/tmp/dsaa_test_recording_" + std::to_string(::getpid()) + "_existing.2.db";
+  {
+    Writer w(path);
+    EXPECT_EQ(w.path(), path);
+    w.add_topic("a", "dsaa::msg::A", "truth");
+    for (uint64_t i = 1; i <= 10; ++i) ASSERT_TRUE(w.write(make("a", i, static_cast<int64_t>(i), {1, 2, 3})));
+    w.close();
+  }
+  // Refused by default, naming the file; the first recording is untouched.
+  try {
+    Writer again(path);
+    FAIL() << "an existing recording was opened for writing";
+  } catch (const RecordingError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("never overwritten"), std::string::npos);
+  }
+  EXPECT_EQ(Reader(path).count("a"), 10u);
+  // A new segment beside it when asked (the recorder restarted on the same path), then the next.
+  WriterOptions o;
+  o.existing = Existing::NewSegment;
+  {
+    Writer w(path, o);
+    EXPECT_EQ(w.path(), seg1);
+    w.add_topic("a", "dsaa::msg::A", "truth");
+    ASSERT_TRUE(w.write(make("a", 1, 1, {9})));
+    w.close();
+  }
+  {
+    Writer w(path, o);
+    EXPECT_EQ(w.path(), seg2);
+  }
+  EXPECT_EQ(Reader(path).count("a"), 10u);
+  EXPECT_EQ(Reader(seg1).count("a"), 1u);
+  for (const auto& p : {path, seg1, seg2}) {
+    std::remove(p.c_str());
+    std::remove((p + "-wal").c_str());
+    std::remove((p + "-shm").c_str());
+  }
+}
+
 TEST(Recording, RoundTripKeepsEveryFieldAndCount) {
   const auto path = tmp_path("roundtrip");
   {

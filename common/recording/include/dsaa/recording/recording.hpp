@@ -54,7 +54,14 @@ struct TopicInfo {
   uint64_t count = 0;       // samples stored
 };
 
+/// What a Writer does when its path already holds a file: never overwrite it.
+enum class Existing {
+  Refuse,      // throw RecordingError naming the file
+  NewSegment,  // write the first free "<stem>.<n><ext>" beside it (n = 1, 2, ...) instead
+};
+
 struct WriterOptions {
+  Existing existing = Existing::Refuse;
   size_t batch_size = 500;          // samples per transaction at most
   double flush_period_s = 0.2;      // a partial batch is committed after this long
   size_t max_queue_bytes = 512u << 20;  // beyond this, samples are dropped (and counted)
@@ -72,9 +79,12 @@ struct WriterStats {
 /// Creates (or truncates) a recording and writes it from a background thread.
 class Writer {
  public:
-  /// Creates `path` (parent folder must exist; an existing file is replaced). Throws
-  /// RecordingError naming the path and SQLite's reason.
+  /// Creates `path` (parent folder must exist). A file already there (or its -wal) is never
+  /// replaced: refused, or a new segment beside it (WriterOptions::existing; path() tells
+  /// which). Throws RecordingError naming the path and the reason.
   explicit Writer(const std::string& path, WriterOptions opts = {});
+  /// The file this writer records to.
+  const std::string& path() const { return path_; }
   ~Writer();  // close()
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
@@ -91,7 +101,6 @@ class Writer {
   WriterStats stats() const;
   /// The last background error ("" if none); a writer that failed drops what follows.
   std::string error() const;
-  const std::string& path() const { return path_; }
 
  private:
   void run();
