@@ -17,6 +17,10 @@ gcs_gateway:
     gcs_port: 14550
     signing_passphrase_file: ""   # file holding the passphrase (key = SHA-256 of it); "" = unsigned link
     link_id: 0
+    receive_buffer_bytes: 4194304   # uplink socket receive buffer asked of the kernel (SO_RCVBUFFORCE as root)
+    max_datagrams_per_tick: 4096    # uplink datagrams handled per tick at most (the socket is drained each tick)
+    max_commands_per_s: 5           # accepted commands per second on average; beyond: TEMPORARILY_REJECTED, counted
+    command_burst: 5                # ... and at once
   commands:                   # MAV_CMD ids (MAV_CMD_USER_1..4)
     start_test: 31010
     terminate_test: 31011

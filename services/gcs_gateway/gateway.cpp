@@ -70,7 +70,7 @@ bool Gateway::Schedule::due(int64_t now) {
 }
 
 Gateway::Gateway(runtime::Service& svc, GatewayConfig cfg)
-    : svc_(svc), cfg_(std::move(cfg)), udp_(cfg_.bind_address, cfg_.bind_port),
+    : svc_(svc), cfg_(std::move(cfg)), udp_(cfg_.bind_address, cfg_.bind_port, cfg_.receive_buffer_bytes),
       encoder_(cfg_.system_id, cfg_.component_id), uplink_([this] {
         mv::UplinkOptions o;
         o.sysid = cfg_.system_id;
@@ -78,6 +78,8 @@ Gateway::Gateway(runtime::Service& svc, GatewayConfig cfg)
         o.commands = cfg_.commands;
         o.allowed_address = cfg_.gcs_address;
         o.key = cfg_.key;
+        o.max_commands_per_s = cfg_.max_commands_per_s;
+        o.command_burst = cfg_.command_burst;
         return o;
       }()) {
   if (cfg_.key) encoder_.enable_signing({*cfg_.key, cfg_.link_id});
@@ -240,11 +242,15 @@ void Gateway::tick() {
 }
 
 void Gateway::handle_uplink(int64_t now_ns) {
-  for (int i = 0; i < 64; ++i) {  // bounded per tick; the rest waits for the next one
+  // Drained each tick up to max_datagrams_per_tick (a junk burst cannot delay a real command
+  // by more than the socket buffer holds); refusals logged at a bounded rate with counts.
+  for (int i = 0; i < cfg_.max_datagrams_per_tick; ++i) {
     auto d = udp_.receive();
     if (!d) break;
     auto result = uplink_.on_datagram(d->data, d->address, sign_now());
-    for (const auto& why : result.refusals) svc_.log().warn("uplink refused: {}", why);
+    for (const auto& why : result.refusals)
+      if (const auto held = refusal_log_.admit(mono_.now_ns(), "refused"))
+        svc_.log().warn("uplink refused: {}{}{}", why, held->empty() ? "" : "; ", *held);
     for (auto& dec : result.decisions) {
       if (dec.command) {
         const auto& a = *dec.command;
@@ -402,6 +408,8 @@ void Gateway::update_counters() {
   k.set("up.cmd.denied", c.cmd_denied);
   k.set("up.cmd.unsupported", c.cmd_unsupported);
   k.set("up.cmd.failed", c.cmd_failed);
+  k.set("up.cmd.rate_limited", c.cmd_rate_limited);
+  k.set("up.rx_dropped_kernel", udp_.kernel_drops());
   if (web_) {
     k.set("web.clients", web_->clients());
     k.set("web.ws_sent", web_->ws_messages_sent());
@@ -534,7 +542,8 @@ std::string Gateway::snapshot_json(int64_t now) {
   j.kv("parse_errors", u.parse_errors).kv("refused_source", u.refused_source);
   j.kv("refused_unsigned", u.refused_unsigned).kv("refused_signature", u.refused_signature);
   j.kv("gcs_heartbeats", u.gcs_heartbeats).kv("cmd_accepted", u.cmd_accepted).kv("cmd_denied", u.cmd_denied);
-  j.kv("cmd_unsupported", u.cmd_unsupported).kv("cmd_failed", u.cmd_failed).end_object();
+  j.kv("cmd_unsupported", u.cmd_unsupported).kv("cmd_failed", u.cmd_failed).kv("cmd_rate_limited", u.cmd_rate_limited);
+  j.kv("rx_dropped_kernel", udp_.kernel_drops()).end_object();
   j.end_object();
   return j.str();
 }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "dsaa/core/log_limiter.hpp"
 #include "dsaa/mavlink/frame.hpp"
 #include "dsaa/mavlink/telemetry.hpp"
 #include "dsaa/mavlink/uplink.hpp"
@@ -38,6 +39,9 @@ struct GatewayConfig {
   uint8_t system_id = 1, component_id = 1, mav_type = mavlink::mav_type::kFixedWing;
   std::string bind_address = "127.0.0.1", gcs_address = "127.0.0.1";
   uint16_t bind_port = 14551, gcs_port = 14550;
+  int receive_buffer_bytes = 4 << 20;  // uplink socket receive buffer asked of the kernel
+  int max_datagrams_per_tick = 4096;   // uplink datagrams handled per tick at most
+  double max_commands_per_s = 5, command_burst = 5;  // uplink command rate limit
   std::optional<mavlink::SecretKey> key;
   uint8_t link_id = 0;
   mavlink::CommandMap commands;
@@ -117,6 +121,7 @@ class Gateway {
   std::shared_ptr<runtime::Writer<msg::GcsCommand>> command_writer_;
   std::vector<std::shared_ptr<void>> readers_;
   core::MonotonicClock mono_;
+  core::LogLimiter refusal_log_{2.0, 20.0};  // uplink refusals: 20 lines at once, 2/s, with counts
   int64_t boot_ns_ = 0;
   uint64_t command_counter_ = 0;
   uint16_t text_id_ = 0;

@@ -40,7 +40,12 @@ GatewayConfig load_gateway_config(const runtime::Service& svc) {
   if (c.has("home_alt_m")) g.home_alt_m = c.get_range("home_alt_m", -500, 20000);
 
   if (auto l = c.optional_child("link")) {
-    l->check_keys({"bind_address", "bind_port", "gcs_address", "gcs_port", "signing_passphrase_file", "link_id"});
+    l->check_keys({"bind_address", "bind_port", "gcs_address", "gcs_port", "signing_passphrase_file", "link_id",
+                   "receive_buffer_bytes", "max_datagrams_per_tick", "max_commands_per_s", "command_burst"});
+    g.receive_buffer_bytes = static_cast<int>(l->get_int("receive_buffer_bytes", 65536, 256 << 20, g.receive_buffer_bytes));
+    g.max_datagrams_per_tick = static_cast<int>(l->get_int("max_datagrams_per_tick", 1, 1000000, g.max_datagrams_per_tick));
+    g.max_commands_per_s = l->get_range("max_commands_per_s", 0, 1000, g.max_commands_per_s);
+    g.command_burst = l->get_range("command_burst", 1, 1000, g.command_burst);
     g.bind_address = l->get<std::string>("bind_address", g.bind_address);
     g.bind_port = port_of(*l, "bind_port", g.bind_port);
     g.gcs_address = l->get<std::string>("gcs_address", g.gcs_address);

@@ -21,7 +21,10 @@ class UdpLink {
  public:
   /// Binds `bind_address:bind_port` (port 0: any free port); throws std::runtime_error naming
   /// the address on failure.
-  UdpLink(const std::string& bind_address, uint16_t bind_port);
+  /// receive_buffer_bytes > 0 asks the kernel for that socket receive buffer (SO_RCVBUFFORCE
+  /// when permitted, else SO_RCVBUF, capped by net.core.rmem_max); receive_buffer() tells what
+  /// it gave.
+  UdpLink(const std::string& bind_address, uint16_t bind_port, int receive_buffer_bytes = 0);
   ~UdpLink();
   UdpLink(const UdpLink&) = delete;
   UdpLink& operator=(const UdpLink&) = delete;
@@ -31,10 +34,17 @@ class UdpLink {
   bool send_to(const std::vector<uint8_t>& data, const std::string& address, uint16_t port, std::string* error = nullptr);
   /// Next waiting datagram, or nullopt when none is queued.
   std::optional<Datagram> receive();
+  /// The socket's receive buffer as the kernel set it [bytes].
+  int receive_buffer() const { return rcvbuf_; }
+  /// Datagrams the kernel dropped because the receive buffer was full (SO_RXQ_OVFL), as of the
+  /// last receive().
+  uint64_t kernel_drops() const { return drops_; }
 
  private:
   int fd_ = -1;
   uint16_t local_port_ = 0;
+  int rcvbuf_ = 0;
+  uint64_t drops_ = 0;
 };
 
 /// Parses a dotted IPv4 address; throws std::invalid_argument naming it when malformed.

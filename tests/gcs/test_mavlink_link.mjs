@@ -18,7 +18,7 @@ import {
 import { Gcs } from './mavlink_gcs.mjs'
 
 const MAV_CMD_USER_1 = 31010, MAV_CMD_USER_3 = 31012
-const ACCEPTED = 0, DENIED = 2, UNSUPPORTED = 3
+const ACCEPTED = 0, TEMPORARILY_REJECTED = 1, DENIED = 2, UNSUPPORTED = 3
 
 const args = parseArgs(process.argv)
 const dir = workDir(args.work, 'mavlink_link')
@@ -134,6 +134,39 @@ async function unsignedPhase(driver) {
     await gcs.send(gcs.commandLong(MAV_CMD_USER_3, [1]), bindPort)
     ack = await ackFor(gcs, MAV_CMD_USER_3, mark)
     check(ack.data.result === ACCEPTED, 'gateway still accepts a valid command')
+
+    // 4. A burst of 10,000 junk datagrams does not swallow the next real command (the socket is
+    // drained each tick from a 4 MiB buffer); a flood of valid commands is rate-limited, each
+    // excess command answered TEMPORARILY_REJECTED and counted.
+    const junk = Buffer.from('junk junk junk junk junk')
+    for (let i = 0; i < 10000; i++) await gcs.send(junk, bindPort)
+    mark = gcs.packets.length
+    const sent = Date.now()
+    await gcs.send(gcs.commandLong(MAV_CMD_USER_3, [1]), bindPort)
+    ack = await ackFor(gcs, MAV_CMD_USER_3, mark)
+    const waited = Date.now() - sent
+    check(ack.data.result === ACCEPTED && waited < 2000, `the command after 10,000 junk datagrams: ACCEPTED in ${waited} ms`)
+    const burst = await waitFor('junk counted', async () => {
+      const s = (await status(webPort)).link
+      return s.parse_errors + s.rx_dropped_kernel >= 10003 ? s : null
+    }, 8000)
+    check(burst.parse_errors + burst.rx_dropped_kernel >= 10003,
+      `every junk datagram counted: parsed and refused ${burst.parse_errors}, dropped by the kernel ${burst.rx_dropped_kernel}`)
+    await sleep(1200)  // the command bucket full again (5 at once, 5 per second)
+    mark = gcs.packets.length
+    for (let i = 0; i < 12; i++) await gcs.send(gcs.commandLong(MAV_CMD_USER_3, [1]), bindPort)
+    const acks = await waitFor('12 COMMAND_ACKs', () => {
+      const a = gcs.packets.slice(mark).filter((p) => p.name === 'COMMAND_ACK' && p.data.command === MAV_CMD_USER_3)
+      return a.length >= 12 ? a : null
+    }, 5000)
+    const okN = acks.filter((a) => a.data.result === ACCEPTED).length
+    const limitedN = acks.filter((a) => a.data.result === TEMPORARILY_REJECTED).length
+    check(okN >= 5 && okN <= 6 && limitedN === 12 - okN, `12 commands at once: ${okN} ACCEPTED, ${limitedN} TEMPORARILY_REJECTED`)
+    const lim = await waitFor('rate-limited counter', async () => {
+      const s = (await status(webPort)).link
+      return s.cmd_rate_limited >= limitedN ? s : null
+    }, 5000)
+    check(lim.cmd_rate_limited === limitedN, `cmd_rate_limited ${lim.cmd_rate_limited}`)
   } finally {
     const code = await stop(gw)
     check(code === 0, `gateway exits 0 on SIGTERM (got ${code})`)

@@ -1,5 +1,9 @@
 #include "dsaa/mavlink/uplink.hpp"
 
+#include <stdexcept>
+
+#include <algorithm>
+
 #include <cmath>
 #include <sstream>
 
@@ -17,6 +21,9 @@ const char* to_string(GcsAction a) {
 
 Uplink::Uplink(UplinkOptions options) : opt_(std::move(options)) {
   if (opt_.key) verifier_.emplace(*opt_.key);
+  if (!(opt_.max_commands_per_s >= 0) || !(opt_.command_burst >= 1))
+    throw std::invalid_argument("uplink: max_commands_per_s must be >= 0 and command_burst >= 1");
+  tokens_ = opt_.command_burst;
 }
 
 CommandDecision Uplink::decide(const CommandLong& cmd, uint8_t src_sys, uint8_t src_comp) const {
@@ -116,6 +123,24 @@ UplinkResult Uplink::on_datagram(const Bytes& data, const std::string& source, u
       ++counters_.gcs_heartbeats;
     } else if (f.msgid == CommandLong::kId) {
       CommandDecision d = decide(CommandLong::unpack(f.payload), f.sysid, f.compid);
+      if (d.ack.result == mav_result::kAccepted && opt_.max_commands_per_s > 0) {
+        // The bucket refills on the local signing clock (10 us units), never on a step back.
+        if (last_sign_ts_ && now_sign_ts > *last_sign_ts_)
+          tokens_ = std::min(opt_.command_burst, tokens_ + 1e-5 * static_cast<double>(now_sign_ts - *last_sign_ts_) * opt_.max_commands_per_s);
+        if (!last_sign_ts_ || now_sign_ts > *last_sign_ts_) last_sign_ts_ = now_sign_ts;
+        if (tokens_ >= 1.0) {
+          tokens_ -= 1.0;
+        } else {
+          d.command.reset();
+          d.ack.result = mav_result::kTemporarilyRejected;
+          d.reason = std::string("COMMAND_LONG ") + std::to_string(d.ack.command) + " from " + std::to_string(f.sysid) +
+                     " refused: over the rate limit of " + std::to_string(opt_.max_commands_per_s) + " commands/s";
+          ++counters_.cmd_rate_limited;
+          r.refusals.push_back(d.reason);
+          r.decisions.push_back(std::move(d));
+          continue;
+        }
+      }
       switch (d.ack.result) {
         case mav_result::kAccepted: ++counters_.cmd_accepted; break;
         case mav_result::kUnsupported: ++counters_.cmd_unsupported; break;

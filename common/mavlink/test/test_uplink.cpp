@@ -115,3 +115,44 @@ TEST(MavlinkUplink, SigningRequiredWhenKeyConfigured) {
   EXPECT_EQ(u.counters().refused_signature, 1u);
   EXPECT_EQ(u.counters().cmd_accepted, 1u);
 }
+
+TEST(MavlinkUplink, CommandsAreRateLimitedAndTheExcessCounted) {
+  // 5 per second, 5 at once: 12 valid commands at the same instant -> 5 accepted, 7
+  // TEMPORARILY_REJECTED (each answered, each counted); 1 s later 5 more pass; 0 = no limit.
+  UplinkOptions o = opts();
+  o.max_commands_per_s = 5;
+  o.command_burst = 5;
+  Uplink u(o);
+  const auto frame = from_hex(test::kCommandLong);
+  int accepted = 0, limited = 0;
+  for (int i = 0; i < 12; ++i) {
+    const auto r = u.on_datagram(frame, kGcs, 1000);
+    ASSERT_EQ(r.decisions.size(), 1u);
+    if (r.decisions[0].ack.result == mav_result::kAccepted) {
+      ++accepted;
+      EXPECT_TRUE(r.decisions[0].command);
+    } else {
+      ++limited;
+      EXPECT_EQ(r.decisions[0].ack.result, mav_result::kTemporarilyRejected);
+      EXPECT_FALSE(r.decisions[0].command);
+      ASSERT_EQ(r.refusals.size(), 1u);
+      EXPECT_NE(r.refusals[0].find("rate limit"), std::string::npos);
+    }
+  }
+  EXPECT_EQ(accepted, 5);
+  EXPECT_EQ(limited, 7);
+  EXPECT_EQ(u.counters().cmd_rate_limited, 7u);
+  EXPECT_EQ(u.counters().cmd_accepted, 5u);
+  int later = 0;
+  for (int i = 0; i < 8; ++i) later += u.on_datagram(frame, kGcs, 1000 + 100000).decisions[0].ack.result == mav_result::kAccepted;
+  EXPECT_EQ(later, 5);  // signing clock +1 s (10 us units): the bucket is full again, not more
+  // A clock step back refills nothing.
+  EXPECT_EQ(u.on_datagram(frame, kGcs, 10).decisions[0].ack.result, mav_result::kTemporarilyRejected);
+  UplinkOptions free = opts();
+  free.max_commands_per_s = 0;
+  Uplink unlimited(free);
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(unlimited.on_datagram(frame, kGcs, 1000).decisions[0].ack.result, mav_result::kAccepted);
+  UplinkOptions bad = opts();
+  bad.command_burst = 0;
+  EXPECT_THROW(Uplink{bad}, std::invalid_argument);
+}

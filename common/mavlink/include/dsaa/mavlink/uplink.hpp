@@ -32,6 +32,10 @@ struct UplinkOptions {
   CommandMap commands;
   std::string allowed_address;       // the GCS's IP address; datagrams from others are refused
   std::optional<SecretKey> key;      // when set, only validly signed frames are accepted
+  // Commands accepted at most this many per second on average, command_burst at once (a token
+  // bucket on the local signing clock); beyond, TEMPORARILY_REJECTED and counted. 0: no limit.
+  double max_commands_per_s = 5;
+  double command_burst = 5;
 };
 
 struct AcceptedCommand {
@@ -69,6 +73,7 @@ struct UplinkCounters {
   uint64_t cmd_denied = 0;           // bad target or parameter
   uint64_t cmd_unsupported = 0;      // unknown command id
   uint64_t cmd_failed = 0;           // accepted but could not be delivered
+  uint64_t cmd_rate_limited = 0;     // valid, but over max_commands_per_s: TEMPORARILY_REJECTED
 };
 
 class Uplink {
@@ -92,6 +97,8 @@ class Uplink {
   std::optional<SignatureVerifier> verifier_;
   UplinkCounters counters_;
   std::map<std::string, uint64_t> errors_by_kind_;
+  double tokens_ = 0;                      // the command bucket (see UplinkOptions)
+  std::optional<uint64_t> last_sign_ts_;   // its last refill, signing-clock units (10 us)
 };
 
 }  // namespace dsaa::mavlink
