@@ -7,6 +7,7 @@ avoidance:
   mode: auto                       # off | advisory | auto (GCS_SET_AVOID_MODE overrides)
   alerting_config: daidalus/DO_365B_no_SUM.conf   # DAIDALUS .conf or YAML, relative to this file
   stale_after_s: 1.0               # tracks / nav older than this -> no decision, DEGRADED
+  stale_release_s: 5.0             # an escape is held this long on stale inputs, then released (inactive command)
   min_track_status: coasting       # firm | coasting: weakest track status considered
   decision:
     trigger_level: 2               # 1 preventive, 2 corrective, 3 warning

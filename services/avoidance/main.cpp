@@ -76,10 +76,15 @@ msg::Threat to_msg(const avoid::IntruderThreat& t) {
 int main(int argc, char** argv) {
   return runtime::run_service(argc, argv, "avoidance", [](runtime::Service& svc) {
     const auto c = svc.config().child("avoidance");
-    c.check_keys({"rate_hz", "mode", "alerting_config", "stale_after_s", "min_track_status",
+    c.check_keys({"rate_hz", "mode", "alerting_config", "stale_after_s", "stale_release_s", "min_track_status",
                   "decision", "autopilot"});
     const double rate_hz = c.get_range("rate_hz", 1, 50, 10);
     const double stale_after_s = c.get_range("stale_after_s", 0.1, 10, 1.0);
+    // Fail safe: an escape in progress is held this long after its inputs went stale (the
+    // last command stands: the manoeuvre away from the threat), then released (an inactive
+    // command back to the references before the escape) until fresh tracks and navigation
+    // decide again.
+    const double stale_release_s = c.get_range("stale_release_s", 0, 60, 5.0);
     std::atomic<int> mode{static_cast<int>(parse_mode(c.get_enum("mode", {"off", "advisory", "auto"}, "auto")))};
     const bool coasting_ok =
         c.get_enum("min_track_status", {"firm", "coasting"}, "coasting") == "coasting";
@@ -136,6 +141,8 @@ int main(int argc, char** argv) {
     int last_mode = -1;
     bool last_active = false;
     int64_t last_tracks_sample_ns = 0;
+    int64_t stale_since_ns = 0;  // mono time the inputs went stale (0: fresh)
+    msg::ManeuverCommand last_cmd;
     svc.set_state(runtime::State::Degraded, "waiting for tracks and navigation");
     svc.run_at(rate_hz, [&] {
       std::optional<msg::TrackList> tl;
@@ -147,10 +154,33 @@ int main(int argc, char** argv) {
         if (nav && core::ns_to_s(now - nav_rx_ns) <= stale_after_s) ns = nav;
       }
       if (!tl || !ns) {
-        if (svc.state() == runtime::State::Running)
-          svc.set_state(runtime::State::Degraded, !ns ? "navigation stale" : "tracks stale");
+        const std::string what = !ns ? "navigation stale" : "tracks stale";
+        if (svc.state() == runtime::State::Running) svc.set_state(runtime::State::Degraded, what);
+        const int64_t now = mono.now_ns();
+        if (stale_since_ns == 0) stale_since_ns = now;
+        if (last_active && core::ns_to_s(now - stale_since_ns) >= stale_release_s) {
+          msg::ManeuverCommand cmd = last_cmd;
+          // In the tracks' time base: the last track sample plus the time since.
+          cmd.header().sample_time_ns(last_tracks_sample_ns + (now - stale_since_ns) + core::s_to_ns(stale_after_s));
+          cmd.active(false);
+          if (nominal) {
+            cmd.demanded_speed_mps(nominal->speed_mps);
+            cmd.demanded_flight_path_rad(nominal->flight_path_rad);
+            cmd.demanded_track_rad(core::wrap_two_pi(nominal->track_rad));
+          }
+          cmd.predicted_miss_m(core::kNaN);
+          cmd.reason((what + ": escape released after " + std::to_string(stale_release_s) + " s").substr(0, 96));
+          command_w->publish(cmd);
+          svc.counters().add("commands");
+          svc.counters().add("released_stale");
+          svc.log().warn("{} for {:.1f} s: escape released (inactive command, references before the escape)", what,
+                         core::ns_to_s(now - stale_since_ns));
+          last_active = false;
+          last_cmd = cmd;
+        }
         return;
       }
+      stale_since_ns = 0;
       if (tl->header().sample_time_ns() == last_tracks_sample_ns) return;  // nothing new
       last_tracks_sample_ns = tl->header().sample_time_ns();
       if (svc.state() != runtime::State::Running) svc.set_state(runtime::State::Running);
@@ -218,6 +248,7 @@ int main(int argc, char** argv) {
         cmd.predicted_miss_m(d.active ? d.maneuver.prediction.min_distance_m : core::kNaN);
         cmd.reason(d.reason.substr(0, 96));
         command_w->publish(cmd);
+        last_cmd = cmd;
         svc.counters().add("commands");
         svc.log().info("command: {} mode {} track {:.1f} deg, flight path {:.1f} deg, speed {:.1f} m/s ({})",
                        active ? "ACTIVE" : "inactive", md, core::rad_to_deg(cmd.demanded_track_rad()),

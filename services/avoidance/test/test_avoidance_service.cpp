@@ -43,7 +43,7 @@ TEST(AvoidanceService, HeadOnTrackGivesThreatAndCommand) {
       "avoidance_test.yaml",
       "service: {name: avoidance}\ndds: {domain_id: " + std::to_string(domain) +
           ", qos_file: " + qos + "}\nhealth: {period_s: 0.5}\navoidance:\n  rate_hz: 10\n"
-          "  mode: auto\n  stale_after_s: 2.0\n  alerting_config: " + std::string(DSAA_DEPLOY_DIR) +
+          "  mode: auto\n  stale_after_s: 2.0\n  stale_release_s: 1.5\n  alerting_config: " + std::string(DSAA_DEPLOY_DIR) +
           "/config/daidalus/DO_365B_no_SUM.conf\n");
   auto child = runtime::ChildProcess::spawn({std::string(DSAA_BIN_DIR) + "/avoidance", "--config", svc_cfg},
                                             ::testing::TempDir() + "/avoidance_test.log");
@@ -184,5 +184,34 @@ TEST(AvoidanceService, HeadOnTrackGivesThreatAndCommand) {
     off = !c.active() && c.mode() == msg::AVOID_OFF;
   }
   EXPECT_TRUE(off);
+  // Back to AUTO with the threat: the escape is active again. Then the tracks stop altogether
+  // (a dead fusion; navigation goes on): the escape is held for stale_release_s after the
+  // inputs went stale (stale_after_s), then released by an inactive command naming the cause.
+  g.int_param(msg::AVOID_AUTO);
+  gcs_w->publish(g);
+  bool again = false;
+  int k = 115;
+  for (; k < 175 && !again; ++k) {
+    publish_step(k);
+    std::this_thread::sleep_for(100ms);
+    std::lock_guard<std::mutex> l(m);
+    again = commands.back().active() && commands.back().mode() == msg::AVOID_AUTO;
+  }
+  ASSERT_TRUE(again) << "no active command after AUTO again";
+  const auto stopped = std::chrono::steady_clock::now();
+  bool released = false;
+  std::string reason;
+  for (int j = 0; j < 100 && !released; ++j, ++k) {  // bounded: 10 s of navigation only
+    publish_nav(k);
+    std::this_thread::sleep_for(100ms);
+    std::lock_guard<std::mutex> l(m);
+    released = !commands.back().active();
+    reason = commands.back().reason();
+  }
+  const double after_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - stopped).count();
+  ASSERT_TRUE(released) << "the escape was never released on stale tracks";
+  EXPECT_NE(reason.find("tracks stale"), std::string::npos) << reason;
+  EXPECT_GE(after_s, 2.0 + 1.5 - 0.3) << "released before stale_after_s + stale_release_s";
+  EXPECT_LE(after_s, 2.0 + 1.5 + 2.0) << "released late";
   EXPECT_EQ(child.stop(), 0);
 }
