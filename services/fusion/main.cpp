@@ -127,6 +127,10 @@ int main(int argc, char** argv) {
     const double max_nav_age_s = cfg.get_range("max_nav_age_s", 0.05, 10, 0.5);
     tracking::TrackerConfig tcfg;
     if (auto t = svc.config().optional_child("tracker")) tcfg = tracking::load_tracker_config(*t);
+    // Track ids unique across a restart: the first is the wall clock in ms (mod 2^32), so a
+    // restarted fusion starts above every id its predecessor gave (it made far fewer than one
+    // track per ms), and avoidance never ties a new track to a dead one's memory.
+    tcfg.first_track_id = std::max<uint32_t>(1, static_cast<uint32_t>(svc.wall_clock().now_ns() / 1000000));
 
     std::mutex m;  // the tracker is fed from several DDS listener threads
     tracking::Tracker tracker(tcfg);

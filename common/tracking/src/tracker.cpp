@@ -42,7 +42,8 @@ Tracker::Tracker(const TrackerConfig& cfg)
       models_(cfg_.make_motion_models()),
       imm_(cfg_.make_imm(models_)),
       gate_(cfg_.gate_probability),
-      nav_(cfg_.nav_history_s, cfg_.nav_max_extrapolation_s) {}
+      nav_(cfg_.nav_history_s, cfg_.nav_max_extrapolation_s),
+      next_id_(cfg_.first_track_id == 0 ? 1 : cfg_.first_track_id) {}
 
 Status Tracker::add_nav(const NavSample& s) {
   Status st = nav_.add(s);
@@ -85,7 +86,9 @@ void Tracker::initiate(const Detection& d, const Attitude& att) {
   // The plot's range rate sets the velocity along the line of sight (no gate: the prior is vague).
   if (d.has_range_rate())
     Updater::update_range_rate(s, d.range_rate_mps, d.range_rate_var, std::numeric_limits<double>::infinity());
-  TrackData t{next_id_++, TrackStatus::Tentative,
+  const uint32_t id = next_id_;
+  next_id_ = next_id_ == UINT32_MAX ? 1 : next_id_ + 1;  // 0 is never a track id
+  TrackData t{id, TrackStatus::Tentative,
               TrackFilter(s, imm_, cfg_.oosm_window_s, std::size_t(cfg_.oosm_max_entries)), {}};
   t.window.push_back(true);
   t.created_ns = t.last_radar_ns = d.t_ns;

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 using namespace dsaa::tracking;
 using namespace dsaa::tracking::test;
 using dsaa::core::deg_to_rad;
@@ -516,4 +518,41 @@ TEST(Tracker, ConfirmationRefusesAnImplausibleClimbRate) {
   EXPECT_EQ(c_prior.confirm_implausible, 0u);
   EXPECT_EQ(c_prior.tracks_initiated, 1u);  // and it keeps the later plots: no second track
   EXPECT_EQ(firm_prior.back(), 1u);
+}
+
+TEST(Tracker, TrackIdsStartAtTheConfiguredFirstIdAndNeverUseZero) {
+  // The fusion service starts its ids at the wall clock in ms so that a restarted fusion never
+  // reuses its predecessor's ids; the counter wraps past 2^32 - 1 to 1, never to 0.
+  TrackerConfig c = quiet_config();
+  c.first_track_id = UINT32_MAX;
+  Tracker tr(c);
+  EncounterSpec spec;
+  Encounter a(spec, 3);
+  spec.intruder_p0 = Vec3(2000, -1500, -100);
+  Encounter b(spec, 4);
+  tr.add_nav(a.nav_sample());
+  for (int i = 0; i < 50; ++i) {
+    a.step();
+    b.step();
+    tr.add_nav(a.nav_sample());
+  }
+  // Two intruders far apart: two tracks in one scan.
+  tr.process_scan(scan_at(a.t_ns(), {a.radar_plot(kSr, kSa, kSe), b.radar_plot(kSr, kSa, kSe)}));
+  const auto reports = tr.report(a.t_ns());
+  ASSERT_EQ(reports.size(), 2u);
+  std::set<uint32_t> ids;
+  for (const auto& r : reports) ids.insert(r.id);
+  EXPECT_EQ(ids, (std::set<uint32_t>{UINT32_MAX, 1u}));
+  TrackerConfig d = quiet_config();
+  d.first_track_id = 1734567890u;
+  Tracker tr2(d);
+  Encounter e(EncounterSpec{}, 5);
+  tr2.add_nav(e.nav_sample());
+  for (int i = 0; i < 50; ++i) {
+    e.step();
+    tr2.add_nav(e.nav_sample());
+  }
+  tr2.process_scan(scan_at(e.t_ns(), {e.radar_plot(kSr, kSa, kSe)}));
+  ASSERT_EQ(tr2.report(e.t_ns()).size(), 1u);
+  EXPECT_EQ(tr2.report(e.t_ns()).front().id, 1734567890u);
 }

@@ -71,6 +71,10 @@ struct TrackerConfig {
   // their position, and into a new track's velocity; a rate whose innovation fails the 0.999
   // chi-square gate is dropped (the position is still used).
   bool fuse_range_rate = false;
+  // The id of the first track; the following ones count up (wrapping past 2^32 - 1 to 1). Not a
+  // config key: the fusion service sets it from the wall clock in ms, so ids stay unique across
+  // a restart (docs/fusion.md, "Track ids").
+  uint32_t first_track_id = 1;
   // Late measurements and navigation.
   double oosm_window_s = 3.0;
   int oosm_max_entries = 64;
