@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
 
   pipeline::PipelineConfig cfg;
   std::vector<sim::Encounter> encounters;
+  std::vector<std::string> problems;  // every bad file and failed encounter, reported at the end
   try {
     cfg = pipeline::load_pipeline_config(cfg_path);
     if (seed) cfg.seed = *seed;
@@ -106,14 +107,24 @@ int main(int argc, char** argv) {
       std::sort(files.begin(), files.end());
       if (files.empty()) return usage("no .daa file in '" + dir + "'");
       for (const auto& f : files) {
-        auto e = sim::encounter_from_daa(f.string());
-        e.name = f.stem().string();
-        encounters.push_back(std::move(e));
+        // A bad file is reported and skipped; the good ones still run (exit code 1 at the end).
+        try {
+          auto e = sim::encounter_from_daa(f.string());
+          e.name = f.stem().string();
+          encounters.push_back(std::move(e));
+        } catch (const std::exception& e) {
+          problems.push_back(std::string("skipped ") + e.what());
+          std::cerr << "dsaa-batch: skipped " << e.what() << "\n";
+        }
       }
     }
     for (const auto& n : builtins) encounters.push_back(sim::builtin_encounter(n));
   } catch (const std::exception& e) {
     std::cerr << "dsaa-batch: " << e.what() << "\n";
+    return 1;
+  }
+  if (encounters.empty()) {
+    std::cerr << "dsaa-batch: no encounter to run (" << problems.size() << " bad file(s))\n";
     return 1;
   }
 
@@ -145,13 +156,17 @@ int main(int argc, char** argv) {
   for (auto& t : pool) t.join();
   const double total_wall_s = core::ns_to_s(wall.now_ns() - t0);
 
-  bool failed = false;
-  for (std::size_t i = 0; i < encounters.size(); ++i)
-    if (!errors[i].empty()) {
+  // An encounter that failed is reported and left out of the summary; the others are written.
+  std::vector<pipeline::EncounterResult> done;
+  for (std::size_t i = 0; i < encounters.size(); ++i) {
+    if (errors[i].empty()) {
+      done.push_back(std::move(results[i]));
+    } else {
+      problems.push_back("encounter " + encounters[i].name + " failed: " + errors[i]);
       std::cerr << "dsaa-batch: encounter " << encounters[i].name << ": " << errors[i] << "\n";
-      failed = true;
     }
-  if (failed) return 1;
+  }
+  results = std::move(done);
 
   std::ofstream f(out);
   if (!f) {
@@ -180,7 +195,13 @@ int main(int argc, char** argv) {
   std::fprintf(stderr,
                "%zu encounters, %.1f s simulated: %.2f s wall with %zu job(s) (%.0fx real time overall; "
                "per encounter %.0fx single-thread)\nsummary: %s\n",
-               encounters.size(), all.duration_s, total_wall_s, n_threads, all.duration_s / std::max(total_wall_s, 1e-9),
+               results.size(), all.duration_s, total_wall_s, n_threads, all.duration_s / std::max(total_wall_s, 1e-9),
                all.duration_s / std::max(all.wall_s, 1e-9), out.c_str());
+  if (!problems.empty()) {
+    std::cerr << "dsaa-batch: " << problems.size() << " problem(s); the summary holds the " << results.size()
+              << " encounter(s) that ran:\n";
+    for (const auto& p : problems) std::cerr << "  " << p << "\n";
+    return 1;
+  }
   return 0;
 }

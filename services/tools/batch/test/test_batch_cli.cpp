@@ -115,3 +115,26 @@ TEST(BatchCli, BadArgumentsAreRefused) {
   EXPECT_EQ(run("--tracker kalman --out " + o), 2);
   EXPECT_EQ(run("--tracker --out " + o), 2);
 }
+
+TEST(BatchCli, EveryBadFileIsReportedAndTheGoodOnesRun) {
+  // Two corrupt .daa files beside a good one: both named on stderr, the good encounter run and
+  // written (its row and ALL), exit code 1.
+  const std::string dir = ::testing::TempDir() + "/batch_badfiles";
+  ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir + " && ln -s " + std::string(DSAA_SHARED_DATA) +
+                         "/encounters/nrc/NRC_Intercept1.daa " + dir + "/").c_str()),
+            0);
+  std::ofstream(dir + "/A_garbage.daa") << "this is not a daa file\n";
+  std::ofstream(dir + "/Z_truncated.daa") << "NAME, lat, lon, alt, vx, vy, vz, time\nunitless, [deg], [deg], [ft], [m/s], [m/s], [m/s], [s]\nX, 45.0, -75.0\n";
+  const std::string o = ::testing::TempDir() + "/batch_badfiles.csv", err = ::testing::TempDir() + "/batch_badfiles.err";
+  const int rc = std::system((kBin + " --encounters " + dir + " --open-loop --no-eo --out " + o + " 2>" + err).c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 1);
+  const auto l = lines(o);
+  ASSERT_EQ(l.size(), 3u);  // header, NRC_Intercept1, ALL
+  EXPECT_EQ(l[1].rfind("NRC_Intercept1,", 0), 0u) << l[1];
+  std::stringstream text;
+  text << std::ifstream(err).rdbuf();
+  EXPECT_NE(text.str().find("A_garbage.daa"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("Z_truncated.daa"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("2 problem(s)"), std::string::npos) << text.str();
+}
