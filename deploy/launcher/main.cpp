@@ -39,7 +39,20 @@ struct Running {
   std::vector<std::string> argv;
   bool reported = false;
   int restarts = 0;
+  std::string died;  // DIED / KILLED when it died during the run and was not restarted
 };
+
+// What the table and health_summary.csv call a service: the process's fate first (a dead
+// process's last heartbeat said RUNNING), then the heartbeat's age, then what it reported.
+std::string service_state(Running& r, const launch::HealthView* h, int64_t now_ns) {
+  if (!r.proc.running()) {
+    const int code = r.proc.exit_code().value_or(-1);
+    return code == 0 ? "EXITED" : code > 128 ? "KILLED" : "DIED";
+  }
+  if (!h) return "no-health";
+  if (now_ns - h->last_ns > 3'000'000'000LL) return "SILENT";  // no heartbeat for 3 s
+  return h->state;
+}
 
 void print_status(const launch::Topology& t, std::vector<Running>& procs, const launch::Monitor& mon, double wall_s) {
   const auto h = mon.health();
@@ -54,15 +67,18 @@ void print_status(const launch::Topology& t, std::vector<Running>& procs, const 
     auto it = h.find(r.spec.name);
     const bool alive = r.proc.running();
     std::string notes;
-    if (!alive) notes = "EXITED code " + std::to_string(r.proc.exit_code().value_or(-1));
+    if (!alive) {
+      const int code = r.proc.exit_code().value_or(-1);
+      notes = code > 128 ? "killed by signal " + std::to_string(code - 128) : "EXITED code " + std::to_string(code);
+    }
+    const std::string state = service_state(r, it == h.end() ? nullptr : &it->second, mon.now_ns());
     if (it != h.end()) {
       if (!it->second.message.empty()) notes += (notes.empty() ? "" : "; ") + it->second.message;
       for (const auto& [k, v] : it->second.errors) notes += (notes.empty() ? "" : "; ") + k + "=" + std::to_string(v);
-      std::printf("  %-16s %-8d %-9s %6.1f %8.1f  %s\n", r.spec.name.c_str(), r.proc.pid(), it->second.state.c_str(),
+      std::printf("  %-16s %-8d %-9s %6.1f %8.1f  %s\n", r.spec.name.c_str(), r.proc.pid(), state.c_str(),
                   it->second.cpu_percent, it->second.rss_mb, notes.c_str());
     } else {
-      std::printf("  %-16s %-8d %-9s %6s %8s  %s\n", r.spec.name.c_str(), r.proc.pid(), alive ? "no-health" : "dead", "-", "-",
-                  notes.c_str());
+      std::printf("  %-16s %-8d %-9s %6s %8s  %s\n", r.spec.name.c_str(), r.proc.pid(), state.c_str(), "-", "-", notes.c_str());
     }
   }
   std::fflush(stdout);
@@ -167,6 +183,7 @@ int main(int argc, char** argv) {
         std::printf("dsaa-launch: %s finished: the run is over\n", r.spec.name.c_str());
         run_over = true;
       } else {
+        r.died = code > 128 ? "KILLED" : "DIED";
         // Report the death with the last lines of its log, which hold its one-line reason.
         std::fprintf(stderr, "dsaa-launch: SERVICE DIED: %s (pid %d) exited with code %d; log %s/%s.log\n", r.spec.name.c_str(),
                      r.proc.pid(), code, topo.log_dir.c_str(), r.spec.name.c_str());
@@ -186,6 +203,7 @@ int main(int argc, char** argv) {
           try {
             r.proc = runtime::ChildProcess::spawn(r.argv, log_path, {}, r.spec.nice, r.spec.realtime_priority);
             r.reported = false;
+            r.died.clear();
             std::fprintf(stderr, "dsaa-launch: RESTARTED %s (%d of %d), pid %d, log %s\n", r.spec.name.c_str(),
                          r.restarts, r.spec.max_restarts, r.proc.pid(), log_path.c_str());
           } catch (const std::exception& e) {
@@ -222,14 +240,15 @@ int main(int argc, char** argv) {
   const auto h = mon->health();
   std::ofstream sum(fs::path(out_dir) / "health_summary.csv");
   sum << "service,samples,mean_cpu_percent,peak_rss_mb,last_state,restarts\n";
-  for (const auto& r : procs) {
+  for (auto& r : procs) {
     auto it = h.find(r.spec.name);
+    // last_state: how it ended if it died during the run, else what it last reported.
     if (it == h.end()) {
-      sum << r.spec.name << ",0,,,," << r.restarts << "\n";
+      sum << r.spec.name << ",0,,,," << r.died << "," << r.restarts << "\n";
       continue;
     }
     sum << r.spec.name << "," << it->second.samples << "," << (it->second.samples ? it->second.cpu_sum / it->second.samples : 0.0) << ","
-        << it->second.max_rss_mb << "," << it->second.state << "," << r.restarts << "\n";
+        << it->second.max_rss_mb << "," << (r.died.empty() ? it->second.state : r.died) << "," << r.restarts << "\n";
   }
   std::printf("dsaa-launch: %s (health summary %s/health_summary.csv)\n", rc == 0 ? "clean stop" : "FAILURES reported above",
               out_dir.c_str());

@@ -2,6 +2,8 @@
 // (simulated time, tracks, EO answers and their latency, alert level).
 #pragma once
 
+#include "dsaa/core/clock.hpp"
+
 #include <map>
 #include <memory>
 #include <mutex>
@@ -44,8 +46,11 @@ class Monitor {
   std::map<std::string, HealthView> health() const;
   Progress progress() const;
   bool finished() const;
+  /// Now on the clock of HealthView::last_ns (the wall clock the participant stamps samples with).
+  int64_t now_ns() const { return clock_.now_ns(); }
 
  private:
+  core::SystemClock clock_;
   mutable std::mutex m_;
   std::map<std::string, HealthView> health_;
   Progress progress_;

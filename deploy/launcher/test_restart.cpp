@@ -67,7 +67,7 @@ TEST(LaunchRestart, ADeadServiceIsRestartedAndTheRunEndsNormally) {
   EXPECT_EQ(log.find("RESTARTED flaky (2 of 2)"), std::string::npos) << log;
   EXPECT_NE(slurp(out + "/logs/flaky.log").find("dying"), std::string::npos);
   EXPECT_NE(slurp(out + "/logs/flaky.restart1.log").find("second life"), std::string::npos);
-  EXPECT_NE(slurp(out + "/health_summary.csv").find("flaky,0,,,,1"), std::string::npos) << slurp(out + "/health_summary.csv");
+  EXPECT_NE(slurp(out + "/health_summary.csv").find("flaky,0,,,,,1"), std::string::npos) << slurp(out + "/health_summary.csv");
 }
 
 TEST(LaunchRestart, DeathsBeyondTheBudgetFailTheRun) {
@@ -79,4 +79,27 @@ TEST(LaunchRestart, DeathsBeyondTheBudgetFailTheRun) {
   EXPECT_NE(log.find("RESTARTED always (2 of 2)"), std::string::npos) << log;
   EXPECT_NE(slurp(out + "/logs/always.restart2.log").find("dying again"), std::string::npos);
   EXPECT_NE(log.find("FAILURES reported above"), std::string::npos) << log;
+  // The summary says how it ended, not what it last reported.
+  EXPECT_NE(slurp(out + "/health_summary.csv").find("always,0,,,,DIED,2"), std::string::npos) << slurp(out + "/health_summary.csv");
+}
+
+TEST(LaunchRestart, AKilledServiceIsShownKilledWithinASecond) {
+  // kill -9 of a service (no restart): the status table says KILLED with the signal at the next
+  // status print (1 s), the summary KILLED, the run fails.
+  const auto victim = script("victim.sh", "echo $$ > " + dir() + "/victim.pid; exec sleep 30");
+  const auto killer = script("killer.sh", "while [ ! -s " + dir() + "/victim.pid ]; do sleep 0.05; done; kill -9 $(cat " + dir() +
+                                              "/victim.pid); exec sleep 30");
+  std::ofstream(dir() + "/svc.yaml") << "service: {name: x}\n";
+  const auto ender = script("k_ender.sh", "sleep 3; exit 0");
+  const std::string topo = dir() + "/kill_test.yaml";
+  std::ofstream(topo) << "topology:\n  name: kill_test\n  status_period_s: 1\n  services:\n"
+                      << "    - {name: victim, binary: " << victim << ", config: svc.yaml}\n"
+                      << "    - {name: killer, binary: " << killer << ", config: svc.yaml}\n"
+                      << "    - {name: ender, binary: " << ender << ", config: svc.yaml, ends_run: true}\n";
+  const std::string out = dir() + "/out3";
+  EXPECT_EQ(run(topo, out), 1) << slurp(out + ".log");
+  const std::string log = slurp(out + ".log");
+  EXPECT_NE(log.find("SERVICE DIED: victim"), std::string::npos) << log;
+  EXPECT_NE(log.find("killed by signal 9"), std::string::npos) << log;
+  EXPECT_NE(slurp(out + "/health_summary.csv").find("victim,0,,,,KILLED,0"), std::string::npos) << slurp(out + "/health_summary.csv");
 }
