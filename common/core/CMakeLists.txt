@@ -1,5 +1,5 @@
 dsaa_library(dsaa_core
-  SOURCES src/frames.cpp src/clock.cpp src/stats.cpp src/log_limiter.cpp
+  SOURCES src/frames.cpp src/clock.cpp src/stats.cpp src/log_limiter.cpp src/request_watch.cpp
   DEPS Eigen3::Eigen Threads::Threads)
 
 dsaa_test(test_core_frames SOURCES test/test_frames.cpp DEPS dsaa_core)
@@ -7,3 +7,4 @@ dsaa_test(test_core_units SOURCES test/test_units.cpp DEPS dsaa_core)
 dsaa_test(test_core_clock SOURCES test/test_clock.cpp DEPS dsaa_core)
 dsaa_test(test_core_stats SOURCES test/test_stats.cpp DEPS dsaa_core)
 dsaa_test(test_core_log_limiter SOURCES test/test_log_limiter.cpp DEPS dsaa_core)
+dsaa_test(test_core_request_watch SOURCES test/test_request_watch.cpp DEPS dsaa_core)

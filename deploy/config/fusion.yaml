@@ -7,6 +7,8 @@ fusion:
   report_rate_hz: 10          # dsaa/tracks rate; EO cues are checked at the same rate
   camera_hint: ""             # EoRequest.camera_hint ("" lets eo_detection choose)
   max_nav_age_s: 0.5          # navigation older than this (wall clock) -> DEGRADED
+  eo_answer_timeout_s: 2.0    # EO requests waiting this long with no answer of any kind -> DEGRADED "EO not answering"
+  radar_timeout_s: 3.0        # no radar scan for this long -> DEGRADED
 tracker:
   motion_model: imm           # white_jerk | singer (one model, the three keys below) | imm (the modes of imm_modes)
   jerk_psd_m2ps5: 0.5         # white jerk power spectral density

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <mutex>
 
+#include "dsaa/core/request_watch.hpp"
 #include "dsaa/core/frames.hpp"
 #include "dsaa/core/units.hpp"
 #include "dsaa/runtime/service.hpp"
@@ -120,11 +121,17 @@ const char* eo_status_name(msg::EoStatus s) {
 int main(int argc, char** argv) {
   return runtime::run_service(argc, argv, "fusion", [](runtime::Service& svc) {
     const auto cfg = svc.config().child("fusion");
-    cfg.check_keys({"report_rate_hz", "camera_hint", "max_nav_age_s"});
+    cfg.check_keys({"report_rate_hz", "camera_hint", "max_nav_age_s", "eo_answer_timeout_s", "radar_timeout_s"});
     const double report_rate_hz = cfg.get_range("report_rate_hz", 1, 50, 10);
     const std::string camera_hint = cfg.get<std::string>("camera_hint", "");
     if (camera_hint.size() > 16) cfg.fail("camera_hint", "longer than 16 characters");
     const double max_nav_age_s = cfg.get_range("max_nav_age_s", 0.05, 10, 0.5);
+    // Lost inputs are flagged (DEGRADED with the reason), never fatal: EO requests waiting this
+    // long with no answer of any kind (eo_detection dead), no radar scan for this long.
+    const double eo_answer_timeout_s = cfg.get_range("eo_answer_timeout_s", 0.1, 60, 2.0);
+    const double radar_timeout_s = cfg.get_range("radar_timeout_s", 0.5, 60, 3.0);
+    core::RequestWatch eo_watch(core::s_to_ns(eo_answer_timeout_s));
+    int64_t last_scan_mono_ns = 0;
     tracking::TrackerConfig tcfg;
     if (auto t = svc.config().optional_child("tracker")) tcfg = tracking::load_tracker_config(*t);
     // Track ids unique across a restart: the first is the wall clock in ms (mod 2^32), so a
@@ -166,6 +173,7 @@ int main(int argc, char** argv) {
         svc.topic("radar_plots", "dsaa/radar/plots"), "event_reliable", [&](const msg::RadarScan& scan, const runtime::SampleMeta&) {
           const tracking::RadarScanInput in = to_scan(scan);
           std::lock_guard<std::mutex> l(m);
+          last_scan_mono_ns = mono.now_ns();
           const tracking::ScanResult r = tracker.process_scan(in);
           if (!r.status) {
             svc.counters().add("rejected.scan");
@@ -180,6 +188,10 @@ int main(int argc, char** argv) {
     auto eo_reader = svc.reader<msg::EoMeasurementPubSubType>(
         svc.topic("eo_measurements", "dsaa/eo/measurements"), "event_reliable",
         [&](const msg::EoMeasurement& e, const runtime::SampleMeta&) {
+          {
+            std::lock_guard<std::mutex> l(m);
+            eo_watch.answered(e.request_id(), mono.now_ns());
+          }
           if (e.status() != msg::EO_DETECTED) {
             svc.counters().add(std::string("eo.") + eo_status_name(e.status()));
             return;
@@ -208,10 +220,22 @@ int main(int argc, char** argv) {
     svc.run_at(report_rate_hz, [&] {
       std::lock_guard<std::mutex> l(m);
       if (!have_nav) return;
-      const bool nav_fresh = core::ns_to_s(mono.now_ns() - last_nav_mono_ns) <= max_nav_age_s;
-      if (nav_fresh && svc.state() != runtime::State::Running) svc.set_state(runtime::State::Running);
-      if (!nav_fresh && svc.state() == runtime::State::Running)
-        svc.set_state(runtime::State::Degraded, "navigation older than " + std::to_string(max_nav_age_s) + " s");
+      const int64_t now_mono = mono.now_ns();
+      const bool nav_fresh = core::ns_to_s(now_mono - last_nav_mono_ns) <= max_nav_age_s;
+      if (const std::size_t n = eo_watch.expire(now_mono)) svc.counters().add("eo.unanswered", n);
+      // What is missing, in one message; RUNNING when nothing is.
+      std::string missing;
+      auto add = [&](const std::string& why) { missing += (missing.empty() ? "" : "; ") + why; };
+      if (!nav_fresh) add("navigation older than " + std::to_string(max_nav_age_s) + " s");
+      if (last_scan_mono_ns == 0 || core::ns_to_s(now_mono - last_scan_mono_ns) > radar_timeout_s)
+        add("no radar scan for " + std::to_string(radar_timeout_s) + " s");
+      if (eo_watch.silent(now_mono))
+        add("EO not answering: requests waiting " + std::to_string(eo_answer_timeout_s) + " s with no answer");
+      if (missing.empty() && svc.state() != runtime::State::Running) svc.set_state(runtime::State::Running);
+      if (!missing.empty() && (svc.state() != runtime::State::Degraded || svc.state_message() != missing)) {
+        if (svc.state() == runtime::State::Running) svc.log().warn("degraded: {}", missing);
+        svc.set_state(runtime::State::Degraded, missing);
+      }
       // The newest navigation sample time is "now" for the data: scenario time in
       // simulation, UNIX time in flight. Tracks and cues are predicted to it.
       const int64_t t = last_nav.header().sample_time_ns();
@@ -249,6 +273,7 @@ int main(int argc, char** argv) {
         q.ownship_pitch_rad(last_nav.pitch_rad());
         q.ownship_roll_rad(last_nav.roll_rad());
         requests_writer->publish(q);
+        eo_watch.requested(c.request_id, now_mono);
       }
       const auto& k = tracker.counters();
       svc.counters().set("tracks.initiated", k.tracks_initiated);

@@ -11,6 +11,8 @@
 #include "dsaa/runtime/participant.hpp"
 #include "dsaa/testing/harness.hpp"
 #include "dsaa_msgs/Eo.h"
+#include "dsaa_msgs/Health.h"
+#include "dsaa_msgs/HealthPubSubTypes.h"
 #include "dsaa_msgs/EoPubSubTypes.h"
 #include "dsaa_msgs/Sim.h"
 #include "dsaa_msgs/SimPubSubTypes.h"
@@ -80,6 +82,12 @@ TEST(FusionChain, FirmTrackOnTheIntruderAndEoRequests) {
     p.requests.push_back(r);
   });
 
+  std::vector<msg::Health> fusion_health;
+  auto hr = probe_dds.reader<msg::HealthPubSubType>("dsaa/health", "health", [&](const msg::Health& h, const runtime::SampleMeta&) {
+    if (std::string(h.service()) != "fusion") return;
+    std::lock_guard<std::mutex> l(p.m);
+    fusion_health.push_back(h);
+  });
   auto p_fusion = itest::start_service("fusion", fus, domain, dir);
   auto p_radar = itest::start_service("radar", rad, domain, dir);
   auto p_rsim = itest::start_service("radar_sim", rsim, domain, dir);
@@ -100,6 +108,20 @@ TEST(FusionChain, FirmTrackOnTheIntruderAndEoRequests) {
   const std::string logs = "fusion log:\n" + itest::tail(dir + "/fusion.log") + "radar log:\n" + itest::tail(dir + "/radar.log");
   ASSERT_TRUE(p_fusion.running()) << logs;
   ASSERT_TRUE(done) << "firm track " << firm_id << "\n" << logs;
+  // No eo_detection in this chain: fusion flags its EO requests going unanswered (DEGRADED,
+  // naming the cause) within eo_answer_timeout_s (2 s) plus a health period, and keeps tracking.
+  std::string message;
+  const bool flagged = itest::wait_until([&] {
+    std::lock_guard<std::mutex> l(p.m);
+    for (const auto& h : fusion_health)
+      if (h.state() == msg::SERVICE_DEGRADED && std::string(h.message()).find("EO not answering") != std::string::npos) {
+        message = h.message();
+        return true;
+      }
+    return false;
+  }, 15s);
+  EXPECT_TRUE(flagged) << "fusion never flagged the missing EO answers\n" << logs;
+  EXPECT_TRUE(p_fusion.running());
 
   std::lock_guard<std::mutex> l(p.m);
   // The firm track sits on the intruder: position within 4 sigma (+ 30 m for the truth

@@ -172,6 +172,11 @@ State Service::state() const {
   return state_;
 }
 
+std::string Service::state_message() const {
+  std::lock_guard<std::mutex> l(m_);
+  return state_message_;
+}
+
 void Service::request_stop() {
   stop_.store(true);
   cv_.notify_all();

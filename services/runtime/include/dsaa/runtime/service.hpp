@@ -105,6 +105,8 @@ class Service {
   /// Health state and message (published with the next heartbeat, and at once on change).
   void set_state(State s, const std::string& message = "");
   State state() const;
+  /// The message of the current state (set_state's second argument).
+  std::string state_message() const;
 
   /// True once SIGINT/SIGTERM arrived or request_stop() was called.
   bool stopping() const { return stop_.load(); }
