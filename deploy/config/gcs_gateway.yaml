@@ -21,6 +21,7 @@ gcs_gateway:
     max_datagrams_per_tick: 4096    # uplink datagrams handled per tick at most (the socket is drained each tick)
     max_commands_per_s: 5           # accepted commands per second on average; beyond: TEMPORARILY_REJECTED, counted
     command_burst: 5                # ... and at once
+    allowed_sysids: [255]           # GCS system ids commands are taken from (QGroundControl: 255); [] = any
   commands:                   # MAV_CMD ids (MAV_CMD_USER_1..4)
     start_test: 31010
     terminate_test: 31011

@@ -79,6 +79,7 @@ Gateway::Gateway(runtime::Service& svc, GatewayConfig cfg)
         o.allowed_address = cfg_.gcs_address;
         o.key = cfg_.key;
         o.max_commands_per_s = cfg_.max_commands_per_s;
+        o.allowed_sysids = cfg_.allowed_sysids;
         o.command_burst = cfg_.command_burst;
         return o;
       }()) {
@@ -409,6 +410,7 @@ void Gateway::update_counters() {
   k.set("up.cmd.unsupported", c.cmd_unsupported);
   k.set("up.cmd.failed", c.cmd_failed);
   k.set("up.cmd.rate_limited", c.cmd_rate_limited);
+  k.set("up.refused.sysid", c.refused_sysid);
   k.set("up.rx_dropped_kernel", udp_.kernel_drops());
   if (web_) {
     k.set("web.clients", web_->clients());
@@ -540,7 +542,7 @@ std::string Gateway::snapshot_json(int64_t now) {
   j.key("link").begin_object().kv("gcs", cfg_.gcs_address + ":" + std::to_string(cfg_.gcs_port));
   j.kv("signed", cfg_.key.has_value()).kv("datagrams", u.datagrams).kv("frames", u.frames);
   j.kv("parse_errors", u.parse_errors).kv("refused_source", u.refused_source);
-  j.kv("refused_unsigned", u.refused_unsigned).kv("refused_signature", u.refused_signature);
+  j.kv("refused_unsigned", u.refused_unsigned).kv("refused_signature", u.refused_signature).kv("refused_sysid", u.refused_sysid);
   j.kv("gcs_heartbeats", u.gcs_heartbeats).kv("cmd_accepted", u.cmd_accepted).kv("cmd_denied", u.cmd_denied);
   j.kv("cmd_unsupported", u.cmd_unsupported).kv("cmd_failed", u.cmd_failed).kv("cmd_rate_limited", u.cmd_rate_limited);
   j.kv("rx_dropped_kernel", udp_.kernel_drops()).end_object();

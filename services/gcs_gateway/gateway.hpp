@@ -42,6 +42,7 @@ struct GatewayConfig {
   int receive_buffer_bytes = 4 << 20;  // uplink socket receive buffer asked of the kernel
   int max_datagrams_per_tick = 4096;   // uplink datagrams handled per tick at most
   double max_commands_per_s = 5, command_burst = 5;  // uplink command rate limit
+  std::vector<uint8_t> allowed_sysids{255};  // GCS system ids commands are taken from (empty: any)
   std::optional<mavlink::SecretKey> key;
   uint8_t link_id = 0;
   mavlink::CommandMap commands;

@@ -41,7 +41,15 @@ GatewayConfig load_gateway_config(const runtime::Service& svc) {
 
   if (auto l = c.optional_child("link")) {
     l->check_keys({"bind_address", "bind_port", "gcs_address", "gcs_port", "signing_passphrase_file", "link_id",
-                   "receive_buffer_bytes", "max_datagrams_per_tick", "max_commands_per_s", "command_burst"});
+                   "receive_buffer_bytes", "max_datagrams_per_tick", "max_commands_per_s", "command_burst",
+                   "allowed_sysids"});
+    if (l->has("allowed_sysids")) {
+      g.allowed_sysids.clear();
+      for (const auto& v : l->get<std::vector<int64_t>>("allowed_sysids")) {
+        if (v < 1 || v > 255) l->fail("allowed_sysids", "each must be a MAVLink system id 1..255 (got " + std::to_string(v) + ")");
+        g.allowed_sysids.push_back(static_cast<uint8_t>(v));
+      }
+    }
     g.receive_buffer_bytes = static_cast<int>(l->get_int("receive_buffer_bytes", 65536, 256 << 20, g.receive_buffer_bytes));
     g.max_datagrams_per_tick = static_cast<int>(l->get_int("max_datagrams_per_tick", 1, 1000000, g.max_datagrams_per_tick));
     g.max_commands_per_s = l->get_range("max_commands_per_s", 0, 1000, g.max_commands_per_s);

@@ -121,6 +121,21 @@ UplinkResult Uplink::on_datagram(const Bytes& data, const std::string& source, u
     ++counters_.frames;
     if (f.msgid == Heartbeat::kId) {
       ++counters_.gcs_heartbeats;
+    } else if (f.msgid == CommandLong::kId && !opt_.allowed_sysids.empty() &&
+               std::find(opt_.allowed_sysids.begin(), opt_.allowed_sysids.end(), f.sysid) == opt_.allowed_sysids.end()) {
+      // A sender this vehicle does not take commands from: DENIED, counted.
+      const CommandLong c = CommandLong::unpack(f.payload);
+      CommandDecision d;
+      d.ack.command = c.command;
+      d.ack.result = mav_result::kDenied;
+      d.ack.target_system = f.sysid;
+      d.ack.target_component = f.compid;
+      d.reason = "COMMAND_LONG " + std::to_string(c.command) + " from system " + std::to_string(f.sysid) +
+                 " refused: not an allowed GCS system id";
+      ++counters_.refused_sysid;
+      ++counters_.cmd_denied;
+      r.refusals.push_back(d.reason);
+      r.decisions.push_back(std::move(d));
     } else if (f.msgid == CommandLong::kId) {
       CommandDecision d = decide(CommandLong::unpack(f.payload), f.sysid, f.compid);
       if (d.ack.result == mav_result::kAccepted && opt_.max_commands_per_s > 0) {

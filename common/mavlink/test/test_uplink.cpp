@@ -156,3 +156,20 @@ TEST(MavlinkUplink, CommandsAreRateLimitedAndTheExcessCounted) {
   bad.command_burst = 0;
   EXPECT_THROW(Uplink{bad}, std::invalid_argument);
 }
+
+TEST(MavlinkUplink, CommandsOnlyFromTheAllowedSystemIds) {
+  // node-mavlink's COMMAND_LONG comes from system 255 (QGroundControl's default id).
+  UplinkOptions o = opts();
+  o.allowed_sysids = {200};
+  Uplink u(o);
+  const auto r = u.on_datagram(from_hex(test::kCommandLong), kGcs, 0);
+  ASSERT_EQ(r.decisions.size(), 1u);
+  EXPECT_EQ(r.decisions[0].ack.result, mav_result::kDenied);
+  EXPECT_FALSE(r.decisions[0].command);
+  ASSERT_EQ(r.refusals.size(), 1u);
+  EXPECT_NE(r.refusals[0].find("system 255"), std::string::npos);
+  EXPECT_EQ(u.counters().refused_sysid, 1u);
+  o.allowed_sysids = {200, 255};
+  Uplink ok(o);
+  EXPECT_EQ(ok.on_datagram(from_hex(test::kCommandLong), kGcs, 0).decisions[0].ack.result, mav_result::kAccepted);
+}

@@ -31,6 +31,7 @@ struct UplinkOptions {
   uint8_t compid = 1;
   CommandMap commands;
   std::string allowed_address;       // the GCS's IP address; datagrams from others are refused
+  std::vector<uint8_t> allowed_sysids;  // MAVLink system ids commands may come from (empty: any)
   std::optional<SecretKey> key;      // when set, only validly signed frames are accepted
   // Commands accepted at most this many per second on average, command_burst at once (a token
   // bucket on the local signing clock); beyond, TEMPORARILY_REJECTED and counted. 0: no limit.
@@ -67,6 +68,7 @@ struct UplinkCounters {
   uint64_t refused_source = 0;       // datagrams from an address other than the GCS
   uint64_t refused_unsigned = 0;
   uint64_t refused_signature = 0;    // bad signature, replay, too old
+  uint64_t refused_sysid = 0;        // a COMMAND_LONG from a system id not in allowed_sysids
   uint64_t gcs_heartbeats = 0;
   uint64_t other_messages = 0;       // valid frames the gateway does not act on
   uint64_t cmd_accepted = 0;
