@@ -40,6 +40,19 @@ install_npm() {
   done
 }
 
+secrets() {
+  # The MAVLink link is signed by default (deploy/config/gcs_gateway.yaml): a random passphrase,
+  # made once, readable by its owner only, never committed (.gitignore). Give the GCS the same.
+  local here f
+  here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+  f="$here/deploy/secrets/mavlink_passphrase"
+  if [ ! -s "$f" ]; then
+    mkdir -p "$(dirname "$f")"
+    (umask 077 && head -c 24 /dev/urandom | base64 > "$f")
+    echo "setup: made the MAVLink signing passphrase $f (give it to the GCS)"
+  fi
+}
+
 loopback() {
   # The scene projector's GigE Vision cameras (127.0.0.11-14) and the camera pipeline test's
   # (127.0.0.21-23) need their addresses on lo: Aravis' fake camera binds only to an address an
@@ -57,6 +70,7 @@ loopback() {
 if [ ${#missing[@]} -eq 0 ]; then
   install_npm
   loopback
+  secrets
   exit 0
 fi
 
@@ -70,4 +84,5 @@ $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 install_npm
 loopback
+secrets
 echo "setup: done"

@@ -15,7 +15,8 @@ gcs_gateway:
     bind_port: 14551
     gcs_address: 127.0.0.1    # telemetry goes here; commands are accepted only from this address
     gcs_port: 14550
-    signing_passphrase_file: ""   # file holding the passphrase (key = SHA-256 of it); "" = unsigned link
+    signing_passphrase_file: ../secrets/mavlink_passphrase  # the passphrase (key = SHA-256 of it); scripts/setup.sh makes a random one
+    require_signing: true           # false (and an empty file name) for an unsigned link
     link_id: 0
     receive_buffer_bytes: 4194304   # uplink socket receive buffer asked of the kernel (SO_RCVBUFFORCE as root)
     max_datagrams_per_tick: 4096    # uplink datagrams handled per tick at most (the socket is drained each tick)

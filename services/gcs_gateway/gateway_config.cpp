@@ -39,10 +39,12 @@ GatewayConfig load_gateway_config(const runtime::Service& svc) {
   g.stale_after_s = c.get_range("stale_after_s", 0.1, 60, 2.0);
   if (c.has("home_alt_m")) g.home_alt_m = c.get_range("home_alt_m", -500, 20000);
 
+  if (!c.optional_child("link"))
+    c.fail("link", "missing: the link is signed by default and needs link.signing_passphrase_file (or require_signing: false)");
   if (auto l = c.optional_child("link")) {
     l->check_keys({"bind_address", "bind_port", "gcs_address", "gcs_port", "signing_passphrase_file", "link_id",
                    "receive_buffer_bytes", "max_datagrams_per_tick", "max_commands_per_s", "command_burst",
-                   "allowed_sysids"});
+                   "allowed_sysids", "require_signing"});
     if (l->has("allowed_sysids")) {
       g.allowed_sysids.clear();
       for (const auto& v : l->get<std::vector<int64_t>>("allowed_sysids")) {
@@ -77,6 +79,11 @@ GatewayConfig load_gateway_config(const runtime::Service& svc) {
       if (phrase.empty()) l->fail("signing_passphrase_file", "file is empty");
       g.key = mavlink::key_from_passphrase(phrase);
     }
+    // Signed by default: an unsigned link (anyone on the network may command the aircraft) must
+    // be asked for explicitly.
+    if (!g.key && l->get<bool>("require_signing", true))
+      l->fail("signing_passphrase_file", "empty: the link is signed by default; give a passphrase file, or set "
+                                         "require_signing: false for an unsigned link");
   }
   if (auto m = c.optional_child("commands")) {
     m->check_keys({"start_test", "terminate_test", "set_avoid_mode", "pause_test"});

@@ -108,6 +108,7 @@ gcs_gateway:
     gcs_address: ${gcsAddress}
     gcs_port: ${gcsPort}
     signing_passphrase_file: "${passphraseFile}"
+    require_signing: ${passphraseFile ? 'true' : 'false'}
   rates_hz:
 ${Object.entries(r).map(([k, v]) => `    ${k}: ${v}`).join('\n')}
   web:

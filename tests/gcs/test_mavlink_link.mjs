@@ -8,7 +8,7 @@
 //  4. with a signing key, unsigned commands are refused, signed ones accepted, and the
 //     telemetry is signed.
 // Run by ctest (services/gcs_gateway/CMakeLists.txt). Loopback only.
-import { writeFileSync } from 'node:fs'
+import { readFileSync, writeFileSync } from 'node:fs'
 import { join } from 'node:path'
 import { createSocket } from 'node:dgram'
 import {
@@ -216,6 +216,13 @@ async function badConfigPhase() {
   const code = await waitFor('gateway exit on a bad config', () => (gw.exitCode !== null ? { code: gw.exitCode } : null), 20000)
   check(code.code === 2 && /bad\.yaml: key 'gcs_gateway\.link\.gcs_address': '300\.1\.2\.3' is not an IPv4 address/.test(gw.output()),
     `bad gcs_address refused at startup (exit ${code.code}: ${gw.output().trim().split('\n').at(-1)})`)
+  // Signed by default: no passphrase file and no explicit require_signing: false is refused.
+  const unsignedCfg = gatewayConfig(dir, { qos: args.qos, gcsPort: 14550, bindPort: 0, webPort: 0, name: 'unsigned.yaml' })
+  writeFileSync(unsignedCfg, readFileSync(unsignedCfg, 'utf8').replace(/\n    require_signing: false/, ''))
+  const gw2 = startGateway(args, dir, unsignedCfg)
+  const code2 = await waitFor('gateway exit on an unsigned link', () => (gw2.exitCode !== null ? { code: gw2.exitCode } : null), 20000)
+  check(code2.code === 2 && /unsigned\.yaml: key 'gcs_gateway\.link\.signing_passphrase_file': empty: the link is signed by default/.test(gw2.output()),
+    `an unsigned link without require_signing: false refused (exit ${code2.code}: ${gw2.output().trim().split('\n').at(-1)})`)
 }
 
 const driver = startDriver(args, dir, 30)

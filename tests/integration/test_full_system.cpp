@@ -40,7 +40,10 @@ TEST(FullSystem, ChaseThroughEveryServiceFusedBeatsRadar) {
   cfg["radar"] = itest::patched_config("radar", dir, {{"radar.port", std::to_string(port)}});
   cfg["gcs_gateway"] = itest::patched_config("gcs_gateway", dir, {{"gcs_gateway.link.bind_port", std::to_string(port + 1)},
                                                                   {"gcs_gateway.link.gcs_port", std::to_string(port + 2)},
-                                                                  {"gcs_gateway.web.port", std::to_string(port + 3)}});
+                                                                  {"gcs_gateway.web.port", std::to_string(port + 3)},
+                                                                  // no GCS here: the unsigned link, asked for explicitly
+                                                                  {"gcs_gateway.link.signing_passphrase_file", "\"\""},
+                                                                  {"gcs_gateway.link.require_signing", "false"}});
   cfg["recorder"] = itest::patched_config("recorder", dir, {{"recorder.path", dir + "/recording.db"}});
   cfg["avoidance"] = itest::patched_config(
       "avoidance", dir, {{"avoidance.alerting_config", std::string(DSAA_DEPLOY_DIR) + "/config/daidalus/DO_365B_no_SUM.conf"}});

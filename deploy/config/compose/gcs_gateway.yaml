@@ -17,6 +17,7 @@ gcs_gateway:
     gcs_address: 127.0.0.1    # telemetry goes here; commands are accepted only from this address
     gcs_port: 14550
     signing_passphrase_file: ""   # file holding the passphrase (key = SHA-256 of it); "" = unsigned link
+    require_signing: false        # the compose simulation's GCS link is unsigned (its own network only)
     link_id: 0
   commands:                   # MAV_CMD ids (MAV_CMD_USER_1..4)
     start_test: 31010
