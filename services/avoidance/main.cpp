@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
             cmd.demanded_track_rad(core::wrap_two_pi(nominal->track_rad));
           }
           cmd.predicted_miss_m(core::kNaN);
-          cmd.reason((what + ": escape released after " + std::to_string(stale_release_s) + " s").substr(0, 96));
+          cmd.reason((what + ": escape released after " + fmt::format("{:g}", stale_release_s) + " s").substr(0, 96));
           command_w->publish(cmd);
           svc.counters().add("commands");
           svc.counters().add("released_stale");

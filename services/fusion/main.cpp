@@ -226,11 +226,11 @@ int main(int argc, char** argv) {
       // What is missing, in one message; RUNNING when nothing is.
       std::string missing;
       auto add = [&](const std::string& why) { missing += (missing.empty() ? "" : "; ") + why; };
-      if (!nav_fresh) add("navigation older than " + std::to_string(max_nav_age_s) + " s");
+      if (!nav_fresh) add("navigation older than " + fmt::format("{:g}", max_nav_age_s) + " s");
       if (last_scan_mono_ns == 0 || core::ns_to_s(now_mono - last_scan_mono_ns) > radar_timeout_s)
-        add("no radar scan for " + std::to_string(radar_timeout_s) + " s");
+        add("no radar scan for " + fmt::format("{:g}", radar_timeout_s) + " s");
       if (eo_watch.silent(now_mono))
-        add("EO not answering: requests waiting " + std::to_string(eo_answer_timeout_s) + " s with no answer");
+        add("EO not answering: requests waiting " + fmt::format("{:g}", eo_answer_timeout_s) + " s with no answer");
       if (missing.empty() && svc.state() != runtime::State::Running) svc.set_state(runtime::State::Running);
       if (!missing.empty() && (svc.state() != runtime::State::Degraded || svc.state_message() != missing)) {
         if (svc.state() == runtime::State::Running) svc.log().warn("degraded: {}", missing);
