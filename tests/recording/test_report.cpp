@@ -259,3 +259,32 @@ TEST(Report, MissingTopicsSayNoDataAndCorruptRecordingFails) {
   EXPECT_EQ(*code, 2);
   EXPECT_NE(itest::tail(dir + "/bad.log").find("bad.db"), std::string::npos) << itest::tail(dir + "/bad.log");
 }
+
+TEST(Report, AGapInAStreamIsFlagged) {
+  // Truth for 30 s; the track list (10 Hz) silent from 10 s to 20 s and again from 25 s to the
+  // end: both gaps listed in summary.json and index.html, the truth itself none.
+  const std::string dir = itest::scratch_dir("report_gaps");
+  const std::string db = dir + "/gaps.db";
+  {
+    Rec r(db);
+    write_truth(r, 30.0);
+    for (int i = 0; i <= 300; ++i) {
+      const double t = i * 0.1;
+      if ((t > 10.0 && t < 20.0) || t > 25.0) continue;
+      msg::TrackList tl;
+      tl.header().sample_time_ns(ns(t));
+      r.put<msg::TrackListPubSubType>("dsaa/tracks", tl, kWall0 + ns(t), kWall0 + ns(t) + 200000);
+    }
+    r.close();
+  }
+  const auto s = run_report(db, dir + "/report", dir);
+  ASSERT_TRUE(s["gaps"].IsSequence());
+  ASSERT_EQ(s["gaps"].size(), 2u) << slurp(dir + "/report/summary.json");
+  EXPECT_EQ(s["gaps"][0]["topic"].as<std::string>(), "dsaa/tracks");
+  EXPECT_NEAR(s["gaps"][0]["from_s"].as<double>(), 10.0, 0.05);
+  EXPECT_NEAR(s["gaps"][0]["to_s"].as<double>(), 20.0, 0.05);
+  EXPECT_FALSE(s["gaps"][0]["until_end"].as<bool>());
+  EXPECT_TRUE(s["gaps"][1]["until_end"].as<bool>());
+  EXPECT_NE(slurp(dir + "/report/index.html").find("2 gap(s)"), std::string::npos);
+  EXPECT_NE(itest::tail(dir + "/report.log").find("GAP in dsaa/tracks"), std::string::npos);
+}

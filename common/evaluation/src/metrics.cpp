@@ -378,6 +378,27 @@ PairedAccuracy eo_aided_against_radar_only(const std::vector<TrackSample>& fused
   return out;
 }
 
+std::vector<TopicGap> topic_gaps(const std::map<std::string, std::vector<double>>& times_s, double end_s, double factor,
+                                 double min_gap_s, double max_period_s, std::size_t min_samples) {
+  std::vector<TopicGap> out;
+  for (const auto& [topic, raw] : times_s) {
+    if (raw.size() < min_samples) continue;
+    std::vector<double> t = raw;
+    std::sort(t.begin(), t.end());
+    std::vector<double> d;
+    for (std::size_t i = 1; i < t.size(); ++i) d.push_back(t[i] - t[i - 1]);
+    std::vector<double> sorted = d;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    const double median = sorted[sorted.size() / 2];
+    if (!(median <= max_period_s)) continue;  // an event topic, not a stream
+    const double limit = std::max(factor * median, min_gap_s);
+    for (std::size_t i = 0; i < d.size(); ++i)
+      if (d[i] > limit) out.push_back({topic, t[i], t[i + 1], median, false});
+    if (end_s - t.back() > limit) out.push_back({topic, t.back(), end_s, median, true});
+  }
+  return out;
+}
+
 std::optional<Cpa> true_cpa(const TruthTrack& truth, uint32_t intruder) {
   std::optional<Cpa> c;
   double min3 = std::numeric_limits<double>::infinity();

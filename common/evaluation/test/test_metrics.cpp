@@ -277,3 +277,27 @@ TEST(Metrics, TrueCpaCpaErrorAndAlertTimeline) {
   EXPECT_EQ(tl[2].level, 3);
   EXPECT_EQ(tl[3].level, 0);
 }
+
+TEST(Metrics, GapsInPeriodicTopicsAreFlaggedEventTopicsAreNot) {
+  std::map<std::string, std::vector<double>> t;
+  // 10 Hz tracks from 0 to 80 s with a hole 20-30 s; navigation 50 Hz until 40 s (then dead);
+  // commands: 3 events (not a stream); a 1 Hz topic with one 1.5 s interval (jitter, no gap).
+  for (int i = 0; i <= 800; ++i)
+    if (i <= 200 || i >= 300) t["dsaa/tracks"].push_back(i * 0.1);
+  for (int i = 0; i <= 2000; ++i) t["dsaa/nav/state"].push_back(i * 0.02);
+  t["dsaa/avoid/command"] = {5, 30, 60};
+  for (int i = 0; i <= 80; ++i) t["dsaa/radar/plots"].push_back(i == 40 ? 40.5 : i);
+  const auto g = topic_gaps(t, 80.0);
+  ASSERT_EQ(g.size(), 2u);
+  std::map<std::string, TopicGap> by;
+  for (const auto& x : g) by[x.topic] = x;
+  ASSERT_TRUE(by.count("dsaa/tracks"));
+  EXPECT_NEAR(by["dsaa/tracks"].from_s, 20.0, 1e-9);
+  EXPECT_NEAR(by["dsaa/tracks"].to_s, 30.0, 1e-9);
+  EXPECT_NEAR(by["dsaa/tracks"].median_period_s, 0.1, 1e-9);
+  EXPECT_FALSE(by["dsaa/tracks"].until_end);
+  ASSERT_TRUE(by.count("dsaa/nav/state"));
+  EXPECT_TRUE(by["dsaa/nav/state"].until_end);
+  EXPECT_NEAR(by["dsaa/nav/state"].from_s, 40.0, 1e-9);
+  EXPECT_TRUE(topic_gaps({{"x", {1, 2, 3}}}, 100).empty());  // too few samples to be a stream
+}

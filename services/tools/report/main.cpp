@@ -105,6 +105,11 @@ class Json {
     else os_ << "null";
     return *this;
   }
+  Json& boolean(bool v) {
+    sep();
+    os_ << (v ? "true" : "false");
+    return *this;
+  }
   Json& str(const std::string& v) {
     sep();
     os_ << '"';
@@ -173,6 +178,35 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(args.out);
     const auto& out = args.out;
     size_t bad = 0;
+
+    // ---------------------------------------------------------------- gaps in the streams
+    // Reception times of every topic (the recorder's clock), relative to the first sample.
+    std::map<std::string, std::vector<double>> rx_s;
+    int64_t rx0 = 0, rx_end = 0;
+    rec.for_each({{}, recording::Query::Order::Insertion}, [&](const recording::Sample& s) {
+      if (rx0 == 0 || s.receive_time_ns < rx0) rx0 = s.receive_time_ns;
+      rx_end = std::max(rx_end, s.receive_time_ns);
+      rx_s[s.topic].push_back(static_cast<double>(s.receive_time_ns));
+      return true;
+    });
+    // Only the streams published whatever the situation (docs/topics.md): EO requests and
+    // answers exist only while a firm track is cued, commands and camera info are events.
+    for (auto it = rx_s.begin(); it != rx_s.end();) {
+      const std::string& n = it->first;
+      const bool event = n.find("/eo/") != std::string::npos || n.find("avoid/command") != std::string::npos ||
+                         n.find("/gcs/") != std::string::npos || n.find("/info") != std::string::npos;
+      it = event ? rx_s.erase(it) : std::next(it);
+    }
+    for (auto& [topic, v] : rx_s)
+      for (double& x : v) x = (x - static_cast<double>(rx0)) * 1e-9;
+    // The run ends with the scenario's truth (the services then stop at their own pace).
+    double end_s = static_cast<double>(rx_end - rx0) * 1e-9;
+    if (const auto t = rx_s.find("dsaa/sim/truth"); t != rx_s.end() && !t->second.empty())
+      end_s = *std::max_element(t->second.begin(), t->second.end());
+    const auto gaps = ev::topic_gaps(rx_s, end_s);
+    for (const auto& g : gaps)
+      std::cerr << "dsaa-report: GAP in " << g.topic << ": no sample from " << g.from_s << " s to " << g.to_s << " s"
+                << (g.until_end ? " (the end of the recording)" : "") << ", median period " << g.median_period_s << " s\n";
 
     // ---------------------------------------------------------------- decode
     std::vector<ev::TruthFrame> frames;
@@ -351,6 +385,12 @@ int main(int argc, char** argv) {
       j.key("topics").open('{');
       for (const auto& t : rec.topics()) j.key(t.name).num(static_cast<double>(t.count));
       j.close('}');
+      j.key("gaps").open('[');
+      for (const auto& g : gaps) {
+        j.open('{').key("topic").str(g.topic).key("from_s").num(g.from_s).key("to_s").num(g.to_s);
+        j.key("median_period_s").num(g.median_period_s).key("until_end").boolean(g.until_end).close('}');
+      }
+      j.close(']');
       j.key("eo").open('{').key("tolerance_deg").num(args.eo_tolerance_deg).key("requests").num(static_cast<double>(reqs.size()));
       j.key("correct").num(static_cast<double>(eo.correct)).key("missed").num(static_cast<double>(eo.missed));
       j.key("false_alarms").num(static_cast<double>(eo.false_alarms)).key("not_scored").num(static_cast<double>(eo.not_scored));
@@ -415,6 +455,17 @@ int main(int argc, char** argv) {
     h << "<h2>Topics recorded</h2><table><tr><th>topic</th><th>type</th><th>samples</th></tr>";
     for (const auto& t : rec.topics()) h << "<tr><td>" << t.name << "</td><td>" << t.type_name << "</td><td>" << t.count << "</td></tr>";
     h << "</table>\n";
+    h << "<h2>Gaps in the streams</h2>";
+    if (gaps.empty()) {
+      h << "<p>None: every periodic topic kept its rate (a gap: silent for more than 5 x its median period and 2 s).</p>\n";
+    } else {
+      h << "<p class=nodata>" << gaps.size() << " gap(s): a periodic topic silent for more than 5 x its median period and 2 s "
+        << "(reception times from the first sample).</p><table><tr><th>topic</th><th>from [s]</th><th>to [s]</th><th>median period [s]</th></tr>";
+      for (const auto& g : gaps)
+        h << "<tr><td>" << g.topic << "</td><td>" << fmt(g.from_s, 1) << "</td><td>" << fmt(g.to_s, 1) << (g.until_end ? " (end)" : "")
+          << "</td><td>" << fmt(g.median_period_s, 3) << "</td></tr>";
+      h << "</table>\n";
+    }
 
     h << "<h2>EO detection (thesis table 6.2)</h2>";
     if (reqs.empty()) h << kNoData;
@@ -515,7 +566,8 @@ int main(int argc, char** argv) {
     h << "<p>Machine-readable: <a href=summary.json>summary.json</a>; series: <a href=series.csv>series.csv</a>.</p></body></html>\n";
     std::ofstream(out + "/index.html") << h.str();
     std::cout << "dsaa-report: " << out << "/index.html (EO " << eo.correct << "/" << eo.missed << "/" << eo.false_alarms
-              << " correct/missed/false, " << radar.useful.size() << " useful radar plots, " << tracks.size() << " track samples)\n";
+              << " correct/missed/false, " << radar.useful.size() << " useful radar plots, " << tracks.size() << " track samples"
+              << (gaps.empty() ? "" : ", " + std::to_string(gaps.size()) + " GAP(S) in the streams") << ")\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "dsaa-report: error: " << e.what() << "\n";

@@ -204,6 +204,21 @@ PairedAccuracy eo_aided_against_radar_only(const std::vector<TrackSample>& fused
                                            const std::vector<TrackSample>& radar_only, const TruthTrack& truth,
                                            double gate_m, double eo_aided_window_s = 1.0);
 
+/// Gaps in the periodic topics of a recording (issue 14: 56 s without tracks after a fusion
+/// crash went unflagged). `times_s` holds each topic's reception times (any order); `end_s` is
+/// the end of the recording. A topic is periodic when it has at least min_samples samples and a
+/// median interval of at most max_period_s; a gap is an interval (between samples, or from its
+/// last sample to end_s) longer than max(factor x its median interval, min_gap_s).
+struct TopicGap {
+  std::string topic;
+  double from_s = 0, to_s = 0;  // the silent interval
+  double median_period_s = 0;
+  bool until_end = false;       // the topic never came back before the end
+};
+std::vector<TopicGap> topic_gaps(const std::map<std::string, std::vector<double>>& times_s, double end_s,
+                                 double factor = 5, double min_gap_s = 2, double max_period_s = 1.5,
+                                 std::size_t min_samples = 10);
+
 /// The intruder a track follows (nearest relative position over its samples); nullopt if none
 /// within `gate_m`.
 std::map<uint32_t, uint32_t> track_to_intruder(const std::vector<TrackSample>& tracks, const TruthTrack& truth, double gate_m);
