@@ -44,9 +44,10 @@ EoConfig load_eo_config(const config::Config& c) {
         core::deg_to_rad(e->get_range("rate_max_cue_sigma_deg", 0, 30, core::rad_to_deg(cfg.rate_max_cue_sigma_rad)));
     cfg.rate_min_span_s = e->get_range("rate_min_span_s", 0, 60, cfg.rate_min_span_s);
     if (auto h = e->optional_child("horizon")) {
-      h->check_keys({"band_px", "min_elongation", "max_angle_deg"});
+      h->check_keys({"band_px", "min_elongation", "max_angle_deg", "span_elongation"});
       cfg.horizon.band_px = h->get_range("band_px", 0, 100, cfg.horizon.band_px);
       cfg.horizon.min_elongation = h->get_range("min_elongation", -1, 100, cfg.horizon.min_elongation);
+      cfg.horizon.span_elongation = h->get_range("span_elongation", 0, 100, cfg.horizon.span_elongation);
       cfg.horizon.max_angle_rad = core::deg_to_rad(h->get_range("max_angle_deg", 0, 90, core::rad_to_deg(cfg.horizon.max_angle_rad)));
     }
   }

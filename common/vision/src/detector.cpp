@@ -389,8 +389,14 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     if (mask.empty()) shape_of(box, [&](int r, int c) { return response(r, c) > edge_t ? double(response(r, c)) : 0.0; }, out);
     else shape_of(box, [&](int r, int c) { return mask(r, c) ? 1.0 : 0.0; }, out);
   };
-  auto fragment_reason = [&](const Eigen::Vector2d& centroid, double elongation, double axis) {
-    return cue.horizon ? horizon_fragment(cam, *cue.horizon, centroid + origin, elongation, axis) : std::string();
+  // The largest intruder expected at the cue range (NaN without a range): a compact candidate
+  // within it is not taken for the horizon on a modest elongation (HorizonParams::span_elongation).
+  const double max_span_px = std::isnan(cue.range_m) ? std::nan("")
+                                                     : expected_span_px(p_.span, cam.intrinsics().fx, cue.range_m,
+                                                                        cue.target_altitude_m, d.window).max_px;
+  auto fragment_reason = [&](const Eigen::Vector2d& centroid, double elongation, double axis, double length_px) {
+    return cue.horizon ? horizon_fragment(cam, *cue.horizon, centroid + origin, elongation, axis, length_px, max_span_px)
+                       : std::string();
   };
   std::string fragment_why;
   if (cue.horizon) {
@@ -403,11 +409,11 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
       // Only candidates in the band are shaped (an edge blob's moments cost a pass over its box).
       if (on_horizon(cam, cue.horizon->geometry, blobs[i].centroid + origin, cue.horizon->params.band_px)) {
         if (d.small_target) {
-          why = fragment_reason(blobs[i].centroid, small[i].elongation, small[i].axis_rad);
+          why = fragment_reason(blobs[i].centroid, small[i].elongation, small[i].axis_rad, std::nan(""));
         } else {
           Detection shape;
           edge_shape(blobs[i].bbox, shape);
-          why = fragment_reason(blobs[i].centroid, shape.elongation, shape.axis_rad);
+          why = fragment_reason(blobs[i].centroid, shape.elongation, shape.axis_rad, shape.length_px);
         }
       }
       if (!why.empty()) {
@@ -534,7 +540,8 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
   }
   if (!d.small_target) edge_shape(target.bbox, d);
   // The merged segment may lie along the horizon although its parts did not.
-  if (const std::string why = fragment_reason(target.centroid, d.elongation, d.axis_rad); !why.empty()) {
+  if (const std::string why = fragment_reason(target.centroid, d.elongation, d.axis_rad, d.small_target ? std::nan("") : d.length_px);
+      !why.empty()) {
     ++d.horizon_fragments;
     return reject(DetectionStatus::HorizonFragment, why);
   }
@@ -736,7 +743,9 @@ Detection Detector::choose_screened(Detection d, const std::vector<Blob>& blobs,
   if (mask.empty()) shape_of(target.bbox, [&](int r, int c) { return response(r, c) > t ? double(response(r, c)) : 0.0; }, d);
   else shape_of(target.bbox, [&](int r, int c) { return mask(r, c) ? 1.0 : 0.0; }, d);
   if (cue.horizon && !d.contrail_tip) {
-    if (const std::string why = horizon_fragment(cam, *cue.horizon, d.centroid_px, d.elongation, d.axis_rad); !why.empty()) {
+    const double span_px = std::isnan(cue.range_m) ? std::nan("") : d.span.max_px;
+    if (const std::string why = horizon_fragment(cam, *cue.horizon, d.centroid_px, d.elongation, d.axis_rad, d.length_px, span_px);
+        !why.empty()) {
       ++d.horizon_fragments;
       d.status = DetectionStatus::HorizonFragment;
       d.reason = why;

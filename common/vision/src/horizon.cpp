@@ -75,7 +75,7 @@ std::optional<double> horizon_direction_rad(const CameraModel& camera, const Hor
 }
 
 std::string horizon_fragment(const CameraModel& camera, const HorizonTest& t, const Eigen::Vector2d& uv,
-                             double elongation, double axis_rad) {
+                             double elongation, double axis_rad, double length_px, double max_span_px) {
   const auto off = on_horizon(camera, t.geometry, uv, t.params.band_px);
   if (!off) return "";
   char why[112];
@@ -87,6 +87,10 @@ std::string horizon_fragment(const CameraModel& camera, const HorizonTest& t, co
   if (!dir) return "";
   const double along = std::abs(std::remainder(axis_rad - *dir, 3.14159265358979323846));
   if (elongation < t.params.min_elongation || along > t.params.max_angle_rad) return "";
+  // Within an intruder's span, only a clearly line-like candidate is the horizon.
+  if (t.params.span_elongation > t.params.min_elongation && length_px <= max_span_px &&
+      elongation < t.params.span_elongation)
+    return "";
   std::snprintf(why, sizeof why, "horizon fragment: %.1f px from it, elongation %.1f, %.0f deg from its direction", *off,
                 elongation, along * 180.0 / 3.14159265358979323846);
   return why;

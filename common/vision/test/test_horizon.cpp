@@ -128,6 +128,15 @@ TEST(Horizon, FragmentsAreLongAlongTheHorizon) {
   EXPECT_EQ(horizon_fragment(cam, t, on, 1.2, *dir), "");                 // compact: an aircraft
   EXPECT_EQ(horizon_fragment(cam, t, on, 6.0, *dir + 90 * kDeg), "");     // across the horizon
   EXPECT_EQ(horizon_fragment(cam, t, on + Eigen::Vector2d(0, 30), 6.0, *dir), "");  // outside the band
+  // Within the largest expected intruder span (here 100 px), a modestly elongated segment along
+  // the horizon is an aircraft seen side-on; a longer one, or a line-like one, is the horizon.
+  t.params.span_elongation = 4;
+  EXPECT_NE(horizon_fragment(cam, t, on, 2.5, *dir).find("horizon fragment"), std::string::npos);  // no span known
+  EXPECT_EQ(horizon_fragment(cam, t, on, 2.5, *dir, 40, 100), "");                                // side-on aircraft
+  EXPECT_NE(horizon_fragment(cam, t, on, 2.5, *dir, 140, 100).find("horizon fragment"), std::string::npos);  // longer
+  EXPECT_NE(horizon_fragment(cam, t, on, 6.0, *dir, 40, 100).find("horizon fragment"), std::string::npos);   // a line
+  t.params.span_elongation = 0;
+  EXPECT_NE(horizon_fragment(cam, t, on, 2.5, *dir, 40, 100).find("horizon fragment"), std::string::npos);   // off
   t.params.min_elongation = -1;  // the band test
   EXPECT_NE(horizon_fragment(cam, t, on, 1.2, *dir).find("on the horizon"), std::string::npos);
   t.geometry.pitch_rad = NAN;  // unknown geometry: no test

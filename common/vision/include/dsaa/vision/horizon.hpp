@@ -4,6 +4,8 @@
 // horizon must be, so a segment on it is clutter however intruder-sized it looks).
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 #include <optional>
 #include <string>
@@ -45,6 +47,10 @@ struct HorizonParams {
   double band_px = 3;              // [px]
   double min_elongation = 2.0;     // [-] sqrt of the ratio of the principal moments
   double max_angle_rad = 0.349066; // [rad] 20 deg
+  // A candidate no longer than the largest intruder expected at the cue range (max_span_px)
+  // must be this elongated to be a horizon fragment: an aircraft seen side-on at co-altitude
+  // lies on the horizon, compact within its span yet 2-3 times longer than high. <= min_elongation: off.
+  double span_elongation = 0;      // [-]
 };
 
 struct HorizonTest {
@@ -61,8 +67,10 @@ double pitch_through(const CameraModel& camera, double roll_rad, double height_a
 std::optional<double> horizon_direction_rad(const CameraModel& camera, const HorizonGeometry& g, const Eigen::Vector2d& uv);
 
 /// Why a segment at `uv` with this shape is a horizon fragment ("" when it is not, or when the
-/// geometry is unknown).
+/// geometry is unknown). length_px (its extent along the axis) and max_span_px (the largest
+/// intruder expected at the cue range) apply HorizonParams::span_elongation; NaN: not known.
 std::string horizon_fragment(const CameraModel& camera, const HorizonTest& t, const Eigen::Vector2d& uv,
-                             double elongation, double axis_rad);
+                             double elongation, double axis_rad, double length_px = std::nan(""),
+                             double max_span_px = std::nan(""));
 
 }  // namespace dsaa::vision
