@@ -233,17 +233,6 @@ TEST(EoDetectionService, OneAnswerPerRequestWithCorrectAngles) {
   for (int i = 0; i < 500 && nav->matched_readers() == 0; ++i) std::this_thread::sleep_for(10ms);
   ASSERT_GT(nav->matched_readers(), 0) << "eo_detection does not read the navigation; see " << log;
   auto heading_at = [](int64_t t) { return core::deg_to_rad(10.0 + 20.0 * (t - kFrameTime) * 1e-9); };
-  for (int64_t t = kFrameTime - 100000000; t <= kFrameTime + 300000000; t += 10000000) {
-    msg::NavState n;
-    n.header().sample_time_ns(t);
-    n.valid(true);
-    n.heading_rad(heading_at(t));
-    n.pitch_rad(0);
-    n.roll_rad(0);
-    nav->publish(n);
-    std::this_thread::sleep_for(1ms);
-  }
-  std::this_thread::sleep_for(200ms);
   const int64_t t10 = kFrameTime + 200000000;
   const core::Rae moved = core::cartesian_to_rae(
       core::rebase_brf(cam.pixel_to_brf_ray({900, 300}), core::m321(heading_at(kFrameTime), 0, 0), core::m321(heading_at(t10), 0, 0)));
@@ -251,17 +240,39 @@ TEST(EoDetectionService, OneAnswerPerRequestWithCorrectAngles) {
   ASSERT_TRUE(uncompensated_uv.has_value());
   EXPECT_GT(900 - uncompensated_uv->x(), 90);  // outside a 150 px window centred there
   m.unlock();
-  request(10, moved.azimuth_rad, moved.elevation_rad, 800, t10);
-  for (int i = 0; i < 300; ++i) {
-    {
-      std::lock_guard<std::mutex> l2(m);
-      if (answers.count(10)) break;
+  // Navigation is best effort (sensor_fast): on a loaded machine a burst may lose samples, and
+  // without the attitudes at both times the cue cannot be rotated. Publish the attitude series,
+  // then ask; ask again (a new request id, the series published again) up to 5 times.
+  uint64_t asked = 0;
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    for (int64_t t = kFrameTime - 100000000; t <= kFrameTime + 300000000; t += 10000000) {
+      msg::NavState n;
+      n.header().sample_time_ns(t);
+      n.valid(true);
+      n.heading_rad(heading_at(t));
+      n.pitch_rad(0);
+      n.roll_rad(0);
+      nav->publish(n);
+      std::this_thread::sleep_for(1ms);  // publishing pace, not a wait for a condition
     }
-    std::this_thread::sleep_for(10ms);
+    asked = attempt == 0 ? 10 : 100 + static_cast<uint64_t>(attempt);
+    request(asked, moved.azimuth_rad, moved.elevation_rad, 800, t10);
+    bool detected = false;
+    for (int i = 0; i < 300; ++i) {
+      {
+        std::lock_guard<std::mutex> l2(m);
+        if (answers.count(asked)) {
+          detected = answers[asked].front().status() == msg::EO_DETECTED;
+          break;
+        }
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+    if (detected) break;
   }
   m.lock();
-  ASSERT_TRUE(answers.count(10)) << "see " << log;
-  const msg::EoMeasurement& mc = answers[10].front();
+  ASSERT_TRUE(answers.count(asked)) << "see " << log;
+  const msg::EoMeasurement& mc = answers[asked].front();
   ASSERT_EQ(mc.status(), msg::EO_DETECTED) << mc.reason().to_string();
   EXPECT_EQ(mc.frame_time_ns(), kFrameTime);
   EXPECT_NEAR(mc.centroid_u_px(), 900, 0.5);

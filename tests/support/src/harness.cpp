@@ -1,3 +1,6 @@
+#include <sys/socket.h>
+#include <netinet/in.h>
+#include <arpa/inet.h>
 #include "dsaa/testing/harness.hpp"
 
 #include <unistd.h>
@@ -20,7 +23,34 @@ std::string scratch_dir(const std::string& test_name) {
 }
 
 int unique_domain(int salt) { return 1 + static_cast<int>((getpid() * 7 + salt) % 200); }
-int unique_port(int salt) { return 40000 + static_cast<int>((getpid() * 13 + salt * 101) % 10000); }
+namespace {
+// Whether `port` on 127.0.0.1 can be bound now, for TCP and for UDP.
+bool bindable(int port) {
+  for (int type : {SOCK_STREAM, SOCK_DGRAM}) {
+    const int fd = ::socket(AF_INET, type | SOCK_CLOEXEC, 0);
+    if (fd < 0) return false;
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+    ::close(fd);
+    if (!ok) return false;
+  }
+  return true;
+}
+}  // namespace
+
+// Below the kernel's ephemeral range (32768-60999), where no outgoing connection of a concurrent
+// test can take the port between this choice and the service's bind (a TCP test once lost its
+// port to a browser's connection), and free for TCP and UDP now, with the next three (the tests
+// use port .. port + 3).
+int unique_port(int salt) {
+  int p = 20000 + static_cast<int>((getpid() * 13 + salt * 101) % 12000);
+  for (int tries = 0; tries < 200; ++tries, p = 20000 + (p - 20000 + 37) % 12000)
+    if (bindable(p) && bindable(p + 1) && bindable(p + 2) && bindable(p + 3)) return p;
+  return p;
+}
 
 std::string patched_config(const std::string& name, const std::string& dir, const std::map<std::string, std::string>& set) {
   const fs::path src = fs::path(name).is_absolute() ? fs::path(name) : fs::path(DSAA_DEPLOY_DIR) / "config" / (name + ".yaml");
