@@ -1,5 +1,5 @@
 dsaa_library(dsaa_core
-  SOURCES src/frames.cpp src/clock.cpp src/stats.cpp src/log_limiter.cpp src/request_watch.cpp
+  SOURCES src/frames.cpp src/clock.cpp src/stats.cpp src/log_limiter.cpp src/request_watch.cpp src/token_bucket.cpp
   DEPS Eigen3::Eigen Threads::Threads)
 
 dsaa_test(test_core_frames SOURCES test/test_frames.cpp DEPS dsaa_core)

@@ -154,14 +154,20 @@ async function unsignedPhase(driver) {
       `every junk datagram counted: parsed and refused ${burst.parse_errors}, dropped by the kernel ${burst.rx_dropped_kernel}`)
     await sleep(1200)  // the command bucket full again (5 at once, 5 per second)
     mark = gcs.packets.length
+    const t12 = Date.now()
     for (let i = 0; i < 12; i++) await gcs.send(gcs.commandLong(MAV_CMD_USER_3, [1]), bindPort)
+    // The bucket refills at 5/s while the 12 go out (slowly on a loaded machine): at most
+    // 5 + 5 x (their spread in seconds, rounded up, plus the gateway's 20 ms tick) pass.
+    const spreadS = (Date.now() - t12) / 1000 + 0.04
     const acks = await waitFor('12 COMMAND_ACKs', () => {
       const a = gcs.packets.slice(mark).filter((p) => p.name === 'COMMAND_ACK' && p.data.command === MAV_CMD_USER_3)
       return a.length >= 12 ? a : null
     }, 5000)
     const okN = acks.filter((a) => a.data.result === ACCEPTED).length
     const limitedN = acks.filter((a) => a.data.result === TEMPORARILY_REJECTED).length
-    check(okN >= 5 && okN <= 6 && limitedN === 12 - okN, `12 commands at once: ${okN} ACCEPTED, ${limitedN} TEMPORARILY_REJECTED`)
+    const maxOk = 5 + Math.ceil(5 * spreadS)
+    check(okN >= 5 && okN <= maxOk && limitedN === 12 - okN && limitedN > 0,
+      `12 commands in ${Math.round(spreadS * 1000)} ms: ${okN} ACCEPTED (at most ${maxOk}), ${limitedN} TEMPORARILY_REJECTED`)
     const lim = await waitFor('rate-limited counter', async () => {
       const s = (await status(webPort)).link
       return s.cmd_rate_limited >= limitedN ? s : null

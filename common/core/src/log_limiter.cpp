@@ -7,19 +7,11 @@
 
 namespace dsaa::core {
 
-LogLimiter::LogLimiter(double rate_hz, double burst) : rate_hz_(rate_hz), burst_(burst), tokens_(burst) {
-  if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw std::invalid_argument("LogLimiter: rate_hz must be > 0");
-  if (!(burst >= 1) || !std::isfinite(burst)) throw std::invalid_argument("LogLimiter: burst must be >= 1");
-}
+LogLimiter::LogLimiter(double rate_hz, double burst) : bucket_(rate_hz, burst) {}
 
 std::optional<std::string> LogLimiter::admit(int64_t now_ns, const std::string& kind) {
   std::lock_guard<std::mutex> l(m_);
-  if (last_ns_ && now_ns > *last_ns_) tokens_ = std::min(burst_, tokens_ + 1e-9 * static_cast<double>(now_ns - *last_ns_) * rate_hz_);
-  if (!last_ns_ || now_ns > *last_ns_) last_ns_ = now_ns;  // a clock step back never refills
-  if (tokens_ >= 1.0) {
-    tokens_ -= 1.0;
-    return summary_locked(now_ns);
-  }
+  if (bucket_.take(now_ns)) return summary_locked(now_ns);
   if (held_ == 0) first_held_ns_ = now_ns;
   ++held_;
   ++held_by_kind_[kind];

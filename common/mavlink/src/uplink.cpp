@@ -23,7 +23,7 @@ Uplink::Uplink(UplinkOptions options) : opt_(std::move(options)) {
   if (opt_.key) verifier_.emplace(*opt_.key);
   if (!(opt_.max_commands_per_s >= 0) || !(opt_.command_burst >= 1))
     throw std::invalid_argument("uplink: max_commands_per_s must be >= 0 and command_burst >= 1");
-  tokens_ = opt_.command_burst;
+  if (opt_.max_commands_per_s > 0) commands_.emplace(opt_.max_commands_per_s, opt_.command_burst);
 }
 
 CommandDecision Uplink::decide(const CommandLong& cmd, uint8_t src_sys, uint8_t src_comp) const {
@@ -74,6 +74,19 @@ CommandDecision Uplink::decide(const CommandLong& cmd, uint8_t src_sys, uint8_t 
   return d;
 }
 
+namespace {
+// The DENIED answer to a COMMAND_LONG frame refused before its content was decided on.
+CommandDecision denied(const Frame& f, std::string why) {
+  CommandDecision d;
+  d.ack.command = CommandLong::unpack(f.payload).command;
+  d.ack.result = mav_result::kDenied;
+  d.ack.target_system = f.sysid;
+  d.ack.target_component = f.compid;
+  d.reason = std::move(why);
+  return d;
+}
+}  // namespace
+
 UplinkResult Uplink::on_datagram(const Bytes& data, const std::string& source, uint64_t now_sign_ts) {
   UplinkResult r;
   ++counters_.datagrams;
@@ -105,15 +118,8 @@ UplinkResult Uplink::on_datagram(const Bytes& data, const std::string& source, u
                                 std::to_string(f.compid) + " refused: " + SignatureVerifier::describe(v);
         r.refusals.push_back(why);
         if (f.msgid == CommandLong::kId) {
-          const CommandLong c = CommandLong::unpack(f.payload);
-          CommandDecision d;
-          d.ack.command = c.command;
-          d.ack.result = mav_result::kDenied;
-          d.ack.target_system = f.sysid;
-          d.ack.target_component = f.compid;
-          d.reason = why;
           ++counters_.cmd_denied;
-          r.decisions.push_back(d);
+          r.decisions.push_back(denied(f, why));
         }
         continue;
       }
@@ -124,37 +130,25 @@ UplinkResult Uplink::on_datagram(const Bytes& data, const std::string& source, u
     } else if (f.msgid == CommandLong::kId && !opt_.allowed_sysids.empty() &&
                std::find(opt_.allowed_sysids.begin(), opt_.allowed_sysids.end(), f.sysid) == opt_.allowed_sysids.end()) {
       // A sender this vehicle does not take commands from: DENIED, counted.
-      const CommandLong c = CommandLong::unpack(f.payload);
-      CommandDecision d;
-      d.ack.command = c.command;
-      d.ack.result = mav_result::kDenied;
-      d.ack.target_system = f.sysid;
-      d.ack.target_component = f.compid;
-      d.reason = "COMMAND_LONG " + std::to_string(c.command) + " from system " + std::to_string(f.sysid) +
-                 " refused: not an allowed GCS system id";
+      const std::string why = "COMMAND_LONG " + std::to_string(CommandLong::unpack(f.payload).command) + " from system " +
+                              std::to_string(f.sysid) + " refused: not an allowed GCS system id";
       ++counters_.refused_sysid;
       ++counters_.cmd_denied;
-      r.refusals.push_back(d.reason);
-      r.decisions.push_back(std::move(d));
+      r.refusals.push_back(why);
+      r.decisions.push_back(denied(f, why));
     } else if (f.msgid == CommandLong::kId) {
       CommandDecision d = decide(CommandLong::unpack(f.payload), f.sysid, f.compid);
-      if (d.ack.result == mav_result::kAccepted && opt_.max_commands_per_s > 0) {
-        // The bucket refills on the local signing clock (10 us units), never on a step back.
-        if (last_sign_ts_ && now_sign_ts > *last_sign_ts_)
-          tokens_ = std::min(opt_.command_burst, tokens_ + 1e-5 * static_cast<double>(now_sign_ts - *last_sign_ts_) * opt_.max_commands_per_s);
-        if (!last_sign_ts_ || now_sign_ts > *last_sign_ts_) last_sign_ts_ = now_sign_ts;
-        if (tokens_ >= 1.0) {
-          tokens_ -= 1.0;
-        } else {
-          d.command.reset();
-          d.ack.result = mav_result::kTemporarilyRejected;
-          d.reason = std::string("COMMAND_LONG ") + std::to_string(d.ack.command) + " from " + std::to_string(f.sysid) +
-                     " refused: over the rate limit of " + std::to_string(opt_.max_commands_per_s) + " commands/s";
-          ++counters_.cmd_rate_limited;
-          r.refusals.push_back(d.reason);
-          r.decisions.push_back(std::move(d));
-          continue;
-        }
+      // The bucket runs on the local signing clock (10 us units).
+      if (d.ack.result == mav_result::kAccepted && commands_ &&
+          !commands_->take(static_cast<int64_t>(now_sign_ts) * 10000)) {
+        d.command.reset();
+        d.ack.result = mav_result::kTemporarilyRejected;
+        d.reason = std::string("COMMAND_LONG ") + std::to_string(d.ack.command) + " from " + std::to_string(f.sysid) +
+                   " refused: over the rate limit of " + std::to_string(opt_.max_commands_per_s) + " commands/s";
+        ++counters_.cmd_rate_limited;
+        r.refusals.push_back(d.reason);
+        r.decisions.push_back(std::move(d));
+        continue;
       }
       switch (d.ack.result) {
         case mav_result::kAccepted: ++counters_.cmd_accepted; break;

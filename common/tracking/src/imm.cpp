@@ -141,14 +141,20 @@ void Imm::predict_position(const ImmState& s, int64_t t, const NavHistory& nav, 
   P_pos = pr.combined.P.topLeftCorner<3, 3>();
 }
 
+double Imm::after_position_update(GaussianState& s, const Detection& d, const AttitudeFrame& f) const {
+  double ll_rate = 0;
+  if (d.has_range_rate()) Updater::update_range_rate(s, d.range_rate_mps, d.range_rate_var, range_rate_gate_d2_, &ll_rate);
+  if (attitude_floor_) apply_attitude_floor(s, f);
+  return ll_rate;
+}
+
 Status Imm::update(const ImmState& prior, const Detection& d, const AttitudeFrame& f, ImmState& out,
                    const Innovation* gated) const {
   if (size() == 1) {
     const Innovation inn = gated && gated->valid ? *gated : Updater::innovate(prior.combined, d, f);
     if (!inn.valid) return Status::bad(inn.reason);
     out.combined = Updater::update(prior.combined, inn);
-    if (d.has_range_rate()) Updater::update_range_rate(out.combined, d.range_rate_mps, d.range_rate_var, range_rate_gate_d2_);
-    if (attitude_floor_) apply_attitude_floor(out.combined, f);
+    after_position_update(out.combined, d, f);
     out.modes.clear();
     out.mu = prior.mu;
     return Status::good();
@@ -166,10 +172,7 @@ Status Imm::update(const ImmState& prior, const Detection& d, const AttitudeFram
     }
     out.modes[j] = Updater::update(prior.modes[j], inn);
     loglik[j] = -0.5 * inn.d2 - 0.5 * std::log((2 * core::kPi * inn.S).determinant());
-    double ll_rate = 0;
-    if (d.has_range_rate()) Updater::update_range_rate(out.modes[j], d.range_rate_mps, d.range_rate_var, range_rate_gate_d2_, &ll_rate);
-    loglik[j] += ll_rate;
-    if (attitude_floor_) apply_attitude_floor(out.modes[j], f);
+    loglik[j] += after_position_update(out.modes[j], d, f);
   }
   const double best = *std::max_element(loglik.begin(), loglik.end());
   if (!std::isfinite(best)) return Status::bad(reason.empty() ? "no mode has a valid innovation" : reason);

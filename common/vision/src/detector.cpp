@@ -27,6 +27,23 @@ const char* to_string(DetectionStatus s) {
   return "?";
 }
 
+namespace {
+// The difference-of-Gaussians stage's keys, shared by `small_target` and `hot_spot`
+// (small_target.hpp): the filters, the noise annulus and the thresholds.
+void read_filter_stage(const config::Config& c, SmallTargetParams& t) {
+  t.filter_sigma_px = c.get_range("filter_sigma_px", 0, 10, t.filter_sigma_px);
+  t.background_sigma_px = c.get_range("background_sigma_px", 0.1, 30, t.background_sigma_px);
+  if (!(t.background_sigma_px > t.filter_sigma_px)) c.fail("background_sigma_px", "must be > filter_sigma_px");
+  t.guard_half_px = static_cast<int>(c.get_range("guard_half_px", 0, 32, t.guard_half_px));
+  t.noise_half_px = static_cast<int>(c.get_range("noise_half_px", 1, 128, t.noise_half_px));
+  if (t.noise_half_px <= t.guard_half_px) c.fail("noise_half_px", "must be > guard_half_px");
+  t.detect_z = c.get_positive("detect_z", t.detect_z);
+  t.extend_z = c.get_positive("extend_z", t.extend_z);
+  if (t.extend_z > t.detect_z) c.fail("extend_z", "must be <= detect_z");
+  t.min_noise = c.get_positive("min_noise", t.min_noise);
+}
+}  // namespace
+
 DetectorParams detector_params_from_config(const config::Config& c, const DetectorParams& base) {
   c.check_keys({"technique", "window_width_px", "window_height_px", "window_near_range_m",
                 "sobel_magnitude", "sobel_threshold_table", "rayleigh_false_alarm_probability",
@@ -110,18 +127,9 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
                     "detect_z", "extend_z", "max_frames", "integration_window_s", "min_noise", "fallback_extra_z"});
     auto& t = p.small_target;
     t.max_span_px = st->get_range("max_span_px", 0, 1000, t.max_span_px);
-    t.filter_sigma_px = st->get_range("filter_sigma_px", 0, 10, t.filter_sigma_px);
-    t.background_sigma_px = st->get_range("background_sigma_px", 0.1, 20, t.background_sigma_px);
-    if (!(t.background_sigma_px > t.filter_sigma_px)) st->fail("background_sigma_px", "must be > filter_sigma_px");
-    t.guard_half_px = static_cast<int>(st->get_range("guard_half_px", 0, 32, t.guard_half_px));
-    t.noise_half_px = static_cast<int>(st->get_range("noise_half_px", 1, 128, t.noise_half_px));
-    if (t.noise_half_px <= t.guard_half_px) st->fail("noise_half_px", "must be > guard_half_px");
-    t.detect_z = st->get_positive("detect_z", t.detect_z);
-    t.extend_z = st->get_positive("extend_z", t.extend_z);
-    if (t.extend_z > t.detect_z) st->fail("extend_z", "must be <= detect_z");
+    read_filter_stage(*st, t);
     t.max_frames = static_cast<int>(st->get_range("max_frames", 1, 64, t.max_frames));
     t.integration_window_s = st->get_range("integration_window_s", 0, 10, t.integration_window_s);
-    t.min_noise = st->get_positive("min_noise", t.min_noise);
     t.fallback_extra_z = st->get_range("fallback_extra_z", 0, 10, t.fallback_extra_z);
   }
   if (auto sc = c.optional_child("screening")) {
@@ -159,17 +167,7 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
     const std::string pol = hs->get_enum("polarity", {"bright", "dark", "both"},
                                          h.polarity > 0 ? "bright" : h.polarity < 0 ? "dark" : "both");
     h.polarity = pol == "bright" ? 1 : pol == "dark" ? -1 : 0;
-    auto& t = h.stage;
-    t.filter_sigma_px = hs->get_range("filter_sigma_px", 0.3, 10, t.filter_sigma_px);
-    t.background_sigma_px = hs->get_range("background_sigma_px", 0.5, 30, t.background_sigma_px);
-    if (t.background_sigma_px <= t.filter_sigma_px) hs->fail("background_sigma_px", "must be > filter_sigma_px");
-    t.guard_half_px = static_cast<int>(hs->get_range("guard_half_px", 1, 30, t.guard_half_px));
-    t.noise_half_px = static_cast<int>(hs->get_range("noise_half_px", 2, 100, t.noise_half_px));
-    if (t.noise_half_px <= t.guard_half_px) hs->fail("noise_half_px", "must be > guard_half_px");
-    t.detect_z = hs->get_positive("detect_z", t.detect_z);
-    t.extend_z = hs->get_positive("extend_z", t.extend_z);
-    if (t.extend_z > t.detect_z) hs->fail("extend_z", "must be <= detect_z");
-    t.min_noise = hs->get_positive("min_noise", t.min_noise);
+    read_filter_stage(*hs, h.stage);
   }
   if (auto sp = c.optional_child("span")) {
     sp->check_keys({"min_wingspan_m", "max_wingspan_m", "sigma_v0_per_m", "scale_height_m",

@@ -11,6 +11,8 @@
 #include <optional>
 #include <string>
 
+#include "dsaa/core/token_bucket.hpp"
+
 namespace dsaa::core {
 
 class LogLimiter {
@@ -34,11 +36,8 @@ class LogLimiter {
  private:
   std::string summary_locked(int64_t now_ns);
 
-  const double rate_hz_;
-  const double burst_;
   mutable std::mutex m_;
-  double tokens_;
-  std::optional<int64_t> last_ns_;          // last refill
+  TokenBucket bucket_;
   std::optional<int64_t> first_held_ns_;    // first event held back since the last summary
   uint64_t held_ = 0;
   std::map<std::string, uint64_t> held_by_kind_;

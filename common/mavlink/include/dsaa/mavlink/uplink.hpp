@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "dsaa/core/token_bucket.hpp"
 #include "dsaa/mavlink/frame.hpp"
 #include "dsaa/mavlink/messages.hpp"
 #include "dsaa/mavlink/signing.hpp"
@@ -99,8 +100,7 @@ class Uplink {
   std::optional<SignatureVerifier> verifier_;
   UplinkCounters counters_;
   std::map<std::string, uint64_t> errors_by_kind_;
-  double tokens_ = 0;                      // the command bucket (see UplinkOptions)
-  std::optional<uint64_t> last_sign_ts_;   // its last refill, signing-clock units (10 us)
+  std::optional<core::TokenBucket> commands_;  // the command limit (none: max_commands_per_s 0)
 };
 
 }  // namespace dsaa::mavlink

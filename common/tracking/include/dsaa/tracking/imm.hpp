@@ -73,6 +73,9 @@ class Imm {
   bool attitude_floor() const { return attitude_floor_; }
 
  private:
+  /// What follows a detection's position update in every mode: its range rate, then the
+  /// attitude floor. Returns the range rate's log-likelihood (0 when none was fused).
+  double after_position_update(GaussianState& s, const Detection& d, const AttitudeFrame& f) const;
   /// Moment-matched Gaussian of the modes with weights w.
   static GaussianState combine(const std::vector<GaussianState>& modes, const std::vector<double>& w);
 
