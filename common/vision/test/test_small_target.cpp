@@ -158,3 +158,84 @@ TEST(SmallTarget, BadInputIsRefused) {
   EXPECT_THROW(detect_small_targets({{cv::Mat(10, 10, CV_32F), {0, 0}, {0, 0}}}, {0, 0, 5, 5}, p, 1.0),
                std::invalid_argument);
 }
+
+// The stage's fast paths (integer sum, filters on the needed part only, one integral image for
+// both box sums, blobs grown from their seeds) against the definition written out plainly:
+// float mean of the shifted frames (border replicated), Gaussians cut at 3 sigma, residual over
+// the RMS of the ring between the guard and the noise square, 8-connected components of
+// |z| >= extend_z holding a pixel >= detect_z.
+TEST(SmallTarget, MatchesTheDefinitionWrittenOutPlainly) {
+  for (int depth : {CV_8U, CV_16U}) {
+    cv::RNG rng(depth + 3);
+    std::vector<ShiftedFrame> frames;
+    for (int k = 0; k < 6; ++k) {
+      cv::Mat1f f(120, 160);
+      rng.fill(f, cv::RNG::NORMAL, 100, 3);
+      for (int r = 0; r < f.rows; ++r) f.row(r) += 0.2f * r;  // a gradient
+      f(cv::Rect(70 + k, 55, 2, 2)) += 14.0f;                // a target moving 1 px per frame
+      f(cv::Rect(20, 90, 3, 1)) -= 16.0f;                    // a dark one
+      cv::Mat img;
+      f.convertTo(img, depth, depth == CV_16U ? 20.0 : 1.0);
+      // The region's pad leaves the first frame's image at the left: its border is replicated.
+      frames.push_back({img, {k == 0 ? 4 : 0, 0}, {k, 0}});
+    }
+    const double scale = depth == CV_16U ? 1.0 / 20 : 1.0;
+    SmallTargetParams p;
+    p.max_frames = 6;
+    p.detect_z = 5;
+    const Window region{10, 20, 120, 80};
+    const SmallTargetResult got = detect_small_targets(frames, region, p, scale);
+
+    const int n = p.noise_half_px, g = p.guard_half_px, pad = n + 7;
+    const cv::Rect padded(region.x - pad, region.y - pad, region.width + 2 * pad, region.height + 2 * pad);
+    cv::Mat1f acc(padded.size(), 0.0f);
+    for (const auto& f : frames) {
+      cv::Mat1f full;
+      f.image.convertTo(full, CV_32F, scale);
+      cv::Mat1f big;
+      const int m = 200;
+      cv::copyMakeBorder(full, big, m, m, m, m, cv::BORDER_REPLICATE);
+      acc += big(padded + f.shift - f.origin + cv::Point(m, m));
+    }
+    acc /= static_cast<float>(frames.size());
+    cv::Mat1f s1, s2;
+    cv::GaussianBlur(acc, s1, cv::Size(7, 7), 1.0, 1.0, cv::BORDER_REPLICATE);
+    cv::GaussianBlur(acc, s2, cv::Size(13, 13), 2.0, 2.0, cv::BORDER_REPLICATE);
+    const cv::Mat1f e = s1 - s2;
+    cv::Mat1f zref(region.height, region.width);
+    for (int r = 0; r < region.height; ++r)
+      for (int c = 0; c < region.width; ++c) {
+        double ring = 0;
+        int count = 0;
+        for (int dy = -n; dy <= n; ++dy)
+          for (int dx = -n; dx <= n; ++dx) {
+            if (std::abs(dy) <= g && std::abs(dx) <= g) continue;
+            const float v = e(pad + r + dy, pad + c + dx);
+            ring += double(v) * v;
+            ++count;
+          }
+        zref(r, c) = static_cast<float>(e(pad + r, pad + c) / std::sqrt(std::max(ring / count, p.min_noise * p.min_noise)));
+      }
+    double diff = 0;
+    cv::minMaxLoc(cv::abs(got.z - zref), nullptr, &diff);
+    EXPECT_LT(diff, 1e-3) << "depth " << depth;
+
+    // The blobs: components of |z| >= extend_z with a seed, per sign.
+    int want = 0;
+    for (int sign : {1, -1}) {
+      cv::Mat1b mask = sign * zref >= p.extend_z, seeds = sign * zref >= p.detect_z;
+      cv::Mat1i labels;
+      const int count = cv::connectedComponents(mask, labels, 8, CV_32S);
+      std::vector<char> seeded(static_cast<size_t>(count), 0);
+      for (int r = 0; r < labels.rows; ++r)
+        for (int c = 0; c < labels.cols; ++c)
+          if (seeds(r, c)) seeded[static_cast<size_t>(labels(r, c))] = 1;
+      for (int l = 1; l < count; ++l) want += seeded[static_cast<size_t>(l)];
+    }
+    ASSERT_EQ(static_cast<int>(got.blobs.size()), want) << "depth " << depth;
+    ASSERT_GE(want, 2);  // the bright and the dark target at least
+    EXPECT_GT(got.blobs.front().peak_z, 0);
+    EXPECT_NEAR(got.blobs.front().blob.centroid.x() + region.x, 70.5, 1.0);
+    EXPECT_NEAR(got.blobs.front().blob.centroid.y() + region.y, 55.5, 1.0);
+  }
+}
