@@ -84,7 +84,7 @@ PipelineConfig load_pipeline_config(const std::string& path) {
   PipelineConfig c;
   if (auto b = root.optional_child("batch")) {
     b->check_keys({"seed", "truth_rate_hz", "report_rate_hz", "camera_frame_rate_hz", "eo_tolerance_deg",
-                   "radar_range_gate_m", "radar_angle_gate_deg", "track_gate_m", "closed_loop"});
+                   "radar_range_gate_m", "radar_angle_gate_deg", "track_gate_m", "closed_loop", "scene_cameras"});
     c.seed = b->get<uint64_t>("seed", c.seed);
     c.truth_rate_hz = b->get_range("truth_rate_hz", 10, 200, c.truth_rate_hz);
     c.report_rate_hz = b->get_range("report_rate_hz", 1, 50, c.report_rate_hz);
@@ -138,6 +138,20 @@ PipelineConfig load_pipeline_config(const std::string& path) {
     render::validate(sensor);
     c.sensors.push_back(sensor);
   }
+  // The true cameras the scenes are rendered with, each from a camera config (camera.model).
+  if (auto b = root.optional_child("batch"))
+    if (auto sc = b->optional_child("scene_cameras"))
+      for (const auto& id : sc->keys()) {
+        const auto it = std::find_if(c.eo.cameras.begin(), c.eo.cameras.end(), [&](const auto& k) { return k.id == id; });
+        if (it == c.eo.cameras.end()) sc->fail(id, "is not a camera of eo_detection");
+        const auto f = config::Config::load_file(resolve(root.file(), sc->get<std::string>(id)));
+        const auto m = vision::CameraModel::from_config(f.has("model") ? f.child("model") : f.child("camera").child("model"));
+        if (m.width() != it->model.width() || m.height() != it->model.height())
+          sc->fail(id, "the scene camera's " + std::to_string(m.width()) + "x" + std::to_string(m.height()) +
+                           " image differs from eo_detection's " + std::to_string(it->model.width()) + "x" +
+                           std::to_string(it->model.height()));
+        c.scene_models.emplace(id, m);
+      }
   return c;
 }
 
@@ -206,7 +220,9 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
   double keep_s = core::ns_to_s(eo_cfg.max_frame_age_ns);
   for (std::size_t i = 0; i < eo_cfg.cameras.size(); ++i) {
     const auto& cam = eo_cfg.cameras[i];
-    renderers.push_back(std::make_unique<render::Renderer>(cam.model, cfg.sensors.at(i)));
+    const auto scene = cfg.scene_models.find(cam.id);
+    renderers.push_back(std::make_unique<render::Renderer>(scene != cfg.scene_models.end() ? scene->second : cam.model,
+                                                           cfg.sensors.at(i)));
     source_cams.push_back({renderers.back().get(), cam.thermal() ? cam.detector.saturation_level_16bit : cam.detector.saturation_level_8bit});
     keep_s = std::max(keep_s, core::ns_to_s(eo_cfg.max_frame_age_ns) + cam.detector.small_target.integration_window_s);
   }

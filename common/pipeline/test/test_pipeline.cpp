@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 #include "dsaa/core/clock.hpp"
@@ -79,6 +80,36 @@ TEST(PipelineConfig, ReadsTheServicesConfigs) {
   EXPECT_NEAR(c.radar.azimuth_sigma_rad, core::deg_to_rad(1.7), 1e-12);  // radar_sim.yaml
   EXPECT_DOUBLE_EQ(c.tracker.eo_request_rate_hz, 5.0);                     // fusion.yaml
   EXPECT_DOUBLE_EQ(c.report_rate_hz, 10.0);
+}
+
+TEST(PipelineConfig, SceneCamerasRenderTheTrueModel) {
+  // A batch config naming the scene's true camera (docs/batch.md, batch.scene_cameras).
+  const std::string deploy = std::string(DSAA_DEPLOY_DIR) + "/config/";
+  auto write = [&](const std::string& name, const std::string& scene) {
+    const std::string path = testing::TempDir() + "/" + name;
+    std::ofstream(path) << "batch:\n  seed: 1\n  scene_cameras: " << scene << "\nsources:\n"
+                        << "  navigation: " << deploy << "navigation.yaml\n  radar_sim: " << deploy
+                        << "radar_sim.yaml\n  fusion: " << deploy << "fusion.yaml\n  eo_detection: " << deploy
+                        << "eo_detection.yaml\n  avoidance: " << deploy << "avoidance.yaml\n  scene_projector: "
+                        << deploy << "scene_projector.yaml\n";
+    return path;
+  };
+  EXPECT_TRUE(pipeline::load_pipeline_config(kConfig).scene_models.empty());
+  const auto c = pipeline::load_pipeline_config(write("scene_ok.yaml", "{pan: " + deploy + "camera_pan.yaml}"));
+  ASSERT_EQ(c.scene_models.count("pan"), 1u);
+  EXPECT_DOUBLE_EQ(c.scene_models.at("pan").intrinsics().fx, 1434.115);  // camera_pan.yaml's camera.model
+  auto reason = [&](const std::string& name, const std::string& scene) {
+    try {
+      pipeline::load_pipeline_config(write(name, scene));
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(reason("scene_id.yaml", "{nose: " + deploy + "camera_pan.yaml}").find("is not a camera of eo_detection"),
+            std::string::npos);
+  EXPECT_NE(reason("scene_size.yaml", "{pan: " + deploy + "camera_ir_left.yaml}").find("320x240 image differs"),
+            std::string::npos);
 }
 
 TEST(PipelineConfig, MissingFileNamesIt) {

@@ -1,10 +1,12 @@
 // A simulated calibration end to end through dsaa-calibrate (thesis 3.2): `simulate` draws
 // chessboard views through the panchromatic camera's lens model and surveys targets through a
 // known alignment; `intrinsics` and `boresight` must recover both within their own predicted
-// standard errors, and the recovered block must load through the camera config loader.
+// standard errors, and the recovered block must load through the camera config loader and,
+// in eo_detection's config, give dsaa-batch the EO answers the true model gives.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -32,14 +34,10 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
-}  // namespace
-
-TEST(CalibrateTool, SimulatedSessionRecovered) {
-  const fs::path dir = fs::path(testing::TempDir()) / "calibrate_sim";
-  fs::remove_all(dir);
-  const std::string pan = std::string(DSAA_DEPLOY_DIR) + "/config/camera_pan.yaml";
-  const std::string d = dir.string();
-  ASSERT_EQ(run("simulate --camera " + pan + " --out " + d + " --views 12 --targets 20 --distance-m 4 --seed 5",
+// Runs the chain of dsaa-calibrate simulate / intrinsics / boresight into `d`.
+void calibrate_simulated(const std::string& d, const std::string& pan, const std::string& alignment) {
+  ASSERT_EQ(run("simulate --camera " + pan + " --out " + d + " --views 12 --targets 20 --distance-m 4 --seed 5 " +
+                    alignment,
                 d + ".simulate.log"),
             0)
       << slurp(d + ".simulate.log");
@@ -52,6 +50,59 @@ TEST(CalibrateTool, SimulatedSessionRecovered) {
                 d + ".boresight.log"),
             0)
       << slurp(d + ".boresight.log");
+}
+
+struct BatchEo {
+  int correct = -1;
+  double az_std_deg = 0, el_std_deg = 0;
+};
+
+// dsaa-batch on the built-in chasing encounter (the one whose cues the panchromatic camera
+// answers) with the deployed config, eo_detection's pan model replaced by `pan_model` and the
+// scene rendered with the deployed camera_pan.yaml (batch.scene_cameras).
+BatchEo batch_with(const std::string& d, const std::string& name, const YAML::Node* pan_model) {
+  const std::string deploy = std::string(DSAA_DEPLOY_DIR) + "/config/";
+  YAML::Node batch = YAML::LoadFile(deploy + "batch.yaml");
+  for (auto it = batch["sources"].begin(); it != batch["sources"].end(); ++it)
+    it->second = deploy + it->second.as<std::string>();
+  if (pan_model) {
+    YAML::Node eo = YAML::LoadFile(deploy + "eo_detection.yaml");
+    for (auto cam : eo["cameras"])
+      if (cam["id"].as<std::string>() == "pan") cam["model"] = *pan_model;
+    std::ofstream(d + "/eo_" + name + ".yaml") << eo;
+    batch["sources"]["eo_detection"] = d + "/eo_" + name + ".yaml";
+    batch["batch"]["scene_cameras"]["pan"] = deploy + "camera_pan.yaml";
+  }
+  std::ofstream(d + "/batch_" + name + ".yaml") << batch;
+  const std::string log = d + "/batch_" + name + ".log";
+  const std::string cmd = std::string(DSAA_BIN_DIR) + "/dsaa-batch --builtin chasing --config " + d + "/batch_" +
+                          name + ".yaml --out " + d + "/batch_" + name + ".csv 2>" + log;
+  BatchEo r;
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd << "\n" << slurp(log);
+  std::istringstream in(slurp(log));
+  for (std::string line; std::getline(in, line);) {
+    double az = 0, el = 0;
+    int n = 0;
+    // (%lf reads the "nan" of a run without a correct answer.)
+    if (std::sscanf(line.c_str(), "ALL: EO error std az %lf el %lf deg over %d correct", &az, &el, &n) == 3) {
+      r.correct = n;
+      r.az_std_deg = az;
+      r.el_std_deg = el;
+    }
+  }
+  EXPECT_GE(r.correct, 0) << "no EO summary line in " << log;
+  return r;
+}
+
+}  // namespace
+
+TEST(CalibrateTool, SimulatedSessionRecovered) {
+  const fs::path dir = fs::path(testing::TempDir()) / "calibrate_sim";
+  fs::remove_all(dir);
+  const std::string pan = std::string(DSAA_DEPLOY_DIR) + "/config/camera_pan.yaml";
+  const std::string d = dir.string();
+  calibrate_simulated(d, pan, "");
+  if (HasFatalFailure()) return;
 
   const auto truth_cfg = Config::load_file(d + "/truth.yaml");
   const auto truth = dsaa::vision::CameraModel::from_config(truth_cfg.child("camera").child("model"));
@@ -94,6 +145,29 @@ TEST(CalibrateTool, SimulatedSessionRecovered) {
   const auto settings = dsaa::camera::load_camera_settings(loaded.child("camera"));
   EXPECT_NEAR(settings.model.intrinsics().fx, m.get<double>("fx_px"), 1e-6);
   EXPECT_LT((settings.model.alignment() - recovered.alignment()).norm(), 1e-12);
+}
+
+TEST(CalibrateTool, CalibratedModelDrivesEoInTheBatch) {
+  // The deployed panchromatic camera is the truth (alignment 0); its calibration, in
+  // eo_detection's config, must answer the batch's cues as the true model does; the same
+  // calibration turned 0.6 deg in yaw (beyond the 0.5 deg tolerance) must not.
+  const fs::path dir = fs::path(testing::TempDir()) / "calibrate_batch";
+  fs::remove_all(dir);
+  const std::string d = dir.string();
+  calibrate_simulated(d, std::string(DSAA_DEPLOY_DIR) + "/config/camera_pan.yaml",
+                      "--yaw-deg 0 --pitch-deg 0 --roll-deg 0");
+  if (HasFatalFailure()) return;
+  const YAML::Node model = YAML::LoadFile(d + "/alignment.yaml")["model"];
+  YAML::Node turned = YAML::Clone(model);
+  turned["alignment"]["yaw_deg"] = turned["alignment"]["yaw_deg"].as<double>() + 0.6;
+  const BatchEo base = batch_with(d, "base", nullptr);
+  const BatchEo calibrated = batch_with(d, "calibrated", &model);
+  const BatchEo misaligned = batch_with(d, "misaligned", &turned);
+  ASSERT_GE(base.correct, 10);
+  EXPECT_GE(calibrated.correct, base.correct - 2);
+  EXPECT_LE(calibrated.az_std_deg, base.az_std_deg + 0.01);
+  EXPECT_LE(calibrated.el_std_deg, base.el_std_deg + 0.01);
+  EXPECT_LE(misaligned.correct, base.correct / 2);
 }
 
 TEST(CalibrateTool, RefusesBadInputWithAReason) {

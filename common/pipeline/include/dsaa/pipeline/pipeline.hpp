@@ -8,6 +8,7 @@
 // figure), injected as a core::Clock.
 #pragma once
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +43,10 @@ struct PipelineConfig {
   double rcs_vla_m2 = 1, rcs_airliner_m2 = 100, rcs_helicopter_m2 = 10, rcs_generic_m2 = 2;
   eo::EoConfig eo;                     // eo_detection.yaml: cameras (in order of preference), detectors, EO rules
   std::vector<render::SensorModel> sensors;  // the renderer's sensor of each EO camera, same order
+  /// batch.scene_cameras: camera id -> the model its scene is rendered with (the true camera),
+  /// while the EO processor keeps eo_detection's (e.g. a calibration's result); by default both
+  /// are eo_detection's.
+  std::map<std::string, vision::CameraModel> scene_models;
   radar::RadarModelConfig radar;
   sim::NavErrorConfig nav;
   tracking::TrackerConfig tracker;
