@@ -8,7 +8,7 @@
     state_reliable  tracks, threats 10 Hz: reliable, keep last 5
     truth           simulation truth 50 Hz: reliable, keep last 20 (the recorder loses nothing)
     latched         camera info, manoeuvre command, sim status: reliable, transient local, last 1
-    health          heartbeats: reliable, transient local, keep last 1 per service (keyed)
+    health          heartbeats: reliable, transient local, keep last 1 per service (keyed), liveliness lease 0.75 s
     recorder        what the recorder's readers use: keep last 200 (images: recorder_image, 4)
   Deployment variants (other boxes, containers) change only the participant profile:
     dsaa_participant      one box: shared memory + UDP on the loopback (the default)
@@ -200,6 +200,13 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <!-- a service that stops asserting liveliness for 0.75 s (killed, hung, cut off) is lost:
+             the gateway reports it dead (docs/qos.md "Liveliness") -->
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
       </qos>
     </data_writer>
     <data_reader profile_name="health">
@@ -210,6 +217,10 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
+        </liveliness>
       </qos>
     </data_reader>
 

@@ -147,12 +147,32 @@ void Gateway::subscribe() {
                                                      }
                                                      manoeuvre_ = c;
                                                    })));
-  keep(svc_.reader<msg::HealthPubSubType>(svc_.topic("health", "dsaa/health"), "health",
-                                          guarded<msg::Health>([this](const msg::Health& h, const runtime::SampleMeta& m) {
-                                            std::lock_guard<std::mutex> l(m_);
-                                            note_health_change(h);
-                                            health_[h.service().to_string()] = HealthEntry{h, m.reception_timestamp_ns};
-                                          })));
+  auto health = svc_.reader<msg::HealthPubSubType>(
+      svc_.topic("health", "dsaa/health"), "health",
+      guarded<msg::Health>([this](const msg::Health& h, const runtime::SampleMeta& m) {
+        std::lock_guard<std::mutex> l(m_);
+        const std::string name = h.service().to_string();
+        const auto it = health_.find(name);
+        if (it != health_.end() && it->second.dead)
+          queue_text(mv::mav_severity::kNotice, name + ": alive again (" + runtime::to_string(h.state()) + ")");
+        else
+          note_health_change(h);
+        health_[name] = HealthEntry{h, m.reception_timestamp_ns, m.writer, false};
+      }));
+  // A service whose health writer stops asserting liveliness (QoS lease, deploy/qos) is dead:
+  // killed, hung or cut off. Reported once, at once, as CRITICAL; it lives again with its next
+  // sample (a restart is a new writer).
+  health->set_liveliness_handler([this](const runtime::LivelinessChange& c) {
+    if (!c.lost()) return;
+    std::lock_guard<std::mutex> l(m_);
+    for (auto& [name, e] : health_) {
+      if (e.writer != c.writer || e.dead) continue;
+      e.dead = true;
+      svc_.counters().add("services_dead");
+      queue_text(mv::mav_severity::kCritical, name + ": DEAD (no liveliness for its 0.75 s lease)");
+    }
+  });
+  keep(health);
   keep(svc_.reader<msg::EoMeasurementPubSubType>(svc_.topic("eo_measurements", "dsaa/eo/measurements"), "event_reliable",
                                                  guarded<msg::EoMeasurement>([this](const msg::EoMeasurement& e, const runtime::SampleMeta& m) {
                                                    std::lock_guard<std::mutex> l(m_);
@@ -320,7 +340,7 @@ void Gateway::send_telemetry(int64_t now_ns) {
     hb.base_mode = mv::mav_mode_flag::kCustomModeEnabled;
     hb.custom_mode = manoeuvre_ ? static_cast<uint32_t>(manoeuvre_->mode()) : 0;  // AvoidMode
     bool any_error = false;
-    for (const auto& [name, e] : health_) any_error |= e.health.state() == msg::SERVICE_ERROR;
+    for (const auto& [name, e] : health_) any_error |= e.dead || e.health.state() == msg::SERVICE_ERROR;
     hb.system_status = any_error ? mv::mav_state::kCritical : nav_fresh ? mv::mav_state::kActive : mv::mav_state::kStandby;
     send("heartbeat", encoder_.encode(hb, sign_now()));
   }
@@ -380,8 +400,8 @@ void Gateway::send_telemetry(int64_t now_ns) {
         const bool fresh = now_ns - e.received_ns < stale;
         const auto state = e.health.state();
         s.present = true;
-        s.enabled = fresh && (state == msg::SERVICE_RUNNING || state == msg::SERVICE_DEGRADED);
-        s.healthy = fresh && state == msg::SERVICE_RUNNING;
+        s.enabled = fresh && !e.dead && (state == msg::SERVICE_RUNNING || state == msg::SERVICE_DEGRADED);
+        s.healthy = fresh && !e.dead && state == msg::SERVICE_RUNNING;
         s.cpu_percent = e.health.cpu_percent();
       }
       st.push_back(s);
@@ -499,7 +519,8 @@ std::string Gateway::snapshot_json(int64_t now) {
   j.key("health").begin_array();
   for (const auto& [name, e] : health_) {
     const auto& h = e.health;
-    j.begin_object().kv("service", name).kv("state", runtime::to_string(h.state())).kv("message", std::string(h.message()));
+    j.begin_object().kv("service", name).kv("state", e.dead ? "DEAD" : runtime::to_string(h.state()));
+    j.kv("message", std::string(h.message())).kv("dead", e.dead);
     j.kv("cpu", h.cpu_percent()).kv("rss_mb", static_cast<double>(h.rss_bytes()) / 1048576.0);
     j.kv("uptime_s", h.uptime_s()).kv("age_s", age_s(now, e.received_ns));
     j.key("counters").begin_array();

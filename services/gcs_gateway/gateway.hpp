@@ -77,6 +77,8 @@ class Gateway {
   struct HealthEntry {
     msg::Health health;
     int64_t received_ns = 0;
+    runtime::WriterId writer{};  // its health writer
+    bool dead = false;           // that writer lost its liveliness, no sample since
   };
   struct EoAnswer {
     msg::EoMeasurement m;

@@ -12,3 +12,10 @@ if(TARGET test_integration_full_system)
   # (a starved renderer delivers frames older than eo_detection.max_frame_age_s: NO_FRESH_FRAME).
   set_tests_properties(test_integration_full_system PROPERTIES RESOURCE_LOCK gige_loopback RUN_SERIAL TRUE)
 endif()
+
+# A killed service is reported dead by the ground link (issue 14): gcs_gateway and navigation.
+dsaa_test(test_integration_gcs_dead_service SOURCES test_gcs_dead_service.cpp
+  DEPS dsaa_test_support dsaa_runtime dsaa_mavlink TIMEOUT 240 LABELS integration multiprocess)
+if(TARGET test_integration_gcs_dead_service)
+  add_dependencies(test_integration_gcs_dead_service gcs_gateway navigation)
+endif()

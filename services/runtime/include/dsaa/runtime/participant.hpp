@@ -3,6 +3,9 @@
 // valid sample to a callback on the DDS listener thread. Both count messages for health.
 #pragma once
 
+#include <array>
+#include <cstring>
+
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -35,9 +38,23 @@ class DdsError : public std::runtime_error {
 };
 
 /// Reception metadata handed to reader callbacks.
+/// A DDS writer's identity (its instance handle: the writer's GUID), as a reader saw it.
+using WriterId = std::array<uint8_t, 16>;
+
 struct SampleMeta {
   int64_t source_timestamp_ns = 0;     // writer's DDS source timestamp
   int64_t reception_timestamp_ns = 0;  // wall clock when the sample was taken
+  WriterId writer{};                   // the writer that sent it
+};
+
+/// A change of a reader's matched writers' liveliness (DDS LIVELINESS_CHANGED): `writer` is the
+/// writer whose liveliness changed; `lost` when it stopped asserting liveliness within its lease
+/// (a process killed, hung or cut off), else it became alive again or left cleanly.
+struct LivelinessChange {
+  WriterId writer{};
+  int alive_change = 0;      // +1: a writer became alive; -1: one is no longer alive
+  int not_alive_change = 0;  // +1: a writer lost its liveliness (lease expired)
+  bool lost() const { return not_alive_change > 0; }
 };
 
 /// Short counter name for a topic: "dsaa/radar/plots" -> "radar.plots".
@@ -116,7 +133,8 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
       : topic_(std::move(topic)), cb_(std::move(cb)), counters_(counters), sample_(std::make_unique<T>()),
         in_name_("in." + topic_counter_name(topic_)), lost_name_("lost." + topic_counter_name(topic_)),
         err_name_("err.callback." + topic_counter_name(topic_)),
-        deadline_name_("deadline_missed." + topic_counter_name(topic_)) {}
+        deadline_name_("deadline_missed." + topic_counter_name(topic_)),
+        liveliness_lost_name_("liveliness_lost." + topic_counter_name(topic_)) {}
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     eprosima::fastdds::dds::SampleInfo info;
@@ -127,6 +145,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
       SampleMeta meta;
       meta.source_timestamp_ns = info.source_timestamp.to_ns();
       meta.reception_timestamp_ns = clock_.now_ns();
+      std::memcpy(meta.writer.data(), static_cast<const uint8_t*>(info.publication_handle.value), meta.writer.size());
       try {
         cb_(*sample_, meta);
       } catch (const std::exception& e) {
@@ -143,6 +162,22 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
                                     const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& s) override {
     if (counters_) counters_->add(deadline_name_, static_cast<uint64_t>(s.total_count_change));
   }
+  void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
+                             const eprosima::fastdds::dds::LivelinessChangedStatus& s) override {
+    if (counters_ && s.not_alive_count_change > 0)
+      counters_->add(liveliness_lost_name_, static_cast<uint64_t>(s.not_alive_count_change));
+    std::function<void(const LivelinessChange&)> f;
+    {
+      std::lock_guard<std::mutex> l(liveliness_m_);
+      f = on_liveliness_;
+    }
+    if (!f) return;
+    LivelinessChange c;
+    std::memcpy(c.writer.data(), static_cast<const uint8_t*>(s.last_publication_handle.value), c.writer.size());
+    c.alive_change = s.alive_count_change;
+    c.not_alive_change = s.not_alive_count_change;
+    f(c);
+  }
   void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
     matched_ = s.current_count;
@@ -151,6 +186,11 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   /// Blocks until no callback is running (used when the reader is torn down).
   void wait_idle() { std::lock_guard<std::mutex> l(m_); }
   void set_error_handler(std::function<void(const std::string&, const std::string&)> f) { on_error_ = std::move(f); }
+  /// Called on the DDS thread for every liveliness change of a matched writer (QoS liveliness).
+  void set_liveliness_handler(std::function<void(const LivelinessChange&)> f) {
+    std::lock_guard<std::mutex> l(liveliness_m_);
+    on_liveliness_ = std::move(f);
+  }
   const std::string& topic() const { return topic_; }
 
  private:
@@ -158,7 +198,9 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   Callback cb_;
   Counters* counters_;
   std::unique_ptr<T> sample_;  // images are ~1.2 MB: never on the stack
-  std::string in_name_, lost_name_, err_name_, deadline_name_;
+  std::string in_name_, lost_name_, err_name_, deadline_name_, liveliness_lost_name_;
+  std::mutex liveliness_m_;
+  std::function<void(const LivelinessChange&)> on_liveliness_;
   std::mutex m_;
   std::atomic<int> matched_{0};
   core::SystemClock clock_;
