@@ -163,12 +163,15 @@ std::vector<Observation> read_observations(std::istream& in, const std::string& 
     const auto f = split_csv(line);
     if (index.empty()) {
       for (std::size_t i = 0; i < f.size(); ++i) {
-        if (std::find(cols.begin(), cols.end(), f[i]) == cols.end())
+        if (f[i] != "image" && std::find(cols.begin(), cols.end(), f[i]) == cols.end())
           fail("unknown column '" + f[i] + "' in the header (docs/calibration.md lists the columns)");
         if (!index.emplace(f[i], i).second) fail("column '" + f[i] + "' appears twice in the header");
       }
+      // With an image per row (dsaa-calibrate simulate's survey.csv) the pixel is measured later.
       for (const auto& c : cols)
-        if (!index.count(c)) fail("the header lacks column '" + c + "'");
+        if (!index.count(c) && !(index.count("image") && (c == "u_px" || c == "v_px")))
+          fail("the header lacks column '" + c + "'");
+      if (index.count("u_px") != index.count("v_px")) fail("the header has only one of u_px, v_px");
       continue;
     }
     if (f.size() != index.size())
@@ -191,8 +194,14 @@ std::vector<Observation> read_observations(std::istream& in, const std::string& 
     o.pitch_rad = core::deg_to_rad(num("pitch_deg"));
     o.roll_rad = core::deg_to_rad(num("roll_deg"));
     o.declination_rad = core::deg_to_rad(num("declination_deg"));
-    o.u_px = num("u_px");
-    o.v_px = num("v_px");
+    if (index.count("image")) {
+      o.image = f[index.at("image")];
+      if (o.image.empty()) fail("column 'image' is empty");
+    }
+    if (index.count("u_px")) {
+      o.u_px = num("u_px");
+      o.v_px = num("v_px");
+    }
     if (std::abs(o.pitch_rad) > core::kPi / 2) fail("column 'pitch_deg' must lie in [-90, 90]");
     out.push_back(o);
   }
@@ -202,14 +211,22 @@ std::vector<Observation> read_observations(std::istream& in, const std::string& 
 
 void write_observations(std::ostream& out, const std::vector<Observation>& obs) {
   const auto& cols = observation_columns();
-  for (std::size_t i = 0; i < cols.size(); ++i) out << (i ? "," : "") << cols[i];
-  out << "\n" << std::setprecision(17);  // round-trips a double (ECEF to 1e-9 m)
-  for (const auto& o : obs)
+  const bool images = std::any_of(obs.begin(), obs.end(), [](const Observation& o) { return !o.image.empty(); });
+  const bool pixels = !images || std::all_of(obs.begin(), obs.end(), [](const Observation& o) {
+    return std::isfinite(o.u_px) && std::isfinite(o.v_px);
+  });
+  for (std::size_t i = 0; i < cols.size(); ++i)
+    if (pixels || (cols[i] != "u_px" && cols[i] != "v_px")) out << (i ? "," : "") << cols[i];
+  out << (images ? ",image" : "") << "\n" << std::setprecision(17);  // round-trips a double (ECEF to 1e-9 m)
+  for (const auto& o : obs) {
     out << o.camera << "," << o.target_ecef.x() << "," << o.target_ecef.y() << "," << o.target_ecef.z()
         << "," << o.camera_ecef.x() << "," << o.camera_ecef.y() << "," << o.camera_ecef.z() << ","
         << core::rad_to_deg(o.heading_mag_rad) << "," << core::rad_to_deg(o.pitch_rad) << ","
-        << core::rad_to_deg(o.roll_rad) << "," << core::rad_to_deg(o.declination_rad) << ","
-        << o.u_px << "," << o.v_px << "\n";
+        << core::rad_to_deg(o.roll_rad) << "," << core::rad_to_deg(o.declination_rad);
+    if (pixels) out << "," << o.u_px << "," << o.v_px;
+    if (images) out << "," << o.image;
+    out << "\n";
+  }
 }
 
 double ErrorModel::sigma_rad(double d, double ifov) const {
@@ -230,6 +247,9 @@ VectorPair line_of_sight(const Observation& o, const vision::CameraModel& camera
   if (!(dist >= 0.1))
     throw std::invalid_argument(where + "the target is " + std::to_string(dist) +
                                 " m from the camera (at least 0.1 m needed)");
+  if (!std::isfinite(o.u_px) || !std::isfinite(o.v_px))
+    throw std::invalid_argument(where + "no pixel (image " + o.image +
+                                " not measured: run dsaa-calibrate measure-targets first)");
   if (!camera.in_image({o.u_px, o.v_px}))
     throw std::invalid_argument(where + "pixel (" + std::to_string(o.u_px) + ", " + std::to_string(o.v_px) +
                                 ") lies outside the " + std::to_string(camera.width()) + "x" +

@@ -15,6 +15,7 @@
 #include "dsaa/calibration/boresight.hpp"
 #include "dsaa/calibration/intrinsics.hpp"
 #include "dsaa/calibration/simulation.hpp"
+#include "dsaa/calibration/targets.hpp"
 #include "dsaa/config/config.hpp"
 #include "dsaa/core/units.hpp"
 
@@ -35,7 +36,8 @@ const char* kUsage =
     "                 [--distance-m 2,4,5,10,20] [--gps-mm 3] [--gps-ppm 1] [--pixel-sigma-px 1]\n"
     "  dsaa-calibrate simulate --camera FILE.yaml --out DIR [--views 12] [--board 9x6] [--square-mm 25]\n"
     "                 [--targets 20] [--distance-m 4] [--yaw-deg 1.5] [--pitch-deg -0.8] [--roll-deg 0.6]\n"
-    "                 [--camera-id ID] [--seed 1]\n"
+    "                 [--target-mm 100] [--camera-id ID] [--seed 1] [--gps-mm 3] [--gps-ppm 1]\n"
+    "  dsaa-calibrate measure-targets --observations SURVEY.csv --out OBS.csv [--report REPORT.csv]\n"
     "--camera reads a `model:` block at the top or under `camera:` (deploy/config/camera_*.yaml).\n";
 
 struct BadUsage : std::runtime_error {
@@ -241,8 +243,8 @@ int predict(int argc, char** argv) {
 int simulate(int argc, char** argv) {
   const Options o(argc, argv,
                   {"--camera", "--out", "--views", "--board", "--square-mm", "--targets", "--distance-m", "--yaw-deg",
-                   "--pitch-deg", "--roll-deg", "--camera-id", "--seed", "--gps-mm", "--gps-ppm", "--pixel-sigma-px",
-                   "--ahrs-sigma-deg"},
+                   "--pitch-deg", "--roll-deg", "--camera-id", "--seed", "--gps-mm", "--gps-ppm", "--ahrs-sigma-deg",
+                   "--target-mm"},
                   {});
   const std::string camera_file = o.str("--camera");
   const auto base = load_camera(camera_file);
@@ -269,12 +271,33 @@ int simulate(int argc, char** argv) {
   // A calibration site near Naples (the thesis's), aircraft level, heading 30 deg true,
   // declination 3 deg east; targets at the distance thesis table 3.7 recommends (4 m).
   const core::Geodetic site{core::deg_to_rad(40.89), core::deg_to_rad(14.29), 30.0};
-  const auto obs = cal::simulate_boresight(truth, id, site, core::deg_to_rad(30), core::deg_to_rad(1.2),
-                                           core::deg_to_rad(-0.7), core::deg_to_rad(3.0), o.num("--distance-m", 4.0),
-                                           static_cast<int>(targets), error_model(o), rng);
-  std::ofstream csv(dir + "/observations.csv");
+  // The pixel is not simulated: each target is drawn in its own image, measured by measure-targets.
+  cal::ErrorModel e = error_model(o);
+  e.pixel_sigma_px = 0;
+  std::vector<core::Vec3> truth_crf;
+  auto obs = cal::simulate_boresight(truth, id, site, core::deg_to_rad(30), core::deg_to_rad(1.2),
+                                     core::deg_to_rad(-0.7), core::deg_to_rad(3.0), o.num("--distance-m", 4.0),
+                                     static_cast<int>(targets), e, rng, &truth_crf);
+  cal::TargetLook target;
+  target.diameter_m = o.num("--target-mm", 100) * 1e-3;
+  target.plate_m = 2 * target.diameter_m;
+  if (!(target.diameter_m > 0)) throw BadUsage("--target-mm must be > 0");
+  fs::create_directories(dir + "/targets");
+  std::ostringstream truth_px;
+  truth_px << "image,u_px,v_px\n" << std::setprecision(10);
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    std::ostringstream name;
+    name << "targets/target_" << std::setw(2) << std::setfill('0') << i + 1 << ".png";
+    if (!cv::imwrite(dir + "/" + name.str(), cal::render_target(truth, truth_crf[i], target, rng)))
+      throw std::runtime_error("cannot write " + dir + "/" + name.str());
+    truth_px << name.str() << "," << obs[i].u_px << "," << obs[i].v_px << "\n";
+    obs[i].image = name.str();
+    obs[i].u_px = obs[i].v_px = NAN;
+  }
+  write_file(dir + "/targets_truth.csv", truth_px.str());
+  std::ofstream csv(dir + "/survey.csv");
   cal::write_observations(csv, obs);
-  if (!csv) throw std::runtime_error("cannot write " + dir + "/observations.csv");
+  if (!csv) throw std::runtime_error("cannot write " + dir + "/survey.csv");
   write_file(dir + "/truth.yaml", "# dsaa-calibrate simulate: the camera the views and targets were made with\n"
                                   "camera:\n  id: " + id + "\n" +
                                       [&] {
@@ -283,7 +306,46 @@ int simulate(int argc, char** argv) {
                                         for (std::string l; std::getline(is, l);) out += "  " + l + "\n";
                                         return out;
                                       }());
-  std::cerr << poses.size() << " chessboard views and " << obs.size() << " target observations in " << dir << "\n";
+  std::cerr << poses.size() << " chessboard views and " << obs.size() << " target images in " << dir << "\n";
+  return 0;
+}
+
+int measure_targets(int argc, char** argv) {
+  const Options o(argc, argv, {"--observations", "--out", "--report"}, {});
+  const std::string path = o.str("--observations");
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot read " + path);
+  auto obs = cal::read_observations(in, path);
+  const fs::path base = fs::path(path).parent_path();
+  std::vector<cal::Observation> measured;
+  std::ostringstream report;
+  report << "image,u_px,v_px,sigma_px,snr,area_px,diameter_px,roundness,background,noise_sigma\n";
+  for (auto& ob : obs) {
+    if (ob.image.empty())
+      throw std::invalid_argument(path + ":" + std::to_string(ob.line) + ": no image named (column 'image')");
+    const fs::path file = fs::path(ob.image).is_absolute() ? fs::path(ob.image) : base / ob.image;
+    try {
+      const cal::TargetMeasurement m = cal::measure_target_file(file.string());
+      ob.u_px = m.u_px;
+      ob.v_px = m.v_px;
+      measured.push_back(ob);
+      std::cerr << std::fixed << std::setprecision(3) << ob.image << ": target at (" << m.u_px << ", " << m.v_px
+                << ") px, sigma " << std::setprecision(4) << m.sigma_px << " px, SNR " << std::setprecision(1)
+                << m.snr << ", diameter " << m.diameter_px << " px, roundness " << std::setprecision(3)
+                << m.roundness << "\n";
+      report << std::setprecision(6) << ob.image << "," << m.u_px << "," << m.v_px << "," << m.sigma_px << ","
+             << m.snr << "," << m.area_px << "," << m.diameter_px << "," << m.roundness << "," << m.background
+             << "," << m.noise_sigma << "\n";
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "skipped: " << e.what() << "\n";
+    }
+  }
+  std::cerr << measured.size() << " of " << obs.size() << " target images measured\n";
+  if (measured.empty()) throw std::invalid_argument(path + ": no target measured in any image");
+  std::ostringstream csv;
+  cal::write_observations(csv, measured);
+  write_file(o.str("--out"), csv.str());
+  if (o.has("--report")) write_file(o.str("--report"), report.str());
   return 0;
 }
 
@@ -296,6 +358,7 @@ int main(int argc, char** argv) {
     if (cmd == "boresight") return boresight(argc, argv);
     if (cmd == "predict") return predict(argc, argv);
     if (cmd == "simulate") return simulate(argc, argv);
+    if (cmd == "measure-targets") return measure_targets(argc, argv);
     if (cmd == "--help" || cmd == "-h") {
       std::cout << kUsage;
       return 0;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -62,7 +63,8 @@ struct Observation {
   double heading_mag_rad = 0;     // AHRS heading from magnetic north
   double pitch_rad = 0, roll_rad = 0;
   double declination_rad = 0;     // magnetic declination at the site, positive east
-  double u_px = 0, v_px = 0;      // the target centre in the image
+  double u_px = NAN, v_px = NAN;  // the target centre in the image (NaN: not measured yet)
+  std::string image;              // the image it is measured in (optional column `image`)
   int line = 0;                   // CSV line (1-based), for messages
 };
 
@@ -70,7 +72,9 @@ struct Observation {
 /// heading_deg, pitch_deg, roll_deg, declination_deg, u_px, v_px.
 const std::vector<std::string>& observation_columns();
 /// Reads the CSV: a header naming every column (any order, extra columns refused), then one
-/// row per observation; '#' lines and blank lines are skipped. Throws std::invalid_argument
+/// row per observation; '#' lines and blank lines are skipped. An optional column `image` names
+/// each row's target image; with it u_px and v_px may be left out (measured by
+/// dsaa-calibrate measure-targets). Throws std::invalid_argument
 /// naming the file, line and column of anything wrong (a missing column, a non-number, NaN).
 std::vector<Observation> read_observations(std::istream& in, const std::string& name);
 void write_observations(std::ostream& out, const std::vector<Observation>& obs);

@@ -33,6 +33,22 @@ struct ChessboardLook {
 cv::Mat render_chessboard(const vision::CameraModel& camera, const Board& board, const BoardPose& pose,
                           const ChessboardLook& look, std::mt19937& rng);
 
+/// A surveyed target (docs/calibration.md): a white disc of `diameter_m` centred on a black
+/// square plate of side `plate_m`, facing the camera; its surveyed position is the disc's centre.
+struct TargetLook {
+  double diameter_m = 0.10, plate_m = 0.20;
+  double disc = 215, plate = 40, background = 110;  // grey levels
+  int supersample = 4;       // per axis, in pixels an edge crosses
+  double noise_sigma = 1.5;  // additive Gaussian noise [grey levels]
+};
+
+/// The 8-bit grey image of a target centred at `centre_crf` [m] (CRF: X forward, Y right, Z
+/// down), its plate facing the camera, drawn through the camera's lens model as
+/// render_chessboard draws a board (every pixel corner of the plate's image traced back through
+/// pixel_to_crf_ray onto the plate, edge pixels area-averaged, noise on every pixel).
+cv::Mat render_target(const vision::CameraModel& camera, const core::Vec3& centre_crf, const TargetLook& look,
+                      std::mt19937& rng);
+
 /// `views` poses, each with the whole board (and its margin) inside the image, tilted up to
 /// about 40 deg and spread over the image so the distortion is observable.
 std::vector<BoardPose> chessboard_poses(const vision::CameraModel& camera, const Board& board, int views,
@@ -42,11 +58,12 @@ std::vector<BoardPose> chessboard_poses(const vision::CameraModel& camera, const
 /// spread over 80 % of its field of view (target_grid), the camera at `site` with the aircraft
 /// at attitude (true heading, pitch, roll); each observation with the GPS, pixel and AHRS
 /// errors of `e` drawn from `rng` (GPS errors independent per observation and end). The
-/// camera's alignment is the truth the targets are seen through.
+/// camera's alignment is the truth the targets are seen through. `truth_crf`, when given,
+/// receives each observation's true target position in the CRF (for render_target).
 std::vector<Observation> simulate_boresight(const vision::CameraModel& camera, const std::string& camera_id,
                                             const core::Geodetic& site, double true_heading_rad,
                                             double pitch_rad, double roll_rad, double declination_rad,
                                             double distance_m, int targets, const ErrorModel& e,
-                                            std::mt19937& rng);
+                                            std::mt19937& rng, std::vector<core::Vec3>* truth_crf = nullptr);
 
 }  // namespace dsaa::calibration
