@@ -1,15 +1,21 @@
 // A simulated calibration end to end through dsaa-calibrate (thesis 3.2): `simulate` draws
-// chessboard views through the panchromatic camera's lens model and surveys targets through a
-// known alignment; `intrinsics` and `boresight` must recover both within their own predicted
+// chessboard views and target images through the panchromatic camera's lens model, surveying the targets through a
+// known alignment; `intrinsics`, `measure-targets` and `boresight` must recover both within their own predicted
 // standard errors, and the recovered block must load through the camera config loader and,
 // in eo_detection's config, give dsaa-batch the EO answers the true model gives.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <vector>
+#include <cmath>
 #include <sstream>
 
 #include "dsaa/camera/camera_settings.hpp"
@@ -34,22 +40,74 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
-// Runs the chain of dsaa-calibrate simulate / intrinsics / boresight into `d`.
-void calibrate_simulated(const std::string& d, const std::string& pan, const std::string& alignment) {
-  ASSERT_EQ(run("simulate --camera " + pan + " --out " + d + " --views 12 --targets 20 --distance-m 4 --seed 5 " +
-                    alignment,
-                d + ".simulate.log"),
-            0)
-      << slurp(d + ".simulate.log");
-  ASSERT_EQ(run("intrinsics --images " + d + " --board 9x6 --square-mm 25 --out " + d + "/intrinsics.yaml",
-                d + ".intrinsics.log"),
-            0)
-      << slurp(d + ".intrinsics.log");
-  ASSERT_EQ(run("boresight --observations " + d + "/observations.csv --camera " + d +
-                    "/intrinsics.yaml --camera-id pan --out " + d + "/alignment.yaml",
-                d + ".boresight.log"),
-            0)
-      << slurp(d + ".boresight.log");
+// Reads a CSV with a header into rows of column -> field.
+std::vector<std::map<std::string, std::string>> read_csv(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    if (header.empty()) {
+      header = f;
+      continue;
+    }
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < f.size() && i < header.size(); ++i) row[header[i]] = f[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The measured target centroids against the simulation's true projections: RMS per axis, the
+// larger of the two [px].
+double centroid_rms(const std::string& d, std::size_t targets) {
+  std::map<std::string, std::pair<double, double>> truth;
+  for (const auto& r : read_csv(d + "/targets_truth.csv")) truth[r.at("image")] = {std::stod(r.at("u_px")), std::stod(r.at("v_px"))};
+  const auto measured = read_csv(d + "/measured.csv");
+  EXPECT_EQ(measured.size(), targets);
+  EXPECT_EQ(truth.size(), targets);
+  double su = 0, sv = 0;
+  for (const auto& r : measured) {
+    const auto t = truth.at(r.at("image"));
+    su += std::pow(std::stod(r.at("u_px")) - t.first, 2);
+    sv += std::pow(std::stod(r.at("v_px")) - t.second, 2);
+  }
+  return std::sqrt(std::max(su, sv) / std::max<std::size_t>(measured.size(), 1));
+}
+
+// Runs the chain of dsaa-calibrate simulate / intrinsics / measure-targets / boresight into `d`;
+// the boresight's pixel sigma is the centroid error measured against the simulation's truth.
+// Returns that error [px].
+double calibrate_simulated(const std::string& d, const std::string& pan, const std::string& alignment) {
+  double rms = -1;
+  [&] {
+    ASSERT_EQ(run("simulate --camera " + pan + " --out " + d + " --views 12 --targets 20 --distance-m 4 --seed 5 " +
+                      alignment,
+                  d + ".simulate.log"),
+              0)
+        << slurp(d + ".simulate.log");
+    ASSERT_EQ(run("intrinsics --images " + d + " --board 9x6 --square-mm 25 --out " + d + "/intrinsics.yaml",
+                  d + ".intrinsics.log"),
+              0)
+        << slurp(d + ".intrinsics.log");
+    ASSERT_EQ(run("measure-targets --observations " + d + "/survey.csv --out " + d + "/observations.csv --report " +
+                      d + "/measured.csv",
+                  d + ".measure.log"),
+              0)
+        << slurp(d + ".measure.log");
+    rms = centroid_rms(d, 20);
+    std::ostringstream px;
+    px << std::max(rms, 0.001);
+    ASSERT_EQ(run("boresight --observations " + d + "/observations.csv --camera " + d +
+                      "/intrinsics.yaml --camera-id pan --pixel-sigma-px " + px.str() + " --out " + d +
+                      "/alignment.yaml",
+                  d + ".boresight.log"),
+              0)
+        << slurp(d + ".boresight.log");
+  }();
+  return rms;
 }
 
 struct BatchEo {
@@ -101,8 +159,13 @@ TEST(CalibrateTool, SimulatedSessionRecovered) {
   fs::remove_all(dir);
   const std::string pan = std::string(DSAA_DEPLOY_DIR) + "/config/camera_pan.yaml";
   const std::string d = dir.string();
-  calibrate_simulated(d, pan, "");
+  // The targets drawn in their images and measured: the centroid error against the truth (a
+  // 100 mm disc at 4 m, 36 px; docs/calibration.md).
+  const double centroid = calibrate_simulated(d, pan, "");
   if (HasFatalFailure()) return;
+  std::cout << "measured centroid error RMS " << centroid << " px\n";
+  EXPECT_GT(centroid, 0);
+  EXPECT_LT(centroid, 0.05);
 
   const auto truth_cfg = Config::load_file(d + "/truth.yaml");
   const auto truth = dsaa::vision::CameraModel::from_config(truth_cfg.child("camera").child("model"));
@@ -187,6 +250,24 @@ TEST(CalibrateTool, RefusesBadInputWithAReason) {
   const std::string pan = std::string(DSAA_DEPLOY_DIR) + "/config/camera_pan.yaml";
   EXPECT_NE(run("boresight --observations " + d + "/obs.csv --camera " + pan + " --out " + d + "/a.yaml", d + "/log"), 0);
   EXPECT_NE(slurp(d + "/log").find("obs.csv:2: column 'u_px'"), std::string::npos) << slurp(d + "/log");
+  // Target images without a target or with two: skipped naming the file; none left is an error.
+  cv::Mat blank(960, 1280, CV_8UC1, cv::Scalar(110));
+  cv::imwrite(d + "/blank.png", blank);
+  cv::circle(blank, {300, 300}, 15, cv::Scalar(220), cv::FILLED);
+  cv::circle(blank, {900, 600}, 15, cv::Scalar(220), cv::FILLED);
+  cv::imwrite(d + "/two.png", blank);
+  std::ofstream(d + "/survey.csv") << "camera,target_x_m,target_y_m,target_z_m,camera_x_m,camera_y_m,camera_z_m,"
+                                      "heading_deg,pitch_deg,roll_deg,declination_deg,image\n"
+                                      "pan,1,2,3,4,5,6,7,8,9,10,blank.png\n"
+                                      "pan,1,2,3,4,5,6,7,8,9,10,two.png\n";
+  EXPECT_NE(run("measure-targets --observations " + d + "/survey.csv --out " + d + "/o.csv", d + "/log"), 0);
+  const std::string mlog = slurp(d + "/log");
+  EXPECT_NE(mlog.find("blank.png: no target"), std::string::npos) << mlog;
+  EXPECT_NE(mlog.find("two.png: 2 targets in one image"), std::string::npos) << mlog;
+  EXPECT_NE(mlog.find("no target measured in any image"), std::string::npos) << mlog;
+  // An unmeasured survey given to boresight: the reason says what to run.
+  EXPECT_NE(run("boresight --observations " + d + "/survey.csv --camera " + pan + " --out " + d + "/a.yaml", d + "/log"), 0);
+  EXPECT_NE(slurp(d + "/log").find("run dsaa-calibrate measure-targets first"), std::string::npos) << slurp(d + "/log");
   EXPECT_NE(run("frobnicate", d + "/log"), 0);
   EXPECT_NE(slurp(d + "/log").find("unknown command"), std::string::npos);
 }
