@@ -184,6 +184,49 @@ TEST(Boresight, CsvErrorsNameLineAndColumn) {
   EXPECT_NE(reason(header.substr(0, header.size() - 1) + ",extra\n").find("unknown column 'extra'"),
             std::string::npos);
   EXPECT_NE(reason("").find("no header"), std::string::npos);
+  // The optional image column: with it the pixels may wait for measure-targets, not one of them alone.
+  const std::string survey = header.substr(0, header.find(",u_px")) + ",image\n";
+  EXPECT_EQ(reason(survey + "pan,1,2,3,4,5,6,7,8,9,10,targets/target_01.png\n"), "accepted");
+  EXPECT_EQ(reason(header.substr(0, header.size() - 1) + ",image\npan,1,2,3,4,5,6,7,8,9,10,11,12,t.png\n"), "accepted");
+  EXPECT_NE(reason(survey + "pan,1,2,3,4,5,6,7,8,9,10,\n").find("column 'image' is empty"), std::string::npos);
+  EXPECT_NE(reason(header.substr(0, header.find(",v_px")) + "\n").find("lacks column 'v_px'"), std::string::npos);
+  EXPECT_NE(reason(header.substr(0, header.find(",v_px")) + ",image\n").find("only one of u_px, v_px"),
+            std::string::npos);
+}
+
+TEST(Boresight, SurveyWithImagesRoundTripsAndWaitsForItsPixels) {
+  const dsaa::vision::CameraModel cam(1280, 960, {1434.1, 1436.4, 643.6, 473.6, 0.0},
+                                      {-0.24, 0.201, 0.001, 0.002, 0.0}, kTruth);
+  cal::ErrorModel e;
+  std::mt19937 rng(8);
+  const core::Geodetic site{deg_to_rad(40.89), deg_to_rad(14.29), 30};
+  std::vector<core::Vec3> truth;
+  auto obs = cal::simulate_boresight(cam, "pan", site, 0.5, 0.01, 0.02, deg_to_rad(3), 4.0, 6, e, rng, &truth);
+  ASSERT_EQ(truth.size(), obs.size());
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    // truth_crf: the target seen through the camera's alignment.
+    const auto uv = cam.project_crf(truth[i]);
+    ASSERT_TRUE(uv);
+    EXPECT_LT(std::hypot(uv->x() - obs[i].u_px, uv->y() - obs[i].v_px), 6 * e.pixel_sigma_px);
+    obs[i].image = "t" + std::to_string(i) + ".png";
+  }
+  std::stringstream with_pixels;
+  cal::write_observations(with_pixels, obs);
+  const auto back = cal::read_observations(with_pixels, "obs.csv");
+  ASSERT_EQ(back.size(), obs.size());
+  EXPECT_EQ(back[2].image, "t2.png");
+  EXPECT_DOUBLE_EQ(back[2].u_px, obs[2].u_px);
+  obs[1].u_px = obs[1].v_px = NAN;  // one unmeasured: the survey is written without pixels
+  std::stringstream survey;
+  cal::write_observations(survey, obs);
+  EXPECT_EQ(survey.str().find("u_px"), std::string::npos);
+  const auto unmeasured = cal::read_observations(survey, "survey.csv");
+  try {
+    cal::line_of_sight(unmeasured[0], cam, e);
+    FAIL() << "an unmeasured observation accepted";
+  } catch (const std::invalid_argument& ex) {
+    EXPECT_NE(std::string(ex.what()).find("image t0.png not measured"), std::string::npos) << ex.what();
+  }
 }
 
 TEST(Boresight, PredictionReproducesThesisTable37) {
