@@ -82,11 +82,14 @@ TEST(Targets, NoiseMovesTheCentroidAsPredicted) {
   cal::TargetLook look;
   look.disc = 200;
   look.noise_sigma = 6;
-  const Vec3 p(4, 0.3, -0.2);
+  // A 320 x 240 window of the panchromatic lens around its centre keeps the draws quick.
+  const dsaa::vision::CameraModel small(320, 240, {1434.115, 1436.389, 160.0, 120.0, 0.0},
+                                        {-0.24, 0.201, 0.001, 0.002, 0.0}, dsaa::core::Mat3::Identity());
+  const Vec3 p(4, 0.03, -0.02);
   double su = 0, su2 = 0, sig = 0;
   const int n = 25;
   for (int i = 0; i < n; ++i) {
-    const auto m = cal::measure_target(cal::render_target(camera(), p, look, rng));
+    const auto m = cal::measure_target(cal::render_target(small, p, look, rng));
     su += m.u_px;
     su2 += m.u_px * m.u_px;
     sig += m.sigma_px / n;
