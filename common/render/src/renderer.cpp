@@ -9,6 +9,16 @@
 #include <string>
 
 #include "dsaa/render/hash_noise.hpp"
+#include "fast_math.hpp"
+
+// The row kernels below are compiled twice, for AVX2 and for baseline x86-64, the loader
+// picking one (GCC function multiversioning). Without FMA both clones do the same IEEE
+// operations, so the pixels do not depend on the machine.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define DSAA_ROW_KERNEL __attribute__((target_clones("avx2", "default")))
+#else
+#define DSAA_ROW_KERNEL
+#endif
 
 namespace dsaa::render {
 namespace {
@@ -80,9 +90,6 @@ const Tint kSkyTint = luma_normalised({0.72, 0.95, 1.45});
 const Tint kGroundTint = luma_normalised({1.10, 1.00, 0.72});
 const Tint kGreyTint = {1.0, 1.0, 1.0};
 
-/// Bayer RGGB: channel of full-frame pixel (u, v).
-int bayer_channel(int u, int v) { return (v & 1) == 0 ? ((u & 1) == 0 ? 0 : 1) : ((u & 1) == 0 ? 1 : 2); }
-
 int reflect101(int i, int n) {
   if (n == 1) return 0;
   while (i < 0 || i >= n) i = i < 0 ? -i : 2 * n - 2 - i;
@@ -134,15 +141,19 @@ Renderer::Renderer(vision::CameraModel camera, SensorModel sensor)
     : camera_(std::move(camera)), sensor_(sensor) {
   validate(sensor_);
   const int w = camera_.width(), h = camera_.height();
-  rays_.resize(static_cast<size_t>(w) * h * 3);
+  if (static_cast<uint64_t>(w) * h > UINT32_MAX)
+    throw std::invalid_argument("Renderer: image of " + std::to_string(w) + " x " + std::to_string(h) +
+                                " pixels exceeds the 32-bit pixel index of the noise");
+  const size_t plane = static_cast<size_t>(w) * h;
+  rays_.resize(plane * 3);
   cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
     for (int v = rows.start; v < rows.end; ++v)
       for (int u = 0; u < w; ++u) {
         const Vec3 r = camera_.pixel_to_crf_ray(Eigen::Vector2d(u, v));
-        float* p = &rays_[(static_cast<size_t>(v) * w + u) * 3];
-        p[0] = static_cast<float>(r.x());
-        p[1] = static_cast<float>(r.y());
-        p[2] = static_cast<float>(r.z());
+        const size_t k = static_cast<size_t>(v) * w + u;
+        rays_[k] = static_cast<float>(r.x());
+        rays_[plane + k] = static_cast<float>(r.y());
+        rays_[2 * plane + k] = static_cast<float>(r.z());
       }
   });
   nodes_x_ = (w - 1) / kNodeStep + 2;
@@ -338,6 +349,230 @@ std::vector<Renderer::Layer> Renderer::rasterise(const Scene& scene, const Mat3&
   return layers;
 }
 
+namespace {
+
+/// What the per-pixel passes need of a frame, in single precision.
+struct PixelParams {
+  float m20 = 0, m21 = 0, m22 = 0;   // row 2 of CRF -> NED: d_z = m2 . ray
+  float sin_dip = 0, inv_cos_dip = 1, inv_ifov = 1;
+  // background
+  float sky_mean = 0, sky_gain = 0, sky_std = 0;
+  float cloud_mean = 0, cloud_std = 0, ground_mean = 0, ground_std = 0, horizon_sky = 0;
+  float t_air = 0, log_one_minus_eps = 0;  // thermal sky law
+  int cloud_mode = 0;                      // 0 none, 1 partial (smoothstep), 2 overcast
+  float cloud_e0 = 0, cloud_inv_width = 0;
+  // sun
+  bool sun = false;
+  float sx = 0, sy = 0, sz = 0;  // sun direction in CRF
+  float sun_vis = 0, sat_value = 0, glare_radius = 0, sun_value = 0;
+  float tint_sky[3] = {1, 1, 1}, tint_ground[3] = {1, 1, 1};
+};
+
+inline float ground_coverage(const PixelParams& P, float rz_dot, float& above) {
+  float sin_el = -rz_dot;
+  sin_el = fast::clamp(sin_el, -1.0f, 1.0f);
+  above = (sin_el + P.sin_dip) * P.inv_cos_dip;
+  const float g = 0.5f - above * P.inv_ifov;
+  return fast::clamp(g, 0.0f, 1.0f);
+}
+
+/// Ground coverage of n pixels (rays in planes rx, ry, rz).
+DSAA_ROW_KERNEL void ground_coverage_row(const PixelParams& params, int n, const float* rx, const float* ry, const float* rz,
+                         float* gc) {
+  const PixelParams P = params;
+  for (int i = 0; i < n; ++i) {
+    float above;
+    gc[i] = ground_coverage(P, P.m20 * rx[i] + P.m21 * ry[i] + P.m22 * rz[i], above);
+  }
+}
+
+/// Background radiance of n pixels of one row (sky, cloud, sun disk, ground; no intruders and
+/// no glare), per channel plane, and the glare separately (it is added after the intruders).
+/// Inputs: rays, and per pixel the node-interpolated fields zs (sky), zg (ground/cloud texture),
+/// zc (cloud), gt (ground transmittance).
+template <Modality kMode, int kCloud, bool kSun>
+DSAA_ROW_KERNEL void background_row(const PixelParams& params, int n, const float* __restrict rx, const float* __restrict ry,
+                    const float* __restrict rz, const float* __restrict zs, const float* __restrict zg,
+                    const float* __restrict zc, const float* __restrict gt, float* __restrict out0,
+                    float* __restrict out1, float* __restrict out2, float* __restrict glare) {
+  const PixelParams P = params;  // a local copy: the outputs cannot alias it
+  for (int i = 0; i < n; ++i) {
+    float above;
+    const float gcov = ground_coverage(P, P.m20 * rx[i] + P.m21 * ry[i] + P.m22 * rz[i], above);
+    float a_cloud = 0.0f;
+    if (kCloud == 2) {
+      a_cloud = 1.0f;
+    } else if (kCloud == 1) {
+      float t = (zc[i] - P.cloud_e0) * P.cloud_inv_width;
+      t = fast::clamp(t, 0.0f, 1.0f);
+      a_cloud = t * t * (3.0f - 2.0f * t);
+    }
+    float sky, cloud, gnd;
+    const float el_above = above > 0.0f ? above : 0.0f;
+    if (kMode == Modality::kThermal) {
+      float sin_el = -(P.m20 * rx[i] + P.m21 * ry[i] + P.m22 * rz[i]);
+      sin_el = sin_el > 1.0f ? 1.0f : sin_el;
+      const float e = 1.0f - fast::exp(P.log_one_minus_eps / (sin_el > 0.0f ? sin_el : 1.0f));
+      const float t_sky = sin_el > 0.0f ? P.t_air * std::sqrt(std::sqrt(e)) : P.t_air;
+      sky = t_sky + P.sky_std * zs[i];
+      cloud = P.cloud_mean + P.cloud_std * zg[i];
+      gnd = P.ground_mean + P.ground_std * zg[i];
+      gnd = gt[i] * gnd + (1.0f - gt[i]) * P.t_air;
+    } else {
+      sky = P.sky_mean * (1.0f + P.sky_gain * (fast::exp(el_above * (-1.0f / 0.12f)) - 0.5f)) + P.sky_std * zs[i];
+      cloud = P.cloud_mean + P.cloud_std * zg[i];
+      gnd = P.ground_mean + P.ground_std * zg[i];
+      gnd = gt[i] * gnd + (1.0f - gt[i]) * P.horizon_sky;
+    }
+    float sun_disk = 0.0f, gl = 0.0f;
+    if (kSun) {
+      // Angle to the sun from atan2(|r x s|, r . s): accurate also a few microradians from it.
+      const float cx = ry[i] * P.sz - rz[i] * P.sy, cy = rz[i] * P.sx - rx[i] * P.sz, cz = rx[i] * P.sy - ry[i] * P.sx;
+      const float theta = fast::atan2_upper(std::sqrt(cx * cx + cy * cy + cz * cz), rx[i] * P.sx + ry[i] * P.sy + rz[i] * P.sz);
+      float d = 0.5f + (static_cast<float>(kSunRadiusRad) - theta) * P.inv_ifov;
+      d = fast::clamp(d, 0.0f, 1.0f);
+      sun_disk = d * (1.0f - 0.9f * a_cloud);
+      const float th = theta > static_cast<float>(kSunRadiusRad) ? theta : static_cast<float>(kSunRadiusRad);
+      const float q = P.glare_radius / th;
+      gl = P.sun_vis * P.sat_value * q * q;
+    }
+    glare[i] = gl;
+    auto channel = [&](int c) {
+      float x = (1.0f - a_cloud) * sky * P.tint_sky[c] + a_cloud * cloud;
+      x = x * (1.0f - sun_disk) + sun_disk * P.sun_value;
+      return x * (1.0f - gcov) + gcov * gnd * P.tint_ground[c];
+    };
+    out0[i] = channel(0);
+    if (kMode == Modality::kColor) {
+      out1[i] = channel(1);
+      out2[i] = channel(2);
+    }
+  }
+}
+
+/// background_row with the frame's invariants (modality, cloud mode, sun) as template arguments.
+template <Modality kMode>
+void background_row_for(const PixelParams& P, int n, const float* rx, const float* ry, const float* rz,
+                        const float* zs, const float* zg, const float* zc, const float* gt, float* o0, float* o1,
+                        float* o2, float* glare) {
+  using F = void (*)(const PixelParams&, int, const float*, const float*, const float*, const float*, const float*,
+                     const float*, const float*, float*, float*, float*, float*);
+  static constexpr F table[3][2] = {{background_row<kMode, 0, false>, background_row<kMode, 0, true>},
+                                    {background_row<kMode, 1, false>, background_row<kMode, 1, true>},
+                                    {background_row<kMode, 2, false>, background_row<kMode, 2, true>}};
+  table[P.cloud_mode][P.sun ? 1 : 0](P, n, rx, ry, rz, zs, zg, zc, gt, o0, o1, o2, glare);
+}
+
+/// dst[i] = sum_k kern[k] src[i + k] (k = 0..taps-1 in this order, as the border path).
+DSAA_ROW_KERNEL void convolve_row(int n, const float* __restrict src, const float* __restrict kern, int taps, float* __restrict dst) {
+  for (int i = 0; i < n; ++i) dst[i] = 0.0f;
+  for (int k = 0; k < taps; ++k) {
+    const float w = kern[k];
+    const float* s = src + k;
+    for (int i = 0; i < n; ++i) dst[i] += w * s[i];
+  }
+}
+
+/// Column blur: dst[i] = sum_k kern[k] rows[k][i].
+DSAA_ROW_KERNEL void convolve_rows(int n, const float* const* rows, const float* __restrict kern, int taps, float* __restrict dst) {
+  for (int i = 0; i < n; ++i) dst[i] = 0.0f;
+  for (int k = 0; k < taps; ++k) {
+    const float w = kern[k];
+    const float* s = rows[k];
+    for (int i = 0; i < n; ++i) dst[i] += w * s[i];
+  }
+}
+
+/// Keys of a frame's sensor noise: one 64-bit hash of (seed, frame), split in 32-bit words.
+struct NoiseKey {
+  uint32_t a = 0, b = 0, c = 0;
+};
+
+/// Standard normal deviate of full-frame pixel `pix` (Box-Muller, cosine branch, on two 32-bit
+/// words of a per-pixel counter hash).
+inline float pixel_gaussian(NoiseKey k, uint32_t pix) {
+  const uint32_t h1 = fast::mix32(fast::mix32(pix ^ k.a) ^ k.b);
+  const uint32_t h2 = fast::mix32(h1 ^ k.c);
+  const float u1 = (static_cast<float>(static_cast<int32_t>(h1 >> 1)) + 0.5f) * 4.656612873077393e-10f;  // (0, 1]
+  const float u2 = static_cast<float>(static_cast<int32_t>(h2 >> 8)) * 5.9604644775390625e-8f;     // [0, 1)
+  return std::sqrt(-2.0f * fast::log(u1)) * fast::cos_2pi(u2);
+}
+
+/// Visible: shot + read noise, rounding, 8-bit clamp.
+template <bool noise>
+DSAA_ROW_KERNEL void quantise_visible(int n, const float* __restrict s, const NoiseKey key, uint32_t pix0, float g,
+                      float read2, uint8_t* __restrict out) {
+  const float inv_g = 1.0f / g;
+  for (int i = 0; i < n; ++i) {
+    float dn = s[i];
+    if (noise) {
+      const float sig = s[i] > 0.0f ? s[i] : 0.0f;
+      dn += pixel_gaussian(key, pix0 + static_cast<uint32_t>(i)) * std::sqrt(sig * g + read2) * inv_g;
+    }
+    dn = fast::clamp(dn, 0.0f, 255.0f);
+    out[i] = static_cast<uint8_t>(static_cast<int32_t>(dn + 0.5f));
+  }
+}
+
+/// Thermal: NETD noise, rounding, 14-bit clamp.
+template <bool noise>
+DSAA_ROW_KERNEL void quantise_thermal(int n, const float* __restrict s, const NoiseKey key, uint32_t pix0, float counts_at_air,
+                      float counts_per_k, float t_air, float noise_counts, uint16_t* __restrict out) {
+  for (int i = 0; i < n; ++i) {
+    float c = counts_at_air + counts_per_k * (s[i] - t_air);
+    if (noise) c += pixel_gaussian(key, pix0 + static_cast<uint32_t>(i)) * noise_counts;
+    c = fast::clamp(c, 0.0f, 16383.0f);
+    out[i] = static_cast<uint16_t>(static_cast<int32_t>(c + 0.5f));
+  }
+}
+
+/// Bilinear interpolation of a node field along one pixel row: the two node rows j, j + 1 at
+/// vertical fraction fy, then horizontally at fractions 0, 1/4, 2/4, 3/4 within each cell.
+/// out[4 i + q] for nodes i = 0..gw-2 (pixel u = 4 (gi0 + i) + q).
+DSAA_ROW_KERNEL void node_row(const float* f, int gw, int j, float fy, float* col, float* out) {
+  const float* a = f + static_cast<size_t>(j) * gw;
+  const float* b = a + gw;
+  for (int i = 0; i < gw; ++i) col[i] = a[i] + (b[i] - a[i]) * fy;
+  for (int i = 0; i + 1 < gw; ++i) {
+    const float v0 = col[i], d = col[i + 1] - col[i];
+    out[4 * i] = v0;
+    out[4 * i + 1] = v0 + d * 0.25f;
+    out[4 * i + 2] = v0 + d * 0.5f;
+    out[4 * i + 3] = v0 + d * 0.75f;
+  }
+}
+
+/// Per-thread scratch, reused from frame to frame (a frame's buffers are megabytes; fresh ones
+/// cost page faults every frame).
+struct Scratch {
+  std::vector<float> tmp;                            // row-blurred radiance, planes
+  std::vector<float> f_sky, f_cloud, f_ground, f_gtrans;
+  std::vector<unsigned char> cell_sky, cell_ground, node_sky, node_ground, node_gtrans;
+  template <class T>
+  static T* sized(std::vector<T>& v, size_t n) {
+    if (v.size() < n) v.resize(n);
+    return v.data();
+  }
+};
+Scratch& scratch() {
+  static thread_local Scratch s;
+  return s;
+}
+/// Row buffers of one worker, for one stripe of rows.
+struct RowBuffers {
+  std::vector<float> buf;
+  float* get(size_t n) {
+    if (buf.size() < n) buf.resize(n);
+    return buf.data();
+  }
+};
+RowBuffers& row_buffers() {
+  static thread_local RowBuffers b;
+  return b;
+}
+
+}  // namespace
+
 RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, cv::Rect roi_in) const {
   validate(scene.pose);
   validate(scene.environment);
@@ -384,16 +619,109 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   const std::vector<Layer> layers = rasterise(scene, r_cn, truth);
   out.truth = std::move(truth);
 
+  // Per-pixel constants.
+  PixelParams P;
+  P.m20 = static_cast<float>(fs.r_nc(2, 0));
+  P.m21 = static_cast<float>(fs.r_nc(2, 1));
+  P.m22 = static_cast<float>(fs.r_nc(2, 2));
+  P.sin_dip = static_cast<float>(fs.sin_dip);
+  P.inv_cos_dip = static_cast<float>(1.0 / std::cos(fs.dip));
+  P.inv_ifov = static_cast<float>(1.0 / fs.ifov);
+  const double t_air = env.thermal.air_temperature_k;
+  P.t_air = static_cast<float>(t_air);
+  if (thermal) {
+    P.sky_std = static_cast<float>(env.thermal.sky_std_k);
+    P.cloud_mean = static_cast<float>(t_air + env.thermal.cloud_delta_k);
+    P.cloud_std = 0.5f;
+    P.ground_mean = static_cast<float>(t_air + env.thermal.ground_delta_k);
+    P.ground_std = static_cast<float>(env.thermal.ground_std_k);
+    P.log_one_minus_eps = static_cast<float>(std::log(1.0 - env.thermal.zenith_emissivity));
+  } else {
+    P.sky_mean = static_cast<float>(env.sky_mean_dn);
+    P.sky_gain = static_cast<float>(env.sky_horizon_gain);
+    P.sky_std = static_cast<float>(env.sky_std_dn);
+    P.cloud_mean = static_cast<float>(env.cloud_mean_dn);
+    P.cloud_std = static_cast<float>(env.cloud_std_dn);
+    P.ground_mean = static_cast<float>(env.ground_mean_dn);
+    P.ground_std = static_cast<float>(env.ground_std_dn);
+    P.horizon_sky = static_cast<float>(env.sky_mean_dn * (1.0 + 0.5 * env.sky_horizon_gain));
+  }
+  P.cloud_mode = env.cloud_cover <= 0 ? 0 : env.cloud_cover >= 1 ? 2 : 1;
+  P.cloud_e0 = static_cast<float>(fs.cloud_threshold - kCloudEdge);
+  P.cloud_inv_width = static_cast<float>(1.0 / (2 * kCloudEdge));
+  P.sun = fs.sun_visibility > 0;
+  if (P.sun) {
+    const Vec3 s_crf = r_cn * fs.sun_ned;
+    P.sx = static_cast<float>(s_crf.x());
+    P.sy = static_cast<float>(s_crf.y());
+    P.sz = static_cast<float>(s_crf.z());
+  }
+  P.sun_vis = static_cast<float>(fs.sun_visibility);
+  P.sat_value = static_cast<float>(thermal ? (16383.0 - sensor_.counts_at_air) / sensor_.counts_per_kelvin : 255.0);
+  P.glare_radius = static_cast<float>(thermal ? 0.15 * env.glare_saturation_radius_rad : env.glare_saturation_radius_rad);
+  P.sun_value = static_cast<float>(thermal ? t_air + kSunDiskK : kSunDiskDn);
+  if (colour)
+    for (int c = 0; c < 3; ++c) {
+      P.tint_sky[c] = static_cast<float>(kSkyTint[c]);
+      P.tint_ground[c] = static_cast<float>(kGroundTint[c]);
+    }
+
   // Region rendered before blurring: roi plus the kernel radius, clipped to the image.
   const int r = static_cast<int>(kernel_.size() / 2);
   const cv::Rect reg = cv::Rect(roi.x - r, roi.y - r, roi.width + 2 * r, roi.height + 2 * r) & cv::Rect(0, 0, W, H);
+  const size_t plane = static_cast<size_t>(W) * H;
+  const float* ray_x = rays_.data();
+  const float* ray_y = ray_x + plane;
+  const float* ray_z = ray_y + plane;
 
-  // 1. Texture fields on the node lattice covering the region.
+  // 1. Which texture nodes any pixel of the region uses: a pixel reads the four nodes of its
+  // 4 x 4 cell, the sky texture only if it sees sky (ground coverage < 1), the ground texture
+  // and transmittance only if it sees ground (or cloud, whose texture is the ground field).
+  // Unused nodes hold 0 and are only ever multiplied by an exact 0, so the pixels do not depend
+  // on which nodes a window computes.
   const int gi0 = reg.x / kNodeStep, gi1 = (reg.x + reg.width - 1) / kNodeStep + 1;
   const int gj0 = reg.y / kNodeStep, gj1 = (reg.y + reg.height - 1) / kNodeStep + 1;
   const int gw = gi1 - gi0 + 1, gh = gj1 - gj0 + 1;
-  std::vector<float> f_sky(static_cast<size_t>(gw) * gh), f_cloud(f_sky.size()), f_ground(f_sky.size()),
-      f_gtrans(f_sky.size());
+  const int cw = gw - 1, ch = gh - 1;  // cells
+  Scratch& S = scratch();
+  const size_t nodes = static_cast<size_t>(gw) * gh;
+  unsigned char* cell_sky = Scratch::sized(S.cell_sky, static_cast<size_t>(cw) * ch);
+  unsigned char* cell_ground = Scratch::sized(S.cell_ground, static_cast<size_t>(cw) * ch);
+  cv::parallel_for_(cv::Range(0, ch), [&](const cv::Range& cells) {
+    float* gc = row_buffers().get(static_cast<size_t>(reg.width));
+    for (int cj = cells.start; cj < cells.end; ++cj) {
+      std::fill(cell_sky + static_cast<size_t>(cj) * cw, cell_sky + static_cast<size_t>(cj + 1) * cw, 0);
+      std::fill(cell_ground + static_cast<size_t>(cj) * cw, cell_ground + static_cast<size_t>(cj + 1) * cw, 0);
+      const int v0 = std::max(reg.y, (gj0 + cj) * kNodeStep), v1 = std::min(reg.y + reg.height, (gj0 + cj + 1) * kNodeStep);
+      for (int v = v0; v < v1; ++v) {
+        const size_t o = static_cast<size_t>(v) * W + reg.x;
+        ground_coverage_row(P, reg.width, ray_x + o, ray_y + o, ray_z + o, gc);
+        for (int k = 0; k < reg.width; ++k) {
+          const size_t c = static_cast<size_t>(cj) * cw + ((reg.x + k) / kNodeStep - gi0);
+          cell_sky[c] |= gc[k] < 1.0f;
+          cell_ground[c] |= gc[k] > 0.0f;
+        }
+      }
+    }
+  });
+  float* f_sky = Scratch::sized(S.f_sky, nodes);
+  float* f_cloud = Scratch::sized(S.f_cloud, nodes);
+  float* f_ground = Scratch::sized(S.f_ground, nodes);
+  float* f_gtrans = Scratch::sized(S.f_gtrans, nodes);
+  unsigned char* node_sky = Scratch::sized(S.node_sky, nodes);
+  unsigned char* node_ground = Scratch::sized(S.node_ground, nodes);
+  unsigned char* node_gtrans = Scratch::sized(S.node_gtrans, nodes);
+  auto spread = [&](const unsigned char* cell, unsigned char* node) {
+    std::fill(node, node + nodes, 0);
+    for (int cj = 0; cj < ch; ++cj)
+      for (int ci = 0; ci < cw; ++ci)
+        if (cell[static_cast<size_t>(cj) * cw + ci]) {
+          const size_t k = static_cast<size_t>(cj) * gw + ci;
+          node[k] = node[k + 1] = node[k + gw] = node[k + gw + 1] = 1;
+        }
+  };
+  spread(cell_sky, node_sky);
+  spread(cell_ground, node_gtrans);
   // Aerial perspective (Koschmieder): the ground seen at slant distance d keeps C_R(d) of its
   // contrast and takes (1 - C_R) of the horizon sky's luminance. Rays that miss the ground
   // (the one-pixel horizon transition) use the distance to the geometric horizon.
@@ -406,165 +734,175 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
     const double c = env.haze.transmittance(scene.pose.height_agl_m, 0.0, dist);
     return thermal ? std::pow(c, env.thermal.haze_factor) : c;
   };
-  cv::parallel_for_(cv::Range(gj0, gj1 + 1), [&](const cv::Range& rows) {
-  for (int j = rows.start; j < rows.end; ++j)
-    for (int i = gi0; i <= gi1; ++i) {
-      const float* pr = &node_rays_[(static_cast<size_t>(j) * nodes_x_ + i) * 3];
-      const Vec3 d = fs.r_nc * Vec3(pr[0], pr[1], pr[2]);
-      const size_t k = static_cast<size_t>(j - gj0) * gw + (i - gi0);
-      f_sky[k] = static_cast<float>(
-          (fbm3(env.seed ^ kSkySalt, d.x() * k_tex, d.y() * k_tex, d.z() * k_tex, kTextureOctaves) - tstat.mean) /
-          tstat.stdev);
-      f_ground[k] = static_cast<float>(
-          (fbm3(env.seed ^ kGroundSalt, d.x() * k_gtex, d.y() * k_gtex, d.z() * k_gtex, kTextureOctaves) - tstat.mean) /
-          tstat.stdev);
-      f_cloud[k] = env.cloud_cover > 0 && env.cloud_cover < 1 ? static_cast<float>(cloud_field(d.x(), d.y(), d.z())) : 0.f;
-      f_gtrans[k] = static_cast<float>(ground_transmittance(d));
-    }
-  });
-  auto node_lerp = [&](const std::vector<float>& f, int u, int v) {
-    const int i = u / kNodeStep - gi0, j = v / kNodeStep - gj0;
-    const double fx = (u % kNodeStep) / static_cast<double>(kNodeStep), fy = (v % kNodeStep) / static_cast<double>(kNodeStep);
-    const size_t k = static_cast<size_t>(j) * gw + i;
-    const double top = f[k] + (f[k + 1] - f[k]) * fx;
-    const double bot = f[k + gw] + (f[k + gw + 1] - f[k + gw]) * fx;
-    return top + (bot - top) * fy;
+  const bool partial_cloud = env.cloud_cover > 0 && env.cloud_cover < 1;
+  auto node_dir = [&](int j, int i) {
+    const float* pr = &node_rays_[(static_cast<size_t>(j) * nodes_x_ + i) * 3];
+    return Vec3(fs.r_nc * Vec3(pr[0], pr[1], pr[2]));
   };
+  // 2a. Sky and cloud fields where sky is seen.
+  cv::parallel_for_(cv::Range(gj0, gj1 + 1), [&](const cv::Range& rows) {
+    for (int j = rows.start; j < rows.end; ++j)
+      for (int i = gi0; i <= gi1; ++i) {
+        const size_t k = static_cast<size_t>(j - gj0) * gw + (i - gi0);
+        f_sky[k] = f_cloud[k] = 0.f;
+        if (!node_sky[k]) continue;
+        const Vec3 d = node_dir(j, i);
+        f_sky[k] = static_cast<float>(
+            (fbm3(env.seed ^ kSkySalt, d.x() * k_tex, d.y() * k_tex, d.z() * k_tex, kTextureOctaves) - tstat.mean) /
+            tstat.stdev);
+        if (partial_cloud) f_cloud[k] = static_cast<float>(cloud_field(d.x(), d.y(), d.z()));
+      }
+  });
+  // Cells where cloud may show need the ground field too (cloud texture). A cell's cloud
+  // alpha is > 0 only where the interpolated field exceeds the lower edge; the margin covers
+  // rounding of the interpolation.
+  if (env.cloud_cover >= 1) {
+    for (int c = 0; c < cw * ch; ++c) cell_ground[c] |= cell_sky[c];
+  } else if (partial_cloud) {
+    const float e0 = P.cloud_e0 - 1e-3f;
+    for (int cj = 0; cj < ch; ++cj)
+      for (int ci = 0; ci < cw; ++ci) {
+        const size_t c = static_cast<size_t>(cj) * cw + ci, k = static_cast<size_t>(cj) * gw + ci;
+        if (cell_sky[c] && std::max({f_cloud[k], f_cloud[k + 1], f_cloud[k + gw], f_cloud[k + gw + 1]}) > e0)
+          cell_ground[c] = 1;
+      }
+  }
+  spread(cell_ground, node_ground);
+  // 2b. Ground texture and transmittance.
+  cv::parallel_for_(cv::Range(gj0, gj1 + 1), [&](const cv::Range& rows) {
+    for (int j = rows.start; j < rows.end; ++j)
+      for (int i = gi0; i <= gi1; ++i) {
+        const size_t k = static_cast<size_t>(j - gj0) * gw + (i - gi0);
+        f_ground[k] = f_gtrans[k] = 0.f;
+        if (!node_ground[k] && !node_gtrans[k]) continue;
+        const Vec3 d = node_dir(j, i);
+        if (node_ground[k])
+          f_ground[k] = static_cast<float>(
+              (fbm3(env.seed ^ kGroundSalt, d.x() * k_gtex, d.y() * k_gtex, d.z() * k_gtex, kTextureOctaves) -
+               tstat.mean) /
+              tstat.stdev);
+        if (node_gtrans[k]) f_gtrans[k] = static_cast<float>(ground_transmittance(d));
+      }
+  });
 
-  // 2. Radiance per pixel of the region: background, intruders, glare.
-  const Tint* sky_tint = colour ? &kSkyTint : &kGreyTint;
-  const Tint* ground_tint = colour ? &kGroundTint : &kGreyTint;
-  const double t_air = env.thermal.air_temperature_k;
-  const double sat_value = thermal ? (16383.0 - sensor_.counts_at_air) / sensor_.counts_per_kelvin : 255.0;
-  const double glare_radius = thermal ? 0.15 * env.glare_saturation_radius_rad : env.glare_saturation_radius_rad;
-  const double cos_dip = std::cos(fs.dip);
-  const double horizon_sky_dn = env.sky_mean_dn * (1.0 + 0.5 * env.sky_horizon_gain);
-  std::unique_ptr<float[]> rad(new float[static_cast<size_t>(reg.area()) * nch]);
+  // 3. Per row of the region: background, intruders (far to near), glare, then the PSF along
+  // the row (reflect-101 at the image border, not at the region border) into `tmp`.
+  const int taps = 2 * r + 1;
+  const float* kern = kernel_.data();
+  float* tmp = Scratch::sized(S.tmp, static_cast<size_t>(reg.height) * roi.width * nch);
+  const size_t tmp_plane = static_cast<size_t>(reg.height) * roi.width;
+  // Interior output columns read reg columns u - r .. u + r directly.
+  const int in0 = std::max(roi.x, r), in1 = std::min(roi.x + roi.width, W - r);  // [in0, in1)
+  const int line = 4 * (gw - 1);  // pixels covered by node_row output
   cv::parallel_for_(cv::Range(reg.y, reg.y + reg.height), [&](const cv::Range& rows) {
-  for (int v = rows.start; v < rows.end; ++v)
-    for (int u = reg.x; u < reg.x + reg.width; ++u) {
-      const float* pr = &rays_[(static_cast<size_t>(v) * W + u) * 3];
-      const Vec3 d = fs.r_nc * Vec3(pr[0], pr[1], pr[2]);
-      // Angle above the horizon from sines: (sin el + sin beta0) / cos beta0, exact to first
-      // order across the one-pixel transition and monotonic everywhere.
-      const double sin_el = std::clamp(-d.z(), -1.0, 1.0);
-      const double above = (sin_el + fs.sin_dip) / cos_dip;
-      const double ground_cov = std::clamp(0.5 - above / fs.ifov, 0.0, 1.0);
-      const double z_sky = node_lerp(f_sky, u, v), z_ground = node_lerp(f_ground, u, v);
-      const double a_cloud = env.cloud_cover >= 1 ? 1.0 : cloud_alpha(node_lerp(f_cloud, u, v));
-      double sky, cloud, gnd, sun_disk = 0, glare = 0;
-      const double el_above = std::max(0.0, above);
-      if (thermal) {
-        sky = sky_brightness_temperature_k(t_air, env.thermal.zenith_emissivity, std::asin(sin_el)) +
-              env.thermal.sky_std_k * z_sky;
-        cloud = t_air + env.thermal.cloud_delta_k + 0.5 * z_ground;
-        gnd = t_air + env.thermal.ground_delta_k + env.thermal.ground_std_k * z_ground;
-        if (ground_cov > 0) {
-          const double c = node_lerp(f_gtrans, u, v);
-          gnd = c * gnd + (1.0 - c) * t_air;  // the horizon sky is at air temperature
-        }
-      } else {
-        sky = env.sky_mean_dn * (1.0 + env.sky_horizon_gain * (std::exp(-el_above / 0.12) - 0.5)) + env.sky_std_dn * z_sky;
-        cloud = env.cloud_mean_dn + env.cloud_std_dn * z_ground;
-        gnd = env.ground_mean_dn + env.ground_std_dn * z_ground;
-        if (ground_cov > 0) {
-          const double c = node_lerp(f_gtrans, u, v);
-          gnd = c * gnd + (1.0 - c) * horizon_sky_dn;
-        }
-      }
-      if (fs.sun_visibility > 0) {
-        const double theta = std::acos(std::clamp(d.dot(fs.sun_ned), -1.0, 1.0));
-        sun_disk = std::clamp(0.5 + (kSunRadiusRad - theta) / fs.ifov, 0.0, 1.0) * (1.0 - 0.9 * a_cloud);
-        const double q = glare_radius / std::max(theta, kSunRadiusRad);
-        glare = fs.sun_visibility * sat_value * q * q;
-      }
-      const double sun_value = thermal ? t_air + kSunDiskK : kSunDiskDn;
-      for (int c = 0; c < nch; ++c) {
-        double x = ((1.0 - a_cloud) * sky * (*sky_tint)[c] + a_cloud * cloud);
-        x = x * (1.0 - sun_disk) + sun_disk * sun_value;
-        x = x * (1.0 - ground_cov) + ground_cov * gnd * (*ground_tint)[c];
-        for (const Layer& L : layers) {
-          if (!L.drawn) continue;
+    const size_t n = static_cast<size_t>(reg.width);
+    float* base = row_buffers().get(static_cast<size_t>(gw) + 4 * static_cast<size_t>(line) + (nch + 1) * n);
+    float* col = base;
+    float* zs = col + gw;
+    float* zg = zs + line;
+    float* zc = zg + line;
+    float* gt = zc + line;
+    float* rad[3] = {gt + line, nullptr, nullptr};
+    for (int c = 1; c < nch; ++c) rad[c] = rad[c - 1] + n;
+    float* glare = rad[nch - 1] + n;
+    for (int v = rows.start; v < rows.end; ++v) {
+      const int j = v / kNodeStep - gj0;
+      const float fy = static_cast<float>(v % kNodeStep) / kNodeStep;
+      node_row(f_sky, gw, j, fy, col, zs);
+      node_row(f_ground, gw, j, fy, col, zg);
+      if (partial_cloud) node_row(f_cloud, gw, j, fy, col, zc);
+      node_row(f_gtrans, gw, j, fy, col, gt);
+      const int off = reg.x - gi0 * kNodeStep;  // first region pixel in the node_row output
+      const size_t o = static_cast<size_t>(v) * W + reg.x;
+      const float* rx = ray_x + o;
+      const float* ry = ray_y + o;
+      const float* rz = ray_z + o;
+      if (thermal)
+        background_row_for<Modality::kThermal>(P, reg.width, rx, ry, rz, zs + off, zg + off, zc + off, gt + off, rad[0],
+                                           rad[1], rad[2], glare);
+      else if (colour)
+        background_row_for<Modality::kColor>(P, reg.width, rx, ry, rz, zs + off, zg + off, zc + off, gt + off, rad[0],
+                                         rad[1], rad[2], glare);
+      else
+        background_row_for<Modality::kPanchromatic>(P, reg.width, rx, ry, rz, zs + off, zg + off, zc + off, gt + off,
+                                                rad[0], rad[1], rad[2], glare);
+      for (const Layer& L : layers) {
+        if (!L.drawn || v < L.box.y || v >= L.box.y + L.box.height) continue;
+        const int u0 = std::max(L.box.x, reg.x), u1 = std::min(L.box.x + L.box.width, reg.x + reg.width);
+        for (int u = u0; u < u1; ++u) {
           double ca, ce, cr;
           L.coverage(u, v, ca, ce, cr);
           if (ca + ce + cr <= 0) continue;
-          if (L.relative)
-            x += L.transmittance * ((ca + kRotorAlpha * cr) * L.airframe_value + ce * L.engine_value);
-          else
-            x += L.transmittance * (ca * (L.airframe_value - x) + ce * (L.engine_value - x) +
-                                    kRotorAlpha * cr * (L.airframe_value - x));
-        }
-        x += glare;
-        rad[(static_cast<size_t>(v - reg.y) * reg.width + (u - reg.x)) * nch + c] = static_cast<float>(x);
-      }
-    }
-  });
-
-  // 3. PSF: separable Gaussian, reflect-101 at the image border (not at the region border).
-  // Tap offsets are tabulated once; the summation order per pixel is fixed (k = -r..r).
-  const int kr = r, taps = 2 * r + 1;
-  std::vector<int> col_off(static_cast<size_t>(roi.width) * taps), row_off(static_cast<size_t>(roi.height) * taps);
-  for (int u = roi.x; u < roi.x + roi.width; ++u)
-    for (int k = -kr; k <= kr; ++k) col_off[(u - roi.x) * taps + k + kr] = (reflect101(u + k, W) - reg.x) * nch;
-  for (int v = roi.y; v < roi.y + roi.height; ++v)
-    for (int k = -kr; k <= kr; ++k)
-      row_off[(v - roi.y) * taps + k + kr] = (reflect101(v + k, H) - reg.y) * roi.width * nch;
-  std::unique_ptr<float[]> tmp(new float[static_cast<size_t>(reg.height) * roi.width * nch]);
-  cv::parallel_for_(cv::Range(reg.y, reg.y + reg.height), [&](const cv::Range& rows) {
-    for (int v = rows.start; v < rows.end; ++v) {
-      const float* src = &rad[static_cast<size_t>(v - reg.y) * reg.width * nch];
-      float* dst = &tmp[static_cast<size_t>(v - reg.y) * roi.width * nch];
-      for (int u = 0; u < roi.width; ++u) {
-        const int* off = &col_off[u * taps];
-        for (int c = 0; c < nch; ++c) {
-          float s = 0;
-          for (int k = 0; k < taps; ++k) s += kernel_[k] * src[off[k] + c];
-          dst[u * nch + c] = s;
-        }
-      }
-    }
-  });
-
-  // 4. Blur columns, pick the Bayer channel, add noise, quantise. Gaussian noise comes in
-  // Box-Muller pairs: full-frame pixels 2m and 2m+1 share the hash of m (cosine and sine).
-  out.image = cv::Mat(roi.height, roi.width, thermal ? CV_16UC1 : CV_8UC1);
-  const double g = sensor_.electrons_per_dn;
-  cv::parallel_for_(cv::Range(roi.y, roi.y + roi.height), [&](const cv::Range& rows) {
-    uint64_t cached_pair = UINT64_MAX;
-    double pair_r = 0, pair_cos = 0, pair_sin = 0;
-    for (int v = rows.start; v < rows.end; ++v) {
-      const int* off = &row_off[(v - roi.y) * taps];
-      for (int u = roi.x; u < roi.x + roi.width; ++u) {
-        const int c = colour ? bayer_channel(u, v) : 0;
-        const float* col = &tmp[static_cast<size_t>(u - roi.x) * nch + c];
-        float s = 0;
-        for (int k = 0; k < taps; ++k) s += kernel_[k] * col[off[k]];
-        const uint64_t pix = static_cast<uint64_t>(v) * W + u;
-        double n = 0;
-        if (sensor_.noise) {
-          const uint64_t pair = pix >> 1;
-          if (pair != cached_pair) {
-            const uint64_t h = hash64(env.seed, frame_index, pair, kPixelNoiseSalt);
-            const double u1 = ((h >> 32) + 0.5) * (1.0 / 4294967296.0);
-            const double u2 = ((h & 0xFFFFFFFFULL) + 0.5) * (1.0 / 4294967296.0);
-            pair_r = std::sqrt(-2.0 * std::log(u1));
-            pair_cos = std::cos(6.283185307179586 * u2);
-            pair_sin = std::sin(6.283185307179586 * u2);
-            cached_pair = pair;
+          for (int c = 0; c < nch; ++c) {
+            double x = rad[c][u - reg.x];
+            if (L.relative)
+              x += L.transmittance * ((ca + kRotorAlpha * cr) * L.airframe_value + ce * L.engine_value);
+            else
+              x += L.transmittance * (ca * (L.airframe_value - x) + ce * (L.engine_value - x) +
+                                      kRotorAlpha * cr * (L.airframe_value - x));
+            rad[c][u - reg.x] = static_cast<float>(x);
           }
-          n = pair_r * ((pix & 1) ? pair_sin : pair_cos);
         }
-      if (thermal) {
-        const double counts = sensor_.counts_at_air + sensor_.counts_per_kelvin * (s - t_air) +
-                              n * sensor_.netd_k * sensor_.counts_per_kelvin;
-        out.image.at<uint16_t>(v - roi.y, u - roi.x) =
-            static_cast<uint16_t>(std::clamp(std::lround(counts), 0L, 16383L));
+      }
+      for (int c = 0; c < nch; ++c) {
+        float* x = rad[c];
+        for (size_t k = 0; k < n; ++k) x[k] += glare[k];
+        float* dst = tmp + c * tmp_plane + static_cast<size_t>(v - reg.y) * roi.width;
+        if (in1 > in0) convolve_row(in1 - in0, x + (in0 - r - reg.x), kern, taps, dst + (in0 - roi.x));
+        for (int u = roi.x; u < roi.x + roi.width; ++u) {
+          if (u >= in0 && u < in1) {
+            u = in1 - 1;
+            continue;
+          }
+          float s = 0;
+          for (int k = 0; k < taps; ++k) s += kern[k] * x[reflect101(u + k - r, W) - reg.x];
+          dst[u - roi.x] = s;
+        }
+      }
+    }
+  });
+
+  // 4. PSF along the columns, the Bayer channel, sensor noise, quantisation.
+  out.image = cv::Mat(roi.height, roi.width, thermal ? CV_16UC1 : CV_8UC1);
+  NoiseKey key;
+  {
+    const uint64_t h = hash64(env.seed, frame_index, kPixelNoiseSalt);
+    key.a = static_cast<uint32_t>(h);
+    key.b = static_cast<uint32_t>(h >> 32);
+    key.c = static_cast<uint32_t>(mix64(h));
+  }
+  const float g = static_cast<float>(sensor_.electrons_per_dn);
+  const float read2 = static_cast<float>(sensor_.read_noise_e * sensor_.read_noise_e);
+  cv::parallel_for_(cv::Range(roi.y, roi.y + roi.height), [&](const cv::Range& rows) {
+    const size_t n = static_cast<size_t>(roi.width);
+    float* s = row_buffers().get(3 * n);
+    float* s2 = s + n;
+    std::vector<const float*> src(static_cast<size_t>(taps));
+    for (int v = rows.start; v < rows.end; ++v) {
+      auto blur_plane = [&](int c, float* dst) {
+        for (int k = 0; k < taps; ++k)
+          src[k] = tmp + c * tmp_plane + static_cast<size_t>(reflect101(v + k - r, H) - reg.y) * roi.width;
+        convolve_rows(roi.width, src.data(), kern, taps, dst);
+      };
+      if (colour) {
+        // RGGB: even rows R G R G ..., odd rows G B G B ... (full-frame parity).
+        const int c_even = (v & 1) == 0 ? 0 : 1, c_odd = (v & 1) == 0 ? 1 : 2;
+        blur_plane(c_even, s);
+        blur_plane(c_odd, s2);
+        for (int u = roi.x; u < roi.x + roi.width; ++u)
+          if (u & 1) s[u - roi.x] = s2[u - roi.x];
       } else {
-        const double sig = std::max(0.0, static_cast<double>(s));
-        const double dn = s + n * std::sqrt(sig * g + sensor_.read_noise_e * sensor_.read_noise_e) / g;
-        out.image.at<uint8_t>(v - roi.y, u - roi.x) = static_cast<uint8_t>(std::clamp(std::lround(dn), 0L, 255L));
+        blur_plane(0, s);
       }
-      }
+      const uint32_t pix0 = static_cast<uint32_t>(static_cast<uint64_t>(v) * W + roi.x);
+      const float cpk = static_cast<float>(sensor_.counts_per_kelvin), c_air = static_cast<float>(sensor_.counts_at_air);
+      const float netd_counts = static_cast<float>(sensor_.netd_k * sensor_.counts_per_kelvin);
+      if (thermal)
+        (sensor_.noise ? quantise_thermal<true> : quantise_thermal<false>)(
+            roi.width, s, key, pix0, c_air, cpk, P.t_air, netd_counts, out.image.ptr<uint16_t>(v - roi.y));
+      else
+        (sensor_.noise ? quantise_visible<true> : quantise_visible<false>)(roi.width, s, key, pix0, g, read2,
+                                                                           out.image.ptr<uint8_t>(v - roi.y));
     }
   });
   return out;

@@ -1,0 +1,120 @@
+// Branch-free single-precision elementary functions for the renderer's row loops.
+//
+// The libm functions are calls the compiler cannot vectorise; these are plain arithmetic and
+// selects, so a loop over a row that uses them compiles to SIMD code. Same results in the
+// vectorised body and the scalar remainder of a loop (IEEE add/mul/div/sqrt only, no FMA
+// assumed), so a pixel's value does not depend on where a row or window starts.
+// Polynomials: Cephes (S. L. Moshier), single precision. Accuracy (test_render_fast_math):
+// exp, log relative 2e-7; cos_2pi absolute 2e-7; atan2 absolute 2e-7 rad.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+
+namespace dsaa::render::fast {
+
+inline float from_bits(uint32_t b) {
+  float f;
+  std::memcpy(&f, &b, sizeof f);
+  return f;
+}
+inline uint32_t to_bits(float f) {
+  uint32_t b;
+  std::memcpy(&b, &f, sizeof b);
+  return b;
+}
+
+/// x clamped to [lo, hi], two ordered selects (a nested ?: compiles to an unordered compare
+/// the SSE2 vectoriser does not have).
+inline float clamp(float x, float lo, float hi) {
+  x = x < lo ? lo : x;
+  return x > hi ? hi : x;
+}
+
+/// floor for |x| < 2^31 (vectorisable without SSE4.1 round instructions).
+inline float floor_small(float x) {
+  const float t = static_cast<float>(static_cast<int32_t>(x));
+  return t > x ? t - 1.0f : t;
+}
+
+/// e^x; x clamped to [-87.3, 88.7] (e^-87.3 ~ 1.2e-38 stands for 0).
+inline float exp(float x) {
+  x = clamp(x, -87.3f, 88.7f);
+  const float n = floor_small(x * 1.44269504088896341f + 0.5f);
+  x = x - n * 0.693359375f - n * -2.12194440e-4f;
+  const float z = x * x;
+  float y = 1.9875691500e-4f;
+  y = y * x + 1.3981999507e-3f;
+  y = y * x + 8.3334519073e-3f;
+  y = y * x + 4.1665795894e-2f;
+  y = y * x + 1.6666665459e-1f;
+  y = y * x + 5.0000001201e-1f;
+  y = y * z + x + 1.0f;
+  return y * from_bits(static_cast<uint32_t>(static_cast<int32_t>(n) + 127) << 23);
+}
+
+/// Natural logarithm of a normal positive float (x >= 1.2e-38).
+inline float log(float x) {
+  const uint32_t b = to_bits(x);
+  float e = static_cast<float>(static_cast<int32_t>(b >> 23) - 126);
+  float m = from_bits((b & 0x007FFFFFu) | 0x3F000000u);  // [0.5, 1)
+  const bool small = m < 0.707106781186547524f;
+  e = small ? e - 1.0f : e;
+  m = small ? m + m - 1.0f : m - 1.0f;
+  const float z = m * m;
+  float y = 7.0376836292e-2f;
+  y = y * m - 1.1514610310e-1f;
+  y = y * m + 1.1676998740e-1f;
+  y = y * m - 1.2420140846e-1f;
+  y = y * m + 1.4249322787e-1f;
+  y = y * m - 1.6668057665e-1f;
+  y = y * m + 2.0000714765e-1f;
+  y = y * m - 2.4999993993e-1f;
+  y = y * m + 3.3333331174e-1f;
+  y = y * m * z;
+  y = y + e * -2.12194440e-4f;
+  y = y - 0.5f * z;
+  return m + y + e * 0.693359375f;
+}
+
+/// cos(2 pi t) for t in [0, 1].
+inline float cos_2pi(float t) {
+  const float q = floor_small(4.0f * t + 0.5f);      // nearest quarter turn, 0..4
+  const float r = (4.0f * t - q) * 1.57079632679489662f;  // [-pi/4, pi/4]
+  const float z = r * r;
+  const float c = ((2.443315711809948e-5f * z - 1.388731625493765e-3f) * z + 4.166664568298827e-2f) * z * z -
+                  0.5f * z + 1.0f;
+  const float s = ((-1.9515295891e-4f * z + 8.3321608736e-3f) * z - 1.6666654611e-1f) * z * r + r;
+  const int32_t k = static_cast<int32_t>(q) & 3;
+  // cos(k pi/2 + r): k = 0 cos r, 1 -sin r, 2 -cos r, 3 sin r
+  const float v = (k & 1) ? s : c;
+  return (k == 1 || k == 2) ? -v : v;
+}
+
+/// atan2(y, x) for y >= 0 (result in [0, pi]); atan2(0, 0) = 0.
+inline float atan2_upper(float y, float x) {
+  const float ax = x < 0 ? -x : x;
+  const float hi = y > ax ? y : ax, lo = y > ax ? ax : y;
+  const float a = lo / (hi > 0 ? hi : 1.0f);  // [0, 1]
+  const bool big = a > 0.414213562373095f;    // tan(pi/8)
+  const float reduced = (a - 1.0f) / (a + 1.0f);
+  const float t = big ? reduced : a;
+  const float z = t * t;
+  float p = ((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z - 3.33329491539e-1f;
+  float r = p * z * t + t;
+  r = big ? r + 0.785398163397448310f : r;
+  r = y > ax ? 1.57079632679489662f - r : r;
+  return x < 0 ? 3.14159265358979324f - r : r;
+}
+
+/// 32-bit integer mixer (C. Wellons' "lowbias32"): a bijection with full avalanche.
+inline uint32_t mix32(uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x7FEB352Du;
+  x ^= x >> 15;
+  x *= 0x846CA68Bu;
+  x ^= x >> 16;
+  return x;
+}
+
+}  // namespace dsaa::render::fast
