@@ -376,16 +376,6 @@ inline float ground_coverage(const PixelParams& P, float rz_dot, float& above) {
   return fast::clamp(g, 0.0f, 1.0f);
 }
 
-/// Ground coverage of n pixels (rays in planes rx, ry, rz).
-DSAA_ROW_KERNEL void ground_coverage_row(const PixelParams& params, int n, const float* rx, const float* ry, const float* rz,
-                         float* gc) {
-  const PixelParams P = params;
-  for (int i = 0; i < n; ++i) {
-    float above;
-    gc[i] = ground_coverage(P, P.m20 * rx[i] + P.m21 * ry[i] + P.m22 * rz[i], above);
-  }
-}
-
 /// Background radiance of n pixels of one row (sky, cloud, sun disk, ground; no intruders and
 /// no glare), per channel plane, and the glare separately (it is added after the intruders).
 /// Inputs: rays, and per pixel the node-interpolated fields zs (sky), zg (ground/cloud texture),
@@ -601,8 +591,9 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   const double k_gtex = 1.0 / env.ground_texture_scale_rad;
   const auto& tstat = texture_stats();
   const auto& cstat = cloud_stats();
-  auto cloud_field = [&](double x, double y, double z) {
-    return (fbm3(env.seed ^ kCloudSalt, x * k_cloud, y * k_cloud, z * k_cloud, kCloudOctaves) - cstat.mean) / cstat.stdev;
+  auto cloud_field = [&](double x, double y, double z, LatticeCache* cache = nullptr) {
+    return (fbm3(env.seed ^ kCloudSalt, x * k_cloud, y * k_cloud, z * k_cloud, kCloudOctaves, cache) - cstat.mean) /
+           cstat.stdev;
   };
   if (env.cloud_cover > 0) fs.cloud_threshold = env.cloud_cover >= 1 ? -1e9 : cstat.quantile(1.0 - env.cloud_cover);
   auto cloud_alpha = [&](double field) {
@@ -687,20 +678,28 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   const size_t nodes = static_cast<size_t>(gw) * gh;
   unsigned char* cell_sky = Scratch::sized(S.cell_sky, static_cast<size_t>(cw) * ch);
   unsigned char* cell_ground = Scratch::sized(S.cell_ground, static_cast<size_t>(cw) * ch);
+  // A cell's flags come from the angle above the horizon at the corner pixels of its part of
+  // the region, widened by 2 px (the angle is smooth: over 3 px it departs from its corner range
+  // by far less than that). Flags may only err towards computing a node no pixel needs.
+  const float flag_margin = 2.0f / P.inv_ifov;
+  const float half_px = 0.5f / P.inv_ifov;
   cv::parallel_for_(cv::Range(0, ch), [&](const cv::Range& cells) {
-    float* gc = row_buffers().get(static_cast<size_t>(reg.width));
     for (int cj = cells.start; cj < cells.end; ++cj) {
-      std::fill(cell_sky + static_cast<size_t>(cj) * cw, cell_sky + static_cast<size_t>(cj + 1) * cw, 0);
-      std::fill(cell_ground + static_cast<size_t>(cj) * cw, cell_ground + static_cast<size_t>(cj + 1) * cw, 0);
-      const int v0 = std::max(reg.y, (gj0 + cj) * kNodeStep), v1 = std::min(reg.y + reg.height, (gj0 + cj + 1) * kNodeStep);
-      for (int v = v0; v < v1; ++v) {
-        const size_t o = static_cast<size_t>(v) * W + reg.x;
-        ground_coverage_row(P, reg.width, ray_x + o, ray_y + o, ray_z + o, gc);
-        for (int k = 0; k < reg.width; ++k) {
-          const size_t c = static_cast<size_t>(cj) * cw + ((reg.x + k) / kNodeStep - gi0);
-          cell_sky[c] |= gc[k] < 1.0f;
-          cell_ground[c] |= gc[k] > 0.0f;
-        }
+      const int v0 = std::max(reg.y, (gj0 + cj) * kNodeStep), v1 = std::min(reg.y + reg.height, (gj0 + cj + 1) * kNodeStep) - 1;
+      for (int ci = 0; ci < cw; ++ci) {
+        const int u0 = std::max(reg.x, (gi0 + ci) * kNodeStep), u1 = std::min(reg.x + reg.width, (gi0 + ci + 1) * kNodeStep) - 1;
+        float lo = 1e30f, hi = -1e30f;
+        for (const int v : {v0, v1})
+          for (const int u : {u0, u1}) {
+            const size_t o = static_cast<size_t>(v) * W + u;
+            float above;
+            ground_coverage(P, P.m20 * ray_x[o] + P.m21 * ray_y[o] + P.m22 * ray_z[o], above);
+            lo = std::min(lo, above);
+            hi = std::max(hi, above);
+          }
+        const size_t c = static_cast<size_t>(cj) * cw + ci;
+        cell_sky[c] = hi > -half_px - flag_margin;    // some pixel may have ground coverage < 1
+        cell_ground[c] = lo < half_px + flag_margin;  // some pixel may have ground coverage > 0
       }
     }
   });
@@ -741,16 +740,18 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   };
   // 2a. Sky and cloud fields where sky is seen.
   cv::parallel_for_(cv::Range(gj0, gj1 + 1), [&](const cv::Range& rows) {
+    LatticeCache sky_cache[kTextureOctaves], cloud_cache[kCloudOctaves];
     for (int j = rows.start; j < rows.end; ++j)
       for (int i = gi0; i <= gi1; ++i) {
         const size_t k = static_cast<size_t>(j - gj0) * gw + (i - gi0);
         f_sky[k] = f_cloud[k] = 0.f;
         if (!node_sky[k]) continue;
         const Vec3 d = node_dir(j, i);
-        f_sky[k] = static_cast<float>(
-            (fbm3(env.seed ^ kSkySalt, d.x() * k_tex, d.y() * k_tex, d.z() * k_tex, kTextureOctaves) - tstat.mean) /
-            tstat.stdev);
-        if (partial_cloud) f_cloud[k] = static_cast<float>(cloud_field(d.x(), d.y(), d.z()));
+        f_sky[k] = static_cast<float>((fbm3(env.seed ^ kSkySalt, d.x() * k_tex, d.y() * k_tex, d.z() * k_tex,
+                                            kTextureOctaves, sky_cache) -
+                                       tstat.mean) /
+                                      tstat.stdev);
+        if (partial_cloud) f_cloud[k] = static_cast<float>(cloud_field(d.x(), d.y(), d.z(), cloud_cache));
       }
   });
   // Cells where cloud may show need the ground field too (cloud texture). A cell's cloud
@@ -770,6 +771,7 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   spread(cell_ground, node_ground);
   // 2b. Ground texture and transmittance.
   cv::parallel_for_(cv::Range(gj0, gj1 + 1), [&](const cv::Range& rows) {
+    LatticeCache ground_cache[kTextureOctaves];
     for (int j = rows.start; j < rows.end; ++j)
       for (int i = gi0; i <= gi1; ++i) {
         const size_t k = static_cast<size_t>(j - gj0) * gw + (i - gi0);
@@ -777,10 +779,10 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
         if (!node_ground[k] && !node_gtrans[k]) continue;
         const Vec3 d = node_dir(j, i);
         if (node_ground[k])
-          f_ground[k] = static_cast<float>(
-              (fbm3(env.seed ^ kGroundSalt, d.x() * k_gtex, d.y() * k_gtex, d.z() * k_gtex, kTextureOctaves) -
-               tstat.mean) /
-              tstat.stdev);
+          f_ground[k] = static_cast<float>((fbm3(env.seed ^ kGroundSalt, d.x() * k_gtex, d.y() * k_gtex,
+                                                 d.z() * k_gtex, kTextureOctaves, ground_cache) -
+                                            tstat.mean) /
+                                           tstat.stdev);
         if (node_gtrans[k]) f_gtrans[k] = static_cast<float>(ground_transmittance(d));
       }
   });

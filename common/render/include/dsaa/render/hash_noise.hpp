@@ -42,30 +42,47 @@ inline double lattice_value(uint64_t seed, int64_t i, int64_t j, int64_t k) {
   return 2.0 * hash_uniform(mix64(key)) - 1.0;
 }
 
+/// The eight lattice values of the last cell value_noise3 sampled, kept between calls: samples
+/// close together (a row of texture nodes) mostly fall in the same cell, and the values are the
+/// same numbers whether hashed again or remembered.
+struct LatticeCache {
+  bool valid = false;
+  uint64_t seed = 0;
+  int64_t i = 0, j = 0, k = 0;
+  double c[8] = {};
+};
+
 /// 3-D value noise in [-1, 1], C1-continuous (quintic fade), trilinear over the lattice.
-inline double value_noise3(uint64_t seed, double x, double y, double z) {
+/// `cache` (optional) remembers the cell's lattice values; the result does not depend on it.
+inline double value_noise3(uint64_t seed, double x, double y, double z, LatticeCache* cache = nullptr) {
   const double fx = std::floor(x), fy = std::floor(y), fz = std::floor(z);
   const auto i = static_cast<int64_t>(fx), j = static_cast<int64_t>(fy), k = static_cast<int64_t>(fz);
   const double tx = x - fx, ty = y - fy, tz = z - fz;
   auto fade = [](double t) { return t * t * t * (t * (t * 6.0 - 15.0) + 10.0); };
   const double sx = fade(tx), sy = fade(ty), sz = fade(tz);
   auto lerp = [](double a, double b, double t) { return a + (b - a) * t; };
-  const double c000 = lattice_value(seed, i, j, k), c100 = lattice_value(seed, i + 1, j, k);
-  const double c010 = lattice_value(seed, i, j + 1, k), c110 = lattice_value(seed, i + 1, j + 1, k);
-  const double c001 = lattice_value(seed, i, j, k + 1), c101 = lattice_value(seed, i + 1, j, k + 1);
-  const double c011 = lattice_value(seed, i, j + 1, k + 1);
-  const double c111 = lattice_value(seed, i + 1, j + 1, k + 1);
-  return lerp(lerp(lerp(c000, c100, sx), lerp(c010, c110, sx), sy),
-              lerp(lerp(c001, c101, sx), lerp(c011, c111, sx), sy), sz);
+  LatticeCache local;
+  LatticeCache& L = cache ? *cache : local;
+  if (!(L.valid && L.seed == seed && L.i == i && L.j == j && L.k == k)) {
+    L.c[0] = lattice_value(seed, i, j, k), L.c[1] = lattice_value(seed, i + 1, j, k);
+    L.c[2] = lattice_value(seed, i, j + 1, k), L.c[3] = lattice_value(seed, i + 1, j + 1, k);
+    L.c[4] = lattice_value(seed, i, j, k + 1), L.c[5] = lattice_value(seed, i + 1, j, k + 1);
+    L.c[6] = lattice_value(seed, i, j + 1, k + 1);
+    L.c[7] = lattice_value(seed, i + 1, j + 1, k + 1);
+    L.valid = true, L.seed = seed, L.i = i, L.j = j, L.k = k;
+  }
+  const double* c = L.c;
+  return lerp(lerp(lerp(c[0], c[1], sx), lerp(c[2], c[3], sx), sy),
+              lerp(lerp(c[4], c[5], sx), lerp(c[6], c[7], sx), sy), sz);
 }
 
 /// Fractal sum of `octaves` value-noise layers (lacunarity 2, gain 0.5), normalised so the
-/// weights sum to 1; the result lies in [-1, 1].
-inline double fbm3(uint64_t seed, double x, double y, double z, int octaves) {
+/// weights sum to 1; the result lies in [-1, 1]. `caches` (optional): one LatticeCache per octave.
+inline double fbm3(uint64_t seed, double x, double y, double z, int octaves, LatticeCache* caches = nullptr) {
   double sum = 0, amp = 1, norm = 0, f = 1;
   for (int o = 0; o < octaves; ++o) {
     sum += amp * value_noise3(seed + 0x632BE59BD9B4E019ULL * static_cast<uint64_t>(o + 1),
-                              x * f, y * f, z * f);
+                              x * f, y * f, z * f, caches ? caches + o : nullptr);
     norm += amp;
     amp *= 0.5;
     f *= 2.0;
