@@ -10,6 +10,7 @@ dsaa_library(dsaa_render
 set_source_files_properties(src/renderer.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-fno-thread-jumps")
 
 dsaa_test(test_render_hash_noise SOURCES test/test_hash_noise.cpp DEPS dsaa_render)
+dsaa_test(test_render_fast_math SOURCES test/test_fast_math.cpp DEPS dsaa_render)
 dsaa_test(test_render_aircraft SOURCES test/test_aircraft.cpp DEPS dsaa_render)
 dsaa_test(test_render_atmosphere SOURCES test/test_atmosphere.cpp DEPS dsaa_render)
 dsaa_test(test_render_scene SOURCES test/test_scene.cpp DEPS dsaa_render)
@@ -17,5 +18,5 @@ dsaa_test(test_render_renderer SOURCES test/test_renderer.cpp DEPS dsaa_render T
 dsaa_test(test_render_reference SOURCES test/test_reference.cpp test/reference_renderer.cpp DEPS dsaa_render TIMEOUT 300)
 dsaa_test(test_render_clip_statistics SOURCES test/test_clip_statistics.cpp DEPS dsaa_render TIMEOUT 300)
 
-dsaa_benchmark(bench_render SOURCES bench/bench_render.cpp DEPS dsaa_render)
+dsaa_benchmark(bench_render SOURCES bench/bench_render.cpp test/reference_renderer.cpp DEPS dsaa_render)
 

@@ -1,9 +1,12 @@
 // Render time per frame per camera type (pan 1280x960 Mono8, colour 1280x960 Bayer RG8, IR
 // 320x240 Mono16) and for a 150x100 search window (thesis 6.1.1). Wall-clock time; the renderer
 // spreads rows over OpenCV's thread pool (set OPENCV_FOR_THREADS_NUM=1 for one thread).
-// Run: build/bench/bench_render --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// The reference_* cases time the renderer before issue 18 (test/reference_renderer.cpp, the old
+// code verbatim) in the same run, so the speed-up is measured under the same machine load.
+// Run: OPENCV_FOR_THREADS_NUM=1 build/bench/bench_render --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include "../test/reference_renderer.hpp"
 #include "dsaa/core/units.hpp"
 #include "dsaa/render/renderer.hpp"
 
@@ -55,6 +58,16 @@ void frame(benchmark::State& st, Modality m, double cloud) {
   st.counters["px"] = r.camera().width() * r.camera().height();
 }
 
+void reference_frame(benchmark::State& st, Modality m, double cloud) {
+  const Renderer& fast = renderer(m);  // the same camera and sensor
+  static const reference::Renderer pan(CameraModel::panchromatic_default(), SensorModel{});
+  static const reference::Renderer ir(fast.camera(), fast.sensor());
+  const reference::Renderer& r = m == Modality::kThermal ? ir : pan;
+  const Scene s = encounter(cloud);
+  uint64_t k = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(r.render(s, k++).image.data);
+}
+
 void window(benchmark::State& st, Modality m) {
   const Renderer& r = renderer(m);
   const Scene s = encounter(0.5);
@@ -70,6 +83,8 @@ BENCHMARK_CAPTURE(frame, pan_clear, Modality::kPanchromatic, 0.0)->Unit(benchmar
 BENCHMARK_CAPTURE(frame, pan_cloudy, Modality::kPanchromatic, 0.5)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(frame, color_cloudy, Modality::kColor, 0.5)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(frame, ir_cloudy, Modality::kThermal, 0.5)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(reference_frame, pan_clear, Modality::kPanchromatic, 0.0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(reference_frame, ir_cloudy, Modality::kThermal, 0.5)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(window, pan_150x100, Modality::kPanchromatic)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK_CAPTURE(window, ir_150x100, Modality::kThermal)->Unit(benchmark::kMicrosecond)->UseRealTime();
 

@@ -8,8 +8,11 @@
 // exp, log relative 2e-7; cos_2pi absolute 2e-7; atan2 absolute 2e-7 rad.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
+
+#include "dsaa/render/hash_noise.hpp"
 
 namespace dsaa::render::fast {
 
@@ -115,6 +118,26 @@ inline uint32_t mix32(uint32_t x) {
   x *= 0x846CA68Bu;
   x ^= x >> 16;
   return x;
+}
+
+/// Keys of one frame's sensor noise: three 32-bit words of a 64-bit hash of (seed, frame).
+struct NoiseKey {
+  uint32_t a = 0, b = 0, c = 0;
+};
+inline NoiseKey noise_key(uint64_t frame_hash) {
+  return {static_cast<uint32_t>(frame_hash), static_cast<uint32_t>(frame_hash >> 32),
+          static_cast<uint32_t>(mix64(frame_hash))};
+}
+
+/// Standard normal deviate of full-frame pixel `pix` in the frame of `k`: Box-Muller (cosine
+/// branch) on two 32-bit words of a counter hash of the pixel index. u1 has 31 bits, so
+/// |z| <= sqrt(-2 ln(2^-32)) = 6.66 (as the 32-bit halves of the SplitMix64 it replaced).
+inline float pixel_gaussian(NoiseKey k, uint32_t pix) {
+  const uint32_t h1 = mix32(mix32(pix ^ k.a) ^ k.b);
+  const uint32_t h2 = mix32(h1 ^ k.c);
+  const float u1 = (static_cast<float>(static_cast<int32_t>(h1 >> 1)) + 0.5f) * 4.656612873077393e-10f;  // (0, 1]
+  const float u2 = static_cast<float>(static_cast<int32_t>(h2 >> 8)) * 5.9604644775390625e-8f;           // [0, 1)
+  return std::sqrt(-2.0f * log(u1)) * cos_2pi(u2);
 }
 
 }  // namespace dsaa::render::fast

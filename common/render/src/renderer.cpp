@@ -473,31 +473,16 @@ DSAA_ROW_KERNEL void convolve_rows(int n, const float* const* rows, const float*
   }
 }
 
-/// Keys of a frame's sensor noise: one 64-bit hash of (seed, frame), split in 32-bit words.
-struct NoiseKey {
-  uint32_t a = 0, b = 0, c = 0;
-};
-
-/// Standard normal deviate of full-frame pixel `pix` (Box-Muller, cosine branch, on two 32-bit
-/// words of a per-pixel counter hash).
-inline float pixel_gaussian(NoiseKey k, uint32_t pix) {
-  const uint32_t h1 = fast::mix32(fast::mix32(pix ^ k.a) ^ k.b);
-  const uint32_t h2 = fast::mix32(h1 ^ k.c);
-  const float u1 = (static_cast<float>(static_cast<int32_t>(h1 >> 1)) + 0.5f) * 4.656612873077393e-10f;  // (0, 1]
-  const float u2 = static_cast<float>(static_cast<int32_t>(h2 >> 8)) * 5.9604644775390625e-8f;     // [0, 1)
-  return std::sqrt(-2.0f * fast::log(u1)) * fast::cos_2pi(u2);
-}
-
 /// Visible: shot + read noise, rounding, 8-bit clamp.
 template <bool noise>
-DSAA_ROW_KERNEL void quantise_visible(int n, const float* __restrict s, const NoiseKey key, uint32_t pix0, float g,
+DSAA_ROW_KERNEL void quantise_visible(int n, const float* __restrict s, const fast::NoiseKey key, uint32_t pix0, float g,
                       float read2, uint8_t* __restrict out) {
   const float inv_g = 1.0f / g;
   for (int i = 0; i < n; ++i) {
     float dn = s[i];
     if (noise) {
       const float sig = s[i] > 0.0f ? s[i] : 0.0f;
-      dn += pixel_gaussian(key, pix0 + static_cast<uint32_t>(i)) * std::sqrt(sig * g + read2) * inv_g;
+      dn += fast::pixel_gaussian(key, pix0 + static_cast<uint32_t>(i)) * std::sqrt(sig * g + read2) * inv_g;
     }
     dn = fast::clamp(dn, 0.0f, 255.0f);
     out[i] = static_cast<uint8_t>(static_cast<int32_t>(dn + 0.5f));
@@ -506,11 +491,11 @@ DSAA_ROW_KERNEL void quantise_visible(int n, const float* __restrict s, const No
 
 /// Thermal: NETD noise, rounding, 14-bit clamp.
 template <bool noise>
-DSAA_ROW_KERNEL void quantise_thermal(int n, const float* __restrict s, const NoiseKey key, uint32_t pix0, float counts_at_air,
+DSAA_ROW_KERNEL void quantise_thermal(int n, const float* __restrict s, const fast::NoiseKey key, uint32_t pix0, float counts_at_air,
                       float counts_per_k, float t_air, float noise_counts, uint16_t* __restrict out) {
   for (int i = 0; i < n; ++i) {
     float c = counts_at_air + counts_per_k * (s[i] - t_air);
-    if (noise) c += pixel_gaussian(key, pix0 + static_cast<uint32_t>(i)) * noise_counts;
+    if (noise) c += fast::pixel_gaussian(key, pix0 + static_cast<uint32_t>(i)) * noise_counts;
     c = fast::clamp(c, 0.0f, 16383.0f);
     out[i] = static_cast<uint16_t>(static_cast<int32_t>(c + 0.5f));
   }
@@ -866,13 +851,7 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
 
   // 4. PSF along the columns, the Bayer channel, sensor noise, quantisation.
   out.image = cv::Mat(roi.height, roi.width, thermal ? CV_16UC1 : CV_8UC1);
-  NoiseKey key;
-  {
-    const uint64_t h = hash64(env.seed, frame_index, kPixelNoiseSalt);
-    key.a = static_cast<uint32_t>(h);
-    key.b = static_cast<uint32_t>(h >> 32);
-    key.c = static_cast<uint32_t>(mix64(h));
-  }
+  const fast::NoiseKey key = fast::noise_key(hash64(env.seed, frame_index, kPixelNoiseSalt));
   const float g = static_cast<float>(sensor_.electrons_per_dn);
   const float read2 = static_cast<float>(sensor_.read_noise_e * sensor_.read_noise_e);
   cv::parallel_for_(cv::Range(roi.y, roi.y + roi.height), [&](const cv::Range& rows) {
