@@ -6,6 +6,9 @@
 // Run: OPENCV_FOR_THREADS_NUM=1 build/bench/bench_render --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <map>
+#include <memory>
+
 #include "../test/reference_renderer.hpp"
 #include "dsaa/core/units.hpp"
 #include "dsaa/render/renderer.hpp"
@@ -59,10 +62,11 @@ void frame(benchmark::State& st, Modality m, double cloud) {
 }
 
 void reference_frame(benchmark::State& st, Modality m, double cloud) {
-  const Renderer& fast = renderer(m);  // the same camera and sensor
-  static const reference::Renderer pan(CameraModel::panchromatic_default(), SensorModel{});
-  static const reference::Renderer ir(fast.camera(), fast.sensor());
-  const reference::Renderer& r = m == Modality::kThermal ? ir : pan;
+  // The same camera and sensor as the fast case of that modality (one renderer per modality).
+  static std::map<Modality, std::unique_ptr<reference::Renderer>> old;
+  auto& slot = old[m];
+  if (!slot) slot = std::make_unique<reference::Renderer>(renderer(m).camera(), renderer(m).sensor());
+  const reference::Renderer& r = *slot;
   const Scene s = encounter(cloud);
   uint64_t k = 0;
   for (auto _ : st) benchmark::DoNotOptimize(r.render(s, k++).image.data);

@@ -50,3 +50,20 @@ TEST(HashNoise, ValueNoiseInterpolatesLattice) {
   }
   EXPECT_LT(maxjump, 1e-4);
 }
+
+TEST(HashNoise, LatticeCacheGivesTheSameNumbers) {
+  // Walks that stay in a cell, step one cell along one axis, or jump: the cached evaluation is
+  // the uncached one to the bit.
+  LatticeCache caches[5];
+  uint64_t h = 17;
+  double x = 0.3, y = -2.7, z = 11.1;
+  for (int n = 0; n < 20000; ++n) {
+    h = mix64(h);
+    const double step = (h & 3) == 0 ? 3.7 : (h & 3) == 1 ? 0.9 : 0.05;
+    x += step * (hash_uniform(h) - 0.5);
+    y += step * (hash_uniform(mix64(h + 1)) - 0.5);
+    z += step * (hash_uniform(mix64(h + 2)) - 0.5);
+    const uint64_t seed = (h >> 60) == 0 ? 99 : 98;  // an occasional other layer
+    ASSERT_EQ(fbm3(seed, x, y, z, 5, caches), fbm3(seed, x, y, z, 5)) << n;
+  }
+}

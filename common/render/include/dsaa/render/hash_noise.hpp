@@ -64,11 +64,21 @@ inline double value_noise3(uint64_t seed, double x, double y, double z, LatticeC
   LatticeCache local;
   LatticeCache& L = cache ? *cache : local;
   if (!(L.valid && L.seed == seed && L.i == i && L.j == j && L.k == k)) {
-    L.c[0] = lattice_value(seed, i, j, k), L.c[1] = lattice_value(seed, i + 1, j, k);
-    L.c[2] = lattice_value(seed, i, j + 1, k), L.c[3] = lattice_value(seed, i + 1, j + 1, k);
-    L.c[4] = lattice_value(seed, i, j, k + 1), L.c[5] = lattice_value(seed, i + 1, j, k + 1);
-    L.c[6] = lattice_value(seed, i, j + 1, k + 1);
-    L.c[7] = lattice_value(seed, i + 1, j + 1, k + 1);
+    // Corner b = dx + 2 dy + 4 dz. After a step of one cell along one axis the corners of the
+    // shared face are the old ones of the opposite side (the same hashes); only the new face is
+    // hashed.
+    const int64_t d[3] = {i - L.i, j - L.j, k - L.k};
+    int axis = -1;
+    if (L.valid && L.seed == seed)
+      for (int a = 0; a < 3; ++a)
+        if ((d[a] == 1 || d[a] == -1) && d[(a + 1) % 3] == 0 && d[(a + 2) % 3] == 0) axis = a;
+    const int kept = axis >= 0 && d[axis] == 1 ? 0 : 1;  // side (along axis) of the shared face
+    if (axis >= 0)
+      for (int b = 0; b < 8; ++b)
+        if (((b >> axis) & 1) == kept) L.c[b] = L.c[b ^ (1 << axis)];  // the other side: not written here
+    for (int b = 0; b < 8; ++b)
+      if (axis < 0 || ((b >> axis) & 1) != kept)
+        L.c[b] = lattice_value(seed, i + (b & 1), j + ((b >> 1) & 1), k + ((b >> 2) & 1));
     L.valid = true, L.seed = seed, L.i = i, L.j = j, L.k = k;
   }
   const double* c = L.c;
