@@ -129,15 +129,42 @@ inline NoiseKey noise_key(uint64_t frame_hash) {
           static_cast<uint32_t>(mix64(frame_hash))};
 }
 
-/// Standard normal deviate of full-frame pixel `pix` in the frame of `k`: Box-Muller (cosine
-/// branch) on two 32-bit words of a counter hash of the pixel index. u1 has 31 bits, so
-/// |z| <= sqrt(-2 ln(2^-32)) = 6.66 (as the 32-bit halves of the SplitMix64 it replaced).
-inline float pixel_gaussian(NoiseKey k, uint32_t pix) {
-  const uint32_t h1 = mix32(mix32(pix ^ k.a) ^ k.b);
+/// cos and sin of 2 pi t for t in [0, 1] (one range reduction, the two polynomials of cos_2pi).
+inline void sincos_2pi(float t, float& c_out, float& s_out) {
+  const float q = floor_small(4.0f * t + 0.5f);
+  const float r = (4.0f * t - q) * 1.57079632679489662f;
+  const float z = r * r;
+  const float c = ((2.443315711809948e-5f * z - 1.388731625493765e-3f) * z + 4.166664568298827e-2f) * z * z -
+                  0.5f * z + 1.0f;
+  const float s = ((-1.9515295891e-4f * z + 8.3321608736e-3f) * z - 1.6666654611e-1f) * z * r + r;
+  const int32_t k = static_cast<int32_t>(q) & 3;
+  // angle k pi/2 + r: cos = (c, -s, -c, s), sin = (s, c, -s, -c) for k = 0..3
+  const float cv = (k & 1) ? s : c, sv = (k & 1) ? c : s;
+  c_out = (k == 1 || k == 2) ? -cv : cv;
+  s_out = (k >= 2) ? -sv : sv;
+}
+
+/// Standard normal deviates of the full-frame pixels 2m and 2m + 1 of the frame of `k`:
+/// Box-Muller (cosine and sine) on two 32-bit words of a counter hash of the pair index m.
+/// u1 has 31 bits, so |z| <= sqrt(-2 ln(2^-32)) = 6.66 (as the 32-bit halves of the SplitMix64
+/// it replaced).
+inline void pair_gaussians(NoiseKey k, uint32_t m, float& z_even, float& z_odd) {
+  const uint32_t h1 = mix32(mix32(m ^ k.a) ^ k.b);
   const uint32_t h2 = mix32(h1 ^ k.c);
   const float u1 = (static_cast<float>(static_cast<int32_t>(h1 >> 1)) + 0.5f) * 4.656612873077393e-10f;  // (0, 1]
   const float u2 = static_cast<float>(static_cast<int32_t>(h2 >> 8)) * 5.9604644775390625e-8f;           // [0, 1)
-  return std::sqrt(-2.0f * log(u1)) * cos_2pi(u2);
+  const float r = std::sqrt(-2.0f * log(u1));
+  float c, s;
+  sincos_2pi(u2, c, s);
+  z_even = r * c;
+  z_odd = r * s;
+}
+
+/// The deviate of one pixel (what the renderer's row kernel computes a pair at a time).
+inline float pixel_gaussian(NoiseKey k, uint32_t pix) {
+  float a, b;
+  pair_gaussians(k, pix >> 1, a, b);
+  return (pix & 1) ? b : a;
 }
 
 }  // namespace dsaa::render::fast

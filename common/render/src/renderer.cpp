@@ -473,16 +473,27 @@ DSAA_ROW_KERNEL void convolve_rows(int n, const float* const* rows, const float*
   }
 }
 
-/// Visible: shot + read noise, rounding, 8-bit clamp.
+/// z[i] = standard normal deviate of full-frame pixel pix0 + i; the pixels 2m, 2m + 1 share one
+/// Box-Muller draw. Writes z[-1] and z[n] too when the row starts or ends inside a pair.
+DSAA_ROW_KERNEL void gaussian_row(const fast::NoiseKey key, uint32_t pix0, int n, float* __restrict z) {
+  const uint32_t m0 = pix0 >> 1;
+  const int lead = static_cast<int>(pix0 & 1);
+  const int pairs = (lead + n + 1) >> 1;
+  float* zz = z - lead;  // zz[2 p] is pixel 2 (m0 + p)
+  for (int p = 0; p < pairs; ++p) fast::pair_gaussians(key, m0 + static_cast<uint32_t>(p), zz[2 * p], zz[2 * p + 1]);
+}
+
+/// Visible: shot + read noise (z: the pixels' standard normal deviates, unused without noise),
+/// rounding, 8-bit clamp.
 template <bool noise>
-DSAA_ROW_KERNEL void quantise_visible(int n, const float* __restrict s, const fast::NoiseKey key, uint32_t pix0, float g,
-                      float read2, uint8_t* __restrict out) {
+DSAA_ROW_KERNEL void quantise_visible(int n, const float* __restrict s, const float* __restrict z, float g, float read2,
+                                      uint8_t* __restrict out) {
   const float inv_g = 1.0f / g;
   for (int i = 0; i < n; ++i) {
     float dn = s[i];
     if (noise) {
       const float sig = s[i] > 0.0f ? s[i] : 0.0f;
-      dn += fast::pixel_gaussian(key, pix0 + static_cast<uint32_t>(i)) * std::sqrt(sig * g + read2) * inv_g;
+      dn += z[i] * std::sqrt(sig * g + read2) * inv_g;
     }
     dn = fast::clamp(dn, 0.0f, 255.0f);
     out[i] = static_cast<uint8_t>(static_cast<int32_t>(dn + 0.5f));
@@ -491,11 +502,11 @@ DSAA_ROW_KERNEL void quantise_visible(int n, const float* __restrict s, const fa
 
 /// Thermal: NETD noise, rounding, 14-bit clamp.
 template <bool noise>
-DSAA_ROW_KERNEL void quantise_thermal(int n, const float* __restrict s, const fast::NoiseKey key, uint32_t pix0, float counts_at_air,
-                      float counts_per_k, float t_air, float noise_counts, uint16_t* __restrict out) {
+DSAA_ROW_KERNEL void quantise_thermal(int n, const float* __restrict s, const float* __restrict z, float counts_at_air,
+                                      float counts_per_k, float t_air, float noise_counts, uint16_t* __restrict out) {
   for (int i = 0; i < n; ++i) {
     float c = counts_at_air + counts_per_k * (s[i] - t_air);
-    if (noise) c += fast::pixel_gaussian(key, pix0 + static_cast<uint32_t>(i)) * noise_counts;
+    if (noise) c += z[i] * noise_counts;
     c = fast::clamp(c, 0.0f, 16383.0f);
     out[i] = static_cast<uint16_t>(static_cast<int32_t>(c + 0.5f));
   }
@@ -856,8 +867,9 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   const float read2 = static_cast<float>(sensor_.read_noise_e * sensor_.read_noise_e);
   cv::parallel_for_(cv::Range(roi.y, roi.y + roi.height), [&](const cv::Range& rows) {
     const size_t n = static_cast<size_t>(roi.width);
-    float* s = row_buffers().get(3 * n);
+    float* s = row_buffers().get(3 * n + 2);
     float* s2 = s + n;
+    float* z = s2 + n + 1;  // z[-1] .. z[n] (gaussian_row)
     std::vector<const float*> src(static_cast<size_t>(taps));
     for (int v = rows.start; v < rows.end; ++v) {
       auto blur_plane = [&](int c, float* dst) {
@@ -876,13 +888,14 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
         blur_plane(0, s);
       }
       const uint32_t pix0 = static_cast<uint32_t>(static_cast<uint64_t>(v) * W + roi.x);
+      if (sensor_.noise) gaussian_row(key, pix0, roi.width, z);
       const float cpk = static_cast<float>(sensor_.counts_per_kelvin), c_air = static_cast<float>(sensor_.counts_at_air);
       const float netd_counts = static_cast<float>(sensor_.netd_k * sensor_.counts_per_kelvin);
       if (thermal)
-        (sensor_.noise ? quantise_thermal<true> : quantise_thermal<false>)(
-            roi.width, s, key, pix0, c_air, cpk, P.t_air, netd_counts, out.image.ptr<uint16_t>(v - roi.y));
+        (sensor_.noise ? quantise_thermal<true> : quantise_thermal<false>)(roi.width, s, z, c_air, cpk, P.t_air,
+                                                                           netd_counts, out.image.ptr<uint16_t>(v - roi.y));
       else
-        (sensor_.noise ? quantise_visible<true> : quantise_visible<false>)(roi.width, s, key, pix0, g, read2,
+        (sensor_.noise ? quantise_visible<true> : quantise_visible<false>)(roi.width, s, z, g, read2,
                                                                            out.image.ptr<uint8_t>(v - roi.y));
     }
   });

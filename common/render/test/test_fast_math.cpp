@@ -1,7 +1,8 @@
-// The renderer's vectorisable single-precision functions and its sensor-noise generator
+// The renderer's vectorisable single-precision functions (sincos included) and its sensor-noise generator
 // (src/fast_math.hpp) against libm and the normal distribution.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -19,6 +20,9 @@ TEST(FastMath, ElementaryFunctionsMatchLibm) {
     e_log = std::max(e_log, std::abs(fast::log(y) - std::log(double(y))) / std::max(1.0, std::abs(std::log(double(y)))));
     const float u = static_cast<float>(t);
     e_cos = std::max(e_cos, std::abs(fast::cos_2pi(u) - std::cos(2 * M_PI * double(u))));
+    float c, s;
+    fast::sincos_2pi(u, c, s);
+    e_cos = std::max({e_cos, std::abs(c - std::cos(2 * M_PI * double(u))), std::abs(s - std::sin(2 * M_PI * double(u)))});
     const double a = M_PI * t;  // angle of (x, y) = (cos a, sin a) at radius 0.001 .. 1
     const double r = 0.001 + t;
     const float ya = static_cast<float>(r * std::sin(a)), xa = static_cast<float>(r * std::cos(a));
