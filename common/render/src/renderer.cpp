@@ -528,6 +528,13 @@ DSAA_ROW_KERNEL void node_row(const float* f, int gw, int j, float fy, float* co
   }
 }
 
+/// f(i) for i = i0..i1: the texture-node loops, compiled for AVX2 too (the scalar double fbm3
+/// runs ~30 % faster with AVX2's rounding and wider registers; same IEEE operations).
+template <class F>
+DSAA_ROW_KERNEL void for_each_node(int i0, int i1, F& f) {
+  for (int i = i0; i <= i1; ++i) f(i);
+}
+
 /// Per-thread scratch, reused from frame to frame (a frame's buffers are megabytes; fresh ones
 /// cost page faults every frame).
 struct Scratch {
@@ -737,18 +744,20 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   // 2a. Sky and cloud fields where sky is seen.
   cv::parallel_for_(cv::Range(gj0, gj1 + 1), [&](const cv::Range& rows) {
     LatticeCache sky_cache[kTextureOctaves], cloud_cache[kCloudOctaves];
-    for (int j = rows.start; j < rows.end; ++j)
-      for (int i = gi0; i <= gi1; ++i) {
+    for (int j = rows.start; j < rows.end; ++j) {
+      auto node = [&](int i) {
         const size_t k = static_cast<size_t>(j - gj0) * gw + (i - gi0);
         f_sky[k] = f_cloud[k] = 0.f;
-        if (!node_sky[k]) continue;
+        if (!node_sky[k]) return;
         const Vec3 d = node_dir(j, i);
         f_sky[k] = static_cast<float>((fbm3(env.seed ^ kSkySalt, d.x() * k_tex, d.y() * k_tex, d.z() * k_tex,
                                             kTextureOctaves, sky_cache) -
                                        tstat.mean) /
                                       tstat.stdev);
         if (partial_cloud) f_cloud[k] = static_cast<float>(cloud_field(d.x(), d.y(), d.z(), cloud_cache));
-      }
+      };
+      for_each_node(gi0, gi1, node);
+    }
   });
   // Cells where cloud may show need the ground field too (cloud texture). A cell's cloud
   // alpha is > 0 only where the interpolated field exceeds the lower edge; the margin covers
@@ -768,11 +777,11 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   // 2b. Ground texture and transmittance.
   cv::parallel_for_(cv::Range(gj0, gj1 + 1), [&](const cv::Range& rows) {
     LatticeCache ground_cache[kTextureOctaves];
-    for (int j = rows.start; j < rows.end; ++j)
-      for (int i = gi0; i <= gi1; ++i) {
+    for (int j = rows.start; j < rows.end; ++j) {
+      auto node = [&](int i) {
         const size_t k = static_cast<size_t>(j - gj0) * gw + (i - gi0);
         f_ground[k] = f_gtrans[k] = 0.f;
-        if (!node_ground[k] && !node_gtrans[k]) continue;
+        if (!node_ground[k] && !node_gtrans[k]) return;
         const Vec3 d = node_dir(j, i);
         if (node_ground[k])
           f_ground[k] = static_cast<float>((fbm3(env.seed ^ kGroundSalt, d.x() * k_gtex, d.y() * k_gtex,
@@ -780,7 +789,9 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
                                             tstat.mean) /
                                            tstat.stdev);
         if (node_gtrans[k]) f_gtrans[k] = static_cast<float>(ground_transmittance(d));
-      }
+      };
+      for_each_node(gi0, gi1, node);
+    }
   });
 
   // 3. Per row of the region: background, intruders (far to near), glare, then the PSF along
