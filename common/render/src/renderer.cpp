@@ -455,6 +455,21 @@ void background_row_for(const PixelParams& P, int n, const float* rx, const floa
 
 /// dst[i] = sum_k kern[k] src[i + k] (k = 0..taps-1 in this order, as the border path).
 DSAA_ROW_KERNEL void convolve_row(int n, const float* __restrict src, const float* __restrict kern, int taps, float* __restrict dst) {
+  if (taps == 7) {  // the default PSF in one pass, the same sum in the same order
+    const float w0 = kern[0], w1 = kern[1], w2 = kern[2], w3 = kern[3], w4 = kern[4], w5 = kern[5], w6 = kern[6];
+    for (int i = 0; i < n; ++i) {
+      float a = 0.0f;
+      a += w0 * src[i];
+      a += w1 * src[i + 1];
+      a += w2 * src[i + 2];
+      a += w3 * src[i + 3];
+      a += w4 * src[i + 4];
+      a += w5 * src[i + 5];
+      a += w6 * src[i + 6];
+      dst[i] = a;
+    }
+    return;
+  }
   for (int i = 0; i < n; ++i) dst[i] = 0.0f;
   for (int k = 0; k < taps; ++k) {
     const float w = kern[k];
@@ -464,7 +479,34 @@ DSAA_ROW_KERNEL void convolve_row(int n, const float* __restrict src, const floa
 }
 
 /// Column blur: dst[i] = sum_k kern[k] rows[k][i].
+/// The default PSF (sigma 0.7 px: 7 taps) in one pass, the same sum in the same order.
+DSAA_ROW_KERNEL void convolve_rows7(int n, const float* const* rows, const float* __restrict kern, float* __restrict dst) {
+  const float* __restrict r0 = rows[0];
+  const float* __restrict r1 = rows[1];
+  const float* __restrict r2 = rows[2];
+  const float* __restrict r3 = rows[3];
+  const float* __restrict r4 = rows[4];
+  const float* __restrict r5 = rows[5];
+  const float* __restrict r6 = rows[6];
+  const float w0 = kern[0], w1 = kern[1], w2 = kern[2], w3 = kern[3], w4 = kern[4], w5 = kern[5], w6 = kern[6];
+  for (int i = 0; i < n; ++i) {
+    float a = 0.0f;
+    a += w0 * r0[i];
+    a += w1 * r1[i];
+    a += w2 * r2[i];
+    a += w3 * r3[i];
+    a += w4 * r4[i];
+    a += w5 * r5[i];
+    a += w6 * r6[i];
+    dst[i] = a;
+  }
+}
+
 DSAA_ROW_KERNEL void convolve_rows(int n, const float* const* rows, const float* __restrict kern, int taps, float* __restrict dst) {
+  if (taps == 7) {
+    convolve_rows7(n, rows, kern, dst);
+    return;
+  }
   for (int i = 0; i < n; ++i) dst[i] = 0.0f;
   for (int k = 0; k < taps; ++k) {
     const float w = kern[k];
