@@ -44,6 +44,14 @@ set(DSAA_DEPLOY_DIR "${CMAKE_SOURCE_DIR}/deploy")
 
 include(cmake/dsaa.cmake)
 
+# DDS Security material (docs/security.md): the CA, every identity's certificate and the signed
+# governance and permissions, made (or kept, when current) from deploy/security/permissions.yaml
+# at every build, into the git-ignored deploy/secrets/dds. Services and the test suite use it.
+add_custom_target(dds_secrets ALL
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/dds_secrets.py --quiet
+  COMMENT "DDS Security material (scripts/dds_secrets.py)"
+  VERBATIM)
+
 add_subdirectory(idl)
 
 # Libraries first (they depend only on each other), then services and tools.

@@ -10,7 +10,7 @@ PACKAGES=(
   libopencv-dev libeigen3-dev libaravis-dev libusb-1.0-0-dev aravis-tools-cli
   libspdlog-dev libfmt-dev libyaml-cpp-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libwebsocketpp-dev libasio-dev libssl-dev
+  libwebsocketpp-dev libasio-dev libssl-dev openssl
   can-utils iproute2 procps
   chromium
   python3-numpy python3-matplotlib python3-yaml
@@ -51,6 +51,9 @@ secrets() {
     (umask 077 && head -c 24 /dev/urandom | base64 > "$f")
     echo "setup: made the MAVLink signing passphrase $f (give it to the GCS)"
   fi
+  # DDS Security: the CA, each service's certificate, the signed governance and permissions
+  # (deploy/security/permissions.yaml; docs/security.md). Kept when current.
+  /usr/bin/python3 "$here/scripts/dds_secrets.py"
 }
 
 loopback() {

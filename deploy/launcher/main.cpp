@@ -132,16 +132,17 @@ int main(int argc, char** argv) {
   try {
     // The services' own settings from the environment (a container's profile and interfaces),
     // so the launcher hears their heartbeats on the transports they use.
-    const runtime::DdsSettings dds = runtime::dds_settings(std::nullopt);
-    part = std::make_unique<runtime::Participant>("dsaa-launch", dds_domain, dds.qos_file, dds.profile, dds.interfaces);
+    const runtime::DdsSettings dds = runtime::dds_settings(std::nullopt, {}, "launcher");
+    part = std::make_unique<runtime::Participant>("dsaa-launch", dds_domain, dds.qos_file, dds.profile, dds.interfaces,
+                                                  dds.security);
     mon = std::make_unique<launch::Monitor>(*part);
   } catch (const std::exception& e) {
     std::cerr << "dsaa-launch: error: " << e.what() << "\n";
     return 2;
   }
 
-  std::printf("dsaa-launch: topology '%s', %zu services, domain %d, logs in %s\n", topo.name.c_str(), topo.services.size(),
-              dds_domain, topo.log_dir.c_str());
+  std::printf("dsaa-launch: topology '%s', %zu services, domain %d (%s), logs in %s\n", topo.name.c_str(),
+              topo.services.size(), dds_domain, part->security_summary().c_str(), topo.log_dir.c_str());
   std::vector<Running> procs;
   int rc = 0;
   const auto t0 = std::chrono::steady_clock::now();

@@ -129,9 +129,18 @@ int main(int argc, char** argv) {
       if (!args.topics.empty() && !args.topics.count(t.name)) continue;
       if (t.count == 0) continue;
       const std::string profile = profile_override.count(t.name) ? profile_override[t.name] : t.qos_profile;
-      const bool ok = bus::with_type(t.type_name, [&](auto tag) {
-        writers[t.name] = make_writer<typename decltype(tag)::type>(svc, t.name, profile);
-      });
+      bool ok = false;
+      try {
+        ok = bus::with_type(t.type_name, [&](auto tag) {
+          writers[t.name] = make_writer<typename decltype(tag)::type>(svc, t.name, profile);
+        });
+      } catch (const runtime::DdsError& e) {
+        // Secured, replay's grant leaves out the commands (deploy/security/permissions.yaml):
+        // they come from the avoidance and gateway that run against the replay.
+        if (!svc.dds().security().enabled) throw;
+        svc.log().warn("topic {}: not replayed: {}", t.name, e.what());
+        continue;
+      }
       if (!ok) {
         svc.log().warn("topic {}: type {} is not in this build's catalogue, skipped", t.name, t.type_name);
         continue;

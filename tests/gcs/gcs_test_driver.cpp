@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    runtime::Participant p("gcs_test_driver", domain, qos);
+    runtime::Participant p("gcs_test_driver", domain, qos, "", {}, runtime::security_from_env("harness"));
     auto nav_w = p.writer<msg::NavStatePubSubType>("dsaa/nav/state", "sensor_fast");
     auto trk_w = p.writer<msg::TrackListPubSubType>("dsaa/tracks", "state_reliable");
     auto thr_w = p.writer<msg::ThreatListPubSubType>("dsaa/avoid/threats", "state_reliable");

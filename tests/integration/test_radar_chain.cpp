@@ -38,7 +38,8 @@ TEST(RadarChain, PlotStatisticsAndNavRate) {
                                                                {"radar_sim.model.clutter_plots_per_scan", "0.0"}, {"radar_sim.seed", "3"}});
   const auto rad = itest::patched_config("radar", dir, {{"radar.port", std::to_string(port)}});
 
-  runtime::Participant probe("probe", domain, std::string(DSAA_DEPLOY_DIR) + "/qos/dsaa_qos.xml", "dsaa_participant");
+  runtime::Participant probe("probe", domain, std::string(DSAA_DEPLOY_DIR) + "/qos/dsaa_qos.xml", "dsaa_participant", {},
+                             runtime::security_from_env("harness"));
   std::mutex m;
   std::deque<msg::SimTruth> truth;
   std::vector<msg::RadarScan> scans;

@@ -37,7 +37,9 @@ if(TARGET test_bus_boundaries)
   add_dependencies(test_bus_boundaries dsaa-cyclone-probe dsaa-launch recorder gcs_gateway radar navigation fusion
                    avoidance eo_detection camera scene_projector radar_sim scenario)
   # Its GigE cameras live on the namespace's own loopback: no lock with the camera tests needed.
-  set_tests_properties(test_bus_boundaries PROPERTIES RUN_SERIAL TRUE)
+  # DSAA_DDS_SECURITY off: Debian's Cyclone DDS has no security plugins, and this test is about
+  # Cyclone reading and commanding the services (docs/security.md, "Foreign participants").
+  set_tests_properties(test_bus_boundaries PROPERTIES RUN_SERIAL TRUE ENVIRONMENT DSAA_DDS_SECURITY=off)
 endif()
 
 # The crash of issue 12 in seconds: two Cyclone readers of a latched topic, one writer in-process.

@@ -30,7 +30,8 @@ std::string g_self;
 
 // Probe mode: count nav states and radar plots for up to 40 s; exit 0 once both arrived.
 int probe(int domain, const std::string& interface) {
-  runtime::Participant p("probe", domain, std::string(DSAA_DEPLOY_DIR) + "/qos/dsaa_qos.xml", "dsaa_participant_udp", {interface});
+  runtime::Participant p("probe", domain, std::string(DSAA_DEPLOY_DIR) + "/qos/dsaa_qos.xml", "dsaa_participant_udp", {interface},
+                         runtime::security_from_env("harness"));
   std::atomic<int> nav{0}, plots{0};
   auto a = p.reader<msg::NavStatePubSubType>("dsaa/nav/state", "sensor_fast", [&](const msg::NavState&, const runtime::SampleMeta&) { ++nav; });
   auto b = p.reader<msg::RadarScanPubSubType>("dsaa/radar/plots", "event_reliable", [&](const msg::RadarScan& s, const runtime::SampleMeta&) {

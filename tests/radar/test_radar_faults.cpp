@@ -89,7 +89,7 @@ bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds tim
 /// The test's own DDS participant: the latest health per service and every radar scan.
 class Observer {
  public:
-  Observer() : dds_("radar_test", test_domain(), qos_file()) {
+  Observer() : dds_("radar_test", test_domain(), qos_file(), "", {}, runtime::security_from_env("harness")) {
     health_r_ = dds_.reader<msg::HealthPubSubType>("dsaa/health", "health", [this](const msg::Health& h, const runtime::SampleMeta&) {
       std::lock_guard<std::mutex> l(m_);
       health_[h.service().to_string()] = h;

@@ -51,7 +51,7 @@ TEST(RecordReplay, CountsPublishedRecordedReplayedMatch) {
   const auto cfg = itest::patched_config("recorder", dir, {{"recorder.path", db}, {"recorder.image_keep_every", "2"}});
   auto rec = itest::start_service("recorder", cfg, domain, dir);
 
-  runtime::Participant pub("publisher", domain, kQos, "dsaa_participant");
+  runtime::Participant pub("publisher", domain, kQos, "dsaa_participant", {}, runtime::security_from_env("harness"));
   auto w_truth = pub.writer<msg::SimTruthPubSubType>("dsaa/sim/truth", "truth");
   auto w_nav = pub.writer<msg::NavStatePubSubType>("dsaa/nav/state", "sensor_fast");
   auto w_tracks = pub.writer<msg::TrackListPubSubType>("dsaa/tracks", "state_reliable");
@@ -160,7 +160,7 @@ TEST(RecordReplay, CountsPublishedRecordedReplayedMatch) {
   EXPECT_FALSE(bus::deserialize(tt, std::vector<uint8_t>{0, 1, 0, 0, 5}, junk));
 
   // Replay at 5x; a subscriber counts.
-  runtime::Participant sub("counter", domain, kQos, "dsaa_participant");
+  runtime::Participant sub("counter", domain, kQos, "dsaa_participant", {}, runtime::security_from_env("harness"));
   Counter c;
   std::vector<std::shared_ptr<void>> readers = {
       count_reader<msg::SimTruthPubSubType>(sub, "dsaa/sim/truth", "recorder", c),

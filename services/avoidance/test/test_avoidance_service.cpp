@@ -50,7 +50,7 @@ TEST(AvoidanceService, HeadOnTrackGivesThreatAndCommand) {
 
   runtime::Options o;
   o.config_path = write_file("avoidance_peer.yaml", "service: {name: avoid_peer}\ndds: {domain_id: " +
-                                                        std::to_string(domain) + ", qos_file: " + qos + "}\n");
+                                                        std::to_string(domain) + ", qos_file: " + qos + ", identity: harness}\n");
   runtime::Service peer("avoid_peer", o);
   std::mutex m;
   std::vector<msg::ThreatList> threats;

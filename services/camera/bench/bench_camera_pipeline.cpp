@@ -97,7 +97,7 @@ void BM_FourCameraServices(benchmark::State& state) {
     services.push_back(runtime::ChildProcess::spawn({std::string(DSAA_BIN_DIR) + "/camera", "--config", path},
                                                     "/tmp/dsaa_bench_camera_" + std::string(c.id) + ".log"));
   }
-  runtime::Participant dds("bench_camera", domain, qos);
+  runtime::Participant dds("bench_camera", domain, qos, "", {}, runtime::security_from_env("harness"));
   std::mutex m;
   std::vector<double> from_device_s, from_receive_s;
   uint64_t received = 0;

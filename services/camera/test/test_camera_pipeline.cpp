@@ -143,7 +143,7 @@ class Pipeline : public ::testing::Test {
 }  // namespace
 
 TEST_F(Pipeline, FrameOverDdsEqualsRendererOutput) {
-  runtime::Participant dds("pipeline_test", domain(), kQos);
+  runtime::Participant dds("pipeline_test", domain(), kQos, "", {}, runtime::security_from_env("harness"));
   const msg::SimTruth truth = test_truth();
   auto truth_writer = dds.writer<msg::SimTruthPubSubType>("dsaa/sim/truth", "truth");
 
@@ -247,7 +247,7 @@ uint64_t counter(const msg::Health& h, const std::string& name) {
 }  // namespace
 
 TEST_F(Pipeline, ProjectorLossIsReportedAndRecovered) {
-  runtime::Participant dds("pipeline_health", domain(), kQos);
+  runtime::Participant dds("pipeline_health", domain(), kQos, "", {}, runtime::security_from_env("harness"));
   std::mutex m;
   std::map<std::string, msg::Health> health;
   auto r = dds.reader<msg::HealthPubSubType>("dsaa/health", "health",

@@ -39,8 +39,10 @@ std::string write(const std::string& name, const std::string& text) {
   return path;
 }
 
-std::string dds_block() {
-  return "dds: {domain_id: " + std::to_string(test_domain()) + ", qos_file: " + DSAA_DEPLOY_DIR + "/qos/dsaa_qos.xml}\n";
+/// The dds section; `identity` for the test's own peer (it stands in for fusion and the cameras).
+std::string dds_block(const std::string& identity = "") {
+  return "dds: {domain_id: " + std::to_string(test_domain()) + ", qos_file: " + DSAA_DEPLOY_DIR + "/qos/dsaa_qos.xml" +
+         (identity.empty() ? "" : ", identity: " + identity) + "}\n";
 }
 
 constexpr int64_t kFrameTime = 1700000000000000000LL;
@@ -71,7 +73,7 @@ TEST(EoDetectionService, OneAnswerPerRequestWithCorrectAngles) {
   auto child = runtime::ChildProcess::spawn({std::string(DSAA_BIN_DIR) + "/eo_detection", "--config", cfg}, log);
 
   runtime::Options o;
-  o.config_path = write("eo_test_peer.yaml", "service: {name: eo_test_peer}\n" + dds_block());
+  o.config_path = write("eo_test_peer.yaml", "service: {name: eo_test_peer}\n" + dds_block("harness"));
   runtime::Service peer("eo_test_peer", o);
   std::mutex m;
   std::map<uint64_t, std::vector<msg::EoMeasurement>> answers;

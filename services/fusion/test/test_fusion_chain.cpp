@@ -66,7 +66,8 @@ TEST(FusionChain, FirmTrackOnTheIntruderAndEoRequests) {
   const auto rad = itest::patched_config("radar", dir, {{"radar.port", std::to_string(port)}});
   const auto fus = itest::patched_config("fusion", dir, {{"log.level", "debug"}});
 
-  runtime::Participant probe_dds("probe", domain, std::string(DSAA_DEPLOY_DIR) + "/qos/dsaa_qos.xml", "dsaa_participant");
+  runtime::Participant probe_dds("probe", domain, std::string(DSAA_DEPLOY_DIR) + "/qos/dsaa_qos.xml", "dsaa_participant", {},
+                                 runtime::security_from_env("harness"));
   Probe p;
   auto tr = probe_dds.reader<msg::SimTruthPubSubType>("dsaa/sim/truth", "truth", [&](const msg::SimTruth& t, const runtime::SampleMeta&) {
     std::lock_guard<std::mutex> l(p.m);

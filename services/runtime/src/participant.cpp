@@ -9,8 +9,12 @@
 #include <ifaddrs.h>
 #include <netinet/in.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 
 namespace dsaa::runtime {
 
@@ -102,7 +106,52 @@ std::string bound_transports(DomainParticipantQos& qos, const std::vector<std::s
   return summary;
 }
 
+/// The DDS Security properties of `sec` (Fast DDS builtin plugins), after checking that every
+/// file is there: a missing one is named, with how to make it.
+void apply_security(DomainParticipantQos& qos, const DdsSecurity& sec) {
+  namespace fs = std::filesystem;
+  if (sec.identity.empty()) throw DdsError("DDS Security is on but no identity is given (dds.identity)");
+  const fs::path dir(sec.dir), id = dir / sec.identity;
+  auto file = [&](const fs::path& p) {
+    if (!fs::is_regular_file(p))
+      throw DdsError("DDS Security: " + p.string() + " is missing (identity '" + sec.identity +
+                     "': is it in deploy/security/permissions.yaml? make the files with scripts/dds_secrets.py" +
+                     (sec.dir.empty() ? "" : " --out " + sec.dir) + ", or set dds.security false)");
+    return "file://" + fs::absolute(p).string();
+  };
+  auto& props = qos.properties().properties();
+  auto set = [&](const std::string& k, const std::string& v) { props.emplace_back(k, v); };
+  const std::string ca = file(dir / "ca.pem");
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set("dds.sec.auth.builtin.PKI-DH.identity_ca", ca);
+  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(id / "cert.pem"));
+  set("dds.sec.auth.builtin.PKI-DH.private_key", file(id / "key.pem"));
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", ca);
+  set("dds.sec.access.builtin.Access-Permissions.governance", file(dir / "governance.p7s"));
+  set("dds.sec.access.builtin.Access-Permissions.permissions", file(id / "permissions.p7s"));
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 }  // namespace
+
+bool parse_switch(const std::string& value, const std::string& what) {
+  std::string v = value;
+  std::transform(v.begin(), v.end(), v.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (v == "on" || v == "1" || v == "true" || v == "yes") return true;
+  if (v == "off" || v == "0" || v == "false" || v == "no") return false;
+  throw std::invalid_argument(what + " must be on or off (got '" + value + "')");
+}
+
+DdsSecurity security_from_env(const std::string& identity) {
+  DdsSecurity s;
+  s.enabled = true;
+  s.identity = identity;
+  if (const char* e = std::getenv("DSAA_DDS_SECURITY")) s.enabled = parse_switch(e, "DSAA_DDS_SECURITY");
+  const char* dir = std::getenv("DSAA_DDS_SECURITY_DIR");
+  s.dir = dir && *dir ? dir : DSAA_DEFAULT_SECURITY_DIR;
+  return s;
+}
 
 std::string topic_counter_name(const std::string& topic) {
   std::string s = topic;
@@ -113,8 +162,9 @@ std::string topic_counter_name(const std::string& topic) {
 }
 
 Participant::Participant(const std::string& name, int domain_id, const std::string& qos_file,
-                         const std::string& participant_profile, const std::vector<std::string>& interfaces)
-    : name_(name), domain_id_(domain_id) {
+                         const std::string& participant_profile, const std::vector<std::string>& interfaces,
+                         const DdsSecurity& security)
+    : name_(name), domain_id_(domain_id), security_(security) {
   auto* factory = DomainParticipantFactory::get_instance();
   if (factory->load_XML_profiles_file(qos_file) != ReturnCode_t::RETCODE_OK)
     throw DdsError("cannot load QoS profiles from '" + qos_file + "'");
@@ -126,8 +176,14 @@ Participant::Participant(const std::string& name, int domain_id, const std::stri
     throw DdsError("participant QoS profile '" + profile + "' not found in '" + qos_file + "'");
   transports_ = bound_transports(pqos, interface_addresses(interfaces), profile);
   pqos.name(name);
+  if (security_.enabled) apply_security(pqos, security_);
   participant_ = factory->create_participant(domain_id, pqos);
-  if (!participant_) throw DdsError("cannot create DDS participant on domain " + std::to_string(domain_id));
+  if (!participant_)
+    throw DdsError("cannot create DDS participant on domain " + std::to_string(domain_id) +
+                   (security_.enabled ? " (DDS Security refused identity '" + security_.identity + "' in " + security_.dir +
+                                            ": certificate, key, governance or permissions not valid for this CA and domain? "
+                                            "remake them with scripts/dds_secrets.py)"
+                                      : ""));
   publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create DDS publisher/subscriber");
@@ -150,9 +206,19 @@ Topic* Participant::topic_for(const std::string& topic, TypeSupport type) {
   if (participant_->find_type(type.get_type_name()).empty() && type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
     throw DdsError("cannot register type " + type.get_type_name());
   Topic* t = participant_->create_topic(topic, type.get_type_name(), TOPIC_QOS_DEFAULT);
-  if (!t) throw DdsError("cannot create topic '" + topic + "'");
+  if (!t) throw DdsError("cannot create topic '" + topic + "'" + (security_.enabled ? " (" + refusal_hint("use") + ")" : ""));
   topics_[topic] = t;
   return t;
+}
+
+std::string Participant::security_summary() const {
+  return security_.enabled ? "secured as dsaa." + security_.identity : "unsecured";
+}
+
+std::string Participant::refusal_hint(const std::string& action) const {
+  if (!security_.enabled) return "unknown profile?";
+  return "unknown profile, or DDS Security does not let identity '" + security_.identity + "' " + action +
+         " it: see its grant in deploy/security/permissions.yaml";
 }
 
 }  // namespace dsaa::runtime

@@ -53,12 +53,22 @@ std::vector<std::string> split_list(const std::string& s) {
 }
 }  // namespace
 
-DdsSettings dds_settings(const std::optional<config::Config>& dds, const std::function<std::string(const std::string&)>& resolve) {
+DdsSettings dds_settings(const std::optional<config::Config>& dds, const std::function<std::string(const std::string&)>& resolve,
+                         const std::string& identity) {
   DdsSettings s;
   const char* env_qos = std::getenv("DSAA_QOS_FILE");
   s.qos_file = env_qos ? env_qos : DSAA_DEFAULT_QOS_FILE;
+  s.security = security_from_env(identity);
+  // The environment's switch wins over the config's (as DSAA_DOMAIN_ID does over dds.domain_id).
+  const bool env_switch = std::getenv("DSAA_DDS_SECURITY") != nullptr;
   if (dds) {
-    dds->check_keys({"domain_id", "qos_file", "participant_profile", "interfaces"});
+    dds->check_keys({"domain_id", "qos_file", "participant_profile", "interfaces", "security", "identity", "security_dir"});
+    if (!env_switch) s.security.enabled = dds->get<bool>("security", true);
+    s.security.identity = dds->get<std::string>("identity", s.security.identity);
+    if (dds->has("security_dir")) {
+      const auto d = dds->get<std::string>("security_dir");
+      s.security.dir = resolve ? resolve(d) : d;
+    }
     s.domain_id = static_cast<int>(dds->get_int("domain_id", 0, 232, 0));
     if (dds->has("qos_file")) {
       const auto q = dds->get<std::string>("qos_file");
@@ -101,21 +111,29 @@ Service::Service(const std::string& default_name, const Options& opts)
   log_->set_level(spdlog::level::from_str(level));
   log_->set_pattern("[%H:%M:%S.%e] [%n] [%^%l%$] %v");
 
-  DdsSettings dds = dds_settings(config_.optional_child("dds"), [this](const std::string& p) { return resolve_path(p); });
-  if (opts.domain_id >= 0) dds.domain_id = opts.domain_id;
-  if (auto h = config_.optional_child("health")) {
-    h->check_keys({"period_s"});
-    health_period_s_ = h->get_range("period_s", 0.05, 60, 1.0);
-  }
-  (void)config_.optional_child("topics");  // topics.<key> are read by topic(); must be a map
+  DdsSettings dds;
+  try {  // a constructor that throws runs no destructor: the logger must not stay registered
+    dds = dds_settings(config_.optional_child("dds"), [this](const std::string& p) { return resolve_path(p); }, default_name);
+    if (opts.domain_id >= 0) dds.domain_id = opts.domain_id;
+    if (auto h = config_.optional_child("health")) {
+      h->check_keys({"period_s"});
+      health_period_s_ = h->get_range("period_s", 0.05, 60, 1.0);
+    }
+    (void)config_.optional_child("topics");  // topics.<key> are read by topic(); must be a map
 
-  participant_ = std::make_unique<Participant>(name_, dds.domain_id, dds.qos_file, dds.profile, dds.interfaces);
-  health_writer_ = participant_->writer<msg::HealthPubSubType>("dsaa/health", "health", nullptr);
+    participant_ = std::make_unique<Participant>(name_, dds.domain_id, dds.qos_file, dds.profile, dds.interfaces, dds.security);
+    health_writer_ = participant_->writer<msg::HealthPubSubType>("dsaa/health", "health", nullptr);
+  } catch (...) {
+    health_writer_.reset();
+    participant_.reset();
+    spdlog::drop(name_);
+    throw;
+  }
   start_ns_ = wall_.now_ns();
   prev_->proc = sample_process(getpid());
   prev_->t_ns = start_ns_;
-  log_->info("started: pid {}, domain {}, qos '{}', profile '{}' ({})", getpid(), dds.domain_id, dds.qos_file, dds.profile,
-             participant_->transports());
+  log_->info("started: pid {}, domain {}, qos '{}', profile '{}' ({}; {})", getpid(), dds.domain_id, dds.qos_file, dds.profile,
+             participant_->transports(), participant_->security_summary());
   health_thread_ = std::thread([this] { health_loop(); });
 }
 

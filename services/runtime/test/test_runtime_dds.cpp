@@ -20,7 +20,7 @@ namespace {
 std::string write_config(const std::string& name, int domain) {
   const std::string path = ::testing::TempDir() + "/" + name + ".yaml";
   std::ofstream(path) << "service: {name: " << name << "}\ndds: {domain_id: " << domain
-                      << ", qos_file: " << DSAA_DEPLOY_DIR << "/qos/dsaa_qos.xml}\nhealth: {period_s: 0.2}\n";
+                      << ", qos_file: " << DSAA_DEPLOY_DIR << "/qos/dsaa_qos.xml, identity: harness}\nhealth: {period_s: 0.2}\n";
   return path;
 }
 int test_domain() { return 100 + static_cast<int>(getpid() % 100); }
@@ -183,7 +183,7 @@ TEST(RuntimeTransports, BuiltinTransportsAreRefused) {
 TEST(RuntimeTransports, ServiceTakesInterfacesFromConfigAndEnvironment) {
   const std::string path = ::testing::TempDir() + "/rt_ifaces.yaml";
   std::ofstream(path) << "service: {name: rt_ifaces}\ndds: {domain_id: " << test_domain() << ", qos_file: " << kQos
-                      << ", participant_profile: dsaa_participant_udp, interfaces: [lo]}\n";
+                      << ", participant_profile: dsaa_participant_udp, interfaces: [lo], identity: harness}\n";
   runtime::Options o;
   o.config_path = path;
   {
@@ -199,4 +199,56 @@ TEST(RuntimeTransports, ServiceTakesInterfacesFromConfigAndEnvironment) {
   std::ofstream(path) << "service: {name: rt_ifaces}\ndds: {domain_id: " << test_domain() << ", qos_file: " << kQos
                       << ", interface: [lo]}\n";
   EXPECT_THROW(runtime::Service("rt_ifaces", o), std::exception);  // a misspelt key is refused
+}
+
+TEST(RuntimeSecurity, ConfigAndEnvironmentChooseIt) {
+  const std::string path = ::testing::TempDir() + "/rt_sec.yaml";
+  runtime::Options o;
+  o.config_path = path;
+  auto write = [&](const std::string& dds_extra) {
+    std::ofstream(path) << "service: {name: rt_sec}\ndds: {domain_id: " << test_domain() + 4 << ", qos_file: " << kQos << dds_extra
+                        << "}\n";
+  };
+  write(", identity: harness");
+  {
+    runtime::Service s("rt_sec", o);
+    EXPECT_EQ(s.dds().security_summary(), "secured as dsaa.harness");  // on by default
+  }
+  write(", security: false");
+  {
+    runtime::Service s("rt_sec", o);
+    EXPECT_EQ(s.dds().security_summary(), "unsecured");
+  }
+  // The environment's switch wins over the config's either way.
+  setenv("DSAA_DDS_SECURITY", "on", 1);
+  write(", security: false, identity: harness");
+  {
+    runtime::Service s("rt_sec", o);
+    EXPECT_EQ(s.dds().security_summary(), "secured as dsaa.harness");
+  }
+  setenv("DSAA_DDS_SECURITY", "off", 1);
+  write(", identity: no_such_identity");
+  {
+    runtime::Service s("rt_sec", o);
+    EXPECT_EQ(s.dds().security_summary(), "unsecured");
+  }
+  setenv("DSAA_DDS_SECURITY", "maybe", 1);
+  try {
+    runtime::Service s("rt_sec", o);
+    ADD_FAILURE() << "DSAA_DDS_SECURITY=maybe accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("DSAA_DDS_SECURITY must be on or off (got 'maybe')"), std::string::npos) << e.what();
+  }
+  unsetenv("DSAA_DDS_SECURITY");
+  // Secured, the identity is the service's kind unless dds.identity says otherwise: there is
+  // no identity "rt_sec", and the error names the missing file.
+  write("");
+  try {
+    runtime::Service s("rt_sec", o);
+    ADD_FAILURE() << "an identity without credentials was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("rt_sec/cert.pem is missing"), std::string::npos) << e.what();
+  }
+  write(", security: maybe");
+  EXPECT_THROW(runtime::Service("rt_sec", o), std::exception);
 }

@@ -26,7 +26,8 @@ TEST(ScenarioRecorded, PublishesTheRecordWithASteadyAttitude) {
   const auto cfg = itest::patched_config("scenario", dir, {{"scenario.encounter", daa}, {"scenario.time_scale", "20.0"},
                                                            {"scenario.start_delay_s", "1.0"},
                                                            {"scenario.exit_when_finished", "false"}});
-  runtime::Participant probe("probe", domain, std::string(DSAA_DEPLOY_DIR) + "/qos/dsaa_qos.xml", "dsaa_participant");
+  runtime::Participant probe("probe", domain, std::string(DSAA_DEPLOY_DIR) + "/qos/dsaa_qos.xml", "dsaa_participant", {},
+                             runtime::security_from_env("harness"));
   std::mutex m;
   std::vector<msg::SimTruth> truth;
   auto reader = probe.reader<msg::SimTruthPubSubType>("dsaa/sim/truth", "truth", [&](const msg::SimTruth& t, const runtime::SampleMeta&) {

@@ -168,6 +168,25 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
 /// The participant profile of deploy/qos/dsaa_qos.xml a participant gets unless told otherwise.
 inline constexpr const char* kDefaultParticipantProfile = "dsaa_participant";
 
+/// DDS Security of one participant (docs/security.md): PKI-DH authentication with the
+/// identity's certificate, access control by the signed governance and the identity's signed
+/// permissions, AES-GCM-GMAC encryption. The material is made by scripts/dds_secrets.py from
+/// deploy/security/permissions.yaml: <dir>/ca.pem, <dir>/governance.p7s,
+/// <dir>/<identity>/{cert.pem,key.pem,permissions.p7s}.
+struct DdsSecurity {
+  bool enabled = false;
+  std::string dir;       // absolute
+  std::string identity;  // the certificate subject is CN=dsaa.<identity>
+};
+
+/// Security for `identity` as the environment sets it: on unless DSAA_DDS_SECURITY is off
+/// (off|0|false, on|1|true; anything else is an error), in DSAA_DDS_SECURITY_DIR (default: the
+/// source tree's deploy/secrets/dds). What test probes and tools use (identity "harness",
+/// "operator").
+DdsSecurity security_from_env(const std::string& identity);
+/// Parses an on/off switch value ("DSAA_DDS_SECURITY"); throws std::invalid_argument naming `what`.
+bool parse_switch(const std::string& value, const std::string& what);
+
 /// Owns the DomainParticipant, one Publisher, one Subscriber and the topics.
 class Participant {
  public:
@@ -176,8 +195,11 @@ class Participant {
   /// become the whitelist of every UDPv4 transport of the profile. The participant never sends
   /// on an interface it does not list: a profile with Fast DDS's built-in transports, or with a
   /// UDP transport that has no whitelist once `interfaces` applied, is refused (DdsError).
+  /// `security` enabled: the participant authenticates as its identity and is refused
+  /// (DdsError naming the file) when a file of that identity is missing or rejected.
   Participant(const std::string& name, int domain_id, const std::string& qos_file,
-              const std::string& participant_profile = "", const std::vector<std::string>& interfaces = {});
+              const std::string& participant_profile = "", const std::vector<std::string>& interfaces = {},
+              const DdsSecurity& security = {});
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -190,7 +212,7 @@ class Participant {
     using T = typename PubSubType::type;
     auto* t = topic_for(topic, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
     auto* w = publisher_->create_datawriter_with_profile(t, profile);
-    if (!w) throw DdsError("cannot create writer on '" + topic + "' with QoS profile '" + profile + "' (unknown profile?)");
+    if (!w) throw DdsError("cannot create writer on '" + topic + "' with QoS profile '" + profile + "' (" + refusal_hint("publish") + ")");
     return std::shared_ptr<Writer<T>>(new Writer<T>(w, name_, topic, counters), [this](Writer<T>* p) {
       publisher_->delete_datawriter(p->raw());
       delete p;
@@ -211,7 +233,7 @@ class Participant {
     auto* r = subscriber_->create_datareader_with_profile(t, profile, listener);
     if (!r) {
       delete listener;
-      throw DdsError("cannot create reader on '" + topic + "' with QoS profile '" + profile + "' (unknown profile?)");
+      throw DdsError("cannot create reader on '" + topic + "' with QoS profile '" + profile + "' (" + refusal_hint("subscribe") + ")");
     }
     return std::shared_ptr<Reader<T>>(listener, [this, r](Reader<T>* l) {
       r->set_listener(nullptr);
@@ -225,14 +247,21 @@ class Participant {
   int domain_id() const { return domain_id_; }
   /// Where the participant's traffic goes, e.g. "SHM, UDPv4 on 127.0.0.1" (for the start-up log).
   const std::string& transports() const { return transports_; }
+  /// "secured as dsaa.<identity>" or "unsecured" (for the start-up log).
+  std::string security_summary() const;
+  const DdsSecurity& security() const { return security_; }
   eprosima::fastdds::dds::DomainParticipant* raw() { return participant_; }
 
  private:
   eprosima::fastdds::dds::Topic* topic_for(const std::string& topic, eprosima::fastdds::dds::TypeSupport type);
+  /// Why an endpoint may have been refused: an unknown profile, or (secured) a topic the
+  /// identity's permissions do not grant.
+  std::string refusal_hint(const std::string& action) const;
 
   std::string name_;
   int domain_id_;
   std::string transports_;
+  DdsSecurity security_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -17,10 +17,16 @@
 //   dds.interfaces        network interfaces (names or IPv4 addresses) the profile's UDP
 //                         transports may use (default: the profile's own whitelist; required by
 //                         dsaa_participant_udp; env DSAA_DDS_INTERFACES, comma-separated, overrides)
+//   dds.security          DDS Security on (default true; env DSAA_DDS_SECURITY on|off overrides;
+//                         docs/security.md)
+//   dds.identity          the identity it authenticates as (default: the service's kind, the
+//                         run_service name: "camera" for every camera)
+//   dds.security_dir      the material of scripts/dds_secrets.py, relative to the config file
+//                         (default deploy/secrets/dds of the source tree; env DSAA_DDS_SECURITY_DIR)
 //   health.period_s       heartbeat period (default 1.0)
 //   log.level             trace|debug|info|warn|error (default info; --log-level overrides)
 //   topics.<key>          topic names (each service documents its keys and defaults)
-// Strict: service, health and log accept only the keys above, dds its four; a top-level key or
+// Strict: service, health and log accept only the keys above, dds its seven; a top-level key or
 // a topics key the service never reads (a misspelling, or a section of another service) ends
 // the service with exit code 2 when it starts its loop (see check_config_read).
 #pragma once
@@ -56,17 +62,20 @@ struct Options {
 Options parse_options(int argc, char** argv, const std::string& service);
 
 /// How a process joins the bus: the `dds.*` keys above, then the environment over them
-/// (DSAA_DOMAIN_ID, DSAA_PARTICIPANT_PROFILE, DSAA_DDS_INTERFACES; DSAA_QOS_FILE when the
-/// config names no file). `dds` is the config's `dds` section, if any; `resolve` makes its
-/// qos_file absolute.
+/// (DSAA_DOMAIN_ID, DSAA_PARTICIPANT_PROFILE, DSAA_DDS_INTERFACES, DSAA_DDS_SECURITY;
+/// DSAA_QOS_FILE and DSAA_DDS_SECURITY_DIR when the config names no file). `dds` is the
+/// config's `dds` section, if any; `resolve` makes its qos_file and security_dir absolute;
+/// `identity` is the default dds.identity.
 struct DdsSettings {
   int domain_id = 0;
   std::string qos_file;
   std::string profile = kDefaultParticipantProfile;
   std::vector<std::string> interfaces;
+  DdsSecurity security;
 };
 DdsSettings dds_settings(const std::optional<config::Config>& dds,
-                         const std::function<std::string(const std::string&)>& resolve = {});
+                         const std::function<std::string(const std::string&)>& resolve = {},
+                         const std::string& identity = "");
 
 class Service {
  public:

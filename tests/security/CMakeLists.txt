@@ -1,0 +1,8 @@
+# DDS Security (issue 14, docs/security.md): the real navigation and avoidance services secured,
+# against participants without credentials (Fast DDS, Eclipse Cyclone DDS) or with another CA's;
+# per-identity publish grants, in-process and as a service.
+dsaa_test(test_dds_security SOURCES test_dds_security.cpp
+  DEPS dsaa_cyclone_probe_support dsaa_test_support dsaa_runtime TIMEOUT 240 LABELS integration multiprocess)
+if(TARGET test_dds_security)
+  add_dependencies(test_dds_security dsaa-cyclone-probe navigation avoidance dds_secrets)
+endif()
