@@ -6,3 +6,6 @@ dsaa_test(test_dds_security SOURCES test_dds_security.cpp
 if(TARGET test_dds_security)
   add_dependencies(test_dds_security dsaa-cyclone-probe navigation avoidance dds_secrets)
 endif()
+
+# The cost of security on the request -> answer round trip between two processes (docs/security.md).
+dsaa_benchmark(bench_dds_security SOURCES bench_dds_security.cpp DEPS dsaa_runtime dsaa_process)

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <fstream>
@@ -22,6 +23,8 @@
 #include "dsaa_msgs/Camera.h"
 #include "dsaa_msgs/CameraPubSubTypes.h"
 #include "dsaa_msgs/Eo.h"
+#include "dsaa_msgs/Health.h"
+#include "dsaa_msgs/HealthPubSubTypes.h"
 #include "dsaa_msgs/EoPubSubTypes.h"
 #include "dsaa_msgs/Navigation.h"
 #include "dsaa_msgs/NavigationPubSubTypes.h"
@@ -134,11 +137,21 @@ TEST(EoDetectionService, OneAnswerPerRequestWithCorrectAngles) {
   frame->exposure_s(0.001);
   std::memcpy(frame->data().data(), img.data, img.total());
   std::strncpy(frame->header().source().data(), "eo_test_peer", 32);
-  for (int i = 0; i < 5; ++i) {  // best effort: a few copies (plain type: raw write, as the camera does)
+  // Best effort: copies (plain type: raw write, as the camera does) until the service's heartbeat
+  // counts one received. Secured (DDS Security), the first samples after matching can be lost
+  // while the writer's key reaches the reader.
+  std::atomic<uint64_t> frames_in{0};
+  auto hr = peer.reader<msg::HealthPubSubType>("dsaa/health", "health", [&](const msg::Health& h, const runtime::SampleMeta&) {
+    if (h.service().to_string() != "eo_detection_test") return;
+    for (const auto& c : h.counters())
+      if (c.name().to_string() == "in.camera.pan.image") frames_in = c.value();
+  });
+  for (int i = 0; i < 200 && frames_in == 0; ++i) {  // at most 10 s
     frame->header().seq(i + 1);
     ASSERT_EQ(images->raw()->write(frame.get()), true);
     std::this_thread::sleep_for(50ms);
   }
+  ASSERT_GT(frames_in.load(), 0u) << "no frame reached eo_detection; see " << log;
   std::this_thread::sleep_for(200ms);
 
   // Own-ship geometry (alt, pitch, roll): NaN skips the horizon filter.
