@@ -147,9 +147,19 @@ int main(int argc, char** argv) {
   int rc = 0;
   const auto t0 = std::chrono::steady_clock::now();
   auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  // Secured, a service starts once the one before it is heard (its heartbeat: it has joined
+  // and authenticated), waiting at most 3 s: Fast DDS 2.9.1 leaves some pairs of participants
+  // that start at the same moment unauthenticated for good (docs/security.md, "Start-up").
+  const std::string* previous = nullptr;
   for (const auto& s : topo.services) {
+    if (previous && part->security().enabled) {
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+      while (!g_stop && !mon->health().count(*previous) && std::chrono::steady_clock::now() < until)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
     if (s.start_after_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(s.start_after_s));
     if (g_stop) break;
+    previous = &s.name;
     std::vector<std::string> argv_s = {s.binary, "--config", s.config, "--name", s.name};
     if (topo.domain_id >= 0) {
       argv_s.push_back("--domain");
