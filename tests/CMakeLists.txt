@@ -1,6 +1,6 @@
 # Multi-process integration tests. tests/support is the shared harness (also usable by the
 # services' own multi-process tests: link dsaa_test_support).
-dsaa_library(dsaa_test_support SOURCES support/src/harness.cpp support/src/netns.cpp DEPS dsaa_process yaml-cpp Threads::Threads)
+dsaa_library(dsaa_test_support SOURCES support/src/harness.cpp support/src/netns.cpp DEPS dsaa_process dsaa_runtime yaml-cpp Threads::Threads)
 target_include_directories(dsaa_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support/include)
 target_compile_definitions(dsaa_test_support PUBLIC
   DSAA_DEPLOY_DIR="${DSAA_DEPLOY_DIR}" DSAA_BIN_DIR="${CMAKE_BINARY_DIR}/bin")

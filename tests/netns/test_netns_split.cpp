@@ -59,6 +59,7 @@ class Netns : public ::testing::Test {
   std::string rtt_dev() const { return "vr" + id_; }
   runtime::ChildProcess in_ns(const itest::NetNamespace& ns, const std::string& binary, const std::string& config, int domain,
                               const std::string& dir) {
+    itest::pace_service_start();
     return runtime::ChildProcess::spawn(
         ns.exec({std::string(DSAA_BIN_DIR) + "/" + binary, "--config", config, "--domain", std::to_string(domain)}),
         dir + "/" + binary + ".log");

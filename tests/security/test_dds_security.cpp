@@ -169,8 +169,10 @@ TEST(DdsSecurity, UnauthenticatedPeersNeitherReadNorInject) {
       "avoidance", dir,
       {{"avoidance.mode", "auto"}, {"health.period_s", "0.3"},
        {"avoidance.alerting_config", std::string(DSAA_DEPLOY_DIR) + "/config/daidalus/DO_365B_no_SUM.conf"}});
+  itest::pace_service_start();
   auto nav = runtime::ChildProcess::spawn({std::string(DSAA_BIN_DIR) + "/navigation", "--config", nav_cfg, "--domain", std::to_string(domain)},
                                           dir + "/navigation.log", env);
+  itest::pace_service_start();
   auto avo = runtime::ChildProcess::spawn({std::string(DSAA_BIN_DIR) + "/avoidance", "--config", avo_cfg, "--domain", std::to_string(domain)},
                                           dir + "/avoidance.log", env);
 

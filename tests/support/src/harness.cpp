@@ -2,7 +2,7 @@
 #include <netinet/in.h>
 #include <arpa/inet.h>
 #include "dsaa/testing/harness.hpp"
-#include <cstdlib>
+#include "dsaa/runtime/participant.hpp"
 #include <thread>
 #include <mutex>
 
@@ -79,20 +79,20 @@ std::string patched_config(const std::string& name, const std::string& dir, cons
   return out.string();
 }
 
+void pace_service_start() {
+  static std::mutex m;
+  static std::chrono::steady_clock::time_point last{};
+  std::lock_guard<std::mutex> l(m);
+  if (runtime::security_from_env("").enabled) std::this_thread::sleep_until(last + std::chrono::milliseconds(400));
+  last = std::chrono::steady_clock::now();
+}
+
 runtime::ChildProcess start_service(const std::string& binary, const std::string& config, int domain, const std::string& dir,
                                     const std::string& name) {
   const std::string n = name.empty() ? binary : name;
   std::vector<std::string> argv = {std::string(DSAA_BIN_DIR) + "/" + binary, "--config", config, "--domain",
                                    std::to_string(domain), "--name", n};
-  // Secured (the default), services started at the same moment may never authenticate each
-  // other under Fast DDS 2.9.1 (docs/security.md, "Start-up"): starts are paced 0.4 s apart.
-  static std::mutex m;
-  static std::chrono::steady_clock::time_point last{};
-  std::lock_guard<std::mutex> l(m);
-  const char* sec = std::getenv("DSAA_DDS_SECURITY");
-  if (!sec || (std::string(sec) != "off" && std::string(sec) != "0" && std::string(sec) != "false"))
-    std::this_thread::sleep_until(last + std::chrono::milliseconds(400));
-  last = std::chrono::steady_clock::now();
+  pace_service_start();
   return runtime::ChildProcess::spawn(argv, dir + "/" + n + ".log");
 }
 

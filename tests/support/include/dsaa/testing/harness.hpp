@@ -26,8 +26,14 @@ int unique_port(int salt = 0);
 std::string patched_config(const std::string& name, const std::string& dir,
                            const std::map<std::string, std::string>& set = {});
 
+/// Secured (the default), waits until 0.4 s have passed since the previous call: services
+/// started at the same moment may never authenticate each other under Fast DDS 2.9.1
+/// (docs/security.md, "Start-up"). start_service calls it; a test that spawns services
+/// itself calls it before each.
+void pace_service_start();
+
 /// Starts build/bin/<binary> --config <config> --domain <domain> --name <name>, logging to
-/// <dir>/<name>.log.
+/// <dir>/<name>.log (paced: pace_service_start).
 runtime::ChildProcess start_service(const std::string& binary, const std::string& config, int domain,
                                     const std::string& dir, const std::string& name = "");
 
