@@ -132,23 +132,34 @@ int main(int argc, char** argv) {
   try {
     // The services' own settings from the environment (a container's profile and interfaces),
     // so the launcher hears their heartbeats on the transports they use.
-    const runtime::DdsSettings dds = runtime::dds_settings(std::nullopt);
-    part = std::make_unique<runtime::Participant>("dsaa-launch", dds_domain, dds.qos_file, dds.profile, dds.interfaces);
+    const runtime::DdsSettings dds = runtime::dds_settings(std::nullopt, {}, "launcher");
+    part = std::make_unique<runtime::Participant>("dsaa-launch", dds_domain, dds.qos_file, dds.profile, dds.interfaces,
+                                                  dds.security);
     mon = std::make_unique<launch::Monitor>(*part);
   } catch (const std::exception& e) {
     std::cerr << "dsaa-launch: error: " << e.what() << "\n";
     return 2;
   }
 
-  std::printf("dsaa-launch: topology '%s', %zu services, domain %d, logs in %s\n", topo.name.c_str(), topo.services.size(),
-              dds_domain, topo.log_dir.c_str());
+  std::printf("dsaa-launch: topology '%s', %zu services, domain %d (%s), logs in %s\n", topo.name.c_str(),
+              topo.services.size(), dds_domain, part->security_summary().c_str(), topo.log_dir.c_str());
   std::vector<Running> procs;
   int rc = 0;
   const auto t0 = std::chrono::steady_clock::now();
   auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  // Secured, a service starts once the one before it is heard (its heartbeat: it has joined
+  // and authenticated), waiting at most 3 s: Fast DDS 2.9.1 leaves some pairs of participants
+  // that start at the same moment unauthenticated for good (docs/security.md, "Start-up").
+  const std::string* previous = nullptr;
   for (const auto& s : topo.services) {
+    if (previous && part->security().enabled) {
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+      while (!g_stop && !mon->health().count(*previous) && std::chrono::steady_clock::now() < until)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
     if (s.start_after_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(s.start_after_s));
     if (g_stop) break;
+    previous = &s.name;
     std::vector<std::string> argv_s = {s.binary, "--config", s.config, "--name", s.name};
     if (topo.domain_id >= 0) {
       argv_s.push_back("--domain");

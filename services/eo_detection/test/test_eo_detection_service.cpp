@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <fstream>
@@ -22,6 +23,8 @@
 #include "dsaa_msgs/Camera.h"
 #include "dsaa_msgs/CameraPubSubTypes.h"
 #include "dsaa_msgs/Eo.h"
+#include "dsaa_msgs/Health.h"
+#include "dsaa_msgs/HealthPubSubTypes.h"
 #include "dsaa_msgs/EoPubSubTypes.h"
 #include "dsaa_msgs/Navigation.h"
 #include "dsaa_msgs/NavigationPubSubTypes.h"
@@ -39,8 +42,10 @@ std::string write(const std::string& name, const std::string& text) {
   return path;
 }
 
-std::string dds_block() {
-  return "dds: {domain_id: " + std::to_string(test_domain()) + ", qos_file: " + DSAA_DEPLOY_DIR + "/qos/dsaa_qos.xml}\n";
+/// The dds section; `identity` for the test's own peer (it stands in for fusion and the cameras).
+std::string dds_block(const std::string& identity = "") {
+  return "dds: {domain_id: " + std::to_string(test_domain()) + ", qos_file: " + DSAA_DEPLOY_DIR + "/qos/dsaa_qos.xml" +
+         (identity.empty() ? "" : ", identity: " + identity) + "}\n";
 }
 
 constexpr int64_t kFrameTime = 1700000000000000000LL;
@@ -71,7 +76,7 @@ TEST(EoDetectionService, OneAnswerPerRequestWithCorrectAngles) {
   auto child = runtime::ChildProcess::spawn({std::string(DSAA_BIN_DIR) + "/eo_detection", "--config", cfg}, log);
 
   runtime::Options o;
-  o.config_path = write("eo_test_peer.yaml", "service: {name: eo_test_peer}\n" + dds_block());
+  o.config_path = write("eo_test_peer.yaml", "service: {name: eo_test_peer}\n" + dds_block("harness"));
   runtime::Service peer("eo_test_peer", o);
   std::mutex m;
   std::map<uint64_t, std::vector<msg::EoMeasurement>> answers;
@@ -132,11 +137,21 @@ TEST(EoDetectionService, OneAnswerPerRequestWithCorrectAngles) {
   frame->exposure_s(0.001);
   std::memcpy(frame->data().data(), img.data, img.total());
   std::strncpy(frame->header().source().data(), "eo_test_peer", 32);
-  for (int i = 0; i < 5; ++i) {  // best effort: a few copies (plain type: raw write, as the camera does)
+  // Best effort: copies (plain type: raw write, as the camera does) until the service's heartbeat
+  // counts one received. Secured (DDS Security), the first samples after matching can be lost
+  // while the writer's key reaches the reader.
+  std::atomic<uint64_t> frames_in{0};
+  auto hr = peer.reader<msg::HealthPubSubType>("dsaa/health", "health", [&](const msg::Health& h, const runtime::SampleMeta&) {
+    if (h.service().to_string() != "eo_detection_test") return;
+    for (const auto& c : h.counters())
+      if (c.name().to_string() == "in.camera.pan.image") frames_in = c.value();
+  });
+  for (int i = 0; i < 200 && frames_in == 0; ++i) {  // at most 10 s
     frame->header().seq(i + 1);
     ASSERT_EQ(images->raw()->write(frame.get()), true);
     std::this_thread::sleep_for(50ms);
   }
+  ASSERT_GT(frames_in.load(), 0u) << "no frame reached eo_detection; see " << log;
   std::this_thread::sleep_for(200ms);
 
   // Own-ship geometry (alt, pitch, roll): NaN skips the horizon filter.

@@ -2,6 +2,9 @@
 #include <netinet/in.h>
 #include <arpa/inet.h>
 #include "dsaa/testing/harness.hpp"
+#include "dsaa/runtime/participant.hpp"
+#include <thread>
+#include <mutex>
 
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -76,11 +79,20 @@ std::string patched_config(const std::string& name, const std::string& dir, cons
   return out.string();
 }
 
+void pace_service_start() {
+  static std::mutex m;
+  static std::chrono::steady_clock::time_point last{};
+  std::lock_guard<std::mutex> l(m);
+  if (runtime::security_from_env("").enabled) std::this_thread::sleep_until(last + std::chrono::milliseconds(400));
+  last = std::chrono::steady_clock::now();
+}
+
 runtime::ChildProcess start_service(const std::string& binary, const std::string& config, int domain, const std::string& dir,
                                     const std::string& name) {
   const std::string n = name.empty() ? binary : name;
   std::vector<std::string> argv = {std::string(DSAA_BIN_DIR) + "/" + binary, "--config", config, "--domain",
                                    std::to_string(domain), "--name", n};
+  pace_service_start();
   return runtime::ChildProcess::spawn(argv, dir + "/" + n + ".log");
 }
 
