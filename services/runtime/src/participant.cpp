@@ -145,7 +145,7 @@ bool parse_switch(const std::string& value, const std::string& what) {
 
 DdsSecurity security_from_env(const std::string& identity) {
   DdsSecurity s;
-  s.enabled = true;
+  s.enabled = false;  // off unless asked for (docs/security.md, "Start-up")
   s.identity = identity;
   if (const char* e = std::getenv("DSAA_DDS_SECURITY")) s.enabled = parse_switch(e, "DSAA_DDS_SECURITY");
   const char* dir = std::getenv("DSAA_DDS_SECURITY_DIR");

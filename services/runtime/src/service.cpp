@@ -63,7 +63,7 @@ DdsSettings dds_settings(const std::optional<config::Config>& dds, const std::fu
   const bool env_switch = std::getenv("DSAA_DDS_SECURITY") != nullptr;
   if (dds) {
     dds->check_keys({"domain_id", "qos_file", "participant_profile", "interfaces", "security", "identity", "security_dir"});
-    if (!env_switch) s.security.enabled = dds->get<bool>("security", true);
+    if (!env_switch) s.security.enabled = dds->get<bool>("security", false);  // off by default: docs/security.md "Start-up"
     s.security.identity = dds->get<std::string>("identity", s.security.identity);
     if (dds->has("security_dir")) {
       const auto d = dds->get<std::string>("security_dir");

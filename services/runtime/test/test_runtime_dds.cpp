@@ -212,7 +212,12 @@ TEST(RuntimeSecurity, ConfigAndEnvironmentChooseIt) {
   write(", identity: harness");
   {
     runtime::Service s("rt_sec", o);
-    EXPECT_EQ(s.dds().security_summary(), "secured as dsaa.harness");  // on by default
+    EXPECT_EQ(s.dds().security_summary(), "unsecured");  // off by default
+  }
+  write(", security: true, identity: harness");
+  {
+    runtime::Service s("rt_sec", o);
+    EXPECT_EQ(s.dds().security_summary(), "secured as dsaa.harness");
   }
   write(", security: false");
   {
