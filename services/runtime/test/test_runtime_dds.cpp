@@ -247,7 +247,7 @@ TEST(RuntimeSecurity, ConfigAndEnvironmentChooseIt) {
   unsetenv("DSAA_DDS_SECURITY");
   // Secured, the identity is the service's kind unless dds.identity says otherwise: there is
   // no identity "rt_sec", and the error names the missing file.
-  write("");
+  write(", security: true");
   try {
     runtime::Service s("rt_sec", o);
     ADD_FAILURE() << "an identity without credentials was accepted";
