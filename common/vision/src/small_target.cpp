@@ -57,6 +57,7 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
     cv::Mat1d integral;
     cv::Mat1b seen;
     std::vector<cv::Point> stack;
+    std::vector<float> rms_sample, rms_row;
   };
   thread_local Work w;
   cv::Mat1f& acc = w.acc;
@@ -121,8 +122,10 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
   const double ring_count = static_cast<double>((2 * n + 1) * (2 * n + 1) - (2 * g + 1) * (2 * g + 1));
   const double min_var = p.min_noise * p.min_noise;
   res.z.create(region.height, region.width);
-  std::vector<float> rms_sample, rms_row(static_cast<size_t>(region.width));
-  rms_sample.reserve(static_cast<size_t>((region.height / 4 + 1) * (region.width / 4 + 1)));
+  std::vector<float>& rms_sample = w.rms_sample;  // kept per thread, like the images
+  std::vector<float>& rms_row = w.rms_row;
+  rms_sample.clear();
+  rms_row.resize(static_cast<size_t>(region.width));
   for (int r = 0; r < region.height; ++r) {
     // Core pixel (r, c) is e(r + n, c + n): outer rows r .. r + 2n, guard rows r + n - g .. r + n + g.
     const double* o0 = in.ptr<double>(r);
