@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
     try {
       Running r{s, runtime::ChildProcess::spawn(argv_s, topo.log_dir + "/" + s.name + ".log", {}, s.nice,
                                                 s.realtime_priority),
-                argv_s};
+                argv_s, false, 0, {}};
       std::string sched;
       if (s.nice != 0) sched += " nice " + std::to_string(s.nice);
       if (s.realtime_priority > 0) sched += " SCHED_FIFO " + std::to_string(s.realtime_priority) + " requested";
@@ -238,13 +238,20 @@ int main(int argc, char** argv) {
   print_status(topo, procs, *mon, wall());
 
   std::printf("dsaa-launch: stopping %zu services\n", procs.size());
-  for (auto it = procs.rbegin(); it != procs.rend(); ++it) it->proc.signal(SIGTERM);
-  for (auto it = procs.rbegin(); it != procs.rend(); ++it) {
-    if (it->reported) continue;
-    const int code = it->proc.stop(std::chrono::milliseconds(20000));
-    if (code != 0 && code != 128 + SIGTERM) {
-      std::fprintf(stderr, "dsaa-launch: %s stopped with code %d\n", it->spec.name.c_str(), code);
-      if (it->spec.required) rc = 1;
+  // Two waves: the stop_first services (the recorder) stop while every peer is still up, so
+  // no peer leaves the domain during their own DDS teardown (Fast DDS 2.9.1 can abort a
+  // participant whose remote peer is removed while its lease check runs: docs/reliability.md);
+  // then the rest, in reverse start order, all signalled at once.
+  for (const bool first : {true, false}) {
+    for (auto it = procs.rbegin(); it != procs.rend(); ++it)
+      if (it->spec.stop_first == first && !it->reported) it->proc.signal(SIGTERM);
+    for (auto it = procs.rbegin(); it != procs.rend(); ++it) {
+      if (it->reported || it->spec.stop_first != first) continue;
+      const int code = it->proc.stop(std::chrono::milliseconds(20000));
+      if (code != 0 && code != 128 + SIGTERM) {
+        std::fprintf(stderr, "dsaa-launch: %s stopped with code %d\n", it->spec.name.c_str(), code);
+        if (it->spec.required) rc = 1;
+      }
     }
   }
   // Per-service resource summary (docs/performance.md quotes it).

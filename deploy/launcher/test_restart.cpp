@@ -103,3 +103,25 @@ TEST(LaunchRestart, AKilledServiceIsShownKilledWithinASecond) {
   EXPECT_NE(log.find("killed by signal 9"), std::string::npos) << log;
   EXPECT_NE(slurp(out + "/health_summary.csv").find("victim,0,,,,KILLED,0"), std::string::npos) << slurp(out + "/health_summary.csv");
 }
+
+// stop_first (the main topology's recorder, docs/running.md): such a service gets SIGTERM and is
+// waited for while every other service is still up; the others are signalled after it exits
+// (its TERM handler waits 0.3 s before looking: a peer signalled with it would have stopped).
+TEST(LaunchStopOrder, StopFirstServicesStopWhileTheirPeersAreStillUp) {
+  const std::string marker = dir() + "/late_termed";
+  fs::remove(marker);
+  const auto first = script("first.sh", "trap 'sleep 0.3; if [ -f " + marker + " ]; then echo peer-already-stopping; else echo peer-still-up; fi; exit 0' TERM\n"
+                                        "while :; do sleep 0.05; done");
+  const auto late = script("late.sh", "trap 'touch " + marker + "; exit 0' TERM\nwhile :; do sleep 0.05; done");
+  std::ofstream(dir() + "/svc.yaml") << "service: {name: x}\n";
+  const auto ender = script("order_ender.sh", "sleep 2; exit 0");
+  const std::string topo = dir() + "/stop_order.yaml";
+  std::ofstream(topo) << "topology:\n  name: stop_order\n  status_period_s: 1\n  services:\n"
+                      << "    - {name: first, binary: " << first << ", config: svc.yaml, stop_first: true}\n"
+                      << "    - {name: late, binary: " << late << ", config: svc.yaml}\n"
+                      << "    - {name: ender, binary: " << ender << ", config: svc.yaml, ends_run: true}\n";
+  const std::string out = dir() + "/out_order";
+  EXPECT_EQ(run(topo, out), 0) << slurp(out + ".log");
+  EXPECT_NE(slurp(out + "/logs/first.log").find("peer-still-up"), std::string::npos) << slurp(out + "/logs/first.log");
+  EXPECT_TRUE(fs::exists(marker)) << "the other service was never stopped";
+}

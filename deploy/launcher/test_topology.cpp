@@ -18,7 +18,7 @@ std::string write(const std::string& name, const std::string& text) {
 
 TEST(Topology, LoadsAndResolvesPaths) {
   write("svc.yaml", "service: {name: a}\n");
-  const auto p = write("topo.yaml", "topology:\n  name: t\n  services:\n    - {name: a, binary: /bin/true, config: svc.yaml, ends_run: true}\n    - {name: b, binary: /bin/sleep, config: svc.yaml, args: ['1'], start_after_s: 0.5, nice: 10, realtime_priority: 20, max_restarts: 3}\n");
+  const auto p = write("topo.yaml", "topology:\n  name: t\n  services:\n    - {name: a, binary: /bin/true, config: svc.yaml, ends_run: true}\n    - {name: b, binary: /bin/sleep, config: svc.yaml, args: ['1'], start_after_s: 0.5, nice: 10, realtime_priority: 20, max_restarts: 3, stop_first: true}\n");
   const auto t = launch::load_topology(p, "/usr/bin", "/tmp/out");
   ASSERT_EQ(t.services.size(), 2u);
   EXPECT_EQ(t.services[0].config, std::filesystem::path(::testing::TempDir() + "/svc.yaml").lexically_normal().string());
@@ -31,6 +31,8 @@ TEST(Topology, LoadsAndResolvesPaths) {
   EXPECT_EQ(t.services[1].realtime_priority, 20);
   EXPECT_EQ(t.services[0].max_restarts, 0);
   EXPECT_EQ(t.services[1].max_restarts, 3);
+  EXPECT_FALSE(t.services[0].stop_first);
+  EXPECT_TRUE(t.services[1].stop_first);
   EXPECT_EQ(t.log_dir, "/tmp/out/logs");
 }
 

@@ -26,7 +26,7 @@ Topology load_topology(const std::string& path, const std::string& bin_dir, cons
   std::set<std::string> names;
   for (const auto& s : c.list("services")) {
     s.check_keys({"name", "binary", "config", "args", "start_after_s", "ends_run", "required", "nice", "realtime_priority",
-                  "max_restarts"});
+                  "max_restarts", "stop_first"});
     ServiceSpec spec;
     spec.name = s.get<std::string>("name");
     if (!names.insert(spec.name).second) s.fail("name", "duplicate service name '" + spec.name + "'");
@@ -48,6 +48,7 @@ Topology load_topology(const std::string& path, const std::string& bin_dir, cons
     spec.nice = int_key("nice", -20, 19);
     spec.realtime_priority = int_key("realtime_priority", 0, 99);
     spec.max_restarts = int_key("max_restarts", 0, 100);
+    spec.stop_first = s.get<bool>("stop_first", false);
     t.services.push_back(spec);
   }
   if (t.services.empty()) c.fail("services", "lists no service");

@@ -11,7 +11,8 @@ topology:
     # The IP <-> RTT pair runs SCHED_FIFO (as root; otherwise normally): the 5 ms exchange of thesis
     # table 2.3 must not wait behind the renderer. The recorder runs FIFO 10, below them: it
     # stamps the bus for the report (and loses nothing), using ~7 % of a core.
-    - {name: recorder, binary: recorder, config: ../config/recorder.yaml, realtime_priority: 10}
+    # The recorder stops first, while its peers are still up (stop_first: docs/reliability.md).
+    - {name: recorder, binary: recorder, config: ../config/recorder.yaml, realtime_priority: 10, stop_first: true}
     - {name: gcs_gateway, binary: gcs_gateway, config: ../config/gcs_gateway.yaml}
     - {name: radar, binary: radar, config: ../config/radar.yaml}
     - {name: navigation, binary: navigation, config: ../config/navigation.yaml}

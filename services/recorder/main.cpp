@@ -116,5 +116,6 @@ int main(int argc, char** argv) {
     const auto st = writer.stats();
     svc.log().info("recording closed: {} samples written, {} dropped, {} transactions", st.written, st.dropped, st.transactions);
     if (!writer.error().empty()) throw std::runtime_error(writer.error());
+    svc.outputs_complete();  // the readers' deletion below is DDS teardown only
   });
 }

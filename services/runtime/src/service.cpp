@@ -4,8 +4,11 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 
@@ -25,6 +28,22 @@ struct Service::HealthPrev {
 
 namespace {
 Service* g_service = nullptr;
+
+// The teardown net (Service::outputs_complete): armed once the service's outputs are complete.
+// The handler only uses async-signal-safe calls (write, _exit).
+std::atomic<bool> g_outputs_complete{false};
+char g_teardown_notice[256] = "service: Fast DDS aborted during the participant teardown\n";
+size_t g_teardown_notice_len = 0;
+
+void on_abort(int sig) {
+  if (g_outputs_complete.load()) {
+    ssize_t ignored = ::write(STDERR_FILENO, g_teardown_notice, g_teardown_notice_len);
+    (void)ignored;
+    ::_exit(0);
+  }
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
 
 msg::ServiceState to_msg(State s) {
   switch (s) {
@@ -195,6 +214,11 @@ std::string Service::state_message() const {
   return state_message_;
 }
 
+void Service::outputs_complete() {
+  if (g_outputs_complete.exchange(true)) return;
+  log_->info("outputs complete: only DDS teardown remains");
+}
+
 void Service::request_stop() {
   stop_.store(true);
   cv_.notify_all();
@@ -282,6 +306,17 @@ int run_service(int argc, char** argv, const std::string& default_name, const st
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   std::atomic<bool> signalled{false};
   std::atomic<Service*> svc{nullptr};
+  {
+    const std::string notice = default_name +
+                               ": notice: Fast DDS aborted in its participant teardown after the service had closed its outputs "
+                               "(Fast DDS 2.9.1 lease-check race, docs/reliability.md); exit status 0\n";
+    g_teardown_notice_len = std::min(notice.size(), sizeof(g_teardown_notice) - 1);
+    std::memcpy(g_teardown_notice, notice.data(), g_teardown_notice_len);
+    struct sigaction sa {};
+    sa.sa_handler = on_abort;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGABRT, &sa, nullptr);
+  }
   std::thread sig_thread([&] {
     int sig = 0;
     sigwait(&set, &sig);
@@ -301,6 +336,7 @@ int run_service(int argc, char** argv, const std::string& default_name, const st
     body(service);
     service.check_config_read();  // a body that ended by itself, without a loop
     service.request_stop();
+    service.outputs_complete();
     g_service = nullptr;
     svc = nullptr;
   } catch (const std::exception& e) {

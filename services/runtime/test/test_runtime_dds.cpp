@@ -1,6 +1,7 @@
 // The runtime over real DDS in one process: header stamping, counters, health heartbeat.
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -256,4 +257,32 @@ TEST(RuntimeSecurity, ConfigAndEnvironmentChooseIt) {
   }
   write(", security: maybe");
   EXPECT_THROW(runtime::Service("rt_sec", o), std::exception);
+}
+
+// The teardown net (Service::outputs_complete, docs/reliability.md "Fast DDS teardown"): an
+// abort once the outputs are complete ends the process with status 0 and a notice; an abort
+// before stays an abort. Each case runs run_service in a re-executed child (threadsafe death
+// test), as a service's main does.
+namespace {
+int run_and_abort(const std::string& path, bool complete_first) {
+  const char* argv[] = {"svc", "--config", path.c_str()};
+  return runtime::run_service(3, const_cast<char**>(argv), "rt_abort", [complete_first](runtime::Service& s) {
+    s.set_state(runtime::State::Running);
+    if (complete_first) s.outputs_complete();
+    std::abort();
+  });
+}
+}  // namespace
+
+TEST(RuntimeTeardownNet, AbortAfterOutputsCompleteExitsZeroWithANotice) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  const std::string path = write_config("rt_abort", test_domain() + 7);
+  EXPECT_EXIT(run_and_abort(path, true), ::testing::ExitedWithCode(0),
+              "rt_abort: notice: Fast DDS aborted in its participant teardown after the service had closed its outputs");
+}
+
+TEST(RuntimeTeardownNet, AbortBeforeOutputsCompleteStaysAnAbort) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  const std::string path = write_config("rt_abort2", test_domain() + 8);
+  EXPECT_EXIT(run_and_abort(path, false), ::testing::KilledBySignal(SIGABRT), "");
 }

@@ -130,6 +130,14 @@ class Service {
   /// Publishes a heartbeat now (also done every health.period_s by a background thread).
   void publish_health();
 
+  /// Declares the service's work done and its outputs closed (the recorder calls it once its
+  /// file is closed; run_service does when the body returns). From then on only DDS teardown
+  /// remains, and an abort inside Fast DDS's participant teardown (a 2.9.1 race in the lease
+  /// check of a peer that leaves at the same moment: docs/reliability.md) ends the process
+  /// with status 0 and a notice on stderr instead of SIGABRT. Any abort before this call
+  /// stays an abort.
+  void outputs_complete();
+
   /// Throws config::ConfigError on the first top-level or `topics` key of the config that
   /// nothing has read (a misspelt key would otherwise silently keep its default). Runs once,
   /// by itself, the first time the thread that built the Service calls run_at, wait,
@@ -164,7 +172,8 @@ class Service {
 
 /// Runs a service: parses options, installs SIGINT/SIGTERM handling, builds the Service and
 /// calls `body`. Any exception before or during `body` ends the process with one line
-/// "<name>: error: <reason>" on stderr and exit code 2; a clean stop returns 0.
+/// "<name>: error: <reason>" on stderr and exit code 2; a clean stop returns 0 (also when
+/// Fast DDS aborts in its teardown after the body returned: Service::outputs_complete).
 int run_service(int argc, char** argv, const std::string& default_name, const std::function<void(Service&)>& body);
 
 }  // namespace dsaa::runtime
