@@ -42,6 +42,8 @@ tracker:
   oosm_max_entries: 64
   nav_history_s: 10           # navigation kept for attitude at each sample time
   nav_max_extrapolation_s: 0.25
+  time_jump_back_s: 1.0       # a nav sample this much older than the newest: the clock stepped back, tracking restarts
+  time_jump_forward_s: 30     # ... or this much newer (a longer nav outage is not a step: docs/fusion.md "Time base steps")
   eo_request_rate_hz: 5       # EO cues per firm track [2, 10]
   fuse_eo: true
   eo_acquisition: true        # without EO lock an answer is held until the next one corroborates it (thesis 6.2)

@@ -4,14 +4,23 @@
   name is defined for both sides so offered and requested QoS always match.
     sensor_fast     nav/state 50 Hz: best effort, keep last 1, deadline 0.2 s
     image           camera images: best effort, keep last 2, deadline 0.3 s, data sharing
-    event_reliable  radar scans, EO requests/measurements, commands: reliable, keep last 50
-    state_reliable  tracks, threats 10 Hz: reliable, keep last 5
-    truth           simulation truth 50 Hz: reliable, keep last 20 (the recorder loses nothing)
+    event_reliable  EO requests/measurements, camera frame truth: reliable, keep last 50
+    scan            radar scans (1 per sweep): as event_reliable, deadline 3 s
+    command         GCS commands, sim control: as event_reliable, readers ask no lease (any vendor's sender)
+    state_reliable  tracks, threats 10 Hz: reliable, keep last 5, deadline 0.5 s
+    truth           simulation truth 50 Hz: reliable, keep last 20 (the recorder loses nothing), deadline 0.2 s
+  Every writer offers liveliness MANUAL_BY_TOPIC, lease 0.75 s, asserted by its samples and every
+  0.2 s by the runtime (runtime::Participant); every reader but image's, command's and the
+  recorder's asks for it: a reader learns within 0.75 s that its writer's process is gone
+  (counter liveliness_lost.<topic>), a deadline reader that a stream stopped
+  (deadline_missed.<topic>). Not AUTOMATIC: Fast DDS 2.9.1 lets any participant's automatic
+  assertion keep every remote automatic writer alive (eProsima/Fast-DDS#4373). docs/qos.md.
     latched         camera info, manoeuvre command, sim status: reliable, transient local, last 1
     health          heartbeats: reliable, transient local, keep last 1 per service (keyed), liveliness lease 0.75 s
     recorder        what the recorder's readers use: keep last 200 (images: recorder_image, 4)
   Deployment variants (other boxes, containers) change only the participant profile:
     dsaa_participant      one box: shared memory + UDP on the loopback (the default)
+    dsaa_participant_loopback_udp  one box, no shared-memory transport (the recorder)
     dsaa_participant_udp  separate boxes: UDP only, on the interfaces of dds.interfaces
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -69,6 +78,29 @@
       </rtps>
     </participant>
 
+    <!-- One box, no shared-memory transport: UDP on the loopback only. The recorder uses it.
+         A peer sending over Fast DDS's SHM transport locks a mutex inside the receiver's
+         port segment; a receiver killed while it held that mutex made the sender abort
+         (boost interprocess_exception "Interprocess mutex timeout ... owner died without
+         unlocking?": the scene projector, once in three recorder kills). A participant
+         without the SHM transport has no port segment for peers to lock. Images still reach
+         it by data sharing (the writer's pool, no transport): docs/reliability.md. -->
+    <participant profile_name="dsaa_participant_loopback_udp">
+      <rtps>
+        <userTransports><transport_id>dsaa_udp_loopback</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <allocation>
+          <remote_locators><max_unicast_locators>4</max_unicast_locators><max_multicast_locators>0</max_multicast_locators></remote_locators>
+        </allocation>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>6</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
     <!-- Separate boxes (network namespaces, containers): UDP only, on the interfaces named in
          dds.interfaces, so traffic really crosses the link (deploy/compose, tests/netns). -->
     <participant profile_name="dsaa_participant_udp">
@@ -94,6 +126,11 @@
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
       </qos>
     </data_writer>
     <data_reader profile_name="sensor_fast">
@@ -102,6 +139,10 @@
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
+        </liveliness>
       </qos>
     </data_reader>
 
@@ -113,6 +154,11 @@
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
         <deadline><period><sec>0</sec><nanosec>300000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
       </qos>
     </data_writer>
     <data_reader profile_name="image">
@@ -125,16 +171,77 @@
       </qos>
     </data_reader>
 
-    <!-- radar/plots, eo/requests, eo/measurements, gcs/commands, sim/control -->
+    <!-- eo/requests, eo/measurements, camera frame truth: events (no deadline: they come when there is something to say) -->
     <data_writer profile_name="event_reliable">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
       </qos>
     </data_writer>
     <data_reader profile_name="event_reliable">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
+        </liveliness>
+      </qos>
+    </data_reader>
+
+    <!-- radar/plots: one scan per sweep (radar_sim.model.scan_period_s 1 s): deadline 3 s -->
+    <data_writer profile_name="scan">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <deadline><period><sec>3</sec><nanosec>0</nanosec></period></deadline>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="scan">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>3</sec><nanosec>0</nanosec></period></deadline>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
+        </liveliness>
+      </qos>
+    </data_reader>
+
+    <!-- gcs/commands, sim/control: commands from anyone allowed to send them (DDS Security's
+         grants, docs/security.md), other vendors' tools included: the reader asks for no lease,
+         so a writer offering none (Cyclone's default) still matches -->
+    <data_writer profile_name="command">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="command">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -148,6 +255,12 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
       </qos>
     </data_writer>
     <data_reader profile_name="state_reliable">
@@ -155,6 +268,11 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
+        </liveliness>
       </qos>
     </data_reader>
 
@@ -164,6 +282,12 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
       </qos>
     </data_writer>
     <data_reader profile_name="truth">
@@ -171,6 +295,11 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
+        </liveliness>
       </qos>
     </data_reader>
 
@@ -180,6 +309,11 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
       </qos>
     </data_writer>
     <data_reader profile_name="latched">
@@ -187,6 +321,10 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
+        </liveliness>
       </qos>
     </data_reader>
 
@@ -201,9 +339,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <!-- a service that stops asserting liveliness for 0.75 s (killed, hung, cut off) is lost:
-             the gateway reports it dead (docs/qos.md "Liveliness") -->
+             the gateway reports it dead (docs/qos.md "Liveliness and deadline") -->
         <liveliness>
-          <kind>AUTOMATIC</kind>
+          <kind>MANUAL_BY_TOPIC</kind>
           <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
           <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
         </liveliness>
@@ -218,7 +356,7 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness>
-          <kind>AUTOMATIC</kind>
+          <kind>MANUAL_BY_TOPIC</kind>
           <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
         </liveliness>
       </qos>

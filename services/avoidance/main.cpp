@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
           nav_rx_ns = mono.now_ns();
         });
     auto gcs_r = svc.reader<msg::GcsCommandPubSubType>(
-        svc.topic("gcs_commands", "dsaa/gcs/commands"), "event_reliable",
+        svc.topic("gcs_commands", "dsaa/gcs/commands"), "command",
         [&](const msg::GcsCommand& g, const runtime::SampleMeta&) {
           if (g.command() != msg::GCS_SET_AVOID_MODE) return;
           if (g.int_param() < static_cast<int>(msg::AVOID_OFF) || g.int_param() > static_cast<int>(msg::AVOID_AUTO)) {
@@ -150,11 +150,14 @@ int main(int argc, char** argv) {
       {
         std::lock_guard<std::mutex> l(m);
         const int64_t now = mono.now_ns();
-        if (tracks && core::ns_to_s(now - tracks_rx_ns) <= stale_after_s) tl = tracks;
-        if (nav && core::ns_to_s(now - nav_rx_ns) <= stale_after_s) ns = nav;
+        // Stale after stale_after_s without a sample, or at once when the producer is gone
+        // (its liveliness lapsed: 0.75 s after a kill, deploy/qos).
+        if (tracks && !tracks_r->writers_lost() && core::ns_to_s(now - tracks_rx_ns) <= stale_after_s) tl = tracks;
+        if (nav && !nav_r->writers_lost() && core::ns_to_s(now - nav_rx_ns) <= stale_after_s) ns = nav;
       }
       if (!tl || !ns) {
-        const std::string what = !ns ? "navigation stale" : "tracks stale";
+        const std::string what = !ns ? (nav_r->writers_lost() ? "navigation stale (no live writer)" : "navigation stale")
+                                     : (tracks_r->writers_lost() ? "tracks stale (no live writer)" : "tracks stale");
         if (svc.state() == runtime::State::Running) svc.set_state(runtime::State::Degraded, what);
         const int64_t now = mono.now_ns();
         if (stale_since_ns == 0) stale_since_ns = now;

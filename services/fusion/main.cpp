@@ -132,6 +132,8 @@ int main(int argc, char** argv) {
     const double radar_timeout_s = cfg.get_range("radar_timeout_s", 0.5, 60, 3.0);
     core::RequestWatch eo_watch(core::s_to_ns(eo_answer_timeout_s));
     int64_t last_scan_mono_ns = 0;
+    std::string time_jump_reason;   // the last time base step (Tracker::add_nav), flagged 2 s
+    int64_t time_jump_mono_ns = 0;
     tracking::TrackerConfig tcfg;
     if (auto t = svc.config().optional_child("tracker")) tcfg = tracking::load_tracker_config(*t);
     // Track ids unique across a restart: the first is the wall clock in ms (mod 2^32), so a
@@ -164,13 +166,19 @@ int main(int argc, char** argv) {
             svc.log().debug("nav sample rejected: {}", st.reason);
             return;
           }
+          if (!st.reason.empty()) {  // the time base stepped: tracking starts again
+            svc.counters().add("nav.time_jumps");
+            svc.log().warn("{}", st.reason);
+            time_jump_reason = st.reason;
+            time_jump_mono_ns = mono.now_ns();
+          }
           last_nav = n;
           have_nav = true;
           last_nav_mono_ns = mono.now_ns();
         });
 
     auto radar_reader = svc.reader<msg::RadarScanPubSubType>(
-        svc.topic("radar_plots", "dsaa/radar/plots"), "event_reliable", [&](const msg::RadarScan& scan, const runtime::SampleMeta&) {
+        svc.topic("radar_plots", "dsaa/radar/plots"), "scan", [&](const msg::RadarScan& scan, const runtime::SampleMeta&) {
           const tracking::RadarScanInput in = to_scan(scan);
           std::lock_guard<std::mutex> l(m);
           last_scan_mono_ns = mono.now_ns();
@@ -226,10 +234,20 @@ int main(int argc, char** argv) {
       // What is missing, in one message; RUNNING when nothing is.
       std::string missing;
       auto add = [&](const std::string& why) { missing += (missing.empty() ? "" : "; ") + why; };
-      if (!nav_fresh) add("navigation older than " + fmt::format("{:g}", max_nav_age_s) + " s");
-      if (last_scan_mono_ns == 0 || core::ns_to_s(now_mono - last_scan_mono_ns) > radar_timeout_s)
+      // A producer whose process is gone is known within its liveliness lease (0.75 s,
+      // deploy/qos), before any timeout here expires.
+      if (time_jump_mono_ns != 0 && core::ns_to_s(now_mono - time_jump_mono_ns) < 2.0) add(time_jump_reason);
+      if (nav_reader->writers_lost())
+        add("navigation lost (no live writer)");
+      else if (!nav_fresh)
+        add("navigation older than " + fmt::format("{:g}", max_nav_age_s) + " s");
+      if (radar_reader->writers_lost())
+        add("radar lost (no live writer)");
+      else if (last_scan_mono_ns == 0 || core::ns_to_s(now_mono - last_scan_mono_ns) > radar_timeout_s)
         add("no radar scan for " + fmt::format("{:g}", radar_timeout_s) + " s");
-      if (eo_watch.silent(now_mono))
+      if (eo_reader->writers_lost())
+        add("EO lost (no live writer of answers)");
+      else if (eo_watch.silent(now_mono))
         add("EO not answering: requests waiting " + fmt::format("{:g}", eo_answer_timeout_s) + " s with no answer");
       if (missing.empty() && svc.state() != runtime::State::Running) svc.set_state(runtime::State::Running);
       if (!missing.empty() && (svc.state() != runtime::State::Degraded || svc.state_message() != missing)) {

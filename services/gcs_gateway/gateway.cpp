@@ -94,7 +94,7 @@ Gateway::Gateway(runtime::Service& svc, GatewayConfig cfg)
   sys_.period_s = per(cfg_.rates.sys_status);
   text_.period_s = per(cfg_.rates.statustext_max);
   web_tick_.period_s = per(cfg_.web_rate_hz);
-  command_writer_ = svc_.writer<msg::GcsCommandPubSubType>(svc_.topic("gcs_commands", "dsaa/gcs/commands"), "event_reliable");
+  command_writer_ = svc_.writer<msg::GcsCommandPubSubType>(svc_.topic("gcs_commands", "dsaa/gcs/commands"), "command");
   subscribe();
   if (cfg_.web_enabled) {
     web_ = std::make_unique<WebServer>(

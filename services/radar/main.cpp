@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
     lc.log_rate_hz = c.get_range("log_rate_hz", 0.01, 1000, 2);
     lc.log_burst = c.get_range("log_burst", 1, 1e6, 20);
 
-    auto writer = svc.writer<msg::RadarScanPubSubType>(svc.topic("plots", "dsaa/radar/plots"), "event_reliable");
+    auto writer = svc.writer<msg::RadarScanPubSubType>(svc.topic("plots", "dsaa/radar/plots"), "scan");
     auto& ctr = svc.counters();
     ctr.set("link_up", 0);
     for (std::size_t k = 0; k < radar::kFrameErrorCount; ++k) {

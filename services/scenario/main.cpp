@@ -103,10 +103,10 @@ int main(int argc, char** argv) {
       }
       svc.log().info("command {} -> state {}", static_cast<int>(c), static_cast<int>(state.load()));
     };
-    auto ctl_r = svc.reader<msg::SimControlPubSubType>(svc.topic("control", "dsaa/sim/control"), "event_reliable",
+    auto ctl_r = svc.reader<msg::SimControlPubSubType>(svc.topic("control", "dsaa/sim/control"), "command",
                                                       [&](const msg::SimControl& c, const runtime::SampleMeta&) { apply(c.command(), c.rate()); });
     auto gcs_r = svc.reader<msg::GcsCommandPubSubType>(
-        svc.topic("gcs_commands", "dsaa/gcs/commands"), "event_reliable", [&](const msg::GcsCommand& c, const runtime::SampleMeta&) {
+        svc.topic("gcs_commands", "dsaa/gcs/commands"), "command", [&](const msg::GcsCommand& c, const runtime::SampleMeta&) {
           if (c.command() == msg::GCS_START_TEST) apply(msg::SIM_START, 0);
           else if (c.command() == msg::GCS_TERMINATE_TEST) apply(msg::SIM_STOP, 0);
           else if (c.command() == msg::GCS_PAUSE_TEST) apply(msg::SIM_PAUSE, 0);

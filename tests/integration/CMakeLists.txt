@@ -19,3 +19,11 @@ dsaa_test(test_integration_gcs_dead_service SOURCES test_gcs_dead_service.cpp
 if(TARGET test_integration_gcs_dead_service)
   add_dependencies(test_integration_gcs_dead_service gcs_gateway navigation)
 endif()
+
+# Fault injection (issue 14): kill -9 and restart of radar, navigation, fusion and the recorder,
+# a stalled radar link, on the RTT chain; detection and recovery times (docs/reliability.md).
+dsaa_test(test_integration_faults SOURCES test_faults.cpp
+  DEPS dsaa_test_support dsaa_runtime dsaa_recording TIMEOUT 300 LABELS integration multiprocess)
+if(TARGET test_integration_faults)
+  add_dependencies(test_integration_faults recorder navigation fusion avoidance radar radar_sim scenario)
+endif()

@@ -48,3 +48,7 @@ dsaa_test(test_cyclone_latched SOURCES test_cyclone_latched.cpp
 if(TARGET test_cyclone_latched)
   add_dependencies(test_cyclone_latched dsaa-cyclone-probe)
 endif()
+
+# Every catalogue topic's deploy QoS: writer, consumer and recorder profiles match; liveliness
+# and deadline as docs/qos.md says (issue 14, "liveliness and deadline QoS on every stream").
+dsaa_test(test_qos_profiles SOURCES test_qos_profiles.cpp DEPS dsaa_test_support dsaa_runtime dsaa_bus_types TIMEOUT 60 LABELS interop)

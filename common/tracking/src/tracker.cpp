@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <limits>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <sstream>
 
@@ -46,8 +47,36 @@ Tracker::Tracker(const TrackerConfig& cfg)
       next_id_(cfg_.first_track_id == 0 ? 1 : cfg_.first_track_id) {}
 
 Status Tracker::add_nav(const NavSample& s) {
+  const int64_t newest = nav_.newest_ns();
+  const double step_s = core::ns_to_s(s.t_ns - newest);
+  const bool jumped = !nav_.empty() && s.t_ns > 0 && (step_s < -cfg_.time_jump_back_s || step_s > cfg_.time_jump_forward_s);
+  if (jumped) {
+    // Times before and after a step are not comparable: nothing measured before it can be
+    // predicted after it. Each live track leaves as deleted, stamped at the old time base.
+    for (const TrackData& t : tracks_) {
+      TrackReport r = make_report(t, std::max(newest, t.filter.state().t_ns));
+      r.status = TrackStatus::Deleted;
+      deleted_.push_back(r);
+      ++counters_.tracks_deleted;
+    }
+    tracks_.clear();
+    nav_ = NavHistory(cfg_.nav_history_s, cfg_.nav_max_extrapolation_s);
+    last_scan_ns_ = 0;
+    bias_az_ = core::RunningStats();
+    bias_el_ = core::RunningStats();
+    ++counters_.time_jumps;
+    counters_.last_time_jump_s = step_s;
+  }
   Status st = nav_.add(s);
-  if (!st) reject("nav");
+  if (!st) {
+    reject("nav");
+    return st;
+  }
+  if (jumped) {
+    char why[96];
+    std::snprintf(why, sizeof why, "time base jumped %+.3f s: tracks and navigation history dropped", step_s);
+    return Status{true, why};
+  }
   return st;
 }
 

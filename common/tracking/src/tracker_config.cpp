@@ -78,6 +78,8 @@ void TrackerConfig::validate() const {
   require(oosm_max_entries >= 1, "oosm_max_entries", "must be >= 1");
   require(nav_history_s > 0, "nav_history_s", "must be > 0");
   require(nav_max_extrapolation_s >= 0, "nav_max_extrapolation_s", "must be >= 0");
+  require(time_jump_back_s > 0, "time_jump_back_s", "must be > 0");
+  require(time_jump_forward_s > nav_max_extrapolation_s, "time_jump_forward_s", "must be > nav_max_extrapolation_s");
   require(eo_request_rate_hz >= 2 && eo_request_rate_hz <= 10, "eo_request_rate_hz", "must be in [2, 10]");
   require(bias_max_eo_age_s > 0, "bias_max_eo_age_s", "must be > 0");
   require(bias_min_eo_updates >= 0, "bias_min_eo_updates", "must be >= 0");
@@ -122,7 +124,7 @@ TrackerConfig load_tracker_config(const config::Config& c) {
   c.check_keys({"motion_model", "jerk_psd_m2ps5", "singer_tau_s", "singer_sigma_accel_mps2", "gate_probability",
                 "confirm_hits", "confirm_window_scans", "max_misses_firm", "max_position_sigma_m",
                 "init_velocity_sigma_mps", "init_accel_sigma_mps2", "oosm_window_s", "oosm_max_entries",
-                "nav_history_s", "nav_max_extrapolation_s", "eo_request_rate_hz", "fuse_eo", "estimate_radar_bias",
+                "nav_history_s", "nav_max_extrapolation_s", "time_jump_back_s", "time_jump_forward_s", "eo_request_rate_hz", "fuse_eo", "estimate_radar_bias",
                 "correct_radar_bias", "bias_max_eo_age_s", "bias_min_eo_updates", "bias_min_samples", "max_range_m",
                 "min_range_m", "use_track_score", "confirm_min_score", "detection_probability",
                 "clutter_min_plots_per_scan", "clutter_smoothing_scans", "surveillance_azimuth_deg",
@@ -183,6 +185,8 @@ TrackerConfig load_tracker_config(const config::Config& c) {
   t.oosm_max_entries = get_int(c, "oosm_max_entries", 1, 1000, t.oosm_max_entries);
   t.nav_history_s = c.get_range("nav_history_s", 0.5, 120, t.nav_history_s);
   t.nav_max_extrapolation_s = c.get_range("nav_max_extrapolation_s", 0, 2, t.nav_max_extrapolation_s);
+  t.time_jump_back_s = c.get_range("time_jump_back_s", 0.05, 3600, t.time_jump_back_s);
+  t.time_jump_forward_s = c.get_range("time_jump_forward_s", 1, 86400, t.time_jump_forward_s);
   t.eo_request_rate_hz = c.get_range("eo_request_rate_hz", 2, 10, t.eo_request_rate_hz);
   t.fuse_eo = c.get<bool>("fuse_eo", t.fuse_eo);
   t.estimate_radar_bias = c.get<bool>("estimate_radar_bias", t.estimate_radar_bias);

@@ -556,3 +556,67 @@ TEST(Tracker, TrackIdsStartAtTheConfiguredFirstIdAndNeverUseZero) {
   ASSERT_EQ(tr2.report(e.t_ns()).size(), 1u);
   EXPECT_EQ(tr2.report(e.t_ns()).front().id, 1734567890u);
 }
+
+// A time base that steps (the time source restarted, a GPS time step): without the rule every
+// later sample was refused as "not newer" and tracking stopped for good.
+TEST(Tracker, ATimeBaseSteppedBackDropsTracksAndTrackingStartsAgain) {
+  Tracker tr(quiet_config());
+  Encounter enc(EncounterSpec{}, 1);
+  ASSERT_TRUE(tr.add_nav(enc.nav_sample()));
+  run_pattern(tr, enc, {true, true, true});
+  ASSERT_EQ(tr.firm_count(), 1u);
+  const uint32_t old_id = tr.report(enc.t_ns()).at(0).id;
+  // 60 s back: ok, with the reason; the track leaves as deleted, once.
+  NavSample back = enc.nav_sample();
+  back.t_ns -= 60'000'000'000LL;
+  const Status st = tr.add_nav(back);
+  EXPECT_TRUE(st.ok) << st.reason;
+  EXPECT_EQ(st.reason.rfind("time base jumped -60.000 s", 0), 0u) << st.reason;
+  EXPECT_EQ(tr.counters().time_jumps, 1u);
+  EXPECT_DOUBLE_EQ(tr.counters().last_time_jump_s, -60.0);
+  EXPECT_EQ(tr.track_count(), 0u);
+  const auto gone = tr.report(back.t_ns);
+  ASSERT_EQ(gone.size(), 1u);
+  EXPECT_EQ(gone[0].id, old_id);
+  EXPECT_EQ(gone[0].status, TrackStatus::Deleted);
+  EXPECT_TRUE(tr.report(back.t_ns).empty());
+  // The new time base is used from here on: later samples are accepted, a new track is firm
+  // with a new id.
+  for (int k = 1; k <= 3 * 50; ++k) {
+    NavSample n = back;
+    n.t_ns += int64_t(k) * 20'000'000;
+    ASSERT_TRUE(tr.add_nav(n));
+    if (k % 50 == 0) {
+      RadarPlotInput p = enc.radar_plot(kSr, kSa, kSe);
+      p.t_ns = n.t_ns;
+      EXPECT_TRUE(tr.process_scan(scan_at(n.t_ns, {p})).status.ok);
+    }
+  }
+  EXPECT_EQ(tr.firm_count(), 1u);
+  EXPECT_GT(tr.report(back.t_ns + 3'000'000'000LL).at(0).id, old_id);
+}
+
+TEST(Tracker, SmallBackStepsAreRefusedAndLongGapsOrForwardStepsWithinTheLimitKeepTracks) {
+  TrackerConfig c = quiet_config();
+  c.time_jump_back_s = 1.0;
+  c.time_jump_forward_s = 30.0;
+  Tracker tr(c);
+  Encounter enc(EncounterSpec{}, 1);
+  ASSERT_TRUE(tr.add_nav(enc.nav_sample()));
+  run_pattern(tr, enc, {true, true, true});
+  ASSERT_EQ(tr.firm_count(), 1u);
+  NavSample n = enc.nav_sample();
+  n.t_ns -= 500'000'000;  // 0.5 s back: an old sample, refused, tracks kept
+  EXPECT_FALSE(tr.add_nav(n));
+  EXPECT_EQ(tr.track_count(), 1u);
+  n = enc.nav_sample();
+  n.t_ns += 10'000'000'000LL;  // a 10 s gap (navigation restarted): not a step
+  const Status st = tr.add_nav(n);
+  EXPECT_TRUE(st.ok);
+  EXPECT_TRUE(st.reason.empty()) << st.reason;
+  EXPECT_EQ(tr.track_count(), 1u);
+  n.t_ns += 31'000'000'000LL;  // 31 s ahead: a step
+  EXPECT_EQ(tr.add_nav(n).reason.rfind("time base jumped +31.000 s", 0), 0u);
+  EXPECT_EQ(tr.track_count(), 0u);
+  EXPECT_EQ(tr.counters().time_jumps, 1u);
+}

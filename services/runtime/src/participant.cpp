@@ -187,9 +187,41 @@ Participant::Participant(const std::string& name, int domain_id, const std::stri
   publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create DDS publisher/subscriber");
+  live_thread_ = std::thread([this] { liveliness_loop(); });
+}
+
+void Participant::add_live_writer(DataWriter* w) {
+  std::lock_guard<std::mutex> l(live_m_);
+  live_writers_.push_back(w);
+}
+
+void Participant::remove_live_writer(DataWriter* w) {
+  std::lock_guard<std::mutex> l(live_m_);
+  live_writers_.erase(std::remove(live_writers_.begin(), live_writers_.end(), w), live_writers_.end());
+}
+
+void Participant::assert_liveliness() {
+  std::lock_guard<std::mutex> l(live_m_);
+  for (DataWriter* w : live_writers_) w->assert_liveliness();
+}
+
+void Participant::liveliness_loop() {
+  std::unique_lock<std::mutex> l(live_m_);
+  while (!live_cv_.wait_for(l, std::chrono::duration<double>(kLivelinessAssertPeriodS), [this] { return live_stop_; })) {
+    // Writers whose profile offers MANUAL_BY_TOPIC liveliness: a reliable writer sends a
+    // liveliness heartbeat, a best-effort one is asserted by its samples (Fast DDS has no
+    // heartbeat for it); for AUTOMATIC writers this is a no-op.
+    for (DataWriter* w : live_writers_) w->assert_liveliness();
+  }
 }
 
 Participant::~Participant() {
+  {
+    std::lock_guard<std::mutex> l(live_m_);
+    live_stop_ = true;
+  }
+  live_cv_.notify_all();
+  if (live_thread_.joinable()) live_thread_.join();
   if (!participant_) return;
   participant_->delete_contained_entities();
   DomainParticipantFactory::get_instance()->delete_participant(participant_);

@@ -80,6 +80,8 @@ struct TrackerCounters {
   uint64_t plots_released = 0;    // plots of tentative tracks deleted in that scan, re-used to initiate
   double clutter_density = 0;     // current estimate [plots / (m rad^2) per scan]
   uint64_t tracks_initiated = 0, tracks_confirmed = 0, tracks_deleted = 0;
+  uint64_t time_jumps = 0;        // time base discontinuities: tracks and navigation dropped (add_nav)
+  double last_time_jump_s = 0;    // the last one's size [s] (negative: back)
   std::map<std::string, uint64_t> rejected;  // reason class -> count
 };
 
@@ -103,6 +105,11 @@ class Tracker final : public MultiTargetTracker {
   const TrackerConfig& config() const { return cfg_; }
 
   /// Own-ship navigation sample (50 Hz in flight). Must precede the measurements it serves.
+  /// A sample more than time_jump_back_s older than the newest, or time_jump_forward_s newer,
+  /// is a step of the time base: every track is reported deleted (once), the navigation
+  /// history and the radar bias estimate are dropped, and the sample starts the new history;
+  /// the status is ok with a reason starting "time base jumped" (counters().time_jumps).
+  /// Without this a clock stepped back would have every later sample refused as old.
   Status add_nav(const NavSample& s) override;
 
   /// One radar scan: every plot of the scan (a scan without a plot for a track is a miss).

@@ -80,6 +80,11 @@ struct TrackerConfig {
   int oosm_max_entries = 64;
   double nav_history_s = 10.0;
   double nav_max_extrapolation_s = 0.25;
+  // Time base discontinuities (Tracker::add_nav): a navigation sample this much older than the
+  // newest, or this much newer, means the clock stepped (a restarted time source, a GPS time
+  // step): every track and the navigation history are dropped and tracking starts again.
+  double time_jump_back_s = 1.0;
+  double time_jump_forward_s = 30.0;
   // EO cueing.
   double eo_request_rate_hz = 5.0;         // [2, 10]
   bool fuse_eo = true;

@@ -48,17 +48,17 @@ struct TopicSpec {
 inline std::vector<TopicSpec> catalogue() {
   std::vector<TopicSpec> t = {
       {"truth", "dsaa/sim/truth", "dsaa::msg::SimTruth", "truth", "recorder"},
-      {"sim_control", "dsaa/sim/control", "dsaa::msg::SimControl", "event_reliable", "recorder"},
+      {"sim_control", "dsaa/sim/control", "dsaa::msg::SimControl", "command", "recorder"},
       {"sim_status", "dsaa/sim/status", "dsaa::msg::SimStatus", "latched", "recorder_latched"},
       {"nav_state", "dsaa/nav/state", "dsaa::msg::NavState", "sensor_fast", "recorder_best_effort"},
-      {"radar_plots", "dsaa/radar/plots", "dsaa::msg::RadarScan", "event_reliable", "recorder"},
+      {"radar_plots", "dsaa/radar/plots", "dsaa::msg::RadarScan", "scan", "recorder"},
       {"eo_requests", "dsaa/eo/requests", "dsaa::msg::EoRequest", "event_reliable", "recorder"},
       {"eo_measurements", "dsaa/eo/measurements", "dsaa::msg::EoMeasurement", "event_reliable", "recorder"},
       {"eo_windows", "dsaa/eo/windows", "dsaa::msg::EoWindow", "image", "recorder_best_effort"},
       {"tracks", "dsaa/tracks", "dsaa::msg::TrackList", "state_reliable", "recorder"},
       {"threats", "dsaa/avoid/threats", "dsaa::msg::ThreatList", "state_reliable", "recorder"},
       {"command", "dsaa/avoid/command", "dsaa::msg::ManeuverCommand", "latched", "recorder_latched"},
-      {"gcs_commands", "dsaa/gcs/commands", "dsaa::msg::GcsCommand", "event_reliable", "recorder"},
+      {"gcs_commands", "dsaa/gcs/commands", "dsaa::msg::GcsCommand", "command", "recorder"},
       {"health", "dsaa/health", "dsaa::msg::Health", "health", "recorder_latched"},
   };
   for (const std::string cam : {"pan", "color", "ir_left", "ir_right"}) {

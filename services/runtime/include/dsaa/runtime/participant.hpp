@@ -19,6 +19,8 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <atomic>
+#include <condition_variable>
+#include <thread>
 #include <functional>
 #include <map>
 #include <memory>
@@ -166,6 +168,8 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
                              const eprosima::fastdds::dds::LivelinessChangedStatus& s) override {
     if (counters_ && s.not_alive_count_change > 0)
       counters_->add(liveliness_lost_name_, static_cast<uint64_t>(s.not_alive_count_change));
+    alive_ = s.alive_count;
+    if (s.alive_count > 0) ever_alive_ = true;
     std::function<void(const LivelinessChange&)> f;
     {
       std::lock_guard<std::mutex> l(liveliness_m_);
@@ -183,6 +187,13 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
     matched_ = s.current_count;
   }
   int matched_writers() const { return matched_.load(); }
+  /// Writers on this topic whose liveliness holds (needs a reader profile with a lease:
+  /// deploy/qos). A writer whose process was killed or hangs drops out within the lease
+  /// (0.75 s), long before discovery forgets it (the participant lease, 6 s).
+  int alive_writers() const { return alive_.load(); }
+  /// True once a writer was alive here and none is now: the producer is gone (killed, hung,
+  /// cut off, or stopped). Inputs watched this way are flagged within the liveliness lease.
+  bool writers_lost() const { return ever_alive_.load() && (alive_.load() == 0 || matched_.load() == 0); }
   /// Blocks until no callback is running (used when the reader is torn down).
   void wait_idle() { std::lock_guard<std::mutex> l(m_); }
   void set_error_handler(std::function<void(const std::string&, const std::string&)> f) { on_error_ = std::move(f); }
@@ -203,6 +214,8 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   std::function<void(const LivelinessChange&)> on_liveliness_;
   std::mutex m_;
   std::atomic<int> matched_{0};
+  std::atomic<int> alive_{0};
+  std::atomic<bool> ever_alive_{false};
   core::SystemClock clock_;
   std::function<void(const std::string&, const std::string&)> on_error_;
 };
@@ -255,11 +268,20 @@ class Participant {
     auto* t = topic_for(topic, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
     auto* w = publisher_->create_datawriter_with_profile(t, profile);
     if (!w) throw DdsError("cannot create writer on '" + topic + "' with QoS profile '" + profile + "' (" + refusal_hint("publish") + ")");
+    add_live_writer(w);
     return std::shared_ptr<Writer<T>>(new Writer<T>(w, name_, topic, counters), [this](Writer<T>* p) {
+      remove_live_writer(p->raw());
       publisher_->delete_datawriter(p->raw());
       delete p;
     });
   }
+
+  /// Asserts the liveliness of every writer of this participant. The participant's own thread
+  /// does it every kLivelinessAssertPeriodS: the deploy profiles use MANUAL_BY_TOPIC
+  /// liveliness (docs/qos.md: Fast DDS 2.9.1 lets any participant's AUTOMATIC assertion keep
+  /// every remote writer of that kind alive, so a killed process's writers never lapsed).
+  void assert_liveliness();
+  static constexpr double kLivelinessAssertPeriodS = 0.2;
 
   /// A reader on `topic` with the data_reader profile `profile`; `cb` runs on the DDS
   /// listener thread for every valid sample. The returned handle owns the DDS reader: when the
@@ -307,8 +329,17 @@ class Participant {
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  void add_live_writer(eprosima::fastdds::dds::DataWriter* w);
+  void remove_live_writer(eprosima::fastdds::dds::DataWriter* w);
+  void liveliness_loop();
+
   std::mutex m_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::mutex live_m_;
+  std::condition_variable live_cv_;
+  bool live_stop_ = false;
+  std::vector<eprosima::fastdds::dds::DataWriter*> live_writers_;
+  std::thread live_thread_;
 };
 
 }  // namespace dsaa::runtime
