@@ -81,6 +81,7 @@ int main(int argc, char** argv) {
     const std::string source = c.get_enum("source", {"truth", "circuit"}, "truth");
     const double rate_hz = c.get_range("rate_hz", 1, 200, 1000.0 / can::find_frame(can::id::kNavTime)->period_ms);
     const int log_first = static_cast<int>(c.get_range("log_first_rejects", 0, 1e6, 20));
+    const std::string truth_topic = svc.topic("truth", "dsaa/sim/truth");  // read by SimulatorSource (source truth)
     std::unique_ptr<navigation::NavSource> truth;
     std::optional<Circuit> circuit;
     if (source == "truth") {
@@ -120,7 +121,7 @@ int main(int argc, char** argv) {
     core::MonotonicClock mono;
     const int64_t t0 = mono.now_ns();
     std::optional<can::NavData> latest;
-    svc.log().info("CAN {}, navigation from {} at {} Hz", link.options().interface, source, rate_hz);
+    svc.log().info("CAN {}, navigation from {} at {} Hz", link.options().interface, source == "truth" ? truth_topic : source, rate_hz);
     svc.set_state(runtime::State::Running);
     svc.run_at(rate_hz, [&] {
       if (circuit) {

@@ -10,6 +10,7 @@
 
 #include "dsaa/can/codec.hpp"
 #include "dsaa/can/dbc.hpp"
+#include "dbc_reference.hpp"
 
 using namespace dsaa::can;
 
@@ -20,20 +21,6 @@ Dbc committed() {
   std::stringstream s;
   s << in.rdbuf();
   return parse_dbc(s.str());
-}
-
-// Intel-order extraction straight from the DBC definition: bit k of the signal is frame bit
-// start + k, which is bit (start + k) % 8 of byte (start + k) / 8.
-double dbc_physical(const DbcSignal& s, const std::array<uint8_t, 8>& d) {
-  uint64_t raw = 0;
-  for (unsigned k = 0; k < s.length; ++k) {
-    const unsigned b = s.start + k;
-    raw |= static_cast<uint64_t>((d[b / 8] >> (b % 8)) & 1u) << k;
-  }
-  if (s.values.count(static_cast<long long>(raw)) && s.values.at(static_cast<long long>(raw)) == "none") return std::nan("");
-  double v = static_cast<double>(raw);
-  if (s.is_signed && (raw >> (s.length - 1)) & 1u) v -= std::ldexp(1.0, static_cast<int>(s.length));
-  return v * s.scale + s.offset;
 }
 
 }  // namespace
@@ -108,9 +95,9 @@ TEST(CanDbc, CodecFramesReadBackThroughTheDbcDefinition) {
       Frame fr;
       ASSERT_EQ(encode(f, v, static_cast<uint8_t>(k), fr), "") << m.name;
       for (size_t i = 0; i + 2 < m.signals.size(); ++i)
-        EXPECT_NEAR(dbc_physical(m.signals[i], fr.data), v[i], m.signals[i].scale / 2 + 1e-9 * std::abs(v[i]))
+        EXPECT_NEAR(reference::unpack(m.signals[i], fr.data), v[i], m.signals[i].scale / 2 + 1e-9 * std::abs(v[i]))
             << m.name << "." << m.signals[i].name;
-      EXPECT_EQ(dbc_physical(m.signals[m.signals.size() - 2], fr.data), k % 16);
+      EXPECT_EQ(reference::unpack(m.signals[m.signals.size() - 2], fr.data), k % 16);
     }
   }
 }

@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# Boots a small VM with a CAN-capable kernel and runs the CAN tests inside it.
+#   tests/can_vm/run_vm.sh BUILD_DIR SOURCE_DIR
+# Kernel and modules: the linux-image-amd64 package's (its /boot/vmlinuz-<v> and
+# /lib/modules/<v>, whatever the host runs). Initramfs: busybox-static, can.ko, can-raw.ko,
+# can-dev.ko, vcan.ko, iproute2's ip, can-utils' candump and cansend, the test binaries and
+# the services with their shared libraries at their build paths, deploy/{qos,config,can}.
+# Exit: 0 all passed, 1 a failure, 77 skipped (qemu-system-x86_64 cannot run here).
+# The console log is kept in BUILD_DIR/Testing/can_vm/console.log.
+set -euo pipefail
+build="$(cd "$1" && pwd)"
+src="$(cd "$2" && pwd)"
+out="$build/Testing/can_vm"
+mkdir -p "$out"
+
+skip() { echo "test_can_vm: SKIPPED: $*"; exit 77; }
+fail() { echo "test_can_vm: FAILED: $*"; exit 1; }
+
+command -v qemu-system-x86_64 >/dev/null 2>&1 || skip "qemu-system-x86_64 is not installed (scripts/setup.sh installs qemu-system-x86)"
+qemu-system-x86_64 -machine none -display none -nodefaults -S -monitor none -serial none -daemonize -pidfile "$out/probe.pid" \
+  >/dev/null 2>&1 && kill "$(cat "$out/probe.pid")" 2>/dev/null || skip "qemu-system-x86_64 cannot start a machine here"
+
+kver=""
+for d in /lib/modules/*; do
+  v="$(basename "$d")"
+  if [ -r "/boot/vmlinuz-$v" ] && [ -f "$d/kernel/drivers/net/can/vcan.ko" ]; then kver="$v"; fi
+done
+[ -n "$kver" ] || fail "no kernel with CAN modules: install linux-image-amd64 (scripts/setup.sh)"
+mods="/lib/modules/$kver"
+
+work="$(mktemp -d /tmp/dsaa_can_vm.XXXXXX)"
+trap 'rm -rf "$work"' EXIT
+root="$work/root"
+mkdir -p "$root"/{bin,proc,sys,dev,tmp,etc,modules,usr/bin,usr/sbin}
+cp /bin/busybox "$root/bin/busybox"
+
+# Modules in load order, each after what modules.dep says it needs.
+declare -a order=()
+add_module() {
+  local rel="$1" dep
+  for m in "${order[@]:-}"; do [ "$m" = "$rel" ] && return; done
+  for dep in $(grep "^$rel:" "$mods/modules.dep" | cut -d: -f2); do add_module "$dep"; done
+  order+=("$rel")
+}
+for m in kernel/net/can/can.ko kernel/net/can/can-raw.ko kernel/drivers/net/can/dev/can-dev.ko kernel/drivers/net/can/vcan.ko; do
+  [ -f "$mods/$m" ] || fail "$mods/$m missing"
+  add_module "$m"
+done
+: > "$root/modules/order"
+for m in "${order[@]}"; do
+  cp "$mods/$m" "$root/modules/"
+  basename "$m" >> "$root/modules/order"
+done
+
+# Binaries at their own paths, with their shared libraries.
+bins=("$build/bin/can_bridge" "$build/bin/fcc_sim" "$build/tests/test_can_socket" "$build/tests/test_can_vm_peer"
+      "$(command -v candump)" "$(command -v cansend)" "$(command -v ip)")
+for b in "${bins[@]}"; do
+  [ -x "$b" ] || fail "$b is not built / installed"
+  mkdir -p "$root$(dirname "$b")"
+  strip -g -o "$root$b" "$b" 2>/dev/null || cp "$b" "$root$b"
+  for lib in $(ldd "$b" | awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// {print $1}'); do
+    [ -e "$root$lib" ] && continue
+    mkdir -p "$root$(dirname "$lib")"
+    cp -L "$lib" "$root$lib"
+  done
+done
+mkdir -p "$root$src/deploy"
+cp -r "$src/deploy/qos" "$src/deploy/config" "$src/deploy/can" "$root$src/deploy/"
+echo "root:x:0:0:root:/tmp:/bin/sh" > "$root/etc/passwd"
+echo "127.0.0.1 localhost" > "$root/etc/hosts"
+
+cat > "$root/init" <<INIT
+#!/bin/busybox sh
+/bin/busybox --install -s /bin
+export PATH=/bin:/usr/bin:/usr/sbin HOME=/tmp TMPDIR=/tmp
+mount -t proc proc /proc; mount -t sysfs sys /sys; mount -t devtmpfs dev /dev
+mkdir -p /dev/shm; mount -t tmpfs shm /dev/shm; mount -t tmpfs tmp /tmp
+for m in \$(cat /modules/order); do insmod /modules/\$m || echo "DSAA-VM insmod \$m failed"; done
+ip link set lo up
+ip link add dev vcan0 type vcan && ip link set vcan0 up
+echo "DSAA-VM-BOOTED kernel \$(uname -r), \$(nproc) CPUs"
+cd /tmp
+rc=0
+$build/tests/test_can_socket || rc=1
+$build/tests/test_can_vm_peer || rc=1
+echo "DSAA-VM-RESULT \$rc"
+poweroff -f
+INIT
+chmod +x "$root/init"
+(cd "$root" && find . | cpio -o -H newc --quiet) > "$work/initrd.cpio"
+
+echo "test_can_vm: kernel $kver, initramfs $(du -m "$work/initrd.cpio" | cut -f1) MB, booting qemu (TCG)"
+t0=$(date +%s)
+timeout 330 qemu-system-x86_64 -accel tcg,thread=multi -cpu max -smp 2 -m 2048 -nographic -no-reboot -nodefaults -serial stdio \
+  -kernel "/boot/vmlinuz-$kver" -initrd "$work/initrd.cpio" \
+  -append "console=ttyS0 quiet panic=-1 rdinit=/init" </dev/null > "$out/console.log" 2>&1 || true
+t1=$(date +%s)
+grep -E "DSAA-VM|\[ *(OK|FAILED|SKIPPED|PASSED) *\]|Failure|error:" "$out/console.log" || true
+echo "test_can_vm: VM ran $((t1 - t0)) s; console log $out/console.log"
+grep -q "DSAA-VM-BOOTED" "$out/console.log" || fail "the VM did not boot (see $out/console.log)"
+grep -q "SKIPPED \]" "$out/console.log" && fail "a test skipped inside the VM (see $out/console.log)"
+grep -q "DSAA-VM-RESULT 0" "$out/console.log" || fail "tests failed inside the VM (see $out/console.log)"
+echo "test_can_vm: PASSED"
