@@ -128,13 +128,15 @@ int main(int argc, char** argv) {
     // CAN -> DDS. Latency: kernel receive time of the frame that completed the solution to
     // the return of publish (both CLOCK_REALTIME).
     can::NavAssembler assembler;
-    std::vector<double> latency_us;
+    std::vector<double> latency_us, wakeup_us;  // frame in -> publish returned; frame in -> bridge has it
     latency_us.reserve(1 << 16);
+    wakeup_us.reserve(1 << 16);
     std::atomic<int64_t> last_nav_mono{0};
     uint64_t published = 0;
     core::MonotonicClock mono;
     std::mutex nav_m;
     canlink::Receiver rx(svc, link, can::Node::kRtt, log_first, [&](const can::Decoded& d, const can::RxFrame& f) {
+      const int64_t got = svc.wall_clock().now_ns();
       std::lock_guard<std::mutex> l(nav_m);
       const auto before = assembler.incomplete();
       auto n = assembler.add(d);
@@ -143,7 +145,10 @@ int main(int argc, char** argv) {
       auto s = to_msg(*n, frame);
       nav_writer->publish(s);
       const int64_t done = svc.wall_clock().now_ns();
-      if (latency_us.size() < latency_us.capacity()) latency_us.push_back(static_cast<double>(done - f.rx_time_ns) / 1e3);
+      if (latency_us.size() < latency_us.capacity()) {
+        latency_us.push_back(static_cast<double>(done - f.rx_time_ns) / 1e3);
+        wakeup_us.push_back(static_cast<double>(got - f.rx_time_ns) / 1e3);
+      }
       ++published;
       last_nav_mono = mono.now_ns();
     });
@@ -226,9 +231,10 @@ int main(int argc, char** argv) {
     });
     rx.stop();
     std::lock_guard<std::mutex> l(nav_m);
-    svc.log().info("summary: nav published {}, incomplete {}; rx {}; tx frames {}; latency CAN in -> DDS out over {}: p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us",
+    svc.log().info("summary: nav published {}, incomplete {}; rx {}; tx frames {}; latency CAN in -> DDS out over {}: p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us (kernel to bridge p50 {:.0f} us, p99 {:.0f} us)",
                    published, assembler.incomplete(), rx.summary(), tx.sent(), latency_us.size(),
                    core::percentile(latency_us, 50), core::percentile(latency_us, 99),
-                   latency_us.empty() ? 0.0 : *std::max_element(latency_us.begin(), latency_us.end()));
+                   latency_us.empty() ? 0.0 : *std::max_element(latency_us.begin(), latency_us.end()),
+                   core::percentile(wakeup_us, 50), core::percentile(wakeup_us, 99));
   });
 }

@@ -11,3 +11,6 @@ if(TARGET test_can_vm_peer)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vm.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
   set_tests_properties(test_can_vm PROPERTIES TIMEOUT 360 SKIP_RETURN_CODE 77 LABELS "integration;vm")
 endif()
+
+# The bridge's CAN in -> DDS out latency, inside the VM: run_vm.sh BUILD SRC --bench.
+dsaa_benchmark(bench_can_bridge SOURCES bench_can_bridge.cpp DEPS dsaa_can_socket dsaa_test_support dsaa_runtime)

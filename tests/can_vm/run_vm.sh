@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Boots a small VM with a CAN-capable kernel and runs the CAN tests inside it.
-#   tests/can_vm/run_vm.sh BUILD_DIR SOURCE_DIR
+#   tests/can_vm/run_vm.sh BUILD_DIR SOURCE_DIR           the tests (ctest test_can_vm)
+#   tests/can_vm/run_vm.sh BUILD_DIR SOURCE_DIR --bench   bench_can_bridge instead
 # Kernel and modules: the linux-image-amd64 package's (its /boot/vmlinuz-<v> and
 # /lib/modules/<v>, whatever the host runs). Initramfs: busybox-static, can.ko, can-raw.ko,
 # can-dev.ko, vcan.ko, iproute2's ip, can-utils' candump and cansend, the test binaries and
@@ -10,6 +11,7 @@
 set -euo pipefail
 build="$(cd "$1" && pwd)"
 src="$(cd "$2" && pwd)"
+mode="${3:-test}"
 out="$build/Testing/can_vm"
 mkdir -p "$out"
 
@@ -53,8 +55,15 @@ for m in "${order[@]}"; do
 done
 
 # Binaries at their own paths, with their shared libraries.
-bins=("$build/bin/can_bridge" "$build/bin/fcc_sim" "$build/tests/test_can_socket" "$build/tests/test_can_vm_peer"
-      "$(command -v candump)" "$(command -v cansend)" "$(command -v ip)")
+bins=("$build/bin/can_bridge" "$build/bin/fcc_sim" "$(command -v candump)" "$(command -v cansend)" "$(command -v ip)")
+if [ "$mode" = "--bench" ]; then
+  # bench_can too: the codec's figure inside the VM against the host's gives the emulation's slowdown.
+  bins+=("$build/bench/bench_can_bridge" "$build/bench/bench_can")
+  run="$build/bench/bench_can || rc=1; $build/bench/bench_can_bridge || rc=1"
+else
+  bins+=("$build/tests/test_can_socket" "$build/tests/test_can_vm_peer")
+  run="$build/tests/test_can_socket || rc=1; $build/tests/test_can_vm_peer || rc=1"
+fi
 for b in "${bins[@]}"; do
   [ -x "$b" ] || fail "$b is not built / installed"
   mkdir -p "$root$(dirname "$b")"
@@ -82,8 +91,7 @@ ip link add dev vcan0 type vcan && ip link set vcan0 up
 echo "DSAA-VM-BOOTED kernel \$(uname -r), \$(nproc) CPUs"
 cd /tmp
 rc=0
-$build/tests/test_can_socket || rc=1
-$build/tests/test_can_vm_peer || rc=1
+$run
 echo "DSAA-VM-RESULT \$rc"
 poweroff -f
 INIT
@@ -96,7 +104,7 @@ timeout 330 qemu-system-x86_64 -accel tcg,thread=multi -cpu max -smp 2 -m 2048 -
   -kernel "/boot/vmlinuz-$kver" -initrd "$work/initrd.cpio" \
   -append "console=ttyS0 quiet panic=-1 rdinit=/init" </dev/null > "$out/console.log" 2>&1 || true
 t1=$(date +%s)
-grep -E "DSAA-VM|\[ *(OK|FAILED|SKIPPED|PASSED) *\]|Failure|error:" "$out/console.log" || true
+grep -aE "DSAA-VM|\[ *(OK|FAILED|SKIPPED|PASSED) *\]|Failure|error:|BM_|Benchmark|VM host" "$out/console.log" || true
 echo "test_can_vm: VM ran $((t1 - t0)) s; console log $out/console.log"
 grep -q "DSAA-VM-BOOTED" "$out/console.log" || fail "the VM did not boot (see $out/console.log)"
 grep -q "SKIPPED \]" "$out/console.log" && fail "a test skipped inside the VM (see $out/console.log)"

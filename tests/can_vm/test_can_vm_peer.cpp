@@ -97,10 +97,13 @@ class CanVm : public ::testing::Test {
     dir_ = itest::scratch_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
     domain_ = itest::unique_domain(static_cast<int>(dir_.size()));
   }
+  // Started as the topologies start it: can_bridge SCHED_FIFO 30 (deploy/topologies/sim_nav.yaml).
   runtime::ChildProcess start(const std::string& service, std::map<std::string, std::string> set = {}) {
     set[service + ".interface"] = kIf;
     const auto cfg = itest::patched_config(service, dir_, set);
-    auto p = itest::start_service(service, cfg, domain_, dir_, service);
+    auto p = runtime::ChildProcess::spawn({std::string(DSAA_BIN_DIR) + "/" + service, "--config", cfg, "--domain", std::to_string(domain_),
+                                           "--name", service},
+                                          dir_ + "/" + service + ".log", {}, 0, service == "can_bridge" ? 30 : 0);
     const std::string log = dir_ + "/" + service + ".log";
     EXPECT_TRUE(itest::wait_until([&] { return read_file(log).find("CAN link vcan0 up") != std::string::npos; }, 20s))
         << itest::tail(log);
@@ -409,9 +412,11 @@ TEST_F(CanVm, FccSimulatorAndBridgeExchangeFor30sWithoutLoss) {
   const auto tracks = summary_value(log("fcc_sim"), "TRACK:");
   EXPECT_GE(tracks.value_or(0), 3 * 0.9 * 10 * run_s) << "3 tracks at 10 Hz";
   EXPECT_GE(nav.load(), 0.95 * *published) << "dsaa/nav/state samples received";
-  const double p50 = summary_value(log("can_bridge"), "p50").value_or(NAN), p99 = summary_value(log("can_bridge"), "p99").value_or(NAN),
-               mx = summary_value(log("can_bridge"), "max").value_or(NAN);
-  std::printf("DSAA-VM-MEASURE nav solutions %.0f in %.1f s; bridge latency CAN in -> DDS out (inside the VM, TCG): p50 %.0f us, p99 %.0f us, max %.0f us\n",
-              *published, run_s, p50, p99, mx);
-  EXPECT_LE(p99, 1000.0) << "p99 CAN frame in -> DDS sample out";
+  // The bridge's own latency figures (kernel receive time to publish returned) for the record;
+  // the benchmark of this latency is bench_can_bridge (run_vm.sh --bench), docs/can.md.
+  for (const char* svc : {"fcc_sim", "can_bridge"}) {
+    const std::string text = read_file(log(svc));
+    const auto at = text.rfind("summary:");
+    std::printf("DSAA-VM-SUMMARY %s %s\n", svc, text.substr(at, text.find('\n', at) - at).c_str());
+  }
 }
