@@ -23,6 +23,7 @@
 
 #include "dsaa/runtime/process.hpp"
 #include "dsaa/runtime/service.hpp"
+#include "dsaa/can/socket.hpp"
 #include "monitor.hpp"
 #include "topology.hpp"
 
@@ -115,7 +116,9 @@ int main(int argc, char** argv) {
 
   launch::Topology topo;
   try {
-    topo = launch::load_topology(topo_path, bin_dir, out_dir);
+    std::string why;
+    const bool af_can = can::af_can_available(&why);
+    topo = launch::load_topology(topo_path, bin_dir, out_dir, af_can, why);
   } catch (const std::exception& e) {
     std::cerr << "dsaa-launch: error: " << e.what() << "\n";
     return 2;
@@ -143,6 +146,7 @@ int main(int argc, char** argv) {
 
   std::printf("dsaa-launch: topology '%s', %zu services, domain %d (%s), logs in %s\n", topo.name.c_str(),
               topo.services.size(), dds_domain, part->security_summary().c_str(), topo.log_dir.c_str());
+  if (!topo.nav_path.empty()) std::printf("dsaa-launch: %s\n", topo.nav_path.c_str());
   std::vector<Running> procs;
   int rc = 0;
   const auto t0 = std::chrono::steady_clock::now();

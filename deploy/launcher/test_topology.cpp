@@ -55,3 +55,28 @@ TEST(Topology, ErrorsNameTheKey) {
     }
   }
 }
+
+TEST(Topology, NavigationPathFollowsAfCan) {
+  write("svc.yaml", "service: {name: a}\n");
+  const auto p = write("topo5.yaml",
+                       "topology:\n  name: t\n  services:\n"
+                       "    - {name: scenario, binary: /bin/true, config: svc.yaml}\n"
+                       "    - {name: navigation, binary: /bin/true, config: svc.yaml, nav_path: dds}\n"
+                       "    - {name: fcc_sim, binary: /bin/true, config: svc.yaml, nav_path: can}\n"
+                       "    - {name: can_bridge, binary: /bin/true, config: svc.yaml, nav_path: can}\n");
+  const auto without = launch::load_topology(p, "/usr/bin", "/tmp/out", false, "socket(PF_CAN): Address family not supported by protocol");
+  ASSERT_EQ(without.services.size(), 2u);
+  EXPECT_EQ(without.services[1].name, "navigation");
+  EXPECT_EQ(without.not_started, (std::vector<std::string>{"fcc_sim", "can_bridge"}));
+  EXPECT_EQ(without.nav_path,
+            "navigation path: DDS (navigation); this host has no AF_CAN (socket(PF_CAN): Address family not supported by protocol); "
+            "not started: fcc_sim, can_bridge");
+  const auto with = launch::load_topology(p, "/usr/bin", "/tmp/out", true);
+  ASSERT_EQ(with.services.size(), 3u);
+  EXPECT_EQ(with.nav_path, "navigation path: CAN (fcc_sim, can_bridge); this host has AF_CAN; not started: navigation");
+  const auto bad = write("topo6.yaml", "topology:\n  name: t\n  services:\n    - {name: a, binary: /bin/true, config: svc.yaml, nav_path: serial}\n");
+  EXPECT_THROW(launch::load_topology(bad, "/usr/bin", "/tmp/out"), config::ConfigError);
+  // A topology that names no path has no line.
+  const auto plain = write("topo7.yaml", "topology:\n  name: t\n  services:\n    - {name: a, binary: /bin/true, config: svc.yaml}\n");
+  EXPECT_EQ(launch::load_topology(plain, "/usr/bin", "/tmp/out").nav_path, "");
+}

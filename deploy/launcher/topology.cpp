@@ -12,7 +12,8 @@ namespace dsaa::launch {
 
 namespace fs = std::filesystem;
 
-Topology load_topology(const std::string& path, const std::string& bin_dir, const std::string& out_dir) {
+Topology load_topology(const std::string& path, const std::string& bin_dir, const std::string& out_dir, bool af_can,
+                       const std::string& af_can_why) {
   const auto root = config::Config::load_file(path);
   const auto c = root.child("topology");
   c.check_keys({"name", "domain_id", "status_period_s", "max_duration_s", "services"});
@@ -26,7 +27,7 @@ Topology load_topology(const std::string& path, const std::string& bin_dir, cons
   std::set<std::string> names;
   for (const auto& s : c.list("services")) {
     s.check_keys({"name", "binary", "config", "args", "start_after_s", "ends_run", "required", "nice", "realtime_priority",
-                  "max_restarts"});
+                  "max_restarts", "nav_path"});
     ServiceSpec spec;
     spec.name = s.get<std::string>("name");
     if (!names.insert(spec.name).second) s.fail("name", "duplicate service name '" + spec.name + "'");
@@ -48,9 +49,28 @@ Topology load_topology(const std::string& path, const std::string& bin_dir, cons
     spec.nice = int_key("nice", -20, 19);
     spec.realtime_priority = int_key("realtime_priority", 0, 99);
     spec.max_restarts = int_key("max_restarts", 0, 100);
+    spec.nav_path = s.get_enum("nav_path", {"", "can", "dds"}, "");
     t.services.push_back(spec);
   }
   if (t.services.empty()) c.fail("services", "lists no service");
+  // The navigation path: over CAN from the flight control computer where this host has
+  // AF_CAN, else the DDS path of the navigation service (docs/can.md).
+  std::vector<ServiceSpec> run;
+  std::string on, off;
+  for (auto& spec : t.services) {
+    const bool start = spec.nav_path.empty() || (spec.nav_path == "can") == af_can;
+    std::string& list = start ? on : off;
+    if (!spec.nav_path.empty()) list += (list.empty() ? "" : ", ") + spec.name;
+    if (start) run.push_back(std::move(spec));
+    else t.not_started.push_back(spec.name);
+  }
+  t.services = std::move(run);
+  if (!on.empty() || !off.empty()) {
+    t.nav_path = std::string("navigation path: ") + (af_can ? "CAN (" : "DDS (") + on + "); ";
+    t.nav_path += af_can ? "this host has AF_CAN" : "this host has no AF_CAN" + (af_can_why.empty() ? "" : " (" + af_can_why + ")");
+    if (!off.empty()) t.nav_path += "; not started: " + off;
+  }
+  if (t.services.empty()) c.fail("services", "lists no service this host starts");
   return t;
 }
 

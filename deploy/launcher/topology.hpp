@@ -17,6 +17,7 @@ struct ServiceSpec {
   int nice = 0;             // scheduling niceness of the process and all its threads (-20..19)
   int realtime_priority = 0;  // 1..99: SCHED_FIFO at this priority (needs CAP_SYS_NICE); 0: normal
   int max_restarts = 0;     // a death (other than the ends_run service's clean exit) restarts it up to this often
+  std::string nav_path;     // "can": started only on a host with AF_CAN; "dds": only on one without; "": always
 };
 
 struct Topology {
@@ -25,11 +26,16 @@ struct Topology {
   std::string log_dir;      // absolute
   double status_period_s = 2.0;
   double max_duration_s = 0;  // 0: no limit
-  std::vector<ServiceSpec> services;
+  std::vector<ServiceSpec> services;  // those this host starts
+  std::vector<std::string> not_started;  // services of the other navigation path
+  std::string nav_path;     // "navigation path: CAN (...)" / "navigation path: DDS (...)" / "" when no service says
 };
 
 /// Loads a topology YAML; paths are resolved relative to the file, binaries against `bin_dir`.
 /// Throws config::ConfigError naming file, key and reason (also for a missing binary/config).
-Topology load_topology(const std::string& path, const std::string& bin_dir, const std::string& out_dir);
+/// `af_can`: this host has AF_CAN sockets (services with nav_path "can" start, "dds" do not;
+/// without, the reverse); `af_can_why` says why not (for the nav_path line).
+Topology load_topology(const std::string& path, const std::string& bin_dir, const std::string& out_dir, bool af_can = false,
+                       const std::string& af_can_why = "");
 
 }  // namespace dsaa::launch
