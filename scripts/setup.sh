@@ -12,6 +12,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libwebsocketpp-dev libasio-dev libssl-dev openssl
   can-utils iproute2 procps
+  qemu-system-x86 linux-image-amd64 busybox-static
   chromium
   python3-numpy python3-matplotlib python3-yaml
 )

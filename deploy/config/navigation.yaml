@@ -3,7 +3,7 @@ service: {name: navigation}
 dds: {domain_id: 0, qos_file: ../qos/dsaa_qos.xml}
 health: {period_s: 1.0}
 navigation:
-  source: simulator         # simulator (truth + AHRS/GPS error models); can (later issue)
+  source: simulator         # simulator (truth + AHRS/GPS error models); over CAN: can_bridge instead (docs/can.md)
   rate_hz: 50               # publication rate [Hz]
   seed: 7                   # error-model seed (reproducible runs)
   stale_after_s: 0.5        # source silent this long -> DEGRADED and valid = false

@@ -1,6 +1,6 @@
 // navigation — own-ship navigation state at 50 Hz from a source. Source "simulator": truth
-// plus the AHRS/GPS error models of thesis 3.2.2. A CAN source (flight control computer)
-// plugs in behind the same NavSource interface. README.md in this folder.
+// plus the AHRS/GPS error models of thesis 3.2.2 (simulator_source.hpp). Navigation from the
+// flight control computer over CAN is published by can_bridge instead. README.md in this folder.
 #include <cmath>
 #include <memory>
 #include <mutex>

@@ -54,12 +54,24 @@ size_t payload_count(const FrameDef& f) { return f.signals.size() - 2; }
 
 }  // namespace
 
+namespace {
+// CRC-8 SAE J1850 by table (one lookup per byte).
+struct Crc8Table {
+  uint8_t t[256];
+  Crc8Table() {
+    for (int i = 0; i < 256; ++i) {
+      uint8_t c = static_cast<uint8_t>(i);
+      for (int b = 0; b < 8; ++b) c = static_cast<uint8_t>((c & 0x80) ? ((c << 1) ^ 0x1D) : (c << 1));
+      t[i] = c;
+    }
+  }
+};
+const Crc8Table kCrc8;
+}  // namespace
+
 uint8_t crc8_j1850(const uint8_t* p, size_t n) {
   uint8_t crc = 0xFF;
-  for (size_t i = 0; i < n; ++i) {
-    crc ^= p[i];
-    for (int b = 0; b < 8; ++b) crc = static_cast<uint8_t>((crc & 0x80) ? ((crc << 1) ^ 0x1D) : (crc << 1));
-  }
+  for (size_t i = 0; i < n; ++i) crc = kCrc8.t[crc ^ p[i]];
   return static_cast<uint8_t>(crc ^ 0xFF);
 }
 
