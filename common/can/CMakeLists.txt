@@ -15,3 +15,6 @@ dsaa_test(test_can_dbc SOURCES test/test_dbc.cpp DEPS dsaa_can)
 dsaa_test(test_can_socket SOURCES test/test_socket.cpp DEPS dsaa_can_socket)
 
 dsaa_benchmark(bench_can SOURCES bench/bench_can.cpp DEPS dsaa_can)
+if(TARGET test_can_socket)
+  set_tests_properties(test_can_socket PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+endif()

@@ -7,6 +7,8 @@ dsaa_test(test_can_vm_peer SOURCES test_can_vm_peer.cpp
 if(TARGET test_can_vm_peer)
   target_include_directories(test_can_vm_peer PRIVATE ${CMAKE_SOURCE_DIR}/common/can/test)
   target_link_libraries(test_can_vm_peer PRIVATE GTest::gtest_main)
+  # On a host without AF_CAN it skips (ctest says so); inside the VM it runs.
+  set_tests_properties(test_can_vm_peer PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
   add_test(NAME test_can_vm
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vm.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
   set_tests_properties(test_can_vm PROPERTIES TIMEOUT 360 SKIP_RETURN_CODE 77 LABELS "integration;vm")

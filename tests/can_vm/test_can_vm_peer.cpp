@@ -369,7 +369,12 @@ TEST_F(CanVm, FccSimulatorAndBridgeExchangeFor30sWithoutLoss) {
   auto bridge = start("can_bridge");
   auto p = participant();
   std::atomic<int> nav{0};
-  auto rd = p->reader<msg::NavStatePubSubType>("dsaa/nav/state", "sensor_fast", [&](const msg::NavState&, const runtime::SampleMeta&) { ++nav; });
+  core::MonotonicClock mono;
+  std::atomic<int64_t> last_nav_ns{0};
+  auto rd = p->reader<msg::NavStatePubSubType>("dsaa/nav/state", "sensor_fast", [&](const msg::NavState&, const runtime::SampleMeta&) {
+    ++nav;
+    last_nav_ns = mono.now_ns();
+  });
   auto w_cmd = p->writer<msg::ManeuverCommandPubSubType>("dsaa/avoid/command", "latched");
   auto w_trk = p->writer<msg::TrackListPubSubType>("dsaa/tracks", "state_reliable");
   msg::ManeuverCommand cmd;
@@ -394,7 +399,8 @@ TEST_F(CanVm, FccSimulatorAndBridgeExchangeFor30sWithoutLoss) {
   }
   const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(fcc.stop(), 0);
-  std::this_thread::sleep_for(200ms);  // frames in flight reach the bridge
+  // The frames still queued reach the bridge: its output goes quiet.
+  EXPECT_TRUE(itest::wait_until([&] { return mono.now_ns() - last_nav_ns > 500'000'000; }, 10s));
   EXPECT_EQ(bridge.stop(), 0);
   const auto sent = summary_value(log("fcc_sim"), "nav sent");
   const auto published = summary_value(log("can_bridge"), "nav published");
