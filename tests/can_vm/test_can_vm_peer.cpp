@@ -405,7 +405,9 @@ TEST_F(CanVm, FccSimulatorAndBridgeExchangeFor30sWithoutLoss) {
   const auto sent = summary_value(log("fcc_sim"), "nav sent");
   const auto published = summary_value(log("can_bridge"), "nav published");
   ASSERT_TRUE(sent && published) << itest::tail(log("fcc_sim")) << itest::tail(log("can_bridge"));
-  EXPECT_GE(*sent, 0.95 * 50 * run_s) << "50 Hz";
+  // The rates within 10 %: under emulation on a loaded host the guest's timers lag, and a
+  // late tick is skipped, not made up (46.5 Hz seen with the host's both cores busy).
+  EXPECT_GE(*sent, 0.9 * 50 * run_s) << "50 Hz";
   EXPECT_EQ(*published, *sent) << "every solution the FCC sent was published";
   EXPECT_EQ(summary_value(log("can_bridge"), "lost").value_or(-1), 0);
   EXPECT_EQ(summary_value(log("can_bridge"), "rejected").value_or(-1), 0);
@@ -414,7 +416,7 @@ TEST_F(CanVm, FccSimulatorAndBridgeExchangeFor30sWithoutLoss) {
   EXPECT_EQ(summary_value(log("fcc_sim"), "rejected").value_or(-1), 0);
   const auto status = summary_value(log("fcc_sim"), "DAA_STATUS:");
   ASSERT_TRUE(status);
-  EXPECT_GE(*status, 0.95 * 10 * run_s) << "10 Hz";
+  EXPECT_GE(*status, 0.9 * 10 * run_s) << "10 Hz";
   const auto tracks = summary_value(log("fcc_sim"), "TRACK:");
   EXPECT_GE(tracks.value_or(0), 3 * 0.9 * 10 * run_s) << "3 tracks at 10 Hz";
   EXPECT_GE(nav.load(), 0.95 * *published) << "dsaa/nav/state samples received";
