@@ -5,7 +5,8 @@
 # Kernel and modules: the linux-image-amd64 package's (its /boot/vmlinuz-<v> and
 # /lib/modules/<v>, whatever the host runs). Initramfs: busybox-static, can.ko, can-raw.ko,
 # can-dev.ko, vcan.ko, iproute2's ip, can-utils' candump and cansend, the test binaries and
-# the services with their shared libraries at their build paths, deploy/{qos,config,can}.
+# the services and dsaa-launch with their shared libraries at their build paths,
+# deploy/{qos,config,can,topologies}.
 # Exit: 0 all passed, 1 a failure, 77 skipped (qemu-system-x86_64 cannot run here).
 # The console log is kept in BUILD_DIR/Testing/can_vm/console.log.
 set -euo pipefail
@@ -55,7 +56,8 @@ for m in "${order[@]}"; do
 done
 
 # Binaries at their own paths, with their shared libraries.
-bins=("$build/bin/can_bridge" "$build/bin/fcc_sim" "$(command -v candump)" "$(command -v cansend)" "$(command -v ip)")
+bins=("$build/bin/can_bridge" "$build/bin/fcc_sim" "$build/bin/dsaa-launch" "$build/bin/scenario" "$build/bin/navigation"
+      "$(command -v candump)" "$(command -v cansend)" "$(command -v ip)")
 if [ "$mode" = "--bench" ]; then
   # bench_can too: the codec's figure inside the VM against the host's gives the emulation's slowdown.
   bins+=("$build/bench/bench_can_bridge" "$build/bench/bench_can")
@@ -75,7 +77,7 @@ for b in "${bins[@]}"; do
   done
 done
 mkdir -p "$root$src/deploy"
-cp -r "$src/deploy/qos" "$src/deploy/config" "$src/deploy/can" "$root$src/deploy/"
+cp -r "$src/deploy/qos" "$src/deploy/config" "$src/deploy/can" "$src/deploy/topologies" "$root$src/deploy/"
 echo "root:x:0:0:root:/tmp:/bin/sh" > "$root/etc/passwd"
 echo "127.0.0.1 localhost" > "$root/etc/hosts"
 
@@ -88,6 +90,7 @@ mkdir -p /dev/shm; mount -t tmpfs shm /dev/shm; mount -t tmpfs tmp /tmp
 for m in \$(cat /modules/order); do insmod /modules/\$m || echo "DSAA-VM insmod \$m failed"; done
 ip link set lo up
 ip link add dev vcan0 type vcan && ip link set vcan0 up
+ip link add dev can0 type vcan && ip link set can0 up   # the deploy configs' interface, for the launcher's run
 echo "DSAA-VM-BOOTED kernel \$(uname -r), \$(nproc) CPUs"
 cd /tmp
 rc=0

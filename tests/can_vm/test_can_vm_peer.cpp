@@ -428,3 +428,30 @@ TEST_F(CanVm, FccSimulatorAndBridgeExchangeFor30sWithoutLoss) {
     std::printf("DSAA-VM-SUMMARY %s %s\n", svc, text.substr(at, text.find('\n', at) - at).c_str());
   }
 }
+
+// On a host with AF_CAN the launcher takes the CAN path of sim_nav.yaml: fcc_sim turns the
+// scenario's truth into NAV frames on can0, can_bridge publishes dsaa/nav/state from them, the
+// navigation service is not started.
+TEST_F(CanVm, LauncherTakesTheCanPathOfSimNav) {
+  ASSERT_EQ(sh("ip link show can0 >/dev/null 2>&1"), 0) << "run_vm.sh creates can0";
+  auto p = participant();
+  std::atomic<int> can_navs{0}, other{0};
+  auto rd = p->reader<msg::NavStatePubSubType>("dsaa/nav/state", "sensor_fast", [&](const msg::NavState& s, const runtime::SampleMeta&) {
+    (s.nav_source() == msg::NAV_SOURCE_CAN ? can_navs : other)++;
+  });
+  auto launch = runtime::ChildProcess::spawn({std::string(DSAA_BIN_DIR) + "/dsaa-launch", "--topology",
+                                              std::string(DSAA_DEPLOY_DIR) + "/topologies/sim_nav.yaml", "--out", dir_, "--domain",
+                                              std::to_string(domain_), "--duration", "15"},
+                                             dir_ + "/launch.log");
+  const auto rc = launch.wait_for(90s);
+  ASSERT_TRUE(rc) << itest::tail(dir_ + "/launch.log");
+  const std::string text = read_file(dir_ + "/launch.log");
+  EXPECT_NE(text.find("navigation path: CAN (can_bridge, fcc_sim); this host has AF_CAN; not started: navigation"), std::string::npos)
+      << itest::tail(dir_ + "/launch.log");
+  EXPECT_GT(can_navs.load(), 20) << "dsaa/nav/state from the CAN path";
+  EXPECT_EQ(other.load(), 0) << "no other navigation source";
+  const std::string bridge_log = dir_ + "/logs/can_bridge.log";
+  EXPECT_GT(summary_value(bridge_log, "nav published").value_or(0), 20) << itest::tail(bridge_log);
+  EXPECT_EQ(summary_value(bridge_log, "rejected").value_or(-1), 0);
+  std::printf("DSAA-VM launcher run: %d CAN navigation samples received\n", can_navs.load());
+}
