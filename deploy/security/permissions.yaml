@@ -15,6 +15,14 @@ identities:
   navigation:
     publish: [dsaa/nav/state]
     subscribe: [dsaa/sim/truth]
+  # The FCC over CAN (docs/can.md): the bridge publishes navigation in the navigation service's
+  # place and sends tracks, threats and the command to the FCC; fcc_sim is the FCC's simulator.
+  can_bridge:
+    publish: [dsaa/nav/state]
+    subscribe: [dsaa/tracks, dsaa/avoid/threats, dsaa/avoid/command]
+  fcc_sim:
+    publish: []
+    subscribe: [dsaa/sim/truth]
   radar_sim:
     publish: []
     subscribe: [dsaa/sim/truth]
