@@ -20,8 +20,8 @@ skip() { echo "test_can_vm: SKIPPED: $*"; exit 77; }
 fail() { echo "test_can_vm: FAILED: $*"; exit 1; }
 
 command -v qemu-system-x86_64 >/dev/null 2>&1 || skip "qemu-system-x86_64 is not installed (scripts/setup.sh installs qemu-system-x86)"
-qemu-system-x86_64 -machine none -display none -nodefaults -S -monitor none -serial none -daemonize -pidfile "$out/probe.pid" \
-  >/dev/null 2>&1 && kill "$(cat "$out/probe.pid")" 2>/dev/null || skip "qemu-system-x86_64 cannot start a machine here"
+qemu-system-x86_64 -version >/dev/null 2>&1 || skip "qemu-system-x86_64 does not run here"
+# From here on a problem is a failure: a VM that does not boot under software emulation is one.
 
 kver=""
 for d in /lib/modules/*; do

@@ -93,17 +93,13 @@ TEST_F(CanSocketTest, BusOffErrorFrameClosesAndTheLinkReconnects) {
   CanLink rx({iface(), {}, true, 0.1});
   RxFrame r;
   ASSERT_EQ(rx.receive(r, 10), CanLink::Rx::kTimeout) << rx.last_error();
+  // An error frame carries CAN_ERR_FLAG and its class in the identifier; vcan forwards one
+  // written by a raw socket as a controller would report it.
   Frame e;
-  e.id = CAN_ERR_BUSOFF;  // vcan forwards error frames written by a raw socket
+  e.id = CAN_ERR_FLAG | CAN_ERR_BUSOFF;
   e.dlc = 8;
-  // An error frame carries CAN_ERR_FLAG in the identifier; send it through a raw write.
-  e.extended = false;
   std::string err;
-  {
-    Frame raw = e;
-    raw.id = CAN_ERR_FLAG | CAN_ERR_BUSOFF;  // send() ORs nothing into the id for SFF frames
-    ASSERT_TRUE(tx.send(raw, err)) << err;
-  }
+  ASSERT_TRUE(tx.send(e, err)) << err;
   ASSERT_TRUE(next(rx, r));
   EXPECT_TRUE(r.error);
   EXPECT_TRUE(r.bus_off);
@@ -122,4 +118,31 @@ TEST_F(CanSocketTest, BusOffErrorFrameClosesAndTheLinkReconnects) {
   }
   EXPECT_TRUE(got);
   EXPECT_EQ(rx.reconnects(), 1u);
+}
+
+TEST_F(CanSocketTest, InterfaceDownClosesTheLinkAndItReopensWhenUp) {
+  const std::string ifc = iface();
+  CanLink rx({ifc, {}, true, 0.05});
+  RxFrame r;
+  ASSERT_EQ(rx.receive(r, 10), CanLink::Rx::kTimeout) << rx.last_error();
+  ASSERT_TRUE(rx.up());
+  ASSERT_EQ(std::system(("ip link set " + ifc + " down").c_str()), 0) << "needs root (the VM's init)";
+  CanLink::Rx got = CanLink::Rx::kTimeout;
+  for (int i = 0; i < 40 && got != CanLink::Rx::kDown; ++i) got = rx.receive(r, 50);
+  EXPECT_EQ(got, CanLink::Rx::kDown);
+  EXPECT_NE(rx.last_error().find("down"), std::string::npos) << rx.last_error();
+  // Reopening fails while the interface is down, and says why.
+  EXPECT_EQ(rx.receive(r, 100), CanLink::Rx::kDown);
+  EXPECT_EQ(rx.last_error(), "interface " + ifc + " is down");
+  ASSERT_EQ(std::system(("ip link set " + ifc + " up").c_str()), 0);
+  for (int i = 0; i < 40 && !rx.up(); ++i) rx.receive(r, 50);
+  EXPECT_TRUE(rx.up()) << rx.last_error();
+  EXPECT_EQ(rx.reconnects(), 1u);
+  CanLink tx({ifc, {}, false, 0.05});
+  Frame nav;
+  ASSERT_EQ(encode(*find_frame(id::kNavVel), {}, 0, nav), "");
+  std::string err;
+  ASSERT_TRUE(tx.send(nav, err)) << err;
+  ASSERT_TRUE(next(rx, r));
+  EXPECT_EQ(r.frame.id, id::kNavVel);
 }
