@@ -441,10 +441,11 @@ TEST_F(CanVm, LauncherTakesTheCanPathOfSimNav) {
   });
   auto launch = runtime::ChildProcess::spawn({std::string(DSAA_BIN_DIR) + "/dsaa-launch", "--topology",
                                               std::string(DSAA_DEPLOY_DIR) + "/topologies/sim_nav.yaml", "--out", dir_, "--domain",
-                                              std::to_string(domain_), "--duration", "15"},
+                                              std::to_string(domain_)},
                                              dir_ + "/launch.log");
-  const auto rc = launch.wait_for(90s);
-  ASSERT_TRUE(rc) << itest::tail(dir_ + "/launch.log");
+  // Until navigation flows over CAN (the services start one after another, slowly under emulation).
+  EXPECT_TRUE(itest::wait_until([&] { return can_navs > 20; }, 120s)) << itest::tail(dir_ + "/launch.log");
+  EXPECT_EQ(launch.stop(std::chrono::milliseconds(20000)), 0) << itest::tail(dir_ + "/launch.log");
   const std::string text = read_file(dir_ + "/launch.log");
   EXPECT_NE(text.find("navigation path: CAN (can_bridge, fcc_sim); this host has AF_CAN; not started: navigation"), std::string::npos)
       << itest::tail(dir_ + "/launch.log");
