@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <regex>
+#include <set>
 #include <sstream>
 
 #include "dsaa/config/config.hpp"
@@ -34,11 +36,50 @@ bool parse_region(std::string s, Region& r) {
   return true;
 }
 
-bool parse_kind(const std::string& s, DetectorKind& k) {
+// `gov.nasa.larcfm.ACCoRD.WCV_TAUMOD` or a bare class name.
+bool parse_kind(std::string s, DetectorKind& k) {
+  const std::string pkg = "gov.nasa.larcfm.ACCoRD.";
+  if (s.compare(0, pkg.size(), pkg) == 0) s = s.substr(pkg.size());
   if (s == "WCV_TAUMOD") k = DetectorKind::kWcvTaumod;
   else if (s == "WCV_TCPA") k = DetectorKind::kWcvTcpa;
+  else if (s == "WCV_TAUMOD_SUM") k = DetectorKind::kWcvTaumodSum;
+  else if (s == "CDCylinder") k = DetectorKind::kCdCylinder;
+  else if (s == "TCAS3D") k = DetectorKind::kTcas3d;
   else return false;
   return true;
+}
+
+// The keys of DAIDALUS v2's DaidalusParameters that are not per alerter.
+const std::set<std::string>& daidalus_global_keys() {
+  static const std::set<std::string> k = {
+      "above_relative_alt", "above_relative_hs", "above_relative_vs", "alerters", "alerting_m",
+      "alerting_n", "bands_add_time_to_maneuver", "bands_persistence", "bank_angle",
+      "below_relative_alt", "below_relative_hs", "below_relative_vs", "ca_bands", "ca_factor",
+      "conflict_crit", "contour_thr", "corrective_region", "dta_alerter", "dta_height",
+      "dta_latitude", "dta_logic", "dta_longitude", "dta_radius", "h_pos_z_score",
+      "h_vel_z_distance", "h_vel_z_score_max", "h_vel_z_score_min", "hdir_bands_below_min_as",
+      "horizontal_accel", "horizontal_nmac", "hysteresis_time", "left_hdir", "lookahead_time",
+      "max_alt", "max_hs", "max_vs", "min_airspeed", "min_alt", "min_horizontal_recovery",
+      "min_hs", "min_vertical_recovery", "min_vs", "ownship_centric_alerting",
+      "persistence_preferred_alt", "persistence_preferred_hdir", "persistence_preferred_hs",
+      "persistence_preferred_vs", "persistence_time", "recovery_alt", "recovery_crit",
+      "recovery_hdir", "recovery_hs", "recovery_stability_time", "recovery_vs", "right_hdir",
+      "step_alt", "step_hdir", "step_hs", "step_vs", "turn_rate", "v_pos_z_score",
+      "v_vel_z_score", "vertical_accel", "vertical_nmac", "vertical_rate",
+      // DSAA extras (not DAIDALUS keys, prefixed so they cannot clash)
+      "dsaa_default_alerter", "dsaa_safety_bubble_radius"};
+  return k;
+}
+
+// A per-alerter DAIDALUS key: <alerter>_alert_<n>_<field>, <alerter>_load_core_detection_<det>
+// or a detector parameter <alerter>_<det>_<WCV_x | D | H | TCAS_x>.
+bool is_daidalus_alerter_key(const std::string& key) {
+  static const std::regex re(
+      "[A-Za-z0-9_]+_(alert_[0-9]+_(region|alerting_time|early_alerting_time|spread_hdir|"
+      "spread_hs|spread_vs|spread_alt|detector)|load_core_detection_[A-Za-z0-9_]+|"
+      "[A-Za-z0-9]+(_[0-9]+)?_(WCV_(DTHR|ZTHR|TTHR|TCOA)|D|H|TCAS_HMDFilter|"
+      "TCAS_(level|TAU|TCOA|DMOD|ZTHR|HMD)_[0-9]+))");
+  return std::regex_match(key, re);
 }
 
 std::string trim(const std::string& s) {
@@ -151,6 +192,33 @@ class ConfReader {
     return static_cast<int>(v);
   }
 
+  bool boolean(const std::string& key, bool fallback) {
+    if (!has(key)) return fallback;
+    const ConfEntry& e = entry(key);
+    if (e.value == "true") return true;
+    if (e.value == "false") return false;
+    fail(e.line, "key '" + key + "': expected true or false, got '" + e.value + "'");
+  }
+
+  /// Marks every key that is not used: DAIDALUS keys go to the result, others are an error.
+  std::map<std::string, std::string> unused_daidalus_keys() const {
+    std::map<std::string, std::string> out;
+    std::vector<std::pair<int, std::string>> unknown;
+    for (const auto& [k, e] : entries_) {
+      if (e.used) continue;
+      if (daidalus_global_keys().count(k) || is_daidalus_alerter_key(k))
+        out[k] = e.value + (e.unit.empty() ? "" : " [" + e.unit + "]");
+      else
+        unknown.emplace_back(e.line, k);
+    }
+    if (!unknown.empty()) {
+      std::sort(unknown.begin(), unknown.end());
+      fail(unknown.front().first, "unknown key '" + unknown.front().second +
+                                      "' (neither a DAIDALUS v2 key nor a dsaa_ extra)");
+    }
+    return out;
+  }
+
   int line_of(const std::string& key) const {
     auto it = entries_.find(key);
     return it == entries_.end() ? last_line_ : it->second.line;
@@ -194,7 +262,7 @@ void DaidalusConfig::validate(const std::string& source) const {
       const auto& l = a.levels[i];
       const std::string where = "alerter '" + a.name + "' level " + std::to_string(i + 1);
       if (!detectors.count(l.detector)) fail(where + ": unknown detector '" + l.detector + "'");
-      if (!(l.alerting_time_s > 0)) fail(where + ": alerting time must be > 0");
+      if (!(l.alerting_time_s >= 0)) fail(where + ": alerting time must be >= 0");
       if (l.early_alerting_time_s < l.alerting_time_s)
         fail(where + ": early alerting time must be >= alerting time");
     }
@@ -208,6 +276,62 @@ void DaidalusConfig::validate(const std::string& source) const {
   if (params.alerting_m > params.alerting_n) fail("alerting_m must be <= alerting_n");
 }
 
+namespace {
+
+// Reads detector `det` of alerter `an` (keys <an>_load_core_detection_<det>, <an>_<det>_...).
+Detector read_detector(ConfReader& r, const std::string& an, const std::string& det,
+                       const std::string& id, int ref_line) {
+  using daa::Dimension;
+  const std::string type_key = an + "_load_core_detection_" + det;
+  if (!r.has(type_key))
+    r.fail(ref_line, "detector '" + det + "' of alerter '" + an + "' has no '" + type_key + "'");
+  const std::string type = r.text(type_key);
+  DetectorKind kind = DetectorKind::kWcvTaumod;
+  if (!parse_kind(type, kind))
+    r.fail(r.line_of(type_key), "key '" + type_key + "': detector class '" + type +
+                                    "' not supported (WCV_TAUMOD, WCV_TCPA, WCV_TAUMOD_SUM, "
+                                    "CDCylinder, TCAS3D)");
+  const std::string p = an + "_" + det + "_";
+  try {
+    if (kind == DetectorKind::kCdCylinder) {
+      WcvTable t;
+      t.dthr_m = t.hmd_m = r.quantity(p + "D", Dimension::kLength);
+      t.zthr_m = r.quantity(p + "H", Dimension::kLength);
+      t.tthr_s = t.tcoa_s = 0;
+      return Detector(id, kind, t);
+    }
+    if (kind == DetectorKind::kTcas3d) {
+      const bool filter = r.boolean(p + "TCAS_HMDFilter", true);
+      std::vector<TcasLevel> levels;
+      for (int i = 1; i <= 8; ++i) {
+        const std::string n = "_" + std::to_string(i);
+        TcasLevel l;
+        l.ceiling_alt_m = i <= 7 ? r.quantity(p + "TCAS_level" + n, Dimension::kLength)
+                                 : std::numeric_limits<double>::infinity();
+        l.table.tthr_s = r.quantity(p + "TCAS_TAU" + n, Dimension::kTime);
+        l.table.tcoa_s = r.quantity(p + "TCAS_TCOA" + n, Dimension::kTime);
+        l.table.dthr_m = r.quantity(p + "TCAS_DMOD" + n, Dimension::kLength);
+        l.table.zthr_m = r.quantity(p + "TCAS_ZTHR" + n, Dimension::kLength);
+        l.table.hmd_m = r.quantity(p + "TCAS_HMD" + n, Dimension::kLength);
+        levels.push_back(l);
+      }
+      // TCASTable: sensitivity level i applies below TCAS_level_i, level 8 above level 7's.
+      return Detector(id, levels, filter);
+    }
+    WcvTable t;
+    t.dthr_m = r.quantity(p + "WCV_DTHR", Dimension::kLength);
+    t.hmd_m = t.dthr_m;  // DAIDALUS WCV_tvar: the dcpa filter is DTHR (DO-365 HMD* = DMOD)
+    t.zthr_m = r.quantity(p + "WCV_ZTHR", Dimension::kLength);
+    t.tthr_s = r.quantity(p + "WCV_TTHR", Dimension::kTime);
+    t.tcoa_s = r.quantity(p + "WCV_TCOA", Dimension::kTime, 0.0);
+    return Detector(id, kind, t);
+  } catch (const std::invalid_argument& e) {
+    r.fail(r.line_of(type_key), e.what());
+  }
+}
+
+}  // namespace
+
 DaidalusConfig parse_daidalus_conf(std::istream& in, const std::string& name) {
   using daa::Dimension;
   ConfReader r(in, name);
@@ -220,7 +344,15 @@ DaidalusConfig parse_daidalus_conf(std::istream& in, const std::string& name) {
   p.alerting_n = r.integer("alerting_n", 0);
   p.horizontal_nmac_m = r.quantity("horizontal_nmac", Dimension::kLength, p.horizontal_nmac_m);
   p.vertical_nmac_m = r.quantity("vertical_nmac", Dimension::kLength, p.vertical_nmac_m);
-  p.bubble_radius_m = r.quantity("safety_bubble_radius", Dimension::kLength, p.bubble_radius_m);
+  p.bubble_radius_m =
+      r.quantity("dsaa_safety_bubble_radius", Dimension::kLength, p.bubble_radius_m);
+  SumParameters& z = p.sum;
+  z.h_pos_z_score = r.quantity("h_pos_z_score", Dimension::kNone, 0.0);
+  z.h_vel_z_score_min = r.quantity("h_vel_z_score_min", Dimension::kNone, 0.0);
+  z.h_vel_z_score_max = r.quantity("h_vel_z_score_max", Dimension::kNone, 0.0);
+  z.h_vel_z_distance_m = r.quantity("h_vel_z_distance", Dimension::kLength, 0.0);
+  z.v_pos_z_score = r.quantity("v_pos_z_score", Dimension::kNone, 0.0);
+  z.v_vel_z_score = r.quantity("v_vel_z_score", Dimension::kNone, 0.0);
   for (const std::string& an : split_list(r.text("alerters"))) {
     Alerter a;
     a.name = an;
@@ -228,41 +360,46 @@ DaidalusConfig parse_daidalus_conf(std::istream& in, const std::string& name) {
       const std::string pre = an + "_alert_" + std::to_string(n) + "_";
       if (!r.has(pre + "detector")) break;
       AlertLevel l;
-      l.detector = r.text(pre + "detector");
+      const std::string det = r.text(pre + "detector");
+      l.detector = an + "_" + det;
       l.alerting_time_s = r.quantity(pre + "alerting_time", Dimension::kTime);
       l.early_alerting_time_s =
           r.quantity(pre + "early_alerting_time", Dimension::kTime, l.alerting_time_s);
       if (r.has(pre + "region") && !parse_region(r.text(pre + "region"), l.region))
-        r.fail(r.line_of(pre + "region"), "key '" + pre + "region': expected FAR, MID or NEAR");
-      if (!c.detectors.count(l.detector)) {
-        DetectorKind kind = DetectorKind::kWcvTaumod;
-        const std::string type = r.text(l.detector);
-        if (!parse_kind(type, kind))
-          r.fail(r.line_of(l.detector), "detector '" + l.detector + "': type '" + type +
-                                            "' not supported (WCV_TAUMOD, WCV_TCPA)");
-        WcvTable t;
-        const std::string d = l.detector + "_WCV_";
-        t.dthr_m = r.quantity(d + "DTHR", Dimension::kLength);
-        t.zthr_m = r.quantity(d + "ZTHR", Dimension::kLength);
-        t.tthr_s = r.quantity(d + "TTHR", Dimension::kTime);
-        t.tcoa_s = r.quantity(d + "TCOA", Dimension::kTime, 0.0);
-        t.hmd_m = r.quantity(d + "HMD", Dimension::kLength, t.dthr_m);
-        try {
-          c.detectors.emplace(l.detector, Detector(l.detector, kind, t));
-        } catch (const std::invalid_argument& e) {
-          r.fail(r.line_of(l.detector), e.what());
-        }
+        r.fail(r.line_of(pre + "region"),
+               "key '" + pre + "region': expected NONE, FAR, MID or NEAR");
+      const std::pair<const char*, Dimension> spreads[] = {{"spread_hdir", Dimension::kAngle},
+                                                           {"spread_hs", Dimension::kSpeed},
+                                                           {"spread_vs", Dimension::kSpeed},
+                                                           {"spread_alt", Dimension::kLength}};
+      for (const auto& [field, dim] : spreads) {
+        const std::string k = pre + field;
+        if (r.quantity(k, dim, 0.0) != 0)
+          r.fail(r.line_of(k), "key '" + k + "': kinematic alerting (spread > 0) is not "
+                               "supported by DSAA; set it to 0");
       }
+      if (!c.detectors.count(l.detector))
+        c.detectors.emplace(l.detector,
+                            read_detector(r, an, det, l.detector, r.line_of(pre + "detector")));
       a.levels.push_back(l);
     }
     if (a.levels.empty())
       r.fail(r.line_of("alerters"), "alerter '" + an + "' has no '" + an + "_alert_1_detector'");
     c.alerters.push_back(a);
   }
-  c.default_alerter = r.has("default_alerter") ? r.text("default_alerter") : c.alerters.front().name;
-  c.other_keys = r.unused();
+  c.default_alerter = r.has("dsaa_default_alerter") ? r.text("dsaa_default_alerter")
+                                                    : c.alerters.front().name;
+  c.other_keys = r.unused_daidalus_keys();
   c.validate(name);
   return c;
+}
+
+std::string unused_keys_note(const DaidalusConfig& c, const std::string& source) {
+  if (c.other_keys.empty()) return "";
+  std::string s = source + ": " + std::to_string(c.other_keys.size()) +
+                  " DAIDALUS keys accepted but not used by DSAA:";
+  for (const auto& [k, v] : c.other_keys) s += " " + k;
+  return s;
 }
 
 DaidalusConfig read_daidalus_conf(const std::string& path) {
@@ -384,12 +521,39 @@ DaidalusConfig default_daidalus_config() {
   return c;
 }
 
+SumErrors sum_errors(const SumParameters& p, const SumData& own, const SumData& intruder,
+                     const Vec3& s) {
+  SumErrors e;
+  e.s_err_m = p.h_pos_z_score * (own.s_err_m + intruder.s_err_m);
+  e.sz_err_m = p.v_pos_z_score * (own.sz_std_m + intruder.sz_std_m);
+  const double range = std::max(0.0, horiz(s).norm() - e.s_err_m);
+  double z = p.h_vel_z_score_min;
+  if (range < p.h_vel_z_distance_m) {
+    const double f = range / p.h_vel_z_distance_m;
+    z = (1 - f) * p.h_vel_z_score_max + f * p.h_vel_z_score_min;
+  }
+  e.v_err_mps = z * (own.v_err_mps + intruder.v_err_mps);
+  e.vz_err_mps = p.v_vel_z_score * (own.vz_std_mps + intruder.vz_std_mps);
+  return e;
+}
+
+SumErrors sum_errors(const SumParameters& p, const RelativeState& r) {
+  if (r.has_sum_data) return sum_errors(p, r.own_sum, r.intruder_sum, r.position_ned_m);
+  return sum_errors(p, SumData{}, sum_data_from_covariance(r.covariance), r.position_ned_m);
+}
+
 int raw_alert_level(const DaidalusConfig& cfg, const Alerter& alerter, const Vec3& s,
-                    const Vec3& v, int current_level) {
+                    const Vec3& v, int current_level, const SumErrors& e, double own_alt_m) {
   for (int level = alerter.most_severe(); level >= 1; --level) {
     const AlertLevel& l = alerter.levels[static_cast<size_t>(level - 1)];
-    const double t = current_level >= level ? l.early_alerting_time_s : l.alerting_time_s;
-    if (cfg.detector(l.detector).conflict(s, v, 0.0, t)) return level;
+    // Daidalus.java: the early alerting time holds the level the intruder is at, only.
+    const double t = std::min(cfg.params.lookahead_time_s, current_level == level
+                                                               ? l.early_alerting_time_s
+                                                               : l.alerting_time_s);
+    const Detector& d = cfg.detector(l.detector);
+    if (d.violation_sum(s, v, e, own_alt_m) ||
+        d.conflict_interval_sum(s, v, 0.0, t, e, own_alt_m).conflict())
+      return level;
   }
   return 0;
 }
@@ -402,13 +566,20 @@ void AlertingHysteresis::reset() {
   window_.clear();
   level_ = 0;
   have_last_ = false;
+  have_init_ = false;
+}
+
+// MofN.java reset(val): the window holds M copies of `value`, then N - M invalid entries.
+void AlertingHysteresis::reset_window(int value) {
+  window_.clear();
+  for (int i = 0; i < n_; ++i) window_.push_back(i < m_ ? value : -1);
 }
 
 int AlertingHysteresis::m_of_n(int raw) {
-  if (m_ <= 0 || n_ <= 0) return raw;
+  if (m_ <= 0 || n_ <= 0 || m_ > n_) return raw;
+  window_.pop_front();
   window_.push_back(raw);
-  while (static_cast<int>(window_.size()) > n_) window_.pop_front();
-  int best = 0;
+  int best = -1;
   for (int level : window_) {
     if (level <= best) continue;
     const int count = static_cast<int>(
@@ -419,20 +590,22 @@ int AlertingHysteresis::m_of_n(int raw) {
 }
 
 int AlertingHysteresis::update(double t, int raw) {
-  const bool continuous = have_last_ && t > last_time_s_ &&
-                          (hysteresis_time_s_ <= 0 || t - last_time_s_ <= hysteresis_time_s_);
+  const bool continuous = have_last_ && t > last_time_s_ && t - last_time_s_ <= hysteresis_time_s_;
   if (!continuous) {
-    window_.clear();
-    level_ = m_of_n(raw);
-    init_time_s_ = t;
-  } else {
-    const int mofn = m_of_n(raw);
-    if (mofn < level_ && t - init_time_s_ < persistence_time_s_) {
-      // persistence: keep the raised level
-    } else {
-      if (mofn != level_) init_time_s_ = t;
-      level_ = mofn;
+    reset_window(raw);
+    level_ = -1;  // AlertingHysteresis.java: no valid alert before this update
+    have_init_ = false;
+  }
+  const int mofn = m_of_n(raw);
+  const bool persist = have_init_ && level_ > 0 && mofn < level_ && t >= init_time_s_ &&
+                       t - init_time_s_ < persistence_time_s_;
+  if (!persist) {
+    // The persistence timer restarts only when the level rises.
+    if (mofn > 0 && mofn > level_) {
+      init_time_s_ = t;
+      have_init_ = true;
     }
+    level_ = std::max(0, mofn);
   }
   last_time_s_ = t;
   have_last_ = true;

@@ -15,6 +15,34 @@ RelativeState relative_state(const Vec3& own_pos, const Vec3& own_vel, const Vec
   return r;
 }
 
+namespace {
+// SUMData.java horizontal_uncertainty: sqrt of the larger eigenvalue of [[a, c], [c, b]].
+double eigen_bound(double a, double b, double c) {
+  const double mean = (a + b) / 2;
+  return std::sqrt(std::max(0.0, mean + std::sqrt(std::max(0.0, mean * mean - (a * b - c * c)))));
+}
+}  // namespace
+
+SumData sum_data_from_std(double s_ew, double s_ns, double s_en, double sz, double v_ew,
+                          double v_ns, double v_en, double vz) {
+  auto sgn = [](double x) { return x >= 0 ? 1.0 : -1.0; };
+  SumData d;
+  d.s_err_m = eigen_bound(s_ew * s_ew, s_ns * s_ns, sgn(s_en) * s_en * s_en);
+  d.sz_std_m = std::abs(sz);
+  d.v_err_mps = eigen_bound(v_ew * v_ew, v_ns * v_ns, sgn(v_en) * v_en * v_en);
+  d.vz_std_mps = std::abs(vz);
+  return d;
+}
+
+SumData sum_data_from_covariance(const Eigen::Matrix<double, 6, 6>& p) {
+  SumData d;
+  d.s_err_m = eigen_bound(p(0, 0), p(1, 1), p(0, 1));
+  d.sz_std_m = std::sqrt(std::max(0.0, p(2, 2)));
+  d.v_err_mps = eigen_bound(p(3, 3), p(4, 4), p(3, 4));
+  d.vz_std_mps = std::sqrt(std::max(0.0, p(5, 5)));
+  return d;
+}
+
 double horizontal_tcpa(const Vec2& s, const Vec2& v) {
   const double vv = v.squaredNorm();
   if (vv < 1e-18) return 0.0;

@@ -11,26 +11,57 @@ const char* const kAlertCsvHeader =
     "time_s,ownship,intruder,alerter,alert_level,time_to_violation_s,hsep_m,vsep_m,"
     "hclosure_mps,vclosure_mps,hmd_m,vmd_m,tcpa_s,dcpa_m,taumod_s";
 
-std::optional<RelativeState> relative_state_at(const daa::DaaFile& f, size_t intruder, double t) {
+bool parse_projection(const std::string& s, Projection& p) {
+  if (s == "daidalus") p = Projection::kDaidalusSpherical;
+  else if (s == "wgs84") p = Projection::kWgs84Tangent;
+  else return false;
+  return true;
+}
+
+namespace {
+SumData sum_of(const daa::DaaSample& x) {
+  const auto& d = x.std;
+  return sum_data_from_std(d[0], d[1], d[2], d[3], d[4], d[5], d[6], d[7]);
+}
+}  // namespace
+
+std::optional<RelativeState> relative_state_at(const daa::DaaFile& f, size_t intruder, double t,
+                                               Projection projection) {
   if (f.aircraft.empty() || intruder >= f.aircraft.size()) return std::nullopt;
   daa::DaaSample own, in;
   if (!daa::state_at(f.aircraft[0], t, own) || !daa::state_at(f.aircraft[intruder], t, in))
     return std::nullopt;
-  core::LocalNed frame;
-  if (f.geodetic) frame = core::LocalNed(own.lla);
-  const Vec3 own_p = daa::position_ned(own, f.geodetic, frame);
-  const Vec3 in_p = daa::position_ned(in, f.geodetic, frame);
-  return relative_state(own_p, daa::velocity_ned(own), in_p, daa::velocity_ned(in));
+  RelativeState r;
+  if (f.geodetic && projection == Projection::kDaidalusSpherical) {
+    // Daidalus.java: every state projected about the own-ship (ENUProjection).
+    r = relative_state(Vec3::Zero(),
+                       daa::project_velocity_spherical_ned(own.lla, own.lla, own.velocity_enu_mps),
+                       daa::project_spherical_ned(own.lla, in.lla),
+                       daa::project_velocity_spherical_ned(own.lla, in.lla, in.velocity_enu_mps));
+  } else {
+    core::LocalNed frame;
+    if (f.geodetic) frame = core::LocalNed(own.lla);
+    const Vec3 own_p = daa::position_ned(own, f.geodetic, frame);
+    const Vec3 in_p = daa::position_ned(in, f.geodetic, frame);
+    r = relative_state(own_p, daa::velocity_ned(own), in_p, daa::velocity_ned(in));
+  }
+  r.own_altitude_m = f.geodetic ? own.lla.alt_m : own.position_enu_m.z();
+  if (f.has_std) {
+    r.has_sum_data = true;
+    r.own_sum = sum_of(own);
+    r.intruder_sum = sum_of(in);
+  }
+  return r;
 }
 
 std::vector<AlertRow> run_alerting(const daa::DaaFile& f, const DaidalusConfig& cfg,
-                                   const std::string& alerter) {
+                                   const std::string& alerter, Projection projection) {
   std::vector<AlertRow> rows;
   if (f.aircraft.size() < 2) return rows;
   ThreatAssessor assessor(cfg);
   for (const daa::DaaSample& os : f.aircraft[0].samples) {
     for (size_t i = 1; i < f.aircraft.size(); ++i) {
-      const auto r = relative_state_at(f, i, os.time_s);
+      const auto r = relative_state_at(f, i, os.time_s, projection);
       if (!r) continue;
       AlertRow row;
       row.time_s = os.time_s;

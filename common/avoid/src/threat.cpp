@@ -20,12 +20,15 @@ ThreatAssessment assess_state(const DaidalusConfig& cfg, const Alerter& alerter,
   a.hmd_m = horizontal_hmd(horiz(s), horiz(v), t_look);
   a.vmd_m = vertical_vmd(s.z(), v.z(), t_look);
   a.tcpa_s = std::max(0.0, horizontal_tcpa(horiz(s), horiz(v)));
-  a.dcpa_m = horizontal_dcpa(horiz(s), horiz(v));
+  // Horizontal.java dcpa: the distance at the clamped tcpa (the current range once past CPA).
+  a.dcpa_m = horiz(s + a.tcpa_s * v).norm();
   const Detector& worst = cfg.detector(alerter.levels.back().detector);
-  a.taumod_s = taumod(horiz(s), horiz(v), worst.table().dthr_m);
-  const ConflictInterval ci = worst.conflict_interval(s, v, 0.0, t_look);
+  // Daidalus.java modifiedTau: only outside DMOD and converging.
+  if (a.hsep_m > worst.table().dthr_m) a.taumod_s = taumod(horiz(s), horiz(v), worst.table().dthr_m);
+  a.sum = sum_errors(cfg.params.sum, r);
+  const ConflictInterval ci = worst.conflict_interval_sum(s, v, 0.0, t_look, a.sum, r.own_altitude_m);
   if (ci.conflict()) a.time_to_violation_s = ci.time_in_s;
-  a.raw_alert_level = raw_alert_level(cfg, alerter, s, v, current_level);
+  a.raw_alert_level = raw_alert_level(cfg, alerter, s, v, current_level, a.sum, r.own_altitude_m);
   a.alert_level = a.raw_alert_level;
   a.bubble_threat = bubble_threat(a.cpa, cfg.params.bubble_radius_m, t_look);
   return a;

@@ -17,7 +17,8 @@ namespace dsaa::daa {
 namespace {
 
 enum class Col { kName, kLat, kLon, kAlt, kSx, kSy, kSz, kVx, kVy, kVz, kTrk, kGs, kVs, kTime,
-                 kOther };
+                 kSEw, kSNs, kSEn, kSzStd, kVEw, kVNs, kVEn, kVzStd, kOther };
+constexpr int kFirstStd = static_cast<int>(Col::kSEw);
 
 struct ColumnSpec {
   Col col = Col::kOther;
@@ -73,6 +74,14 @@ Col column_of(const std::string& h) {
   if (s == "gs") return Col::kGs;
   if (s == "vs") return Col::kVs;
   if (s == "time" || s == "t" || s == "clock" || s == "tm") return Col::kTime;
+  if (s == "s_ew_std") return Col::kSEw;
+  if (s == "s_ns_std") return Col::kSNs;
+  if (s == "s_en_std") return Col::kSEn;
+  if (s == "sz_std") return Col::kSzStd;
+  if (s == "v_ew_std") return Col::kVEw;
+  if (s == "v_ns_std") return Col::kVNs;
+  if (s == "v_en_std") return Col::kVEn;
+  if (s == "vz_std") return Col::kVzStd;
   return Col::kOther;
 }
 
@@ -80,10 +89,11 @@ Unit default_unit(Col c) {
   auto u = [](const char* s) { return *parse_unit(s); };
   switch (c) {
     case Col::kLat: case Col::kLon: case Col::kTrk: return u("deg");
-    case Col::kAlt: case Col::kSz: return u("ft");
-    case Col::kSx: case Col::kSy: return u("nmi");
-    case Col::kVx: case Col::kVy: case Col::kGs: return u("knot");
-    case Col::kVz: case Col::kVs: return u("fpm");
+    case Col::kAlt: case Col::kSz: case Col::kSzStd: return u("ft");
+    case Col::kSx: case Col::kSy: case Col::kSEw: case Col::kSNs: case Col::kSEn: return u("nmi");
+    case Col::kVx: case Col::kVy: case Col::kGs: case Col::kVEw: case Col::kVNs: case Col::kVEn:
+      return u("knot");
+    case Col::kVz: case Col::kVs: case Col::kVzStd: return u("fpm");
     case Col::kTime: return u("s");
     default: return u("unitless");
   }
@@ -92,8 +102,11 @@ Unit default_unit(Col c) {
 Dimension expected_dimension(Col c) {
   switch (c) {
     case Col::kLat: case Col::kLon: case Col::kTrk: return Dimension::kAngle;
-    case Col::kAlt: case Col::kSx: case Col::kSy: case Col::kSz: return Dimension::kLength;
-    case Col::kVx: case Col::kVy: case Col::kVz: case Col::kGs: case Col::kVs:
+    case Col::kAlt: case Col::kSx: case Col::kSy: case Col::kSz: case Col::kSEw: case Col::kSNs:
+    case Col::kSEn: case Col::kSzStd:
+      return Dimension::kLength;
+    case Col::kVx: case Col::kVy: case Col::kVz: case Col::kGs: case Col::kVs: case Col::kVEw:
+    case Col::kVNs: case Col::kVEn: case Col::kVzStd:
       return Dimension::kSpeed;
     case Col::kTime: return Dimension::kTime;
     default: return Dimension::kNone;
@@ -196,6 +209,7 @@ class Parser {
     if (!cart && !polar) fail("header has no velocity columns (vx vy vz or trk gs vs)");
     polar_ = polar;
     f.geodetic = geo;
+    for (int c = kFirstStd; c < static_cast<int>(Col::kOther); ++c) f.has_std |= seen[c];
   }
 
   void parse_units(const std::vector<std::string>& fields) {
@@ -253,6 +267,15 @@ class Parser {
                             at(Col::kGs) * std::cos(at(Col::kTrk)), at(Col::kVs)};
     } else {
       s.velocity_enu_mps = {at(Col::kVx), at(Col::kVy), at(Col::kVz)};
+    }
+    for (int c = kFirstStd; c < static_cast<int>(Col::kOther); ++c) {
+      // s_EN_std / v_EN_std carry the sign of the east-north covariance; the others are >= 0.
+      const bool signed_col = c == static_cast<int>(Col::kSEn) || c == static_cast<int>(Col::kVEn);
+      static const char* const names[] = {"s_EW_std", "s_NS_std", "s_EN_std", "sz_std",
+                                          "v_EW_std", "v_NS_std", "v_EN_std", "vz_std"};
+      if (!signed_col && v[c] < 0)
+        fail(std::string("uncertainty ") + names[c - kFirstStd] + " is negative");
+      s.std[static_cast<size_t>(c - kFirstStd)] = v[c];
     }
     auto it = std::find_if(f.aircraft.begin(), f.aircraft.end(),
                            [&](const DaaTrack& t) { return t.name == name; });
@@ -353,12 +376,50 @@ bool state_at(const DaaTrack& track, double t, DaaSample& out) {
   out.lla.alt_m = a.lla.alt_m + w * (b.lla.alt_m - a.lla.alt_m);
   out.position_enu_m = a.position_enu_m + w * (b.position_enu_m - a.position_enu_m);
   out.velocity_enu_mps = a.velocity_enu_mps + w * (b.velocity_enu_mps - a.velocity_enu_mps);
+  for (size_t i = 0; i < out.std.size(); ++i) out.std[i] = a.std[i] + w * (b.std[i] - a.std[i]);
   return true;
 }
 
 core::Vec3 position_ned(const DaaSample& s, bool geodetic, const core::LocalNed& frame) {
   if (geodetic) return frame.to_ned(s.lla);
   return {s.position_enu_m.y(), s.position_enu_m.x(), -s.position_enu_m.z()};
+}
+
+}  // namespace dsaa::daa
+
+namespace dsaa::daa {
+
+namespace {
+// A latitude/longitude on DAIDALUS's sphere, in an earth-centred frame.
+core::Vec3 on_sphere(const core::Geodetic& g) {
+  const double r = kDaidalusEarthRadiusM;
+  return {r * std::cos(g.lat_rad) * std::cos(g.lon_rad), r * std::cos(g.lat_rad) * std::sin(g.lon_rad),
+          r * std::sin(g.lat_rad)};
+}
+}  // namespace
+
+core::Vec3 project_spherical_ned(const core::Geodetic& ref, const core::Geodetic& p) {
+  const core::Vec3 d = on_sphere(p) - on_sphere(ref);
+  const double sl = std::sin(ref.lon_rad), cl = std::cos(ref.lon_rad);
+  const double sp = std::sin(ref.lat_rad), cp = std::cos(ref.lat_rad);
+  const double east = -sl * d.x() + cl * d.y();
+  const double north = -sp * cl * d.x() - sp * sl * d.y() + cp * d.z();
+  return {north, east, -(p.alt_m - ref.alt_m)};
+}
+
+core::Vec3 project_velocity_spherical_ned(const core::Geodetic& ref, const core::Geodetic& p,
+                                          const core::Vec3& v) {
+  constexpr double kStep = 10.0;  // [s] ENUProjection.TIME_STEP
+  const double gs = std::hypot(v.x(), v.y());
+  const double trk = std::atan2(v.x(), v.y());
+  const double delta = gs * kStep / kDaidalusEarthRadiusM;
+  core::Geodetic q;
+  q.lat_rad = std::asin(std::sin(p.lat_rad) * std::cos(delta) +
+                        std::cos(p.lat_rad) * std::sin(delta) * std::cos(trk));
+  q.lon_rad = p.lon_rad + std::atan2(std::sin(trk) * std::sin(delta) * std::cos(p.lat_rad),
+                                     std::cos(delta) - std::sin(p.lat_rad) * std::sin(q.lat_rad));
+  q.alt_m = p.alt_m + v.z() * kStep;
+  return (project_spherical_ned(ref, q) - project_spherical_ned(ref, p)) / kStep;
 }
 
 }  // namespace dsaa::daa

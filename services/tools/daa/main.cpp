@@ -1,6 +1,10 @@
-// dsaa-daa --conf FILE(.conf|.yaml) --out FILE.csv [--alerter NAME] ENCOUNTER.daa
+// dsaa-daa --conf FILE(.conf|.yaml) --out FILE.csv [--alerter NAME]
+//          [--projection daidalus|wgs84] ENCOUNTER.daa
 // Runs the DO-365 alerting (common/avoid) at every time step of a DAIDALUS encounter file and
 // writes one CSV row per time step and intruder; a per-intruder summary goes to stderr.
+// Geodetic files are projected as DAIDALUS does (spherical earth, ENUProjection) unless
+// --projection wgs84 asks for the WGS-84 tangent plane. DAIDALUS keys of the .conf that DSAA
+// does not use are listed once on stderr.
 //
 // dsaa-daa --conf FILE --out TRACE.csv --closed-loop [--avoid-config avoidance.yaml] ENC.daa
 // Flies the encounter in the library closed loop (common/avoid/closed_loop.hpp) with and
@@ -23,7 +27,7 @@ namespace {
 int usage(const char* why) {
   std::fprintf(stderr,
                "dsaa-daa: %s\nusage: dsaa-daa --conf FILE(.conf|.yaml) --out FILE.csv "
-               "[--alerter NAME] ENCOUNTER.daa\n"
+               "[--alerter NAME] [--projection daidalus|wgs84] ENCOUNTER.daa\n"
                "       dsaa-daa --conf FILE --out TRACE.csv --closed-loop "
                "[--avoid-config avoidance.yaml] ENCOUNTER.daa\n",
                why);
@@ -86,7 +90,7 @@ int run_closed_loop_mode(const dsaa::avoid::DaidalusConfig& cfg, const dsaa::daa
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string conf, out, alerter, encounter, avoid_config;
+  std::string conf, out, alerter, encounter, avoid_config, projection_name = "daidalus";
   bool closed_loop = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -101,6 +105,8 @@ int main(int argc, char** argv) {
       if (!value(out)) return usage("--out needs a file");
     } else if (a == "--alerter") {
       if (!value(alerter)) return usage("--alerter needs a name");
+    } else if (a == "--projection") {
+      if (!value(projection_name)) return usage("--projection needs daidalus or wgs84");
     } else if (a == "--closed-loop") {
       closed_loop = true;
     } else if (a == "--avoid-config") {
@@ -119,13 +125,18 @@ int main(int argc, char** argv) {
   if (conf.empty()) return usage("--conf is required");
   if (out.empty()) return usage("--out is required");
   if (encounter.empty()) return usage("an encounter .daa file is required");
+  dsaa::avoid::Projection projection = dsaa::avoid::Projection::kDaidalusSpherical;
+  if (!dsaa::avoid::parse_projection(projection_name, projection))
+    return usage(("--projection: expected daidalus or wgs84, got '" + projection_name + "'").c_str());
   try {
     const dsaa::avoid::DaidalusConfig cfg = dsaa::avoid::load_alerting_config(conf);
     if (!alerter.empty()) cfg.alerter(alerter);  // fails early on an unknown name
+    const std::string note = dsaa::avoid::unused_keys_note(cfg, conf);
+    if (!note.empty()) std::fprintf(stderr, "dsaa-daa: %s\n", note.c_str());
     const dsaa::daa::DaaFile f = dsaa::daa::read_daa(encounter);
     if (f.aircraft.size() < 2) throw std::runtime_error(encounter + ": no intruder in the file");
     if (closed_loop) return run_closed_loop_mode(cfg, f, encounter, out, avoid_config);
-    const auto rows = dsaa::avoid::run_alerting(f, cfg, alerter);
+    const auto rows = dsaa::avoid::run_alerting(f, cfg, alerter, projection);
     std::ofstream os(out);
     if (!os) throw std::runtime_error(out + ": cannot open for writing");
     dsaa::avoid::write_alert_csv(os, rows);

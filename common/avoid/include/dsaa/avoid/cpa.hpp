@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <limits>
 #include <optional>
 
 #include "dsaa/core/frames.hpp"
@@ -16,12 +17,31 @@ using core::Vec3;
 using Vec2 = Eigen::Vector2d;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 
+/// One aircraft's (or a relative state's) sensor uncertainty as DAIDALUS SUMData.java keeps
+/// it, not yet multiplied by z-scores: the horizontal position and velocity error radii
+/// sqrt(largest eigenvalue of the 2x2 horizontal covariance) and the vertical 1-sigmas.
+struct SumData {
+  double s_err_m = 0, sz_std_m = 0, v_err_mps = 0, vz_std_mps = 0;
+};
+/// From the .daa std columns (east/west, north/south, east-north std; DAIDALUS uses
+/// sign(en)*en^2 as the covariance).
+SumData sum_data_from_std(double s_ew, double s_ns, double s_en, double sz, double v_ew,
+                          double v_ns, double v_en, double vz);
+/// From a (position, velocity) NED covariance [m^2, m^2/s, m^2/s^2].
+SumData sum_data_from_covariance(const Eigen::Matrix<double, 6, 6>& cov);
+
 struct RelativeState {
   Vec3 position_ned_m = Vec3::Zero();    // [m] intruder minus own-ship
   Vec3 velocity_ned_mps = Vec3::Zero();  // [m/s] intruder minus own-ship
   /// Covariance of (position, velocity) of the relative state [m^2, m^2/s, m^2/s^2]; the sum
   /// of the track covariance and the own-ship navigation covariance. Zero when unknown.
   Mat6 covariance = Mat6::Zero();
+  /// Own-ship altitude [m] (TCAS3D sensitivity level); NaN when unknown.
+  double own_altitude_m = std::numeric_limits<double>::quiet_NaN();
+  /// Per-aircraft uncertainty as a .daa file gives it (DAIDALUS adds the two aircraft's
+  /// errors); when `has_sum_data` is false SUM uses `covariance` as one relative error.
+  SumData own_sum, intruder_sum;
+  bool has_sum_data = false;
 };
 
 /// Builds the relative state from own-ship and intruder absolute states (and covariances).

@@ -19,13 +19,23 @@ struct AlertRow {
   ThreatAssessment a;
 };
 
+/// How geodetic positions become the local frame: DAIDALUS's spherical-earth ENU projection
+/// (ENUProjection.java, R = 6,366,707 m; the default, as DAIDALUS) or the WGS-84 tangent plane.
+enum class Projection { kDaidalusSpherical, kWgs84Tangent };
+/// "daidalus" / "wgs84"; parse returns false on anything else.
+bool parse_projection(const std::string& s, Projection& p);
+
 /// Relative state of aircraft `intruder` to the own-ship (aircraft[0]) at time t, in the NED
-/// frame at the own-ship position. Empty when either has no sample covering t.
-std::optional<RelativeState> relative_state_at(const daa::DaaFile& f, size_t intruder, double t);
+/// frame at the own-ship position, with the own-ship altitude and, when the file has std
+/// columns, both aircraft's SUM data. Empty when either has no sample covering t.
+std::optional<RelativeState> relative_state_at(
+    const daa::DaaFile& f, size_t intruder, double t,
+    Projection projection = Projection::kDaidalusSpherical);
 
 /// Runs the alerting at every own-ship time step. `alerter` "" = the configuration's default.
 std::vector<AlertRow> run_alerting(const daa::DaaFile& f, const DaidalusConfig& cfg,
-                                   const std::string& alerter = "");
+                                   const std::string& alerter = "",
+                                   Projection projection = Projection::kDaidalusSpherical);
 
 /// The CSV header of the issue, verbatim.
 extern const char* const kAlertCsvHeader;

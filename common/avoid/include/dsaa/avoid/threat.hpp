@@ -25,8 +25,9 @@ struct ThreatAssessment {
   double hmd_m = 0;         // horizontal miss distance within the lookahead
   double vmd_m = 0;         // vertical miss distance within the lookahead
   double tcpa_s = 0;        // horizontal time to CPA, >= 0
-  double dcpa_m = 0;        // horizontal distance at CPA (relative line)
-  std::optional<double> taumod_s;  // modified tau with the most severe level's DMOD
+  double dcpa_m = 0;        // horizontal distance at tcpa_s (past the CPA: current range)
+  std::optional<double> taumod_s;  // modified tau, most severe level's DMOD; empty inside DMOD
+  SumErrors sum;            // relative uncertainty used by SUM detectors (z-scores applied)
   Cpa cpa;                  // incl. dcpa sigma and 3-D CPA
   bool bubble_threat = false;
 };

@@ -10,8 +10,12 @@
 // polar (trk gs vs). Without a units line DAIDALUS's defaults apply: deg, ft, nmi (sx, sy),
 // knot (vx, vy, gs), fpm (vz, vs), s. The first aircraft in the file is the own-ship. '#'
 // starts a comment; blank lines are ignored. Every error names "file:line: reason".
+// DAIDALUS's sensor-uncertainty columns s_EW_std s_NS_std s_EN_std sz_std v_EW_std v_NS_std
+// v_EN_std vz_std (any subset; missing ones are 0) are read into DaaSample::std, with the
+// position defaults [nmi] (sz_std [ft]) and velocity defaults [knot] (vz_std [fpm]).
 #pragma once
 
+#include <array>
 #include <iosfwd>
 #include <map>
 #include <stdexcept>
@@ -32,6 +36,8 @@ struct DaaSample {
   core::Geodetic lla{};                              // valid if the file is geodetic
   core::Vec3 position_enu_m = core::Vec3::Zero();    // [m] east, north, up; valid if !geodetic
   core::Vec3 velocity_enu_mps = core::Vec3::Zero();  // [m/s] east, north, up
+  /// 1-sigmas [m, m/s]: s_EW, s_NS, s_EN, sz, v_EW, v_NS, v_EN, vz (DAIDALUS SUMData order).
+  std::array<double, 8> std{};
 };
 
 struct DaaTrack {
@@ -41,6 +47,7 @@ struct DaaTrack {
 
 struct DaaFile {
   bool geodetic = true;
+  bool has_std = false;                           // the file has uncertainty columns
   std::vector<DaaTrack> aircraft;                 // [0] = own-ship
   std::map<std::string, std::string> parameters;  // `key = value` lines before the header
 };
@@ -68,6 +75,18 @@ bool state_at(const DaaTrack& track, double t, DaaSample& out);
 /// A sample's position in a local NED frame: geodetic samples via WGS84 about `frame`'s origin,
 /// Euclidean ones as (north, east, -up) (the frame is then unused).
 core::Vec3 position_ned(const DaaSample& s, bool geodetic, const core::LocalNed& frame);
+/// DAIDALUS's spherical earth radius (GreatCircle.java: 1 nmi per arc minute) [m].
+constexpr double kDaidalusEarthRadiusM = 1852.0 * 180.0 * 60.0 / 3.14159265358979323846;
+
+/// DAIDALUS's ENUProjection.java about `ref`: both points on the sphere of radius
+/// kDaidalusEarthRadiusM, the orthographic projection onto the tangent plane at `ref`
+/// (east, north) and up = altitude difference. Returned as NED [m].
+core::Vec3 project_spherical_ned(const core::Geodetic& ref, const core::Geodetic& p);
+/// ENUProjection.projectVelocity: the point `p` moved 10 s along the great circle of its
+/// velocity (east, north, up at p) and both ends projected; returned as NED [m/s].
+core::Vec3 project_velocity_spherical_ned(const core::Geodetic& ref, const core::Geodetic& p,
+                                          const core::Vec3& velocity_enu_mps);
+
 /// Velocity east-north-up -> north-east-down.
 inline core::Vec3 velocity_ned(const DaaSample& s) {
   return {s.velocity_enu_mps.y(), s.velocity_enu_mps.x(), -s.velocity_enu_mps.z()};
