@@ -39,7 +39,10 @@ if(DSAA_BUILD_BENCHMARKS)
 endif()
 
 # Shared locations, visible to every test: the shared reference data and the deploy tree.
-get_filename_component(DSAA_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" ABSOLUTE)
+# -DDSAA_SHARED_DATA=... overrides it (a git worktree elsewhere than beside shared/).
+if(NOT DSAA_SHARED_DATA)
+  get_filename_component(DSAA_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" ABSOLUTE)
+endif()
 set(DSAA_DEPLOY_DIR "${CMAKE_SOURCE_DIR}/deploy")
 
 include(cmake/dsaa.cmake)

@@ -25,14 +25,16 @@ std::string conf_error(const std::string& text) {
   return "";
 }
 
+// DAIDALUS v2's own form: per-alerter detector names and the detector class.
 const std::string kMinimal =
     "alerters = A\n"
-    "A_alert_1_detector = D\n"
+    "A_alert_1_detector = det_1\n"
     "A_alert_1_alerting_time = 55 [s]\n"
-    "D = WCV_TAUMOD\n"
-    "D_WCV_DTHR = 2200 [ft]\n"
-    "D_WCV_ZTHR = 450 [ft]\n"
-    "D_WCV_TTHR = 0 [s]\n";
+    "A_load_core_detection_det_1 = gov.nasa.larcfm.ACCoRD.WCV_TAUMOD\n"
+    "A_det_1_WCV_DTHR = 2200 [ft]\n"
+    "A_det_1_WCV_ZTHR = 450 [ft]\n"
+    "A_det_1_WCV_TTHR = 0 [s]\n";
+const std::string kDaidalusDir = std::string(DSAA_SHARED_DATA) + "/daidalus/";
 }  // namespace
 
 TEST(Alerting, DeployConfMatchesBuiltIn) {
@@ -81,8 +83,8 @@ TEST(Alerting, ConfUnitsAndDefaults) {
   EXPECT_DOUBLE_EQ(c.params.lookahead_time_s, 120);
   EXPECT_EQ(c.default_alerter, "A");
   EXPECT_DOUBLE_EQ(c.alerters[0].levels[0].early_alerting_time_s, 55);  // defaults to alerting
-  EXPECT_NEAR(c.detector("D").table().dthr_m, 670.56, 1e-9);
-  EXPECT_NEAR(c.detector("D").table().hmd_m, 670.56, 1e-9);
+  EXPECT_NEAR(c.detector("A_det_1").table().dthr_m, 670.56, 1e-9);
+  EXPECT_NEAR(c.detector("A_det_1").table().hmd_m, 670.56, 1e-9);
 }
 
 TEST(Alerting, ConfErrorsNameLineAndReason) {
@@ -93,16 +95,24 @@ TEST(Alerting, ConfErrorsNameLineAndReason) {
             "x.conf:8: key 'lookahead_time': unit '[ft]' is not a time");
   EXPECT_EQ(conf_error(kMinimal + "hysteresis_time = abc [s]\n"),
             "x.conf:8: key 'hysteresis_time': not a finite number: 'abc'");
-  EXPECT_EQ(conf_error(kMinimal + "D_WCV_TTHR = 3 [s]\n"),
-            "x.conf:8: key 'D_WCV_TTHR' repeated (first on line 7)");
+  EXPECT_EQ(conf_error(kMinimal + "A_det_1_WCV_TTHR = 3 [s]\n"),
+            "x.conf:8: key 'A_det_1_WCV_TTHR' repeated (first on line 7)");
   std::string bad_type = kMinimal;
-  bad_type.replace(bad_type.find("WCV_TAUMOD"), 10, "TCAS3D");
+  bad_type.replace(bad_type.find("WCV_TAUMOD"), 10, "WCV_HZ");
   EXPECT_EQ(conf_error(bad_type),
-            "x.conf:4: detector 'D': type 'TCAS3D' not supported (WCV_TAUMOD, WCV_TCPA)");
+            "x.conf:4: key 'A_load_core_detection_det_1': detector class "
+            "'gov.nasa.larcfm.ACCoRD.WCV_HZ' not supported (WCV_TAUMOD, WCV_TCPA, WCV_TAUMOD_SUM, "
+            "CDCylinder, TCAS3D)");
+  // A key nobody knows: an error naming its line; a DAIDALUS key DSAA does not use: accepted.
+  EXPECT_EQ(conf_error(kMinimal + "turn_rate = 3 [deg/s]\nlookahead = 3 [s]\n"),
+            "x.conf:9: unknown key 'lookahead' (neither a DAIDALUS v2 key nor a dsaa_ extra)");
+  EXPECT_EQ(conf_error(kMinimal + "A_alert_1_spread_hdir = 10 [deg]\n"),
+            "x.conf:8: key 'A_alert_1_spread_hdir': kinematic alerting (spread > 0) is not "
+            "supported by DSAA; set it to 0");
   EXPECT_EQ(conf_error("alerters = A\n"), "x.conf:1: alerter 'A' has no 'A_alert_1_detector'");
   EXPECT_EQ(conf_error(kMinimal + "A_alert_1_early_alerting_time = 20 [s]\n"),
             "x.conf: alerter 'A' level 1: early alerting time must be >= alerting time");
-  EXPECT_EQ(conf_error(kMinimal + "default_alerter = B\n"),
+  EXPECT_EQ(conf_error(kMinimal + "dsaa_default_alerter = B\n"),
             "x.conf: default alerter 'B' is not among the alerters");
   EXPECT_THROW(read_daidalus_conf("/nonexistent.conf"), AlertingConfigError);
 }
@@ -155,17 +165,63 @@ TEST(Alerting, RawLevelsNonCoopHeadOn) {
   EXPECT_EQ(raw_alert_level(c, nc, Vec3(5000, 0, -800 * kFt), v, 0), 0);
 }
 
-TEST(Alerting, HysteresisMofN) {
+// MofN.java: after a reset the window holds M copies of the first value (then N - M invalid
+// entries), so the first raw level passes at once; the old window started empty (level 0).
+TEST(Alerting, HysteresisMofNStartsWithMCopies) {
   AlertingParameters p;
   p.alerting_m = 2;
   p.alerting_n = 3;
+  p.hysteresis_time_s = 5.0;
   AlertingHysteresis h(p);
-  EXPECT_EQ(h.update(0.0, 2), 0);  // window {2}: one entry >= 2, M = 2 not met
-  EXPECT_EQ(h.update(1.0, 0), 0);  // {2, 0}
+  EXPECT_EQ(h.update(0.0, 2), 2);  // {2, -1, 2}: two >= 2
+  EXPECT_EQ(h.update(1.0, 0), 0);  // {-1, 2, 0}
   EXPECT_EQ(h.update(2.0, 2), 2);  // {2, 0, 2}: two >= 2
   EXPECT_EQ(h.update(3.0, 1), 1);  // {0, 2, 1}: >= 2 once, >= 1 twice
   EXPECT_EQ(h.update(4.0, 0), 1);  // {2, 1, 0}
   EXPECT_EQ(h.update(5.0, 0), 0);  // {1, 0, 0}
+}
+
+// AlertingHysteresis.java: updates more than hysteresis_time apart reset the state, so
+// hysteresis_time = 0 resets at every step (no persistence, no M of N memory). The old code
+// read 0 as "never reset" and kept level 3 here.
+TEST(Alerting, HysteresisTimeZeroClearsState) {
+  AlertingParameters p;
+  p.alerting_m = 2;
+  p.alerting_n = 3;
+  p.persistence_time_s = 4.0;
+  p.hysteresis_time_s = 0.0;
+  AlertingHysteresis h(p);
+  EXPECT_EQ(h.update(0.0, 3), 3);
+  EXPECT_EQ(h.update(1.0, 0), 0);
+  EXPECT_EQ(h.update(2.0, 2), 2);
+}
+
+// AlertingHysteresis.java: the persistence timer starts when the level rises, not when it
+// falls. Raised to 2 at 0 s, down to 1 at 4 s (persistence over), then the 1 is not held at
+// 5 s: 5 s since the rise. The old code restarted the timer at the fall and held 1.
+TEST(Alerting, PersistenceTimerRestartsOnlyOnRise) {
+  AlertingParameters p;
+  p.persistence_time_s = 4.0;
+  p.hysteresis_time_s = 5.0;
+  AlertingHysteresis h(p);
+  EXPECT_EQ(h.update(0.0, 2), 2);
+  EXPECT_EQ(h.update(2.0, 1), 2);  // held
+  EXPECT_EQ(h.update(4.0, 1), 1);
+  EXPECT_EQ(h.update(5.0, 0), 0);
+  EXPECT_EQ(h.update(6.0, 3), 3);  // a rise restarts it
+  EXPECT_EQ(h.update(9.0, 0), 3);
+}
+
+// Daidalus.java: the early alerting time applies to the level the intruder is at only. At
+// 8 km head-on (entry in 73.3 s) an intruder at level 3 drops to 0: levels 2 and 1 use their
+// 55 s alerting time. The old rule (early time for every level <= current) gave 2.
+TEST(Alerting, EarlyAlertingTimeForCurrentLevelOnly) {
+  const DaidalusConfig c = default_daidalus_config();
+  const Alerter& nc = c.alerter("DWC_Non_Coop");
+  const Vec3 v(-100, 0, 0);
+  EXPECT_EQ(raw_alert_level(c, nc, Vec3(8000, 0, 0), v, 3), 0);
+  EXPECT_EQ(raw_alert_level(c, nc, Vec3(8000, 0, 0), v, 2), 2);
+  EXPECT_EQ(raw_alert_level(c, nc, Vec3(8000, 0, 0), v, 1), 1);
 }
 
 TEST(Alerting, HysteresisPersistenceAndReset) {
@@ -185,6 +241,52 @@ TEST(Alerting, HysteresisPersistenceAndReset) {
   AlertingHysteresis plain;
   EXPECT_EQ(plain.update(0.0, 2), 2);
   EXPECT_EQ(plain.update(0.1, 0), 0);
+}
+
+// Every DAIDALUS v2.0.4 file loads as DAIDALUS wrote it.
+TEST(Alerting, EveryDaidalusConfLoadsUnchanged) {
+  for (const char* f : {"Buffered_DWC_SC_228_nom_a.conf", "Buffered_DWC_SC_228_nom_b.conf",
+                        "CD3D.conf", "DO_365A_SUM.conf", "DO_365A_no_SUM.conf",
+                        "DO_365B_SUM.conf", "DO_365B_no_SUM.conf", "TCAS3D.conf"}) {
+    SCOPED_TRACE(f);
+    const DaidalusConfig c = read_daidalus_conf(kDaidalusDir + f);
+    EXPECT_FALSE(c.alerters.empty());
+    EXPECT_TRUE(c.other_keys.count("turn_rate"));  // a DAIDALUS key DSAA does not use
+    EXPECT_FALSE(c.other_keys.count("alerting_m"));
+    EXPECT_NE(unused_keys_note(c, f).find("turn_rate"), std::string::npos);
+  }
+  const DaidalusConfig b = read_daidalus_conf(kDaidalusDir + "DO_365B_no_SUM.conf");
+  EXPECT_EQ(b.default_alerter, "DWC_Phase_I");  // DAIDALUS: alerter 1 unless told otherwise
+  ASSERT_EQ(b.alerters.size(), 3u);
+  EXPECT_EQ(b.alerter("DWC_Non_Coop").levels[0].region, Region::kNone);
+  EXPECT_EQ(b.params.alerting_n, 4);
+  EXPECT_NEAR(b.detector("DWC_Phase_II_det_1").table().dthr_m, 1500 * kFt, 1e-9);
+  const DaidalusConfig s = read_daidalus_conf(kDaidalusDir + "DO_365B_SUM.conf");
+  EXPECT_EQ(s.detector("DWC_Non_Coop_SUM_det_2").kind(), DetectorKind::kWcvTaumodSum);
+  EXPECT_DOUBLE_EQ(s.params.sum.h_pos_z_score, 1.5);
+  EXPECT_DOUBLE_EQ(s.params.sum.h_vel_z_score_min, 0.5);
+  EXPECT_DOUBLE_EQ(s.params.sum.h_vel_z_score_max, 1.0);
+  EXPECT_NEAR(s.params.sum.h_vel_z_distance_m, 5 * 1852.0, 1e-9);
+  EXPECT_DOUBLE_EQ(s.params.sum.v_pos_z_score, 0.75);
+  EXPECT_DOUBLE_EQ(s.params.sum.v_vel_z_score, 1.5);
+  const DaidalusConfig cd = read_daidalus_conf(kDaidalusDir + "CD3D.conf");
+  const Detector& cyl = cd.detector("CD3D_det_1");
+  EXPECT_EQ(cyl.kind(), DetectorKind::kCdCylinder);
+  EXPECT_NEAR(cyl.table().dthr_m, 5 * 1852.0, 1e-9);
+  EXPECT_NEAR(cyl.table().zthr_m, 1000 * kFt, 1e-9);
+  const DaidalusConfig t = read_daidalus_conf(kDaidalusDir + "TCAS3D.conf");
+  const Detector& ta = t.detector("TCASII_det_1");
+  EXPECT_EQ(ta.kind(), DetectorKind::kTcas3d);
+  EXPECT_FALSE(ta.tcas_hmd_filter());
+  EXPECT_TRUE(t.detector("TCASII_det_2").tcas_hmd_filter());
+  ASSERT_EQ(ta.tcas_levels().size(), 8u);
+  EXPECT_EQ(ta.tcas_sensitivity_level(500 * kFt), 2);
+  EXPECT_EQ(ta.tcas_sensitivity_level(3000 * kFt), 4);
+  EXPECT_EQ(ta.tcas_sensitivity_level(45000 * kFt), 8);
+  EXPECT_DOUBLE_EQ(ta.tcas_levels()[3].table.tthr_s, 30.0);
+  EXPECT_NEAR(ta.tcas_levels()[7].table.zthr_m, 1200 * kFt, 1e-9);
+  const DaidalusConfig na = read_daidalus_conf(kDaidalusDir + "Buffered_DWC_SC_228_nom_a.conf");
+  EXPECT_DOUBLE_EQ(na.detector("Buffered_DWC_Phase_I_det_1").table().tcoa_s, 20.0);
 }
 
 TEST(Alerting, LoadByExtension) {

@@ -102,3 +102,60 @@ TEST(DaaAlerting, EveryNrcFileRuns) {
   }
   EXPECT_EQ(files, 20);
 }
+
+namespace {
+daa::DaaFile geodetic_pair(double dlon_deg, bool with_std) {
+  std::ostringstream os;
+  os << "NAME lat lon alt vx vy vz time s_EW_std s_NS_std s_EN_std sz_std v_EW_std v_NS_std "
+        "v_EN_std vz_std\n"
+     << "[none] [deg] [deg] [m] [m/s] [m/s] [m/s] [s] [m] [m] [m] [m] [m/s] [m/s] [m/s] [m/s]\n";
+  const char* sd = with_std ? " 30 30 0 10 3 3 0 1\n" : " 0 0 0 0 0 0 0 0\n";
+  for (int t = 0; t <= 60; ++t) {
+    os << "own 45 " << -75.0 + 1e-5 * 0 << " 600 0 0 0 " << t << sd;
+    os << "intr 45 " << -75.0 + dlon_deg << " 600 0 0 0 " << t << sd;
+  }
+  std::istringstream in(os.str());
+  return daa::parse_daa(in, "pair");
+}
+}  // namespace
+
+// DAIDALUS projects geodetic states on its spherical earth (ENUProjection.java, R = 6366707 m):
+// same latitude, 0.1 deg of longitude apart -> east = R cos(lat) sin(dlon). The old frame
+// (WGS-84 tangent plane) was 0.35 % longer east-west at 45 deg.
+TEST(DaaAlerting, GeodeticInputUsesDaidalusSphericalProjection) {
+  const auto f = geodetic_pair(0.1, false);
+  const auto r = relative_state_at(f, 1, 0.0);
+  ASSERT_TRUE(r);
+  const double lat = 45 * M_PI / 180, dlon = 0.1 * M_PI / 180;
+  EXPECT_NEAR(r->position_ned_m.y(), daa::kDaidalusEarthRadiusM * std::cos(lat) * std::sin(dlon), 1e-6);
+  EXPECT_NEAR(r->position_ned_m.x(),
+              daa::kDaidalusEarthRadiusM * std::sin(lat) * std::cos(lat) * (1 - std::cos(dlon)), 1e-6);
+  EXPECT_NEAR(r->position_ned_m.z(), 0.0, 1e-9);
+  EXPECT_NEAR(r->own_altitude_m, 600.0, 1e-9);
+  const auto w = relative_state_at(f, 1, 0.0, Projection::kWgs84Tangent);
+  ASSERT_TRUE(w);
+  EXPECT_GT(w->position_ned_m.y() / r->position_ned_m.y(), 1.003);
+  // A velocity due east at the intruder projects (nearly) due east in the own-ship's plane.
+  const Vec3 pv = daa::project_velocity_spherical_ned(f.aircraft[0].samples[0].lla,
+                                                      f.aircraft[1].samples[0].lla, Vec3(100, 0, 1));
+  EXPECT_NEAR(pv.y(), 100.0, 0.01);
+  EXPECT_NEAR(pv.z(), -1.0, 1e-9);
+}
+
+// DO-365B SUM from the .daa std columns: with DO_365B_SUM.conf an intruder that is nominally
+// clear (stationary, 2300 ft apart > DMOD 2200 ft) alerts once its positions are uncertain.
+TEST(DaaAlerting, StdColumnsDriveSum) {
+  const DaidalusConfig sum = read_daidalus_conf(std::string(DSAA_SHARED_DATA) +
+                                                "/daidalus/DO_365B_SUM.conf");
+  const double dlon = 2300 * 0.3048 / (daa::kDaidalusEarthRadiusM * std::cos(M_PI / 4)) * 180 / M_PI;
+  const auto plain = run_alerting(geodetic_pair(dlon, false), sum, "DWC_Non_Coop_SUM");
+  const auto uncertain = run_alerting(geodetic_pair(dlon, true), sum, "DWC_Non_Coop_SUM");
+  ASSERT_EQ(plain.size(), uncertain.size());
+  EXPECT_EQ(plain.back().a.alert_level, 0);
+  EXPECT_EQ(uncertain.back().a.alert_level, 3);
+  // 1.5 x (30 + 30) m of horizontal position error, 0.75 x (10 + 10) m vertically.
+  EXPECT_NEAR(uncertain.back().a.sum.s_err_m, 90.0, 1e-6);
+  EXPECT_NEAR(uncertain.back().a.sum.sz_err_m, 15.0, 1e-9);
+  // Range 701 m - 90 m of a 5 nmi velocity z-distance: z = 1 - 0.5 * 611/9260.
+  EXPECT_NEAR(uncertain.back().a.sum.v_err_mps, 6 * (1 - 0.5 * (701.04 - 90) / 9260), 1e-3);
+}

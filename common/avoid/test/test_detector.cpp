@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 using namespace dsaa::avoid;
 using dsaa::core::Vec3;
@@ -105,4 +106,103 @@ TEST(Detector, BadParametersAndInput) {
   EXPECT_THROW(Detector("x", DetectorKind::kWcvTaumod, {-1, 0, 1, 0, 0}), std::invalid_argument);
   EXPECT_THROW(Detector("x", DetectorKind::kWcvTaumod, {100, 200, 1, 0, 0}), std::invalid_argument);
   EXPECT_THROW(non_coop().conflict(Vec3(NAN, 0, 0), Vec3::Zero(), 0, 1), std::invalid_argument);
+}
+
+// --- WCV_TAUMOD_SUM (WCV_TAUMOD_SUM.java) ---------------------------------------------------
+namespace {
+Detector non_coop_sum() {
+  return Detector("nc_sum", DetectorKind::kWcvTaumodSum, {670.56, 670.56, 137.16, 0, 0});
+}
+}  // namespace
+
+TEST(DetectorSum, WithoutErrorsEqualsTaumod) {
+  const Detector a = non_coop(), b = non_coop_sum();
+  for (double y : {0.0, 300.0, 700.0, 2000.0})
+    for (double z : {0.0, -120.0, -200.0}) {
+      const Vec3 s(6000, y, z), v(-100, 0, 2);
+      const auto ia = a.conflict_interval(s, v, 0, 180);
+      const auto ib = b.conflict_interval_sum(s, v, 0, 180, SumErrors{});
+      EXPECT_EQ(ia.conflict(), ib.conflict());
+      if (ia.conflict()) EXPECT_DOUBLE_EQ(ia.time_in_s, ib.time_in_s);
+      EXPECT_EQ(a.violation(s, v), b.violation_sum(s, v, SumErrors{}));
+    }
+}
+
+TEST(DetectorSum, PositionErrorsGrowTheVolume) {
+  const Detector d = non_coop_sum();
+  // 50 m outside DMOD, stationary: violated only when the position may be 60 m closer.
+  const Vec3 s(720.56, 0, 0), v = Vec3::Zero();
+  EXPECT_FALSE(d.violation(s, v));
+  EXPECT_FALSE(d.violation_sum(s, v, {40, 0, 0, 0}));
+  EXPECT_TRUE(d.violation_sum(s, v, {60, 0, 0, 0}));
+  // 20 m above ZTHR: violated when the altitude may be 30 m off.
+  const Vec3 sv(100, 0, -(137.16 + 20));
+  EXPECT_FALSE(d.violation_sum(sv, v, {0, 10, 0, 0}));
+  EXPECT_TRUE(d.violation_sum(sv, v, {0, 30, 0, 0}));
+  // Other detectors ignore the errors (Detection3D defaults).
+  EXPECT_FALSE(non_coop().violation_sum(s, v, {60, 0, 0, 0}));
+}
+
+TEST(DetectorSum, VelocityErrorsCatchANominalMiss) {
+  const Detector d = non_coop_sum();
+  // 800 m miss > DMOD nominally; with 10 m/s of velocity error the track may bend 5.7 deg.
+  const Vec3 s(5000, 800, 0), v(-100, 0, 0);
+  EXPECT_FALSE(d.conflict(s, v, 0, 180));
+  EXPECT_FALSE(d.conflict_interval_sum(s, v, 0, 180, {0, 0, 1, 0}).conflict());
+  const auto ci = d.conflict_interval_sum(s, v, 0, 180, {0, 0, 10, 0});
+  ASSERT_TRUE(ci.conflict());
+  EXPECT_GT(ci.time_in_s, 30.0);
+  EXPECT_LT(ci.time_in_s, 50.0);
+}
+
+TEST(DetectorSum, UncertaintyAlertsEarlier) {
+  const Detector d = non_coop_sum();
+  const Vec3 s(5000, 0, 0), v(-100, 0, 0);
+  const double nominal = d.conflict_interval(s, v, 0, 180).time_in_s;
+  EXPECT_NEAR(nominal, (5000 - 670.56) / 100, 1e-9);
+  const auto ci = d.conflict_interval_sum(s, v, 0, 180, {100, 10, 5, 1});
+  ASSERT_TRUE(ci.conflict());
+  // The adverse contour state: 100 m closer, 5 m/s faster -> (4900 - 670.56) / 105 s.
+  EXPECT_NEAR(ci.time_in_s, (4900 - 670.56) / 105, 0.5);
+  EXPECT_LT(ci.time_in_s, nominal - 2);
+  // It leaves later: the slowest speed 95 m/s through DMOD + 100 m.
+  EXPECT_GT(ci.time_out_s, d.conflict_interval(s, v, 0, 180).time_out_s);
+  // Vertically: 160 m apart, closing at 1 m/s, 10 m/s of climb error reaches ZTHR soon.
+  EXPECT_FALSE(d.conflict(Vec3(5000, 0, -160), v, 0, 20));
+  EXPECT_TRUE(d.conflict_interval_sum(Vec3(5000, 0, -160), v, 0, 60, {0, 0, 0, 10}).conflict());
+}
+
+// --- CDCylinder (CD3D.java) and TCAS3D -------------------------------------------------------
+TEST(Detector, CylinderInterval) {
+  const Detector c("cd3d", DetectorKind::kCdCylinder, {9260, 9260, 304.8, 0, 0});
+  EXPECT_EQ(std::string(detector_kind_name(c.kind())), "CDCylinder");
+  const auto ci = c.conflict_interval(Vec3(20000, 0, 0), Vec3(-100, 0, 0), 0, 180);
+  ASSERT_TRUE(ci.conflict());
+  EXPECT_NEAR(ci.time_in_s, (20000 - 9260) / 100.0, 1e-9);
+  EXPECT_NEAR(ci.time_out_s, 180, 1e-9);
+  EXPECT_FALSE(c.conflict(Vec3(20000, 0, -400), Vec3(-100, 0, 0), 0, 180));  // H 1000 ft
+  EXPECT_TRUE(c.conflict(Vec3(20000, 0, -400), Vec3(-100, 0, 2), 0, 180));   // climbs into it
+  EXPECT_TRUE(c.violation(Vec3(9000, 0, 300), Vec3::Zero()));
+  EXPECT_FALSE(c.violation(Vec3(9260, 0, 0), Vec3::Zero()));  // strict, as CD3D
+}
+
+TEST(Detector, TcasUsesTheOwnshipSensitivityLevel) {
+  auto level = [](double ceiling_ft, double tau, double dmod_nmi, double zthr_ft) {
+    TcasLevel l;
+    l.ceiling_alt_m = ceiling_ft * 0.3048;
+    l.table = {dmod_nmi * 1852, dmod_nmi * 1852, zthr_ft * 0.3048, tau, tau};
+    return l;
+  };
+  const Detector t("ra", {level(0, 0, 0, 0), level(1000, 20, 0.3, 850), level(2350, 25, 0.33, 850),
+                          {std::numeric_limits<double>::infinity(),
+                           {1.1 * 1852, 1.1 * 1852, 850 * 0.3048, 48, 48}}},
+                   true);
+  EXPECT_EQ(t.tcas_sensitivity_level(500 * 0.3048), 2);
+  EXPECT_EQ(t.tcas_sensitivity_level(30000 * 0.3048), 4);
+  EXPECT_EQ(t.tcas_sensitivity_level(Detector::kNoAltitude), 3);
+  // Head-on 5 km at 100 m/s: tau reaches 20 s late, 48 s at once.
+  const Vec3 s(5000, 0, 0), v(-100, 0, 0);
+  EXPECT_FALSE(t.conflict(s, v, 0, 25, 500 * 0.3048));
+  EXPECT_TRUE(t.conflict(s, v, 0, 25, 30000 * 0.3048));
+  EXPECT_TRUE(t.conflict(s, v, 0, 40, 500 * 0.3048));
 }

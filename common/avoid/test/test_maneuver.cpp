@@ -173,10 +173,9 @@ TEST(AvoidanceLogic, TriggersHoldsAndReportsChange) {
   auto d = logic.update(0.0, own, Mat6::Zero(), {{1, Vec3(20000, 0, -1000), Vec3(-50, 0, 0), Mat6::Zero(), ""}}, nominal);
   EXPECT_EQ(d.max_alert_level, 0);
   EXPECT_FALSE(d.active);
-  // Head-on at 5 km (violation in 43 s): corrective after M-of-N (2 of 2) = second update.
+  // Head-on at 5 km (violation in 43 s): corrective at once -- DAIDALUS's M of N (2 of 2)
+  // starts with M copies of the first value (MofN.java).
   const Intruder threat{2, Vec3(5000, 0, -1000), Vec3(-50, 0, 0), Mat6::Zero(), ""};
-  d = logic.update(1.0, own, Mat6::Zero(), {threat}, nominal);
-  EXPECT_EQ(d.max_alert_level, 0);
   d = logic.update(1.5, own, Mat6::Zero(), {threat}, nominal);
   EXPECT_GE(d.max_alert_level, 2);
   EXPECT_EQ(d.cause_id, 2u);

@@ -15,7 +15,8 @@ RelativeState head_on(double range_m, double offset_m = 0) {
 TEST(ThreatAssessor, HysteresisIsPerIntruder) {
   ThreatAssessor a(default_daidalus_config());  // M of N = 2 of 2, persistence 4 s
   // Intruder 1 at 3 km (warning: entry in 23.3 s), intruder 2 far away.
-  EXPECT_EQ(a.assess(0.0, 1, head_on(3000)).alert_level, 0);  // first of two
+  // M of N starts with M copies of the first value (MofN.java): alerted at once.
+  EXPECT_EQ(a.assess(0.0, 1, head_on(3000)).alert_level, 3);
   EXPECT_EQ(a.assess(0.0, 2, head_on(20000)).alert_level, 0);
   const auto t1 = a.assess(0.5, 1, head_on(2950));
   EXPECT_EQ(t1.raw_alert_level, 3);
@@ -46,6 +47,32 @@ TEST(ThreatAssessor, QuantitiesAndBubble) {
   EXPECT_EQ(p.alerter, "DWC_Phase_I");
   ASSERT_TRUE(p.time_to_violation_s.has_value());
   EXPECT_LT(*p.time_to_violation_s, *t.time_to_violation_s);
+}
+
+// Horizontal.java: past the CPA (tcpa clamped to 0) the DCPA is the current range; the old
+// rule (distance to the infinite relative line) gave 447 m here.
+TEST(ThreatAssessor, DcpaPastCpaIsCurrentRange) {
+  const auto t = assess_state(default_daidalus_config(),
+                              default_daidalus_config().alerter("DWC_Non_Coop"),
+                              relative_state(Vec3::Zero(), Vec3::Zero(), Vec3(1000, 0, 0),
+                                             Vec3(100, 50, 0)),
+                              0);
+  EXPECT_DOUBLE_EQ(t.tcpa_s, 0.0);
+  EXPECT_NEAR(t.dcpa_m, 1000.0, 1e-9);
+}
+
+// Daidalus.java modifiedTau: no tau inside DMOD (here 500 m < 670.56 m, converging); the old
+// rule returned a negative tau. Outside DMOD it is (DMOD^2 - r^2) / (s.v).
+TEST(ThreatAssessor, TaumodEmptyInsideDmod) {
+  const DaidalusConfig c = default_daidalus_config();
+  const Alerter& nc = c.alerter("DWC_Non_Coop");
+  const auto inside = assess_state(
+      c, nc, relative_state(Vec3::Zero(), Vec3::Zero(), Vec3(500, 0, 0), Vec3(-100, 0, 0)), 0);
+  EXPECT_FALSE(inside.taumod_s.has_value());
+  const auto outside = assess_state(
+      c, nc, relative_state(Vec3::Zero(), Vec3::Zero(), Vec3(1000, 0, 0), Vec3(-100, 0, 0)), 0);
+  ASSERT_TRUE(outside.taumod_s.has_value());
+  EXPECT_NEAR(*outside.taumod_s, (670.56 * 670.56 - 1e6) / -1e5, 1e-9);
 }
 
 TEST(ThreatAssessor, BadInput) {

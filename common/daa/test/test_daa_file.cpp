@@ -176,3 +176,34 @@ TEST(DaaFile, MalformedLinesNameFileLineAndReason) {
   EXPECT_EQ(error_of(h), "t.daa:1: no aircraft rows");
   EXPECT_THROW(daa::read_daa("/nonexistent/x.daa"), DaaError);
 }
+
+// DAIDALUS's uncertainty columns, with their units and defaults (nmi, ft, knot, fpm).
+TEST(DaaFile, UncertaintyColumns) {
+  using namespace dsaa::daa;
+  std::istringstream in(
+      "NAME sx sy sz vx vy vz time s_EW_std s_NS_std s_EN_std sz_std v_EW_std v_NS_std v_EN_std vz_std\n"
+      "[none] [m] [m] [m] [m/s] [m/s] [m/s] [s] [nmi] [m] [m] [ft] [nmi/s] [knot] [m/s] [fpm]\n"
+      "a 0 0 0 0 0 0 0 0.01 20 -5 100 0.001 2 -0.5 60\n"
+      "a 0 0 0 0 0 0 1 0.03 20 -5 100 0.001 2 -0.5 60\n");
+  const DaaFile f = parse_daa(in, "u.daa");
+  ASSERT_TRUE(f.has_std);
+  const auto& s = f.aircraft[0].samples[0].std;
+  EXPECT_NEAR(s[0], 18.52, 1e-9);
+  EXPECT_NEAR(s[2], -5, 1e-12);
+  EXPECT_NEAR(s[3], 30.48, 1e-9);
+  EXPECT_NEAR(s[4], 1.852, 1e-9);
+  EXPECT_NEAR(s[5], 2 * 1852.0 / 3600, 1e-9);
+  EXPECT_NEAR(s[7], 60 * 0.3048 / 60, 1e-9);
+  DaaSample mid;
+  ASSERT_TRUE(state_at(f.aircraft[0], 0.5, mid));
+  EXPECT_NEAR(mid.std[0], 0.02 * 1852, 1e-9);
+  std::istringstream bad("NAME sx sy sz vx vy vz time sz_std\na 0 0 0 0 0 0 0 -1\n");
+  try {
+    parse_daa(bad, "b.daa");
+    FAIL();
+  } catch (const DaaError& e) {
+    EXPECT_EQ(std::string(e.what()), "b.daa:2: uncertainty sz_std is negative");
+  }
+  std::istringstream plain("NAME sx sy sz vx vy vz time\na 0 0 0 0 0 0 0\n");
+  EXPECT_FALSE(parse_daa(plain, "p.daa").has_std);
+}
