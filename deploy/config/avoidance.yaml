@@ -5,7 +5,7 @@ health: {period_s: 1.0}
 avoidance:
   rate_hz: 10                      # threat list rate [Hz]
   mode: auto                       # off | advisory | auto (GCS_SET_AVOID_MODE overrides)
-  alerting_config: daidalus/DO_365B_no_SUM.conf   # DAIDALUS .conf or YAML, relative to this file
+  alerting_config: daidalus/DO_365B_SUM.conf   # DAIDALUS .conf or YAML, relative to this file (SUM on the track covariance)
   stale_after_s: 1.0               # tracks / nav older than this -> no decision, DEGRADED
   stale_release_s: 5.0             # an escape is held this long on stale inputs, then released (inactive command)
   min_track_status: coasting       # firm | coasting: weakest track status considered

@@ -98,6 +98,8 @@ int main(int argc, char** argv) {
     avoid::AvoidanceLogic logic(alerting, limits, decision);
     svc.log().info("alerting {} (default alerter {}), trigger level {}, {} Hz", alerting_path,
                    alerting.default_alerter, decision.trigger_level, rate_hz);
+    if (const std::string note = avoid::unused_keys_note(alerting, alerting_path); !note.empty())
+      svc.log().info("{}", note);
 
     std::mutex m;
     std::optional<msg::TrackList> tracks;

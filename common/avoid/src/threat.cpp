@@ -50,6 +50,23 @@ ThreatAssessment ThreatAssessor::assess(double t, uint64_t id, const RelativeSta
   return a;
 }
 
+bool truth_threatens_well_clear(const DaidalusConfig& cfg, const RelativeState& truth,
+                                const std::string& alerter_name) {
+  const Alerter& a = cfg.alerter(alerter_name.empty() ? cfg.default_alerter : alerter_name);
+  const AlertLevel* corrective = &a.levels.back();
+  for (const AlertLevel& l : a.levels)
+    if (l.region == Region::kMid) {
+      corrective = &l;
+      break;
+    }
+  const Detector& d = cfg.detector(corrective->detector);
+  const double t = std::min(cfg.params.lookahead_time_s, corrective->alerting_time_s);
+  const Vec3& s = truth.position_ned_m;
+  const Vec3& v = truth.velocity_ned_mps;
+  return d.violation(s, v, truth.own_altitude_m) ||
+         d.conflict(s, v, 0.0, t, truth.own_altitude_m);
+}
+
 void ThreatAssessor::prune(double older_than_s) {
   for (auto it = state_.begin(); it != state_.end();) {
     if (it->second.last_time_s < older_than_s) it = state_.erase(it);

@@ -241,6 +241,9 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
   double next_report_s = report_dt;
   std::optional<autopilot::ReferenceSignals> nominal;
   bool commanded = false;
+  avoid::AlertDropoutCounter dropouts;
+  int logic_level_before = 0;
+  bool truth_threat_before = false;
   const std::size_t steps = static_cast<std::size_t>(std::floor(enc.duration_s / dt + 1e-9));
 
   for (std::size_t k = 1; k <= steps; ++k) {
@@ -444,6 +447,29 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
       res.first_alert_level = d.max_alert_level;
     }
     res.max_alert_level = std::max(res.max_alert_level, d.max_alert_level);
+    // Drop-outs against the truth geometry (avoid::truth_threatens_well_clear).
+    bool truth_threat = false;
+    for (std::size_t i = 0; i < snap.intruders.size() && !truth_threat; ++i) {
+      avoid::RelativeState tr = avoid::relative_state(snap.ownship.position_ned_m, snap.ownship.velocity_ned_mps,
+                                                      snap.intruders[i].position_ned_m,
+                                                      snap.intruders[i].velocity_ned_mps);
+      tr.own_altitude_m = enc.origin.alt_m - snap.ownship.position_ned_m.z();
+      truth_threat = avoid::truth_threatens_well_clear(logic.assessor().config(), tr);
+    }
+    if (debug && (d.max_alert_level != logic_level_before || truth_threat != truth_threat_before))
+      std::fprintf(stderr, "t %.2f alert level %d, truth threatens well clear %d, %zu tracks\n", t_s,
+                   d.max_alert_level, truth_threat ? 1 : 0, intruders.size());
+    if (std::getenv("DSAA_BATCH_DEBUG_ALERTS"))
+      for (const auto& th : d.threats)
+        std::fprintf(stderr, "t %.2f id %llu raw %d level %d ttv %.1f hsep %.0f vsep %.0f tcpa %.1f dcpa %.0f serr %.0f verr %.1f szerr %.0f vzerr %.1f truth %d\n",
+                     t_s, static_cast<unsigned long long>(th.id), th.assessment.raw_alert_level, th.assessment.alert_level,
+                     th.assessment.time_to_violation_s.value_or(-1), th.assessment.hsep_m, th.assessment.vsep_m,
+                     th.assessment.tcpa_s, th.assessment.dcpa_m, th.assessment.sum.s_err_m, th.assessment.sum.v_err_mps,
+                     th.assessment.sum.sz_err_m, th.assessment.sum.vz_err_mps, truth_threat ? 1 : 0);
+    logic_level_before = d.max_alert_level;
+    truth_threat_before = truth_threat;
+    dropouts.update(d.max_alert_level, truth_threat);
+    res.alert_dropouts = dropouts.count();
     if (debug && !intruders.empty() && std::fmod(t_s + 1e-6, 2.0) < 0.1) {
       const auto& P = intruders[0].covariance;
       std::fprintf(stderr, "t %.2f track sig pos %.0f %.0f %.0f m vel %.1f %.1f %.1f m/s\n", t_s,
@@ -586,6 +612,7 @@ EncounterResult combine(const std::vector<EncounterResult>& rs) {
     if (std::isfinite(r.min_true_sep_m) && !(a.min_true_sep_m <= r.min_true_sep_m)) a.min_true_sep_m = r.min_true_sep_m;
     a.first_alert_level = std::max(a.first_alert_level, r.first_alert_level);
     a.max_alert_level = std::max(a.max_alert_level, r.max_alert_level);
+    a.alert_dropouts += r.alert_dropouts;
     nmacs += r.nmac ? 1 : 0;
     a.wall_s += r.wall_s;
     a.render_wall_s += r.render_wall_s;
@@ -602,7 +629,7 @@ std::string csv_header() {
          "fused_eo_aided_az_err_std_deg,fused_eo_aided_el_err_std_deg,track_pos_rmse_m,track_vel_rmse_mps,track_nees_mean,"
          "eo_truth_in_view,eo_region_has_truth_pct,eo_horizon_clutter_on_truth_pct,eo_scored_3km,eo_correct_3km_pct,"
          "eo_false_3km_pct,eo_multi_frame,eo_aided_pairs,eo_aided_pos_rmse_m,eo_aided_vel_rmse_mps,"
-         "radar_only_paired_pos_rmse_m,radar_only_paired_vel_rmse_mps,eo_aided_nees_mean";
+         "radar_only_paired_pos_rmse_m,radar_only_paired_vel_rmse_mps,eo_aided_nees_mean,alert_dropouts";
 }
 
 std::string csv_row(const EncounterResult& r, bool all_row) {
@@ -648,6 +675,7 @@ std::string csv_row(const EncounterResult& r, bool all_row) {
   num(root_mean(r.radar_only_pos_sq_sum_m2, r.eo_aided_pairs), 2);
   num(root_mean(r.radar_only_vel_sq_sum_m2ps2, r.eo_aided_pairs), 3);
   num(r.eo_aided_nees_samples > 0 ? r.eo_aided_nees_sum / static_cast<double>(r.eo_aided_nees_samples) : core::kNaN, 3);
+  o << ',' << r.alert_dropouts;
   return o.str();
 }
 

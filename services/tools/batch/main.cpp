@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include "dsaa/avoid/alerting.hpp"
 #include "dsaa/core/clock.hpp"
 #include "dsaa/core/stats.hpp"
 #include "dsaa/pipeline/pipeline.hpp"
@@ -97,6 +98,11 @@ int main(int argc, char** argv) {
     if (open_loop) cfg.closed_loop = false;
     if (no_eo) cfg.eo_enabled = false;
     cfg.reference_tracker = tracker == "reference";
+    {  // the alerting config is checked here, and its unused DAIDALUS keys listed once
+      const std::string note = avoid::unused_keys_note(avoid::load_alerting_config(cfg.alerting_config_path),
+                                                       cfg.alerting_config_path);
+      if (!note.empty()) std::cerr << "dsaa-batch: " << note << "\n";
+    }
     if (dir.empty() && builtins.empty()) builtins = {"chasing", "quasi_frontal"};
     if (!dir.empty()) {
       namespace fs = std::filesystem;

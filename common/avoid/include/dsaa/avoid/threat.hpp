@@ -59,4 +59,26 @@ class ThreatAssessor {
   std::map<uint64_t, PerIntruder> state_;
 };
 
+/// Issue 15 "steady alerts": the true geometry still threatens well clear when the corrective
+/// level's detector (the alerter's first level of region MID, else its most severe) is
+/// violated now or predicts a violation within that level's alerting time: the geometry for
+/// which a sensor without error would raise the corrective alert.
+bool truth_threatens_well_clear(const DaidalusConfig& cfg, const RelativeState& truth,
+                                const std::string& alerter = "");
+
+/// Counts alert drop-outs: steps where the alert level falls from > 0 to 0 while the true
+/// geometry still threatens well clear (truth_threatens_well_clear).
+class AlertDropoutCounter {
+ public:
+  void update(int alert_level, bool truth_threat) {
+    if (last_level_ > 0 && alert_level == 0 && truth_threat) ++count_;
+    last_level_ = alert_level;
+  }
+  int count() const { return count_; }
+
+ private:
+  int last_level_ = 0;
+  int count_ = 0;
+};
+
 }  // namespace dsaa::avoid

@@ -99,6 +99,7 @@ struct EncounterResult {
   std::optional<double> first_alert_time_s;
   int first_alert_level = 0;
   int max_alert_level = 0;
+  int alert_dropouts = 0;  // alert level > 0 -> 0 while the truth still threatens well clear
   bool nmac = false;
   std::size_t nmac_count = 0;                      // encounters with an NMAC (ALL row)
   double wall_s = 0;                               // wall time of the whole run
