@@ -75,6 +75,24 @@ TEST(ThreatAssessor, TaumodEmptyInsideDmod) {
   EXPECT_NEAR(*outside.taumod_s, (670.56 * 670.56 - 1e6) / -1e5, 1e-9);
 }
 
+// Issue 15: the truth still threatens well clear while the corrective detector (DWC_Non_Coop
+// level 2: DMOD 2200 ft, ZTHR 450 ft) is violated or predicts a violation within 55 s.
+TEST(AlertDropouts, TruthThreatAndCounting) {
+  const DaidalusConfig c = default_daidalus_config();
+  EXPECT_TRUE(truth_threatens_well_clear(c, head_on(5000)));      // entry in 43 s
+  EXPECT_FALSE(truth_threatens_well_clear(c, head_on(7000)));     // 63 s > 55 s
+  EXPECT_FALSE(truth_threatens_well_clear(c, head_on(5000, 800)));  // misses by 800 m
+  EXPECT_TRUE(truth_threatens_well_clear(c, head_on(500)));       // inside
+  AlertDropoutCounter n;
+  n.update(0, true);   // no alert yet: not a drop-out (a late alert, counted elsewhere)
+  n.update(2, true);
+  n.update(0, true);   // dropped while threatened: 1
+  n.update(3, true);
+  n.update(0, false);  // dropped once clear: fine
+  n.update(0, true);
+  EXPECT_EQ(n.count(), 1);
+}
+
 TEST(ThreatAssessor, BadInput) {
   ThreatAssessor a(default_daidalus_config());
   EXPECT_THROW(a.assess(0.0, 1, head_on(5000), "NoSuchAlerter"), AlertingConfigError);

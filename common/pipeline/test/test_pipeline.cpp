@@ -164,7 +164,7 @@ TEST_F(Runs, EoAidedStateAgainstTheRadarOnlyShadowAtTheSameInstants) {
   EXPECT_LT(1.3 * fused_pos, radar_pos) << "EO-aided " << fused_pos << " m, radar-only " << radar_pos << " m";
   EXPECT_GT(r.eo_aided_nees_samples, 0u);
   const auto row = fields(pipeline::csv_row(r));
-  ASSERT_EQ(row.size(), 34u);
+  ASSERT_EQ(row.size(), 35u);
   EXPECT_EQ(row[28], std::to_string(r.eo_aided_pairs));
 }
 
@@ -191,20 +191,22 @@ TEST_F(Runs, CsvHeaderAndRows) {
             "fused_eo_aided_az_err_std_deg,fused_eo_aided_el_err_std_deg,track_pos_rmse_m,track_vel_rmse_mps,track_nees_mean,"
             "eo_truth_in_view,eo_region_has_truth_pct,eo_horizon_clutter_on_truth_pct,eo_scored_3km,eo_correct_3km_pct,"
             "eo_false_3km_pct,eo_multi_frame,eo_aided_pairs,eo_aided_pos_rmse_m,eo_aided_vel_rmse_mps,"
-            "radar_only_paired_pos_rmse_m,radar_only_paired_vel_rmse_mps,eo_aided_nees_mean");
+            "radar_only_paired_pos_rmse_m,radar_only_paired_vel_rmse_mps,eo_aided_nees_mean,alert_dropouts");
   const auto row = fields(pipeline::csv_row(*a_));
-  ASSERT_EQ(row.size(), 34u);
+  ASSERT_EQ(row.size(), 35u);
   EXPECT_EQ(row[0], "chasing");
   EXPECT_EQ(row[1], "30.00");
   EXPECT_EQ(std::stoul(row[2]), a_->eo_requests);
   const auto all = pipeline::combine({*a_, *c_});
   const auto arow = fields(pipeline::csv_row(all, true));
-  ASSERT_EQ(arow.size(), 34u);
+  ASSERT_EQ(arow.size(), 35u);
   EXPECT_EQ(arow[0], "ALL");
   EXPECT_EQ(arow[1], "60.00");
   EXPECT_EQ(std::stoul(arow[2]), a_->eo_requests + c_->eo_requests);
   EXPECT_EQ(arow[13], "");   // no first-alert time in ALL
   EXPECT_EQ(arow[15], "0");  // encounters with an NMAC
+  EXPECT_EQ(row[34], std::to_string(a_->alert_dropouts));  // appended last (issue 15)
+  EXPECT_EQ(arow[34], std::to_string(a_->alert_dropouts + c_->alert_dropouts));
   EXPECT_EQ(all.radar_az_err.size(), a_->radar_az_err.size() + c_->radar_az_err.size());
   // Track accuracy: pooled sums, so the ALL RMS lies between the two encounters'.
   EXPECT_GT(a_->track_samples, 100u);

@@ -1,5 +1,5 @@
 add_executable(dsaa-daa main.cpp)
-target_link_libraries(dsaa-daa PRIVATE dsaa_avoid dsaa_daa dsaa_config)
+target_link_libraries(dsaa-daa PRIVATE dsaa_avoid dsaa_daa dsaa_config dsaa_sim)
 dsaa_test(test_dsaa_daa SOURCES test/test_dsaa_daa.cpp TIMEOUT 120)
 if(TARGET test_dsaa_daa)
   add_dependencies(test_dsaa_daa dsaa-daa)

@@ -4,7 +4,9 @@
 // writes one CSV row per time step and intruder; a per-intruder summary goes to stderr.
 // Geodetic files are projected as DAIDALUS does (spherical earth, ENUProjection) unless
 // --projection wgs84 asks for the WGS-84 tangent plane. DAIDALUS keys of the .conf that DSAA
-// does not use are listed once on stderr.
+// does not use are listed once on stderr. `--builtin NAME` (quasi_frontal, chasing, head_on,
+// crossing, quasi_frontal_test) replaces the file with a built-in encounter of common/sim,
+// sampled at 10 Hz as a Euclidean .daa (east, north, up about the scenario origin).
 //
 // dsaa-daa --conf FILE --out TRACE.csv --closed-loop [--avoid-config avoidance.yaml] ENC.daa
 // Flies the encounter in the library closed loop (common/avoid/closed_loop.hpp) with and
@@ -21,13 +23,14 @@
 #include "dsaa/avoid/daa_alerting.hpp"
 #include "dsaa/config/config.hpp"
 #include "dsaa/core/units.hpp"
+#include "dsaa/sim/encounter.hpp"
 
 namespace {
 
 int usage(const char* why) {
   std::fprintf(stderr,
                "dsaa-daa: %s\nusage: dsaa-daa --conf FILE(.conf|.yaml) --out FILE.csv "
-               "[--alerter NAME] [--projection daidalus|wgs84] ENCOUNTER.daa\n"
+               "[--alerter NAME] [--projection daidalus|wgs84] (ENCOUNTER.daa | --builtin NAME)\n"
                "       dsaa-daa --conf FILE --out TRACE.csv --closed-loop "
                "[--avoid-config avoidance.yaml] ENCOUNTER.daa\n",
                why);
@@ -87,10 +90,37 @@ int run_closed_loop_mode(const dsaa::avoid::DaidalusConfig& cfg, const dsaa::daa
   return on.nmac ? 3 : 0;
 }
 
+/// A built-in encounter as a Euclidean .daa file: every aircraft sampled at 10 Hz over the
+/// own-ship's trajectory (positions east, north, up about the scenario origin).
+dsaa::daa::DaaFile builtin_as_daa(const std::string& name) {
+  using namespace dsaa;
+  const sim::Encounter e = sim::builtin_encounter(name);
+  daa::DaaFile f;
+  f.geodetic = false;
+  auto sample = [&](const std::string& who, const sim::Trajectory& tr) {
+    daa::DaaTrack t;
+    t.name = who;
+    for (int k = 0;; ++k) {
+      const double ts = tr.start_s() + 0.1 * k;
+      if (ts > tr.end_s() + 1e-9) break;
+      const sim::KinematicState st = tr.at(ts);
+      daa::DaaSample s;
+      s.time_s = ts;
+      s.position_enu_m = {st.position_ned_m.y(), st.position_ned_m.x(), e.origin.alt_m - st.position_ned_m.z()};
+      s.velocity_enu_mps = {st.velocity_ned_mps.y(), st.velocity_ned_mps.x(), -st.velocity_ned_mps.z()};
+      t.samples.push_back(s);
+    }
+    f.aircraft.push_back(std::move(t));
+  };
+  sample(e.ownship.name.empty() ? "ownship" : e.ownship.name, *e.ownship.trajectory);
+  for (const auto& in : e.intruders) sample(in.name, *in.trajectory);
+  return f;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string conf, out, alerter, encounter, avoid_config, projection_name = "daidalus";
+  std::string conf, out, alerter, encounter, avoid_config, projection_name = "daidalus", builtin;
   bool closed_loop = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -107,6 +137,8 @@ int main(int argc, char** argv) {
       if (!value(alerter)) return usage("--alerter needs a name");
     } else if (a == "--projection") {
       if (!value(projection_name)) return usage("--projection needs daidalus or wgs84");
+    } else if (a == "--builtin") {
+      if (!value(builtin)) return usage("--builtin needs a name");
     } else if (a == "--closed-loop") {
       closed_loop = true;
     } else if (a == "--avoid-config") {
@@ -124,7 +156,8 @@ int main(int argc, char** argv) {
   }
   if (conf.empty()) return usage("--conf is required");
   if (out.empty()) return usage("--out is required");
-  if (encounter.empty()) return usage("an encounter .daa file is required");
+  if (encounter.empty() == builtin.empty())
+    return usage("give one encounter: a .daa file or --builtin NAME");
   dsaa::avoid::Projection projection = dsaa::avoid::Projection::kDaidalusSpherical;
   if (!dsaa::avoid::parse_projection(projection_name, projection))
     return usage(("--projection: expected daidalus or wgs84, got '" + projection_name + "'").c_str());
@@ -133,7 +166,9 @@ int main(int argc, char** argv) {
     if (!alerter.empty()) cfg.alerter(alerter);  // fails early on an unknown name
     const std::string note = dsaa::avoid::unused_keys_note(cfg, conf);
     if (!note.empty()) std::fprintf(stderr, "dsaa-daa: %s\n", note.c_str());
-    const dsaa::daa::DaaFile f = dsaa::daa::read_daa(encounter);
+    if (!builtin.empty()) encounter = "builtin:" + builtin;
+    const dsaa::daa::DaaFile f =
+        builtin.empty() ? dsaa::daa::read_daa(encounter) : builtin_as_daa(builtin);
     if (f.aircraft.size() < 2) throw std::runtime_error(encounter + ": no intruder in the file");
     if (closed_loop) return run_closed_loop_mode(cfg, f, encounter, out, avoid_config);
     const auto rows = dsaa::avoid::run_alerting(f, cfg, alerter, projection);

@@ -55,7 +55,7 @@ TEST(BatchCli, RowsHeaderAndReproducibility) {
             "fused_eo_aided_az_err_std_deg,fused_eo_aided_el_err_std_deg,track_pos_rmse_m,track_vel_rmse_mps,track_nees_mean,"
             "eo_truth_in_view,eo_region_has_truth_pct,eo_horizon_clutter_on_truth_pct,eo_scored_3km,eo_correct_3km_pct,"
             "eo_false_3km_pct,eo_multi_frame,eo_aided_pairs,eo_aided_pos_rmse_m,eo_aided_vel_rmse_mps,"
-            "radar_only_paired_pos_rmse_m,radar_only_paired_vel_rmse_mps,eo_aided_nees_mean");
+            "radar_only_paired_pos_rmse_m,radar_only_paired_vel_rmse_mps,eo_aided_nees_mean,alert_dropouts");
   EXPECT_EQ(la[1].rfind("crossing,80.00,", 0), 0u) << la[1];
   EXPECT_EQ(la[2].rfind("head_on,70.00,", 0), 0u) << la[2];
   EXPECT_EQ(la[3].rfind("ALL,150.00,", 0), 0u) << la[3];
