@@ -77,3 +77,37 @@ TEST(DsaaDaa, BadInputGivesOneLineErrors) {
   EXPECT_EQ(run("--conf " + kConf + " --out /tmp/x.csv " + bad, err), 1);
   EXPECT_NE(slurp(err).find(bad + ":2: expected 8 fields, got 7"), std::string::npos);
 }
+
+// DAIDALUS's own files, as a new user would run them: each loads, its unused DAIDALUS keys are
+// listed once on stderr; a key nobody knows fails with file:line.
+TEST(DsaaDaa, RunsDaidalusConfFilesUnchanged) {
+  const std::string out = ::testing::TempDir() + "/daidalus_alerts.csv";
+  const std::string err = ::testing::TempDir() + "/daidalus_alerts.err";
+  for (const char* f : {"DO_365B_no_SUM.conf", "DO_365B_SUM.conf", "CD3D.conf", "TCAS3D.conf",
+                        "Buffered_DWC_SC_228_nom_a.conf"}) {
+    const std::string conf = std::string(DSAA_SHARED_DATA) + "/daidalus/" + f;
+    ASSERT_EQ(run("--conf " + conf + " --out " + out + " " + kNrc, err), 0) << f << ": " << slurp(err);
+    const std::string e = slurp(err);
+    const std::string note = "DAIDALUS keys accepted but not used by DSAA:";
+    ASSERT_NE(e.find(note), std::string::npos) << e;
+    EXPECT_EQ(e.find(note, e.find(note) + 1), std::string::npos) << "listed once";
+    EXPECT_NE(e.find(" turn_rate"), std::string::npos);
+  }
+  const std::string bad = ::testing::TempDir() + "/unknown_key.conf";
+  std::ofstream(bad) << slurp(std::string(DSAA_SHARED_DATA) + "/daidalus/CD3D.conf") << "lookahed_time = 3 [s]\n";
+  EXPECT_EQ(run("--conf " + bad + " --out " + out + " " + kNrc, err), 1);
+  EXPECT_NE(slurp(err).find(bad + ":"), std::string::npos);
+  EXPECT_NE(slurp(err).find("unknown key 'lookahed_time'"), std::string::npos) << slurp(err);
+}
+
+// --builtin: the head-on of common/sim (4800 m, closing 80 m/s): corrective at the first step
+// (DMOD entry in 51.6 s <= 55 s, M of N prefilled), warning from 26.8 s (docs/avoidance.md).
+TEST(DsaaDaa, BuiltinEncounter) {
+  const std::string out = ::testing::TempDir() + "/builtin_head_on.csv";
+  const std::string err = ::testing::TempDir() + "/builtin_head_on.err";
+  ASSERT_EQ(run("--conf " + kConf + " --out " + out + " --builtin head_on", err), 0) << slurp(err);
+  EXPECT_NE(slurp(err).find("first alert L1 0.0 L2 0.0 L3 26.8 s"), std::string::npos) << slurp(err);
+  EXPECT_EQ(run("--conf " + kConf + " --out " + out + " --builtin nope", err), 1);
+  EXPECT_NE(slurp(err).find("unknown built-in encounter 'nope'"), std::string::npos);
+  EXPECT_EQ(run("--conf " + kConf + " --out " + out + " --builtin head_on " + kNrc, err), 2);
+}
