@@ -66,8 +66,14 @@ std::vector<Intruder> AvoidanceLogic::with_remembered(double t, const Vec3& own_
     ghost.covariance = f * ghost.covariance * f.transpose();
     const Vec3 rel = ghost.position_ned_m - own_p;
     // Passed: its range opens both on the path flown and on the nominal one (an escape alone
-    // opens the range for a while; the threat is back once the own-ship returns).
-    const bool passed = rel.dot(ghost.velocity_ned_mps - own_v) > 0 && rel.dot(ghost.velocity_ned_mps - nominal_v) > 0;
+    // opens the range for a while; the threat is back once the own-ship returns), and it no
+    // longer threatens well clear (a diverging intruder still inside the volume is a loss of
+    // well clear: DAIDALUS keeps alerting on it).
+    const bool passed =
+        rel.dot(ghost.velocity_ned_mps - own_v) > 0 && rel.dot(ghost.velocity_ned_mps - nominal_v) > 0 &&
+        !threatens_well_clear(assessor_.config(),
+                              relative_state(own_p, own_v, ghost.position_ned_m, ghost.velocity_ned_mps),
+                              ghost.alerter);
     // Forgotten when held long enough, when it has passed, or when a new track lies where it
     // is predicted (the sensors found it again: no double).
     const double sigma = std::sqrt(std::max(0.0, ghost.covariance.block<3, 3>(0, 0).trace()));

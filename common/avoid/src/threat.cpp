@@ -50,8 +50,8 @@ ThreatAssessment ThreatAssessor::assess(double t, uint64_t id, const RelativeSta
   return a;
 }
 
-bool truth_threatens_well_clear(const DaidalusConfig& cfg, const RelativeState& truth,
-                                const std::string& alerter_name) {
+bool threatens_well_clear(const DaidalusConfig& cfg, const RelativeState& truth,
+                          const std::string& alerter_name) {
   const Alerter& a = cfg.alerter(alerter_name.empty() ? cfg.default_alerter : alerter_name);
   const AlertLevel* corrective = &a.levels.back();
   for (const AlertLevel& l : a.levels)

@@ -264,7 +264,14 @@ TEST(AvoidanceLogic, ALostThreatGivesWayToANewTrackAndEndsWhenPassed) {
   d = passing.update(1.0, own_north(), Mat6::Zero(), {}, nominal);
   ASSERT_EQ(d.threats.size(), 1u);  // 150 m ahead, still closing
   EXPECT_TRUE(d.threats[0].remembered);
-  d = passing.update(5.0, own_north(), Mat6::Zero(), {}, nominal);  // 0 m ahead -> abeam: opening
+  // Abeam, 300 m aside, opening -- but still inside the well-clear volume (DMOD 670.56 m): a
+  // loss of well clear, which DAIDALUS keeps alerting on (issue 15), so it is kept.
+  d = passing.update(5.0, own_north(), Mat6::Zero(), {}, nominal);
+  ASSERT_EQ(d.threats.size(), 1u);
+  EXPECT_GE(d.max_alert_level, 1);
+  // 650 m behind (716 m away), opening, outside the volume: passed, forgotten (before the
+  // 20 s hold).
+  d = passing.update(17.0, own_north(), Mat6::Zero(), {}, nominal);
   EXPECT_TRUE(d.threats.empty());
 }
 

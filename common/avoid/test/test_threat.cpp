@@ -79,10 +79,10 @@ TEST(ThreatAssessor, TaumodEmptyInsideDmod) {
 // level 2: DMOD 2200 ft, ZTHR 450 ft) is violated or predicts a violation within 55 s.
 TEST(AlertDropouts, TruthThreatAndCounting) {
   const DaidalusConfig c = default_daidalus_config();
-  EXPECT_TRUE(truth_threatens_well_clear(c, head_on(5000)));      // entry in 43 s
-  EXPECT_FALSE(truth_threatens_well_clear(c, head_on(7000)));     // 63 s > 55 s
-  EXPECT_FALSE(truth_threatens_well_clear(c, head_on(5000, 800)));  // misses by 800 m
-  EXPECT_TRUE(truth_threatens_well_clear(c, head_on(500)));       // inside
+  EXPECT_TRUE(threatens_well_clear(c, head_on(5000)));      // entry in 43 s
+  EXPECT_FALSE(threatens_well_clear(c, head_on(7000)));     // 63 s > 55 s
+  EXPECT_FALSE(threatens_well_clear(c, head_on(5000, 800)));  // misses by 800 m
+  EXPECT_TRUE(threatens_well_clear(c, head_on(500)));       // inside
   AlertDropoutCounter n;
   n.update(0, true);   // no alert yet: not a drop-out (a late alert, counted elsewhere)
   n.update(2, true);

@@ -447,14 +447,14 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
       res.first_alert_level = d.max_alert_level;
     }
     res.max_alert_level = std::max(res.max_alert_level, d.max_alert_level);
-    // Drop-outs against the truth geometry (avoid::truth_threatens_well_clear).
+    // Drop-outs against the truth geometry (avoid::threatens_well_clear).
     bool truth_threat = false;
     for (std::size_t i = 0; i < snap.intruders.size() && !truth_threat; ++i) {
       avoid::RelativeState tr = avoid::relative_state(snap.ownship.position_ned_m, snap.ownship.velocity_ned_mps,
                                                       snap.intruders[i].position_ned_m,
                                                       snap.intruders[i].velocity_ned_mps);
       tr.own_altitude_m = enc.origin.alt_m - snap.ownship.position_ned_m.z();
-      truth_threat = avoid::truth_threatens_well_clear(logic.assessor().config(), tr);
+      truth_threat = avoid::threatens_well_clear(logic.assessor().config(), tr);
     }
     if (debug && (d.max_alert_level != logic_level_before || truth_threat != truth_threat_before))
       std::fprintf(stderr, "t %.2f alert level %d, truth threatens well clear %d, %zu tracks\n", t_s,

@@ -59,15 +59,16 @@ class ThreatAssessor {
   std::map<uint64_t, PerIntruder> state_;
 };
 
-/// Issue 15 "steady alerts": the true geometry still threatens well clear when the corrective
-/// level's detector (the alerter's first level of region MID, else its most severe) is
-/// violated now or predicts a violation within that level's alerting time: the geometry for
-/// which a sensor without error would raise the corrective alert.
-bool truth_threatens_well_clear(const DaidalusConfig& cfg, const RelativeState& truth,
-                                const std::string& alerter = "");
+/// Issue 15 "steady alerts": a relative state threatens well clear when the corrective level's
+/// detector (the alerter's first level of region MID, else its most severe) is violated now or
+/// predicts a violation within that level's alerting time: the geometry for which a sensor
+/// without error would raise the corrective alert. Used on the truth (drop-out count) and on
+/// remembered intruders (not forgotten while their predicted state still threatens).
+bool threatens_well_clear(const DaidalusConfig& cfg, const RelativeState& r,
+                          const std::string& alerter = "");
 
 /// Counts alert drop-outs: steps where the alert level falls from > 0 to 0 while the true
-/// geometry still threatens well clear (truth_threatens_well_clear).
+/// geometry still threatens well clear (threatens_well_clear).
 class AlertDropoutCounter {
  public:
   void update(int alert_level, bool truth_threat) {
