@@ -173,10 +173,9 @@ TEST(AvoidanceLogic, TriggersHoldsAndReportsChange) {
   auto d = logic.update(0.0, own, Mat6::Zero(), {{1, Vec3(20000, 0, -1000), Vec3(-50, 0, 0), Mat6::Zero(), ""}}, nominal);
   EXPECT_EQ(d.max_alert_level, 0);
   EXPECT_FALSE(d.active);
-  // Head-on at 5 km (violation in 43 s): corrective after M-of-N (2 of 2) = second update.
+  // Head-on at 5 km (violation in 43 s): corrective at once -- DAIDALUS's M of N (2 of 2)
+  // starts with M copies of the first value (MofN.java).
   const Intruder threat{2, Vec3(5000, 0, -1000), Vec3(-50, 0, 0), Mat6::Zero(), ""};
-  d = logic.update(1.0, own, Mat6::Zero(), {threat}, nominal);
-  EXPECT_EQ(d.max_alert_level, 0);
   d = logic.update(1.5, own, Mat6::Zero(), {threat}, nominal);
   EXPECT_GE(d.max_alert_level, 2);
   EXPECT_EQ(d.cause_id, 2u);
@@ -265,7 +264,14 @@ TEST(AvoidanceLogic, ALostThreatGivesWayToANewTrackAndEndsWhenPassed) {
   d = passing.update(1.0, own_north(), Mat6::Zero(), {}, nominal);
   ASSERT_EQ(d.threats.size(), 1u);  // 150 m ahead, still closing
   EXPECT_TRUE(d.threats[0].remembered);
-  d = passing.update(5.0, own_north(), Mat6::Zero(), {}, nominal);  // 0 m ahead -> abeam: opening
+  // Abeam, 300 m aside, opening -- but still inside the well-clear volume (DMOD 670.56 m): a
+  // loss of well clear, which DAIDALUS keeps alerting on (issue 15), so it is kept.
+  d = passing.update(5.0, own_north(), Mat6::Zero(), {}, nominal);
+  ASSERT_EQ(d.threats.size(), 1u);
+  EXPECT_GE(d.max_alert_level, 1);
+  // 650 m behind (716 m away), opening, outside the volume: passed, forgotten (before the
+  // 20 s hold).
+  d = passing.update(17.0, own_north(), Mat6::Zero(), {}, nominal);
   EXPECT_TRUE(d.threats.empty());
 }
 

@@ -25,8 +25,9 @@ struct ThreatAssessment {
   double hmd_m = 0;         // horizontal miss distance within the lookahead
   double vmd_m = 0;         // vertical miss distance within the lookahead
   double tcpa_s = 0;        // horizontal time to CPA, >= 0
-  double dcpa_m = 0;        // horizontal distance at CPA (relative line)
-  std::optional<double> taumod_s;  // modified tau with the most severe level's DMOD
+  double dcpa_m = 0;        // horizontal distance at tcpa_s (past the CPA: current range)
+  std::optional<double> taumod_s;  // modified tau, most severe level's DMOD; empty inside DMOD
+  SumErrors sum;            // relative uncertainty used by SUM detectors (z-scores applied)
   Cpa cpa;                  // incl. dcpa sigma and 3-D CPA
   bool bubble_threat = false;
 };
@@ -56,6 +57,29 @@ class ThreatAssessor {
   };
   DaidalusConfig cfg_;
   std::map<uint64_t, PerIntruder> state_;
+};
+
+/// Issue 15 "steady alerts": a relative state threatens well clear when the corrective level's
+/// detector (the alerter's first level of region MID, else its most severe) is violated now or
+/// predicts a violation within that level's alerting time: the geometry for which a sensor
+/// without error would raise the corrective alert. Used on the truth (drop-out count) and on
+/// remembered intruders (not forgotten while their predicted state still threatens).
+bool threatens_well_clear(const DaidalusConfig& cfg, const RelativeState& r,
+                          const std::string& alerter = "");
+
+/// Counts alert drop-outs: steps where the alert level falls from > 0 to 0 while the true
+/// geometry still threatens well clear (threatens_well_clear).
+class AlertDropoutCounter {
+ public:
+  void update(int alert_level, bool truth_threat) {
+    if (last_level_ > 0 && alert_level == 0 && truth_threat) ++count_;
+    last_level_ = alert_level;
+  }
+  int count() const { return count_; }
+
+ private:
+  int last_level_ = 0;
+  int count_ = 0;
 };
 
 }  // namespace dsaa::avoid
