@@ -9,9 +9,10 @@
     command         GCS commands, sim control: as event_reliable, readers ask no lease (any vendor's sender)
     state_reliable  tracks, threats 10 Hz: reliable, keep last 5, deadline 0.5 s
     truth           simulation truth 50 Hz: reliable, keep last 20 (the recorder loses nothing), deadline 0.2 s
-  Every writer offers liveliness MANUAL_BY_TOPIC, lease 0.75 s, asserted by its samples and every
-  0.2 s by the runtime (runtime::Participant); every reader but image's, command's and the
-  recorder's asks for it: a reader learns within 0.75 s that its writer's process is gone
+  Every writer but latched's offers liveliness MANUAL_BY_TOPIC, lease 0.75 s, asserted by its
+  samples and every 0.2 s by the runtime (runtime::Participant); every reader but image's,
+  command's, latched's and the recorder's asks for it (a transient-local latched writer offering
+  MANUAL_BY_TOPIC lost the single sample it wrote at start): a reader learns within 0.75 s that its writer's process is gone
   (counter liveliness_lost.<topic>), a deadline reader that a stream stopped
   (deadline_missed.<topic>). Not AUTOMATIC: Fast DDS 2.9.1 lets any participant's automatic
   assertion keep every remote automatic writer alive (eProsima/Fast-DDS#4373). docs/qos.md.
@@ -309,11 +310,6 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
-        <liveliness>
-          <kind>MANUAL_BY_TOPIC</kind>
-          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
-          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
-        </liveliness>
       </qos>
     </data_writer>
     <data_reader profile_name="latched">
@@ -321,10 +317,6 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
-        <liveliness>
-          <kind>MANUAL_BY_TOPIC</kind>
-          <lease_duration><sec>0</sec><nanosec>750000000</nanosec></lease_duration>
-        </liveliness>
       </qos>
     </data_reader>
 

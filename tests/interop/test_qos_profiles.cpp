@@ -96,9 +96,18 @@ TEST(QosProfiles, EveryCatalogueTopicMatchesItsConsumersAndTheRecorderWithLiveli
     // Every writer offers a 0.75 s MANUAL_BY_TOPIC liveliness lease; every consumer asks for it
     // but the command readers (any sender, other vendors' included) and the image readers (the
     // best-effort EO windows come only with answers; camera streams have their deadline).
-    EXPECT_DOUBLE_EQ(p->offered_lease_s, 0.75) << p->topic;
-    EXPECT_EQ(p->offered_kind, eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS) << p->topic;
-    if (p->reader_profile == "command" || p->reader_profile == "image")
+    // The latched profile has none: a transient-local writer offering MANUAL_BY_TOPIC lost the
+    // one camera info it wrote at start (Fast DDS 2.9.1, docs/qos.md).
+    if (p->writer_profile == "latched") {
+      EXPECT_EQ(p->offered_lease_s, -1) << p->topic;
+      EXPECT_EQ(p->requested_lease_s, -1) << p->topic;
+    } else {
+      EXPECT_DOUBLE_EQ(p->offered_lease_s, 0.75) << p->topic;
+      EXPECT_EQ(p->offered_kind, eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS) << p->topic;
+    }
+    if (p->writer_profile == "latched")
+      ;
+    else if (p->reader_profile == "command" || p->reader_profile == "image")
       EXPECT_EQ(p->requested_lease_s, -1) << p->topic;
     else
       EXPECT_DOUBLE_EQ(p->requested_lease_s, 0.75) << p->topic;

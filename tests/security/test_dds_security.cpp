@@ -111,7 +111,7 @@ std::vector<std::shared_ptr<void>> listen(runtime::Participant& p, Heard& h) {
     std::lock_guard<std::mutex> l(h.m);
     h.health[x.service().to_string()] = x;
   }));
-  keep.push_back(p.reader<msg::GcsCommandPubSubType>("dsaa/gcs/commands", "event_reliable",
+  keep.push_back(p.reader<msg::GcsCommandPubSubType>("dsaa/gcs/commands", "command",  // any sender (Cyclone too)
                                                      [&h](const msg::GcsCommand& c, const runtime::SampleMeta&) {
                                                        h.add("dsaa/gcs/commands", c.header().source().to_string());
                                                      }));
