@@ -10,6 +10,7 @@ PACKAGES=(
   libopencv-dev libeigen3-dev libaravis-dev libusb-1.0-0-dev aravis-tools-cli
   libspdlog-dev libfmt-dev libyaml-cpp-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang-14 libfuzzer-14-dev libclang-rt-14-dev
   libwebsocketpp-dev libasio-dev libssl-dev openssl
   can-utils iproute2 procps
   chromium

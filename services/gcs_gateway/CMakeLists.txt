@@ -78,18 +78,4 @@ endif()
 dsaa_test(test_gcs_web_policy SOURCES test/test_web_policy.cpp DEPS dsaa_gcs_web)
 # The real server on loopback, raw sockets: traversal forms, Host/Origin, a bounded fuzz loop.
 dsaa_test(test_gcs_web_server SOURCES test/test_web_server.cpp DEPS dsaa_gcs_web LABELS gcs TIMEOUT 180)
-
-# Optional libFuzzer target for the request-target rules (never run by ctest). Needs clang:
-#   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14 -DDSAA_GCS_FUZZ=ON
-#   cmake --build build-fuzz --target fuzz_gcs_web_policy && build-fuzz/tests/fuzz_gcs_web_policy -max_total_time=60
-option(DSAA_GCS_FUZZ "Build the libFuzzer target fuzz_gcs_web_policy (clang only)" OFF)
-if(DSAA_GCS_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    message(FATAL_ERROR "DSAA_GCS_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++-14), not ${CMAKE_CXX_COMPILER_ID}")
-  endif()
-  add_executable(fuzz_gcs_web_policy test/fuzz_web_policy.cpp web_policy.cpp)
-  target_include_directories(fuzz_gcs_web_policy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_options(fuzz_gcs_web_policy PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
-  target_link_options(fuzz_gcs_web_policy PRIVATE -fsanitize=fuzzer,address,undefined)
-  set_target_properties(fuzz_gcs_web_policy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-endif()
+# The HTTP requests are also fuzzed (tests/fuzz, target gcs_http; docs/fuzzing.md).

@@ -295,6 +295,21 @@ std::vector<double> all_times(const DaaFile& f) {
 }
 
 void write_daa(std::ostream& out, const DaaFile& f) {
+  // Rows go out interleaved by time and the first row names the own-ship, so an aircraft seen
+  // before the own-ship's first sample would read back as the own-ship (found by fuzz_daa).
+  if (!f.aircraft.empty() && !f.aircraft[0].samples.empty()) {
+    const double own_first = f.aircraft[0].samples.front().time_s;
+    for (const auto& a : f.aircraft) {
+      if (!a.samples.empty() && a.samples.front().time_s < own_first) {
+        std::ostringstream os;
+        os << std::setprecision(std::numeric_limits<double>::max_digits10) << "write_daa: aircraft '" << a.name
+           << "' has a sample at t = " << a.samples.front().time_s << " s, before the own-ship '" << f.aircraft[0].name
+           << "''s first at t = " << own_first << " s (the file would read back with '" << a.name
+           << "' as the own-ship)";
+        throw DaaError(os.str());
+      }
+    }
+  }
   const auto old_flags = out.flags();
   const auto old_prec = out.precision();
   for (const auto& [k, v] : f.parameters) out << k << " = " << v << "\n";

@@ -88,6 +88,35 @@ TEST(DaaFile, RoundTripWriteRead) {
   }
 }
 
+// Found by fuzz_daa (tests/fuzz, docs/fuzzing.md): the own-ship's first sample after an
+// intruder's. Rows are written interleaved by time, so the intruder's row came first and the
+// file read back with the intruder as the own-ship. write_daa now refuses such a file, naming
+// both aircraft; with the own-ship first in time the round trip keeps it first.
+TEST(DaaFile, WriteRefusesAnAircraftBeforeTheOwnShip) {
+  std::istringstream in(
+      "NAME lat lon alt trk gs vs t\n"
+      "own 0 0 0 0 0 0 5\n"
+      "o 0 0 0 0 0 0 0\n");
+  const auto f = parse_daa(in, "late_own.daa");
+  ASSERT_EQ(f.aircraft[0].name, "own");
+  std::stringstream ss;
+  try {
+    daa::write_daa(ss, f);
+    FAIL() << "written:\n" << ss.str();
+  } catch (const DaaError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'o'"), std::string::npos) << what;
+    EXPECT_NE(what.find("'own'"), std::string::npos) << what;
+  }
+  std::istringstream in2(
+      "NAME lat lon alt trk gs vs t\n"
+      "own 0 0 0 0 0 0 0\n"
+      "o 0 0 0 0 0 0 5\n");
+  std::stringstream ok;
+  daa::write_daa(ok, parse_daa(in2, "own_first.daa"));
+  EXPECT_EQ(parse_daa(ok, "again").aircraft[0].name, "own");
+}
+
 TEST(DaaFile, EuclideanRoundTripAndDefaultUnits) {
   // No units line: DAIDALUS defaults sx/sy nmi, sz ft, vx/vy knot, vz fpm, time s.
   std::istringstream in(

@@ -358,9 +358,15 @@ std::optional<StreamDecoder::Result> StreamDecoder::next() {
     }
     const std::size_t total = kHeaderSize + len + kTrailerSize;
 
-    // A valid header of a new frame inside this one means this frame was cut short.
+    // A valid header of a new frame inside this one means this frame was cut short. Only
+    // headers lying wholly inside this frame's extent count: each is then decidable once the
+    // frame is complete, so the outcome never depends on how the stream was split into reads
+    // (a frame complete in the buffer is never decoded while a header inside it is still
+    // undecided). A new frame starting in this one's last 19 bytes fails the payload CRC
+    // instead, and the resynchronisation finds it all the same.
     const std::size_t scan_end = std::min(avail, total);
-    for (std::size_t i = find_frame_start(pos_ + 4); i < pos_ + scan_end; i = find_frame_start(i + 1)) {
+    for (std::size_t i = find_frame_start(pos_ + 4); i < pos_ + scan_end && i + kHeaderSize <= pos_ + total;
+         i = find_frame_start(i + 1)) {
       if (header_valid_at(i)) {
         const std::size_t skipped = i - pos_;
         pos_ = i;

@@ -400,3 +400,22 @@ TEST(RadarProtocol, ErrorNames) {
   EXPECT_STREQ(to_string(FrameError::PayloadChecksum), "payload_checksum");
   EXPECT_STREQ(to_string(FrameError::Truncated), "truncated");
 }
+
+// Found by fuzz_radar (tests/fuzz, docs/fuzzing.md): a complete, CRC-valid status frame whose
+// last 12 bytes start a CRC-valid header (of a bad version). Read in one piece the header was
+// seen inside the frame and the frame called truncated; read 13 bytes at a time the frame was
+// complete before the header could be checked, and was decoded. Only a header lying wholly
+// inside the frame now counts, so the result no longer depends on the read size.
+TEST(RadarProtocol, FuzzFoundResultDoesNotDependOnReadSize) {
+  const std::vector<uint8_t> s = {
+      0x44, 0x53, 0x52, 0x50, 0x01, 0x02, 0x00, 0x00, 0x18, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x77, 0xff, 0xd4,
+      0x92, 0x5b, 0x07, 0x00, 0x00, 0x00, 0x00, 0x02, 0x01, 0x00, 0x00, 0x00, 0x00, 0x80, 0x07, 0x00, 0x00, 0x44, 0x53,
+      0x52, 0x50, 0x5a, 0xf8, 0xff, 0xff, 0x68, 0x1e, 0xac, 0xaa, 0xff, 0x00, 0x00, 0x00, 0xf7, 0xa4, 0x18, 0xb5};
+  for (std::size_t chunk : {std::size_t{0}, std::size_t{1}, std::size_t{13}, std::size_t{47}}) {
+    const auto c = decode_all(s, chunk);
+    ASSERT_EQ(c.frames.size(), 1u) << "chunk " << chunk;
+    EXPECT_EQ(c.frames[0].sequence, 1u);
+    ASSERT_EQ(c.errors.size(), 1u) << "chunk " << chunk;  // the 8 bytes after the frame
+    EXPECT_EQ(c.errors[0].kind, FrameError::BadMagic);
+  }
+}

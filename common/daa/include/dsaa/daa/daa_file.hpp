@@ -53,6 +53,8 @@ DaaFile parse_daa(std::istream& in, const std::string& name);
 /// Writes the file with a units line: geodetic files as NAME lat lon alt vx vy vz time in
 /// [deg] [deg] [m] [m/s] [m/s] [m/s] [s], Euclidean ones as NAME sx sy sz vx vy vz time in
 /// [m] [m] [m] [m/s] [m/s] [m/s] [s]; rows interleaved by time. Full double precision.
+/// Throws DaaError when an aircraft has a sample before the own-ship's first one (its row would
+/// come first, and the file would read back with it as the own-ship).
 void write_daa(std::ostream& out, const DaaFile& f);
 /// Writes to a path; throws DaaError if it cannot be opened.
 void write_daa(const std::string& path, const DaaFile& f);
