@@ -35,7 +35,7 @@ add_custom_target(gcs_web ALL DEPENDS ${_web_outputs})
 add_library(dsaa_gcs_web STATIC web_policy.cpp web_server.cpp)
 target_include_directories(dsaa_gcs_web PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${WEBSOCKETPP_INCLUDE} ${ASIO_INCLUDE})
 target_compile_definitions(dsaa_gcs_web PRIVATE ASIO_STANDALONE)
-target_link_libraries(dsaa_gcs_web PUBLIC spdlog::spdlog Threads::Threads)
+target_link_libraries(dsaa_gcs_web PUBLIC spdlog::spdlog dsaa_core Threads::Threads)
 
 add_executable(gcs_gateway main.cpp gateway.cpp gateway_config.cpp udp_link.cpp)
 target_include_directories(gcs_gateway PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${WEBSOCKETPP_INCLUDE} ${ASIO_INCLUDE})

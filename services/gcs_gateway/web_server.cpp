@@ -14,6 +14,9 @@
 #include <websocketpp/config/asio_no_tls.hpp>
 #include <websocketpp/server.hpp>
 
+#include "dsaa/core/clock.hpp"
+#include "dsaa/core/log_limiter.hpp"
+
 namespace dsaa::gcs {
 
 namespace {
@@ -58,6 +61,18 @@ struct WebServer::Impl {
   std::atomic<uint64_t> http{0}, sent{0};
   std::array<std::atomic<uint64_t>, static_cast<size_t>(Refusal::kCount)> refused{};
   uint16_t port = 0;
+  // Handler exceptions are not expected, but if some request makes one each time, its log is
+  // rate-limited with counts (5 at once, 1/s), like the uplink's refusals.
+  core::MonotonicClock mono;
+  core::LogLimiter error_log{1.0, 5.0};
+
+  template <class... Args>
+  void log_error(fmt::format_string<Args...> f, Args&&... args) {
+    if (!log) return;
+    const auto held = error_log.admit(mono.now_ns(), "handler_exception");
+    if (!held) return;
+    log->error("{}{}{}", fmt::format(f, std::forward<Args>(args)...), held->empty() ? "" : "; ", *held);
+  }
 
   /// Counts a refusal and logs the first one of each reason (a scan must not flood the log).
   /// `header`: the request header that was refused (Host, Origin), quoted in the log.
@@ -93,7 +108,7 @@ struct WebServer::Impl {
     try {
       serve(*con);
     } catch (const std::exception& e) {  // never let one request stop the server thread
-      if (log) log->error("web monitor: '{}': {}", printable(con->get_resource()), e.what());
+      log_error("web monitor: '{}': {}", printable(con->get_resource()), e.what());
       con->set_status(status::internal_server_error);
       con->set_body("");
     }
@@ -147,7 +162,7 @@ struct WebServer::Impl {
       }
       return false;
     } catch (const std::exception& e) {
-      if (log) log->error("web monitor: WebSocket '{}': {}", printable(con->get_resource()), e.what());
+      log_error("web monitor: WebSocket '{}': {}", printable(con->get_resource()), e.what());
       return false;
     }
   }

@@ -21,8 +21,14 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 # Every object instrumented for coverage (the fuzzer's guide) and checked by ASan and UBSan; an
-# UBSan report aborts, so libFuzzer records it as a crash.
-set(DSAA_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+# UBSan report aborts, so libFuzzer records it as a crash. DSAA_FUZZ_COVERAGE=ON instead builds
+# for source coverage (llvm-cov, tests/fuzz/coverage.sh), without sanitizers.
+option(DSAA_FUZZ_COVERAGE "Build for llvm-cov source coverage instead of with sanitizers" OFF)
+if(DSAA_FUZZ_COVERAGE)
+  set(DSAA_SANITIZE -fprofile-instr-generate -fcoverage-mapping)
+else()
+  set(DSAA_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -fsanitize=fuzzer-no-link ${DSAA_SANITIZE})
 add_link_options(${DSAA_SANITIZE})
 
