@@ -63,6 +63,9 @@ set(_gcs ${DSAA_ROOT}/services/gcs_gateway)
 dsaa_fuzz_target(gcs_http SOURCES fuzz_gcs_http.cpp ${_gcs}/web_policy.cpp)
 target_include_directories(fuzz_gcs_http PRIVATE ${_gcs} ${WEBSOCKETPP_INCLUDE})
 
-# The seed maker: valid frames from the real encoders (tests/fuzz/make_seeds.sh).
-add_executable(make_seeds make_seeds.cpp)
-target_link_libraries(make_seeds PRIVATE dsaa_radar dsaa_mavlink)
+# The seed maker: valid frames from the real encoders (`bin/make_seeds tests/fuzz`). Its
+# coverage hooks come with the sanitizer runtime, so not in the coverage build.
+if(NOT DSAA_FUZZ_COVERAGE)
+  add_executable(make_seeds make_seeds.cpp)
+  target_link_libraries(make_seeds PRIVATE dsaa_radar dsaa_mavlink)
+endif()
