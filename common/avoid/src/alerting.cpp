@@ -353,7 +353,9 @@ DaidalusConfig parse_daidalus_conf(std::istream& in, const std::string& name) {
   z.h_vel_z_distance_m = r.quantity("h_vel_z_distance", Dimension::kLength, 0.0);
   z.v_pos_z_score = r.quantity("v_pos_z_score", Dimension::kNone, 0.0);
   z.v_vel_z_score = r.quantity("v_vel_z_score", Dimension::kNone, 0.0);
-  for (const std::string& an : split_list(r.text("alerters"))) {
+  const std::vector<std::string> alerter_names = split_list(r.text("alerters"));
+  if (alerter_names.empty()) r.fail(r.line_of("alerters"), "key 'alerters': lists no alerter");
+  for (const std::string& an : alerter_names) {
     Alerter a;
     a.name = an;
     for (int n = 1; n <= 10; ++n) {

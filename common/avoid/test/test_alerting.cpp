@@ -110,6 +110,9 @@ TEST(Alerting, ConfErrorsNameLineAndReason) {
             "x.conf:8: key 'A_alert_1_spread_hdir': kinematic alerting (spread > 0) is not "
             "supported by DSAA; set it to 0");
   EXPECT_EQ(conf_error("alerters = A\n"), "x.conf:1: alerter 'A' has no 'A_alert_1_detector'");
+  // Found by fuzz_daidalus_conf (tests/fuzz/daidalus_conf/found_no_alerter.conf): a list without
+  // a name took front() of an empty vector.
+  EXPECT_EQ(conf_error("# x\nalerters = ,,,\n"), "x.conf:2: key 'alerters': lists no alerter");
   EXPECT_EQ(conf_error(kMinimal + "A_alert_1_early_alerting_time = 20 [s]\n"),
             "x.conf: alerter 'A' level 1: early alerting time must be >= alerting time");
   EXPECT_EQ(conf_error(kMinimal + "dsaa_default_alerter = B\n"),

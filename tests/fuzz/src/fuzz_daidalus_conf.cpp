@@ -17,37 +17,9 @@
 
 using namespace dsaa;
 
-namespace {
-
-std::string trim(const std::string& s) {
-  size_t b = 0, e = s.size();
-  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-  return s.substr(b, e - b);
-}
-
-// OPEN FINDING (docs/fuzzing.md "Open findings"; the reader is being rewritten): an
-// `alerters` value that lists no name ("alerters = ,,") makes parse_daidalus_conf take
-// front() of an empty vector (UBSan: reference binding to null pointer), common/avoid/src/
-// alerting.cpp. Such inputs are skipped until the rewrite refuses them; remove this then.
-bool lists_no_alerter(const std::string& text) {
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) {
-    line = trim(line.substr(0, line.find('#')));
-    const auto eq = line.find('=');
-    if (eq == std::string::npos || trim(line.substr(0, eq)) != "alerters") continue;
-    std::string v = trim(line.substr(eq + 1));
-    if (!v.empty() && v.back() == ']' && v.rfind('[') != std::string::npos) v = trim(v.substr(0, v.rfind('[')));
-    if (!v.empty() && v.find_first_not_of(", \t\r\n\v\f") == std::string::npos) return true;
-  }
-  return false;
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  if (lists_no_alerter(text)) return 0;
   std::istringstream in(text);
   avoid::DaidalusConfig c;
   try {
