@@ -46,8 +46,16 @@ ExternalProject_Add(fuzz_targets
   BUILD_ALWAYS ON)
 
 foreach(_t ${DSAA_FUZZ_TARGETS})
+  # The seeds: tests/fuzz/<target>/, except `daa`, whose seeds are the real NRC encounters, read in
+  # place (never copied into the repository), their first 8 KB each.
+  set(_seeds ${CMAKE_CURRENT_SOURCE_DIR}/${_t})
+  set(_flags "")
+  if(_t STREQUAL "daa")
+    set(_seeds ${DSAA_SHARED_DATA}/encounters/nrc)
+    set(_flags "-max_len=8192")
+  endif()
   add_test(NAME test_fuzz_${_t}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_short.sh ${DSAA_FUZZ_BUILD}/bin/fuzz_${_t}
-                   ${CMAKE_CURRENT_SOURCE_DIR}/${_t} ${DSAA_FUZZ_BUILD}/run/${_t} ${DSAA_FUZZ_SECONDS})
+                   ${_seeds} ${DSAA_FUZZ_BUILD}/run/${_t} ${DSAA_FUZZ_SECONDS} ${_flags})
   set_tests_properties(test_fuzz_${_t} PROPERTIES TIMEOUT 120 LABELS fuzz)
 endforeach()
