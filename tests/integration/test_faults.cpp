@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -45,7 +46,7 @@ double since(Clock::time_point a, Clock::time_point b) { return std::chrono::dur
 class Probe {
  public:
   explicit Probe(int domain)
-      : dds_("fault_probe", domain, std::string(DSAA_DEPLOY_DIR) + "/qos/dsaa_qos.xml", "dsaa_participant", {},
+      : dds_("fault_probe", domain, std::string(DSAA_DEPLOY_DIR) + "/qos/dsaa_qos.xml", "dsaa_participant_loopback_udp", {},
              runtime::security_from_env("harness")) {
     health_ = dds_.reader<msg::HealthPubSubType>("dsaa/health", "health", [this](const msg::Health& h, const runtime::SampleMeta& m) {
       std::lock_guard<std::mutex> l(m_);
@@ -80,67 +81,37 @@ class Probe {
     int firm;
     uint64_t max_id;
   };
+  struct LostSeen {
+    Clock::time_point at;
+    std::string service;
+  };
 
   /// First health sample of `service` at or after `from` in `state` whose message contains
   /// `text`; waits up to `timeout`.
   std::optional<Clock::time_point> wait_health(const std::string& service, msg::ServiceState state, const std::string& text,
                                                Clock::time_point from, std::chrono::milliseconds timeout) {
-    std::optional<Clock::time_point> at;
-    itest::wait_until([&] {
-      std::lock_guard<std::mutex> l(m_);
-      for (const auto& h : health_log_)
-        if (h.at >= from && h.service == service && h.state == state && h.message.find(text) != std::string::npos) {
-          at = h.at;
-          return true;
-        }
-      return false;
-    }, timeout);
-    return at;
+    const auto h = first(health_log_, from, timeout, [&](const HealthSeen& x) {
+      return x.service == service && x.state == state && x.message.find(text) != std::string::npos;
+    });
+    return h ? std::optional<Clock::time_point>(h->at) : std::nullopt;
   }
   /// First health sample of `service` at or after `from` that no longer reports `text` (the
   /// fault cleared; other reasons may remain: this chain has no EO, so fusion stays DEGRADED
   /// with "EO not answering").
   std::optional<Clock::time_point> wait_cleared(const std::string& service, const std::string& text, Clock::time_point from,
                                                 std::chrono::milliseconds timeout) {
-    std::optional<Clock::time_point> at;
-    itest::wait_until([&] {
-      std::lock_guard<std::mutex> l(m_);
-      for (const auto& h : health_log_)
-        if (h.at >= from && h.service == service && h.message.find(text) == std::string::npos) {
-          at = h.at;
-          return true;
-        }
-      return false;
-    }, timeout);
-    return at;
+    const auto h = first(health_log_, from, timeout,
+                         [&](const HealthSeen& x) { return x.service == service && x.message.find(text) == std::string::npos; });
+    return h ? std::optional<Clock::time_point>(h->at) : std::nullopt;
   }
   /// When the probe's health reader saw `service`'s writer lose its liveliness after `from`.
   std::optional<Clock::time_point> wait_lost(const std::string& service, Clock::time_point from, std::chrono::milliseconds timeout) {
-    std::optional<Clock::time_point> at;
-    itest::wait_until([&] {
-      std::lock_guard<std::mutex> l(m_);
-      for (const auto& x : lost_log_)
-        if (x.first >= from && x.second == service) {
-          at = x.first;
-          return true;
-        }
-      return false;
-    }, timeout);
-    return at;
+    const auto x = first(lost_log_, from, timeout, [&](const LostSeen& l) { return l.service == service; });
+    return x ? std::optional<Clock::time_point>(x->at) : std::nullopt;
   }
   /// First track list after `from` with at least `firm` firm tracks.
   std::optional<TrackSeen> wait_tracks(int firm, Clock::time_point from, std::chrono::milliseconds timeout) {
-    std::optional<TrackSeen> seen;
-    itest::wait_until([&] {
-      std::lock_guard<std::mutex> l(m_);
-      for (const auto& t : tracks_log_)
-        if (t.at >= from && t.firm >= firm) {
-          seen = t;
-          return true;
-        }
-      return false;
-    }, timeout);
-    return seen;
+    return first(tracks_log_, from, timeout, [&](const TrackSeen& t) { return t.firm >= firm; });
   }
   uint64_t max_track_id_before(Clock::time_point t) {
     std::lock_guard<std::mutex> l(m_);
@@ -163,10 +134,26 @@ class Probe {
   }
 
  private:
+  /// The first entry of `log` at or after `from` that `pred` accepts, waiting up to `timeout`.
+  template <typename T, typename Pred>
+  std::optional<T> first(const std::vector<T>& log, Clock::time_point from, std::chrono::milliseconds timeout, Pred pred) {
+    std::optional<T> found;
+    itest::wait_until([&] {
+      std::lock_guard<std::mutex> l(m_);
+      for (const auto& x : log)
+        if (x.at >= from && pred(x)) {
+          found = x;
+          return true;
+        }
+      return false;
+    }, timeout);
+    return found;
+  }
+
   runtime::Participant dds_;
   std::mutex m_;
   std::vector<HealthSeen> health_log_;
-  std::vector<std::pair<Clock::time_point, std::string>> lost_log_;
+  std::vector<LostSeen> lost_log_;
   std::vector<TrackSeen> tracks_log_;
   std::map<runtime::WriterId, std::string> writer_service_;
   std::shared_ptr<runtime::Reader<msg::Health>> health_;
@@ -205,6 +192,11 @@ TEST(Faults, KillsRestartsAndAStalledLinkAreDetectedAndRecovered) {
       {"avoidance.alerting_config", std::string(DSAA_DEPLOY_DIR) + "/config/daidalus/DO_365B_no_SUM.conf"}});
   const auto rec = itest::patched_config("recorder", dir, {{"recorder.path", rec_path}});
 
+  // Every process of this test (services and probe) without the shared-memory transport: with
+  // it, a service restarted in place of a killed one once never received a sample (in 1 of 4
+  // runs the new navigation waited 20 s for truth), the killed process's SHM port, which the new
+  // one reuses, apparently left locked (docs/reliability.md, "Restart over shared memory").
+  ::setenv("DSAA_PARTICIPANT_PROFILE", "dsaa_participant_loopback_udp", 1);
   Probe probe(domain);
   std::map<std::string, runtime::ChildProcess> p;
   p.emplace("recorder", itest::start_service("recorder", rec, domain, dir));

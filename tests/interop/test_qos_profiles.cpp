@@ -105,11 +105,9 @@ TEST(QosProfiles, EveryCatalogueTopicMatchesItsConsumersAndTheRecorderWithLiveli
       EXPECT_DOUBLE_EQ(p->offered_lease_s, 0.75) << p->topic;
       EXPECT_EQ(p->offered_kind, eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS) << p->topic;
     }
-    if (p->writer_profile == "latched")
-      ;
-    else if (p->reader_profile == "command" || p->reader_profile == "image")
+    if (p->reader_profile == "command" || p->reader_profile == "image")
       EXPECT_EQ(p->requested_lease_s, -1) << p->topic;
-    else
+    else if (p->writer_profile != "latched")  // checked above
       EXPECT_DOUBLE_EQ(p->requested_lease_s, 0.75) << p->topic;
     // Periodic streams carry a deadline on both sides, events none.
     const std::string& prof = p->writer_profile;

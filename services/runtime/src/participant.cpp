@@ -200,11 +200,6 @@ void Participant::remove_live_writer(DataWriter* w) {
   live_writers_.erase(std::remove(live_writers_.begin(), live_writers_.end(), w), live_writers_.end());
 }
 
-void Participant::assert_liveliness() {
-  std::lock_guard<std::mutex> l(live_m_);
-  for (DataWriter* w : live_writers_) w->assert_liveliness();
-}
-
 void Participant::liveliness_loop() {
   std::unique_lock<std::mutex> l(live_m_);
   while (!live_cv_.wait_for(l, std::chrono::duration<double>(kLivelinessAssertPeriodS), [this] { return live_stop_; })) {

@@ -276,11 +276,10 @@ class Participant {
     });
   }
 
-  /// Asserts the liveliness of every writer of this participant. The participant's own thread
-  /// does it every kLivelinessAssertPeriodS: the deploy profiles use MANUAL_BY_TOPIC
-  /// liveliness (docs/qos.md: Fast DDS 2.9.1 lets any participant's AUTOMATIC assertion keep
-  /// every remote writer of that kind alive, so a killed process's writers never lapsed).
-  void assert_liveliness();
+  /// The participant's own thread asserts the liveliness of every writer of this participant
+  /// this often: the deploy profiles use MANUAL_BY_TOPIC liveliness (docs/qos.md: Fast DDS
+  /// 2.9.1 lets any participant's AUTOMATIC assertion keep every remote writer of that kind
+  /// alive, so a killed process's writers never lapsed).
   static constexpr double kLivelinessAssertPeriodS = 0.2;
 
   /// A reader on `topic` with the data_reader profile `profile`; `cb` runs on the DDS
