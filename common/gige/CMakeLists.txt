@@ -5,6 +5,7 @@ dsaa_library(dsaa_gige
 
 dsaa_test(test_gige_pixel_format SOURCES test/test_pixel_format.cpp DEPS dsaa_gige)
 dsaa_test(test_gige_timestamp_mapper SOURCES test/test_timestamp_mapper.cpp DEPS dsaa_gige)
+dsaa_test(test_gige_link_assessment SOURCES test/test_link_assessment.cpp DEPS dsaa_gige)
 # Streams over loopback GigE Vision (GVCP port 3956 on 127.0.0.1): never two at once.
 dsaa_test(test_gige_loopback SOURCES test/test_loopback.cpp DEPS dsaa_gige TIMEOUT 180)
 if(TARGET test_gige_loopback)

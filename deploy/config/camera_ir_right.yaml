@@ -18,6 +18,7 @@ camera:
   packet_timeout_s: 0.02
   frame_retention_s: 0.2
   link_timeout_s: 2.0     # no buffer for this long = device lost
+  stale_frame_s: 0.5      # streaming but no complete frame this long (packet loss) = DEGRADED
   reconnect_initial_s: 0.25
   reconnect_max_s: 4.0
   device_clock: scenario       # the scene projector stamps frames in scenario time (flight: synchronized or free_running)

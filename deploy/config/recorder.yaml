@@ -1,7 +1,7 @@
 # recorder — every topic of the bus into one SQLite recording (services/recorder/README.md).
 service: {name: recorder}
 # No shared-memory transport: a killed recorder must not take a peer down (docs/reliability.md).
-dds: {domain_id: 0, qos_file: ../qos/dsaa_qos.xml, participant_profile: dsaa_participant_loopback_udp}
+dds: {domain_id: 0, qos_file: ../qos/dsaa_qos.xml, participant_profile: dsaa_participant}
 health: {period_s: 1.0}
 recorder:
   path: out/recording.db    # relative to the working directory; env DSAA_RECORDING_PATH overrides

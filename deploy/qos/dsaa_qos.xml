@@ -19,9 +19,12 @@
     latched         camera info, manoeuvre command, sim status: reliable, transient local, last 1
     health          heartbeats: reliable, transient local, keep last 1 per service (keyed), liveliness lease 0.75 s
     recorder        what the recorder's readers use: keep last 200 (images: recorder_image, 4)
+  Every reliable writer heartbeats every 0.2 s while a sample is unacknowledged (Fast DDS's
+  default is 3 s): the last sample of a burst that a reader missed is repaired within 0.2 s.
   Deployment variants (other boxes, containers) change only the participant profile:
-    dsaa_participant      one box: shared memory + UDP on the loopback (the default)
-    dsaa_participant_loopback_udp  one box, no shared-memory transport (the recorder)
+    dsaa_participant      one box: UDP on the loopback (the default); images by data sharing
+    dsaa_participant_shm  one box, with Fast DDS's shared-memory transport too (opt-in: two
+                          failure modes of 2.9.1, docs/reliability.md)
     dsaa_participant_udp  separate boxes: UDP only, on the interfaces of dds.interfaces
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -59,13 +62,18 @@
          it never opened a channel for, which its multicast selection causes when two foreign
          readers share a multicast locator (docs/qos.md, "Foreign readers"). -->
 
-    <!-- One box: shared memory, and UDP on the loopback. The default. -->
+    <!-- One box: UDP on the loopback. The default. The plain image types still travel by data
+         sharing (the writer's pool in shared memory, no transport). Fast DDS's shared-memory
+         transport is not used by default: in 2.9.1 a participant that replaces a dead one can
+         reopen its port segment while live peers keep writing into the old one (the new process
+         then never hears them: seen in test_integration_faults and test_gcs_mavlink_link;
+         consistent with eProsima/Fast-DDS#4728), and a receiver killed inside its port's
+         mutex makes the next sender abort (boost interprocess_exception "owner died without
+         unlocking?"). The cost, measured: +0.02-0.05 ms on the EO request/answer round trip
+         (docs/reliability.md). -->
     <participant profile_name="dsaa_participant" is_default_profile="true">
       <rtps>
-        <userTransports>
-          <transport_id>dsaa_shm</transport_id>
-          <transport_id>dsaa_udp_loopback</transport_id>
-        </userTransports>
+        <userTransports><transport_id>dsaa_udp_loopback</transport_id></userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
         <allocation>
           <remote_locators><max_unicast_locators>4</max_unicast_locators><max_multicast_locators>0</max_multicast_locators></remote_locators>
@@ -79,16 +87,13 @@
       </rtps>
     </participant>
 
-    <!-- One box, no shared-memory transport: UDP on the loopback only. The recorder uses it.
-         A peer sending over Fast DDS's SHM transport locks a mutex inside the receiver's
-         port segment; a receiver killed while it held that mutex made the sender abort
-         (boost interprocess_exception "Interprocess mutex timeout ... owner died without
-         unlocking?": the scene projector, once in three recorder kills). A participant
-         without the SHM transport has no port segment for peers to lock. Images still reach
-         it by data sharing (the writer's pool, no transport): docs/reliability.md. -->
-    <participant profile_name="dsaa_participant_loopback_udp">
+    <!-- One box with the shared-memory transport as well (opt-in; see the default's comment). -->
+    <participant profile_name="dsaa_participant_shm">
       <rtps>
-        <userTransports><transport_id>dsaa_udp_loopback</transport_id></userTransports>
+        <userTransports>
+          <transport_id>dsaa_shm</transport_id>
+          <transport_id>dsaa_udp_loopback</transport_id>
+        </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
         <allocation>
           <remote_locators><max_unicast_locators>4</max_unicast_locators><max_multicast_locators>0</max_multicast_locators></remote_locators>
@@ -185,6 +190,7 @@
           <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
         </liveliness>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>200000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="event_reliable">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos></topic>
@@ -212,6 +218,7 @@
           <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
         </liveliness>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>200000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="scan">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos></topic>
@@ -241,6 +248,7 @@
           <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
         </liveliness>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>200000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="command">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos></topic>
@@ -263,6 +271,7 @@
           <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
         </liveliness>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>200000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="state_reliable">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
@@ -290,6 +299,7 @@
           <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
         </liveliness>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>200000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="truth">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos></topic>
@@ -311,6 +321,7 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>200000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="latched">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
@@ -338,6 +349,7 @@
           <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
         </liveliness>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>200000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_reader profile_name="health">
       <topic>

@@ -36,9 +36,14 @@ async function unsignedPhase(driver) {
   try {
     await waitFor('ADSB_VEHICLE and COLLISION from the gateway', () =>
       gcs.of('ADSB_VEHICLE').length >= 4 && gcs.of('COLLISION').length >= 2 && gcs.of('STATUSTEXT').length >= 1, 30000)
-    await sleep(1500)
+    const expected = ['HEARTBEAT', 'SYS_STATUS', 'ATTITUDE', 'GLOBAL_POSITION_INT', 'ADSB_VEHICLE', 'COLLISION', 'STATUSTEXT']
+    // ... and the navigation service's health reflected in SYS_STATUS (the driver's health
+    // samples arrive in any order with the rest)
+    const ahrs = () => (gcs.of('SYS_STATUS').at(-1)?.data.onboardControlSensorsPresent & 0x200000) !== 0
+    await waitFor('every telemetry message, SYS_STATUS with the AHRS bit', () => expected.every((n) => gcs.of(n).length > 0) && ahrs(), 10000)
+      .catch(() => {})  // the checks below name what is missing
     const names = new Set(gcs.packets.map((p) => p.name))
-    for (const n of ['HEARTBEAT', 'SYS_STATUS', 'ATTITUDE', 'GLOBAL_POSITION_INT', 'ADSB_VEHICLE', 'COLLISION', 'STATUSTEXT']) {
+    for (const n of expected) {
       check(names.has(n), `node-mavlink decoded ${n} (${gcs.of(n).length} frames)`)
     }
     check(gcs.crcErrors === 0, `no CRC errors in ${gcs.packets.length} frames (got ${gcs.crcErrors})`)
@@ -64,8 +69,7 @@ async function unsignedPhase(driver) {
     const c3 = gcs.of('COLLISION').filter((p) => p.data.id === 3).at(-1)?.data
     check(c3 && c3.threatLevel >= 1 && c3.horizontalMinimumDelta > 100 && c3.horizontalMinimumDelta < 200,
       `COLLISION for track 3 with threat level and dcpa 150 m (got ${JSON.stringify(c3)})`)
-    const ss = gcs.of('SYS_STATUS').at(-1).data
-    check((ss.onboardControlSensorsPresent & 0x200000) !== 0, 'SYS_STATUS has the AHRS (navigation) bit present')
+    check(ahrs(), 'SYS_STATUS has the AHRS (navigation) bit present')
 
     // 2. Commands reach DDS and are acknowledged.
     let mark = gcs.packets.length
@@ -206,7 +210,11 @@ async function signedPhase() {
     await gcs.send(gcs.commandLong(MAV_CMD_USER_3, [1], { key }), bindPort)
     ack = await ackFor(gcs, MAV_CMD_USER_3, mark)
     check(ack.data.result === ACCEPTED && ack.signed && ack.signatureValid, 'signed command: ACCEPTED, ACK signed')
-    const s = (await status(webPort)).link
+    // /status.json is a snapshot taken at the web rate: wait for the one after the refusals.
+    const s = await waitFor('signing refusals in /status.json', async () => {
+      const l = (await status(webPort)).link
+      return l.refused_unsigned >= 1 && l.refused_signature >= 1 ? l : null
+    }, 8000)
     check(s.refused_unsigned === 1 && s.refused_signature === 1, `signing refusals counted (unsigned ${s.refused_unsigned}, bad ${s.refused_signature})`)
   } finally {
     await stop(gw)

@@ -46,7 +46,7 @@ double since(Clock::time_point a, Clock::time_point b) { return std::chrono::dur
 class Probe {
  public:
   explicit Probe(int domain)
-      : dds_("fault_probe", domain, std::string(DSAA_DEPLOY_DIR) + "/qos/dsaa_qos.xml", "dsaa_participant_loopback_udp", {},
+      : dds_("fault_probe", domain, std::string(DSAA_DEPLOY_DIR) + "/qos/dsaa_qos.xml", "dsaa_participant", {},
              runtime::security_from_env("harness")) {
     health_ = dds_.reader<msg::HealthPubSubType>("dsaa/health", "health", [this](const msg::Health& h, const runtime::SampleMeta& m) {
       std::lock_guard<std::mutex> l(m_);
@@ -192,11 +192,6 @@ TEST(Faults, KillsRestartsAndAStalledLinkAreDetectedAndRecovered) {
       {"avoidance.alerting_config", std::string(DSAA_DEPLOY_DIR) + "/config/daidalus/DO_365B_no_SUM.conf"}});
   const auto rec = itest::patched_config("recorder", dir, {{"recorder.path", rec_path}});
 
-  // Every process of this test (services and probe) without the shared-memory transport: with
-  // it, a service restarted in place of a killed one once never received a sample (in 1 of 4
-  // runs the new navigation waited 20 s for truth), the killed process's SHM port, which the new
-  // one reuses, apparently left locked (docs/reliability.md, "Restart over shared memory").
-  ::setenv("DSAA_PARTICIPANT_PROFILE", "dsaa_participant_loopback_udp", 1);
   Probe probe(domain);
   std::map<std::string, runtime::ChildProcess> p;
   p.emplace("recorder", itest::start_service("recorder", rec, domain, dir));

@@ -31,7 +31,8 @@ struct Probe {
   std::shared_ptr<void> writer, reader, recorder;
   std::function<void()> publish;
   std::atomic<int> got_reader{0}, got_recorder{0};
-  double offered_deadline_s = 0, requested_deadline_s = 0, offered_lease_s = 0, requested_lease_s = 0;
+  double offered_deadline_s = 0, requested_deadline_s = 0, offered_lease_s = 0, requested_lease_s = 0, heartbeat_s = 0;
+  bool reliable = false;
   eprosima::fastdds::dds::LivelinessQosPolicyKind offered_kind = eprosima::fastdds::dds::AUTOMATIC_LIVELINESS_QOS;
 };
 
@@ -50,6 +51,8 @@ void open(runtime::Participant& wp, runtime::Participant& rp, Probe& p) {
   p.offered_deadline_s = seconds(w->raw()->get_qos().deadline().period);
   p.offered_lease_s = seconds(w->raw()->get_qos().liveliness().lease_duration);
   p.offered_kind = w->raw()->get_qos().liveliness().kind;
+  p.reliable = w->raw()->get_qos().reliability().kind == eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
+  p.heartbeat_s = seconds(w->raw()->get_qos().reliable_writer_qos().times.heartbeatPeriod);
   eprosima::fastdds::dds::DataReaderQos rq;
   auto* sub = rp.raw()->create_subscriber(eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT);
   ASSERT_NE(sub, nullptr);
@@ -105,15 +108,20 @@ TEST(QosProfiles, EveryCatalogueTopicMatchesItsConsumersAndTheRecorderWithLiveli
       EXPECT_DOUBLE_EQ(p->offered_lease_s, 0.75) << p->topic;
       EXPECT_EQ(p->offered_kind, eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS) << p->topic;
     }
-    if (p->reader_profile == "command" || p->reader_profile == "image")
+    if (p->reader_profile == "command" || p->reader_profile == "image") {
       EXPECT_EQ(p->requested_lease_s, -1) << p->topic;
-    else if (p->writer_profile != "latched")  // checked above
+    } else if (p->writer_profile != "latched") {  // checked above
       EXPECT_DOUBLE_EQ(p->requested_lease_s, 0.75) << p->topic;
+    }
     // Periodic streams carry a deadline on both sides, events none.
     const std::string& prof = p->writer_profile;
     const double expected = prof == "sensor_fast" || prof == "truth" ? 0.2 : prof == "image" ? 0.3 : prof == "state_reliable" ? 0.5 : prof == "scan" ? 3.0 : -1;
     EXPECT_DOUBLE_EQ(p->offered_deadline_s, expected) << p->topic;
     EXPECT_DOUBLE_EQ(p->requested_deadline_s, expected) << p->topic;
+    // A reliable writer repairs the last sample of a burst within 0.2 s (docs/qos.md, "Repair").
+    if (p->reliable) {
+      EXPECT_DOUBLE_EQ(p->heartbeat_s, 0.2) << p->topic;
+    }
   }
   ASSERT_TRUE(all);
 }

@@ -10,6 +10,8 @@
 #include <mutex>
 #include <set>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "dsaa/recorder/bus_types.hpp"
 #include "dsaa/recording/recording.hpp"
@@ -48,10 +50,11 @@ TEST(RecordReplay, CountsPublishedRecordedReplayedMatch) {
   const std::string dir = itest::scratch_dir("record_replay");
   const int domain = itest::unique_domain(81);
   const std::string db = dir + "/recording.db";
-  const auto cfg = itest::patched_config("recorder", dir, {{"recorder.path", db}, {"recorder.image_keep_every", "2"}});
+  const auto cfg = itest::patched_config("recorder", dir, {{"recorder.path", db}, {"recorder.image_keep_every", "2"}, {"health.period_s", "0.2"}});
   auto rec = itest::start_service("recorder", cfg, domain, dir);
 
   runtime::Participant pub("publisher", domain, kQos, "dsaa_participant", {}, runtime::security_from_env("harness"));
+  itest::HealthWatch health(pub);
   auto w_truth = pub.writer<msg::SimTruthPubSubType>("dsaa/sim/truth", "truth");
   auto w_nav = pub.writer<msg::NavStatePubSubType>("dsaa/nav/state", "sensor_fast");
   auto w_tracks = pub.writer<msg::TrackListPubSubType>("dsaa/tracks", "state_reliable");
@@ -62,19 +65,44 @@ TEST(RecordReplay, CountsPublishedRecordedReplayedMatch) {
     return w_truth->matched_readers() > 0 && w_nav->matched_readers() > 0 && w_tracks->matched_readers() > 0 &&
            w_req->matched_readers() > 0 && w_meas->matched_readers() > 0 && w_img->matched_readers() > 0;
   }, 20s)) << itest::tail(dir + "/recorder.log");
+
+  auto img = std::make_unique<msg::ImageThermal>();
+  img->width(320);
+  img->height(240);
+  const auto publish_image = [&](int64_t t_ns, uint32_t frame_id, uint64_t seq) {
+    // Image headers are plain (char source[32]): stamped here as the camera service does.
+    img->header().sample_time_ns(t_ns);
+    img->header().publish_time_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                      std::chrono::system_clock::now().time_since_epoch()).count());
+    img->header().seq(seq);
+    std::strncpy(img->header().source().data(), "camera.ir_left", 31);
+    img->frame_id(frame_id);
+    img->data()[0] = static_cast<uint8_t>(frame_id);
+    return w_img->raw()->write(img.get());
+  };
   // Matching is asymmetric: our writers have seen the recorder's readers, but a best-effort
-  // sample is dropped (by design) until the recorder's readers have also seen our writers.
-  // Let discovery settle on both sides before counting.
-  std::this_thread::sleep_for(1500ms);
+  // sample is dropped (by design) until the recorder's readers have also seen our writers
+  // (reliable ones are repaired). Warm-up samples (sample time -1, not counted) go out on the
+  // best-effort topics until the recorder's health says it has received one of each.
+  const std::string nav_rec = "rec." + runtime::topic_counter_name("dsaa/nav/state");
+  const std::string img_c = runtime::topic_counter_name("dsaa/camera/ir_left/image");
+  const auto images_in = [&] {
+    return std::max(0LL, health.counter("recorder", "rec." + img_c)) + std::max(0LL, health.counter("recorder", "skip." + img_c));
+  };
+  ASSERT_TRUE(itest::wait_until([&] {
+    msg::NavState warm;
+    warm.header().sample_time_ns(-1);
+    w_nav->publish(warm);
+    publish_image(-1, 0xFFFFFFFFu, 0);
+    return health.counter("recorder", nav_rec) > 0 && images_in() > 0;
+  }, 20s)) << "the recorder never reported a best-effort sample\n" << itest::tail(dir + "/recorder.log");
+  const long long nav_warm = health.counter("recorder", nav_rec), img_warm = images_in();
 
   // 4 s at 50 Hz ticks: truth and nav every tick, tracks every 5th, EO every 10th, images every 5th.
   const int ticks = 200;
   std::map<std::string, size_t> published;
   auto truth = std::make_unique<msg::SimTruth>();
   truth->intruders().resize(3);
-  auto img = std::make_unique<msg::ImageThermal>();
-  img->width(320);
-  img->height(240);
   auto next = std::chrono::steady_clock::now();
   for (int i = 0; i < ticks; ++i) {
     const int64_t t_ns = static_cast<int64_t>(i) * 20'000'000;
@@ -95,15 +123,7 @@ TEST(RecordReplay, CountsPublishedRecordedReplayedMatch) {
       tl.tracks()[0].track_id(static_cast<uint32_t>(i));
       ASSERT_TRUE(w_tracks->publish(tl));
       ++published["dsaa/tracks"];
-      // Image headers are plain (char source[32]): stamped here as the camera service does.
-      img->header().sample_time_ns(t_ns);
-      img->header().publish_time_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                        std::chrono::system_clock::now().time_since_epoch()).count());
-      img->header().seq(published["dsaa/camera/ir_left/image"] + 1);
-      std::strncpy(img->header().source().data(), "camera.ir_left", 31);
-      img->frame_id(static_cast<uint32_t>(i));
-      img->data()[0] = static_cast<uint8_t>(i);
-      ASSERT_TRUE(w_img->raw()->write(img.get()));
+      ASSERT_TRUE(publish_image(t_ns, static_cast<uint32_t>(i), published["dsaa/camera/ir_left/image"] + 1));
       ++published["dsaa/camera/ir_left/image"];
     }
     if (i % 10 == 0) {
@@ -123,18 +143,46 @@ TEST(RecordReplay, CountsPublishedRecordedReplayedMatch) {
     next += 20ms;
     std::this_thread::sleep_until(next);
   }
-  for (auto* w : {w_truth->raw(), w_tracks->raw(), w_req->raw(), w_meas->raw()})
-    EXPECT_EQ(w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5.0)), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
-  std::this_thread::sleep_for(500ms);  // best-effort samples in flight
+  // Reliable topics: every sample acknowledged by the recorder (a lost last sample is repaired
+  // by the next 0.2 s heartbeat, docs/qos.md); best-effort ones: the recorder's counters.
+  const std::vector<std::pair<std::string, eprosima::fastdds::dds::DataWriter*>> reliable = {
+      {"dsaa/sim/truth", w_truth->raw()}, {"dsaa/tracks", w_tracks->raw()}, {"dsaa/eo/requests", w_req->raw()}, {"dsaa/eo/measurements", w_meas->raw()}};
+  for (const auto& [topic, w] : reliable)
+    EXPECT_EQ(w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(30.0)), eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+        << topic << " not acknowledged by the recorder within 30 s";
+  EXPECT_TRUE(itest::wait_until([&] {
+    return health.counter("recorder", nav_rec) >= nav_warm + static_cast<long long>(published["dsaa/nav/state"]) &&
+           images_in() >= img_warm + static_cast<long long>(published["dsaa/camera/ir_left/image"]);
+  }, 20s)) << "best-effort samples still missing at the recorder: nav " << health.counter("recorder", nav_rec) << " of "
+           << nav_warm << " + " << published["dsaa/nav/state"] << ", images " << images_in() << " of " << img_warm << " + "
+           << published["dsaa/camera/ir_left/image"];
   ASSERT_TRUE(rec.running()) << itest::tail(dir + "/recorder.log");
   EXPECT_EQ(rec.stop(std::chrono::milliseconds(10000)), 0) << itest::tail(dir + "/recorder.log");
 
   // Recorded == published, exactly (reliable topics by protocol; best-effort nav and images on
-  // loopback too); images decimated 1 in 2.
+  // loopback too), warm-ups aside; images decimated 1 in 2 by arrival: the kept frames are every
+  // second one (frame ids 10 apart), starting at the first or the second.
   recording::Reader r(db);
+  const auto recorded = [&](const std::string& topic) {
+    std::vector<recording::Sample> v;
+    r.for_each({{topic}, recording::Query::Order::Publish}, [&](const recording::Sample& s) {
+      if (s.sample_time_ns >= 0) v.push_back(s);
+      return true;
+    });
+    return v;
+  };
   for (const auto& [topic, n] : published) {
-    const size_t expect = topic == "dsaa/camera/ir_left/image" ? (n + 1) / 2 : n;
-    EXPECT_EQ(r.count(topic), expect) << topic;
+    if (topic == "dsaa/camera/ir_left/image") continue;
+    EXPECT_EQ(recorded(topic).size(), n) << topic;
+  }
+  {
+    const auto kept = recorded("dsaa/camera/ir_left/image");
+    const size_t n = published["dsaa/camera/ir_left/image"];
+    ASSERT_FALSE(kept.empty());
+    const int64_t first = kept.front().sample_time_ns;  // frame i is stamped i * 20 ms
+    EXPECT_TRUE(first == 0 || first == 5 * 20'000'000) << first;
+    EXPECT_EQ(kept.size(), first == 0 ? (n + 1) / 2 : n / 2);
+    for (size_t k = 1; k < kept.size(); ++k) EXPECT_EQ(kept[k].sample_time_ns - kept[k - 1].sample_time_ns, 10 * 20'000'000) << k;
   }
   EXPECT_EQ(r.topic("dsaa/sim/truth")->type_name, "dsaa::msg::SimTruth");
   EXPECT_EQ(r.topic("dsaa/sim/truth")->qos_profile, "truth");
@@ -176,7 +224,7 @@ TEST(RecordReplay, CountsPublishedRecordedReplayedMatch) {
   const auto code = rp.wait_for(60s);
   ASSERT_TRUE(code.has_value()) << itest::tail(dir + "/replay.log");
   EXPECT_EQ(*code, 0) << itest::tail(dir + "/replay.log");
-  itest::wait_until([&] { return c.count("dsaa/nav/state") >= published["dsaa/nav/state"]; }, 3s);
+  itest::wait_until([&] { return c.count("dsaa/nav/state") >= r.count("dsaa/nav/state"); }, 10s);
   for (const auto& [topic, n] : published) EXPECT_EQ(c.count(topic), r.count(topic)) << topic;
   // The replayed headers are the recorded ones: truth seq 1..N in order.
   std::lock_guard<std::mutex> l(c.m);

@@ -1,11 +1,12 @@
 // The cost of DDS Security on the IP <-> RTT exchange (docs/security.md, "Cost"): an EoRequest
 // published by a "fusion" participant, answered at once with an EoMeasurement by an
 // "eo_detection" participant in another process (this binary re-run with --echo), both with the
-// deploy QoS (event_reliable, the default participant profile: shared memory + UDP loopback).
+// deploy QoS (event_reliable, the default participant profile: UDP on the loopback).
 // Arg 0: unsecured; arg 1: secured as the services are (PKI-DH, access control, AES-GCM).
 // Counters: round-trip p50 / p99 / max [ms] over the timed iterations.
 //
 //   build/bench/bench_dds_security [--benchmark_repetitions=3]
+//   DSAA_PARTICIPANT_PROFILE=dsaa_participant_shm build/bench/bench_dds_security   (another transport)
 #include <benchmark/benchmark.h>
 #include <signal.h>
 #include <unistd.h>
@@ -13,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <thread>
@@ -30,6 +32,12 @@ namespace {
 const std::string kQos = std::string(DSAA_DEPLOY_DIR) + "/qos/dsaa_qos.xml";
 volatile sig_atomic_t g_stop = 0;
 
+/// The participant profile: env DSAA_PARTICIPANT_PROFILE (as for the services), else the default.
+std::string profile() {
+  const char* p = std::getenv("DSAA_PARTICIPANT_PROFILE");
+  return p ? p : "";
+}
+
 runtime::DdsSecurity security(bool on, const std::string& identity) {
   auto s = runtime::security_from_env(identity);
   s.enabled = on;
@@ -39,7 +47,7 @@ runtime::DdsSecurity security(bool on, const std::string& identity) {
 /// The answering side: every request is answered at once with a measurement of the same id.
 int echo_main(int domain, bool secured) {
   signal(SIGTERM, [](int) { g_stop = 1; });
-  runtime::Participant p("bench_eo", domain, kQos, "", {}, security(secured, "eo_detection"));
+  runtime::Participant p("bench_eo", domain, kQos, profile(), {}, security(secured, "eo_detection"));
   auto w = p.writer<msg::EoMeasurementPubSubType>("dsaa/eo/measurements", "event_reliable");
   auto r = p.reader<msg::EoRequestPubSubType>("dsaa/eo/requests", "event_reliable", [&](const msg::EoRequest& q, const runtime::SampleMeta&) {
     msg::EoMeasurement m;
@@ -60,7 +68,7 @@ void BM_RequestAnswer(benchmark::State& state) {
     return;
   }
   auto echo = runtime::ChildProcess::spawn({self, "--echo", std::to_string(domain), secured ? "1" : "0"}, "/tmp/dsaa_bench_dds_security_echo.log");
-  runtime::Participant p("bench_fusion", domain, kQos, "", {}, security(secured, "fusion"));
+  runtime::Participant p("bench_fusion", domain, kQos, profile(), {}, security(secured, "fusion"));
   std::mutex m;
   std::condition_variable cv;
   uint64_t answered = 0;

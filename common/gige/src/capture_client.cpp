@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 namespace dsaa::gige {
@@ -54,9 +55,12 @@ void validate(const CaptureConfig& c) {
                     " must be positive and no longer than one frame period");
   if (c.buffer_count < 2 || c.buffer_count > 64)
     throw GigeError(who + "buffer_count " + std::to_string(c.buffer_count) + " outside 2 .. 64");
-  for (double v : {c.packet_timeout_s, c.frame_retention_s, c.link_timeout_s,
+  for (double v : {c.packet_timeout_s, c.frame_retention_s, c.link_timeout_s, c.stale_frame_s,
                    c.reconnect_initial_s, c.reconnect_max_s})
     if (!std::isfinite(v) || v <= 0.0) throw GigeError(who + "timeouts must be positive and finite");
+  if (c.stale_frame_s * c.frame_rate_hz < 1.5)
+    throw GigeError(who + "stale_frame_s " + std::to_string(c.stale_frame_s) +
+                    " must cover at least 1.5 frame periods (" + std::to_string(1.5 / c.frame_rate_hz) + " s)");
   if (c.reconnect_max_s < c.reconnect_initial_s)
     throw GigeError(who + "reconnect_max_s is below reconnect_initial_s");
 }
@@ -75,6 +79,26 @@ CaptureClient::~CaptureClient() {
 std::string CaptureClient::device_id() const {
   std::lock_guard<std::mutex> lock(stats_mutex_);
   return device_id_;
+}
+
+LinkAssessment assess_link(const CaptureStats& s, int64_t now_ns, double stale_frame_s) {
+  LinkAssessment a;
+  if (s.link != LinkState::Streaming) {
+    a.message = std::string("link ") + to_string(s.link) + ": " + s.last_error;
+    return a;
+  }
+  const int64_t since = std::max(s.last_frame_ns, s.streaming_since_ns);
+  const double age_s = (now_ns - since) * 1e-9;
+  if (age_s <= stale_frame_s) {
+    a.healthy = true;
+    return a;
+  }
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "no complete frame for %.2f s (%llu incomplete%s)", age_s,
+                static_cast<unsigned long long>(s.incomplete_since_frame),
+                s.last_frame_ns == 0 || s.last_frame_ns < s.streaming_since_ns ? ", none since the stream started" : "");
+  a.message = buf;
+  return a;
 }
 
 CaptureStats CaptureClient::stats() const {
@@ -202,6 +226,8 @@ void CaptureClient::connect() {
   std::lock_guard<std::mutex> lock(stats_mutex_);
   device_id_ = id;
   stats_.link = LinkState::Streaming;
+  stats_.streaming_since_ns = last_buffer_ns_;
+  stats_.incomplete_since_frame = 0;
   stats_.connects += 1;
   stats_.last_error.clear();
 }
@@ -301,8 +327,14 @@ bool CaptureClient::grab(const FrameCallback& cb, double timeout_s) {
   std::lock_guard<std::mutex> lock(stats_mutex_);
   stats_.missed += missed;
   stats_.underruns = underruns;
-  if (delivered) stats_.frames += 1;
-  else stats_.incomplete += 1;
+  if (delivered) {
+    stats_.frames += 1;
+    stats_.last_frame_ns = now;
+    stats_.incomplete_since_frame = 0;
+  } else {
+    stats_.incomplete += 1;
+    stats_.incomplete_since_frame += 1;
+  }
   return delivered;
 }
 

@@ -16,7 +16,7 @@ const char* to_string(Modality m) {
 CameraSettings load_camera_settings(const config::Config& c) {
   c.check_keys({"id", "modality", "device", "pixel_format", "frame_rate_hz", "exposure_s", "region",
                 "buffer_count", "packet_resend", "packet_timeout_s", "frame_retention_s",
-                "link_timeout_s", "reconnect_initial_s", "reconnect_max_s", "device_clock",
+                "link_timeout_s", "stale_frame_s", "reconnect_initial_s", "reconnect_max_s", "device_clock",
                 "startup_timeout_s", "model"});
   const std::string id = c.get<std::string>("id");
   if (id.empty() || id.size() > 15) c.fail("id", "must have 1 to 15 characters (got '" + id + "')");
@@ -68,6 +68,7 @@ CameraSettings load_camera_settings(const config::Config& c) {
   cap.packet_timeout_s = c.get_range("packet_timeout_s", 1e-4, 1.0, 0.02);
   cap.frame_retention_s = c.get_range("frame_retention_s", 1e-3, 5.0, 0.2);
   cap.link_timeout_s = c.get_range("link_timeout_s", 0.1, 60.0, 2.0);
+  cap.stale_frame_s = c.get_range("stale_frame_s", 0.01, 60.0, 0.5);
   cap.reconnect_initial_s = c.get_range("reconnect_initial_s", 0.01, 60.0, 0.25);
   cap.reconnect_max_s = c.get_range("reconnect_max_s", cap.reconnect_initial_s, 600.0, 4.0);
   const std::string clock =

@@ -97,7 +97,7 @@ void run_camera(runtime::Service& svc, const camera::CameraSettings& settings) {
 
   runtime::State shown = runtime::State::Starting;
   std::string shown_message;
-  svc.run_at(2.0, [&] {
+  svc.run_at(5.0, [&] {
     const gige::CaptureStats s = client.stats();
     counters.set("frames", s.frames);
     counters.set("drops.incomplete", s.incomplete);
@@ -115,15 +115,14 @@ void run_camera(runtime::Service& svc, const camera::CameraSettings& settings) {
       counters.set("latency_p50_us", static_cast<uint64_t>(core::percentile(lat, 50) * 1e6));
       counters.set("latency_p99_us", static_cast<uint64_t>(core::percentile(lat, 99) * 1e6));
     }
-    const runtime::State want =
-        s.link == gige::LinkState::Streaming ? runtime::State::Running : runtime::State::Degraded;
-    const std::string message = s.link == gige::LinkState::Streaming
-                                    ? ""
-                                    : std::string("link ") + gige::to_string(s.link) + ": " + s.last_error;
+    // Degraded while the device is lost and while it streams nothing usable (packet loss).
+    const gige::LinkAssessment link = gige::assess_link(s, svc.wall_clock().now_ns(), settings.capture.stale_frame_s);
+    const runtime::State want = link.healthy ? runtime::State::Running : runtime::State::Degraded;
+    const std::string& message = link.message;
     if (want != shown || message != shown_message) {
       svc.set_state(want, message.substr(0, 127));
       if (want == runtime::State::Degraded) svc.log().warn("{}", message);
-      else svc.log().info("link streaming from {}", client.device_id());
+      else svc.log().info("link streaming from {}, complete frames", client.device_id());
       shown = want;
       shown_message = message;
     }

@@ -1,7 +1,9 @@
 // Multi-process: scene_projector (GigE Vision devices on loopback) -> camera service (Aravis
 // capture) -> DDS -> this test. Checks that the image received over DDS is bit-exact the
 // renderer's output for the same truth and frame index, that killing the projector is reported
-// in the camera's health and recovered from, and that impossible configurations fail at startup.
+// in the camera's health and recovered from, that 10 % packet loss on the device's stream (an
+// iptables rule, as root) is reported within a second and recovered from, and that impossible
+// configurations fail at startup.
 // Needs loopback addresses 127.0.0.21-23 on lo (added here when running as root).
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -9,10 +11,12 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -235,34 +239,43 @@ TEST_F(Pipeline, FrameOverDdsEqualsRendererOutput) {
 }
 
 namespace {
-const msg::Health* find_health(const std::map<std::string, msg::Health>& h, const std::string& who) {
-  auto it = h.find(who);
-  return it == h.end() ? nullptr : &it->second;
-}
 uint64_t counter(const msg::Health& h, const std::string& name) {
   for (const auto& c : h.counters())
     if (std::string(c.name()) == name) return c.value();
   return UINT64_MAX;
 }
+
+/// The latest health sample of every service, heard by the test's own participant.
+class HealthBoard {
+ public:
+  explicit HealthBoard(const std::string& name)
+      : dds_(name, domain(), kQos, "", {}, runtime::security_from_env("harness")),
+        reader_(dds_.reader<msg::HealthPubSubType>("dsaa/health", "health", [this](const msg::Health& h, const runtime::SampleMeta&) {
+          std::lock_guard<std::mutex> l(m_);
+          latest_[std::string(h.service())] = h;
+        })) {}
+  std::optional<msg::Health> of(const std::string& service) {
+    std::lock_guard<std::mutex> l(m_);
+    const auto it = latest_.find(service);
+    return it == latest_.end() ? std::nullopt : std::optional<msg::Health>(it->second);
+  }
+
+ private:
+  std::mutex m_;
+  std::map<std::string, msg::Health> latest_;
+  runtime::Participant dds_;
+  std::shared_ptr<void> reader_;
+};
 }  // namespace
 
 TEST_F(Pipeline, ProjectorLossIsReportedAndRecovered) {
-  runtime::Participant dds("pipeline_health", domain(), kQos, "", {}, runtime::security_from_env("harness"));
-  std::mutex m;
-  std::map<std::string, msg::Health> health;
-  auto r = dds.reader<msg::HealthPubSubType>("dsaa/health", "health",
-      [&](const msg::Health& h, const runtime::SampleMeta&) {
-        std::lock_guard<std::mutex> l(m);
-        health[std::string(h.service())] = h;
-      });
+  HealthBoard board("pipeline_health");
   auto state_is = [&](msg::ServiceState s, uint64_t link_up) {
-    std::lock_guard<std::mutex> l(m);
-    const msg::Health* h = find_health(health, "camera.ir_left");
+    const auto h = board.of("camera.ir_left");
     return h && h->state() == s && counter(*h, "link_up") == link_up;
   };
   auto frames = [&] {
-    std::lock_guard<std::mutex> l(m);
-    const msg::Health* h = find_health(health, "camera.ir_left");
+    const auto h = board.of("camera.ir_left");
     return h ? counter(*h, "frames") : 0;
   };
   auto projector = start_projector();
@@ -274,8 +287,7 @@ TEST_F(Pipeline, ProjectorLossIsReportedAndRecovered) {
   projector.wait_for(5000ms);
   ASSERT_TRUE(wait_until([&] { return state_is(msg::SERVICE_DEGRADED, 0); }, 15s));
   {
-    std::lock_guard<std::mutex> l(m);
-    const msg::Health& h = health.at("camera.ir_left");
+    const msg::Health h = *board.of("camera.ir_left");
     EXPECT_NE(std::string(h.message()).find("lost"), std::string::npos) << h.message();
     EXPECT_GE(counter(h, "link_losses"), 1u);
   }
@@ -285,10 +297,85 @@ TEST_F(Pipeline, ProjectorLossIsReportedAndRecovered) {
   projector = start_projector();
   ASSERT_TRUE(wait_until([&] { return state_is(msg::SERVICE_RUNNING, 1) && frames() > before + 10; }, 30s))
       << "camera did not recover (logs in " << temp_dir() << ")";
-  {
-    std::lock_guard<std::mutex> l(m);
-    EXPECT_GE(counter(health.at("camera.ir_left"), "connects"), 2u);
+  EXPECT_GE(counter(*board.of("camera.ir_left"), "connects"), 2u);
+}
+
+namespace {
+/// A kernel firewall rule dropping a random fraction of the UDP packets that a device address
+/// sends: its GVSP stream; GVCP control (port 3956) is spared, so the device stays reachable and
+/// only its frames break, as on a lossy GigE link. On the sender's side (OUTPUT): running as
+/// root, Aravis receives GVSP through a packet socket, which sees packets before INPUT would
+/// drop them. Removed by remove() or the destructor.
+class PacketDrop {
+ public:
+  PacketDrop(const std::string& source, double fraction) {
+    std::ostringstream s;
+    s << "-s " << source << " -p udp ! --sport 3956 -m statistic --mode random --probability " << fraction
+      << " -m comment --comment dsaa_camera_test_" << getpid() << " -j DROP";
+    spec_ = s.str();
+    installed_ = std::system(("iptables -w 5 -I OUTPUT " + spec_ + " 2>/dev/null").c_str()) == 0;
   }
+  ~PacketDrop() { remove(); }
+  bool installed() const { return installed_; }
+  void remove() {
+    if (installed_) installed_ = std::system(("iptables -w 5 -D OUTPUT " + spec_).c_str()) != 0;
+  }
+
+ private:
+  std::string spec_;
+  bool installed_ = false;
+};
+}  // namespace
+
+// Issue 14, fault injection: 10 % of the thermal camera's GVSP packets dropped by the kernel
+// (every 150 kB frame then misses packets: the fake device answers no resend). The camera must
+// say so within a second (DEGRADED, "no complete frame", link still up), and stream complete
+// frames again within two seconds of the loss ending. The measured times are printed as a row of
+// docs/reliability.md's fault table.
+TEST_F(Pipeline, PacketLossIsReportedAndRecovered) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root for an iptables rule";
+  HealthBoard board("pipeline_loss");
+  auto ir_health = [&] { return board.of("camera.ir_left"); };
+  auto projector = start_projector();
+  auto ir = start_camera(ir_cfg_, "ir_packet_loss.log");
+  ASSERT_TRUE(wait_until([&] {
+    const auto h = ir_health();
+    return h && h->state() == msg::SERVICE_RUNNING && counter(*h, "frames") != UINT64_MAX && counter(*h, "frames") > 10;
+  }, 30s)) << "camera never streamed (logs in " << temp_dir() << ")";
+
+  const auto t_loss = std::chrono::steady_clock::now();
+  PacketDrop drop("127.0.0.22", 0.10);
+  if (!drop.installed()) GTEST_SKIP() << "iptables with the statistic match is not available here";
+  ASSERT_TRUE(wait_until([&] {
+    const auto h = ir_health();
+    return h && h->state() == msg::SERVICE_DEGRADED && std::string(h->message()).find("no complete frame") != std::string::npos;
+  }, 10s)) << "10 % packet loss never reported: " << [&] {
+    const auto h = ir_health();
+    std::ostringstream o;
+    if (h) o << "state " << h->state() << " '" << h->message() << "' frames " << counter(*h, "frames") << " incomplete "
+             << counter(*h, "drops.incomplete") << " missed " << counter(*h, "drops.missed");
+    return o.str();
+  }() << " (logs in " << temp_dir() << ")";
+  const double detected_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_loss).count();
+  const auto lossy = *ir_health();
+  EXPECT_EQ(counter(lossy, "link_up"), 1u) << "the device is reachable: only its frames break";
+  EXPECT_GT(counter(lossy, "drops.incomplete"), 0u);
+  EXPECT_TRUE(ir.running());
+
+  const uint64_t frames_at_end = counter(lossy, "frames");
+  const auto t_end = std::chrono::steady_clock::now();
+  drop.remove();
+  ASSERT_FALSE(drop.installed()) << "could not remove the iptables rule";
+  ASSERT_TRUE(wait_until([&] {
+    const auto h = ir_health();
+    return h && h->state() == msg::SERVICE_RUNNING && counter(*h, "frames") > frames_at_end + 5;
+  }, 10s)) << "camera did not recover after the loss ended (logs in " << temp_dir() << ")";
+  const double recovered_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_end).count();
+  std::printf("| camera packet loss 10 %% (iptables, GVSP of camera.ir_left) | camera health: DEGRADED \"no complete frame\" | %.2f | - | %.2f | frames while lossy: incomplete, counted |\n",
+              detected_s, recovered_s);
+  // Goals 1 s and 2 s; the bounds leave room for a loaded CI machine.
+  EXPECT_LT(detected_s, 2.5);
+  EXPECT_LT(recovered_s, 3.0);
 }
 
 TEST_F(Pipeline, ImpossibleConfigurationsFailAtStartup) {

@@ -147,11 +147,13 @@ std::string error_of(const std::function<void()>& f) {
 }
 }  // namespace
 
-TEST(RuntimeTransports, DefaultProfileIsSharedMemoryAndLoopback) {
+TEST(RuntimeTransports, DefaultProfileIsLoopbackUdpSharedMemoryOptIn) {
   runtime::Participant p("rt_default", test_domain(), kQos);
-  EXPECT_EQ(p.transports(), "SHM, UDPv4 on 127.0.0.1");
+  EXPECT_EQ(p.transports(), "UDPv4 on 127.0.0.1");
   runtime::Participant q("rt_named", test_domain(), kQos, "dsaa_participant");
-  EXPECT_EQ(q.transports(), "SHM, UDPv4 on 127.0.0.1");
+  EXPECT_EQ(q.transports(), "UDPv4 on 127.0.0.1");
+  runtime::Participant s("rt_shm", test_domain(), kQos, "dsaa_participant_shm");
+  EXPECT_EQ(s.transports(), "SHM, UDPv4 on 127.0.0.1");
 }
 
 TEST(RuntimeTransports, UdpProfileNeedsItsInterfacesNamed) {

@@ -3,6 +3,7 @@
 #include <arpa/inet.h>
 #include "dsaa/testing/harness.hpp"
 #include "dsaa/runtime/participant.hpp"
+#include "dsaa_msgs/HealthPubSubTypes.h"
 #include <thread>
 #include <mutex>
 
@@ -115,6 +116,23 @@ bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds tim
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return pred();
+}
+
+HealthWatch::HealthWatch(runtime::Participant& p) {
+  reader_ = p.reader<msg::HealthPubSubType>("dsaa/health", "health", [this](const msg::Health& h, const runtime::SampleMeta&) {
+    std::map<std::string, long long> c;
+    for (const auto& kv : h.counters()) c[kv.name().to_string()] = static_cast<long long>(kv.value());
+    std::lock_guard<std::mutex> l(m_);
+    counters_[h.service().to_string()] = std::move(c);
+  });
+}
+
+long long HealthWatch::counter(const std::string& service, const std::string& name) const {
+  std::lock_guard<std::mutex> l(m_);
+  const auto s = counters_.find(service);
+  if (s == counters_.end()) return -1;
+  const auto c = s->second.find(name);
+  return c == s->second.end() ? -1 : c->second;
 }
 
 }  // namespace dsaa::itest

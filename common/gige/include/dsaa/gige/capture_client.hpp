@@ -37,6 +37,7 @@ struct CaptureConfig {
   double packet_timeout_s = 0.02;  // [s] wait for a missing packet before giving up on it
   double frame_retention_s = 0.2;  // [s] keep an incomplete frame this long
   double link_timeout_s = 2.0;     // [s] no buffer for this long = device lost
+  double stale_frame_s = 0.5;      // [s] streaming but no complete frame this long = degraded
   double reconnect_initial_s = 0.25;  // [s] first retry delay; doubles up to the maximum
   double reconnect_max_s = 4.0;       // [s]
   DeviceClock device_clock = DeviceClock::Synchronized;
@@ -70,9 +71,22 @@ struct CaptureStats {
   uint64_t losses = 0;          // times the device was lost
   uint64_t connects = 0;        // successful (re)connections
   double last_latency_s = 0.0;  // [s] receive - mapped device time, last frame
+  int64_t streaming_since_ns = 0;  // [ns] host time the current stream started (0: not streaming yet)
+  int64_t last_frame_ns = 0;       // [ns] host time of the last complete frame (0: none yet)
+  uint64_t incomplete_since_frame = 0;  // incomplete buffers since the last complete frame
   LinkState link = LinkState::Disconnected;
   std::string last_error;       // why the link is not streaming
 };
+
+/// What a stream's statistics say about its health at host time `now_ns`. Healthy means
+/// streaming and a complete frame within `stale_frame_s` (of the last one, or of the stream's
+/// start): a link that delivers only incomplete frames (packet loss without resend) or none at
+/// all is not healthy, although its device answers. `message` says why not ("" when healthy).
+struct LinkAssessment {
+  bool healthy = false;
+  std::string message;
+};
+LinkAssessment assess_link(const CaptureStats& s, int64_t now_ns, double stale_frame_s);
 
 /// Thrown when the device is reachable but cannot do what the configuration asks (impossible
 /// pixel format, region or rate): retrying cannot help.

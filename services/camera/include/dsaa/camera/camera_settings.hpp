@@ -33,7 +33,7 @@ struct CameraSettings {
 /// Keys of the camera block: id, modality (panchromatic|color|thermal), device, pixel_format
 /// (Mono8|BayerRG8|Mono16, must suit the modality), frame_rate_hz, exposure_s,
 /// region {x_px, y_px, width_px, height_px} (default: the whole sensor), buffer_count,
-/// packet_resend, packet_timeout_s, frame_retention_s, link_timeout_s, reconnect_initial_s,
+/// packet_resend, packet_timeout_s, frame_retention_s, link_timeout_s, stale_frame_s, reconnect_initial_s,
 /// reconnect_max_s, device_clock (synchronized|free_running|scenario), startup_timeout_s, and
 /// model {vision::CameraModel keys}. Throws config::ConfigError naming file, key and reason.
 CameraSettings load_camera_settings(const config::Config& camera_block);

@@ -5,10 +5,16 @@
 #include <chrono>
 #include <functional>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 
 #include "dsaa/runtime/process.hpp"
+
+namespace dsaa::runtime {
+class Participant;
+}
 
 namespace dsaa::itest {
 
@@ -42,5 +48,18 @@ std::string tail(const std::string& path, int lines = 20);
 
 /// Polls `pred` every 20 ms until it is true or `timeout` passes; returns its last value.
 bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds timeout);
+
+/// The latest `dsaa/health` counters of every service, as a test's participant hears them.
+class HealthWatch {
+ public:
+  explicit HealthWatch(runtime::Participant& p);
+  /// Counter `name` of the latest health of `service`; -1 when the service or counter is unseen.
+  long long counter(const std::string& service, const std::string& name) const;
+
+ private:
+  mutable std::mutex m_;
+  std::map<std::string, std::map<std::string, long long>> counters_;
+  std::shared_ptr<void> reader_;
+};
 
 }  // namespace dsaa::itest
