@@ -49,11 +49,16 @@ include(cmake/dsaa.cmake)
 
 # DDS Security material (docs/security.md): the CA, every identity's certificate and the signed
 # governance and permissions, made (or kept, when current) from deploy/security/permissions.yaml
-# at every build, into the git-ignored deploy/secrets/dds. Services and the test suite use it.
-add_custom_target(dds_secrets ALL
+# into the git-ignored deploy/secrets/dds when the table or the script changed; scripts/setup.sh
+# (which scripts/build.sh and scripts/test.sh run) runs it every time, which also renews what is
+# about to expire. Services and the test suite use it.
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/dds_secrets.stamp
   COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/dds_secrets.py --quiet
+  COMMAND ${CMAKE_COMMAND} -E touch ${CMAKE_BINARY_DIR}/dds_secrets.stamp
+  DEPENDS ${CMAKE_SOURCE_DIR}/deploy/security/permissions.yaml ${CMAKE_SOURCE_DIR}/scripts/dds_secrets.py
   COMMENT "DDS Security material (scripts/dds_secrets.py)"
   VERBATIM)
+add_custom_target(dds_secrets ALL DEPENDS ${CMAKE_BINARY_DIR}/dds_secrets.stamp)
 
 add_subdirectory(idl)
 

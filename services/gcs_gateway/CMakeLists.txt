@@ -62,8 +62,9 @@ if(DSAA_BUILD_TESTS AND EXISTS ${GCS_TESTS_DIR}/gcs_test_driver.cpp)
     add_test(NAME test_gcs_mavlink_link COMMAND ${NODE} ${GCS_TESTS_DIR}/test_mavlink_link.mjs ${_args} --domain 71)
     set_tests_properties(test_gcs_mavlink_link PROPERTIES TIMEOUT 120 LABELS "gcs;integration")
     if(EXISTS ${GCS_TESTS_DIR}/test_monitor_page.mjs)
-      add_test(NAME test_gcs_monitor_page COMMAND ${NODE} ${GCS_TESTS_DIR}/test_monitor_page.mjs ${_args} --domain 72
-               --screenshot ${CMAKE_SOURCE_DIR}/docs/images/gcs_monitor.png)
+      # The screenshot goes to the test's work folder (tests never write into the source tree);
+      # docs/gcs.md says how to refresh docs/images/gcs_monitor.png with it.
+      add_test(NAME test_gcs_monitor_page COMMAND ${NODE} ${GCS_TESTS_DIR}/test_monitor_page.mjs ${_args} --domain 72)
       set_tests_properties(test_gcs_monitor_page PROPERTIES TIMEOUT 180 LABELS "gcs;integration")
     endif()
   else()

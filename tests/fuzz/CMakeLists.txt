@@ -1,6 +1,6 @@
 # libFuzzer targets (docs/fuzzing.md). tests/fuzz/src is a CMake project of its own, built with
-# clang-14, ASan and UBSan into build/fuzz as an external project of this build (every
-# `cmake --build build` brings it up to date); each target then runs DSAA_FUZZ_SECONDS in ctest
+# clang-14, ASan and UBSan into build/fuzz as an external project of this build (a
+# `cmake --build build` rebuilds it when a source it compiles changed); each target then runs DSAA_FUZZ_SECONDS in ctest
 # from its seed corpus tests/fuzz/<target>/. No clang-14 or no libFuzzer runtime: the test
 # test_fuzz_toolchain fails and says what to install (scripts/setup.sh installs both).
 option(DSAA_FUZZ "Build the libFuzzer targets with clang-14 and run each briefly in ctest" ON)
@@ -42,8 +42,18 @@ ExternalProject_Add(fuzz_targets
   BINARY_DIR ${DSAA_FUZZ_BUILD}
   CMAKE_ARGS -DCMAKE_CXX_COMPILER=${DSAA_FUZZ_CXX} -DCMAKE_C_COMPILER=${DSAA_FUZZ_CC} -DCMAKE_BUILD_TYPE=RelWithDebInfo
              -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DCMAKE_C_COMPILER_LAUNCHER=${CMAKE_C_COMPILER_LAUNCHER}
-  INSTALL_COMMAND ""
-  BUILD_ALWAYS ON)
+  INSTALL_COMMAND "")
+# Rebuilt when a source it compiles changed, not at every build: the fuzz project's own sources,
+# the common libraries and the GCS web policy.
+file(GLOB_RECURSE _fuzz_inputs CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/*
+  ${CMAKE_SOURCE_DIR}/common/*.cpp ${CMAKE_SOURCE_DIR}/common/*.hpp ${CMAKE_SOURCE_DIR}/common/*.h
+  ${CMAKE_SOURCE_DIR}/common/*CMakeLists.txt
+  ${CMAKE_SOURCE_DIR}/services/gcs_gateway/web_policy.*)
+ExternalProject_Add_Step(fuzz_targets sources
+  COMMENT "fuzz targets: sources changed"
+  DEPENDEES configure DEPENDERS build
+  DEPENDS ${_fuzz_inputs})
 
 foreach(_t ${DSAA_FUZZ_TARGETS})
   # The seeds: tests/fuzz/<target>/, except `daa`, whose seeds are the real NRC encounters, read in

@@ -1,7 +1,8 @@
 // The web monitor in headless Chromium (Debian's /usr/bin/chromium, driven by playwright-core):
 // while the C++ driver plays the head-on encounter on DDS, tracks appear on the plan-position
 // display and move, the alert table climbs to a warning, health rows, EO answers and search-
-// window crops show up; a screenshot is saved for docs/images/gcs_monitor.png.
+// window crops show up; a screenshot is saved in the work folder (--screenshot FILE elsewhere:
+// docs/gcs.md refreshes docs/images/gcs_monitor.png that way).
 import { chromium } from 'playwright-core'
 import { createServer } from 'node:http'
 import { mkdtempSync, rmSync, statSync } from 'node:fs'
