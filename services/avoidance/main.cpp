@@ -9,6 +9,7 @@
 
 #include "dsaa/autopilot/ownship_autopilot.hpp"
 #include "dsaa/avoid/avoidance.hpp"
+#include "dsaa/avoid/avoidance_inputs.hpp"
 #include "dsaa/core/units.hpp"
 #include "dsaa/runtime/service.hpp"
 #include "dsaa_msgs/Avoid.h"
@@ -32,19 +33,31 @@ msg::AvoidMode parse_mode(const std::string& s) {
   return msg::AVOID_AUTO;
 }
 
-/// Own-ship kinematics from a navigation solution (no wind: track = course over ground).
-autopilot::AircraftKinematics own_from_nav(const msg::NavState& n) {
-  autopilot::AircraftKinematics k;
-  k.time_s = core::ns_to_s(n.header().sample_time_ns());
-  k.position_ned_m = v3(n.position_ned_m());
-  k.velocity_ned_mps = v3(n.velocity_ned_mps());
-  k.speed_mps = k.velocity_ned_mps.norm();
-  k.flight_path_rad = std::atan2(-k.velocity_ned_mps.z(), k.velocity_ned_mps.head<2>().norm());
-  k.track_rad = core::wrap_two_pi(std::atan2(k.velocity_ned_mps.y(), k.velocity_ned_mps.x()));
-  k.heading_rad = n.heading_rad();
-  k.pitch_rad = n.pitch_rad();
-  k.roll_rad = n.roll_rad();
-  return k;
+avoid::TrackStatus to_status(msg::TrackStatus s) {
+  switch (s) {
+    case msg::TRACK_FIRM: return avoid::TrackStatus::Firm;
+    case msg::TRACK_COASTING: return avoid::TrackStatus::Coasting;
+    case msg::TRACK_DELETED: return avoid::TrackStatus::Deleted;
+    default: return avoid::TrackStatus::Tentative;
+  }
+}
+
+/// The fused tracks as avoidance takes them (states relative to the own-ship).
+std::vector<avoid::TrackInput> to_tracks(const msg::TrackList& tl) {
+  std::vector<avoid::TrackInput> v;
+  v.reserve(tl.tracks().size());
+  for (const msg::Track& t : tl.tracks()) {
+    avoid::TrackInput in;
+    in.id = t.track_id();
+    in.status = to_status(t.status());
+    const auto& x = t.state_ned();
+    in.rel_position_ned_m = {x[0], x[1], x[2]};
+    in.rel_velocity_ned_mps = {x[3], x[4], x[5]};
+    for (int r = 0; r < 6; ++r)
+      for (int q = 0; q < 6; ++q) in.rel_covariance(r, q) = t.covariance_ned()[r * 9 + q];
+    v.push_back(in);
+  }
+  return v;
 }
 
 double nan_if_none(const std::optional<double>& v) { return v ? *v : core::kNaN; }
@@ -75,30 +88,20 @@ msg::Threat to_msg(const avoid::IntruderThreat& t) {
 
 int main(int argc, char** argv) {
   return runtime::run_service(argc, argv, "avoidance", [](runtime::Service& svc) {
-    const auto c = svc.config().child("avoidance");
-    c.check_keys({"rate_hz", "mode", "alerting_config", "stale_after_s", "stale_release_s", "min_track_status",
-                  "decision", "autopilot"});
-    const double rate_hz = c.get_range("rate_hz", 1, 50, 10);
-    const double stale_after_s = c.get_range("stale_after_s", 0.1, 10, 1.0);
-    // Fail safe: an escape in progress is held this long after its inputs went stale (the
+    const avoid::AvoidanceServiceConfig cfg = avoid::load_avoidance_service_config(svc.config().child("avoidance"));
+    const double rate_hz = cfg.rate_hz;
+    const double stale_after_s = cfg.stale_after_s;
+    // Fail safe: an escape in progress is held stale_release_s after its inputs went stale (the
     // last command stands: the manoeuvre away from the threat), then released (an inactive
     // command back to the references before the escape) until fresh tracks and navigation
     // decide again.
-    const double stale_release_s = c.get_range("stale_release_s", 0, 60, 5.0);
-    std::atomic<int> mode{static_cast<int>(parse_mode(c.get_enum("mode", {"off", "advisory", "auto"}, "auto")))};
-    const bool coasting_ok =
-        c.get_enum("min_track_status", {"firm", "coasting"}, "coasting") == "coasting";
-    const std::string alerting_path = svc.resolve_path(
-        c.get<std::string>("alerting_config", "daidalus/DO_365B_no_SUM.conf"));
-    const avoid::DaidalusConfig alerting = avoid::load_alerting_config(alerting_path);
-    avoid::AvoidanceConfig decision;
-    if (auto d = c.optional_child("decision")) decision = avoid::load_avoidance_config(*d);
-    autopilot::AutopilotLimits limits;
-    if (auto a = c.optional_child("autopilot")) limits = autopilot::load_limits(*a);
-    avoid::AvoidanceLogic logic(alerting, limits, decision);
-    svc.log().info("alerting {} (default alerter {}), trigger level {}, {} Hz", alerting_path,
-                   alerting.default_alerter, decision.trigger_level, rate_hz);
-    if (const std::string note = avoid::unused_keys_note(alerting, alerting_path); !note.empty())
+    const double stale_release_s = cfg.stale_release_s;
+    std::atomic<int> mode{static_cast<int>(parse_mode(cfg.mode))};
+    const avoid::DaidalusConfig alerting = avoid::load_alerting_config(cfg.alerting_config_path);
+    avoid::AvoidanceStep step(alerting, cfg.limits, cfg.decision);
+    svc.log().info("alerting {} (default alerter {}), trigger level {}, {} Hz", cfg.alerting_config_path,
+                   alerting.default_alerter, cfg.decision.trigger_level, rate_hz);
+    if (const std::string note = avoid::unused_keys_note(alerting, cfg.alerting_config_path); !note.empty())
       svc.log().info("{}", note);
 
     std::mutex m;
@@ -139,7 +142,6 @@ int main(int argc, char** argv) {
     auto command_w = svc.writer<msg::ManeuverCommandPubSubType>(
         svc.topic("command", "dsaa/avoid/command"), "latched");
 
-    std::optional<autopilot::ReferenceSignals> nominal;  // references before the escape
     int last_mode = -1;
     bool last_active = false;
     int64_t last_tracks_sample_ns = 0;
@@ -168,7 +170,7 @@ int main(int argc, char** argv) {
           // In the tracks' time base: the last track sample plus the time since.
           cmd.header().sample_time_ns(last_tracks_sample_ns + (now - stale_since_ns) + core::s_to_ns(stale_after_s));
           cmd.active(false);
-          if (nominal) {
+          if (const auto& nominal = step.nominal()) {  // the references before the escape
             cmd.demanded_speed_mps(nominal->speed_mps);
             cmd.demanded_flight_path_rad(nominal->flight_path_rad);
             cmd.demanded_track_rad(core::wrap_two_pi(nominal->track_rad));
@@ -190,37 +192,18 @@ int main(int argc, char** argv) {
       last_tracks_sample_ns = tl->header().sample_time_ns();
       if (svc.state() != runtime::State::Running) svc.set_state(runtime::State::Running);
 
-      const auto own = own_from_nav(*ns);
+      const auto own = avoid::own_kinematics(core::ns_to_s(ns->header().sample_time_ns()), v3(ns->position_ned_m()),
+                                             v3(ns->velocity_ned_mps()), ns->heading_rad(), ns->pitch_rad(), ns->roll_rad());
       if (!own.position_ned_m.allFinite() || !own.velocity_ned_mps.allFinite()) {
         svc.counters().add("err.nav_not_finite");
         return;
       }
-      std::vector<avoid::Intruder> intruders;
-      for (const msg::Track& t : tl->tracks()) {
-        if (t.status() == msg::TRACK_TENTATIVE || t.status() == msg::TRACK_DELETED) continue;
-        if (t.status() == msg::TRACK_COASTING && !coasting_ok) continue;
-        const auto& x = t.state_ned();
-        avoid::Intruder in;
-        in.id = t.track_id();
-        // Track states are relative (intruder minus own-ship) with a relative covariance.
-        const core::Vec3 p_rel(x[0], x[1], x[2]), v_rel(x[3], x[4], x[5]);
-        if (!p_rel.allFinite() || !v_rel.allFinite()) {
-          svc.counters().add("err.track_not_finite");
-          continue;
-        }
-        in.position_ned_m = own.position_ned_m + p_rel;
-        in.velocity_ned_mps = own.velocity_ned_mps + v_rel;
-        for (int r = 0; r < 6; ++r)
-          for (int q = 0; q < 6; ++q) in.covariance(r, q) = t.covariance_ned()[r * 9 + q];
-        if (!in.covariance.allFinite()) in.covariance.setZero();
-        intruders.push_back(in);
-      }
+      const avoid::IntruderSet in = avoid::intruders_from_tracks(own, to_tracks(*tl), cfg.coasting_ok);
+      if (in.not_finite > 0) svc.counters().add("err.track_not_finite", in.not_finite);
       const double t_s = core::ns_to_s(tl->header().sample_time_ns());
-      const auto cur = autopilot::ReferenceSignals{own.speed_mps, own.flight_path_rad, own.track_rad};
-      if (!logic.last().active) nominal = cur;
       avoid::Decision d;
       try {
-        d = logic.update(t_s, own, avoid::Mat6::Zero(), intruders, nominal.value_or(cur));
+        d = step.update(t_s, own, in.intruders);
       } catch (const std::exception& e) {
         svc.counters().add("err.decision");
         svc.log().error("decision failed: {}", e.what());

@@ -24,21 +24,14 @@ namespace {
 
 tracking::Vec3 v3(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
 
-/// NavState -> NavSample. The own-ship inertial acceleration in NED is the specific force
-/// rotated to NED plus gravity (NED down positive); position and velocity are passed as they are.
+/// NavState -> NavSample (tracking::make_nav_sample). The own-ship velocity (and position) let
+/// the tracker judge a new track's intruder velocity (the confirmation velocity gate); NaN when
+/// the navigation has none.
 bool to_nav_sample(const msg::NavState& n, tracking::NavSample& s) {
   if (!n.valid()) return false;
-  s.t_ns = n.header().sample_time_ns();
-  s.attitude.heading_rad = n.heading_rad();
-  s.attitude.pitch_rad = n.pitch_rad();
-  s.attitude.roll_rad = n.roll_rad();
-  s.attitude.sigma_rad = v3(n.attitude_sigma_rad());
-  const core::Mat3 c = core::m321(n.heading_rad(), n.pitch_rad(), n.roll_rad());
-  s.accel_ned_mps2 = c.transpose() * v3(n.accel_body_mps2()) + tracking::Vec3(0, 0, core::kStandardGravity);
-  // The own-ship velocity (and position) let the tracker judge a new track's intruder velocity
-  // (the confirmation velocity gate); NaN when the navigation has none.
-  s.position_ned_m = v3(n.position_ned_m());
-  s.velocity_ned_mps = v3(n.velocity_ned_mps());
+  s = tracking::make_nav_sample(n.header().sample_time_ns(),
+                                {n.heading_rad(), n.pitch_rad(), n.roll_rad(), v3(n.attitude_sigma_rad())},
+                                v3(n.accel_body_mps2()), v3(n.position_ned_m()), v3(n.velocity_ned_mps()));
   return true;
 }
 

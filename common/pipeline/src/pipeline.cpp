@@ -61,21 +61,6 @@ evaluation::Kinematics kin(const sim::KinematicState& s) {
   return k;
 }
 
-/// The own-ship kinematics the avoidance service forms from a navigation solution.
-autopilot::AircraftKinematics own_from_nav(double t_s, const sim::NavSolution& n) {
-  autopilot::AircraftKinematics k;
-  k.time_s = t_s;
-  k.position_ned_m = n.position_ned_m;
-  k.velocity_ned_mps = n.velocity_ned_mps;
-  k.speed_mps = k.velocity_ned_mps.norm();
-  k.flight_path_rad = std::atan2(-k.velocity_ned_mps.z(), k.velocity_ned_mps.head<2>().norm());
-  k.track_rad = core::wrap_two_pi(std::atan2(k.velocity_ned_mps.y(), k.velocity_ned_mps.x()));
-  k.heading_rad = n.heading_rad;
-  k.pitch_rad = n.pitch_rad;
-  k.roll_rad = n.roll_rad;
-  return k;
-}
-
 }  // namespace
 
 PipelineConfig load_pipeline_config(const std::string& path) {
@@ -122,11 +107,7 @@ PipelineConfig load_pipeline_config(const std::string& path) {
   if (auto e = sp.optional_child("environment")) c.environment = render::environment_from_config(*e);
   render::validate(c.environment);
 
-  const auto avf = load("avoidance");
-  const auto av = avf.child("avoidance");
-  c.alerting_config_path = resolve(avf.file(), av.get<std::string>("alerting_config", "daidalus/DO_365B_no_SUM.conf"));
-  if (auto d = av.optional_child("decision")) c.decision = avoid::load_avoidance_config(*d);
-  if (auto a = av.optional_child("autopilot")) c.limits = autopilot::load_limits(*a);
+  c.avoidance = avoid::load_avoidance_service_config(load("avoidance").child("avoidance"));
 
   const auto eo = load("eo_detection");
   c.eo = eo::load_eo_config(eo);
@@ -206,7 +187,8 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
   // EO-aided state's gain at the same instants (it makes no cue and gets no EO answer).
   std::unique_ptr<tracking::Tracker> shadow;
   if (cfg.eo_enabled && !cfg.reference_tracker) shadow = std::make_unique<tracking::Tracker>(cfg.tracker);
-  avoid::AvoidanceLogic logic(avoid::load_alerting_config(cfg.alerting_config_path), cfg.limits, cfg.decision);
+  avoid::AvoidanceStep avoidance(avoid::load_alerting_config(cfg.avoidance.alerting_config_path), cfg.avoidance.limits,
+                                 cfg.avoidance.decision);
   render::Environment env = cfg.environment;
   env.seed = seed ^ 0x72656EULL;
   env.sun.azimuth_ned_rad = enc.sun_azimuth_rad;
@@ -239,7 +221,6 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
   const double report_dt = 1.0 / cfg.report_rate_hz;
   const int64_t dt_ns = core::s_to_ns(dt);
   double next_report_s = report_dt;
-  std::optional<autopilot::ReferenceSignals> nominal;
   bool commanded = false;
   avoid::AlertDropoutCounter dropouts;
   int logic_level_before = 0;
@@ -267,13 +248,9 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
     // Navigation (the navigation service: error model + solution), into the tracker.
     const sim::NavSolution nav = sim::form_solution(nav_model.measure(snap.ownship, k == 1 ? 0.0 : dt), frame,
                                                     cfg.nav.magnetic_declination_rad);
-    tracking::NavSample ns;
-    ns.t_ns = t_ns;
-    ns.attitude = {nav.heading_rad, nav.pitch_rad, nav.roll_rad, nav.attitude_sigma_rad};
-    ns.accel_ned_mps2 = core::m321(nav.heading_rad, nav.pitch_rad, nav.roll_rad).transpose() * nav.accel_body_mps2 +
-                        core::Vec3(0, 0, core::kStandardGravity);
-    ns.position_ned_m = nav.position_ned_m;
-    ns.velocity_ned_mps = nav.velocity_ned_mps;
+    const tracking::NavSample ns =
+        tracking::make_nav_sample(t_ns, {nav.heading_rad, nav.pitch_rad, nav.roll_rad, nav.attitude_sigma_rad},
+                                  nav.accel_body_mps2, nav.position_ned_m, nav.velocity_ned_mps);
     tracker.add_nav(ns);
     if (shadow) shadow->add_nav(ns);
     eo_proc.add_attitude(t_ns, nav.heading_rad, nav.pitch_rad, nav.roll_rad);
@@ -426,22 +403,24 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
     }
 
     // Avoidance on the fused tracks and the navigation solution (avoidance service).
-    const auto own = own_from_nav(t_s, nav);
-    std::vector<avoid::Intruder> intruders;
+    const auto own = avoid::own_kinematics(t_s, nav.position_ned_m, nav.velocity_ned_mps, nav.heading_rad, nav.pitch_rad,
+                                           nav.roll_rad);
+    std::vector<avoid::TrackInput> track_inputs;
     for (const auto& r : reports) {
-      if (r.status != tracking::TrackStatus::Firm && r.status != tracking::TrackStatus::Coasting) continue;
-      avoid::Intruder in;
+      avoid::TrackInput in;
       in.id = r.id;
-      in.position_ned_m = own.position_ned_m + r.state.position();
-      in.velocity_ned_mps = own.velocity_ned_mps + r.state.velocity();
-      in.covariance = r.state.P.topLeftCorner<6, 6>();
-      if (!in.covariance.allFinite()) in.covariance.setZero();
-      if (!in.position_ned_m.allFinite() || !in.velocity_ned_mps.allFinite()) continue;
-      intruders.push_back(in);
+      in.status = r.status == tracking::TrackStatus::Firm       ? avoid::TrackStatus::Firm
+                  : r.status == tracking::TrackStatus::Coasting ? avoid::TrackStatus::Coasting
+                  : r.status == tracking::TrackStatus::Deleted  ? avoid::TrackStatus::Deleted
+                                                                : avoid::TrackStatus::Tentative;
+      in.rel_position_ned_m = r.state.position();
+      in.rel_velocity_ned_mps = r.state.velocity();
+      in.rel_covariance = r.state.P.topLeftCorner<6, 6>();
+      track_inputs.push_back(in);
     }
-    const autopilot::ReferenceSignals cur{own.speed_mps, own.flight_path_rad, own.track_rad};
-    if (!logic.last().active) nominal = cur;
-    const avoid::Decision d = logic.update(t_s, own, avoid::Mat6::Zero(), intruders, nominal.value_or(cur));
+    const std::vector<avoid::Intruder> intruders =
+        avoid::intruders_from_tracks(own, track_inputs, cfg.avoidance.coasting_ok).intruders;
+    const avoid::Decision d = avoidance.update(t_s, own, intruders);
     if (d.max_alert_level > 0 && !res.first_alert_time_s) {
       res.first_alert_time_s = t_s;
       res.first_alert_level = d.max_alert_level;
@@ -454,7 +433,7 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
                                                       snap.intruders[i].position_ned_m,
                                                       snap.intruders[i].velocity_ned_mps);
       tr.own_altitude_m = enc.origin.alt_m - snap.ownship.position_ned_m.z();
-      truth_threat = avoid::threatens_well_clear(logic.assessor().config(), tr);
+      truth_threat = avoid::threatens_well_clear(avoidance.logic().assessor().config(), tr);
     }
     if (debug && (d.max_alert_level != logic_level_before || truth_threat != truth_threat_before))
       std::fprintf(stderr, "t %.2f alert level %d, truth threatens well clear %d, %zu tracks\n", t_s,

@@ -1,5 +1,6 @@
 #include "dsaa/tracking/nav_history.hpp"
 
+#include <dsaa/core/frames.hpp>
 #include <dsaa/core/units.hpp>
 
 #include <algorithm>
@@ -9,6 +10,19 @@
 namespace dsaa::tracking {
 
 using core::ns_to_s;
+
+NavSample make_nav_sample(int64_t t_ns, const Attitude& attitude, const Vec3& specific_force_body_mps2,
+                          const Vec3& position_ned_m, const Vec3& velocity_ned_mps) {
+  NavSample s;
+  s.t_ns = t_ns;
+  s.attitude = attitude;
+  s.accel_ned_mps2 = core::m321(attitude.heading_rad, attitude.pitch_rad, attitude.roll_rad).transpose() *
+                         specific_force_body_mps2 +
+                     Vec3(0, 0, core::kStandardGravity);
+  s.position_ned_m = position_ned_m;
+  s.velocity_ned_mps = velocity_ned_mps;
+  return s;
+}
 
 NavHistory::NavHistory(double keep_s, double max_extrapolation_s)
     : keep_ns_(core::s_to_ns(keep_s)), max_extrap_ns_(core::s_to_ns(max_extrapolation_s)) {}

@@ -8,6 +8,7 @@
 
 using namespace dsaa::tracking;
 using dsaa::core::deg_to_rad;
+namespace core = dsaa::core;
 
 namespace {
 NavSample sample(int64_t t, double heading_deg, Vec3 acc = Vec3::Zero()) {
@@ -136,4 +137,28 @@ TEST(NavHistory, OwnshipPositionAndVelocityInterpolatedAndExtrapolated) {
   d.t_ns = 1'020'000'000;
   d.position_ned_m = Vec3(1, std::nan(""), 0);
   EXPECT_FALSE(att_only.add(d));
+}
+
+// The navigation input of the tracker, the same for the fusion service and the batch chain:
+// specific force in body axes rotated to NED plus gravity.
+TEST(NavHistory, NavSampleFromASolutionAddsGravityToTheRotatedSpecificForce) {
+  // Level flight heading east: a body specific force of -g on z (the lift) is no acceleration.
+  Attitude east{M_PI / 2, 0, 0, Vec3(0.01, 0.01, 0.02)};
+  const NavSample level = make_nav_sample(5, east, Vec3(0, 0, -core::kStandardGravity), Vec3(1, 2, 3), Vec3(0, 50, 0));
+  EXPECT_EQ(level.t_ns, 5);
+  EXPECT_NEAR(level.accel_ned_mps2.norm(), 0, 1e-12);
+  EXPECT_TRUE(level.position_ned_m.isApprox(Vec3(1, 2, 3)));
+  EXPECT_TRUE(level.velocity_ned_mps.isApprox(Vec3(0, 50, 0)));
+  EXPECT_TRUE(level.attitude.sigma_rad.isApprox(east.sigma_rad));
+  // A forward (body x) specific force of 2 m/s^2 while heading east accelerates east.
+  const NavSample push = make_nav_sample(5, east, Vec3(2, 0, -core::kStandardGravity), Vec3::Zero(), Vec3::Zero());
+  EXPECT_NEAR(push.accel_ned_mps2.x(), 0, 1e-12);
+  EXPECT_NEAR(push.accel_ned_mps2.y(), 2, 1e-12);
+  EXPECT_NEAR(push.accel_ned_mps2.z(), 0, 1e-12);
+  // Banked 30 deg in a level turn: lift g / cos(30) on body -z; the horizontal part turns.
+  const double bank = M_PI / 6;
+  const NavSample turn = make_nav_sample(5, {0, 0, bank, Vec3::Zero()}, Vec3(0, 0, -core::kStandardGravity / std::cos(bank)),
+                                         Vec3::Zero(), Vec3::Zero());
+  EXPECT_NEAR(turn.accel_ned_mps2.z(), 0, 1e-9);
+  EXPECT_NEAR(turn.accel_ned_mps2.y(), core::kStandardGravity * std::tan(bank), 1e-9);
 }

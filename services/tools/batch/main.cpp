@@ -99,8 +99,8 @@ int main(int argc, char** argv) {
     if (no_eo) cfg.eo_enabled = false;
     cfg.reference_tracker = tracker == "reference";
     {  // the alerting config is checked here, and its unused DAIDALUS keys listed once
-      const std::string note = avoid::unused_keys_note(avoid::load_alerting_config(cfg.alerting_config_path),
-                                                       cfg.alerting_config_path);
+      const std::string note = avoid::unused_keys_note(avoid::load_alerting_config(cfg.avoidance.alerting_config_path),
+                                                       cfg.avoidance.alerting_config_path);
       if (!note.empty()) std::cerr << "dsaa-batch: " << note << "\n";
     }
     if (dir.empty() && builtins.empty()) builtins = {"chasing", "quasi_frontal"};

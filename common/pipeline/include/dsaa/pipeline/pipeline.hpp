@@ -14,6 +14,7 @@
 #include <vector>
 #include "dsaa/autopilot/ownship_autopilot.hpp"
 #include "dsaa/avoid/avoidance.hpp"
+#include "dsaa/avoid/avoidance_inputs.hpp"
 #include "dsaa/core/clock.hpp"
 #include "dsaa/radar/radar_model.hpp"
 #include "dsaa/render/scene.hpp"
@@ -53,9 +54,7 @@ struct PipelineConfig {
   bool reference_tracker = false;      // true: the textbook ReferenceTracker instead (dsaa-batch --tracker reference)
   tracking::ReferenceTrackerConfig reference;
   render::Environment environment;
-  std::string alerting_config_path;    // DAIDALUS .conf
-  avoid::AvoidanceConfig decision;
-  autopilot::AutopilotLimits limits;
+  avoid::AvoidanceServiceConfig avoidance;  // avoidance.yaml's block, as the service reads it
 };
 
 /// deploy/config/batch.yaml (docs/batch.md lists the keys): a `batch` block and `sources`, the

@@ -25,6 +25,13 @@ struct NavSample {
   Vec3 velocity_ned_mps = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());  // [m/s]
 };
 
+/// The tracker's navigation input from a navigation solution (the fusion service's NavState,
+/// the batch chain's sim::NavSolution): the inertial acceleration in NED is the specific force
+/// measured in body axes rotated to NED plus gravity (NED down positive); attitude, position
+/// and velocity as they are.
+NavSample make_nav_sample(int64_t t_ns, const Attitude& attitude, const Vec3& specific_force_body_mps2,
+                          const Vec3& position_ned_m, const Vec3& velocity_ned_mps);
+
 /// Own-ship contribution to the relative position and velocity over an interval.
 struct OwnshipDelta {
   Vec3 dp = Vec3::Zero();  // [m]
