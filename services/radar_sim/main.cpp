@@ -11,6 +11,7 @@
 #include "dsaa/radar/radar_model.hpp"
 #include "dsaa/radar/tcp.hpp"
 #include "dsaa/runtime/service.hpp"
+#include "dsaa/sim/encounter.hpp"
 #include "dsaa_msgs/Sim.h"
 #include "dsaa_msgs/SimPubSubTypes.h"
 
@@ -21,20 +22,17 @@ namespace {
 core::Vec3 v3(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
 bool finite(const core::Vec3& v) { return v.allFinite(); }
 
-struct RcsTable {
-  double vla_m2, airliner_m2, helicopter_m2, generic_m2;
-  double of(msg::AircraftType t) const {
-    switch (t) {
-      case msg::AIRCRAFT_VLA: return vla_m2;
-      case msg::AIRCRAFT_AIRLINER: return airliner_m2;
-      case msg::AIRCRAFT_HELICOPTER: return helicopter_m2;
-      default: return generic_m2;
-    }
+sim::AircraftType from_msg(msg::AircraftType t) {
+  switch (t) {
+    case msg::AIRCRAFT_VLA: return sim::AircraftType::Vla;
+    case msg::AIRCRAFT_AIRLINER: return sim::AircraftType::Airliner;
+    case msg::AIRCRAFT_HELICOPTER: return sim::AircraftType::Helicopter;
+    default: return sim::AircraftType::Generic;
   }
-};
+}
 
 /// SimTruth -> radar::Scene; nothing when own-ship truth is not finite.
-std::optional<radar::Scene> to_scene(const msg::SimTruth& t, const RcsTable& rcs, double ground_alt_m,
+std::optional<radar::Scene> to_scene(const msg::SimTruth& t, const sim::RcsTable& rcs, double ground_alt_m,
                                      uint64_t& bad_intruders) {
   const auto& o = t.ownship();
   radar::Scene s;
@@ -55,7 +53,7 @@ std::optional<radar::Scene> to_scene(const msg::SimTruth& t, const RcsTable& rcs
     tg.id = a.id();
     tg.position_ned_m = v3(a.position_ned_m());
     tg.velocity_ned_mps = v3(a.velocity_ned_mps());
-    tg.rcs_m2 = rcs.of(a.aircraft_type());
+    tg.rcs_m2 = rcs.of(from_msg(a.aircraft_type()));
     if (!finite(tg.position_ned_m) || !finite(tg.velocity_ned_mps)) {
       ++bad_intruders;
       continue;
@@ -78,12 +76,8 @@ int main(int argc, char** argv) {
     const uint64_t seed = cfg.get<uint64_t>("seed", 1);
     const double ground_alt_m = cfg.get_range("ground_alt_m", -500, 9000, 0);
     const auto queue_bytes = static_cast<std::size_t>(cfg.get_range("max_client_queue_bytes", 1e4, 1e8, 1e6));
-    RcsTable rcs{1.0, 100.0, 10.0, 2.0};
-    if (auto r = cfg.optional_child("rcs_m2")) {
-      r->check_keys({"vla", "airliner", "helicopter", "generic"});
-      rcs = {r->get_positive("vla", rcs.vla_m2), r->get_positive("airliner", rcs.airliner_m2),
-             r->get_positive("helicopter", rcs.helicopter_m2), r->get_positive("generic", rcs.generic_m2)};
-    }
+    sim::RcsTable rcs;
+    if (auto r = cfg.optional_child("rcs_m2")) rcs = sim::load_rcs_table(*r);
     radar::RadarModelConfig model_cfg;
     if (auto m = cfg.optional_child("model")) model_cfg = radar::RadarModelConfig::from_config(*m);
     radar::RadarModel model(model_cfg, seed);

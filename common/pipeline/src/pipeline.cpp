@@ -42,15 +42,6 @@ render::AircraftType render_type(sim::AircraftType t) {
   }
 }
 
-double rcs_of(const PipelineConfig& c, sim::AircraftType t) {
-  switch (t) {
-    case sim::AircraftType::Vla: return c.rcs_vla_m2;
-    case sim::AircraftType::Airliner: return c.rcs_airliner_m2;
-    case sim::AircraftType::Helicopter: return c.rcs_helicopter_m2;
-    default: return c.rcs_generic_m2;
-  }
-}
-
 evaluation::Kinematics kin(const sim::KinematicState& s) {
   evaluation::Kinematics k;
   k.position_ned_m = s.position_ned_m;
@@ -90,13 +81,7 @@ PipelineConfig load_pipeline_config(const std::string& path) {
   if (auto e = nav.optional_child("errors")) c.nav = sim::load_nav_errors(*e);
 
   const auto rs = load("radar_sim").child("radar_sim");
-  if (auto r = rs.optional_child("rcs_m2")) {
-    r->check_keys({"vla", "airliner", "helicopter", "generic"});
-    c.rcs_vla_m2 = r->get_positive("vla", c.rcs_vla_m2);
-    c.rcs_airliner_m2 = r->get_positive("airliner", c.rcs_airliner_m2);
-    c.rcs_helicopter_m2 = r->get_positive("helicopter", c.rcs_helicopter_m2);
-    c.rcs_generic_m2 = r->get_positive("generic", c.rcs_generic_m2);
-  }
+  if (auto r = rs.optional_child("rcs_m2")) c.rcs = sim::load_rcs_table(*r);
   if (auto m = rs.optional_child("model")) c.radar = radar::RadarModelConfig::from_config(*m);
 
   const auto fu = load("fusion");
@@ -278,7 +263,7 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
                   snap.ownship.pitch_rad, snap.ownship.roll_rad, agl};
     for (std::size_t i = 0; i < snap.intruders.size(); ++i)
       rs.targets.push_back({enc.intruders[i].id, snap.intruders[i].position_ned_m, snap.intruders[i].velocity_ned_mps,
-                            rcs_of(cfg, enc.intruders[i].spec.type)});
+                            cfg.rcs.of(enc.intruders[i].spec.type)});
     if (auto batch = radar_model.update(rs)) {
       ++res.radar_scans;
       tracking::RadarScanInput in;

@@ -15,6 +15,25 @@ namespace dsaa::sim {
 using config::Config;
 using core::deg_to_rad;
 
+double RcsTable::of(AircraftType t) const {
+  switch (t) {
+    case AircraftType::Vla: return vla_m2;
+    case AircraftType::Airliner: return airliner_m2;
+    case AircraftType::Helicopter: return helicopter_m2;
+    default: return generic_m2;
+  }
+}
+
+RcsTable load_rcs_table(const config::Config& r) {
+  r.check_keys({"vla", "airliner", "helicopter", "generic"});
+  RcsTable t;
+  t.vla_m2 = r.get_positive("vla", t.vla_m2);
+  t.airliner_m2 = r.get_positive("airliner", t.airliner_m2);
+  t.helicopter_m2 = r.get_positive("helicopter", t.helicopter_m2);
+  t.generic_m2 = r.get_positive("generic", t.generic_m2);
+  return t;
+}
+
 AircraftSpec AircraftSpec::of(AircraftType t) {
   switch (t) {
     case AircraftType::Vla: return {t, 9.3, 6.3, 2.5};

@@ -82,3 +82,18 @@ TEST(Engine, OwnshipFollowsCommandsThenResumes) {
   for (int i = 0; i < 300; ++i) eng.step(0.1);
   EXPECT_NEAR(core::angle_diff(eng.snapshot().ownship.heading_rad, 0.0), 0.0, core::deg_to_rad(1));
 }
+
+// The RCS table: one loader for radar_sim and the batch chain.
+TEST(Encounter, RcsTableByAircraftTypeWithDefaultsAndStrictKeys) {
+  const sim::RcsTable d;
+  EXPECT_DOUBLE_EQ(d.of(sim::AircraftType::Vla), 1);
+  EXPECT_DOUBLE_EQ(d.of(sim::AircraftType::Airliner), 100);
+  EXPECT_DOUBLE_EQ(d.of(sim::AircraftType::Helicopter), 10);
+  EXPECT_DOUBLE_EQ(d.of(sim::AircraftType::Generic), 2);
+  const auto t = sim::load_rcs_table(config::Config::from_string("vla: 0.5\nhelicopter: 8\n"));
+  EXPECT_DOUBLE_EQ(t.of(sim::AircraftType::Vla), 0.5);
+  EXPECT_DOUBLE_EQ(t.of(sim::AircraftType::Helicopter), 8);
+  EXPECT_DOUBLE_EQ(t.of(sim::AircraftType::Airliner), 100);
+  EXPECT_THROW(sim::load_rcs_table(config::Config::from_string("glider: 0.3\n")), config::ConfigError);
+  EXPECT_THROW(sim::load_rcs_table(config::Config::from_string("vla: -1\n")), config::ConfigError);
+}

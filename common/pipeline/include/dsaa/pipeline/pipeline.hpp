@@ -41,7 +41,7 @@ struct PipelineConfig {
   double track_gate_m = 500;           // firm track -> intruder association
   bool closed_loop = true;             // the own-ship flies the avoidance commands
   bool eo_enabled = true;              // false: radar-only (no EO cue is answered; dsaa-batch --no-eo)
-  double rcs_vla_m2 = 1, rcs_airliner_m2 = 100, rcs_helicopter_m2 = 10, rcs_generic_m2 = 2;
+  sim::RcsTable rcs;                   // radar_sim.rcs_m2
   eo::EoConfig eo;                     // eo_detection.yaml: cameras (in order of preference), detectors, EO rules
   std::vector<render::SensorModel> sensors;  // the renderer's sensor of each EO camera, same order
   /// batch.scene_cameras: camera id -> the model its scene is rendered with (the true camera),

@@ -31,6 +31,15 @@ struct AircraftSpec {
 AircraftType parse_aircraft_type(const std::string& s);  // vla|airliner|helicopter|generic
 const char* to_string(AircraftType t);
 
+/// Radar cross-section by aircraft type [m^2] (radar_sim.rcs_m2; the radar simulator and the
+/// batch chain both read it here).
+struct RcsTable {
+  double vla_m2 = 1, airliner_m2 = 100, helicopter_m2 = 10, generic_m2 = 2;
+  double of(AircraftType t) const;
+};
+/// The `rcs_m2` block: keys vla, airliner, helicopter, generic (positive; defaults above).
+RcsTable load_rcs_table(const config::Config& block);
+
 struct AircraftDef {
   uint32_t id = 0;  // 0 = own-ship
   std::string name;
