@@ -43,6 +43,11 @@ TEST(EoRenderedSky, NoBlobWithoutTargetAndThePointTargetAtTwoKilometres) {
   const int n = u.params.max_frames;
   double worst = 0;
   int false_blobs = 0, regions = 0;
+  // The locked cue's small region (33 x 33 px, the deploy floor) at its own seed threshold
+  // (vision::region_detect_z): how many of the target-free regions' 33 x 33 tiles reach it.
+  const int tile = 33;
+  const double tile_z = vision::region_detect_z(u.params, tile * tile);
+  int tiles = 0, tiles_over = 0;
   for (int k = 0; k < 20; ++k) {
     render::Scene s;
     s.environment = u.cfg.environment;
@@ -59,11 +64,20 @@ TEST(EoRenderedSky, NoBlobWithoutTargetAndThePointTargetAtTwoKilometres) {
       worst = std::max({worst, zmax, -zmin});
       false_blobs += static_cast<int>(r.blobs.size());
       ++regions;
+      for (int y = 0; y + tile <= r.z.rows; y += tile)
+        for (int x = 0; x + tile <= r.z.cols; x += tile) {
+          double lo = 0, hi = 0;
+          cv::minMaxLoc(r.z(cv::Rect(x, y, tile, tile)), &lo, &hi);
+          ++tiles;
+          tiles_over += std::max(hi, -lo) >= tile_z;
+        }
     }
   }
   std::printf("target-free: %d regions of 200 x 200 px, %d frames: largest |z| %.2f, %d blobs at detect_z %.1f\n", regions, n,
               worst, false_blobs, u.params.detect_z);
   EXPECT_EQ(false_blobs, 0);
+  std::printf("target-free: %d tiles of %d x %d px at their threshold %.2f: %d reach it\n", tiles, tile, tile, tile_z, tiles_over);
+  EXPECT_LE(tiles_over, tiles / 100) << "a small region's lower threshold keeps its false alarms rare";
 
   for (double range : {1500.0, 2000.0, 2500.0, 3000.0}) {
     std::vector<double> z1, zn;

@@ -41,6 +41,9 @@ void read_filter_stage(const config::Config& c, SmallTargetParams& t) {
   t.extend_z = c.get_positive("extend_z", t.extend_z);
   if (t.extend_z > t.detect_z) c.fail("extend_z", "must be <= detect_z");
   t.min_noise = c.get_positive("min_noise", t.min_noise);
+  if (c.has("noise_estimate"))
+    t.noise_estimate = c.get_enum("noise_estimate", {"ring", "side_median"}) == "ring" ? NoiseEstimate::Ring : NoiseEstimate::SideMedian;
+  t.side_median_horizon_px = c.get_range("side_median_horizon_px", 0, 1000, t.side_median_horizon_px);
 }
 }  // namespace
 
@@ -124,13 +127,17 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
   p.gate_probability = c.get_range("gate_probability", 0.5, 0.999999, p.gate_probability);
   if (auto st = c.optional_child("small_target")) {
     st->check_keys({"max_span_px", "filter_sigma_px", "background_sigma_px", "guard_half_px", "noise_half_px",
-                    "detect_z", "extend_z", "max_frames", "integration_window_s", "min_noise", "fallback_extra_z"});
+                    "detect_z", "extend_z", "max_frames", "integration_window_s", "min_noise", "fallback_extra_z", "noise_estimate",
+                    "side_median_horizon_px", "reference_area_px", "min_detect_z"});
     auto& t = p.small_target;
     t.max_span_px = st->get_range("max_span_px", 0, 1000, t.max_span_px);
     read_filter_stage(*st, t);
     t.max_frames = static_cast<int>(st->get_range("max_frames", 1, 64, t.max_frames));
     t.integration_window_s = st->get_range("integration_window_s", 0, 10, t.integration_window_s);
     t.fallback_extra_z = st->get_range("fallback_extra_z", 0, 10, t.fallback_extra_z);
+    t.reference_area_px = st->get_range("reference_area_px", 0, 1e8, t.reference_area_px);
+    t.min_detect_z = st->get_range("min_detect_z", 0, 100, t.min_detect_z);
+    if (t.min_detect_z > t.detect_z) st->fail("min_detect_z", "must be <= detect_z");
   }
   if (auto sc = c.optional_child("screening")) {
     sc->check_keys({"enabled", "seed_ratio", "seed_without_range_only", "connect_ratio", "connect_peak_ratio", "connect_noise_k", "contrail", "line"});
@@ -161,7 +168,7 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
   }
   if (auto hs = c.optional_child("hot_spot")) {
     hs->check_keys({"min_noise_ratio", "polarity", "filter_sigma_px", "background_sigma_px", "guard_half_px",
-                    "noise_half_px", "detect_z", "extend_z", "min_noise"});
+                    "noise_half_px", "detect_z", "extend_z", "min_noise", "noise_estimate", "side_median_horizon_px"});
     auto& h = p.hot_spot;
     h.min_noise_ratio = hs->get_range("min_noise_ratio", 0, 100, h.min_noise_ratio);
     const std::string pol = hs->get_enum("polarity", {"bright", "dark", "both"},
@@ -235,6 +242,41 @@ Detection detected(Detection d, const CameraModel& cam, double centroid_sigma_px
   return d;
 }
 
+}  // namespace
+
+cv::Mat1b near_horizon_mask(const CameraModel& cam, const Cue& cue, const Window& region, double within_px) {
+  if (!cue.horizon || region.empty()) return {};
+  // The horizon's signed offset at the region's corners, bilinear in between (the line bends
+  // only with the lens distortion, far less than the width of the band over a region).
+  const double x0 = region.x, y0 = region.y, x1 = region.x + region.width - 1, y1 = region.y + region.height - 1;
+  const auto a = horizon_offset_px(cam, cue.horizon->geometry, {x0, y0}), b = horizon_offset_px(cam, cue.horizon->geometry, {x1, y0});
+  const auto c = horizon_offset_px(cam, cue.horizon->geometry, {x0, y1}), e = horizon_offset_px(cam, cue.horizon->geometry, {x1, y1});
+  if (!a || !b || !c || !e) return {};
+  cv::Mat1b mask(region.height, region.width, uint8_t(0));
+  bool any = false;
+  for (int r = 0; r < region.height; ++r) {
+    const double fy = region.height > 1 ? double(r) / (region.height - 1) : 0.0;
+    const double left = *a + fy * (*c - *a), right = *b + fy * (*e - *b);
+    uint8_t* m = mask.ptr<uint8_t>(r);
+    for (int col = 0; col < region.width; ++col) {
+      const double fx = region.width > 1 ? double(col) / (region.width - 1) : 0.0;
+      const bool near = std::abs(left + fx * (right - left)) <= within_px;
+      m[col] = near;
+      any = any || near;
+    }
+  }
+  return any ? mask : cv::Mat1b();
+}
+
+namespace {
+// The pixels of `region` that take the side median when p asks for it only near the horizon;
+// p falls back to the whole annulus when no pixel is near (or no horizon is known).
+cv::Mat1b side_median_mask(SmallTargetParams& p, const CameraModel& cam, const Cue& cue, const Window& region) {
+  if (p.noise_estimate != NoiseEstimate::SideMedian || !(p.side_median_horizon_px > 0)) return {};
+  cv::Mat1b m = near_horizon_mask(cam, cue, region, p.side_median_horizon_px);
+  if (m.empty()) p.noise_estimate = NoiseEstimate::Ring;
+  return m;
+}
 }  // namespace
 
 cv::Mat1f Detector::window_image(const cv::Mat& image, const Window& w) const {
@@ -360,16 +402,26 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     // The integration over the frames first; the reference frame alone when the integration
     // finds nothing: the shifts assume the line of sight's rate the caller knows (zero for a
     // radar-only cue), and a target crossing the view faster smears over the integration.
-    SmallTargetResult st = detect_small_targets(frames, d.window, stp, p_.intensity_scale_16bit);
-    d.threshold = stp.detect_z;
+    SmallTargetParams look = stp;  // the seed threshold for this region's size
+    look.detect_z = region_detect_z(stp, static_cast<double>(d.window.width) * d.window.height);
+    // The side median of the noise annulus only near the true horizon, when so configured.
+    const cv::Mat1b side_mask = side_median_mask(look, cam, cue, d.window);
+    SmallTargetResult st = detect_small_targets(frames, d.window, look, p_.intensity_scale_16bit, side_mask);
+    d.threshold = look.detect_z;
+    d.frames_integrated = st.frames_used;
+    if (!st.z.empty()) {
+      double lo = 0, hi = 0;
+      cv::minMaxLoc(st.z, &lo, &hi);
+      d.integration_max_z = std::max(hi, -lo);
+    }
     small = std::move(st.blobs);
     // Then the reference frame alone, at a higher threshold (a second look, more false alarms).
     // A quarter of the frames as an intermediate look found nothing more on the NRC and built-in
     // sets and cost a third more per acquisition cue (CHANGELOG.md).
     if (small.empty() && st.frames_used > 1) {
-      SmallTargetParams again = stp;
+      SmallTargetParams again = look;
       again.detect_z += stp.fallback_extra_z;
-      small = detect_small_targets({frames.front()}, d.window, again, p_.intensity_scale_16bit).blobs;
+      small = detect_small_targets({frames.front()}, d.window, again, p_.intensity_scale_16bit, side_mask).blobs;
     }
     const Eigen::Vector2d at(d.window.x, d.window.y);
     small.erase(std::remove_if(small.begin(), small.end(),
@@ -554,7 +606,8 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     const Window sub{d.window.x + box.x - 4, d.window.y + box.y - 4, box.width + 8, box.height + 8};
     SmallTargetParams one = d.hot_spot ? p_.hot_spot.stage : p_.small_target;
     one.detect_z = one.extend_z;
-    const SmallTargetResult r = detect_small_targets({frames.front()}, sub, one, p_.intensity_scale_16bit);
+    const cv::Mat1b sub_mask = side_median_mask(one, cam, cue, sub);
+    const SmallTargetResult r = detect_small_targets({frames.front()}, sub, one, p_.intensity_scale_16bit, sub_mask);
     const SmallBlob* best = nullptr;
     for (const SmallBlob& b : r.blobs)
       if ((b.peak_z > 0) == (d.peak_z > 0) && (!best || std::abs(b.peak_z) > std::abs(best->peak_z))) best = &b;

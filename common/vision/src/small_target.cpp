@@ -30,8 +30,15 @@ const cv::Mat& replicated(const ShiftedFrame& f, const cv::Rect& rect, cv::Mat& 
 
 }  // namespace
 
+double region_detect_z(const SmallTargetParams& p, double area_px) {
+  if (!(p.reference_area_px > 0) || !(area_px > 0) || area_px >= p.reference_area_px) return p.detect_z;
+  const double z2 = p.detect_z * p.detect_z + 2.0 * std::log(area_px / p.reference_area_px);
+  return std::max({z2 > 0 ? std::sqrt(z2) : 0.0, p.min_detect_z, p.extend_z});
+}
+
 SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, const Window& region,
-                                       const SmallTargetParams& p, double scale_16bit) {
+                                       const SmallTargetParams& p, double scale_16bit,
+                                       const cv::Mat1b& side_median) {
   if (region.empty()) throw std::invalid_argument("small target: empty region");
   if (frames.empty()) throw std::invalid_argument("small target: no frame");
   for (const auto& f : frames)
@@ -120,6 +127,13 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
   cv::Mat1d& in = w.integral;
   cv::integral(e2, in, CV_64F);
   const double ring_count = static_cast<double>((2 * n + 1) * (2 * n + 1) - (2 * g + 1) * (2 * g + 1));
+  // The annulus's four sides: above and below the guard (full width), left and right of it (the
+  // guard's rows).
+  const bool sides = p.noise_estimate == NoiseEstimate::SideMedian;
+  const bool masked = sides && !side_median.empty();
+  if (masked && side_median.size() != cv::Size(region.width, region.height))
+    throw std::invalid_argument("small target: the side-median mask must have the region's size");
+  const double long_count = static_cast<double>((n - g) * (2 * n + 1)), short_count = static_cast<double>((2 * g + 1) * (n - g));
   const double min_var = p.min_noise * p.min_noise;
   res.z.create(region.height, region.width);
   std::vector<float>& rms_sample = w.rms_sample;  // kept per thread, like the images
@@ -135,12 +149,34 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
     const float* er = e.ptr<float>(r + n) + n;
     float* zr = res.z.ptr<float>(r);
     float* rr = rms_row.data();
-    for (int c = 0; c < region.width; ++c) {  // vectorised (-O3)
+    const bool row_sides = sides && (!masked || cv::countNonZero(side_median.row(r)) > 0);
+    // The whole annulus's mean square at core column c.
+    const auto ring_var = [&](int c) {
       const double outer = o1[c + 2 * n + 1] - o0[c + 2 * n + 1] - o1[c] + o0[c];
       const double guard = i1[c + n + g + 1] - i0[c + n + g + 1] - i1[c + n - g] + i0[c + n - g];
-      const double var = (outer - guard) / ring_count;
-      rr[c] = static_cast<float>(std::sqrt(var > min_var ? var : min_var));
-      zr[c] = er[c] / rr[c];
+      return (outer - guard) / ring_count;
+    };
+    if (!row_sides) {
+      for (int c = 0; c < region.width; ++c) {  // vectorised (-O3)
+        const double var = ring_var(c);
+        rr[c] = static_cast<float>(std::sqrt(var > min_var ? var : min_var));
+        zr[c] = er[c] / rr[c];
+      }
+    } else {
+      for (int c = 0; c < region.width; ++c) {  // vectorised (-O3): min/max only
+        const int x1 = c + 2 * n + 1, xl = c + n - g, xr = c + n + g + 1;
+        const double top = (i0[x1] - o0[x1] - i0[c] + o0[c]) / long_count;
+        const double bottom = (o1[x1] - i1[x1] - o1[c] + i1[c]) / long_count;
+        const double left = (i1[xl] - i0[xl] - i1[c] + i0[c]) / short_count;
+        const double right = (i1[x1] - i0[x1] - i1[xr] + i0[xr]) / short_count;
+        // The median of four: the mean of the middle two.
+        const double lo1 = std::min(top, bottom), hi1 = std::max(top, bottom);
+        const double lo2 = std::min(left, right), hi2 = std::max(left, right);
+        double var = 0.5 * (std::max(lo1, lo2) + std::min(hi1, hi2));
+        if (masked && !side_median(r, c)) var = ring_var(c);  // far from the horizon: the whole annulus
+        rr[c] = static_cast<float>(std::sqrt(var > min_var ? var : min_var));
+        zr[c] = er[c] / rr[c];
+      }
     }
     if ((r & 3) == 0)
       for (int c = 0; c < region.width; c += 4) rms_sample.push_back(rr[c]);

@@ -2,9 +2,12 @@
 // shifted frames, the shifts themselves, signs, edges, borders, 16-bit frames, bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "dsaa/config/config.hpp"
+#include "dsaa/vision/detector.hpp"
 #include "dsaa/vision/small_target.hpp"
 
 using namespace dsaa::vision;
@@ -165,6 +168,7 @@ TEST(SmallTarget, BadInputIsRefused) {
 // the RMS of the ring between the guard and the noise square, 8-connected components of
 // |z| >= extend_z holding a pixel >= detect_z.
 TEST(SmallTarget, MatchesTheDefinitionWrittenOutPlainly) {
+  for (const NoiseEstimate est : {NoiseEstimate::Ring, NoiseEstimate::SideMedian})
   for (int depth : {CV_8U, CV_16U}) {
     cv::RNG rng(depth + 3);
     std::vector<ShiftedFrame> frames;
@@ -183,6 +187,7 @@ TEST(SmallTarget, MatchesTheDefinitionWrittenOutPlainly) {
     SmallTargetParams p;
     p.max_frames = 6;
     p.detect_z = 5;
+    p.noise_estimate = est;
     const Window region{10, 20, 120, 80};
     const SmallTargetResult got = detect_small_targets(frames, region, p, scale);
 
@@ -205,20 +210,32 @@ TEST(SmallTarget, MatchesTheDefinitionWrittenOutPlainly) {
     cv::Mat1f zref(region.height, region.width);
     for (int r = 0; r < region.height; ++r)
       for (int c = 0; c < region.width; ++c) {
-        double ring = 0;
-        int count = 0;
+        // The annulus, and its four sides: above the guard, below it (full width), left and
+        // right of it (the guard's rows).
+        double ring = 0, side[4] = {0, 0, 0, 0};
+        int count = 0, side_count[4] = {0, 0, 0, 0};
         for (int dy = -n; dy <= n; ++dy)
           for (int dx = -n; dx <= n; ++dx) {
             if (std::abs(dy) <= g && std::abs(dx) <= g) continue;
             const float v = e(pad + r + dy, pad + c + dx);
             ring += double(v) * v;
             ++count;
+            const int k = dy < -g ? 0 : dy > g ? 1 : dx < 0 ? 2 : 3;
+            side[k] += double(v) * v;
+            ++side_count[k];
           }
-        zref(r, c) = static_cast<float>(e(pad + r, pad + c) / std::sqrt(std::max(ring / count, p.min_noise * p.min_noise)));
+        double var = ring / count;
+        if (est == NoiseEstimate::SideMedian) {
+          std::vector<double> v;
+          for (int k = 0; k < 4; ++k) v.push_back(side[k] / side_count[k]);
+          std::sort(v.begin(), v.end());
+          var = 0.5 * (v[1] + v[2]);
+        }
+        zref(r, c) = static_cast<float>(e(pad + r, pad + c) / std::sqrt(std::max(var, p.min_noise * p.min_noise)));
       }
     double diff = 0;
     cv::minMaxLoc(cv::abs(got.z - zref), nullptr, &diff);
-    EXPECT_LT(diff, 1e-3) << "depth " << depth;
+    EXPECT_LT(diff, 1e-3) << "depth " << depth << " estimate " << int(est);
 
     // The blobs: components of |z| >= extend_z with a seed, per sign.
     int want = 0;
@@ -232,10 +249,146 @@ TEST(SmallTarget, MatchesTheDefinitionWrittenOutPlainly) {
           if (seeds(r, c)) seeded[static_cast<size_t>(labels(r, c))] = 1;
       for (int l = 1; l < count; ++l) want += seeded[static_cast<size_t>(l)];
     }
-    ASSERT_EQ(static_cast<int>(got.blobs.size()), want) << "depth " << depth;
+    ASSERT_EQ(static_cast<int>(got.blobs.size()), want) << "depth " << depth << " estimate " << int(est);
     ASSERT_GE(want, 2);  // the bright and the dark target at least
     EXPECT_GT(got.blobs.front().peak_z, 0);
     EXPECT_NEAR(got.blobs.front().blob.centroid.x() + region.x, 70.5, 1.0);
     EXPECT_NEAR(got.blobs.front().blob.centroid.y() + region.y, 55.5, 1.0);
   }
+}
+
+TEST(SmallTarget, TheSideMedianKeepsAStepEdgeOutOfANearbyTargetsNoise) {
+  // A horizon-like step of 30 DN and a point target 10 px below it: the whole annulus takes the
+  // step's residual into the target's noise, the median of its sides leaves it to the one side
+  // that holds it. 16 frames of 2 DN noise, as the deployed integration.
+  const cv::Point2d at(200.0, 160.0);
+  std::vector<ShiftedFrame> frames;
+  for (int k = 0; k < 16; ++k) {
+    cv::Mat1f f(300, 400, 140.0f);
+    f(cv::Rect(0, 0, 400, 150)) = 110.0f;  // the sky above row 150, darker
+    cv::Mat1f n(f.size());
+    cv::RNG(40 + k).fill(n, cv::RNG::NORMAL, 0, 2.0);
+    f += n;
+    const double s2 = 0.7 * 0.7;
+    for (int r = 150; r < 170; ++r)
+      for (int c = 190; c < 210; ++c) {
+        const double d2 = (c - at.x) * (c - at.x) + (r - at.y) * (r - at.y);
+        f(r, c) += static_cast<float>(14.0 * std::exp(-0.5 * d2 / s2) / (2 * M_PI * s2));
+      }
+    cv::Mat img;
+    f.convertTo(img, CV_8U);
+    frames.push_back({img, {0, 0}, {0, 0}});
+  }
+  const Window w{100, 100, 200, 150};
+  SmallTargetParams p;
+  p.max_frames = 16;
+  p.detect_z = 5.5;
+  const int r = static_cast<int>(at.y) - w.y, c = static_cast<int>(at.x) - w.x;
+  const SmallTargetResult ring = detect_small_targets(frames, w, p, 1.0);
+  p.noise_estimate = NoiseEstimate::SideMedian;
+  const SmallTargetResult sides = detect_small_targets(frames, w, p, 1.0);
+  EXPECT_LT(ring.z(r, c), 5.5) << "the step inflates the annulus's noise; sides " << sides.z(r, c);
+  EXPECT_GT(sides.z(r, c), 8.0);
+  EXPECT_GT(peak_at(sides, w, at), 8.0);
+  // Far from the step both see the same noise (within the sides' sampling spread).
+  const int far_r = 140, far_c = 100;  // full-frame row 240
+  EXPECT_NEAR(sides.z(far_r, far_c), ring.z(far_r, far_c), 0.15 * std::abs(ring.z(far_r, far_c)) + 0.2);
+}
+
+TEST(SmallTarget, TheSideMedianLeavesNoBlobOnNoiseAlone) {
+  SmallTargetParams p;
+  p.detect_z = 6;
+  p.noise_estimate = NoiseEstimate::SideMedian;
+  const Window w{50, 50, 300, 200};
+  int blobs = 0;
+  double sum2 = 0;
+  int pixels = 0;
+  for (int seed = 1; seed <= 10; ++seed) {
+    const auto r = detect_small_targets({{frame(seed, 2.0, 0, {0, 0}), {0, 0}, {0, 0}}}, w, p, 1.0);
+    blobs += static_cast<int>(r.blobs.size());
+    for (int y = 0; y < r.z.rows; y += 3)
+      for (int x = 0; x < r.z.cols; x += 3, ++pixels) sum2 += double(r.z(y, x)) * r.z(y, x);
+  }
+  EXPECT_LE(blobs, 1);
+  EXPECT_NEAR(std::sqrt(sum2 / pixels), 1.0, 0.08) << "z keeps unit spread on white noise";
+}
+
+TEST(SmallTarget, TheSeedThresholdFollowsTheRegionArea) {
+  SmallTargetParams p;
+  p.detect_z = 5.5;
+  p.extend_z = 3;
+  EXPECT_DOUBLE_EQ(region_detect_z(p, 1100), 5.5) << "off without a reference area";
+  p.reference_area_px = 62500;
+  // By hand: sqrt(5.5^2 + 2 ln(1100 / 62500)) = sqrt(30.25 - 8.0799) = 4.7085.
+  EXPECT_NEAR(region_detect_z(p, 1100), 4.7085, 1e-4);
+  EXPECT_DOUBLE_EQ(region_detect_z(p, 62500), 5.5);
+  EXPECT_DOUBLE_EQ(region_detect_z(p, 1.2e6), 5.5) << "never above detect_z";
+  EXPECT_LT(region_detect_z(p, 10000), 5.5);
+  EXPECT_GT(region_detect_z(p, 10000), region_detect_z(p, 1100));
+  p.min_detect_z = 5.0;
+  EXPECT_DOUBLE_EQ(region_detect_z(p, 1100), 5.0);
+  p.min_detect_z = 0;
+  EXPECT_DOUBLE_EQ(region_detect_z(p, 1), 3.0) << "not below extend_z";
+}
+
+TEST(SmallTarget, ConfigKeysOfTheNoiseEstimateAndTheAreaThreshold) {
+  const auto c = dsaa::config::Config::from_string(
+      "small_target: {max_span_px: 20, noise_estimate: side_median, reference_area_px: 40000, min_detect_z: 4.5,\n"
+      "               detect_z: 5.5}\n",
+      "eo.yaml");
+  const DetectorParams p = detector_params_from_config(c);
+  EXPECT_EQ(p.small_target.noise_estimate, NoiseEstimate::SideMedian);
+  EXPECT_DOUBLE_EQ(p.small_target.reference_area_px, 40000);
+  EXPECT_DOUBLE_EQ(p.small_target.min_detect_z, 4.5);
+  EXPECT_EQ(detector_params_from_config(dsaa::config::Config::from_string("small_target: {max_span_px: 20}\n", "eo.yaml"))
+                .small_target.noise_estimate,
+            NoiseEstimate::Ring);
+  auto expect_error = [](const std::string& yaml, const std::string& key) {
+    try {
+      detector_params_from_config(dsaa::config::Config::from_string(yaml, "eo.yaml"));
+      ADD_FAILURE() << "accepted: " << yaml;
+    } catch (const dsaa::config::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  expect_error("small_target: {noise_estimate: sides}\n", "noise_estimate");
+  expect_error("small_target: {detect_z: 5, min_detect_z: 6}\n", "min_detect_z");
+  expect_error("small_target: {reference_area_px: -1}\n", "reference_area_px");
+}
+
+TEST(SmallTarget, TheSideMedianOnlyWhereTheMaskSaysAndTheMaskFollowsTheHorizon) {
+  // The mask's pixels take the side median, the others the whole annulus: the same z as the
+  // unmasked runs of each estimate, pixel for pixel.
+  std::vector<ShiftedFrame> frames;
+  for (int k = 0; k < 4; ++k) frames.push_back({frame(60 + k, 2.0, 30.0, {200.0, 150.0}), {0, 0}, {0, 0}});
+  const Window w{100, 80, 200, 140};
+  SmallTargetParams p;
+  p.max_frames = 4;
+  const SmallTargetResult ring = detect_small_targets(frames, w, p, 1.0);
+  p.noise_estimate = NoiseEstimate::SideMedian;
+  const SmallTargetResult sides = detect_small_targets(frames, w, p, 1.0);
+  cv::Mat1b mask(w.height, w.width, uint8_t(0));
+  mask(cv::Rect(0, 50, w.width, 30)) = 1;
+  const SmallTargetResult mixed = detect_small_targets(frames, w, p, 1.0, mask);
+  for (int r = 0; r < w.height; r += 7)
+    for (int c = 0; c < w.width; c += 5)
+      EXPECT_FLOAT_EQ(mixed.z(r, c), mask(r, c) ? sides.z(r, c) : ring.z(r, c)) << r << "," << c;
+  EXPECT_THROW(detect_small_targets(frames, w, p, 1.0, cv::Mat1b(10, 10, uint8_t(1))), std::invalid_argument);
+
+  // near_horizon_mask: level flight 900 m up, the horizon a row below the principal point.
+  const CameraModel cam = CameraModel::panchromatic_default();
+  Cue cue;
+  cue.horizon = HorizonTest{{0.0, 0.0, 900.0}, HorizonParams{}};
+  const Window region{500, 380, 240, 200};
+  const cv::Mat1b m = near_horizon_mask(cam, cue, region, 20);
+  ASSERT_FALSE(m.empty());
+  for (int r = 0; r < region.height; r += 3)
+    for (int c = 0; c < region.width; c += 11) {
+      const auto off = horizon_offset_px(cam, cue.horizon->geometry, {double(region.x + c), double(region.y + r)});
+      ASSERT_TRUE(off.has_value());
+      if (std::abs(*off) < 19) EXPECT_TRUE(m(r, c)) << r << "," << c << " offset " << *off;
+      if (std::abs(*off) > 21) EXPECT_FALSE(m(r, c)) << r << "," << c << " offset " << *off;
+    }
+  EXPECT_TRUE(near_horizon_mask(cam, cue, {500, 100, 200, 100}, 20).empty()) << "the sky far above the horizon";
+  EXPECT_TRUE(near_horizon_mask(cam, Cue{}, region, 20).empty()) << "no horizon known";
 }

@@ -30,6 +30,14 @@
 
 namespace dsaa::vision {
 
+/// How step 3 estimates a pixel's local noise from the annulus around it.
+enum class NoiseEstimate {
+  Ring,        // the mean square of the whole annulus
+  SideMedian,  // the median of its four sides' mean squares (above, below, left, right of the guard):
+               // a straight structure near the pixel (the horizon's step) fills one or two sides and
+               // leaves the median to the others
+};
+
 struct SmallTargetParams {
   double max_span_px = 0;          // [px] the detector uses this stage when the smallest expected
                                    //      intruder span at the cue range is below it; 0 = never
@@ -37,6 +45,9 @@ struct SmallTargetParams {
   double background_sigma_px = 2.0;  // [px] the wider Gaussian subtracted as background
   int guard_half_px = 3;           // [px] half-size of the square left out of the noise estimate
   int noise_half_px = 16;          // [px] half-size of the local noise square
+  NoiseEstimate noise_estimate = NoiseEstimate::Ring;  // the annulus as a whole, or the median of its sides
+  double side_median_horizon_px = 0;  // [px] SideMedian only where the true horizon lies this close to
+                                      //      the pixel (the detector's mask); 0 = everywhere
   double detect_z = 6.0;           // [-] a blob needs a pixel this many local RMS from background
   double extend_z = 3.0;           // [-] pixels of a blob (hysteresis)
   int max_frames = 8;              // [-] frames integrated, the reference included
@@ -45,7 +56,16 @@ struct SmallTargetParams {
                                    //     residual of 2 DN white noise over 16 frames is 0.1 DN
   double fallback_extra_z = 0.5;   // [-] the detector's fallback look (the reference frame alone,
                                    //     when the integration finds nothing) needs detect_z plus this
+  double reference_area_px = 0;    // [px^2] region area detect_z is set for: a smaller region seeds at
+                                   //     region_detect_z (the same false-alarm chance per region); 0 = off
+  double min_detect_z = 0;         // [-] ... but never below this
 };
+
+/// The seed threshold for a region of `area_px` pixels: detect_z at reference_area_px and above;
+/// below it sqrt(detect_z^2 + 2 ln(area_px / reference_area_px)), the threshold whose Gaussian
+/// tail gives a region of that many independent pixels the false-alarm chance detect_z gives the
+/// reference area, bounded below by min_detect_z (and by extend_z).
+double region_detect_z(const SmallTargetParams& p, double area_px);
 
 /// One frame's pixels and where the reference frame's region lies in it.
 struct ShiftedFrame {
@@ -70,10 +90,13 @@ struct SmallTargetResult {
   double noise_dn = 0;               // [8-bit DN] median local RMS over the region
 };
 
-/// Runs steps 1-4 over `region` (reference-frame pixel coordinates). Frames whose shifted region
+/// Runs steps 1-4 over `region` (reference-frame pixel coordinates). With p.noise_estimate
+/// SideMedian and a `side_median` mask of the region's size, only the pixels the mask marks take
+/// the side median, the others the whole annulus (the detector marks those near the true horizon). Frames whose shifted region
 /// leaves their image are read with the border replicated; frames[0] is the reference. Throws
 /// std::invalid_argument for an empty region, no frame or a pixel type other than 8/16-bit.
 SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, const Window& region,
-                                       const SmallTargetParams& p, double scale_16bit);
+                                       const SmallTargetParams& p, double scale_16bit,
+                                       const cv::Mat1b& side_median = cv::Mat1b());
 
 }  // namespace dsaa::vision
