@@ -55,8 +55,13 @@ detector:
   # region is background; a thin bright line with a free end is a contrail, its tip the aircraft.
   screening: {enabled: true, seed_ratio: 3, seed_without_range_only: true, connect_ratio: 0.35, connect_peak_ratio: 0, connect_noise_k: 2,
               contrail: true, line: {min_elongation: 4, max_width_px: 10, end_px: 3, min_ridge: 3}}
+  # Small-target stage (docs/eo_detection.md): the noise of a pixel is the median of its annulus's four sides (the
+  # horizon's step beside an intruder fills one side only); detect_z 5.75 keeps the margin of 5.5 over the ring's
+  # target-free tail (largest |z| 4.98 ring, 5.21 side median: ctest -R test_eo_rendered_sky -V); regions smaller
+  # than the 200 x 200 px that threshold was set on seed lower, at the same false-alarm chance per region.
   small_target: {max_span_px: 20, filter_sigma_px: 1.0, background_sigma_px: 2.0, guard_half_px: 3, noise_half_px: 16,
-                 detect_z: 5.5, extend_z: 3.0, max_frames: 16, integration_window_s: 1.6, min_noise: 0.02, fallback_extra_z: 1.0}
+                 detect_z: 5.75, extend_z: 3.0, max_frames: 16, integration_window_s: 1.6, min_noise: 0.02, fallback_extra_z: 1.0,
+                 noise_estimate: side_median, reference_area_px: 40000}
   sobel_magnitude: l1
   window_width_px: 150
   window_height_px: 100

@@ -36,6 +36,10 @@ eo::EoConfig config(vision::RegionMode mode, double max_span_px) {
   cam.detector.small_target.max_span_px = max_span_px;
   cam.detector.small_target.max_frames = 16;
   cam.detector.small_target.integration_window_s = 1.6;
+  // The deployed noise estimate and thresholds (deploy/config/eo_detection.yaml).
+  cam.detector.small_target.noise_estimate = vision::NoiseEstimate::SideMedian;
+  cam.detector.small_target.detect_z = 5.75;
+  cam.detector.small_target.reference_area_px = 40000;
   c.cameras.push_back(cam);
   return c;
 }

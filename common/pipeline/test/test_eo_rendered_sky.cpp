@@ -73,7 +73,7 @@ TEST(EoRenderedSky, NoBlobWithoutTargetAndThePointTargetAtTwoKilometres) {
         }
     }
   }
-  std::printf("target-free: %d regions of 200 x 200 px, %d frames: largest |z| %.2f, %d blobs at detect_z %.1f\n", regions, n,
+  std::printf("target-free: %d regions of 200 x 200 px, %d frames: largest |z| %.2f, %d blobs at detect_z %.2f\n", regions, n,
               worst, false_blobs, u.params.detect_z);
   EXPECT_EQ(false_blobs, 0);
   std::printf("target-free: %d tiles of %d x %d px at their threshold %.2f: %d reach it\n", tiles, tile, tile, tile_z, tiles_over);

@@ -133,7 +133,8 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
   const bool masked = sides && !side_median.empty();
   if (masked && side_median.size() != cv::Size(region.width, region.height))
     throw std::invalid_argument("small target: the side-median mask must have the region's size");
-  const double long_count = static_cast<double>((n - g) * (2 * n + 1)), short_count = static_cast<double>((2 * g + 1) * (n - g));
+  const double inv_long = 1.0 / static_cast<double>((n - g) * (2 * n + 1));
+  const double inv_short = 1.0 / static_cast<double>((2 * g + 1) * (n - g));
   const double min_var = p.min_noise * p.min_noise;
   res.z.create(region.height, region.width);
   std::vector<float>& rms_sample = w.rms_sample;  // kept per thread, like the images
@@ -163,20 +164,27 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
         zr[c] = er[c] / rr[c];
       }
     } else {
-      for (int c = 0; c < region.width; ++c) {  // vectorised (-O3): min/max only
+      for (int c = 0; c < region.width; ++c) {  // branch-free: compares and blends only
         const int x1 = c + 2 * n + 1, xl = c + n - g, xr = c + n + g + 1;
-        const double top = (i0[x1] - o0[x1] - i0[c] + o0[c]) / long_count;
-        const double bottom = (o1[x1] - i1[x1] - o1[c] + i1[c]) / long_count;
-        const double left = (i1[xl] - i0[xl] - i1[c] + i0[c]) / short_count;
-        const double right = (i1[x1] - i0[x1] - i1[xr] + i0[xr]) / short_count;
+        const double top = (i0[x1] - o0[x1] - i0[c] + o0[c]) * inv_long;
+        const double bottom = (o1[x1] - i1[x1] - o1[c] + i1[c]) * inv_long;
+        const double left = (i1[xl] - i0[xl] - i1[c] + i0[c]) * inv_short;
+        const double right = (i1[x1] - i0[x1] - i1[xr] + i0[xr]) * inv_short;
         // The median of four: the mean of the middle two.
-        const double lo1 = std::min(top, bottom), hi1 = std::max(top, bottom);
-        const double lo2 = std::min(left, right), hi2 = std::max(left, right);
-        double var = 0.5 * (std::max(lo1, lo2) + std::min(hi1, hi2));
-        if (masked && !side_median(r, c)) var = ring_var(c);  // far from the horizon: the whole annulus
+        const double lo1 = top < bottom ? top : bottom, hi1 = top < bottom ? bottom : top;
+        const double lo2 = left < right ? left : right, hi2 = left < right ? right : left;
+        const double var = 0.5 * ((lo1 > lo2 ? lo1 : lo2) + (hi1 < hi2 ? hi1 : hi2));
         rr[c] = static_cast<float>(std::sqrt(var > min_var ? var : min_var));
-        zr[c] = er[c] / rr[c];
       }
+      if (masked) {  // far from the horizon: the whole annulus
+        const uint8_t* m = side_median.ptr<uint8_t>(r);
+        for (int c = 0; c < region.width; ++c)
+          if (!m[c]) {
+            const double var = ring_var(c);
+            rr[c] = static_cast<float>(std::sqrt(var > min_var ? var : min_var));
+          }
+      }
+      for (int c = 0; c < region.width; ++c) zr[c] = er[c] / rr[c];
     }
     if ((r & 3) == 0)
       for (int c = 0; c < region.width; c += 4) rms_sample.push_back(rr[c]);
