@@ -14,6 +14,8 @@ PACKAGES=(
   libwebsocketpp-dev libasio-dev libssl-dev openssl
   can-utils iproute2 procps
   qemu-system-x86 linux-image-amd64 busybox-static
+  podman podman-compose runc containernetworking-plugins golang-github-containernetworking-plugin-dnsname iptables
+  systemd
   chromium
   python3-numpy python3-matplotlib python3-yaml
 )

@@ -1,13 +1,17 @@
-# The simulated system as containers: the IP role (cameras, eo_detection) and the RTT role
-# (radar, fusion, navigation, avoidance) in separate containers on one bridge network, the
-# simulation (scenario, radar_sim, scene_projector) and the ground station in theirs.
-# Every container runs the UDP-only participant profile (env DSAA_PARTICIPANT_PROFILE) on its
-# bridge interface eth0 (env DSAA_DDS_INTERFACES: the profile sends only where it is told), the
-# same profile tests/netns exercises with network namespaces on a machine without a Docker
-# engine. Only the radar link (host radar_sim) and the gateway's addresses differ from the
-# one-machine configs: deploy/config/compose/.
+# The simulated system as containers, one per box (docs/deployment.md, "Containers"):
+#   sim  the scenario director (the simulated world: truth on the bus)
+#   ip   the IP box: the four camera services and eo_detection, with the scene projector
+#        standing in for the cameras on the box's own loopback (GigE Vision, as on the bench)
+#   rtt  the RTT box: radar, navigation, fusion, avoidance and the recorder, with radar_sim
+#        standing in for the radar on the box's loopback (the radar's own link)
+#   gcs  the ground station gateway (MAVLink link, web monitor)
+# Each container is its own network host on one internal bridge network (no route beyond it)
+# and runs the UDP-only participant profile (env DSAA_PARTICIPANT_PROFILE) on its bridge
+# interface eth0 (env DSAA_DDS_INTERFACES): DDS between the boxes goes over the bridge only.
 #
-#   docker compose -f deploy/compose/docker-compose.yml up --build
+#   scripts/compose.sh up|wait|down|test     podman, image from build/ (this machine, CI)
+#   docker compose -f deploy/compose/docker-compose.yml up --build   (a Docker host: the
+#       Dockerfile builds the same layout from source)
 x-dsaa: &dsaa
   build: {context: ../.., dockerfile: deploy/compose/Dockerfile}
   image: dsaa:latest
@@ -15,33 +19,36 @@ x-dsaa: &dsaa
     DSAA_DOMAIN_ID: "0"
     DSAA_PARTICIPANT_PROFILE: dsaa_participant_udp
     DSAA_DDS_INTERFACES: eth0
+    DSAA_QOS_FILE: /dsaa/deploy/qos/dsaa_qos.xml
   networks: [dsaa]
   shm_size: "512m"
+  # logs, health summaries and the recording (scripts/compose.sh: DSAA_COMPOSE_OUT)
+  volumes: ["${DSAA_COMPOSE_OUT:-../../out/compose}:/out"]
 
 services:
-  scenario:
-    <<: *dsaa
-    command: [build/bin/scenario, --config, deploy/config/scenario.yaml]
-  radar_sim:
-    <<: *dsaa
-    command: [build/bin/radar_sim, --config, deploy/config/compose/radar_sim.yaml]
-  scene_projector:
-    <<: *dsaa
-    command: [build/bin/scene_projector, --config, deploy/config/scene_projector.yaml]
-    network_mode: "service:ip"   # GigE Vision on the IP box's loopback, as on the bench
   ip:
     <<: *dsaa
-    # The IP box: the four camera services and eo_detection in one container.
-    command: [build/bin/dsaa-launch, --topology, deploy/topologies/compose_ip.yaml, --out, /tmp/ip]
+    container_name: ${DSAA_COMPOSE_PROJECT:-dsaa}_ip
+    # NET_ADMIN in its own network namespace only: the cameras' loopback addresses
+    cap_add: [NET_ADMIN]
+    command: [/bin/sh, -c, "services/scene_projector/setup_loopback.sh 11 4 >/dev/null &&
+              exec build/bin/dsaa-launch --bin build/bin --topology deploy/topologies/compose_ip.yaml --out /out/ip"]
   rtt:
     <<: *dsaa
-    # The RTT box: radar, navigation, fusion, avoidance.
-    command: [build/bin/dsaa-launch, --topology, deploy/topologies/compose_rtt.yaml, --out, /tmp/rtt]
-  gcs_gateway:
+    container_name: ${DSAA_COMPOSE_PROJECT:-dsaa}_rtt
+    command: [build/bin/dsaa-launch, --bin, build/bin, --topology, deploy/topologies/compose_rtt.yaml, --out, /out/rtt]
+  gcs:
     <<: *dsaa
+    container_name: ${DSAA_COMPOSE_PROJECT:-dsaa}_gcs
     command: [build/bin/gcs_gateway, --config, deploy/config/compose/gcs_gateway.yaml]
-    ports: ["8080:8080", "14550:14550/udp"]
+  sim:
+    <<: *dsaa
+    container_name: ${DSAA_COMPOSE_PROJECT:-dsaa}_sim
+    # started last; its exit (the encounter over) ends the run
+    depends_on: [ip, rtt, gcs]
+    command: [build/bin/dsaa-launch, --bin, build/bin, --topology, deploy/topologies/compose_sim.yaml, --out, /out/sim]
 
 networks:
   dsaa:
     driver: bridge
+    internal: true

@@ -26,6 +26,7 @@
 #include "dsaa/can/socket.hpp"
 #include "monitor.hpp"
 #include "topology.hpp"
+#include "units.hpp"
 
 using namespace dsaa;
 namespace fs = std::filesystem;
@@ -88,7 +89,8 @@ void print_status(const launch::Topology& t, std::vector<Running>& procs, const 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string topo_path, out_dir = "out/run", bin_dir = DSAA_BIN_DIR;
+  std::string topo_path, out_dir = "out/run", bin_dir = DSAA_BIN_DIR, units_dir;
+  launch::UnitOptions units;
   int domain = -1;
   double duration = 0;
   try {
@@ -103,8 +105,14 @@ int main(int argc, char** argv) {
       else if (a == "--bin") bin_dir = val();
       else if (a == "--domain") domain = std::stoi(val());
       else if (a == "--duration") duration = std::stod(val());
+      else if (a == "--systemd") units_dir = val();
+      else if (a == "--box") units.box = val();
+      else if (a == "--prefix") units.prefix = val();
+      else if (a == "--user") units.user = val();
       else if (a == "--help") {
-        std::cout << "usage: dsaa-launch --topology FILE [--out DIR] [--domain N] [--bin DIR] [--duration S]\n";
+        std::cout << "usage: dsaa-launch --topology FILE [--out DIR] [--domain N] [--bin DIR] [--duration S]\n"
+                     "       dsaa-launch --topology FILE --systemd DIR --box NAME [--prefix /opt/dsaa] [--user dsaa]\n"
+                     "         (writes the topology's systemd units and dsaa-NAME.target into DIR, starts nothing)\n";
         return 0;
       } else throw std::invalid_argument("unknown argument '" + a + "'");
     }
@@ -124,6 +132,27 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (domain >= 0) topo.domain_id = domain;
+  if (!units_dir.empty()) {
+    // The aircraft: the same topology as systemd units (docs/deployment.md, "The aircraft").
+    try {
+      if (units.prefix.empty()) units.prefix = "/opt/dsaa";
+      // The configs a topology names live in the deploy/ folder above topologies/.
+      units.source_deploy = fs::absolute(topo_path).parent_path().parent_path().string();
+      const auto files = launch::systemd_units(topo, units);
+      fs::create_directories(units_dir);
+      for (const auto& [name, text] : files) {
+        std::ofstream f(fs::path(units_dir) / name);
+        f << text;
+        if (!f) throw std::runtime_error("cannot write " + (fs::path(units_dir) / name).string());
+      }
+      std::printf("dsaa-launch: %zu units of topology '%s' in %s (dsaa-%s.target)\n", files.size(), topo.name.c_str(),
+                  units_dir.c_str(), units.box.c_str());
+      return 0;
+    } catch (const std::exception& e) {
+      std::cerr << "dsaa-launch: error: --systemd: " << e.what() << "\n";
+      return 2;
+    }
+  }
   if (duration > 0) topo.max_duration_s = duration;
   const int dds_domain = topo.domain_id >= 0 ? topo.domain_id : 0;
   fs::create_directories(topo.log_dir);
@@ -172,11 +201,15 @@ int main(int argc, char** argv) {
     argv_s.insert(argv_s.end(), s.args.begin(), s.args.end());
     try {
       Running r{s, runtime::ChildProcess::spawn(argv_s, topo.log_dir + "/" + s.name + ".log", {}, s.nice,
-                                                s.realtime_priority),
+                                                s.realtime_priority, s.cpus),
                 argv_s, false, 0, {}};
       std::string sched;
       if (s.nice != 0) sched += " nice " + std::to_string(s.nice);
       if (s.realtime_priority > 0) sched += " SCHED_FIFO " + std::to_string(s.realtime_priority) + " requested";
+      if (!s.cpus.empty()) {
+        sched += " cpus";
+        for (int c : s.cpus) sched += " " + std::to_string(c);
+      }
       std::printf("  started %-16s pid %d%s\n", s.name.c_str(), r.proc.pid(), sched.c_str());
       procs.push_back(std::move(r));
     } catch (const std::exception& e) {
@@ -216,7 +249,7 @@ int main(int argc, char** argv) {
           const std::string log_path =
               topo.log_dir + "/" + r.spec.name + ".restart" + std::to_string(r.restarts) + ".log";
           try {
-            r.proc = runtime::ChildProcess::spawn(r.argv, log_path, {}, r.spec.nice, r.spec.realtime_priority);
+            r.proc = runtime::ChildProcess::spawn(r.argv, log_path, {}, r.spec.nice, r.spec.realtime_priority, r.spec.cpus);
             r.reported = false;
             r.died.clear();
             std::fprintf(stderr, "dsaa-launch: RESTARTED %s (%d of %d), pid %d, log %s\n", r.spec.name.c_str(),

@@ -27,7 +27,7 @@ Topology load_topology(const std::string& path, const std::string& bin_dir, cons
   std::set<std::string> names;
   for (const auto& s : c.list("services")) {
     s.check_keys({"name", "binary", "config", "args", "start_after_s", "ends_run", "required", "nice", "realtime_priority",
-                  "max_restarts", "stop_first", "nav_path"});
+                  "max_restarts", "stop_first", "nav_path", "cpus"});
     ServiceSpec spec;
     spec.name = s.get<std::string>("name");
     if (!names.insert(spec.name).second) s.fail("name", "duplicate service name '" + spec.name + "'");
@@ -50,6 +50,19 @@ Topology load_topology(const std::string& path, const std::string& bin_dir, cons
     spec.realtime_priority = int_key("realtime_priority", 0, 99);
     spec.max_restarts = int_key("max_restarts", 0, 100);
     spec.stop_first = s.get<bool>("stop_first", false);
+    if (s.has("cpus")) {
+      const auto& n = s.node()["cpus"];
+      if (!n.IsSequence()) s.fail("cpus", "must be a list of CPU numbers, e.g. [2, 3]");
+      for (std::size_t i = 0; i < n.size(); ++i) {
+        double v = -1;
+        try {
+          v = n[i].as<double>();
+        } catch (const std::exception&) {
+        }
+        if (v < 0 || v > 1023 || v != std::floor(v)) s.fail("cpus", "entry " + std::to_string(i) + " is not a CPU number 0..1023");
+        spec.cpus.push_back(static_cast<int>(v));
+      }
+    }
     spec.nav_path = s.get_enum("nav_path", {"", "can", "dds"}, "");
     t.services.push_back(spec);
   }

@@ -17,6 +17,7 @@ struct ServiceSpec {
   int nice = 0;             // scheduling niceness of the process and all its threads (-20..19)
   int realtime_priority = 0;  // 1..99: SCHED_FIFO at this priority (needs CAP_SYS_NICE); 0: normal
   int max_restarts = 0;     // a death (other than the ends_run service's clean exit) restarts it up to this often
+  std::vector<int> cpus;    // CPU affinity (empty: every CPU); the units' CPUAffinity=
   bool stop_first = false;  // stopped (and waited for) before the others, while its peers are still up
   std::string nav_path;     // "can": started only on a host with AF_CAN; "dds": only on one without; "": always
 };

@@ -1,10 +1,12 @@
-# The IP box in the compose simulation: the four camera services and eo_detection.
+# The IP box in the compose simulation (deploy/compose): the four camera services and
+# eo_detection; the scene projector stands in for the cameras on the box's loopback.
 topology:
   name: compose_ip
   status_period_s: 10
   services:
     - {name: eo_detection, binary: eo_detection, config: ../config/eo_detection.yaml}
-    - {name: camera.pan, binary: camera, config: ../config/camera_pan.yaml}
-    - {name: camera.color, binary: camera, config: ../config/camera_color.yaml}
-    - {name: camera.ir_left, binary: camera, config: ../config/camera_ir_left.yaml}
-    - {name: camera.ir_right, binary: camera, config: ../config/camera_ir_right.yaml}
+    - {name: camera.pan, binary: camera, config: ../config/camera_pan.yaml, max_restarts: 2}
+    - {name: camera.color, binary: camera, config: ../config/camera_color.yaml, max_restarts: 2}
+    - {name: camera.ir_left, binary: camera, config: ../config/camera_ir_left.yaml, max_restarts: 2}
+    - {name: camera.ir_right, binary: camera, config: ../config/camera_ir_right.yaml, max_restarts: 2}
+    - {name: scene_projector, binary: scene_projector, config: ../config/scene_projector.yaml, nice: 10}

@@ -88,7 +88,10 @@ int main(int argc, char** argv) {
 
     std::vector<std::unique_ptr<TopicState>> topics;
     for (const auto& spec : catalogue) {
-      if (exclude.count(spec.key)) continue;
+      if (exclude.count(spec.key)) {
+        svc.topic(spec.key, spec.default_name);  // its topics: key stays valid (read, not recorded)
+        continue;
+      }
       auto ts = std::make_unique<TopicState>();
       ts->spec = spec;
       ts->name = svc.topic(spec.key, spec.default_name);

@@ -47,7 +47,7 @@ gcs_gateway:
     max_eo_answers: 40
     max_windows: 4
     range_rings_m: [1000, 2000, 5000, 10000]
-  cameras: [pan, color, ir_left, ir_right]
+  cameras: []                 # the frames stay on the IP box (docs/deployment.md, "Containers")
 topics:
   nav_state: dsaa/nav/state
   tracks: dsaa/tracks

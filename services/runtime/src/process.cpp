@@ -16,11 +16,18 @@
 namespace dsaa::runtime {
 
 ChildProcess ChildProcess::spawn(const std::vector<std::string>& argv, const std::string& log_path,
-                                 const std::vector<std::string>& extra_env, int nice, int realtime_priority) {
+                                 const std::vector<std::string>& extra_env, int nice, int realtime_priority,
+                                 const std::vector<int>& cpus) {
   if (argv.empty()) throw std::runtime_error("spawn: empty argv");
   if (nice < -20 || nice > 19) throw std::runtime_error("spawn: nice " + std::to_string(nice) + " outside [-20, 19]");
   if (realtime_priority < 0 || realtime_priority > 99)
     throw std::runtime_error("spawn: realtime_priority " + std::to_string(realtime_priority) + " outside [0, 99]");
+  cpu_set_t cpu_set;
+  CPU_ZERO(&cpu_set);
+  for (int c : cpus) {
+    if (c < 0 || c >= CPU_SETSIZE) throw std::runtime_error("spawn: cpu " + std::to_string(c) + " outside [0, " + std::to_string(CPU_SETSIZE) + ")");
+    CPU_SET(c, &cpu_set);
+  }
   if (access(argv[0].c_str(), X_OK) != 0)
     throw std::runtime_error("spawn: '" + argv[0] + "' is not executable: " + std::strerror(errno));
   int log_fd = -1;
@@ -49,6 +56,7 @@ ChildProcess ChildProcess::spawn(const std::vector<std::string>& argv, const std
       sp.sched_priority = realtime_priority;
       sched_setscheduler(0, SCHED_FIFO, &sp);
     }
+    if (!cpus.empty()) sched_setaffinity(0, sizeof cpu_set, &cpu_set);
     execv(args[0], args.data());
     _exit(127);
   }
