@@ -33,10 +33,12 @@ say() { echo "compose: $*" >&2; }
 # run paths and defaults point into it) and /dsaa links to it, the compose file's working
 # directory as in the Dockerfile's image.
 binaries() {
-  { grep -oh 'build/bin/[A-Za-z0-9_.-]*' "$compose_file" | sed 's|build/bin/||'
-    for t in $(grep -oh 'deploy/topologies/[A-Za-z0-9_.-]*\.yaml' "$compose_file" | sort -u); do
-      grep -oh 'binary: *[A-Za-z0-9_.-]*' "$here/$t" | sed 's/binary: *//'
-    done; } | sort -u
+  # the launcher (deploy/compose/start_box.sh), what the compose file starts itself, and what
+  # the boxes' topologies (deploy/topologies/compose_*.yaml) start
+  { echo dsaa-launch
+    grep -oh 'build/bin/[A-Za-z0-9_.-]*' "$compose_file" | sed 's|build/bin/||'
+    cat "$here"/deploy/topologies/compose_*.yaml | grep -oh 'binary: *[A-Za-z0-9_.-]*' | sed 's/binary: *//'
+  } | sort -u
 }
 
 image() {
@@ -96,6 +98,27 @@ check_podman() {
 
 pc() { podman-compose -p "$project" -f "$compose_file" "$@"; }
 
+grant_rt() {
+  # podman-compose 1.0.3 does not pass the compose file's cpu_rt_runtime (docker compose does):
+  # on a cgroup-v1 host with real-time group scheduling, give each such container its budget
+  # from the host (podman's parent cgroup first: it must hold the sum of its children's). The
+  # containers' start_box.sh waits for it. Nothing to do elsewhere (cgroup v2, no RT groups).
+  local base=/sys/fs/cgroup/cpu svc val cg total=0
+  [ -f "$base/cpu.rt_runtime_us" ] || return 0
+  local wanted
+  wanted="$(/usr/bin/python3 -c 'import sys, yaml
+for n, s in yaml.safe_load(open(sys.argv[1]))["services"].items():
+    if s.get("cpu_rt_runtime"): print(n, int(s["cpu_rt_runtime"]))' "$compose_file")"
+  while read -r svc val; do total=$((total + val)); done <<<"$wanted"
+  while read -r svc val; do
+    [ -n "$svc" ] || continue
+    cg="$base$(podman inspect -f '{{.State.CgroupPath}}' "${project}_$svc")"
+    [ -f "$cg/cpu.rt_runtime_us" ] || { say "no cgroup $cg for ${project}_$svc: it runs without real-time budget"; continue; }
+    [ "$(cat "$(dirname "$cg")/cpu.rt_runtime_us")" -ge "$total" ] || echo "$total" >"$(dirname "$cg")/cpu.rt_runtime_us"
+    echo "$val" >"$cg/cpu.rt_runtime_us"
+  done <<<"$wanted"
+}
+
 up() {
   image
   check_podman
@@ -103,6 +126,7 @@ up() {
   rm -rf "$out"
   mkdir -p "$out"
   pc up -d >"$out/compose_up.log" 2>&1 || { cat "$out/compose_up.log" >&2; say "podman-compose up failed"; exit 1; }
+  grant_rt
   say "up: $(podman ps --filter "label=io.podman.compose.project=$project" --format '{{.Names}}' | tr '\n' ' ')"
 }
 

@@ -30,13 +30,20 @@ services:
     <<: *dsaa
     container_name: ${DSAA_COMPOSE_PROJECT:-dsaa}_ip
     # NET_ADMIN in its own network namespace only: the cameras' loopback addresses
-    cap_add: [NET_ADMIN]
-    command: [/bin/sh, -c, "services/scene_projector/setup_loopback.sh 11 4 >/dev/null &&
-              exec build/bin/dsaa-launch --bin build/bin --topology deploy/topologies/compose_ip.yaml --out /out/ip"]
+    cap_add: [NET_ADMIN, SYS_NICE]
+    # eo_detection SCHED_FIFO as on the bench (the 5 ms IP <-> RTT exchange): a real-time
+    # budget of 300 ms per second, and 8x a process's CPU weight against whatever else runs
+    cpu_rt_runtime: 300000
+    cpu_shares: 8192
+    command: [/bin/sh, deploy/compose/start_box.sh, ip]
   rtt:
     <<: *dsaa
     container_name: ${DSAA_COMPOSE_PROJECT:-dsaa}_rtt
-    command: [build/bin/dsaa-launch, --bin, build/bin, --topology, deploy/topologies/compose_rtt.yaml, --out, /out/rtt]
+    # fusion and the recorder SCHED_FIFO as on the bench
+    cap_add: [SYS_NICE]
+    cpu_rt_runtime: 300000
+    cpu_shares: 8192
+    command: [/bin/sh, deploy/compose/start_box.sh, rtt]
   gcs:
     <<: *dsaa
     container_name: ${DSAA_COMPOSE_PROJECT:-dsaa}_gcs
@@ -46,7 +53,7 @@ services:
     container_name: ${DSAA_COMPOSE_PROJECT:-dsaa}_sim
     # started last; its exit (the encounter over) ends the run
     depends_on: [ip, rtt, gcs]
-    command: [build/bin/dsaa-launch, --bin, build/bin, --topology, deploy/topologies/compose_sim.yaml, --out, /out/sim]
+    command: [/bin/sh, deploy/compose/start_box.sh, sim]
 
 networks:
   dsaa:

@@ -7,10 +7,10 @@ topology:
   name: compose_rtt
   status_period_s: 10
   services:
-    - {name: recorder, binary: recorder, config: ../config/recorder.yaml, stop_first: true,
+    - {name: recorder, binary: recorder, config: ../config/recorder.yaml, stop_first: true, realtime_priority: 10,
        args: [--set, recorder.path=/out/recording.db, --set, "recorder.exclude=[pan_image, color_image, ir_left_image, ir_right_image]"]}
     - {name: radar, binary: radar, config: ../config/radar.yaml}
     - {name: navigation, binary: navigation, config: ../config/navigation.yaml}
-    - {name: fusion, binary: fusion, config: ../config/fusion.yaml}
+    - {name: fusion, binary: fusion, config: ../config/fusion.yaml, realtime_priority: 20}
     - {name: avoidance, binary: avoidance, config: ../config/avoidance.yaml, args: [--set, avoidance.mode=advisory]}
     - {name: radar_sim, binary: radar_sim, config: ../config/radar_sim.yaml}

@@ -139,8 +139,8 @@ def main():
     check(eo["requests"] > 100, f"EO requests on the firm track: {eo['requests']} (> 100)")
     check(eo["unanswered"] == 0, f"every EO request answered ({eo['unanswered']} unanswered)")
     # The main job (docs/evaluation.md): 128 correct, 110 missed, the first at 2.5 km.
-    check((eo["correct_pct"] or 0) > 25 and (eo["first_detection_range_m"] or 0) > 1500,
-          f"EO detections correct: {eo['correct_pct']} % (> 25), the first at {eo['first_detection_range_m']} m (> 1500)")
+    check((eo["correct_pct"] or 0) > 40 and (eo["first_detection_range_m"] or 0) > 2000,
+          f"EO detections correct: {eo['correct_pct']} % (> 40), the first at {eo['first_detection_range_m']} m (> 2000)")
     fused = s["angle_errors_deg"]["fused"]["azimuth"]["n"]
     check(fused > 100 and s["tracks"]["unassociated_firm_samples"] == 0,
           f"firm tracks: {fused} firm-track samples, {s['tracks']['unassociated_firm_samples']} matching no intruder")
