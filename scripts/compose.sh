@@ -53,7 +53,7 @@ image() {
     printf '%s\n' "${bins[@]}"
     ldd "${bins[@]}" | awk '/=> \// {print $3} /^\t\/[^ ]*ld-linux/ {print $1}'
     ls /lib/x86_64-linux-gnu/libnss_files.so.2 /lib/x86_64-linux-gnu/libnss_dns.so.2 /bin/busybox
-    find "$here/deploy" "$build/share/gcs_web" -type f
+    find "$here/deploy" "$build/share/gcs_web" -type f ! -name ca.key
     echo "$here/services/scene_projector/setup_loopback.sh"
   } | sort -u)"
   # The tag is a digest of every file's content: an unchanged build reuses the image.
