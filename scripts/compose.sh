@@ -99,16 +99,16 @@ check_podman() {
 pc() { podman-compose -p "$project" -f "$compose_file" "$@"; }
 
 grant_rt() {
-  # podman-compose 1.0.3 does not pass the compose file's cpu_rt_runtime (docker compose does):
-  # on a cgroup-v1 host with real-time group scheduling, give each such container its budget
-  # from the host (podman's parent cgroup first: it must hold the sum of its children's). The
+  # On a cgroup-v1 host with real-time group scheduling a container has no real-time budget
+  # (podman-compose 1.0.3 has no cpu_rt_runtime): give each container the compose file's
+  # x-rt-runtime-us from the host (podman's parent cgroup first: it must hold the sum of its children's). The
   # containers' start_box.sh waits for it. Nothing to do elsewhere (cgroup v2, no RT groups).
   local base=/sys/fs/cgroup/cpu svc val cg total=0
   [ -f "$base/cpu.rt_runtime_us" ] || return 0
   local wanted
   wanted="$(/usr/bin/python3 -c 'import sys, yaml
 for n, s in yaml.safe_load(open(sys.argv[1]))["services"].items():
-    if s.get("cpu_rt_runtime"): print(n, int(s["cpu_rt_runtime"]))' "$compose_file")"
+    if s.get("x-rt-runtime-us"): print(n, int(s["x-rt-runtime-us"]))' "$compose_file")"
   while read -r svc val; do total=$((total + val)); done <<<"$wanted"
   while read -r svc val; do
     [ -n "$svc" ] || continue

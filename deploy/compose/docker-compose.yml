@@ -31,9 +31,10 @@ services:
     container_name: ${DSAA_COMPOSE_PROJECT:-dsaa}_ip
     # NET_ADMIN in its own network namespace only: the cameras' loopback addresses
     cap_add: [NET_ADMIN, SYS_NICE]
-    # eo_detection SCHED_FIFO as on the bench (the 5 ms IP <-> RTT exchange): a real-time
-    # budget of 300 ms per second, and 8x a process's CPU weight against whatever else runs
-    cpu_rt_runtime: 300000
+    # eo_detection SCHED_FIFO as on the bench (the 5 ms IP <-> RTT exchange): on a cgroup-v1
+    # host with real-time group scheduling a budget of 300 ms per second (compose.sh grants it;
+    # with Docker on such a host use cpu_rt_runtime), and 8x a process's CPU weight
+    x-rt-runtime-us: 300000
     cpu_shares: 8192
     command: [/bin/sh, deploy/compose/start_box.sh, ip]
   rtt:
@@ -41,7 +42,7 @@ services:
     container_name: ${DSAA_COMPOSE_PROJECT:-dsaa}_rtt
     # fusion and the recorder SCHED_FIFO as on the bench
     cap_add: [SYS_NICE]
-    cpu_rt_runtime: 300000
+    x-rt-runtime-us: 300000
     cpu_shares: 8192
     command: [/bin/sh, deploy/compose/start_box.sh, rtt]
   gcs:

@@ -5,7 +5,8 @@
 #   (NET_ADMIN, the container's own network namespace).
 # - On a cgroup-v1 host with real-time group scheduling a container starts with no real-time
 #   budget, so the topology's SCHED_FIFO services would run normally: wait (at most 20 s) for
-#   the budget (cpu_rt_runtime in the compose file; scripts/compose.sh grants it under podman).
+#   the budget (x-rt-runtime-us in the compose file; scripts/compose.sh grants it under podman)
+#   when the topology asks for real-time priorities.
 set -e
 box="$1"
 topology="deploy/topologies/compose_$box.yaml"
