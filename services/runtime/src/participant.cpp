@@ -1,10 +1,12 @@
 #include "dsaa/runtime/participant.hpp"
 
 #include <arpa/inet.h>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/TCPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/UDPv6TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <ifaddrs.h>
 #include <netinet/in.h>
@@ -133,6 +135,42 @@ void apply_security(DomainParticipantQos& qos, const DdsSecurity& sec) {
   set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
 
+/// Networks without multicast: the participant discovers through Fast DDS discovery servers
+/// (`fast-discovery-server -i N -l IP -p PORT`) instead of SPDP multicast. `list` is
+/// "IP:PORT;IP:PORT" (env DSAA_DISCOVERY_SERVERS), the position of an entry being its server id
+/// (as ROS_DISCOVERY_SERVER); an empty entry skips an id. Returns the summary for the log.
+std::string apply_discovery_servers(DomainParticipantQos& qos, const std::string& list) {
+  namespace fr = eprosima::fastrtps::rtps;
+  auto& dc = qos.wire_protocol().builtin.discovery_config;
+  std::string summary;
+  std::size_t start = 0;
+  for (int id = 0; start <= list.size(); ++id) {
+    const std::size_t end = std::min(list.find(';', start), list.size());
+    const std::string entry = list.substr(start, end - start);
+    start = end + 1;
+    if (entry.empty()) continue;
+    const auto colon = entry.rfind(':');
+    in_addr a{};
+    const std::string ip = entry.substr(0, colon == std::string::npos ? entry.size() : colon);
+    const std::string port = colon == std::string::npos ? "" : entry.substr(colon + 1);
+    char* rest = nullptr;
+    const long p = port.empty() ? 0 : std::strtol(port.c_str(), &rest, 10);
+    if (inet_pton(AF_INET, ip.c_str(), &a) != 1 || p <= 0 || p > 65535 || (rest && *rest))
+      throw DdsError("DSAA_DISCOVERY_SERVERS: entry '" + entry + "' is not IPv4:PORT (e.g. 10.0.0.2:11811)");
+    fr::RemoteServerAttributes server;
+    fr::get_server_client_default_guidPrefix(id, server.guidPrefix);
+    fr::Locator_t loc;
+    fr::IPLocator::setIPv4(loc, ip);
+    loc.port = static_cast<uint32_t>(p);
+    server.metatrafficUnicastLocatorList.push_back(loc);
+    dc.m_DiscoveryServers.push_back(server);
+    summary += (summary.empty() ? "" : ", ") + std::to_string(id) + "@" + entry;
+  }
+  if (summary.empty()) throw DdsError("DSAA_DISCOVERY_SERVERS is set but names no server (IP:PORT;IP:PORT)");
+  dc.discoveryProtocol = fr::DiscoveryProtocol_t::CLIENT;
+  return "discovery servers " + summary;
+}
+
 }  // namespace
 
 bool parse_switch(const std::string& value, const std::string& what) {
@@ -175,6 +213,7 @@ Participant::Participant(const std::string& name, int domain_id, const std::stri
   if (factory->get_participant_qos_from_profile(profile, pqos) != ReturnCode_t::RETCODE_OK)
     throw DdsError("participant QoS profile '" + profile + "' not found in '" + qos_file + "'");
   transports_ = bound_transports(pqos, interface_addresses(interfaces), profile);
+  if (const char* ds = std::getenv("DSAA_DISCOVERY_SERVERS"); ds && *ds) transports_ += "; " + apply_discovery_servers(pqos, ds);
   pqos.name(name);
   if (security_.enabled) apply_security(pqos, security_);
   participant_ = factory->create_participant(domain_id, pqos);

@@ -165,6 +165,22 @@ TEST(RuntimeTransports, UdpProfileNeedsItsInterfacesNamed) {
   EXPECT_EQ(addr.transports(), "UDPv4 on 127.0.0.1");
 }
 
+TEST(RuntimeTransports, DiscoveryServersFromTheEnvironment) {
+  // DSAA_DISCOVERY_SERVERS makes the participant a client of those servers (networks without
+  // multicast; the exchange itself: test_netns_split, DiscoveryServerWithoutMulticast).
+  setenv("DSAA_DISCOVERY_SERVERS", "127.0.0.1:11811;;127.0.0.1:11813", 1);
+  {
+    runtime::Participant p("rt_ds", test_domain(), kQos, "dsaa_participant_udp", {"lo"});
+    EXPECT_NE(p.transports().find("discovery servers 0@127.0.0.1:11811, 2@127.0.0.1:11813"), std::string::npos) << p.transports();
+  }
+  for (const char* bad : {"127.0.0.1", "127.0.0.1:0", "localhost:11811", "127.0.0.1:11811x", ";"}) {
+    setenv("DSAA_DISCOVERY_SERVERS", bad, 1);
+    const std::string e = error_of([] { runtime::Participant p("rt_ds_bad", test_domain(), kQos, "dsaa_participant_udp", {"lo"}); });
+    EXPECT_NE(e.find("DSAA_DISCOVERY_SERVERS"), std::string::npos) << bad << ": " << e;
+  }
+  unsetenv("DSAA_DISCOVERY_SERVERS");
+}
+
 TEST(RuntimeTransports, BadInterfacesAreNamedInTheError) {
   EXPECT_NE(error_of([] { runtime::Participant p("rt_x", test_domain(), kQos, "dsaa_participant_udp", {"nosuch0"}); })
                 .find("no network interface 'nosuch0'"),
