@@ -6,7 +6,7 @@
 #       copies the box's binaries, deploy/ and the web monitor under DIR/PREFIX, its units
 #       (deploy/systemd/<box>, generated from deploy/topologies/aircraft_<box>.yaml) into
 #       DIR/etc/systemd/system, a default /etc/dsaa/dsaa.env, and the list of Debian runtime
-#       packages the binaries need into PREFIX/share/dsaa/debian-packages.txt. With DIR = /
+#       packages the binaries need into PREFIX/share/dsaa/debian-packages-<box>.txt. With DIR = /
 #       (the default; root): also the `dsaa` account, daemon-reload and enable dsaa-<box>.target.
 #   scripts/install_aircraft.sh --units
 #       regenerates deploy/systemd/{ip,rtt} from the aircraft topologies (commit the result)
@@ -52,11 +52,17 @@ DSAA_DOMAIN_ID=0
 EOF
   fi
   # The Debian packages holding the libraries the binaries load (apt-get install them on the box).
-  local lib
-  for lib in $(ldd "${bins[@]}" | awk '/=> \// {print $3}' | sort -u); do
-    dpkg -S "$lib" 2>/dev/null || dpkg -S "$(realpath "$lib")" 2>/dev/null || say "no Debian package holds $lib"
-  done | cut -d: -f1 | sort -u >"$dest/share/dsaa/debian-packages.txt"
-  say "box $box: $(ls "$here/deploy/systemd/$box" | wc -l) units, ${#bins[@]} binaries under $dest; packages: $dest/share/dsaa/debian-packages.txt"
+  # (one dpkg -S for all; a library dpkg knows only by its merged-/usr path: a second one)
+  local libs owners lib missing=()
+  libs="$(ldd "${bins[@]}" | awk '/=> \// {print $3}' | sort -u)"
+  owners="$(echo "$libs" | xargs dpkg -S 2>/dev/null || true)"
+  for lib in $libs; do grep -q ": $lib\$" <<<"$owners" || missing+=("$(realpath "$lib")"); done
+  if [ ${#missing[@]} -gt 0 ]; then
+    owners+=$'\n'"$(dpkg -S "${missing[@]}" 2>/dev/null || true)"
+    for lib in "${missing[@]}"; do grep -q ": $lib\$" <<<"$owners" || say "no Debian package holds $lib"; done
+  fi
+  grep ': /' <<<"$owners" | cut -d: -f1 | tr ',' '\n' | tr -d ' ' | sort -u >"$dest/share/dsaa/debian-packages-$box.txt"
+  say "box $box: $(ls "$here/deploy/systemd/$box" | wc -l) units, ${#bins[@]} binaries under $dest; packages: $dest/share/dsaa/debian-packages-$box.txt"
   if [ "$root" = "" ] || [ "$root" = / ]; then
     id dsaa >/dev/null 2>&1 || useradd --system --home-dir /var/lib/dsaa --shell /usr/sbin/nologin dsaa
     if [ -d /run/systemd/system ]; then
@@ -84,13 +90,12 @@ check() {  # check DIR
   # and the rest the units order against) are the ones the systemd package installs.
   mkdir -p "$dir/root/usr/lib/systemd"
   cp -r /usr/lib/systemd/system "$dir/root/usr/lib/systemd/"
-  for u in "$dir"/root/etc/systemd/system/dsaa-*; do
-    if ! out="$(systemd-analyze verify --root="$dir/root" "$u" 2>&1)"; then
-      say "FAIL systemd-analyze verify $(basename "$u"):"; echo "$out" >&2; rc=1
-    elif [ -n "$out" ]; then
-      say "FAIL systemd-analyze verify $(basename "$u") warns:"; echo "$out" >&2; rc=1
-    fi
-  done
+  # One run over every unit (each message names its unit); any message fails the check.
+  if ! out="$(systemd-analyze verify --root="$dir/root" "$dir"/root/etc/systemd/system/dsaa-* 2>&1)"; then
+    say "FAIL systemd-analyze verify:"; echo "$out" >&2; rc=1
+  elif [ -n "$out" ]; then
+    say "FAIL systemd-analyze verify warns:"; echo "$out" >&2; rc=1
+  fi
   [ "$rc" = 0 ] && say "ok: $(ls "$dir"/root/etc/systemd/system/dsaa-* | wc -l) units verified"
   return "$rc"
 }
