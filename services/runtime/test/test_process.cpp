@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <sched.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -59,6 +60,20 @@ TEST(Process, RealtimePriorityIsSetInTheChild) {
   }
   EXPECT_EQ(policy, 1);
   EXPECT_EQ(prio, 5);
+}
+
+TEST(Process, CpuAffinityIsSetInTheChild) {
+  // The child reads its own allowed CPUs (/proc/self/status); a topology's `cpus` key.
+  const std::string log = ::testing::TempDir() + "/proc_cpus.log";
+  std::remove(log.c_str());
+  auto p = ChildProcess::spawn({"/bin/sh", "-c", "grep Cpus_allowed_list /proc/self/status"}, log, {}, 0, 0, {0});
+  ASSERT_TRUE(p.wait_for(5000ms).has_value());
+  std::ifstream in(log);
+  std::string key, list;
+  in >> key >> list;
+  EXPECT_EQ(list, "0");
+  EXPECT_THROW(ChildProcess::spawn({"/bin/true"}, "", {}, 0, 0, {-1}), std::runtime_error);
+  EXPECT_THROW(ChildProcess::spawn({"/bin/true"}, "", {}, 0, 0, {CPU_SETSIZE}), std::runtime_error);
 }
 
 TEST(Process, StopTerminatesAndKillsStubbornChildren) {
