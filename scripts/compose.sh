@@ -85,6 +85,11 @@ image() {
   podman tag "localhost/dsaa:$digest" localhost/dsaa:latest
   say "built image dsaa:$digest ($(du -sm "$root" | cut -f1) MB, $(echo "$files" | wc -l) files)"
   rm -rf "$root"
+  # The images of earlier builds go (400 MB each); one a container still uses stays.
+  local old
+  for old in $(podman images --format '{{.Repository}}:{{.Tag}}' | grep '^localhost/dsaa:' | grep -v -e ":$digest\$" -e ':latest$'); do
+    podman rmi "$old" >/dev/null 2>&1 || true
+  done
 }
 
 check_podman() {
