@@ -20,8 +20,8 @@ class ChildProcess {
   /// (appended), otherwise they are inherited. `nice` (-20..19) and `realtime_priority` (0: the
   /// normal scheduler; 1..99: SCHED_FIFO at that priority, needs CAP_SYS_NICE, otherwise the
   /// child runs normally) are set in the child before exec, so every thread it creates inherits
-  /// them; so is `cpus` (the CPU affinity; empty: every CPU; a CPU the machine lacks leaves the
-  /// child on every CPU). Throws std::runtime_error on failure.
+  /// them; so is `cpus` (the CPU affinity; empty: every CPU; CPUs the machine lacks are ignored,
+  /// with none of them there the child runs on every CPU). Throws std::runtime_error on failure.
   static ChildProcess spawn(const std::vector<std::string>& argv, const std::string& log_path = "",
                             const std::vector<std::string>& extra_env = {}, int nice = 0, int realtime_priority = 0,
                             const std::vector<int>& cpus = {});
