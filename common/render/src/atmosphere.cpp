@@ -13,10 +13,12 @@ double horizon_dip_rad(double h) {
   return std::acos(kEarthRadiusM / (kEarthRadiusM + h));
 }
 
-double ground_intersection_m(double h, double el) {
+double ground_intersection_m(double h, double el) { return ground_intersection_sin_m(h, std::sin(el)); }
+
+double ground_intersection_sin_m(double h, double sin_el) {
   // Earth centre at distance R + h straight below; ray t * d with d_down = -sin(el).
   const double r = kEarthRadiusM + h;
-  const double b = -std::sin(el) * r;  // d . c
+  const double b = -sin_el * r;  // d . c
   double disc = b * b - (2.0 * kEarthRadiusM * h + h * h);
   if (disc < 0 && disc > -1e-9 * b * b) disc = 0;  // grazing ray, rounding
   if (b <= 0 || disc < 0) return -1.0;
@@ -28,20 +30,28 @@ double Haze::sigma_per_m(double altitude_m) const {
 }
 
 double Haze::transmittance(double h1, double h2, double range) const {
-  if (!std::isfinite(h1) || !std::isfinite(h2) || !std::isfinite(range) || range < 0)
+  if (!std::isfinite(range) || range < 0)
+    throw std::invalid_argument("Haze::transmittance: altitudes and range must be finite, range >= 0");
+  return path(h1, h2).transmittance(range);
+}
+
+HazePath Haze::path(double h1, double h2) const {
+  if (!std::isfinite(h1) || !std::isfinite(h2))
     throw std::invalid_argument("Haze::transmittance: altitudes and range must be finite, range >= 0");
   if (!(sea_level_visibility_m > 0) || !(scale_height_m > 0))
     throw std::invalid_argument("Haze: visibility and scale height must be > 0");
-  const double sigma0 = 3.912 / sea_level_visibility_m;
+  HazePath p;
+  p.sigma0 = 3.912 / sea_level_visibility_m;
   const double dh = h2 - h1;
-  double mean_profile;  // (1/R) integral of exp(-h/H) ds along the path
   if (std::abs(dh) < 1e-6 * scale_height_m) {
-    mean_profile = std::exp(-0.5 * (h1 + h2) / scale_height_m);
+    p.mean_profile = std::exp(-0.5 * (h1 + h2) / scale_height_m);
   } else {
-    mean_profile = scale_height_m * (std::exp(-h1 / scale_height_m) - std::exp(-h2 / scale_height_m)) / dh;
+    p.mean_profile = scale_height_m * (std::exp(-h1 / scale_height_m) - std::exp(-h2 / scale_height_m)) / dh;
   }
-  return std::exp(-sigma0 * range * mean_profile);
+  return p;
 }
+
+double HazePath::transmittance(double range) const { return std::exp(-sigma0 * range * mean_profile); }
 
 double sky_brightness_temperature_k(double t_air, double eps_zenith, double el) {
   if (!(el > 0)) return t_air;

@@ -158,7 +158,8 @@ Renderer::Renderer(vision::CameraModel camera, SensorModel sensor)
   });
   nodes_x_ = (w - 1) / kNodeStep + 2;
   nodes_y_ = (h - 1) / kNodeStep + 2;
-  node_rays_.resize(static_cast<size_t>(nodes_x_) * nodes_y_ * 3);
+  const size_t node_plane = static_cast<size_t>(nodes_x_) * nodes_y_;
+  node_rays_.resize(node_plane * 3);
   for (int j = 0; j < nodes_y_; ++j)
     for (int i = 0; i < nodes_x_; ++i) {
       // Nodes just past the last pixel use the pinhole law (outside the calibrated lens area).
@@ -170,10 +171,10 @@ Renderer::Renderer(vision::CameraModel camera, SensorModel sensor)
         const auto& k = camera_.intrinsics();
         r = Vec3(1.0, (u - k.cx) / k.fx, (v - k.cy) / k.fy).normalized();
       }
-      float* p = &node_rays_[(static_cast<size_t>(j) * nodes_x_ + i) * 3];
-      p[0] = static_cast<float>(r.x());
-      p[1] = static_cast<float>(r.y());
-      p[2] = static_cast<float>(r.z());
+      const size_t k = static_cast<size_t>(j) * nodes_x_ + i;
+      node_rays_[k] = static_cast<float>(r.x());
+      node_rays_[node_plane + k] = static_cast<float>(r.y());
+      node_rays_[2 * node_plane + k] = static_cast<float>(r.z());
     }
   if (sensor_.blur_sigma_px > 0) {
     const int r = static_cast<int>(std::ceil(3.0 * sensor_.blur_sigma_px));
@@ -442,7 +443,7 @@ DSAA_ROW_KERNEL void background_row(const PixelParams& params, int n, const floa
 
 /// background_row with the frame's invariants (modality, cloud mode, sun) as template arguments.
 template <Modality kMode>
-void background_row_for(const PixelParams& P, int n, const float* rx, const float* ry, const float* rz,
+void background_row_for(const PixelParams& P, bool sun, int n, const float* rx, const float* ry, const float* rz,
                         const float* zs, const float* zg, const float* zc, const float* gt, float* o0, float* o1,
                         float* o2, float* glare) {
   using F = void (*)(const PixelParams&, int, const float*, const float*, const float*, const float*, const float*,
@@ -450,7 +451,21 @@ void background_row_for(const PixelParams& P, int n, const float* rx, const floa
   static constexpr F table[3][2] = {{background_row<kMode, 0, false>, background_row<kMode, 0, true>},
                                     {background_row<kMode, 1, false>, background_row<kMode, 1, true>},
                                     {background_row<kMode, 2, false>, background_row<kMode, 2, true>}};
-  table[P.cloud_mode][P.sun ? 1 : 0](P, n, rx, ry, rz, zs, zg, zc, gt, o0, o1, o2, glare);
+  table[P.cloud_mode][sun ? 1 : 0](P, n, rx, ry, rz, zs, zg, zc, gt, o0, o1, o2, glare);
+}
+
+/// The glare of background_row at n texture nodes, and their angles to the sun.
+DSAA_ROW_KERNEL void glare_nodes(const PixelParams& params, int n, const float* __restrict rx, const float* __restrict ry,
+                                 const float* __restrict rz, float* __restrict theta, float* __restrict glare) {
+  const PixelParams P = params;
+  for (int i = 0; i < n; ++i) {
+    const float cx = ry[i] * P.sz - rz[i] * P.sy, cy = rz[i] * P.sx - rx[i] * P.sz, cz = rx[i] * P.sy - ry[i] * P.sx;
+    const float t = fast::atan2_upper(std::sqrt(cx * cx + cy * cy + cz * cz), rx[i] * P.sx + ry[i] * P.sy + rz[i] * P.sz);
+    theta[i] = t;
+    const float th = t > static_cast<float>(kSunRadiusRad) ? t : static_cast<float>(kSunRadiusRad);
+    const float q = P.glare_radius / th;
+    glare[i] = P.sun_vis * P.sat_value * q * q;
+  }
 }
 
 /// dst[i] = sum_k kern[k] src[i + k] (k = 0..taps-1 in this order, as the border path).
@@ -581,8 +596,8 @@ DSAA_ROW_KERNEL void for_each_node(int i0, int i1, F& f) {
 /// cost page faults every frame).
 struct Scratch {
   std::vector<float> tmp;                            // row-blurred radiance, planes
-  std::vector<float> f_sky, f_cloud, f_ground, f_gtrans;
-  std::vector<unsigned char> cell_sky, cell_ground, node_sky, node_ground, node_gtrans;
+  std::vector<float> f_sky, f_cloud, f_ground, f_gtrans, f_glare, node_theta;
+  std::vector<unsigned char> cell_sky, cell_ground, node_sky, node_ground, node_gtrans, glare_far;
   template <class T>
   static T* sized(std::vector<T>& v, size_t n) {
     if (v.size() < n) v.resize(n);
@@ -771,17 +786,18 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   // (the one-pixel horizon transition) use the distance to the geometric horizon.
   const double horizon_distance_m =
       std::sqrt(scene.pose.height_agl_m * (2 * kEarthRadiusM + scene.pose.height_agl_m));
+  const HazePath ground_path = env.haze.path(scene.pose.height_agl_m, 0.0);
   auto ground_transmittance = [&](const Vec3& d) {
-    const double el = std::asin(std::clamp(-d.z(), -1.0, 1.0));
-    double dist = ground_intersection_m(scene.pose.height_agl_m, el);
+    double dist = ground_intersection_sin_m(scene.pose.height_agl_m, std::clamp(-d.z(), -1.0, 1.0));
     if (!(dist >= 0)) dist = horizon_distance_m;
-    const double c = env.haze.transmittance(scene.pose.height_agl_m, 0.0, dist);
+    const double c = ground_path.transmittance(dist);
     return thermal ? std::pow(c, env.thermal.haze_factor) : c;
   };
   const bool partial_cloud = env.cloud_cover > 0 && env.cloud_cover < 1;
+  const size_t node_plane = static_cast<size_t>(nodes_x_) * nodes_y_;
   auto node_dir = [&](int j, int i) {
-    const float* pr = &node_rays_[(static_cast<size_t>(j) * nodes_x_ + i) * 3];
-    return Vec3(fs.r_nc * Vec3(pr[0], pr[1], pr[2]));
+    const size_t k = static_cast<size_t>(j) * nodes_x_ + i;
+    return Vec3(fs.r_nc * Vec3(node_rays_[k], node_rays_[node_plane + k], node_rays_[2 * node_plane + k]));
   };
   // 2a. Sky and cloud fields where sky is seen.
   cv::parallel_for_(cv::Range(gj0, gj1 + 1), [&](const cv::Range& rows) {
@@ -836,6 +852,30 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
     }
   });
 
+  // 2c. Far from the sun the glare (r_sat / theta)^2 is smooth: in rows whose pixels all lie more
+  // than kGlareFarRad from it, it is interpolated from the nodes like the textures (error below
+  // 0.003 DN or 0.006 counts: a quarter of the node step squared times its second derivative)
+  // and the per-pixel angle to the sun, half of the background's work, is skipped. The sun disk
+  // is 0 there either way. A node row is far when all its nodes are farther than that plus a
+  // cell diagonal (8 px).
+  constexpr float kGlareFarRad = 0.5f;
+  float* f_glare = Scratch::sized(S.f_glare, nodes);
+  unsigned char* glare_far = Scratch::sized(S.glare_far, static_cast<size_t>(gh));
+  std::fill(glare_far, glare_far + gh, 0);
+  if (P.sun) {
+    // Whole node rows, whatever the region: a window decides as the full frame does.
+    float* theta = Scratch::sized(S.node_theta, 2 * static_cast<size_t>(nodes_x_));
+    float* glare_line = theta + nodes_x_;
+    const float margin = 8.0f / P.inv_ifov;
+    for (int j = gj0; j <= gj1; ++j) {
+      const size_t k0 = static_cast<size_t>(j) * nodes_x_;
+      glare_nodes(P, nodes_x_, node_rays_.data() + k0, node_rays_.data() + node_plane + k0,
+                  node_rays_.data() + 2 * node_plane + k0, theta, glare_line);
+      glare_far[j - gj0] = *std::min_element(theta, theta + nodes_x_) > kGlareFarRad + margin;
+      std::copy(glare_line + gi0, glare_line + gi0 + gw, f_glare + static_cast<size_t>(j - gj0) * gw);
+    }
+  }
+
   // 3. Per row of the region: background, intruders (far to near), glare, then the PSF along
   // the row (reflect-101 at the image border, not at the region border) into `tmp`.
   const int taps = 2 * r + 1;
@@ -847,13 +887,14 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   const int line = 4 * (gw - 1);  // pixels covered by node_row output
   cv::parallel_for_(cv::Range(reg.y, reg.y + reg.height), [&](const cv::Range& rows) {
     const size_t n = static_cast<size_t>(reg.width);
-    float* base = row_buffers().get(static_cast<size_t>(gw) + 4 * static_cast<size_t>(line) + (nch + 1) * n);
+    float* base = row_buffers().get(static_cast<size_t>(gw) + 5 * static_cast<size_t>(line) + (nch + 1) * n);
     float* col = base;
     float* zs = col + gw;
     float* zg = zs + line;
     float* zc = zg + line;
     float* gt = zc + line;
-    float* rad[3] = {gt + line, nullptr, nullptr};
+    float* zgl = gt + line;
+    float* rad[3] = {zgl + line, nullptr, nullptr};
     for (int c = 1; c < nch; ++c) rad[c] = rad[c - 1] + n;
     float* glare = rad[nch - 1] + n;
     for (int v = rows.start; v < rows.end; ++v) {
@@ -864,18 +905,21 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
       if (partial_cloud) node_row(f_cloud, gw, j, fy, col, zc);
       node_row(f_gtrans, gw, j, fy, col, gt);
       const int off = reg.x - gi0 * kNodeStep;  // first region pixel in the node_row output
+      const bool far = glare_far[j] && glare_far[j + 1];
+      if (far) node_row(f_glare, gw, j, fy, col, zgl);
+      const bool sun = P.sun && !far;
       const size_t o = static_cast<size_t>(v) * W + reg.x;
       const float* rx = ray_x + o;
       const float* ry = ray_y + o;
       const float* rz = ray_z + o;
       if (thermal)
-        background_row_for<Modality::kThermal>(P, reg.width, rx, ry, rz, zs + off, zg + off, zc + off, gt + off, rad[0],
+        background_row_for<Modality::kThermal>(P, sun, reg.width, rx, ry, rz, zs + off, zg + off, zc + off, gt + off, rad[0],
                                            rad[1], rad[2], glare);
       else if (colour)
-        background_row_for<Modality::kColor>(P, reg.width, rx, ry, rz, zs + off, zg + off, zc + off, gt + off, rad[0],
+        background_row_for<Modality::kColor>(P, sun, reg.width, rx, ry, rz, zs + off, zg + off, zc + off, gt + off, rad[0],
                                          rad[1], rad[2], glare);
       else
-        background_row_for<Modality::kPanchromatic>(P, reg.width, rx, ry, rz, zs + off, zg + off, zc + off, gt + off,
+        background_row_for<Modality::kPanchromatic>(P, sun, reg.width, rx, ry, rz, zs + off, zg + off, zc + off, gt + off,
                                                 rad[0], rad[1], rad[2], glare);
       for (const Layer& L : layers) {
         if (!L.drawn || v < L.box.y || v >= L.box.y + L.box.height) continue;
@@ -895,9 +939,10 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
           }
         }
       }
+      const float* gl = far ? zgl + off : glare;
       for (int c = 0; c < nch; ++c) {
         float* x = rad[c];
-        for (size_t k = 0; k < n; ++k) x[k] += glare[k];
+        for (size_t k = 0; k < n; ++k) x[k] += gl[k];
         float* dst = tmp + c * tmp_plane + static_cast<size_t>(v - reg.y) * roi.width;
         if (in1 > in0) convolve_row(in1 - in0, x + (in0 - r - reg.x), kern, taps, dst + (in0 - roi.x));
         for (int u = roi.x; u < roi.x + roi.width; ++u) {

@@ -26,6 +26,9 @@ TEST(Atmosphere, GroundIntersection) {
   EXPECT_LT(ground_intersection_m(1000, -horizon_dip_rad(1000) + 1e-4), 0.0);
   // 30 deg below the horizontal from 1000 m: flat-Earth 2000 m, curvature shortens nothing measurable.
   EXPECT_NEAR(ground_intersection_m(1000, -M_PI / 6), 2000.0, 0.5);
+  // From the sine of the elevation: the same distances.
+  for (double el : {-M_PI / 2, -M_PI / 6, -0.05, -horizon_dip_rad(1000), 0.01})
+    EXPECT_EQ(ground_intersection_sin_m(1000, std::sin(el)), ground_intersection_m(1000, el)) << el;
 }
 
 TEST(Atmosphere, HazeTransmittanceIsEquation61) {
@@ -51,6 +54,12 @@ TEST(Atmosphere, HazeTransmittanceIsEquation61) {
   EXPECT_GT(hz.transmittance(3000, 3000, 2000), hz.transmittance(0, 0, 2000));
   EXPECT_THROW(hz.transmittance(0, 0, -1), std::invalid_argument);
   EXPECT_THROW(hz.transmittance(NAN, 0, 1), std::invalid_argument);
+  // A path between two fixed altitudes gives the same numbers for every range.
+  for (const auto& [a, b] : {std::pair{1000.0, 0.0}, std::pair{700.0, 700.0}, std::pair{h1, h2}}) {
+    const HazePath p = hz.path(a, b);
+    for (double range : {0.0, 850.0, 12000.0, 113000.0}) EXPECT_EQ(p.transmittance(range), hz.transmittance(a, b, range));
+  }
+  EXPECT_THROW(hz.path(0, NAN), std::invalid_argument);
 }
 
 TEST(Atmosphere, ThermalSkyIsColdestAtZenith) {

@@ -16,6 +16,16 @@ double horizon_dip_rad(double height_m);
 /// Slant distance at which a ray leaving height h with elevation `elevation_rad` meets the Earth's
 /// surface, or a negative number if it never does.
 double ground_intersection_m(double height_m, double elevation_rad);
+/// The same from the sine of the elevation (the down component of the unit ray, negated).
+double ground_intersection_sin_m(double height_m, double sin_elevation);
+
+/// Transmittance along straight paths between two fixed altitudes, of any length: the profile
+/// integral of Haze::transmittance done once (the renderer's ground nodes all start at the
+/// own-ship height and end at the ground).
+struct HazePath {
+  double sigma0 = 0, mean_profile = 0;  // [1/m], [-]: (1/R) integral of exp(-h/H) ds
+  double transmittance(double range_m) const;
+};
 
 /// Haze extinction: sigma_v(h) = sigma0 exp(-h / H), sigma0 = 3.912 / V0 (Koschmieder, 2 %
 /// contrast threshold, V0 the sea-level meteorological visibility).
@@ -28,6 +38,9 @@ struct Haze {
   /// altitudes h1 and h2: exp(-integral sigma_v ds), exact for the exponential profile (reduces
   /// to exp(-sigma_v(h) R) when h1 = h2). Throws std::invalid_argument on bad input.
   double transmittance(double h1_m, double h2_m, double range_m) const;
+  /// The paths from h1 to h2 (transmittance(h1, h2, R) == path(h1, h2).transmittance(R)).
+  /// Throws std::invalid_argument on bad input.
+  HazePath path(double h1_m, double h2_m) const;
 };
 
 /// Clear-sky LWIR brightness temperature at elevation el (> 0): T = T_air eps(z)^(1/4) with the

@@ -75,7 +75,7 @@ class Renderer {
   vision::CameraModel camera_;
   SensorModel sensor_;
   std::vector<float> rays_;       // planes x, y, z: CRF unit line of sight of each pixel centre
-  std::vector<float> node_rays_;  // 3 per texture node (every kNodeStep pixels)
+  std::vector<float> node_rays_;  // planes x, y, z: CRF line of sight of each texture node (every kNodeStep pixels)
   int nodes_x_ = 0, nodes_y_ = 0;
   std::vector<float> kernel_;     // blur kernel, 2 r + 1 taps
 };
