@@ -3,7 +3,8 @@
 // CPA 100 m at t = 50 s); radar plots with +-1 deg azimuth and +0.5 deg elevation errors;
 // EO answers 70 correct (0.05 deg off), 10 missed, 10 false alarms (2 deg off), 10 out of
 // field of view; a fused track 2 m off with covariance 4 m^2 (NEES 1); threats with DCPA 10 m
-// long. Then a recording without EO, tracks or threats: "no data", not a crash.
+// long; frame ages 0-90 ms; served camera frames with one repeated render and one skipped id.
+// Then a recording without EO, tracks or threats: "no data", not a crash.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -132,10 +133,25 @@ TEST(Report, SyntheticEncounterGivesTheConstructedFigures) {
       m.track_id(5);
       m.request_received_ns(pub + 250000);  // eo_detection's own stamp: 0.25 ms after the publish
       const int c = id % 10;
+      if (c != 2) m.frame_time_ns(ns(t) - c * 10'000'000);  // frame age 10 c ms; out of view: no frame
       m.status(c == 0 ? msg::EO_NO_DETECTION : c == 2 ? msg::EO_OUT_OF_FOV : msg::EO_DETECTED);
       m.azimuth_rad(c == 0 || c == 2 ? NAN : rae.azimuth_rad + (c == 1 ? 2.0 : 0.05) * kDeg);
       m.elevation_rad(c == 0 || c == 2 ? NAN : rae.elevation_rad);
       r.put<msg::EoMeasurementPubSubType>("dsaa/eo/measurements", m, pub + 1'000'000, pub + 1'500'000);
+    }
+    // Served camera frames at 10 Hz, id 20 never served on either camera: pan with frame 7
+    // repeating the render of frame 6, ir_left with a fresh render in every frame.
+    for (uint32_t id = 1; id <= 600; ++id) {
+      if (id == 20) continue;
+      msg::CameraFrameTruth f;
+      f.header().sample_time_ns(ns(id * 0.1));
+      f.camera_id("pan");
+      f.frame_id(id);
+      f.render_index(id == 7 ? 6 : id);
+      r.put<msg::CameraFrameTruthPubSubType>("dsaa/sim/camera/pan/truth", f, kWall0 + ns(id * 0.1), kWall0 + ns(id * 0.1) + 100000);
+      f.camera_id("ir_left");
+      f.render_index(1000 + id);
+      r.put<msg::CameraFrameTruthPubSubType>("dsaa/sim/camera/ir_left/truth", f, kWall0 + ns(id * 0.1), kWall0 + ns(id * 0.1) + 100000);
     }
     // Fused track at 10 Hz from t = 5 s, 2 m north of truth, covariance 4 I; threats with DCPA 10 m long.
     for (int k = 0; k < 350; ++k) {
@@ -206,6 +222,15 @@ TEST(Report, SyntheticEncounterGivesTheConstructedFigures) {
   EXPECT_NEAR(s["eo_latency"]["request_hop_at_eo_detection"]["p50_ms"].as<double>(), 0.25, 1e-3);
   EXPECT_EQ(s["eo_latency"]["request_hop_at_eo_detection"]["n"].as<int>(), 100);
   EXPECT_EQ(s["eo_latency"]["ip_rtt_messages_over_5ms"].as<int>(), 0);
+
+  EXPECT_EQ(s["eo_frame_age"]["n"].as<int>(), 90);
+  EXPECT_NEAR(s["eo_frame_age"]["p50_ms"].as<double>(), 50.0, 1e-3);
+  EXPECT_NEAR(s["eo_frame_age"]["max_ms"].as<double>(), 90.0, 1e-3);
+  EXPECT_EQ(s["served_frames"]["pan"]["frames"].as<int>(), 599);
+  EXPECT_EQ(s["served_frames"]["pan"]["repeated"].as<int>(), 1);
+  EXPECT_EQ(s["served_frames"]["pan"]["skipped"].as<int>(), 1);
+  EXPECT_EQ(s["served_frames"]["ir_left"]["frames"].as<int>(), 599);
+  EXPECT_EQ(s["served_frames"]["ir_left"]["repeated"].as<int>(), 0);
 
   EXPECT_EQ(s["rates"]["radar_useful_plots"].as<int>(), 40);
   EXPECT_EQ(s["rates"]["radar_plots"].as<int>(), 80);

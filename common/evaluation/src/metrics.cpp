@@ -221,6 +221,16 @@ Histogram histogram(const std::vector<double>& v, double lo, double bin_width, s
   return h;
 }
 
+ServedFrameStats served_frame_stats(const std::vector<ServedFrame>& frames) {
+  ServedFrameStats s;
+  s.frames = frames.size();
+  for (size_t i = 1; i < frames.size(); ++i) {
+    if (frames[i].render_index == frames[i - 1].render_index) ++s.repeated;
+    if (frames[i].frame_id > frames[i - 1].frame_id + 1) s.skipped += frames[i].frame_id - frames[i - 1].frame_id - 1;
+  }
+  return s;
+}
+
 RadarAssociation associate_radar(const std::vector<RadarPlotSample>& plots, const TruthTrack& truth, double range_gate_m,
                                  double angle_gate_rad) {
   RadarAssociation r;

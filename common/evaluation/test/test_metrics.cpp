@@ -147,6 +147,18 @@ TEST(Metrics, LatencyPercentilesAndHistogram) {
   EXPECT_EQ(latency_stats({}).n, 0u);
 }
 
+TEST(Metrics, ServedFramesCountRepeatedRendersAndSkippedIds) {
+  // Frame 3 repeats the render of frame 2; ids 6 and 7 were never served; 8 has a new render.
+  const auto s = served_frame_stats({{1, 10}, {2, 11}, {3, 11}, {4, 12}, {5, 13}, {8, 14}});
+  EXPECT_EQ(s.frames, 6u);
+  EXPECT_EQ(s.repeated, 1u);
+  EXPECT_EQ(s.skipped, 2u);
+  const auto fresh = served_frame_stats({{1, 1}, {2, 2}, {3, 3}});
+  EXPECT_EQ(fresh.repeated, 0u);
+  EXPECT_EQ(fresh.skipped, 0u);
+  EXPECT_EQ(served_frame_stats({}).frames, 0u);
+}
+
 TEST(Metrics, RadarUsefulPlotsAndClutter) {
   const auto tt = head_on();
   std::vector<RadarPlotSample> plots = {{2.0, 1010, 0.02, -0.01}, {3.0, 4000, 0.0, 0.0}, {4.0, 1000, 0.5, 0.0}};

@@ -237,6 +237,7 @@ int main(int argc, char** argv) {
     std::vector<double> meas_hop_s;
     std::map<uint64_t, int64_t> req_rx_at_ip_ns;  // request id -> eo_detection's reception stamp
     std::map<std::string, size_t> eo_status;
+    std::map<uint64_t, int64_t> frame_ns_by_req;  // request id -> sample time of the frame answered from
     decode<msg::EoMeasurementPubSubType>(rec, "dsaa/eo/measurements", bad, [&](const msg::EoMeasurement& m, const recording::Sample& s) {
       ev::EoAnswerSample a;
       a.request_id = m.request_id();
@@ -254,7 +255,22 @@ int main(int argc, char** argv) {
       answers.push_back(a);
       meas_hop_s.push_back(s_of(s.receive_time_ns - s.publish_time_ns));
       if (m.request_received_ns() > 0) req_rx_at_ip_ns[m.request_id()] = m.request_received_ns();
+      if (m.frame_time_ns() > 0) frame_ns_by_req[m.request_id()] = m.frame_time_ns();
     });
+    // What each simulated camera device served (scene projector truth, one sample per frame):
+    // a frame carrying the render of the frame before it is a repeated (stale) image.
+    std::map<std::string, ev::ServedFrameStats> served;
+    for (const auto& t : rec.topics()) {
+      const std::string prefix = "dsaa/sim/camera/", suffix = "/truth";
+      if (t.name.size() <= prefix.size() + suffix.size() || t.name.compare(0, prefix.size(), prefix) != 0 ||
+          t.name.compare(t.name.size() - suffix.size(), suffix.size(), suffix) != 0)
+        continue;
+      std::vector<ev::ServedFrame> frames;
+      decode<msg::CameraFrameTruthPubSubType>(rec, t.name, bad, [&](const msg::CameraFrameTruth& f, const recording::Sample&) {
+        frames.push_back({f.frame_id(), f.render_index()});
+      });
+      served[t.name.substr(prefix.size(), t.name.size() - prefix.size() - suffix.size())] = ev::served_frame_stats(frames);
+    }
 
     std::vector<ev::TrackSample> tracks;
     decode<msg::TrackListPubSubType>(rec, "dsaa/tracks", bad, [&](const msg::TrackList& tl, const recording::Sample&) {
@@ -329,6 +345,12 @@ int main(int argc, char** argv) {
       if (auto it = req_rx_at_ip_ns.find(q.request_id); it != req_rx_at_ip_ns.end())
         req_hop_ip_s.push_back(s_of(it->second) - q.publish_time_s);
     const auto l_req_hop_ip = ev::latency_stats(req_hop_ip_s);
+    // Frame age at detection: the request's time minus the sample time of the frame eo_detection
+    // answered from (the scene time the frame shows), for every answer that used a frame.
+    std::vector<double> frame_age_s;
+    for (const auto& q : reqs)
+      if (auto it = frame_ns_by_req.find(q.request_id); it != frame_ns_by_req.end()) frame_age_s.push_back(q.t_s - s_of(it->second));
+    const auto l_frame_age = ev::latency_stats(frame_age_s);
     const auto l_rx = ev::latency_stats(lat_rx), l_pub = ev::latency_stats(lat_pub);
     const auto l_req_hop = ev::latency_stats(req_hop_s), l_meas_hop = ev::latency_stats(meas_hop_s);
     size_t over_5ms = 0;
@@ -421,6 +443,12 @@ int main(int argc, char** argv) {
       lat("request_hop_at_eo_detection", l_req_hop_ip);
       j.key("ip_rtt_messages_over_5ms").num(static_cast<double>(over_5ms));
       j.close('}');
+      lat("eo_frame_age", l_frame_age);
+      j.key("served_frames").open('{');
+      for (const auto& [cam, st] : served)
+        j.key(cam).open('{').key("frames").num(static_cast<double>(st.frames)).key("repeated").num(static_cast<double>(st.repeated))
+            .key("skipped").num(static_cast<double>(st.skipped)).close('}');
+      j.close('}');
       j.key("rates").open('{').key("radar_scans").num(static_cast<double>(scans)).key("radar_plots").num(static_cast<double>(plots.size()));
       j.key("radar_useful_plots").num(static_cast<double>(radar.useful.size())).key("radar_useful_plots_per_s").num(radar_rate);
       j.key("eo_detections_per_s").num(eo_rate).close('}');
@@ -506,6 +534,21 @@ int main(int argc, char** argv) {
            "so they time the bus, not the recorder's wait for a CPU); the row \"at eo_detection\" is the "
            "IP service's own stamp of the request (EoMeasurement.request_received_ns).</p>";
       if (have_plots) h << "<img src=latency_hist.png>";
+    }
+
+    h << "<h2>Camera frames</h2><h3>Frame age at detection</h3>";
+    if (l_frame_age.n == 0) h << kNoData;
+    else
+      h << "<p>Frame age at detection (request time − time of the scene in the frame answered from, " << l_frame_age.n
+        << " answers): p50 " << fmt(l_frame_age.p50 * 1e3, 1) << " ms, p90 " << fmt(l_frame_age.p90 * 1e3, 1) << " ms, p99 "
+        << fmt(l_frame_age.p99 * 1e3, 1) << " ms, max " << fmt(l_frame_age.max * 1e3, 1) << " ms.</p>";
+    h << "<h3>Frames served by the simulated cameras (scene projector truth)</h3>";
+    if (served.empty()) h << kNoData;
+    else {
+      h << "<table><tr><th>camera</th><th>frames served</th><th>repeated (the render of the frame before)</th><th>frame ids skipped</th></tr>";
+      for (const auto& [cam, st] : served)
+        h << "<tr><td>" << cam << "</td><td>" << st.frames << "</td><td>" << st.repeated << "</td><td>" << st.skipped << "</td></tr>";
+      h << "</table>\n";
     }
 
     h << "<h2>Measurement rates</h2><table><tr><th>radar scans</th><th>radar plots</th><th>useful plots</th><th>useful plots/s</th><th>EO detections/s</th></tr><tr><td>"

@@ -147,6 +147,22 @@ struct Histogram {
 /// Equal bins of `bin_width` from `lo`; values above the last bin go into the last one.
 Histogram histogram(const std::vector<double>& v, double lo, double bin_width, size_t bins);
 
+// ------------------------------------------------------------------------------ served frames
+
+/// One frame a simulated camera device served (dsaa/sim/camera/<id>/truth): the device's frame
+/// id and the renderer's frame index of the image it carried.
+struct ServedFrame {
+  uint64_t frame_id = 0;
+  uint64_t render_index = 0;
+};
+struct ServedFrameStats {
+  size_t frames = 0;    // frames served
+  size_t repeated = 0;  // frames carrying the same render as the frame before (a stale image)
+  size_t skipped = 0;   // device frame ids missing between consecutive served frames
+};
+/// Frames in the order served.
+ServedFrameStats served_frame_stats(const std::vector<ServedFrame>& frames);
+
 // ------------------------------------------------------------------------------ radar
 
 struct RadarPlotSample {
