@@ -53,12 +53,24 @@ const Renderer& renderer(Modality m) {
   return m == Modality::kPanchromatic ? pan : m == Modality::kColor ? col : ir;
 }
 
+// The own-ship turns by 1e-7 rad a frame, so every frame renders its texture nodes (a frame with
+// the attitude, height and environment of the one before reuses them: frame_static).
 void frame(benchmark::State& st, Modality m, double cloud) {
+  const Renderer& r = renderer(m);
+  Scene s = encounter(cloud);
+  uint64_t k = 0;
+  for (auto _ : st) {
+    s.pose.heading_rad = 1e-7 * static_cast<double>(k);
+    benchmark::DoNotOptimize(r.render(s, k++).image.data);
+  }
+  st.counters["px"] = r.camera().width() * r.camera().height();
+}
+
+void frame_static(benchmark::State& st, Modality m, double cloud) {
   const Renderer& r = renderer(m);
   const Scene s = encounter(cloud);
   uint64_t k = 0;
   for (auto _ : st) benchmark::DoNotOptimize(r.render(s, k++).image.data);
-  st.counters["px"] = r.camera().width() * r.camera().height();
 }
 
 void reference_frame(benchmark::State& st, Modality m, double cloud) {
@@ -74,11 +86,14 @@ void reference_frame(benchmark::State& st, Modality m, double cloud) {
 
 void window(benchmark::State& st, Modality m) {
   const Renderer& r = renderer(m);
-  const Scene s = encounter(0.5);
+  Scene s = encounter(0.5);
   const auto t = r.render(s, 0).truth[0];
   const cv::Rect roi(static_cast<int>(t.projected_px.x()) - 75, static_cast<int>(t.projected_px.y()) - 50, 150, 100);
   uint64_t k = 0;
-  for (auto _ : st) benchmark::DoNotOptimize(r.render_window(s, k++, roi).image.data);
+  for (auto _ : st) {
+    s.pose.heading_rad = 1e-7 * static_cast<double>(k);  // no node reuse (see frame)
+    benchmark::DoNotOptimize(r.render_window(s, k++, roi).image.data);
+  }
 }
 
 }  // namespace
@@ -87,6 +102,9 @@ BENCHMARK_CAPTURE(frame, pan_clear, Modality::kPanchromatic, 0.0)->Unit(benchmar
 BENCHMARK_CAPTURE(frame, pan_cloudy, Modality::kPanchromatic, 0.5)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(frame, color_cloudy, Modality::kColor, 0.5)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(frame, ir_cloudy, Modality::kThermal, 0.5)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(frame_static, pan_clear, Modality::kPanchromatic, 0.0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(frame_static, color_cloudy, Modality::kColor, 0.5)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(frame_static, ir_cloudy, Modality::kThermal, 0.5)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(reference_frame, pan_clear, Modality::kPanchromatic, 0.0)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(reference_frame, ir_cloudy, Modality::kThermal, 0.5)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(window, pan_150x100, Modality::kPanchromatic)->Unit(benchmark::kMicrosecond)->UseRealTime();

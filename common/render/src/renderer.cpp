@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 #include <memory>
+#include <mutex>
+#include <tuple>
 #include <opencv2/core/utility.hpp>
 #include <string>
 
@@ -137,8 +139,63 @@ struct Renderer::Layer {
   }
 };
 
+namespace {
+
+/// What the texture nodes of a region depend on: the attitude and height, the environment's
+/// textures, clouds, haze and sun, and the region. Equal keys give equal nodes.
+struct NodeKey {
+  double heading = 0, pitch = 0, roll = 0, height = 0;
+  uint64_t seed = 0;
+  double tex = 0, gtex = 0, cloud_scale = 0, cloud_cover = 0, visibility = 0, scale_height = 0, haze_factor = 0;
+  bool sun_on = false;
+  double sun_az = 0, sun_el = 0, glare_radius = 0;
+  int x = 0, y = 0, w = 0, h = 0;
+  auto tie() const {
+    return std::tie(heading, pitch, roll, height, seed, tex, gtex, cloud_scale, cloud_cover, visibility, scale_height,
+                    haze_factor, sun_on, sun_az, sun_el, glare_radius, x, y, w, h);
+  }
+  bool operator==(const NodeKey& o) const { return tie() == o.tie(); }
+};
+NodeKey node_key(const Scene& s, const cv::Rect& reg) {
+  const auto& e = s.environment;
+  return {s.pose.heading_rad, s.pose.pitch_rad, s.pose.roll_rad, s.pose.height_agl_m, e.seed, e.texture_scale_rad,
+          e.ground_texture_scale_rad, e.cloud_scale_rad, e.cloud_cover, e.haze.sea_level_visibility_m,
+          e.haze.scale_height_m, e.thermal.haze_factor, e.sun.enabled, e.sun.azimuth_ned_rad, e.sun.elevation_rad,
+          e.glare_saturation_radius_rad, reg.x, reg.y, reg.width, reg.height};
+}
+/// The node fields of one region of one frame (read-only once made).
+struct NodeFields {
+  NodeKey key;
+  std::vector<float> sky, cloud, ground, gtrans, glare;
+  std::vector<unsigned char> glare_far;  // per node row
+};
+
+}  // namespace
+
+/// The nodes of the last frame: a frame whose attitude, height and environment are those of the
+/// frame before (straight and level flight) reuses them. Shared by copies of a renderer.
+struct Renderer::NodeCache {
+  std::mutex m;
+  std::shared_ptr<NodeFields> last;
+  std::shared_ptr<const NodeFields> find(const NodeKey& k) {
+    std::lock_guard<std::mutex> lock(m);
+    return last && last->key == k ? last : nullptr;
+  }
+  /// The last frame's fields to overwrite when no render reads them any more (their buffers:
+  /// megabytes allocated afresh every frame cost page faults), else new ones.
+  std::shared_ptr<NodeFields> recycle() {
+    std::lock_guard<std::mutex> lock(m);
+    if (last && last.use_count() == 1) return std::move(last);
+    return std::make_shared<NodeFields>();
+  }
+  void store(std::shared_ptr<NodeFields> f) {
+    std::lock_guard<std::mutex> lock(m);
+    last = std::move(f);
+  }
+};
+
 Renderer::Renderer(vision::CameraModel camera, SensorModel sensor)
-    : camera_(std::move(camera)), sensor_(sensor) {
+    : camera_(std::move(camera)), sensor_(sensor), node_cache_(std::make_shared<NodeCache>()) {
   validate(sensor_);
   const int w = camera_.width(), h = camera_.height();
   if (static_cast<uint64_t>(w) * h > UINT32_MAX)
@@ -596,8 +653,8 @@ DSAA_ROW_KERNEL void for_each_node(int i0, int i1, F& f) {
 /// cost page faults every frame).
 struct Scratch {
   std::vector<float> tmp;                            // row-blurred radiance, planes
-  std::vector<float> f_sky, f_cloud, f_ground, f_gtrans, f_glare, node_theta;
-  std::vector<unsigned char> cell_sky, cell_ground, node_sky, node_ground, node_gtrans, glare_far;
+  std::vector<float> node_theta;
+  std::vector<unsigned char> cell_sky, cell_ground, node_sky, node_ground, node_gtrans;
   template <class T>
   static T* sized(std::vector<T>& v, size_t n) {
     if (v.size() < n) v.resize(n);
@@ -736,6 +793,19 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   const int cw = gw - 1, ch = gh - 1;  // cells
   Scratch& S = scratch();
   const size_t nodes = static_cast<size_t>(gw) * gh;
+  const bool partial_cloud = env.cloud_cover > 0 && env.cloud_cover < 1;
+  const size_t node_plane = static_cast<size_t>(nodes_x_) * nodes_y_;
+  // Steps 1-2 depend only on node_key(): a frame with the attitude, height and environment of
+  // the one before (straight and level flight; the sensor noise and the intruders still change)
+  // takes its nodes from the cache, the same numbers.
+  const NodeKey nkey = node_key(scene, reg);
+  std::shared_ptr<const NodeFields> fields = node_cache_->find(nkey);
+  if (!fields) {
+  std::shared_ptr<NodeFields> made = node_cache_->recycle();
+  made->key = nkey;
+  // Every node of the region is written below (glare only with the sun, read only then).
+  for (auto* v : {&made->sky, &made->cloud, &made->ground, &made->gtrans, &made->glare}) v->resize(nodes);
+  made->glare_far.assign(static_cast<size_t>(gh), 0);
   unsigned char* cell_sky = Scratch::sized(S.cell_sky, static_cast<size_t>(cw) * ch);
   unsigned char* cell_ground = Scratch::sized(S.cell_ground, static_cast<size_t>(cw) * ch);
   // A cell's flags come from the angle above the horizon at the corner pixels of its part of
@@ -763,10 +833,10 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
       }
     }
   });
-  float* f_sky = Scratch::sized(S.f_sky, nodes);
-  float* f_cloud = Scratch::sized(S.f_cloud, nodes);
-  float* f_ground = Scratch::sized(S.f_ground, nodes);
-  float* f_gtrans = Scratch::sized(S.f_gtrans, nodes);
+  float* f_sky = made->sky.data();
+  float* f_cloud = made->cloud.data();
+  float* f_ground = made->ground.data();
+  float* f_gtrans = made->gtrans.data();
   unsigned char* node_sky = Scratch::sized(S.node_sky, nodes);
   unsigned char* node_ground = Scratch::sized(S.node_ground, nodes);
   unsigned char* node_gtrans = Scratch::sized(S.node_gtrans, nodes);
@@ -793,8 +863,6 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
     const double c = ground_path.transmittance(dist);
     return thermal ? std::pow(c, env.thermal.haze_factor) : c;
   };
-  const bool partial_cloud = env.cloud_cover > 0 && env.cloud_cover < 1;
-  const size_t node_plane = static_cast<size_t>(nodes_x_) * nodes_y_;
   auto node_dir = [&](int j, int i) {
     const size_t k = static_cast<size_t>(j) * nodes_x_ + i;
     return Vec3(fs.r_nc * Vec3(node_rays_[k], node_rays_[node_plane + k], node_rays_[2 * node_plane + k]));
@@ -859,9 +927,8 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   // is 0 there either way. A node row is far when all its nodes are farther than that plus a
   // cell diagonal (8 px).
   constexpr float kGlareFarRad = 0.5f;
-  float* f_glare = Scratch::sized(S.f_glare, nodes);
-  unsigned char* glare_far = Scratch::sized(S.glare_far, static_cast<size_t>(gh));
-  std::fill(glare_far, glare_far + gh, 0);
+  float* f_glare = made->glare.data();
+  unsigned char* glare_far = made->glare_far.data();
   if (P.sun) {
     // Whole node rows, whatever the region: a window decides as the full frame does.
     float* theta = Scratch::sized(S.node_theta, 2 * static_cast<size_t>(nodes_x_));
@@ -875,6 +942,15 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
       std::copy(glare_line + gi0, glare_line + gi0 + gw, f_glare + static_cast<size_t>(j - gj0) * gw);
     }
   }
+  fields = made;
+  node_cache_->store(std::move(made));
+  }
+  const float* f_sky = fields->sky.data();
+  const float* f_cloud = fields->cloud.data();
+  const float* f_ground = fields->ground.data();
+  const float* f_gtrans = fields->gtrans.data();
+  const float* f_glare = fields->glare.data();
+  const unsigned char* glare_far = fields->glare_far.data();
 
   // 3. Per row of the region: background, intruders (far to near), glare, then the PSF along
   // the row (reflect-101 at the image border, not at the region border) into `tmp`.

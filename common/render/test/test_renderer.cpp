@@ -422,6 +422,50 @@ TEST(Renderer, DeterministicPerSeedAndFrame) {
   EXPECT_EQ(cv::countNonZero(four != a), 0);
 }
 
+TEST(Renderer, ReusedNodesGiveTheSameFrameAsAFreshRenderer) {
+  // A frame with the attitude, height and environment of the one before reuses its texture
+  // nodes; the pixels are those of a renderer that computes them afresh. Any change of the pose
+  // or of the environment's textures, clouds, haze or sun computes them again.
+  const CameraModel pan = CameraModel::panchromatic_default();
+  SensorModel colour;
+  colour.modality = Modality::kColor;
+  for (const SensorModel& sensor : {SensorModel{}, colour}) {
+    const Renderer r(pan, sensor);
+    Scene sc;
+    sc.environment.cloud_cover = 0.4;
+    sc.environment.sun.azimuth_ned_rad = deg_to_rad(20);
+    sc.environment.sun.elevation_rad = deg_to_rad(12);  // in view: near and far glare rows
+    Intruder in;
+    in.position_ned_m = Vec3(1200, 30, -20);
+    sc.intruders = {in};
+    r.render(sc, 1);
+    Scene moved = sc;
+    moved.intruders[0].position_ned_m.x() -= 40;  // the intruder moves, the own-ship does not
+    const cv::Mat reused = r.render(moved, 2).image;
+    EXPECT_EQ(cv::countNonZero(reused != Renderer(pan, sensor).render(moved, 2).image), 0);
+    auto fresh_equal = [&](const Scene& next) {
+      const cv::Mat a = r.render(next, 3).image;
+      return cv::countNonZero(a != Renderer(pan, sensor).render(next, 3).image) == 0 &&
+             cv::countNonZero(a != r.render(sc, 3).image) > 0;
+    };
+    Scene turned = sc;
+    turned.pose.heading_rad += 1e-4;
+    EXPECT_TRUE(fresh_equal(turned));
+    Scene climbed = sc;
+    climbed.pose.height_agl_m += 20;
+    EXPECT_TRUE(fresh_equal(climbed));
+    Scene sun = sc;
+    sun.environment.sun.azimuth_ned_rad += 0.05;
+    EXPECT_TRUE(fresh_equal(sun));
+    Scene clouds = sc;
+    clouds.environment.cloud_cover = 0.5;
+    EXPECT_TRUE(fresh_equal(clouds));
+    // A window after the full frame: its own nodes, the crop's pixels.
+    const cv::Rect roi(600, 400, 150, 100);
+    EXPECT_EQ(cv::countNonZero(r.render_window(sc, 4, roi).image != r.render(sc, 4).image(roi)), 0);
+  }
+}
+
 TEST(Renderer, WindowEqualsCropOfFullFrameBitExact) {
   const CameraModel pan = CameraModel::panchromatic_default();
   Scene sc;

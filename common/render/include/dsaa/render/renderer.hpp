@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <memory>
 #include <vector>
 
 #include "dsaa/render/scene.hpp"
@@ -78,6 +79,8 @@ class Renderer {
   std::vector<float> node_rays_;  // planes x, y, z: CRF line of sight of each texture node (every kNodeStep pixels)
   int nodes_x_ = 0, nodes_y_ = 0;
   std::vector<float> kernel_;     // blur kernel, 2 r + 1 taps
+  struct NodeCache;               // the texture nodes of the last frame (renderer.cpp)
+  std::shared_ptr<NodeCache> node_cache_;
 };
 
 /// Everything a renderer for one camera needs, from one YAML block:
