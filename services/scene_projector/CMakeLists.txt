@@ -7,3 +7,6 @@ if(TARGET dsaa_render)
   target_link_libraries(scene_projector PRIVATE dsaa_scene_projection dsaa_runtime dsaa_gige
                         dsaa_camera_settings)
 endif()
+if(TARGET dsaa_scene_projection)
+  dsaa_test(test_render_pacer SOURCES test/test_render_pacer.cpp DEPS dsaa_scene_projection)
+endif()

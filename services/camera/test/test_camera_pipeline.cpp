@@ -232,6 +232,29 @@ TEST_F(Pipeline, FrameOverDdsEqualsRendererOutput) {
       EXPECT_NEAR(mt->second.intruders()[0].range_m(), std::hypot(1500.0, 40.0), 1.0);
     }
   }
+
+  // Every served frame is a render of its own (the projector renders a frame when the device
+  // takes it): consecutive frame ids never carry the same render index.
+  auto consecutive = [](const std::map<uint32_t, msg::CameraFrameTruth>& t, bool check) {
+    std::size_t pairs = 0;
+    for (auto it = t.begin(); it != t.end() && std::next(it) != t.end(); ++it) {
+      const auto next = std::next(it);
+      if (next->first != it->first + 1) continue;
+      ++pairs;
+      if (check) {
+        EXPECT_NE(next->second.render_index(), it->second.render_index())
+            << next->second.camera_id() << " frame " << next->first << " repeats the render of frame " << it->first;
+      }
+    }
+    return pairs;
+  };
+  ASSERT_TRUE(wait_until([&] {
+    std::lock_guard<std::mutex> l(m);
+    return consecutive(pan_truth, false) >= 10 && consecutive(ir_truth, false) >= 30;
+  }, 30s)) << "pan truths " << pan_truth.size() << ", ir truths " << ir_truth.size();
+  std::lock_guard<std::mutex> l(m);
+  consecutive(pan_truth, true);
+  consecutive(ir_truth, true);
 }
 
 namespace {

@@ -6,10 +6,11 @@
 #include <arpa/inet.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <memory>
 #include <mutex>
-#include <optional>
 #include <thread>
 #include <vector>
 
@@ -58,26 +59,37 @@ struct Rendered {
   uint64_t render_index = 0;
 };
 
-// Rendering runs on its own thread per camera, at most at the camera's rate; the device serves
-// the newest rendered frame at the device's rate (a frame repeats when rendering is slower than
-// the camera, as a camera looking at a slow monitor would see it). The device never waits for
-// the renderer, so the GigE stream keeps the camera's timing.
+// Rendering runs on its own thread per camera, paced by the device: after the device takes a
+// frame, the next one is rendered from the newest truth so that it is ready just before the
+// device takes it (projector::RenderPacer: started `lead` before the next frame is due, lead
+// from the recent render times). Every frame the device serves is then a render of its own,
+// showing the scene of max(lead, render time) + at most one truth period before it is served,
+// and nothing is rendered while no camera streams. The device waits for a late render up to
+// 3/4 of a period (its frame clock, multiples of the period, does not drift by it) and only then
+// serves the previous render again (counted: repeat.<id>). Until issue 18 the render thread ran at the
+// camera's rate on its own clock: the two clocks beat, frames repeated (pan 29, IR 65 in one
+// main run) and a frame waited up to a period before it was served. Rendering in the device's
+// thread itself was tried: on the loaded box a render and the GVSP send of a frame together
+// overran the period and the devices skipped ticks (pan 5.9 instead of 10 Hz).
 struct ProjectedCamera {
-  explicit ProjectedCamera(camera::CameraSettings s) : settings(std::move(s)) {}
+  ProjectedCamera(camera::CameraSettings s)
+      : settings(std::move(s)), pacer(1.0 / settings.capture.frame_rate_hz) {}
   camera::CameraSettings settings;
   std::unique_ptr<render::Renderer> renderer;
   std::shared_ptr<runtime::Writer<msg::CameraFrameTruth>> truth_writer;
   std::unique_ptr<gige::DeviceServer> server;
-  std::mutex m;
-  std::shared_ptr<const Rendered> latest;
+  projector::RenderPacer pacer;  // render thread only
   std::thread render_thread;
-  std::atomic<bool> stop{false};
+  core::MonotonicClock mono;
 
-  std::shared_ptr<const Rendered> newest() {
-    std::lock_guard<std::mutex> lock(m);
-    return latest;
-  }
-  void render_once(const SceneSource& scenes, uint64_t index) {
+  std::mutex m;
+  std::condition_variable cv;
+  std::shared_ptr<const Rendered> latest;  // the newest render
+  uint64_t served_index = UINT64_MAX;      // render index the device served last
+  int64_t last_take_ns = 0;                // monotonic time the device last took a frame
+  bool stop = false;
+
+  void render(const SceneSource& scenes, uint64_t index) {
     const SceneSource::Snapshot snap = scenes.get();
     auto r = std::make_shared<Rendered>();
     r->result = renderer->render(snap.scene, index);
@@ -86,10 +98,40 @@ struct ProjectedCamera {
     r->render_index = index;
     std::lock_guard<std::mutex> lock(m);
     latest = std::move(r);
+    cv.notify_all();
+  }
+  /// Device thread: the frame to serve, waiting up to max_wait for a render not served yet.
+  /// `repeat` is set when the frame was served before.
+  std::shared_ptr<const Rendered> take(std::chrono::nanoseconds max_wait, bool& repeat) {
+    std::unique_lock<std::mutex> lock(m);
+    last_take_ns = mono.now_ns();
+    cv.wait_for(lock, max_wait, [&] { return stop || (latest && latest->render_index != served_index); });
+    repeat = latest->render_index == served_index;
+    served_index = latest->render_index;
+    cv.notify_all();  // the render thread schedules the next frame
+    return latest;
+  }
+  /// Render thread: waits until the newest render has been served and the next one is due to
+  /// start; false when stopping.
+  bool wait_for_next() {
+    std::unique_lock<std::mutex> lock(m);
+    cv.wait(lock, [&] { return stop || latest->render_index == served_index; });
+    const int64_t start_ns = pacer.start_ns(last_take_ns);
+    const auto now = mono.now_ns();
+    if (start_ns > now) cv.wait_for(lock, std::chrono::nanoseconds(start_ns - now), [&] { return stop; });
+    return !stop;
+  }
+  void stop_rendering() {
+    {
+      std::lock_guard<std::mutex> lock(m);
+      stop = true;
+      cv.notify_all();
+    }
+    if (render_thread.joinable()) render_thread.join();
   }
   ~ProjectedCamera() {
-    stop = true;
-    if (render_thread.joinable()) render_thread.join();
+    server.reset();  // the device thread may be waiting in take()
+    stop_rendering();
   }
 };
 
@@ -152,13 +194,17 @@ int main(int argc, char** argv) {
       sc.packet_loss = c.get_range("packet_loss", 0.0, 0.99, 0.0);
       ProjectedCamera* raw = cam.get();
       const std::string frames_name = "out.frames." + cam->settings.id;
-      cam->render_once(scenes, 0);  // the device never serves an unrendered frame
-      auto source = [raw, &svc, frames_name, stamp_scene](gige::FrameRequest& r, uint8_t* data,
-                                                          std::size_t size) {
-        const auto frame = raw->newest();
+      const std::string rendered_name = "rendered." + cam->settings.id;
+      const std::string repeat_name = "repeat." + cam->settings.id;
+      const auto max_wait = std::chrono::nanoseconds(static_cast<int64_t>(0.75e9 / sc.frame_rate_hz));
+      cam->render(scenes, 0);  // the device never serves an unrendered frame
+      auto source = [raw, &svc, frames_name, repeat_name, max_wait, stamp_scene](gige::FrameRequest& r, uint8_t* data,
+                                                                                 std::size_t size) {
+        bool repeat = false;
+        const auto frame = raw->take(max_wait, repeat);
+        if (repeat) svc.counters().add(repeat_name);
         // The frame shows the world at its truth's time, not at the (later) moment it is
-        // served: rendering four cameras on a loaded box lags the device clock by up to a few
-        // hundred ms, and a stamp at serve time put every EO answer that far behind truth.
+        // served: a stamp at serve time put every EO answer that far behind truth.
         if (stamp_scene && frame->scene_time_ns > 0) r.device_time_ns = frame->scene_time_ns;
         const cv::Rect roi(r.x, r.y, r.width, r.height);
         if ((roi & cv::Rect(0, 0, frame->result.image.cols, frame->result.image.rows)) != roi ||
@@ -175,21 +221,17 @@ int main(int argc, char** argv) {
       svc.log().info("serving {} ({} {}x{} {} at {} Hz, packet loss {}) on {}", cam->settings.id,
                      camera::to_string(cam->settings.modality), sc.width, sc.height,
                      gige::to_string(sc.pixel_format), sc.frame_rate_hz, sc.packet_loss, sc.address);
-      const double period_s = 1.0 / cam->settings.capture.frame_rate_hz;
-      const std::string rendered_name = "rendered." + cam->settings.id;
-      cam->render_thread = std::thread([raw, &scenes, &svc, period_s, rendered_name] {
-        core::MonotonicClock mono;
-        for (uint64_t index = 1; !svc.stopping() && !raw->stop; ++index) {
-          const int64_t t0 = mono.now_ns();
+      cam->render_thread = std::thread([raw, &scenes, &svc, rendered_name] {
+        for (uint64_t index = 1; raw->wait_for_next(); ++index) {
+          const int64_t t0 = raw->mono.now_ns();
           try {
-            raw->render_once(scenes, index);
+            raw->render(scenes, index);
             svc.counters().add(rendered_name);
           } catch (const std::exception& e) {
             svc.counters().add("err.render." + raw->settings.id);
             svc.log().error("camera {}: render {}: {}", raw->settings.id, index, e.what());
           }
-          const double spent_s = (mono.now_ns() - t0) * 1e-9;
-          if (spent_s < period_s) svc.sleep_for(period_s - spent_s);
+          raw->pacer.rendered(raw->mono.now_ns() - t0);
         }
       });
       cameras.push_back(std::move(cam));
@@ -218,7 +260,10 @@ int main(int argc, char** argv) {
       if (want != svc.state())
         svc.set_state(want, fresh ? "" : "no fresh truth: rendering the last scene");
     });
-    for (auto& c : cameras) c->server.reset();  // stop serving, then join the render threads
+    for (auto& c : cameras) {
+      c->server.reset();  // stop serving (joins the device thread), then the render thread
+      c->stop_rendering();
+    }
     cameras.clear();
   });
 }

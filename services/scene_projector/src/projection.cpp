@@ -1,8 +1,10 @@
 #include "projection.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
 #include "dsaa/core/units.hpp"
 
@@ -76,6 +78,24 @@ bool copy_image(const cv::Mat& image, uint8_t* data, std::size_t size) {
   if (row * static_cast<std::size_t>(image.rows) != size) return false;
   for (int y = 0; y < image.rows; ++y) std::memcpy(data + y * row, image.ptr(y), row);
   return true;
+}
+
+RenderPacer::RenderPacer(double period_s) : period_ns_(static_cast<int64_t>(std::llround(period_s * 1e9))) {
+  if (!(period_s > 0) || !std::isfinite(period_s))
+    throw std::invalid_argument("RenderPacer: period " + std::to_string(period_s) + " s must be finite and > 0");
+}
+
+void RenderPacer::rendered(int64_t wall_ns) {
+  recent_.push_back(std::max<int64_t>(0, wall_ns));
+  if (recent_.size() > 20) recent_.pop_front();
+}
+
+int64_t RenderPacer::lead_ns() const {
+  if (recent_.empty()) return period_ns_;
+  std::vector<int64_t> v(recent_.begin(), recent_.end());
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  const int64_t typical = v[v.size() / 2];
+  return std::min(period_ns_, typical + typical / 4 + 2'000'000);
 }
 
 msg::CameraFrameTruth frame_truth(const std::string& camera_id, uint64_t frame_id,

@@ -237,7 +237,7 @@ int main(int argc, char** argv) {
     std::vector<double> meas_hop_s;
     std::map<uint64_t, int64_t> req_rx_at_ip_ns;  // request id -> eo_detection's reception stamp
     std::map<std::string, size_t> eo_status;
-    std::map<uint64_t, int64_t> frame_ns_by_req;  // request id -> sample time of the frame answered from
+    std::map<uint64_t, std::pair<int64_t, std::string>> frame_ns_by_req;  // request id -> time and camera of the frame answered from
     decode<msg::EoMeasurementPubSubType>(rec, "dsaa/eo/measurements", bad, [&](const msg::EoMeasurement& m, const recording::Sample& s) {
       ev::EoAnswerSample a;
       a.request_id = m.request_id();
@@ -255,7 +255,7 @@ int main(int argc, char** argv) {
       answers.push_back(a);
       meas_hop_s.push_back(s_of(s.receive_time_ns - s.publish_time_ns));
       if (m.request_received_ns() > 0) req_rx_at_ip_ns[m.request_id()] = m.request_received_ns();
-      if (m.frame_time_ns() > 0) frame_ns_by_req[m.request_id()] = m.frame_time_ns();
+      if (m.frame_time_ns() > 0) frame_ns_by_req[m.request_id()] = {m.frame_time_ns(), m.camera_id().c_str()};
     });
     // What each simulated camera device served (scene projector truth, one sample per frame):
     // a frame carrying the render of the frame before it is a repeated (stale) image.
@@ -348,8 +348,12 @@ int main(int argc, char** argv) {
     // Frame age at detection: the request's time minus the sample time of the frame eo_detection
     // answered from (the scene time the frame shows), for every answer that used a frame.
     std::vector<double> frame_age_s;
+    std::map<std::string, std::vector<double>> frame_age_by_camera_s;
     for (const auto& q : reqs)
-      if (auto it = frame_ns_by_req.find(q.request_id); it != frame_ns_by_req.end()) frame_age_s.push_back(q.t_s - s_of(it->second));
+      if (auto it = frame_ns_by_req.find(q.request_id); it != frame_ns_by_req.end()) {
+        frame_age_s.push_back(q.t_s - s_of(it->second.first));
+        frame_age_by_camera_s[it->second.second].push_back(frame_age_s.back());
+      }
     const auto l_frame_age = ev::latency_stats(frame_age_s);
     const auto l_rx = ev::latency_stats(lat_rx), l_pub = ev::latency_stats(lat_pub);
     const auto l_req_hop = ev::latency_stats(req_hop_s), l_meas_hop = ev::latency_stats(meas_hop_s);
@@ -444,6 +448,9 @@ int main(int argc, char** argv) {
       j.key("ip_rtt_messages_over_5ms").num(static_cast<double>(over_5ms));
       j.close('}');
       lat("eo_frame_age", l_frame_age);
+      j.key("eo_frame_age_by_camera").open('{');
+      for (const auto& [cam, v] : frame_age_by_camera_s) lat(cam, ev::latency_stats(v));
+      j.close('}');
       j.key("served_frames").open('{');
       for (const auto& [cam, st] : served)
         j.key(cam).open('{').key("frames").num(static_cast<double>(st.frames)).key("repeated").num(static_cast<double>(st.repeated))
