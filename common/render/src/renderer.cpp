@@ -141,31 +141,36 @@ struct Renderer::Layer {
 
 namespace {
 
-/// What the texture nodes of a region depend on: the attitude and height, the environment's
-/// textures, clouds, haze and sun, and the region. Equal keys give equal nodes.
+/// What the texture fields of a region depend on besides the height: the attitude, the
+/// environment's textures, clouds, haze and sun (and whether it is above the horizon), and the
+/// region. With an equal key, the fields at the nodes computed are the same numbers; the ground
+/// transmittance depends on the height too, and which nodes are computed on the horizon.
 struct NodeKey {
-  double heading = 0, pitch = 0, roll = 0, height = 0;
+  double heading = 0, pitch = 0, roll = 0;
   uint64_t seed = 0;
   double tex = 0, gtex = 0, cloud_scale = 0, cloud_cover = 0, visibility = 0, scale_height = 0, haze_factor = 0;
   bool sun_on = false;
   double sun_az = 0, sun_el = 0, glare_radius = 0;
   int x = 0, y = 0, w = 0, h = 0;
   auto tie() const {
-    return std::tie(heading, pitch, roll, height, seed, tex, gtex, cloud_scale, cloud_cover, visibility, scale_height,
+    return std::tie(heading, pitch, roll, seed, tex, gtex, cloud_scale, cloud_cover, visibility, scale_height,
                     haze_factor, sun_on, sun_az, sun_el, glare_radius, x, y, w, h);
   }
   bool operator==(const NodeKey& o) const { return tie() == o.tie(); }
 };
-NodeKey node_key(const Scene& s, const cv::Rect& reg) {
+NodeKey node_key(const Scene& s, const cv::Rect& reg, bool sun) {
   const auto& e = s.environment;
-  return {s.pose.heading_rad, s.pose.pitch_rad, s.pose.roll_rad, s.pose.height_agl_m, e.seed, e.texture_scale_rad,
+  return {s.pose.heading_rad, s.pose.pitch_rad, s.pose.roll_rad, e.seed, e.texture_scale_rad,
           e.ground_texture_scale_rad, e.cloud_scale_rad, e.cloud_cover, e.haze.sea_level_visibility_m,
-          e.haze.scale_height_m, e.thermal.haze_factor, e.sun.enabled, e.sun.azimuth_ned_rad, e.sun.elevation_rad,
+          e.haze.scale_height_m, e.thermal.haze_factor, sun, e.sun.azimuth_ned_rad, e.sun.elevation_rad,
           e.glare_saturation_radius_rad, reg.x, reg.y, reg.width, reg.height};
 }
 /// The node fields of one region of one frame (read-only once made).
 struct NodeFields {
+  bool valid = false;
   NodeKey key;
+  double height = 0;                                   // of gtrans
+  std::vector<unsigned char> node_sky, node_ground, node_gtrans;  // nodes computed
   std::vector<float> sky, cloud, ground, gtrans, glare;
   std::vector<unsigned char> glare_far;  // per node row
 };
@@ -177,12 +182,8 @@ struct NodeFields {
 struct Renderer::NodeCache {
   std::mutex m;
   std::shared_ptr<NodeFields> last;
-  std::shared_ptr<const NodeFields> find(const NodeKey& k) {
-    std::lock_guard<std::mutex> lock(m);
-    return last && last->key == k ? last : nullptr;
-  }
-  /// The last frame's fields to overwrite when no render reads them any more (their buffers:
-  /// megabytes allocated afresh every frame cost page faults), else new ones.
+  /// The last frame's fields to reuse and update when no render reads them any more (else new,
+  /// empty ones; buffers allocated afresh every frame also cost page faults).
   std::shared_ptr<NodeFields> recycle() {
     std::lock_guard<std::mutex> lock(m);
     if (last && last.use_count() == 1) return std::move(last);
@@ -795,17 +796,17 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   const size_t nodes = static_cast<size_t>(gw) * gh;
   const bool partial_cloud = env.cloud_cover > 0 && env.cloud_cover < 1;
   const size_t node_plane = static_cast<size_t>(nodes_x_) * nodes_y_;
-  // Steps 1-2 depend only on node_key(): a frame with the attitude, height and environment of
-  // the one before (straight and level flight; the sensor noise and the intruders still change)
-  // takes its nodes from the cache, the same numbers.
-  const NodeKey nkey = node_key(scene, reg);
-  std::shared_ptr<const NodeFields> fields = node_cache_->find(nkey);
-  if (!fields) {
+  // The fields of the frame before are kept (NodeCache): with the same attitude and environment
+  // (straight flight; the noise, the intruders and the height still change) a field is reused
+  // where the same nodes are needed, the same numbers; the ground transmittance also needs the
+  // same height.
+  const NodeKey nkey = node_key(scene, reg, P.sun);
   std::shared_ptr<NodeFields> made = node_cache_->recycle();
+  const bool same_view = made->valid && made->key == nkey;
+  made->valid = false;  // until written below
   made->key = nkey;
   // Every node of the region is written below (glare only with the sun, read only then).
   for (auto* v : {&made->sky, &made->cloud, &made->ground, &made->gtrans, &made->glare}) v->resize(nodes);
-  made->glare_far.assign(static_cast<size_t>(gh), 0);
   unsigned char* cell_sky = Scratch::sized(S.cell_sky, static_cast<size_t>(cw) * ch);
   unsigned char* cell_ground = Scratch::sized(S.cell_ground, static_cast<size_t>(cw) * ch);
   // A cell's flags come from the angle above the horizon at the corner pixels of its part of
@@ -867,7 +868,11 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
     const size_t k = static_cast<size_t>(j) * nodes_x_ + i;
     return Vec3(fs.r_nc * Vec3(node_rays_[k], node_rays_[node_plane + k], node_rays_[2 * node_plane + k]));
   };
+  const auto same_nodes = [&](const std::vector<unsigned char>& kept, const unsigned char* now) {
+    return same_view && kept.size() == nodes && std::equal(kept.begin(), kept.end(), now);
+  };
   // 2a. Sky and cloud fields where sky is seen.
+  if (!same_nodes(made->node_sky, node_sky))
   cv::parallel_for_(cv::Range(gj0, gj1 + 1), [&](const cv::Range& rows) {
     LatticeCache sky_cache[kTextureOctaves], cloud_cache[kCloudOctaves];
     for (int j = rows.start; j < rows.end; ++j) {
@@ -901,20 +906,25 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   }
   spread(cell_ground, node_ground);
   // 2b. Ground texture and transmittance.
+  const bool ground_kept = same_nodes(made->node_ground, node_ground);
+  const bool gtrans_kept = same_nodes(made->node_gtrans, node_gtrans) && made->height == scene.pose.height_agl_m;
+  if (!ground_kept || !gtrans_kept)
   cv::parallel_for_(cv::Range(gj0, gj1 + 1), [&](const cv::Range& rows) {
     LatticeCache ground_cache[kTextureOctaves];
     for (int j = rows.start; j < rows.end; ++j) {
       auto node = [&](int i) {
         const size_t k = static_cast<size_t>(j - gj0) * gw + (i - gi0);
-        f_ground[k] = f_gtrans[k] = 0.f;
-        if (!node_ground[k] && !node_gtrans[k]) return;
+        const bool g = !ground_kept, t = !gtrans_kept;
+        if (g) f_ground[k] = 0.f;
+        if (t) f_gtrans[k] = 0.f;
+        if (!(g && node_ground[k]) && !(t && node_gtrans[k])) return;
         const Vec3 d = node_dir(j, i);
-        if (node_ground[k])
+        if (g && node_ground[k])
           f_ground[k] = static_cast<float>((fbm3(env.seed ^ kGroundSalt, d.x() * k_gtex, d.y() * k_gtex,
                                                  d.z() * k_gtex, kTextureOctaves, ground_cache) -
                                             tstat.mean) /
                                            tstat.stdev);
-        if (node_gtrans[k]) f_gtrans[k] = static_cast<float>(ground_transmittance(d));
+        if (t && node_gtrans[k]) f_gtrans[k] = static_cast<float>(ground_transmittance(d));
       };
       for_each_node(gi0, gi1, node);
     }
@@ -928,8 +938,9 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   // cell diagonal (8 px).
   constexpr float kGlareFarRad = 0.5f;
   float* f_glare = made->glare.data();
+  if (!same_view) made->glare_far.assign(static_cast<size_t>(gh), 0);
   unsigned char* glare_far = made->glare_far.data();
-  if (P.sun) {
+  if (P.sun && !same_view) {
     // Whole node rows, whatever the region: a window decides as the full frame does.
     float* theta = Scratch::sized(S.node_theta, 2 * static_cast<size_t>(nodes_x_));
     float* glare_line = theta + nodes_x_;
@@ -942,15 +953,13 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
       std::copy(glare_line + gi0, glare_line + gi0 + gw, f_glare + static_cast<size_t>(j - gj0) * gw);
     }
   }
-  fields = made;
+  made->node_sky.assign(node_sky, node_sky + nodes);
+  made->node_ground.assign(node_ground, node_ground + nodes);
+  made->node_gtrans.assign(node_gtrans, node_gtrans + nodes);
+  made->height = scene.pose.height_agl_m;
+  made->valid = true;
+  const std::shared_ptr<const NodeFields> fields = made;  // keeps the fields read below alive
   node_cache_->store(std::move(made));
-  }
-  const float* f_sky = fields->sky.data();
-  const float* f_cloud = fields->cloud.data();
-  const float* f_ground = fields->ground.data();
-  const float* f_gtrans = fields->gtrans.data();
-  const float* f_glare = fields->glare.data();
-  const unsigned char* glare_far = fields->glare_far.data();
 
   // 3. Per row of the region: background, intruders (far to near), glare, then the PSF along
   // the row (reflect-101 at the image border, not at the region border) into `tmp`.

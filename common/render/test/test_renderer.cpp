@@ -423,9 +423,10 @@ TEST(Renderer, DeterministicPerSeedAndFrame) {
 }
 
 TEST(Renderer, ReusedNodesGiveTheSameFrameAsAFreshRenderer) {
-  // A frame with the attitude, height and environment of the one before reuses its texture
-  // nodes; the pixels are those of a renderer that computes them afresh. Any change of the pose
-  // or of the environment's textures, clouds, haze or sun computes them again.
+  // A frame with the attitude and environment of the one before reuses its texture fields (the
+  // ground transmittance only at the same height); the pixels are those of a renderer that
+  // computes them afresh. A change of the attitude or of the environment's textures, clouds,
+  // haze or sun computes them again.
   const CameraModel pan = CameraModel::panchromatic_default();
   SensorModel colour;
   colour.modality = Modality::kColor;
@@ -454,6 +455,12 @@ TEST(Renderer, ReusedNodesGiveTheSameFrameAsAFreshRenderer) {
     Scene climbed = sc;
     climbed.pose.height_agl_m += 20;
     EXPECT_TRUE(fresh_equal(climbed));
+    // The main job's own-ship: straight and level in the scenario's NED plane, its height above
+    // the curved Earth growing by micrometres a frame (textures reused, transmittance not).
+    r.render(sc, 5);
+    Scene crept = sc;
+    crept.pose.height_agl_m += 3e-6;
+    EXPECT_EQ(cv::countNonZero(r.render(crept, 6).image != Renderer(pan, sensor).render(crept, 6).image), 0);
     Scene sun = sc;
     sun.environment.sun.azimuth_ned_rad += 0.05;
     EXPECT_TRUE(fresh_equal(sun));
