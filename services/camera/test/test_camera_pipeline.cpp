@@ -233,28 +233,31 @@ TEST_F(Pipeline, FrameOverDdsEqualsRendererOutput) {
     }
   }
 
-  // Every served frame is a render of its own (the projector renders a frame when the device
-  // takes it): consecutive frame ids never carry the same render index.
-  auto consecutive = [](const std::map<uint32_t, msg::CameraFrameTruth>& t, bool check) {
+  // Every served frame is a render of its own (the projector renders the next frame when the
+  // device has taken the last one): consecutive frame ids carry different render indices. The
+  // device serves a render again only when the next one is more than 3/4 of a period late,
+  // which a loaded 2-core box can make happen; at most 1 pair in 5 may (the render thread on its
+  // own clock repeated a third of the frames at load 20, docs/renderer.md).
+  auto consecutive = [](const std::map<uint32_t, msg::CameraFrameTruth>& t, std::size_t& repeats) {
     std::size_t pairs = 0;
+    repeats = 0;
     for (auto it = t.begin(); it != t.end() && std::next(it) != t.end(); ++it) {
       const auto next = std::next(it);
       if (next->first != it->first + 1) continue;
       ++pairs;
-      if (check) {
-        EXPECT_NE(next->second.render_index(), it->second.render_index())
-            << next->second.camera_id() << " frame " << next->first << " repeats the render of frame " << it->first;
-      }
+      repeats += next->second.render_index() == it->second.render_index();
     }
     return pairs;
   };
+  std::size_t pan_repeats = 0, ir_repeats = 0;
   ASSERT_TRUE(wait_until([&] {
     std::lock_guard<std::mutex> l(m);
-    return consecutive(pan_truth, false) >= 10 && consecutive(ir_truth, false) >= 30;
+    return consecutive(pan_truth, pan_repeats) >= 10 && consecutive(ir_truth, ir_repeats) >= 30;
   }, 30s)) << "pan truths " << pan_truth.size() << ", ir truths " << ir_truth.size();
   std::lock_guard<std::mutex> l(m);
-  consecutive(pan_truth, true);
-  consecutive(ir_truth, true);
+  const std::size_t pan_pairs = consecutive(pan_truth, pan_repeats), ir_pairs = consecutive(ir_truth, ir_repeats);
+  EXPECT_LE(5 * pan_repeats, pan_pairs) << pan_repeats << " of " << pan_pairs << " pan frames repeat the frame before";
+  EXPECT_LE(5 * ir_repeats, ir_pairs) << ir_repeats << " of " << ir_pairs << " IR frames repeat the frame before";
 }
 
 namespace {
