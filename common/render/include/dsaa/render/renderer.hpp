@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <memory>
 #include <vector>
 
 #include "dsaa/render/scene.hpp"
@@ -75,9 +76,11 @@ class Renderer {
   vision::CameraModel camera_;
   SensorModel sensor_;
   std::vector<float> rays_;       // planes x, y, z: CRF unit line of sight of each pixel centre
-  std::vector<float> node_rays_;  // 3 per texture node (every kNodeStep pixels)
+  std::vector<float> node_rays_;  // planes x, y, z: CRF line of sight of each texture node (every kNodeStep pixels)
   int nodes_x_ = 0, nodes_y_ = 0;
   std::vector<float> kernel_;     // blur kernel, 2 r + 1 taps
+  struct NodeCache;               // the texture nodes of the last frame (renderer.cpp)
+  std::shared_ptr<NodeCache> node_cache_;
 };
 
 /// Everything a renderer for one camera needs, from one YAML block:
