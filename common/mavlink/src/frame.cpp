@@ -58,6 +58,7 @@ const char* to_string(ParseError e) {
     case ParseError::kUnsupportedFlags: return "unsupported_flags";
     case ParseError::kUnknownMessage: return "unknown_message";
     case ParseError::kLengthTooLong: return "length_too_long";
+    case ParseError::kEmptyPayload: return "empty_payload";
     case ParseError::kBadChecksum: return "bad_checksum";
     case ParseError::kTruncated: return "truncated";
   }
@@ -132,6 +133,11 @@ void Parser::scan(std::vector<ParseEvent>& out) {
     if (len > info->max_length) {
       reject(ParseError::kLengthTooLong, std::string(info->name) + " payload length " + std::to_string(len) +
                                              " above maximum " + std::to_string(info->max_length));
+      continue;
+    }
+    if (len == 0) {  // fuzz finding: a zero-length frame with a good CRC was taken as a message
+      reject(ParseError::kEmptyPayload,
+             std::string(info->name) + " payload length 0: MAVLink 2 never truncates a payload's first byte");
       continue;
     }
     const size_t total = kHeaderLength + len + kChecksumLength + ((incompat & kIncompatSigned) ? kSignatureLength : 0);

@@ -1,5 +1,7 @@
 // Streaming parser: chunking, resynchronisation after garbage and corruption, reasons.
 #include "dsaa/mavlink/frame.hpp"
+#include "dsaa/mavlink/crc.hpp"
+#include "dsaa/mavlink/messages.hpp"
 
 #include <gtest/gtest.h>
 
@@ -104,9 +106,16 @@ TEST(MavlinkFrame, UnknownIdUnsupportedFlagsAndLength) {
   flags[2] = 0x02;
   Bytes longer = from_hex(test::kHeartbeat);
   longer[1] = 20;  // HEARTBEAT is at most 9 bytes
+  // A HEARTBEAT with payload length 0 and a correct CRC (fuzz finding, tests/fuzz/mavlink).
+  Bytes empty = {0xfd, 0x00, 0x00, 0x00, 0x2e, 0x40, 0xfd, 0x00, 0x00, 0x00};
+  uint16_t crc = crc_calculate(empty.data() + 1, empty.size() - 1);
+  crc = crc_accumulate(message_info(0)->crc_extra, crc);
+  empty.push_back(static_cast<uint8_t>(crc));
+  empty.push_back(static_cast<uint8_t>(crc >> 8));
   for (const auto& [frame, kind] : {std::pair{unknown, ParseError::kUnknownMessage},
                                     std::pair{flags, ParseError::kUnsupportedFlags},
-                                    std::pair{longer, ParseError::kLengthTooLong}}) {
+                                    std::pair{longer, ParseError::kLengthTooLong},
+                                    std::pair{empty, ParseError::kEmptyPayload}}) {
     Parser p;
     auto ev = p.feed(frame);
     ASSERT_FALSE(ev.empty());

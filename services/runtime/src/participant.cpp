@@ -230,6 +230,12 @@ Participant::Participant(const std::string& name, int domain_id, const std::stri
 }
 
 void Participant::add_live_writer(DataWriter* w) {
+  // Only writers that offer MANUAL_BY_TOPIC liveliness with a lease are asserted: Fast DDS
+  // tracks no other (asserting an AUTOMATIC writer with an infinite lease, the latched
+  // profile's, fails with "Could not assert liveliness of writer", every period).
+  const auto& lv = w->get_qos().liveliness();
+  if (lv.kind != eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS || lv.lease_duration == eprosima::fastrtps::c_TimeInfinite)
+    return;
   std::lock_guard<std::mutex> l(live_m_);
   live_writers_.push_back(w);
 }
@@ -242,9 +248,9 @@ void Participant::remove_live_writer(DataWriter* w) {
 void Participant::liveliness_loop() {
   std::unique_lock<std::mutex> l(live_m_);
   while (!live_cv_.wait_for(l, std::chrono::duration<double>(kLivelinessAssertPeriodS), [this] { return live_stop_; })) {
-    // Writers whose profile offers MANUAL_BY_TOPIC liveliness: a reliable writer sends a
-    // liveliness heartbeat, a best-effort one is asserted by its samples (Fast DDS has no
-    // heartbeat for it); for AUTOMATIC writers this is a no-op.
+    // Writers whose profile offers MANUAL_BY_TOPIC liveliness (add_live_writer): a reliable
+    // writer sends a liveliness heartbeat, a best-effort one is asserted by its samples (Fast
+    // DDS has no heartbeat for it).
     for (DataWriter* w : live_writers_) w->assert_liveliness();
   }
 }

@@ -80,6 +80,7 @@ enum class ParseError {
   kUnsupportedFlags,   // incompat_flags has a bit this implementation does not understand
   kUnknownMessage,     // message id not in the table: its CRC cannot be checked
   kLengthTooLong,      // payload length above the message's maximum
+  kEmptyPayload,       // payload length 0: MAVLink 2 never truncates a payload's first byte
   kBadChecksum,        // CRC over header + payload + CRC_EXTRA does not match
   kTruncated           // end of datagram inside a frame
 };
