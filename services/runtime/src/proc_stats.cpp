@@ -43,4 +43,32 @@ double cpu_percent(const ProcSample& a, const ProcSample& b) {
   return 100.0 * (b.cpu_seconds - a.cpu_seconds) / dt;
 }
 
+void HealthRates::start(double t_s, const std::optional<ProcSample>& proc) {
+  base_t_s_ = t_s;
+  base_proc_ = proc;
+  base_values_.clear();
+}
+
+void HealthRates::update(double t_s, const std::optional<ProcSample>& proc, const std::map<std::string, uint64_t>& counters) {
+  const double dt = t_s - base_t_s_;
+  if (dt < min_interval_s_) {
+    for (const auto& [name, v] : counters) rates_.emplace(name, 0.0);  // new ones: 0 until the next window
+    return;
+  }
+  if (proc && base_proc_) cpu_percent_ = runtime::cpu_percent(*base_proc_, *proc);
+  for (const auto& [name, v] : counters) {
+    const auto b = base_values_.find(name);
+    const uint64_t before = b == base_values_.end() ? 0 : std::min(b->second, v);
+    rates_[name] = static_cast<double>(v - before) / dt;
+  }
+  base_t_s_ = t_s;
+  base_proc_ = proc;
+  base_values_ = counters;
+}
+
+double HealthRates::rate_hz(const std::string& counter) const {
+  const auto it = rates_.find(counter);
+  return it == rates_.end() ? 0.0 : it->second;
+}
+
 }  // namespace dsaa::runtime

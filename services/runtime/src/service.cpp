@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 
@@ -21,10 +22,14 @@ namespace dsaa::runtime {
 namespace fs = std::filesystem;
 
 struct Service::HealthPrev {
-  std::optional<ProcSample> proc;
-  std::map<std::string, uint64_t> values;
-  int64_t t_ns = 0;
+  HealthRates rates;  // CPU share and counter rates over windows of at least 0.5 s
 };
+
+namespace {
+double monotonic_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
 
 namespace {
 Service* g_service = nullptr;
@@ -149,8 +154,7 @@ Service::Service(const std::string& default_name, const Options& opts)
     throw;
   }
   start_ns_ = wall_.now_ns();
-  prev_->proc = sample_process(getpid());
-  prev_->t_ns = start_ns_;
+  prev_->rates.start(monotonic_s(), sample_process(getpid()));
   log_->info("started: pid {}, domain {}, qos '{}', profile '{}' ({}; {})", getpid(), dds.domain_id, dds.qos_file, dds.profile,
              participant_->transports(), participant_->security_summary());
   health_thread_ = std::thread([this] { health_loop(); });
@@ -272,26 +276,23 @@ void Service::publish_health() {
   const auto proc = sample_process(getpid());
   static std::mutex health_mutex;  // publish_health may run on the health thread and a caller
   std::lock_guard<std::mutex> hl(health_mutex);
-  if (proc) {
-    h.rss_bytes(proc->rss_bytes);
-    if (prev_->proc) h.cpu_percent(cpu_percent(*prev_->proc, *proc));
-  }
-  const double dt = std::max(1e-3, static_cast<double>(now - prev_->t_ns) * 1e-9);
+  if (proc) h.rss_bytes(proc->rss_bytes);
   auto snap = counters_.snapshot();
+  std::map<std::string, uint64_t> counted;
+  for (const auto& e : snap)
+    if (!e.gauge) counted[e.name] = e.value;
+  prev_->rates.update(monotonic_s(), proc, counted);
+  h.cpu_percent(prev_->rates.cpu_percent());
   std::vector<msg::Counter> out;
   for (const auto& e : snap) {
     if (out.size() >= 48) break;
     msg::Counter c;
     c.name(e.name.substr(0, 39));
     c.value(e.value);
-    const uint64_t before = prev_->values.count(e.name) ? prev_->values[e.name] : 0;
-    c.rate_hz(e.gauge ? 0.0 : static_cast<double>(e.value - std::min(before, e.value)) / dt);
-    prev_->values[e.name] = e.value;
+    c.rate_hz(e.gauge ? 0.0 : prev_->rates.rate_hz(e.name));
     out.push_back(c);
   }
   h.counters(out);
-  prev_->proc = proc;
-  prev_->t_ns = now;
   writer->publish(h);
 }
 

@@ -107,3 +107,32 @@ TEST(Process, SampleOwnResources) {
   EXPECT_GE(cpu_percent(*a, *b), 0.0);
   EXPECT_FALSE(sample_process(999999999));
 }
+
+// A health sample published a few milliseconds after the previous one (a state change) must not
+// divide a clock tick by those milliseconds: figures are over windows of at least 0.5 s.
+TEST(Process, HealthRatesAreOverWindowsOfAtLeastTheMinimum) {
+  HealthRates r(0.5);
+  ProcSample p0{10.0, 1, 100.0};
+  r.start(100.0, p0);
+  // 3 ms later, one 10 ms tick of CPU and 1 count: too soon, the figures stay 0.
+  r.update(100.003, ProcSample{10.01, 1, 100.003}, {{"plots", 1}});
+  EXPECT_DOUBLE_EQ(r.cpu_percent(), 0.0);
+  EXPECT_DOUBLE_EQ(r.rate_hz("plots"), 0.0);
+  // 1 s after the start: 0.02 s of CPU (2 %), 11 counts (11 Hz).
+  r.update(101.0, ProcSample{10.02, 1, 101.0}, {{"plots", 11}});
+  EXPECT_NEAR(r.cpu_percent(), 2.0, 1e-9);
+  EXPECT_NEAR(r.rate_hz("plots"), 11.0, 1e-9);
+  // 5 ms later again: the last figures are repeated, the baseline stays.
+  r.update(101.005, ProcSample{10.03, 1, 101.005}, {{"plots", 12}, {"new", 3}});
+  EXPECT_NEAR(r.cpu_percent(), 2.0, 1e-9);
+  EXPECT_NEAR(r.rate_hz("plots"), 11.0, 1e-9);
+  EXPECT_DOUBLE_EQ(r.rate_hz("new"), 0.0);
+  // 0.5 s after the last window: 0.03 s of CPU since it (6 %), 4 plots (8 Hz), 3 new (6 Hz).
+  r.update(101.5, ProcSample{10.05, 1, 101.5}, {{"plots", 15}, {"new", 3}});
+  EXPECT_NEAR(r.cpu_percent(), 6.0, 1e-9);
+  EXPECT_NEAR(r.rate_hz("plots"), 8.0, 1e-9);
+  EXPECT_NEAR(r.rate_hz("new"), 6.0, 1e-9);
+  // A counter that went back (reset) gives rate 0, never a negative or wrapped-around one.
+  r.update(102.5, ProcSample{10.06, 1, 102.5}, {{"plots", 2}});
+  EXPECT_DOUBLE_EQ(r.rate_hz("plots"), 0.0);
+}

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -59,5 +60,31 @@ struct ProcSample {
 std::optional<ProcSample> sample_process(pid_t pid);
 /// CPU share in percent of one core between two samples.
 double cpu_percent(const ProcSample& a, const ProcSample& b);
+
+/// The CPU share and counter rates a health sample reports, each over at least
+/// `min_interval_s` of wall time: a sample published soon after the previous one (a state
+/// change publishes at once) repeats the last figures instead of dividing one clock tick
+/// (10 ms of CPU) or one count by a few milliseconds — which made a service at 1 % of a core
+/// report 500 %.
+class HealthRates {
+ public:
+  explicit HealthRates(double min_interval_s = 0.5) : min_interval_s_(min_interval_s) {}
+  /// The baseline: the process sample and counter values at `t_s` (start of the service).
+  void start(double t_s, const std::optional<ProcSample>& proc);
+  /// Figures at `t_s` for this process sample and these counter values (name -> value; gauges
+  /// get no rate and are not passed). Recomputed when `min_interval_s` has passed since the
+  /// baseline, which then moves here; otherwise the last ones (a new counter: rate 0).
+  void update(double t_s, const std::optional<ProcSample>& proc, const std::map<std::string, uint64_t>& counters);
+  double cpu_percent() const { return cpu_percent_; }
+  double rate_hz(const std::string& counter) const;
+
+ private:
+  double min_interval_s_;
+  double base_t_s_ = 0;
+  std::optional<ProcSample> base_proc_;
+  std::map<std::string, uint64_t> base_values_;
+  double cpu_percent_ = 0;
+  std::map<std::string, double> rates_;
+};
 
 }  // namespace dsaa::runtime
