@@ -1,7 +1,7 @@
 dsaa_library(dsaa_avoid
   SOURCES src/cpa.cpp src/detector.cpp src/alerting.cpp src/threat.cpp src/daa_alerting.cpp
           src/maneuver.cpp src/avoidance.cpp src/avoidance_inputs.cpp src/closed_loop.cpp
-  DEPS dsaa_core dsaa_config dsaa_daa dsaa_autopilot)
+  DEPS dsaa_core dsaa_config dsaa_daa dsaa_autopilot dsaa_tracking)
 dsaa_test(test_avoid_cpa SOURCES test/test_cpa.cpp DEPS dsaa_avoid)
 dsaa_test(test_avoid_detector SOURCES test/test_detector.cpp DEPS dsaa_avoid)
 dsaa_test(test_avoid_alerting SOURCES test/test_alerting.cpp DEPS dsaa_avoid)

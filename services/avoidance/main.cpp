@@ -33,12 +33,12 @@ msg::AvoidMode parse_mode(const std::string& s) {
   return msg::AVOID_AUTO;
 }
 
-avoid::TrackStatus to_status(msg::TrackStatus s) {
+tracking::TrackStatus to_status(msg::TrackStatus s) {
   switch (s) {
-    case msg::TRACK_FIRM: return avoid::TrackStatus::Firm;
-    case msg::TRACK_COASTING: return avoid::TrackStatus::Coasting;
-    case msg::TRACK_DELETED: return avoid::TrackStatus::Deleted;
-    default: return avoid::TrackStatus::Tentative;
+    case msg::TRACK_FIRM: return tracking::TrackStatus::Firm;
+    case msg::TRACK_COASTING: return tracking::TrackStatus::Coasting;
+    case msg::TRACK_DELETED: return tracking::TrackStatus::Deleted;
+    default: return tracking::TrackStatus::Tentative;
   }
 }
 

@@ -10,7 +10,7 @@ dsaa_test(test_camera_settings SOURCES test/test_camera_settings.cpp DEPS dsaa_c
 # Multi-process pipeline test: needs the projector (and so the renderer).
 if(TARGET dsaa_render AND TARGET dsaa_runtime)
   dsaa_test(test_camera_pipeline SOURCES test/test_camera_pipeline.cpp
-            DEPS dsaa_scene_projection dsaa_camera_settings dsaa_runtime TIMEOUT 240)
+            DEPS dsaa_scene_projection dsaa_camera_settings dsaa_runtime dsaa_test_support TIMEOUT 240)
   if(TARGET test_camera_pipeline)
     add_dependencies(test_camera_pipeline camera scene_projector)
     set_tests_properties(test_camera_pipeline PROPERTIES RESOURCE_LOCK gige_loopback)

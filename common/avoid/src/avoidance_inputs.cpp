@@ -1,7 +1,6 @@
 #include "dsaa/avoid/avoidance_inputs.hpp"
 
 #include <cmath>
-#include <filesystem>
 
 #include "dsaa/config/config.hpp"
 #include "dsaa/core/units.hpp"
@@ -14,10 +13,7 @@ AvoidanceServiceConfig load_avoidance_service_config(const config::Config& c) {
   AvoidanceServiceConfig a;
   a.rate_hz = c.get_range("rate_hz", 1, 50, a.rate_hz);
   a.mode = c.get_enum("mode", {"off", "advisory", "auto"}, a.mode);
-  namespace fs = std::filesystem;
-  const std::string p = c.get<std::string>("alerting_config", "daidalus/DO_365B_no_SUM.conf");
-  a.alerting_config_path =
-      fs::path(p).is_absolute() ? p : (fs::path(c.file()).parent_path() / p).lexically_normal().string();
+  a.alerting_config_path = c.resolve_path(c.get<std::string>("alerting_config", "daidalus/DO_365B_no_SUM.conf"));
   a.stale_after_s = c.get_range("stale_after_s", 0.1, 10, a.stale_after_s);
   a.stale_release_s = c.get_range("stale_release_s", 0, 60, a.stale_release_s);
   a.coasting_ok = c.get_enum("min_track_status", {"firm", "coasting"}, "coasting") == "coasting";
@@ -45,8 +41,8 @@ IntruderSet intruders_from_tracks(const autopilot::AircraftKinematics& own, cons
                                   bool coasting_ok) {
   IntruderSet out;
   for (const TrackInput& t : tracks) {
-    if (t.status == TrackStatus::Tentative || t.status == TrackStatus::Deleted) continue;
-    if (t.status == TrackStatus::Coasting && !coasting_ok) continue;
+    if (t.status == tracking::TrackStatus::Tentative || t.status == tracking::TrackStatus::Deleted) continue;
+    if (t.status == tracking::TrackStatus::Coasting && !coasting_ok) continue;
     if (!t.rel_position_ned_m.allFinite() || !t.rel_velocity_ned_mps.allFinite()) {
       ++out.not_finite;
       continue;

@@ -13,7 +13,7 @@ using namespace dsaa;
 using namespace dsaa::avoid;
 
 namespace {
-TrackInput track(uint64_t id, TrackStatus s, const Vec3& p, const Vec3& v) {
+TrackInput track(uint64_t id, tracking::TrackStatus s, const Vec3& p, const Vec3& v) {
   TrackInput t;
   t.id = id;
   t.status = s;
@@ -66,11 +66,11 @@ TEST(AvoidanceInputs, OwnKinematicsFromVelocity) {
 TEST(AvoidanceInputs, TracksBecomeAbsoluteIntrudersFirmAndCoastingOnly) {
   const auto own = own_kinematics(0, {100, 200, -1000}, {40, 0, 0}, 0, 0, 0);
   std::vector<TrackInput> tracks = {
-      track(1, TrackStatus::Firm, {2000, 0, 0}, {-80, 0, 0}),
-      track(2, TrackStatus::Coasting, {3000, 100, 0}, {-60, 0, 0}),
-      track(3, TrackStatus::Tentative, {1000, 0, 0}, {-60, 0, 0}),
-      track(4, TrackStatus::Deleted, {1000, 0, 0}, {-60, 0, 0}),
-      track(5, TrackStatus::Firm, {core::kNaN, 0, 0}, {-60, 0, 0}),
+      track(1, tracking::TrackStatus::Firm, {2000, 0, 0}, {-80, 0, 0}),
+      track(2, tracking::TrackStatus::Coasting, {3000, 100, 0}, {-60, 0, 0}),
+      track(3, tracking::TrackStatus::Tentative, {1000, 0, 0}, {-60, 0, 0}),
+      track(4, tracking::TrackStatus::Deleted, {1000, 0, 0}, {-60, 0, 0}),
+      track(5, tracking::TrackStatus::Firm, {core::kNaN, 0, 0}, {-60, 0, 0}),
   };
   tracks[1].rel_covariance(0, 0) = core::kNaN;
   const auto all = intruders_from_tracks(own, tracks, true);

@@ -286,6 +286,12 @@ std::vector<Config> Config::list(const std::string& key) const {
   return out;
 }
 
+std::string Config::resolve_path(const std::string& p) const {
+  namespace fs = std::filesystem;
+  if (p.empty() || fs::path(p).is_absolute()) return p;
+  return (fs::absolute(fs::path(file_)).parent_path() / p).lexically_normal().string();
+}
+
 std::vector<std::string> Config::keys() const {
   std::vector<std::string> out;
   if (!node_.IsMap()) return out;

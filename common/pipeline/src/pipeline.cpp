@@ -28,12 +28,6 @@
 namespace dsaa::pipeline {
 namespace {
 
-std::string resolve(const std::string& base_file, const std::string& p) {
-  namespace fs = std::filesystem;
-  if (p.empty() || fs::path(p).is_absolute()) return p;
-  return (fs::path(base_file).parent_path() / p).lexically_normal().string();
-}
-
 render::AircraftType render_type(sim::AircraftType t) {
   switch (t) {
     case sim::AircraftType::Airliner: return render::AircraftType::kB737_800;
@@ -75,7 +69,7 @@ PipelineConfig load_pipeline_config(const std::string& path) {
   // The services' own configs: the batch chain runs with exactly their settings.
   const auto src = root.child("sources");
   src.check_keys({"navigation", "radar_sim", "fusion", "eo_detection", "avoidance", "scene_projector"});
-  auto load = [&](const std::string& key) { return config::Config::load_file(resolve(root.file(), src.get<std::string>(key))); };
+  auto load = [&](const std::string& key) { return config::Config::load_file(root.resolve_path(src.get<std::string>(key))); };
 
   const auto nav = load("navigation").child("navigation");
   if (auto e = nav.optional_child("errors")) c.nav = sim::load_nav_errors(*e);
@@ -110,7 +104,7 @@ PipelineConfig load_pipeline_config(const std::string& path) {
       for (const auto& id : sc->keys()) {
         const auto it = std::find_if(c.eo.cameras.begin(), c.eo.cameras.end(), [&](const auto& k) { return k.id == id; });
         if (it == c.eo.cameras.end()) sc->fail(id, "is not a camera of eo_detection");
-        const auto f = config::Config::load_file(resolve(root.file(), sc->get<std::string>(id)));
+        const auto f = config::Config::load_file(root.resolve_path(sc->get<std::string>(id)));
         const auto m = vision::CameraModel::from_config(f.has("model") ? f.child("model") : f.child("camera").child("model"));
         if (m.width() != it->model.width() || m.height() != it->model.height())
           sc->fail(id, "the scene camera's " + std::to_string(m.width()) + "x" + std::to_string(m.height()) +
@@ -397,10 +391,7 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
     for (const auto& r : reports) {
       avoid::TrackInput in;
       in.id = r.id;
-      in.status = r.status == tracking::TrackStatus::Firm       ? avoid::TrackStatus::Firm
-                  : r.status == tracking::TrackStatus::Coasting ? avoid::TrackStatus::Coasting
-                  : r.status == tracking::TrackStatus::Deleted  ? avoid::TrackStatus::Deleted
-                                                                : avoid::TrackStatus::Tentative;
+      in.status = r.status;
       in.rel_position_ned_m = r.state.position();
       in.rel_velocity_ned_mps = r.state.velocity();
       in.rel_covariance = r.state.P.topLeftCorner<6, 6>();

@@ -25,6 +25,7 @@
 #include "dsaa/render/renderer.hpp"
 #include "dsaa/runtime/participant.hpp"
 #include "dsaa/runtime/process.hpp"
+#include "dsaa/testing/harness.hpp"
 #include "dsaa_msgs/CameraPubSubTypes.h"
 #include "dsaa_msgs/HealthPubSubTypes.h"
 #include "dsaa_msgs/SimPubSubTypes.h"
@@ -89,15 +90,7 @@ bool ensure_address(const std::string& a) {
   return std::system(cmd.c_str()) == 0 && gige::address_on_interface(a);
 }
 
-template <typename Pred>
-bool wait_until(Pred pred, std::chrono::milliseconds limit) {
-  const int steps = static_cast<int>(limit / 50ms);
-  for (int i = 0; i < steps; ++i) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(50ms);
-  }
-  return pred();
-}
+using itest::wait_until;  // bounded polling (tests/support)
 
 msg::SimTruth test_truth() {
   msg::SimTruth t;
@@ -271,37 +264,17 @@ uint64_t counter(const msg::Health& h, const std::string& name) {
   return UINT64_MAX;
 }
 
-/// The latest health sample of every service, heard by the test's own participant.
-class HealthBoard {
- public:
-  explicit HealthBoard(const std::string& name)
-      : dds_(name, domain(), kQos, "", {}, runtime::security_from_env("harness")),
-        reader_(dds_.reader<msg::HealthPubSubType>("dsaa/health", "health", [this](const msg::Health& h, const runtime::SampleMeta&) {
-          std::lock_guard<std::mutex> l(m_);
-          latest_[std::string(h.service())] = h;
-        })) {}
-  std::optional<msg::Health> of(const std::string& service) {
-    std::lock_guard<std::mutex> l(m_);
-    const auto it = latest_.find(service);
-    return it == latest_.end() ? std::nullopt : std::optional<msg::Health>(it->second);
-  }
-
- private:
-  std::mutex m_;
-  std::map<std::string, msg::Health> latest_;
-  runtime::Participant dds_;
-  std::shared_ptr<void> reader_;
-};
 }  // namespace
 
 TEST_F(Pipeline, ProjectorLossIsReportedAndRecovered) {
-  HealthBoard board("pipeline_health");
+  runtime::Participant dds("pipeline_health", domain(), kQos, "", {}, runtime::security_from_env("harness"));
+  itest::HealthWatch board(dds);
   auto state_is = [&](msg::ServiceState s, uint64_t link_up) {
-    const auto h = board.of("camera.ir_left");
+    const auto h = board.latest("camera.ir_left");
     return h && h->state() == s && counter(*h, "link_up") == link_up;
   };
   auto frames = [&] {
-    const auto h = board.of("camera.ir_left");
+    const auto h = board.latest("camera.ir_left");
     return h ? counter(*h, "frames") : 0;
   };
   auto projector = start_projector();
@@ -313,7 +286,7 @@ TEST_F(Pipeline, ProjectorLossIsReportedAndRecovered) {
   projector.wait_for(5000ms);
   ASSERT_TRUE(wait_until([&] { return state_is(msg::SERVICE_DEGRADED, 0); }, 15s));
   {
-    const msg::Health h = *board.of("camera.ir_left");
+    const msg::Health h = *board.latest("camera.ir_left");
     EXPECT_NE(std::string(h.message()).find("lost"), std::string::npos) << h.message();
     EXPECT_GE(counter(h, "link_losses"), 1u);
   }
@@ -323,7 +296,7 @@ TEST_F(Pipeline, ProjectorLossIsReportedAndRecovered) {
   projector = start_projector();
   ASSERT_TRUE(wait_until([&] { return state_is(msg::SERVICE_RUNNING, 1) && frames() > before + 10; }, 30s))
       << "camera did not recover (logs in " << temp_dir() << ")";
-  EXPECT_GE(counter(*board.of("camera.ir_left"), "connects"), 2u);
+  EXPECT_GE(counter(*board.latest("camera.ir_left"), "connects"), 2u);
 }
 
 namespace {
@@ -360,8 +333,9 @@ class PacketDrop {
 // docs/reliability.md's fault table.
 TEST_F(Pipeline, PacketLossIsReportedAndRecovered) {
   if (geteuid() != 0) GTEST_SKIP() << "needs root for an iptables rule";
-  HealthBoard board("pipeline_loss");
-  auto ir_health = [&] { return board.of("camera.ir_left"); };
+  runtime::Participant dds("pipeline_loss", domain(), kQos, "", {}, runtime::security_from_env("harness"));
+  itest::HealthWatch board(dds);
+  auto ir_health = [&] { return board.latest("camera.ir_left"); };
   auto projector = start_projector();
   auto ir = start_camera(ir_cfg_, "ir_packet_loss.log");
   ASSERT_TRUE(wait_until([&] {

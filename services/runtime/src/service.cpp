@@ -116,7 +116,6 @@ DdsSettings dds_settings(const std::optional<config::Config>& dds, const std::fu
 Service::Service(const std::string& default_name, const Options& opts)
     : config_(config::Config::load_file(opts.config_path)), prev_(std::make_unique<HealthPrev>()) {
   config_.apply_overrides(opts.overrides);
-  config_dir_ = fs::absolute(fs::path(opts.config_path)).parent_path().string();
   name_ = !opts.name.empty() ? opts.name : default_name;
   if (auto svc = config_.optional_child("service")) {
     svc->check_keys({"name"});
@@ -172,10 +171,7 @@ Service::~Service() {
   spdlog::drop(name_);
 }
 
-std::string Service::resolve_path(const std::string& p) const {
-  if (p.empty() || fs::path(p).is_absolute()) return p;
-  return (fs::path(config_dir_) / p).lexically_normal().string();
-}
+std::string Service::resolve_path(const std::string& p) const { return config_.resolve_path(p); }
 
 void Service::check_config_read() {
   // A service stopped during its setup may not have read everything: nothing to report then.

@@ -41,7 +41,7 @@ get_filename_component(DSAA_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../../.. ABSOLUTE)
 set(DSAA_BUILD_TESTS OFF)
 set(DSAA_BUILD_BENCHMARKS OFF)
 include(${DSAA_ROOT}/cmake/dsaa.cmake)
-foreach(_lib core config radar mavlink daa autopilot avoid)
+foreach(_lib core config radar mavlink daa autopilot tracking avoid)
   add_subdirectory(${DSAA_ROOT}/common/${_lib} ${CMAKE_BINARY_DIR}/common/${_lib})
 endforeach()
 

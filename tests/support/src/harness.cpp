@@ -120,19 +120,23 @@ bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds tim
 
 HealthWatch::HealthWatch(runtime::Participant& p) {
   reader_ = p.reader<msg::HealthPubSubType>("dsaa/health", "health", [this](const msg::Health& h, const runtime::SampleMeta&) {
-    std::map<std::string, long long> c;
-    for (const auto& kv : h.counters()) c[kv.name().to_string()] = static_cast<long long>(kv.value());
     std::lock_guard<std::mutex> l(m_);
-    counters_[h.service().to_string()] = std::move(c);
+    latest_[h.service().to_string()] = h;
   });
 }
 
-long long HealthWatch::counter(const std::string& service, const std::string& name) const {
+std::optional<msg::Health> HealthWatch::latest(const std::string& service) const {
   std::lock_guard<std::mutex> l(m_);
-  const auto s = counters_.find(service);
-  if (s == counters_.end()) return -1;
-  const auto c = s->second.find(name);
-  return c == s->second.end() ? -1 : c->second;
+  const auto s = latest_.find(service);
+  return s == latest_.end() ? std::nullopt : std::optional<msg::Health>(s->second);
+}
+
+long long HealthWatch::counter(const std::string& service, const std::string& name) const {
+  const auto h = latest(service);
+  if (!h) return -1;
+  for (const auto& c : h->counters())
+    if (c.name().to_string() == name) return static_cast<long long>(c.value());
+  return -1;
 }
 
 }  // namespace dsaa::itest

@@ -12,6 +12,7 @@
 
 #include "dsaa/autopilot/ownship_autopilot.hpp"
 #include "dsaa/avoid/avoidance.hpp"
+#include "dsaa/tracking/types.hpp"
 
 namespace dsaa::config {
 class Config;
@@ -37,13 +38,11 @@ AvoidanceServiceConfig load_avoidance_service_config(const config::Config& block
 autopilot::AircraftKinematics own_kinematics(double time_s, const Vec3& position_ned_m, const Vec3& velocity_ned_mps,
                                              double heading_rad, double pitch_rad, double roll_rad);
 
-enum class TrackStatus { Tentative, Firm, Coasting, Deleted };
-
 /// A fused track as the tracker reports it: state relative to the own-ship (intruder minus
 /// own-ship) in NED, with its relative (position, velocity) covariance.
 struct TrackInput {
   uint64_t id = 0;
-  TrackStatus status = TrackStatus::Tentative;
+  tracking::TrackStatus status = tracking::TrackStatus::Tentative;
   Vec3 rel_position_ned_m = Vec3::Zero();
   Vec3 rel_velocity_ned_mps = Vec3::Zero();
   Mat6 rel_covariance = Mat6::Zero();

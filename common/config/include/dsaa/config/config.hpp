@@ -46,6 +46,9 @@ class Config {
   Config(YAML::Node node, std::string file, std::string path);
 
   const std::string& file() const { return file_; }
+  /// A path as written in this file: absolute ones as they are, relative ones against the
+  /// file's folder (made absolute). "" stays "".
+  std::string resolve_path(const std::string& p) const;
   /// Dotted key path of this node from the document root ("" for the root).
   const std::string& path() const { return path_; }
   const YAML::Node& node() const { return node_; }

@@ -19,9 +19,6 @@
 
 namespace dsaa::tracking {
 
-enum class TrackStatus { Tentative, Firm, Coasting, Deleted };
-const char* to_string(TrackStatus s);
-
 /// Track snapshot for output, predicted to the report time.
 struct TrackReport {
   uint32_t id = 0;

@@ -15,6 +15,11 @@
 
 namespace dsaa::tracking {
 
+/// A track's life: tentative until confirmed (M of N), firm, coasting while it misses scans,
+/// deleted in its last report (fusion's tracker; avoidance acts on firm and coasting ones).
+enum class TrackStatus { Tentative, Firm, Coasting, Deleted };
+const char* to_string(TrackStatus s);
+
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 using Vec9 = Eigen::Matrix<double, 9, 1>;

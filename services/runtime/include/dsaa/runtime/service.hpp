@@ -150,7 +150,6 @@ class Service {
 
   std::string name_;
   config::Config config_;
-  std::string config_dir_;
   std::shared_ptr<spdlog::logger> log_;
   std::unique_ptr<Participant> participant_;
   Counters counters_;

@@ -7,10 +7,12 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include "dsaa/runtime/process.hpp"
+#include "dsaa_msgs/Health.h"
 
 namespace dsaa::runtime {
 class Participant;
@@ -49,16 +51,18 @@ std::string tail(const std::string& path, int lines = 20);
 /// Polls `pred` every 20 ms until it is true or `timeout` passes; returns its last value.
 bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds timeout);
 
-/// The latest `dsaa/health` counters of every service, as a test's participant hears them.
+/// The latest `dsaa/health` sample of every service, as a test's participant hears them.
 class HealthWatch {
  public:
   explicit HealthWatch(runtime::Participant& p);
+  /// The latest health of `service`, if one was heard.
+  std::optional<msg::Health> latest(const std::string& service) const;
   /// Counter `name` of the latest health of `service`; -1 when the service or counter is unseen.
   long long counter(const std::string& service, const std::string& name) const;
 
  private:
   mutable std::mutex m_;
-  std::map<std::string, std::map<std::string, long long>> counters_;
+  std::map<std::string, msg::Health> latest_;
   std::shared_ptr<void> reader_;
 };
 
