@@ -40,6 +40,7 @@ eo::EoConfig config(vision::RegionMode mode, double max_span_px) {
   cam.detector.small_target.noise_estimate = vision::NoiseEstimate::SideMedian;
   cam.detector.small_target.detect_z = 5.75;
   cam.detector.small_target.reference_area_px = 40000;
+  cam.detector.small_target.fallback_extra_z = 1.0;
   c.cameras.push_back(cam);
   return c;
 }
