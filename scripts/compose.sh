@@ -17,6 +17,8 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${DSAA_BUILD_DIR:-$here/build}"
+# shellcheck source=lib/binaries.sh
+. "$here/scripts/lib/binaries.sh"
 out="${DSAA_COMPOSE_OUT:-$here/out/compose}"
 project="${DSAA_COMPOSE_PROJECT:-dsaa}"
 wait_s="${DSAA_COMPOSE_WAIT_S:-300}"
@@ -37,7 +39,7 @@ binaries() {
   # the boxes' topologies (deploy/topologies/compose_*.yaml) start
   { echo dsaa-launch
     grep -oh 'build/bin/[A-Za-z0-9_.-]*' "$compose_file" | sed 's|build/bin/||'
-    cat "$here"/deploy/topologies/compose_*.yaml | grep -oh 'binary: *[A-Za-z0-9_.-]*' | sed 's/binary: *//'
+    topology_binaries "$here"/deploy/topologies/compose_*.yaml
   } | sort -u
 }
 
@@ -51,7 +53,7 @@ image() {
   local files
   files="$( {
     printf '%s\n' "${bins[@]}"
-    ldd "${bins[@]}" | awk '/=> \// {print $3} /^\t\/[^ ]*ld-linux/ {print $1}'
+    shared_libraries "${bins[@]}"
     ls /lib/x86_64-linux-gnu/libnss_files.so.2 /lib/x86_64-linux-gnu/libnss_dns.so.2 /bin/busybox
     find "$here/deploy" "$build/share/gcs_web" -type f ! -name ca.key
     echo "$here/services/scene_projector/setup_loopback.sh"

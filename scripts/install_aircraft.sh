@@ -17,6 +17,8 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${DSAA_BUILD_DIR:-$here/build}"
+# shellcheck source=lib/binaries.sh
+. "$here/scripts/lib/binaries.sh"
 launch="$build/bin/dsaa-launch"
 say() { echo "install_aircraft: $*" >&2; }
 
@@ -32,7 +34,7 @@ install_box() {  # install_box BOX ROOT PREFIX
   dest="$root$prefix"
   mkdir -p "$dest/bin" "$dest/share/dsaa" "$root/etc/systemd/system" "$root/etc/dsaa"
   local bins=()
-  for b in $(grep -oh 'binary: *[A-Za-z0-9_.-]*' "$here/deploy/topologies/aircraft_$box.yaml" | sed 's/binary: *//' | sort -u); do
+  for b in $(topology_binaries "$here/deploy/topologies/aircraft_$box.yaml"); do
     [ -x "$build/bin/$b" ] || { say "missing $build/bin/$b: build first (scripts/build.sh)"; exit 1; }
     install -m 0755 "$build/bin/$b" "$dest/bin/$b"
     bins+=("$build/bin/$b")
@@ -54,7 +56,7 @@ EOF
   # The Debian packages holding the libraries the binaries load (apt-get install them on the box).
   # (one dpkg -S for all; a library dpkg knows only by its merged-/usr path: a second one)
   local libs owners lib missing=()
-  libs="$(ldd "${bins[@]}" | awk '/=> \// {print $3}' | sort -u)"
+  libs="$(shared_libraries "${bins[@]}" | grep -v '/ld-linux')"
   owners="$(echo "$libs" | xargs dpkg -S 2>/dev/null || true)"
   for lib in $libs; do grep -q ": $lib\$" <<<"$owners" || missing+=("$(realpath "$lib")"); done
   if [ ${#missing[@]} -gt 0 ]; then

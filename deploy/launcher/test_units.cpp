@@ -69,6 +69,16 @@ TEST(SystemdUnits, RefusesWhatCannotBeInstalled) {
   }
   EXPECT_THROW(launch::systemd_units(t, {"ip", "opt/dsaa", tr.deploy.string(), "dsaa"}), std::invalid_argument);
   EXPECT_THROW(launch::systemd_units(t, {"", "/opt/dsaa", tr.deploy.string(), "dsaa"}), std::invalid_argument);
+  // A topology that picks its navigation path by the generating host's AF_CAN is refused.
+  const auto nav = make_tree("    - {name: nav, binary: /bin/true, config: ../config/a.yaml, nav_path: dds}\n"
+                             "    - {name: can, binary: /bin/true, config: ../config/a.yaml, nav_path: can}\n");
+  const auto tn = launch::load_topology(nav.topo, "/usr/bin", "/tmp/out");
+  try {
+    launch::systemd_units(tn, {"rtt", "/opt/dsaa", nav.deploy.string(), "dsaa"});
+    FAIL() << "nav_path topology accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_TRUE(has(e.what(), "nav_path")) << e.what();
+  }
 }
 
 TEST(Topology, CpusAreCpuNumbers) {

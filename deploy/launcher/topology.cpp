@@ -51,16 +51,11 @@ Topology load_topology(const std::string& path, const std::string& bin_dir, cons
     spec.max_restarts = int_key("max_restarts", 0, 100);
     spec.stop_first = s.get<bool>("stop_first", false);
     if (s.has("cpus")) {
-      const auto& n = s.node()["cpus"];
-      if (!n.IsSequence()) s.fail("cpus", "must be a list of CPU numbers, e.g. [2, 3]");
-      for (std::size_t i = 0; i < n.size(); ++i) {
-        double v = -1;
-        try {
-          v = n[i].as<double>();
-        } catch (const std::exception&) {
-        }
-        if (v < 0 || v > 1023 || v != std::floor(v)) s.fail("cpus", "entry " + std::to_string(i) + " is not a CPU number 0..1023");
-        spec.cpus.push_back(static_cast<int>(v));
+      const auto cpus = s.get_numbers("cpus");
+      for (std::size_t i = 0; i < cpus.size(); ++i) {
+        if (cpus[i] < 0 || cpus[i] > 1023 || cpus[i] != std::floor(cpus[i]))
+          s.fail("cpus", "entry " + std::to_string(i) + " is not a CPU number 0..1023");
+        spec.cpus.push_back(static_cast<int>(cpus[i]));
       }
     }
     spec.nav_path = s.get_enum("nav_path", {"", "can", "dds"}, "");

@@ -33,6 +33,11 @@ std::map<std::string, std::string> systemd_units(const Topology& t, const UnitOp
   if (o.box.empty() || o.box.find_first_of("/ .") != std::string::npos)
     throw std::invalid_argument("box '" + o.box + "': a plain name is needed (dsaa-<box>.target)");
   if (!fs::path(o.prefix).is_absolute()) throw std::invalid_argument("prefix '" + o.prefix + "' is not an absolute path");
+  // nav_path picks services by whether THIS host has AF_CAN; the units run on the aircraft's box,
+  // whose kernel the generator cannot see: such a topology would install the wrong services.
+  if (!t.nav_path.empty())
+    throw std::invalid_argument("the topology chooses services by nav_path (" + t.nav_path +
+                                "): units are for a box whose CAN is known; write its services without nav_path");
   const fs::path deploy = fs::absolute(o.source_deploy).lexically_normal();
   const fs::path prefix = fs::path(o.prefix).lexically_normal();
   std::map<std::string, std::string> units;

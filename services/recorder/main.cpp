@@ -88,13 +88,11 @@ int main(int argc, char** argv) {
 
     std::vector<std::unique_ptr<TopicState>> topics;
     for (const auto& spec : catalogue) {
-      if (exclude.count(spec.key)) {
-        svc.topic(spec.key, spec.default_name);  // its topics: key stays valid (read, not recorded)
-        continue;
-      }
+      const std::string name = svc.topic(spec.key, spec.default_name);  // an excluded topic's key stays valid
+      if (exclude.count(spec.key)) continue;
       auto ts = std::make_unique<TopicState>();
       ts->spec = spec;
-      ts->name = svc.topic(spec.key, spec.default_name);
+      ts->name = name;
       const auto c = runtime::topic_counter_name(ts->name);
       ts->stored_counter = "rec." + c;
       ts->skipped_counter = "skip." + c;

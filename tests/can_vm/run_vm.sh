@@ -12,6 +12,8 @@
 set -euo pipefail
 build="$(cd "$1" && pwd)"
 src="$(cd "$2" && pwd)"
+# shellcheck source=../../scripts/lib/binaries.sh
+. "$src/scripts/lib/binaries.sh"
 mode="${3:-test}"
 out="$build/Testing/can_vm"
 mkdir -p "$out"
@@ -70,7 +72,7 @@ for b in "${bins[@]}"; do
   [ -x "$b" ] || fail "$b is not built / installed"
   mkdir -p "$root$(dirname "$b")"
   strip -g -o "$root$b" "$b" 2>/dev/null || cp "$b" "$root$b"
-  for lib in $(ldd "$b" | awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// {print $1}'); do
+  for lib in $(shared_libraries "$b"); do
     [ -e "$root$lib" ] && continue
     mkdir -p "$root$(dirname "$lib")"
     cp -L "$lib" "$root$lib"

@@ -18,6 +18,9 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from split_report import split_checks  # noqa: E402
+
 failures = []
 
 
@@ -133,11 +136,12 @@ def main():
         return 1
     with open(os.path.join(a.out, "report", "summary.json")) as f:
         s = json.load(f)
-    eo, lat = s["eo"], s["eo_latency"]
+    eo = s["eo"]
     # The quasi-frontal flight test: the VLA tracked from ~5 km, EO requests at 5 Hz on the firm
-    # track for most of the 80 s (the one-machine main job: ~300), every one answered.
-    check(eo["requests"] > 100, f"EO requests on the firm track: {eo['requests']} (> 100)")
-    check(eo["unanswered"] == 0, f"every EO request answered ({eo['unanswered']} unanswered)")
+    # track for most of the 80 s (the one-machine main job: ~300), every one answered; the IP <->
+    # RTT hops across the container network within 5 ms.
+    for ok, what in split_checks(s):
+        check(ok, what)
     # The cameras see the intruder: correct detections, hardly a false one. How many depends on
     # the renderer's share of the CPU (main job, quiet machine: 128 correct of 238, the first at
     # 2.5 km; here 57 % at 2.4 km, and 31 % at 1.7 km with the machine loaded by other builds).
@@ -149,16 +153,6 @@ def main():
           f"firm tracks: {fused} firm-track samples, {s['tracks']['unassociated_firm_samples']} matching no intruder")
     levels = [e["level"] for e in s["alert_timeline"]]
     check(max(levels, default=0) >= 2, f"the alert raised (levels {levels})")
-    # IP <-> RTT across the container network (thesis table 2.3: 5 ms): the request as
-    # eo_detection (IP box) received it from fusion (RTT box), the answer as the recorder (RTT
-    # box) received it from eo_detection.
-    hop_ip, hop_meas = lat["request_hop_at_eo_detection"], lat["measurement_hop"]
-    check(hop_ip["n"] > 100 and hop_ip["p99_ms"] < 5,
-          f"RTT -> IP request hop: p50 {hop_ip['p50_ms']:.2f} p99 {hop_ip['p99_ms']:.2f} max {hop_ip['max_ms']:.2f} ms (p99 < 5)")
-    check(hop_meas["n"] > 100 and hop_meas["p99_ms"] < 5,
-          f"IP -> RTT answer hop: p50 {hop_meas['p50_ms']:.2f} p99 {hop_meas['p99_ms']:.2f} max {hop_meas['max_ms']:.2f} ms (p99 < 5)")
-    total = lat["request_hop"]["n"] + hop_meas["n"]
-    check(lat["ip_rtt_messages_over_5ms"] <= 0.01 * total, f"IP <-> RTT messages over 5 ms: {lat['ip_rtt_messages_over_5ms']:.0f} of {total} (<= 1 %)")
     print(f"timing: up {t_up - t0:.0f} s, encounter {t_end - t_up:.0f} s, down {t_down - t_end:.0f} s, total {time.monotonic() - t0:.0f} s")
     if failures:
         print(f"{len(failures)} check(s) failed; logs in {a.out}")

@@ -56,28 +56,7 @@ run() {  # run NAME DELAY_MS LOSS_PCT
   ip netns del "$ipns"; ip netns del "$rttns"
   pids=()
   "$build/bin/dsaa-report" --recording "$dir/recording.db" --out "$dir/report" >"$dir/report.log" 2>&1 || rc=1
-  /usr/bin/python3 - "$dir" "$name" "$2" "$3" <<'EOF' || rc=1
-import json, sys
-d, name, delay, loss = sys.argv[1:]
-s = json.load(open(d + "/report/summary.json"))
-e, l = s["eo"], s["eo_latency"]
-st = dict(line.split() for line in open(d + "/link_stats.txt"))
-h = lambda k: f"{l[k]['p50_ms']:.2f} / {l[k]['p99_ms']:.2f} / {l[k]['max_ms']:.2f}"
-print(f"| {name} ({delay} ms, {loss} %) | {e['requests']:.0f} / {e['requests'] - e['unanswered']:.0f} | {e['correct']:.0f} | "
-      f"{h('request_hop_at_eo_detection')} | {h('measurement_hop')} | {l['ip_rtt_messages_over_5ms']:.0f} of "
-      f"{l['request_hop']['n'] + l['measurement_hop']['n']} | {st['dropped_a_to_b']} / {st['dropped_b_to_a']} of "
-      f"{int(st['relayed_a_to_b']) + int(st['dropped_a_to_b'])} / {int(st['relayed_b_to_a']) + int(st['dropped_b_to_a'])} |")
-bad = []
-if e["requests"] < 100 or e["unanswered"] != 0: bad.append(f"EO requests {e['requests']}, unanswered {e['unanswered']}")
-req, ans = l["request_hop_at_eo_detection"], l["measurement_hop"]
-if float(delay) == 0:
-    if req["p99_ms"] >= 5 or ans["p99_ms"] >= 5: bad.append("clean link: a hop's p99 is 5 ms or more")
-else:
-    if not (float(delay) <= req["p50_ms"] < 5): bad.append(f"bad link: request hop median {req['p50_ms']:.2f} ms outside [{delay}, 5)")
-    if int(st["dropped_a_to_b"]) + int(st["dropped_b_to_a"]) == 0: bad.append("bad link: no frame dropped")
-for b in bad: print(f"FAIL {name}: {b}", file=sys.stderr)
-sys.exit(1 if bad else 0)
-EOF
+  /usr/bin/python3 "$here/tests/netns/check_bad_link.py" "$dir" "$name" "$2" "$3" || rc=1
   return "$rc"
 }
 

@@ -138,10 +138,12 @@ void apply_security(DomainParticipantQos& qos, const DdsSecurity& sec) {
 /// Networks without multicast: the participant discovers through Fast DDS discovery servers
 /// (`fast-discovery-server -i N -l IP -p PORT`) instead of SPDP multicast. `list` is
 /// "IP:PORT;IP:PORT" (env DSAA_DISCOVERY_SERVERS), the position of an entry being its server id
-/// (as ROS_DISCOVERY_SERVER); an empty entry skips an id. Returns the summary for the log.
+/// (ROS_DISCOVERY_SERVER's syntax, parsed by Fast DDS's own `load_environment_server_info`); an
+/// empty entry skips an id. Fast DDS would take a missing port as 11811 and resolve host names;
+/// here every entry must be a literal IPv4:PORT, and a bad one stops the service naming it.
+/// Returns the summary for the log.
 std::string apply_discovery_servers(DomainParticipantQos& qos, const std::string& list) {
   namespace fr = eprosima::fastrtps::rtps;
-  auto& dc = qos.wire_protocol().builtin.discovery_config;
   std::string summary;
   std::size_t start = 0;
   for (int id = 0; start <= list.size(); ++id) {
@@ -157,16 +159,12 @@ std::string apply_discovery_servers(DomainParticipantQos& qos, const std::string
     const long p = port.empty() ? 0 : std::strtol(port.c_str(), &rest, 10);
     if (inet_pton(AF_INET, ip.c_str(), &a) != 1 || p <= 0 || p > 65535 || (rest && *rest))
       throw DdsError("DSAA_DISCOVERY_SERVERS: entry '" + entry + "' is not IPv4:PORT (e.g. 10.0.0.2:11811)");
-    fr::RemoteServerAttributes server;
-    fr::get_server_client_default_guidPrefix(id, server.guidPrefix);
-    fr::Locator_t loc;
-    fr::IPLocator::setIPv4(loc, ip);
-    loc.port = static_cast<uint32_t>(p);
-    server.metatrafficUnicastLocatorList.push_back(loc);
-    dc.m_DiscoveryServers.push_back(server);
     summary += (summary.empty() ? "" : ", ") + std::to_string(id) + "@" + entry;
   }
   if (summary.empty()) throw DdsError("DSAA_DISCOVERY_SERVERS is set but names no server (IP:PORT;IP:PORT)");
+  auto& dc = qos.wire_protocol().builtin.discovery_config;
+  if (!fr::load_environment_server_info(list, dc.m_DiscoveryServers))
+    throw DdsError("DSAA_DISCOVERY_SERVERS: Fast DDS refused '" + list + "'");
   dc.discoveryProtocol = fr::DiscoveryProtocol_t::CLIENT;
   return "discovery servers " + summary;
 }

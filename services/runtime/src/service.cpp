@@ -21,10 +21,6 @@ namespace dsaa::runtime {
 
 namespace fs = std::filesystem;
 
-struct Service::HealthPrev {
-  HealthRates rates;  // CPU share and counter rates over windows of at least 0.5 s
-};
-
 namespace {
 double monotonic_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -114,7 +110,7 @@ DdsSettings dds_settings(const std::optional<config::Config>& dds, const std::fu
 }
 
 Service::Service(const std::string& default_name, const Options& opts)
-    : config_(config::Config::load_file(opts.config_path)), prev_(std::make_unique<HealthPrev>()) {
+    : config_(config::Config::load_file(opts.config_path)) {
   config_.apply_overrides(opts.overrides);
   name_ = !opts.name.empty() ? opts.name : default_name;
   if (auto svc = config_.optional_child("service")) {
@@ -153,7 +149,7 @@ Service::Service(const std::string& default_name, const Options& opts)
     throw;
   }
   start_ns_ = wall_.now_ns();
-  prev_->rates.start(monotonic_s(), sample_process(getpid()));
+  health_rates_.start(monotonic_s(), sample_process(getpid()));
   log_->info("started: pid {}, domain {}, qos '{}', profile '{}' ({}; {})", getpid(), dds.domain_id, dds.qos_file, dds.profile,
              participant_->transports(), participant_->security_summary());
   health_thread_ = std::thread([this] { health_loop(); });
@@ -277,15 +273,15 @@ void Service::publish_health() {
   std::map<std::string, uint64_t> counted;
   for (const auto& e : snap)
     if (!e.gauge) counted[e.name] = e.value;
-  prev_->rates.update(monotonic_s(), proc, counted);
-  h.cpu_percent(prev_->rates.cpu_percent());
+  health_rates_.update(monotonic_s(), proc, counted);
+  h.cpu_percent(health_rates_.cpu_percent());
   std::vector<msg::Counter> out;
   for (const auto& e : snap) {
     if (out.size() >= 48) break;
     msg::Counter c;
     c.name(e.name.substr(0, 39));
     c.value(e.value);
-    c.rate_hz(e.gauge ? 0.0 : prev_->rates.rate_hz(e.name));
+    c.rate_hz(e.gauge ? 0.0 : health_rates_.rate_hz(e.name));
     out.push_back(c);
   }
   h.counters(out);

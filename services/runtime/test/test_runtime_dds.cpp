@@ -6,6 +6,7 @@
 
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <thread>
 
 #include "dsaa/runtime/service.hpp"
@@ -25,6 +26,29 @@ std::string write_config(const std::string& name, int domain) {
   return path;
 }
 int test_domain() { return 100 + static_cast<int>(getpid() % 100); }
+
+/// Sets an environment variable for a scope and restores what was there (set or not) on the way
+/// out, failed assertion included: the switches tested here (DSAA_DDS_SECURITY, ...) may be set by
+/// whoever runs the suite.
+class ScopedEnv {
+ public:
+  explicit ScopedEnv(std::string name) : name_(std::move(name)) {
+    if (const char* v = std::getenv(name_.c_str())) old_ = v;
+  }
+  ScopedEnv(std::string name, const std::string& value) : ScopedEnv(std::move(name)) { set(value); }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+  ~ScopedEnv() {
+    if (old_) setenv(name_.c_str(), old_->c_str(), 1);
+    else unsetenv(name_.c_str());
+  }
+  void set(const std::string& value) { setenv(name_.c_str(), value.c_str(), 1); }
+  void unset() { unsetenv(name_.c_str()); }
+
+ private:
+  std::string name_;
+  std::optional<std::string> old_;
+};
 }  // namespace
 
 TEST(RuntimeDds, WriterStampsHeaderAndReaderCounts) {
@@ -170,17 +194,16 @@ TEST(RuntimeTransports, UdpProfileNeedsItsInterfacesNamed) {
 TEST(RuntimeTransports, DiscoveryServersFromTheEnvironment) {
   // DSAA_DISCOVERY_SERVERS makes the participant a client of those servers (networks without
   // multicast; the exchange itself: test_netns_split, DiscoveryServerWithoutMulticast).
-  setenv("DSAA_DISCOVERY_SERVERS", "127.0.0.1:11811;;127.0.0.1:11813", 1);
+  ScopedEnv env("DSAA_DISCOVERY_SERVERS", "127.0.0.1:11811;;127.0.0.1:11813");
   {
     runtime::Participant p("rt_ds", test_domain(), kQos, "dsaa_participant_udp", {"lo"});
     EXPECT_NE(p.transports().find("discovery servers 0@127.0.0.1:11811, 2@127.0.0.1:11813"), std::string::npos) << p.transports();
   }
   for (const char* bad : {"127.0.0.1", "127.0.0.1:0", "localhost:11811", "127.0.0.1:11811x", ";"}) {
-    setenv("DSAA_DISCOVERY_SERVERS", bad, 1);
+    env.set(bad);
     const std::string e = error_of([] { runtime::Participant p("rt_ds_bad", test_domain(), kQos, "dsaa_participant_udp", {"lo"}); });
     EXPECT_NE(e.find("DSAA_DISCOVERY_SERVERS"), std::string::npos) << bad << ": " << e;
   }
-  unsetenv("DSAA_DISCOVERY_SERVERS");
 }
 
 TEST(RuntimeTransports, BadInterfacesAreNamedInTheError) {
@@ -209,12 +232,11 @@ TEST(RuntimeTransports, ServiceTakesInterfacesFromConfigAndEnvironment) {
     runtime::Service s("rt_ifaces", o);
     EXPECT_EQ(s.dds().transports().rfind("UDPv4 on 127.0.0.1", 0), 0u) << s.dds().transports();
   }
-  setenv("DSAA_DDS_INTERFACES", "127.0.0.1", 1);
   {
+    ScopedEnv env("DSAA_DDS_INTERFACES", "127.0.0.1");
     runtime::Service s("rt_ifaces", o);
     EXPECT_EQ(s.dds().transports(), "UDPv4 on 127.0.0.1");
   }
-  unsetenv("DSAA_DDS_INTERFACES");
   std::ofstream(path) << "service: {name: rt_ifaces}\ndds: {domain_id: " << test_domain() << ", qos_file: " << kQos
                       << ", interface: [lo]}\n";
   EXPECT_THROW(runtime::Service("rt_ifaces", o), std::exception);  // a misspelt key is refused
@@ -224,6 +246,8 @@ TEST(RuntimeSecurity, ConfigAndEnvironmentChooseIt) {
   const std::string path = ::testing::TempDir() + "/rt_sec.yaml";
   runtime::Options o;
   o.config_path = path;
+  ScopedEnv env("DSAA_DDS_SECURITY");
+  env.unset();
   auto write = [&](const std::string& dds_extra) {
     std::ofstream(path) << "service: {name: rt_sec}\ndds: {domain_id: " << test_domain() + 4 << ", qos_file: " << kQos << dds_extra
                         << "}\n";
@@ -244,26 +268,26 @@ TEST(RuntimeSecurity, ConfigAndEnvironmentChooseIt) {
     EXPECT_EQ(s.dds().security_summary(), "unsecured");
   }
   // The environment's switch wins over the config's either way.
-  setenv("DSAA_DDS_SECURITY", "on", 1);
+  env.set("on");
   write(", security: false, identity: harness");
   {
     runtime::Service s("rt_sec", o);
     EXPECT_EQ(s.dds().security_summary(), "secured as dsaa.harness");
   }
-  setenv("DSAA_DDS_SECURITY", "off", 1);
+  env.set("off");
   write(", identity: no_such_identity");
   {
     runtime::Service s("rt_sec", o);
     EXPECT_EQ(s.dds().security_summary(), "unsecured");
   }
-  setenv("DSAA_DDS_SECURITY", "maybe", 1);
+  env.set("maybe");
   try {
     runtime::Service s("rt_sec", o);
     ADD_FAILURE() << "DSAA_DDS_SECURITY=maybe accepted";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("DSAA_DDS_SECURITY must be on or off (got 'maybe')"), std::string::npos) << e.what();
   }
-  unsetenv("DSAA_DDS_SECURITY");
+  env.unset();
   // Secured, the identity is the service's kind unless dds.identity says otherwise: there is
   // no identity "rt_sec", and the error names the missing file.
   write(", security: true");

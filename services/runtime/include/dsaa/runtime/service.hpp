@@ -47,6 +47,7 @@
 #include "dsaa/core/clock.hpp"
 #include "dsaa/runtime/health.hpp"
 #include "dsaa/runtime/participant.hpp"
+#include "dsaa/runtime/process.hpp"
 
 namespace dsaa::runtime {
 
@@ -165,8 +166,7 @@ class Service {
   std::thread::id owner_ = std::this_thread::get_id();
   std::atomic<bool> config_checked_{false};
   int64_t start_ns_ = 0;
-  struct HealthPrev;
-  std::unique_ptr<HealthPrev> prev_;
+  HealthRates health_rates_;  // CPU share and counter rates over windows of at least 0.5 s
 };
 
 /// Runs a service: parses options, installs SIGINT/SIGTERM handling, builds the Service and
