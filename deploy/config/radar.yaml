@@ -10,7 +10,8 @@ radar:
   host: 127.0.0.1
   port: 47100
   connect_timeout_s: 1.0
-  link_timeout_s: 3.0        # no valid frame (plots or status) this long: link down, reconnect
+  silence_timeout_s: 0.8     # no valid frame (plots or status) this long: DEGRADED "radar link silent" (link kept)
+  link_timeout_s: 3.0        # ... and this long: link down, reconnect
   reconnect_initial_s: 0.2   # exponential backoff: 0.2, 0.4, 0.8, ... capped at reconnect_max_s
   reconnect_max_s: 5.0
   reconnect_factor: 2.0

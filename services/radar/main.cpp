@@ -2,6 +2,7 @@
 // exponential backoff, validates every frame of the radar plot protocol
 // (docs/radar_protocol.md), counts and logs bad frames by reason, and publishes each scan
 // on dsaa/radar/plots. Link state is in the health counters. README.md in this folder.
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -58,7 +59,8 @@ struct LinkConfig {
   std::string host;
   uint16_t port;
   int connect_timeout_ms;
-  double link_timeout_s;
+  double silence_timeout_s;  // no valid frame this long: DEGRADED (the link stays up)
+  double link_timeout_s;     // ... and this long: link down, reconnect
   double backoff_initial_s, backoff_max_s, backoff_factor;
   double log_rate_hz, log_burst;
 };
@@ -68,13 +70,14 @@ struct LinkConfig {
 int main(int argc, char** argv) {
   return runtime::run_service(argc, argv, "radar", [](runtime::Service& svc) {
     const auto c = svc.config().child("radar");
-    c.check_keys({"host", "port", "connect_timeout_s", "link_timeout_s", "reconnect_initial_s", "reconnect_max_s",
+    c.check_keys({"host", "port", "connect_timeout_s", "silence_timeout_s", "link_timeout_s", "reconnect_initial_s", "reconnect_max_s",
                   "reconnect_factor", "log_rate_hz", "log_burst"});
     LinkConfig lc;
     lc.host = c.get<std::string>("host", "127.0.0.1");
     lc.port = static_cast<uint16_t>(c.get_range("port", 1, 65535, 47100));
     lc.connect_timeout_ms = static_cast<int>(1000 * c.get_range("connect_timeout_s", 0.01, 60, 1.0));
     lc.link_timeout_s = c.get_range("link_timeout_s", 0.1, 600, 3.0);
+    lc.silence_timeout_s = c.get_range("silence_timeout_s", 0.05, lc.link_timeout_s, std::min(0.8, lc.link_timeout_s));
     lc.backoff_initial_s = c.get_range("reconnect_initial_s", 0.01, 60, 0.2);
     lc.backoff_max_s = c.get_range("reconnect_max_s", lc.backoff_initial_s, 600, 5.0);
     lc.backoff_factor = c.get_range("reconnect_factor", 1.0, 10.0, 2.0);
@@ -90,6 +93,7 @@ int main(int argc, char** argv) {
     ctr.add("link.connects", 0);
     ctr.add("link.reconnects", 0);
     ctr.add("link.disconnects", 0);
+    ctr.add("link.silences", 0);
 
     radar::Backoff backoff(lc.backoff_initial_s, lc.backoff_max_s, lc.backoff_factor);
     core::MonotonicClock mono;
@@ -133,6 +137,8 @@ int main(int argc, char** argv) {
       radar::StreamDecoder decoder;
       std::optional<uint32_t> last_seq;
       int64_t last_frame_ns = mono.now_ns();
+      bool silent = false;        // DEGRADED for silence_timeout_s without a valid frame
+      bool radar_fault = false;   // the last status reported a fault
       std::array<uint8_t, 65536> buf{};
       std::string why_down;
       while (!svc.stopping()) {
@@ -154,6 +160,11 @@ int main(int argc, char** argv) {
           }
           const auto& f = std::get<radar::Frame>(*r);
           last_frame_ns = mono.now_ns();
+          if (silent) {
+            silent = false;
+            svc.log().info("radar link: frames again");
+            if (!radar_fault) svc.set_state(runtime::State::Running, "radar link up, frames again");
+          }
           ctr.add("in.tcp.frames");
           if (last_seq && f.sequence != *last_seq + 1) ctr.add("seq_gaps");
           last_seq = f.sequence;
@@ -167,6 +178,7 @@ int main(int argc, char** argv) {
             ctr.set("radar_state", static_cast<uint64_t>(st.state));
             ctr.set("radar_fault_bits", st.fault_bits);
             const bool fault = st.state == radar::RadarState::Fault || st.fault_bits != 0;
+            radar_fault = fault;
             if (fault && svc.state() == runtime::State::Running) {
               svc.set_state(runtime::State::Degraded, std::string("radar reports ") + to_string(st.state));
             } else if (!fault && svc.state() != runtime::State::Running) {
@@ -174,7 +186,17 @@ int main(int argc, char** argv) {
             }
           }
         }
-        if (core::ns_to_s(mono.now_ns() - last_frame_ns) > lc.link_timeout_s) {
+        const double quiet_s = core::ns_to_s(mono.now_ns() - last_frame_ns);
+        if (!silent && quiet_s > lc.silence_timeout_s) {
+          // Alive but silent (a stalled radar or link): said at once; the link is kept, as the
+          // radar may only be late, until link_timeout_s.
+          silent = true;
+          ctr.add("link.silences");
+          svc.log().warn("radar link silent: no valid frame for {:.2f} s", quiet_s);
+          svc.set_state(runtime::State::Degraded, fmt::format("radar link silent: no valid frame for {:.2f} s", quiet_s));
+          svc.publish_health();
+        }
+        if (quiet_s > lc.link_timeout_s) {
           why_down = "no valid frame for " + std::to_string(lc.link_timeout_s) + " s";
           break;
         }

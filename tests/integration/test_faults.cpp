@@ -309,10 +309,10 @@ TEST(Faults, KillsRestartsAndAStalledLinkAreDetectedAndRecovered) {
 
   // 5. The radar link stalls: radar_sim stopped (SIGSTOP) for 4 s, then continued.
   {
-    Row r{"radar link stalled 4 s (radar_sim SIGSTOP)", "radar: `radar link down` (link_timeout_s 3)"};
+    Row r{"radar link stalled 4 s (radar_sim SIGSTOP)", "radar: `radar link silent` (silence_timeout_s 0.8)"};
     const auto t0 = Clock::now();
     ASSERT_EQ(::kill(p.at("radar_sim").pid(), SIGSTOP), 0);
-    const auto det = probe.wait_health("radar", msg::SERVICE_DEGRADED, "radar link down", t0, 10s);
+    const auto det = probe.wait_health("radar", msg::SERVICE_DEGRADED, "radar link silent", t0, 10s);
     const auto fdet = probe.wait_health("fusion", msg::SERVICE_DEGRADED, "radar", t0, 10s);
     itest::wait_until([&] { return since(t0, Clock::now()) >= 4.0; }, 5s);  // the stall lasts 4 s
     const auto t1 = Clock::now();
@@ -378,7 +378,7 @@ TEST(Faults, KillsRestartsAndAStalledLinkAreDetectedAndRecovered) {
   std::printf("restarts: %d\n", restarts);
   // Loose bounds for a loaded CI box (the measured figures and the goals: docs/reliability.md).
   for (const auto& r : rows) {
-    const bool slow = r.fault.find("stalled") != std::string::npos || r.fault.find("time source") != std::string::npos;
+    const bool slow = r.fault.find("time source") != std::string::npos;
     EXPECT_LT(r.detect_s, slow ? 8.0 : 3.0) << r.fault;
     EXPECT_LT(r.recover_s, 15.0) << r.fault;
   }

@@ -53,11 +53,12 @@ std::string write_file(const std::string& name, const std::string& text) {
   return path;
 }
 
-std::string radar_config(uint16_t port) {
+std::string radar_config(uint16_t port, double link_timeout_s = 2.0) {
   return write_file("radar_test_radar.yaml",
                     "service: {name: radar}\ndds: {qos_file: " + qos_file() +
                         "}\nhealth: {period_s: 0.2}\nradar:\n  host: 127.0.0.1\n  port: " + std::to_string(port) +
-                        "\n  connect_timeout_s: 0.5\n  link_timeout_s: 2.0\n  reconnect_initial_s: 0.1\n"
+                        "\n  connect_timeout_s: 0.5\n  link_timeout_s: " + std::to_string(link_timeout_s) +
+                        "\n  silence_timeout_s: 0.8\n  reconnect_initial_s: 0.1\n"
                         "  reconnect_max_s: 0.8\n  reconnect_factor: 2.0\n");
 }
 
@@ -261,6 +262,40 @@ TEST(RadarFaults, RadarSimKilledThenReturns) {
   }, 30s)) << "radar did not reconnect or plots did not resume";
   EXPECT_EQ(obs.health("radar")->state(), msg::SERVICE_RUNNING);
   EXPECT_TRUE(radar.running());
+  EXPECT_EQ(radar.stop(), 0);
+}
+
+TEST(RadarFaults, StalledRadarIsSaidSilentAtOnceAndTheLinkIsKept) {
+  // A radar that stops sending but keeps its connection (radar_sim stopped with SIGSTOP): the
+  // service says so after silence_timeout_s (0.8 s; the status heartbeat here comes every
+  // 0.2 s) without dropping the link, which it would drop only after link_timeout_s (here 30 s),
+  // and is RUNNING again with the first frame after the stall.
+  const uint16_t port = free_port();
+  Observer obs;
+  TruthFeeder truth(obs.dds());
+  auto sim = spawn("radar_sim", radar_sim_config(port));
+  auto radar = spawn("radar", radar_config(port, 30.0));
+  ASSERT_TRUE(wait_until([&] { return obs.scans_with_plots() >= 2 && obs.counter("radar", "link_up") == 1; }, 30s))
+      << "no plots from the radar chain; see " << ::testing::TempDir() << "/" << getpid() << "_radar_test_*.log";
+  ASSERT_EQ(obs.counter("radar", "link.silences"), 0);
+  sim.signal(SIGSTOP);
+  std::optional<msg::Health> silent;
+  const bool said = wait_until([&] {
+    auto h = obs.health("radar");
+    if (h && h->state() == msg::SERVICE_DEGRADED && h->message().to_string().find("radar link silent") != std::string::npos) silent = h;
+    return silent.has_value();
+  }, 15s);
+  sim.signal(SIGCONT);
+  ASSERT_TRUE(said) << "radar did not report the stalled link";
+  long long link_up = -1;
+  for (const auto& c : silent->counters())
+    if (c.name().to_string() == "link_up") link_up = static_cast<long long>(c.value());
+  EXPECT_EQ(link_up, 1) << "the link was dropped, not kept: " << silent->message().to_string();
+  ASSERT_TRUE(wait_until([&] {
+    auto h = obs.health("radar");
+    return h && h->state() == msg::SERVICE_RUNNING && obs.counter("radar", "link.silences") == 1;
+  }, 15s)) << "radar not RUNNING again after the stall";
+  EXPECT_EQ(obs.counter("radar", "link.disconnects"), 0);
   EXPECT_EQ(radar.stop(), 0);
 }
 
