@@ -435,6 +435,21 @@ inline float ground_coverage(const PixelParams& P, float rz_dot, float& above) {
   return fast::clamp(g, 0.0f, 1.0f);
 }
 
+/// Angle between the ray (x, y, z) and the sun, from atan2(|r x s|, r . s): accurate also a few
+/// microradians from it.
+__attribute__((always_inline)) inline float sun_angle(const PixelParams& P, float x, float y, float z) {
+  const float cx = y * P.sz - z * P.sy, cy = z * P.sx - x * P.sz, cz = x * P.sy - y * P.sx;
+  return fast::atan2_upper(std::sqrt(cx * cx + cy * cy + cz * cz), x * P.sx + y * P.sy + z * P.sz);
+}
+
+/// The sun's glare at angle theta from it: (glare_radius / theta)^2 of the saturation value,
+/// theta no smaller than the sun's radius.
+__attribute__((always_inline)) inline float glare_at(const PixelParams& P, float theta) {
+  const float th = theta > static_cast<float>(kSunRadiusRad) ? theta : static_cast<float>(kSunRadiusRad);
+  const float q = P.glare_radius / th;
+  return P.sun_vis * P.sat_value * q * q;
+}
+
 /// Background radiance of n pixels of one row (sky, cloud, sun disk, ground; no intruders and
 /// no glare), per channel plane, and the glare separately (it is added after the intruders).
 /// Inputs: rays, and per pixel the node-interpolated fields zs (sky), zg (ground/cloud texture),
@@ -475,15 +490,11 @@ DSAA_ROW_KERNEL void background_row(const PixelParams& params, int n, const floa
     }
     float sun_disk = 0.0f, gl = 0.0f;
     if (kSun) {
-      // Angle to the sun from atan2(|r x s|, r . s): accurate also a few microradians from it.
-      const float cx = ry[i] * P.sz - rz[i] * P.sy, cy = rz[i] * P.sx - rx[i] * P.sz, cz = rx[i] * P.sy - ry[i] * P.sx;
-      const float theta = fast::atan2_upper(std::sqrt(cx * cx + cy * cy + cz * cz), rx[i] * P.sx + ry[i] * P.sy + rz[i] * P.sz);
+      const float theta = sun_angle(P, rx[i], ry[i], rz[i]);
       float d = 0.5f + (static_cast<float>(kSunRadiusRad) - theta) * P.inv_ifov;
       d = fast::clamp(d, 0.0f, 1.0f);
       sun_disk = d * (1.0f - 0.9f * a_cloud);
-      const float th = theta > static_cast<float>(kSunRadiusRad) ? theta : static_cast<float>(kSunRadiusRad);
-      const float q = P.glare_radius / th;
-      gl = P.sun_vis * P.sat_value * q * q;
+      gl = glare_at(P, theta);
     }
     glare[i] = gl;
     auto channel = [&](int c) {
@@ -517,12 +528,8 @@ DSAA_ROW_KERNEL void glare_nodes(const PixelParams& params, int n, const float* 
                                  const float* __restrict rz, float* __restrict theta, float* __restrict glare) {
   const PixelParams P = params;
   for (int i = 0; i < n; ++i) {
-    const float cx = ry[i] * P.sz - rz[i] * P.sy, cy = rz[i] * P.sx - rx[i] * P.sz, cz = rx[i] * P.sy - ry[i] * P.sx;
-    const float t = fast::atan2_upper(std::sqrt(cx * cx + cy * cy + cz * cz), rx[i] * P.sx + ry[i] * P.sy + rz[i] * P.sz);
-    theta[i] = t;
-    const float th = t > static_cast<float>(kSunRadiusRad) ? t : static_cast<float>(kSunRadiusRad);
-    const float q = P.glare_radius / th;
-    glare[i] = P.sun_vis * P.sat_value * q * q;
+    theta[i] = sun_angle(P, rx[i], ry[i], rz[i]);
+    glare[i] = glare_at(P, theta[i]);
   }
 }
 
