@@ -126,6 +126,8 @@ void Tracker::initiate(const Detection& d, const Attitude& att) {
   ++counters_.tracks_initiated;
 }
 
+// One radar scan in Stone Soup's roles, each a step below: validate the plots, predict and
+// gate, associate, then per track update / score / confirm, delete, initiate.
 ScanResult Tracker::process_scan(const RadarScanInput& scan) {
   ScanResult res;
   if (scan.t_ns <= 0 || scan.t_ns <= last_scan_ns_) {
@@ -137,17 +139,39 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
   ++counters_.scans;
   counters_.plots += scan.plots.size();
 
-  // 1. Validate plots, attach the attitude at their sample time, correct the estimated bias.
-  const BiasEstimate bias = radar_bias();
-  const bool correct = cfg_.correct_radar_bias && bias.valid;
-  std::vector<Detection> dets;
-  std::vector<AttitudeFrame> frames;  // one DCM per plot, shared by every track it is gated with
-  std::vector<Vec3> los;              // the plot's line of sight, NED unit vector
-  dets.reserve(scan.plots.size());
-  frames.reserve(scan.plots.size());
-  los.reserve(scan.plots.size());
+  const ScanPlots plots = validate_plots(scan, res);
+  const Gating gating = predict_and_gate(plots, scan.t_ns, res);
+  const Association assoc = associate(gating, plots.dets.size());
+  const ScoreTerms terms = score_terms(assoc, plots.dets.size());
+  std::vector<char> used(plots.dets.size(), 0);   // plots a track took
+  std::vector<int> took(tracks_.size(), -1);     // the plot each track fused this scan
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    TrackData& t = tracks_[i];
+    const bool hit = update_track(t, i, plots, gating, assoc, terms, res);
+    if (hit) {
+      used[std::size_t(assoc.plot_of[i])] = 1;
+      took[i] = assoc.plot_of[i];
+    }
+    check_eo_against_radar(t, hit, gating.near_outside[i] != 0);
+    expire_held(t, scan.t_ns);
+    confirm(t, hit, res);
+  }
+  delete_tracks(gating.predicted, took, used, scan.t_ns, res);
+  initiate_tracks(plots, used, res);
+  return res;
+}
+
+Tracker::ScanPlots Tracker::validate_plots(const RadarScanInput& scan, ScanResult& res) {
+  // Validate plots, attach the attitude at their sample time, correct the estimated bias.
+  ScanPlots out;
+  out.bias = radar_bias();
+  out.bias_corrected = cfg_.correct_radar_bias && out.bias.valid;
+  const bool correct = out.bias_corrected;
+  const BiasEstimate& bias = out.bias;
+  out.dets.reserve(scan.plots.size());
+  out.frames.reserve(scan.plots.size());
+  out.los.reserve(scan.plots.size());
   int64_t max_dt = 0;
-  double max_ang_var = 0;  // largest angular noise of a plot: az^2 + el^2 + attitude (rad^2)
   for (const RadarPlotInput& p : scan.plots) {
     std::string cls;
     if (Status s = validate_plot(p, cfg_.min_range_m, cfg_.max_range_m, &cls); !s) {
@@ -163,29 +187,34 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
     }
     const double az = correct ? core::wrap_pi(p.azimuth_rad - bias.azimuth_rad) : p.azimuth_rad;
     const double el = correct ? p.elevation_rad - bias.elevation_rad : p.elevation_rad;
-    dets.push_back(make_radar_detection(p.t_ns, p.range_m, az, el, p.range_sigma_m, p.azimuth_sigma_rad,
-                                        p.elevation_sigma_rad, p.plot_id));
+    out.dets.push_back(make_radar_detection(p.t_ns, p.range_m, az, el, p.range_sigma_m, p.azimuth_sigma_rad,
+                                            p.elevation_sigma_rad, p.plot_id));
     if (cfg_.fuse_range_rate && std::isfinite(p.range_rate_mps)) {
-      dets.back().range_rate_mps = p.range_rate_mps;
-      dets.back().range_rate_var = p.range_rate_sigma_mps * p.range_rate_sigma_mps;
+      out.dets.back().range_rate_mps = p.range_rate_mps;
+      out.dets.back().range_rate_var = p.range_rate_sigma_mps * p.range_rate_sigma_mps;
     }
-    frames.emplace_back(att);
-    los.push_back(frames.back().c.transpose() * core::los_unit(az, el));
+    out.frames.emplace_back(att);
+    out.los.push_back(out.frames.back().c.transpose() * core::los_unit(az, el));
     max_dt = std::max<int64_t>(max_dt, std::abs(p.t_ns - scan.t_ns));
-    max_ang_var = std::max(max_ang_var, p.azimuth_sigma_rad * p.azimuth_sigma_rad +
-                                            p.elevation_sigma_rad * p.elevation_sigma_rad +
-                                            att.sigma_rad.squaredNorm());
+    out.max_ang_var = std::max(out.max_ang_var, p.azimuth_sigma_rad * p.azimuth_sigma_rad +
+                                                    p.elevation_sigma_rad * p.elevation_sigma_rad +
+                                                    att.sigma_rad.squaredNorm());
   }
-  res.plots_valid = dets.size();
+  out.max_dt_s = core::ns_to_s(max_dt);
+  res.plots_valid = out.dets.size();
+  return out;
+}
 
-  // 2. Gate. Two cheap conservative pre-gates from the prediction at the scan time select the
-  //    candidates: a range band over the range-sorted plots, then a cone about the predicted
-  //    line of sight; only the candidates get the exact chi-square gate at their own time.
-  //    Cone: any sub-vector of the innovation obeys nu_s^T S_s^-1 nu_s <= d2 <= gamma, so the
-  //    tangent-plane angle w = (d_az cos el, d_el) satisfies |w|^2 <= gamma tr(D S D) <=
-  //    gamma (tr P_pos / r^2 + sigma_az^2 + sigma_el^2 + |sigma_att|^2) (a rotation by delta
-  //    moves a line of sight by at most |delta|). The cone uses 1.5 times that angle, plus the
-  //    motion over the plots' time spread, so it never refuses a pair the gate would take.
+Tracker::Gating Tracker::predict_and_gate(const ScanPlots& plots, int64_t scan_ns, ScanResult& res) const {
+  // Two cheap conservative pre-gates from the prediction at the scan time select the
+  // candidates: a range band over the range-sorted plots, then a cone about the predicted
+  // line of sight; only the candidates get the exact chi-square gate at their own time.
+  // Cone: any sub-vector of the innovation obeys nu_s^T S_s^-1 nu_s <= d2 <= gamma, so the
+  // tangent-plane angle w = (d_az cos el, d_el) satisfies |w|^2 <= gamma tr(D S D) <=
+  // gamma (tr P_pos / r^2 + sigma_az^2 + sigma_el^2 + |sigma_att|^2) (a rotation by delta
+  // moves a line of sight by at most |delta|). The cone uses 1.5 times that angle, plus the
+  // motion over the plots' time spread, so it never refuses a pair the gate would take.
+  const std::vector<Detection>& dets = plots.dets;
   std::vector<int> by_range(dets.size());
   std::iota(by_range.begin(), by_range.end(), 0);
   std::sort(by_range.begin(), by_range.end(), [&](int a, int b) { return dets[std::size_t(a)].z(0) < dets[std::size_t(b)].z(0); });
@@ -196,17 +225,15 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
     max_rr = std::max(max_rr, dets[std::size_t(by_range[k])].R(0, 0));
   }
   const double gamma = gate_.threshold(3), k_gate = std::sqrt(gamma);
-  const double max_dt_s = core::ns_to_s(max_dt);
-  std::vector<GatedPair> pairs;
-  std::vector<Innovation> innovations;  // parallel to pairs
-  pairs.reserve(2 * tracks_.size());
-  innovations.reserve(2 * tracks_.size());
-  std::vector<GaussianState> predicted(tracks_.size());
-  std::vector<char> near_outside(tracks_.size(), 0);  // a candidate plot failed the chi-square gate
+  Gating g;
+  g.pairs.reserve(2 * tracks_.size());
+  g.innovations.reserve(2 * tracks_.size());
+  g.predicted.resize(tracks_.size());
+  g.near_outside.assign(tracks_.size(), 0);
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     const TrackData& t = tracks_[i];
     const GaussianState& s = t.filter.state();
-    const GaussianState& ps = predicted[i] = t.filter.predicted(scan.t_ns, imm_, nav_);
+    const GaussianState& ps = g.predicted[i] = t.filter.predicted(scan_ns, imm_, nav_);
     const Vec3 p = ps.position();
     const double r = p.norm();
     if (!(r > 0)) continue;
@@ -214,124 +241,139 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
     const Mat3 ppos = ps.P.topLeftCorner<3, 3>();
     const double var_r = u.dot(ppos * u) + max_rr;
     const double speed = ps.velocity().norm() + 3.0 * std::sqrt(ps.P.block<3, 3>(3, 3).trace());
-    const double motion = speed * max_dt_s + 1.0;
+    const double motion = speed * plots.max_dt_s + 1.0;
     const double band = k_gate * std::sqrt(var_r) + motion;
     const double cone = r > 2 * motion
-                            ? 1.5 * std::sqrt(gamma * (ppos.trace() / (r * r) + max_ang_var)) + motion / (r - motion)
+                            ? 1.5 * std::sqrt(gamma * (ppos.trace() / (r * r) + plots.max_ang_var)) + motion / (r - motion)
                             : core::kPi;
     const double cos_cone = cone < core::kPi ? std::cos(cone) : -2.0;
     auto lo = std::lower_bound(sorted_range.begin(), sorted_range.end(), r - band);
     auto hi = std::upper_bound(sorted_range.begin(), sorted_range.end(), r + band);
     for (auto it = lo; it != hi; ++it) {
       const int j = by_range[std::size_t(it - sorted_range.begin())];
-      if (los[std::size_t(j)].dot(u) < cos_cone) continue;
+      if (plots.los[std::size_t(j)].dot(u) < cos_cone) continue;
       ++res.candidates;
       const Detection& d = dets[std::size_t(j)];
       Innovation inn = (d.t_ns == ps.t_ns && d.t_ns >= s.t_ns)
-                           ? Updater::innovate(ps, d, frames[std::size_t(j)])
-                           : t.filter.innovate(d, imm_, nav_, frames[std::size_t(j)]);
+                           ? Updater::innovate(ps, d, plots.frames[std::size_t(j)])
+                           : t.filter.innovate(d, imm_, nav_, plots.frames[std::size_t(j)]);
       if (!gate_.accepts(inn)) {
-        near_outside[i] = 1;
+        g.near_outside[i] = 1;
         continue;
       }
       const double logdet = std::log(inn.S.determinant());
-      pairs.push_back({int(i), j, inn.d2 + logdet});
-      innovations.push_back(std::move(inn));
+      g.pairs.push_back({int(i), j, inn.d2 + logdet});
+      g.innovations.push_back(std::move(inn));
     }
   }
+  res.gated = g.pairs.size();
+  return g;
+}
 
-  res.gated = pairs.size();
+Tracker::Association Tracker::associate(const Gating& g, std::size_t n_plots) const {
+  // Global nearest neighbour over the gated pairs.
+  Association a;
+  a.plot_of = associate_gnn(g.pairs, int(tracks_.size()), int(n_plots));
+  a.pair_of.assign(tracks_.size(), -1);
+  for (std::size_t k = 0; k < g.pairs.size(); ++k)
+    if (a.plot_of[std::size_t(g.pairs[k].track)] == g.pairs[k].plot) a.pair_of[std::size_t(g.pairs[k].track)] = int(k);
+  return a;
+}
 
-  // 3. Associate (GNN).
-  const std::vector<int> assign = associate_gnn(pairs, int(tracks_.size()), int(dets.size()));
-  std::vector<int> pair_of(tracks_.size(), -1);  // the gated pair behind each assignment
-  for (std::size_t k = 0; k < pairs.size(); ++k)
-    if (assign[std::size_t(pairs[k].track)] == pairs[k].plot) pair_of[std::size_t(pairs[k].track)] = int(k);
-  std::vector<char> used(dets.size(), 0);
-
+Tracker::ScoreTerms Tracker::score_terms(const Association& a, std::size_t n_plots) {
   // Clutter density for the track score: the plots no firm track took, over the surveillance
   // volume in radar measurement space (range x azimuth x elevation), averaged over scans.
   const double volume = (cfg_.max_range_m - cfg_.min_range_m) * 2 * core::deg_to_rad(cfg_.surveillance_azimuth_deg) *
                         2 * core::deg_to_rad(cfg_.surveillance_elevation_deg);
-  {
-    std::size_t taken = 0;
-    for (std::size_t i = 0; i < tracks_.size(); ++i)
-      if (assign[i] >= 0 && tracks_[i].status != TrackStatus::Tentative) ++taken;
-    const double lambda_scan = double(dets.size() - std::min(taken, dets.size())) / volume;
-    clutter_density_ = counters_.scans <= 1 ? lambda_scan
-                                            : clutter_density_ + (lambda_scan - clutter_density_) / cfg_.clutter_smoothing_scans;
-  }
+  std::size_t taken = 0;
+  for (std::size_t i = 0; i < tracks_.size(); ++i)
+    if (a.plot_of[i] >= 0 && tracks_[i].status != TrackStatus::Tentative) ++taken;
+  const double lambda_scan = double(n_plots - std::min(taken, n_plots)) / volume;
+  clutter_density_ = counters_.scans <= 1 ? lambda_scan
+                                          : clutter_density_ + (lambda_scan - clutter_density_) / cfg_.clutter_smoothing_scans;
   const double lambda = std::max(clutter_density_, cfg_.clutter_min_plots_per_scan / volume);
   counters_.clutter_density = lambda;
   const double pd = cfg_.detection_probability;
-  const double miss_score = std::log(1 - pd * gate_.probability());
-  const double hit_score0 = std::log(pd) - std::log(lambda) - 1.5 * std::log(2 * core::kPi);
+  ScoreTerms s;
+  s.miss = std::log(1 - pd * gate_.probability());
+  s.hit0 = std::log(pd) - std::log(lambda) - 1.5 * std::log(2 * core::kPi);
+  return s;
+}
 
-  // 4. Update hits, count misses, score, confirm.
-  const std::size_t n_existing = tracks_.size();
-  std::vector<int> took(n_existing, -1);  // the plot each track fused this scan
-  for (std::size_t i = 0; i < n_existing; ++i) {
-    TrackData& t = tracks_[i];
-    const int j = assign[i];
-    bool hit = false;
-    if (j >= 0) {
-      const Detection& d = dets[std::size_t(j)];
-      const Innovation& inn = innovations[std::size_t(pair_of[i])];
-      if (t.filter.fuse_gated(d, inn, predicted[i], imm_, nav_)) {
-        hit = true;
-        used[std::size_t(j)] = 1;
-        took[i] = j;
-        ++res.associated;
-        ++counters_.plots_associated;
-        ++t.radar_updates;
-        t.last_radar_ns = std::max(t.last_radar_ns, d.t_ns);
-        t.score += hit_score0 - 0.5 * inn.d2 - 0.5 * std::log(inn.S.determinant());
-        // Radar-minus-EO residual: the prediction of a track fused with recent EO answers
-        // carries the EO angles; the raw plot angles differ from it by the radar bias.
-        if (cfg_.estimate_radar_bias && t.eo_updates >= uint32_t(cfg_.bias_min_eo_updates) && t.last_eo_ns > 0 &&
-            std::abs(d.t_ns - t.last_eo_ns) <= core::s_to_ns(cfg_.bias_max_eo_age_s)) {
-          bias_az_.add(inn.nu(1) + (correct ? bias.azimuth_rad : 0.0));
-          bias_el_.add(inn.nu(2) + (correct ? bias.elevation_rad : 0.0));
-        }
-      }
-    }
-    if (!hit) t.score += miss_score;
-    // Reverse EO check: radar plots near a track fused with EO keep falling outside its gate.
-    if (hit) {
-      t.radar_outside_scans = 0;
-      t.eo_blocked = false;
-    } else if (near_outside[i] && t.eo_fused_since_scan) {
-      ++t.radar_outside_scans;
-    }
-    if (cfg_.eo_unlock_radar_scans > 0 && int(t.radar_outside_scans) >= cfg_.eo_unlock_radar_scans && !t.eo_blocked) {
-      t.eo_blocked = true;
-      t.held_valid = false;
-      ++counters_.eo_lock_dropped;
-    }
-    t.eo_fused_since_scan = 0;
-    expire_held(t, scan.t_ns);
-    t.window.push_back(hit);
-    while (int(t.window.size()) > cfg_.confirm_window_scans) t.window.pop_front();
-    t.consecutive_misses = hit ? 0 : t.consecutive_misses + 1;
-    const int hits = int(std::count(t.window.begin(), t.window.end(), true));
-    if (t.status == TrackStatus::Tentative && hits >= cfg_.confirm_hits) {
-      if (!plausible(t)) {
-        ++counters_.confirm_implausible;
-      } else if (!cfg_.use_track_score || t.score >= cfg_.confirm_min_score) {
-        t.status = TrackStatus::Firm;
-        ++counters_.tracks_confirmed;
-        ++res.confirmed;
-      } else {
-        ++counters_.confirm_deferred;
-      }
-    } else if (t.status != TrackStatus::Tentative) {
-      t.status = t.consecutive_misses == 0 ? TrackStatus::Firm : TrackStatus::Coasting;
-    }
+bool Tracker::update_track(TrackData& t, std::size_t i, const ScanPlots& plots, const Gating& g,
+                           const Association& a, const ScoreTerms& terms, ScanResult& res) {
+  // Update with the assigned plot (if the filter takes it), score the hit or the miss, and
+  // feed the radar-minus-EO residual to the bias estimate.
+  const int j = a.plot_of[i];
+  if (j < 0) {
+    t.score += terms.miss;
+    return false;
   }
+  const Detection& d = plots.dets[std::size_t(j)];
+  const Innovation& inn = g.innovations[std::size_t(a.pair_of[i])];
+  if (!t.filter.fuse_gated(d, inn, g.predicted[i], imm_, nav_)) {
+    t.score += terms.miss;
+    return false;
+  }
+  ++res.associated;
+  ++counters_.plots_associated;
+  ++t.radar_updates;
+  t.last_radar_ns = std::max(t.last_radar_ns, d.t_ns);
+  t.score += terms.hit0 - 0.5 * inn.d2 - 0.5 * std::log(inn.S.determinant());
+  // Radar-minus-EO residual: the prediction of a track fused with recent EO answers
+  // carries the EO angles; the raw plot angles differ from it by the radar bias.
+  if (cfg_.estimate_radar_bias && t.eo_updates >= uint32_t(cfg_.bias_min_eo_updates) && t.last_eo_ns > 0 &&
+      std::abs(d.t_ns - t.last_eo_ns) <= core::s_to_ns(cfg_.bias_max_eo_age_s)) {
+    const bool c = plots.bias_corrected;
+    bias_az_.add(inn.nu(1) + (c ? plots.bias.azimuth_rad : 0.0));
+    bias_el_.add(inn.nu(2) + (c ? plots.bias.elevation_rad : 0.0));
+  }
+  return true;
+}
 
-  // 5. Delete: tentative tracks that can no longer make M of N; firm tracks after too many
-  //    misses or when the predicted position uncertainty has grown too large. A track that
-  //    missed this scan still has the state it was gated with, so its prediction is reused.
+void Tracker::check_eo_against_radar(TrackData& t, bool hit, bool near_outside) {
+  // Reverse EO check: radar plots near a track fused with EO keep falling outside its gate.
+  if (hit) {
+    t.radar_outside_scans = 0;
+    t.eo_blocked = false;
+  } else if (near_outside && t.eo_fused_since_scan) {
+    ++t.radar_outside_scans;
+  }
+  if (cfg_.eo_unlock_radar_scans > 0 && int(t.radar_outside_scans) >= cfg_.eo_unlock_radar_scans && !t.eo_blocked) {
+    t.eo_blocked = true;
+    t.held_valid = false;
+    ++counters_.eo_lock_dropped;
+  }
+  t.eo_fused_since_scan = 0;
+}
+
+void Tracker::confirm(TrackData& t, bool hit, ScanResult& res) {
+  // The M-of-N window; tentative -> firm at M hits with a plausible velocity and the score;
+  // firm <-> coasting by this scan's hit.
+  t.window.push_back(hit);
+  while (int(t.window.size()) > cfg_.confirm_window_scans) t.window.pop_front();
+  t.consecutive_misses = hit ? 0 : t.consecutive_misses + 1;
+  const int hits = int(std::count(t.window.begin(), t.window.end(), true));
+  if (t.status == TrackStatus::Tentative && hits >= cfg_.confirm_hits) {
+    if (!plausible(t)) {
+      ++counters_.confirm_implausible;
+    } else if (!cfg_.use_track_score || t.score >= cfg_.confirm_min_score) {
+      t.status = TrackStatus::Firm;
+      ++counters_.tracks_confirmed;
+      ++res.confirmed;
+    } else {
+      ++counters_.confirm_deferred;
+    }
+  } else if (t.status != TrackStatus::Tentative) {
+    t.status = t.consecutive_misses == 0 ? TrackStatus::Firm : TrackStatus::Coasting;
+  }
+}
+
+void Tracker::delete_tracks(const std::vector<GaussianState>& predicted, const std::vector<int>& took,
+                            std::vector<char>& used, int64_t scan_ns, ScanResult& res) {
+  // Tentative tracks that can no longer make M of N; firm tracks after too many misses or when
+  // the predicted position uncertainty has grown too large. A track that missed this scan
+  // still has the state it was gated with, so its prediction is reused.
   std::size_t kept = 0;
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     TrackData& t = tracks_[i];
@@ -350,12 +392,12 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
     }
     if (drop && t.status == TrackStatus::Tentative && i < took.size() && took[i] >= 0) {
       // A tentative track that fails its window in the scan it took a plot: the plot starts
-      // a new track (step 6) instead of dying with it.
+      // a new track (initiate_tracks) instead of dying with it.
       used[std::size_t(took[i])] = 0;
       ++counters_.plots_released;
     }
     if (drop) {
-      TrackReport r = make_report(t, std::max(scan.t_ns, t.filter.state().t_ns));
+      TrackReport r = make_report(t, std::max(scan_ns, t.filter.state().t_ns));
       r.status = TrackStatus::Deleted;
       deleted_.push_back(r);
       ++counters_.tracks_deleted;
@@ -366,14 +408,15 @@ ScanResult Tracker::process_scan(const RadarScanInput& scan) {
     }
   }
   tracks_.erase(tracks_.begin() + std::ptrdiff_t(kept), tracks_.end());
+}
 
-  // 6. Initiate tentative tracks on the plots no track took.
-  for (std::size_t j = 0; j < dets.size(); ++j)
+void Tracker::initiate_tracks(const ScanPlots& plots, const std::vector<char>& used, ScanResult& res) {
+  // Tentative tracks on the plots no track took.
+  for (std::size_t j = 0; j < plots.dets.size(); ++j)
     if (!used[j]) {
-      initiate(dets[j], frames[j].att);
+      initiate(plots.dets[j], plots.frames[j].att);
       ++res.initiated;
     }
-  return res;
 }
 
 bool Tracker::plausible(const TrackData& t) const {

@@ -1,5 +1,6 @@
 // The multi-sensor tracker of the real-time tracking computer (thesis 2.2.1, 3.3).
-// One radar scan is one cycle:  predict -> gate -> associate (GNN) -> update -> delete -> initiate.
+// One radar scan is one cycle: validate -> predict and gate -> associate (GNN) -> update, score,
+// confirm -> delete -> initiate (Tracker::process_scan, one private step each).
 // EO answers are fused one by one into the track that cued them, if they pass its gate; a
 // track without EO lock first needs two consecutive answers that agree (EO acquisition).
 // Confirmation needs M of N hits and a track score (log-likelihood ratio) above a threshold.
@@ -145,6 +146,42 @@ class Tracker final : public MultiTargetTracker {
     uint32_t radar_outside_scans = 0; // consecutive scans with a nearby plot outside the gate
     int64_t eo_fused_since_scan = 0;  // an EO answer was fused since the previous scan (time)
   };
+
+  // The steps of process_scan (Stone Soup's roles), in their order.
+  struct ScanPlots {                  // the scan's valid plots
+    std::vector<Detection> dets;
+    std::vector<AttitudeFrame> frames;  // one DCM per plot, shared by every track it is gated with
+    std::vector<Vec3> los;              // each plot's line of sight, NED unit vector
+    double max_dt_s = 0;                // largest |plot time - scan time|
+    double max_ang_var = 0;             // largest angular noise of a plot: az^2 + el^2 + attitude (rad^2)
+    BiasEstimate bias;                  // the radar bias estimate at the scan ...
+    bool bias_corrected = false;        // ... and whether it was subtracted from the plots
+  };
+  struct Gating {                     // every track predicted to the scan, its gated plots
+    std::vector<GaussianState> predicted;  // per track
+    std::vector<GatedPair> pairs;
+    std::vector<Innovation> innovations;   // parallel to pairs
+    std::vector<char> near_outside;        // per track: a candidate plot failed the chi-square gate
+  };
+  struct Association {
+    std::vector<int> plot_of;  // per track: its plot or -1
+    std::vector<int> pair_of;  // per track: the gated pair behind it or -1
+  };
+  struct ScoreTerms {
+    double hit0 = 0;  // hit: hit0 - d2 / 2 - ln det S / 2
+    double miss = 0;
+  };
+  ScanPlots validate_plots(const RadarScanInput& scan, ScanResult& res);
+  Gating predict_and_gate(const ScanPlots& plots, int64_t scan_ns, ScanResult& res) const;
+  Association associate(const Gating& g, std::size_t n_plots) const;
+  ScoreTerms score_terms(const Association& a, std::size_t n_plots);  // updates the clutter density
+  bool update_track(TrackData& t, std::size_t i, const ScanPlots& plots, const Gating& g, const Association& a,
+                    const ScoreTerms& terms, ScanResult& res);  // true: a hit
+  void check_eo_against_radar(TrackData& t, bool hit, bool near_outside);
+  void confirm(TrackData& t, bool hit, ScanResult& res);
+  void delete_tracks(const std::vector<GaussianState>& predicted, const std::vector<int>& took,
+                     std::vector<char>& used, int64_t scan_ns, ScanResult& res);
+  void initiate_tracks(const ScanPlots& plots, const std::vector<char>& used, ScanResult& res);
 
   void reject(const std::string& cls) { ++counters_.rejected[cls]; }
   bool plausible(const TrackData& t) const;  // the confirmation velocity gate
