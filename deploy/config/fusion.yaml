@@ -15,8 +15,8 @@ tracker:
   singer_tau_s: 20            # singer manoeuvre time constant
   singer_sigma_accel_mps2: 3  # singer stationary acceleration 1-sigma
   imm_modes:                  # imm: each mode a white_jerk or singer model (docs/fusion.md "Dynamics")
-    - {model: singer, singer_tau_s: 2, singer_sigma_accel_mps2: 0.5, mean_sojourn_s: 30, initial_probability: 0.5}  # quiet: ~ constant velocity
-    - {model: singer, singer_tau_s: 5, singer_sigma_accel_mps2: 4, mean_sojourn_s: 10, initial_probability: 0.5}    # manoeuvring: turns to ~0.4 g
+    - {model: singer, singer_tau_s: 2, singer_sigma_accel_mps2: 0.5, mean_sojourn_s: 7, initial_probability: 0.5}   # quiet: ~ constant velocity
+    - {model: singer, singer_tau_s: 5, singer_sigma_accel_mps2: 4, vertical_noise_scale: 0.06, mean_sojourn_s: 10, initial_probability: 0.5}  # manoeuvring: turns to ~0.4 g, climbs 1 m/s^2
   vertical_noise_scale: 0.1   # down-axis process noise = this x the horizontal (aircraft turn more than they climb)
   gate_probability: 0.99      # chi-square gate (radar 3 dof, EO 2 dof)
   confirm_hits: 3             # firm after 3 detections ...
@@ -36,7 +36,7 @@ tracker:
   init_velocity_sigma_mps: 50 # ... 1-sigma on each horizontal axis
   init_vertical_velocity_sigma_mps: 5  # ... and on the vertical one
   attitude_floor: true        # position across the LOS never below what the attitude sigma makes there (bias, not white)
-  fuse_range_rate: false      # Doppler range rate into the velocity: off (NRC: NEES 5.85 -> 7.86, docs/fusion.md "Range rate")
+  fuse_range_rate: true       # Doppler range rate into the velocity (with the modes above, chosen with it: docs/fusion.md "Range rate")
   init_accel_sigma_mps2: 0.5  # ... and intruder acceleration prior
   oosm_window_s: 3.0          # late measurements up to this old are fused in time order
   oosm_max_entries: 64

@@ -34,6 +34,10 @@ struct EncounterSpec {
   double own_lateral_accel_mps2 = 0;          // coordinated-turn acceleration (right positive)
   double own_turn_start_s = 10, own_turn_end_s = 25;
   double attitude_sigma_rad = core::deg_to_rad(0.02);
+  // The attitude error's nature: false = white, new at every measurement; true = a bias drawn
+  // once per run from N(0, attitude_sigma_rad) on each axis and common to every measurement
+  // (the navigation's heading / pitch / roll bias, docs/fusion.md "Attitude error is not white").
+  bool attitude_error_is_bias = false;
 };
 
 class Encounter {
@@ -50,6 +54,10 @@ class Encounter {
     chol_ = qa.llt().matrixL();
     fa_ = q_.axis_transition(dt);
     update_own_accel();
+    if (spec.attitude_error_is_bias) {
+      std::normal_distribution<double> n(0, spec.attitude_sigma_rad);
+      attitude_bias_ = Vec3(n(rng_), n(rng_), n(rng_));
+    }
   }
 
   int64_t t_ns() const { return t_; }
@@ -102,8 +110,14 @@ class Encounter {
 
   /// The true attitude for a measurement: the navigation attitude plus its error.
   Attitude true_attitude(std::mt19937& rng) {
-    std::normal_distribution<double> n(0, spec_.attitude_sigma_rad);
     Attitude a = nav_attitude();
+    if (spec_.attitude_error_is_bias) {
+      a.heading_rad += attitude_bias_(0);
+      a.pitch_rad += attitude_bias_(1);
+      a.roll_rad += attitude_bias_(2);
+      return a;
+    }
+    std::normal_distribution<double> n(0, spec_.attitude_sigma_rad);
     a.heading_rad += n(rng);
     a.pitch_rad += n(rng);
     a.roll_rad += n(rng);
@@ -169,6 +183,7 @@ class Encounter {
   int64_t t_ = kT0Ns;
   double current_lateral_ = 0;
   uint64_t plot_id_ = 0;
+  Vec3 attitude_bias_ = Vec3::Zero();  // spec_.attitude_error_is_bias
 };
 
 }  // namespace dsaa::tracking::test

@@ -2,6 +2,7 @@
 // radar-to-AHRS misalignment estimate of a chasing test (thesis 5.2, 5.3).
 #include "run.hpp"
 
+#include <dsaa/config/config.hpp>
 #include <dsaa/core/stats.hpp>
 
 #include <gtest/gtest.h>
@@ -195,4 +196,91 @@ TEST(Fusion, CorrectingTheMisalignmentRemovesTheRadarOnlyBias) {
               rad_to_deg(mean_err[0]), rad_to_deg(mean_err[1]));
   EXPECT_GT(mean_err[0], deg_to_rad(1.0));
   EXPECT_LT(std::abs(mean_err[1]), deg_to_rad(0.4));
+}
+
+namespace {
+/// The deployed tracker settings (deploy/config/fusion.yaml), bias estimate off.
+TrackerConfig deployed() {
+  TrackerConfig c = load_tracker_config(
+      dsaa::config::Config::load_file(std::string(DSAA_DEPLOY_DIR) + "/config/fusion.yaml").child("tracker"));
+  c.estimate_radar_bias = false;
+  return c;
+}
+/// Mean 6-dof NEES of (p, v) and RMS velocity error over the samples after 15 s.
+struct PvStats {
+  double nees = 0, vel_rms = 0;
+  std::size_t n = 0;
+};
+PvStats pv_stats(const std::vector<RunResult>& runs) {
+  PvStats s;
+  for (const RunResult& r : runs)
+    for (const RunSample& x : r.samples) {
+      if (x.step < 15 * 50) continue;
+      const Eigen::Matrix<double, 6, 1> e = x.est.x.head<6>() - x.truth.head<6>();
+      const Eigen::Matrix<double, 6, 6> p = x.est.P.topLeftCorner<6, 6>();
+      s.nees += e.dot(p.ldlt().solve(e));
+      s.vel_rms += e.tail<3>().squaredNorm();
+      ++s.n;
+    }
+  if (s.n) {
+    s.nees /= double(s.n);
+    s.vel_rms = std::sqrt(s.vel_rms / double(s.n));
+  }
+  return s;
+}
+}  // namespace
+
+TEST(Fusion, AttitudeBiasKeepsTheEoAidedNeesInItsBandOnlyWithTheFloor) {
+  // The navigation's attitude error is a bias (0.2 deg heading sigma drawn once per run, common
+  // to every radar plot and EO answer), which R_eff treats as white: 5 Hz EO angles of 0.02 deg
+  // then average it away and the track claims to know the intruder across the line of sight far
+  // better than the bias allows (the NRC set's EO-aided NEES of 42). With the attitude floor
+  // (deployed) the 6-dof NEES stays near 6; without it, it is far above. 12 seeds.
+  EncounterSpec spec = approach();
+  spec.attitude_sigma_rad = deg_to_rad(0.2);
+  spec.attitude_error_is_bias = true;
+  TrackerConfig floor = deployed();
+  floor.fuse_range_rate = false;  // the floor alone
+  ASSERT_TRUE(floor.attitude_floor);
+  TrackerConfig no_floor = floor;
+  no_floor.attitude_floor = false;
+  RunOptions opt;
+  opt.eo_sigma_rad = deg_to_rad(0.02);
+  std::vector<RunResult> with, without;
+  for (uint32_t seed = 1; seed <= 12; ++seed) {
+    with.push_back(run_encounter(spec, seed, floor, opt));
+    without.push_back(run_encounter(spec, seed, no_floor, opt));
+  }
+  const PvStats a = pv_stats(with), b = pv_stats(without);
+  std::printf("EO-aided 6-dof NEES with an attitude bias: floor %.2f (%zu samples), no floor %.2f\n", a.nees, a.n, b.nees);
+  ASSERT_GT(a.n, 2000u);
+  EXPECT_GT(a.nees, 2.0);
+  EXPECT_LT(a.nees, 9.0);
+  EXPECT_GT(b.nees, 3 * a.nees);
+}
+
+TEST(Fusion, RangeRateWithTheDeployedModesCutsTheEoAidedVelocityError) {
+  // The deployed IMM with the plots' 1 m/s Doppler range rate (fuse_range_rate, deployed on)
+  // against the same IMM without it, EO at 5 Hz: the velocity along the line of sight comes
+  // from the rate, the angles from EO, so the velocity error falls, and the 6-dof NEES stays
+  // consistent. 8 seeds, after 15 s.
+  const TrackerConfig on = deployed();
+  ASSERT_TRUE(on.fuse_range_rate);
+  TrackerConfig off = on;
+  off.fuse_range_rate = false;
+  RunOptions opt;
+  opt.radar_range_rate_sigma_mps = 1.0;
+  opt.eo_sigma_rad = deg_to_rad(0.03);
+  std::vector<RunResult> with, without;
+  for (uint32_t seed = 1; seed <= 8; ++seed) {
+    with.push_back(run_encounter(approach(), seed, on, opt));
+    without.push_back(run_encounter(approach(), seed, off, opt));
+  }
+  const PvStats a = pv_stats(with), b = pv_stats(without);
+  std::printf("EO-aided velocity RMS: with the range rate %.2f m/s (NEES %.2f), without %.2f m/s (NEES %.2f)\n",
+              a.vel_rms, a.nees, b.vel_rms, b.nees);
+  ASSERT_GT(a.n, 1000u);
+  EXPECT_LT(a.vel_rms, 0.7 * b.vel_rms);
+  EXPECT_GT(a.nees, 2.0);
+  EXPECT_LT(a.nees, 9.0);
 }
