@@ -18,7 +18,11 @@
 #include "dsaa/core/frames.hpp"
 #include "dsaa/core/units.hpp"
 #include "dsaa/evaluation/metrics.hpp"
+#include "dsaa/evaluation/run_score.hpp"
 #include "dsaa/render/renderer.hpp"
+#include "dsaa/render/truth_scene.hpp"
+#include "dsaa/sim/radar_truth.hpp"
+#include "dsaa/sim/truth.hpp"
 #include "dsaa/tracking/tracker.hpp"
 #include "dsaa/vision/false_alarm.hpp"
 #include "dsaa/vision/frame_store.hpp"
@@ -27,14 +31,6 @@
 
 namespace dsaa::pipeline {
 namespace {
-
-render::AircraftType render_type(sim::AircraftType t) {
-  switch (t) {
-    case sim::AircraftType::Airliner: return render::AircraftType::kB737_800;
-    case sim::AircraftType::Helicopter: return render::AircraftType::kBell205;
-    default: return render::AircraftType::kTecnamP92;
-  }
-}
 
 evaluation::Kinematics kin(const sim::KinematicState& s) {
   evaluation::Kinematics k;
@@ -53,23 +49,24 @@ PipelineConfig load_pipeline_config(const std::string& path) {
   root.check_keys({"batch", "sources"});
   PipelineConfig c;
   if (auto b = root.optional_child("batch")) {
-    b->check_keys({"seed", "truth_rate_hz", "report_rate_hz", "camera_frame_rate_hz", "eo_tolerance_deg",
-                   "radar_range_gate_m", "radar_angle_gate_deg", "track_gate_m", "closed_loop", "scene_cameras"});
+    // The scoring keys moved to the one evaluation definition (evaluation.yaml).
+    for (const char* moved : {"eo_tolerance_deg", "radar_range_gate_m", "radar_angle_gate_deg", "track_gate_m"})
+      if (b->has(moved))
+        b->fail(moved, std::string("moved to the evaluation definition: set evaluation.") + moved +
+                           " in the file of sources.evaluation (deploy/config/evaluation.yaml, read by dsaa-report too)");
+    b->check_keys({"seed", "truth_rate_hz", "report_rate_hz", "camera_frame_rate_hz", "closed_loop", "scene_cameras"});
     c.seed = b->get<uint64_t>("seed", c.seed);
     c.truth_rate_hz = b->get_range("truth_rate_hz", 10, 200, c.truth_rate_hz);
     c.report_rate_hz = b->get_range("report_rate_hz", 1, 50, c.report_rate_hz);
     c.camera_frame_rate_hz = b->get_range("camera_frame_rate_hz", 1, 200, c.camera_frame_rate_hz);
-    c.eo_tolerance_rad = b->get_angle("eo_tolerance_deg", c.eo_tolerance_rad);
-    c.radar_range_gate_m = b->get_positive("radar_range_gate_m", c.radar_range_gate_m);
-    c.radar_angle_gate_rad = b->get_angle("radar_angle_gate_deg", c.radar_angle_gate_rad);
-    c.track_gate_m = b->get_positive("track_gate_m", c.track_gate_m);
     c.closed_loop = b->get<bool>("closed_loop", c.closed_loop);
-    if (!(c.eo_tolerance_rad > 0)) b->fail("eo_tolerance_deg", "must be > 0");
   }
   // The services' own configs: the batch chain runs with exactly their settings.
   const auto src = root.child("sources");
-  src.check_keys({"navigation", "radar_sim", "fusion", "eo_detection", "avoidance", "scene_projector"});
+  src.check_keys({"navigation", "radar_sim", "fusion", "eo_detection", "avoidance", "scene_projector", "evaluation"});
   auto load = [&](const std::string& key) { return config::Config::load_file(root.resolve_path(src.get<std::string>(key))); };
+
+  c.evaluation = evaluation::load_evaluation_definition_file(root.resolve_path(src.get<std::string>("evaluation")));
 
   const auto nav = load("navigation").child("navigation");
   if (auto e = nav.optional_child("errors")) c.nav = sim::load_nav_errors(*e);
@@ -122,10 +119,20 @@ uint64_t encounter_seed(uint64_t run_seed, const std::string& name) {
 }
 
 namespace {
-// The firm tracks of one report as evaluation samples.
-void firm_samples(const std::vector<tracking::TrackReport>& reports, double t_s, std::vector<evaluation::TrackSample>& out) {
+evaluation::TrackState track_state(tracking::TrackStatus s) {
+  switch (s) {
+    case tracking::TrackStatus::Firm: return evaluation::TrackState::Firm;
+    case tracking::TrackStatus::Coasting: return evaluation::TrackState::Coasting;
+    case tracking::TrackStatus::Deleted: return evaluation::TrackState::Deleted;
+    default: return evaluation::TrackState::Tentative;
+  }
+}
+
+// The scored tracks of one report (the evaluation definition: FIRM only by default) as samples.
+void firm_samples(const std::vector<tracking::TrackReport>& reports, double t_s, const evaluation::EvaluationDefinition& def,
+                  std::vector<evaluation::TrackSample>& out) {
   for (const auto& r : reports) {
-    if (r.status != tracking::TrackStatus::Firm) continue;
+    if (!def.scored(track_state(r.status))) continue;
     evaluation::TrackSample ts;
     ts.t_s = t_s;
     ts.track_id = r.id;
@@ -143,76 +150,80 @@ void firm_samples(const std::vector<tracking::TrackReport>& reports, double t_s,
 }
 }  // namespace
 
-EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& cfg, uint64_t seed,
-                              const core::Clock& wall) {
-  const int64_t wall0 = wall.now_ns();
-  // Diagnostics (docs/batch.md), read once: every cue on stderr, every search window as a PNG.
-  const bool debug = std::getenv("DSAA_BATCH_DEBUG") != nullptr;
-  const char* const dump_dir = std::getenv("DSAA_BATCH_DUMP");
-  EncounterResult res;
-  res.encounter = enc.name;
-  res.duration_s = enc.duration_s;
+namespace {
 
-  sim::ScenarioEngine engine(enc);
-  const core::LocalNed frame(enc.origin);
-  sim::NavErrorModel nav_model(cfg.nav, seed ^ 0x6E6176ULL);
-  radar::RadarModel radar_model(cfg.radar, seed ^ 0x726164ULL);
-  // The DSAA tracker, or the textbook one it is compared with (radar only: it makes no cue).
-  const std::unique_ptr<tracking::MultiTargetTracker> tracker_owner =
-      cfg.reference_tracker ? std::unique_ptr<tracking::MultiTargetTracker>(std::make_unique<tracking::ReferenceTracker>(cfg.reference))
-                            : std::make_unique<tracking::Tracker>(cfg.tracker);
-  tracking::MultiTargetTracker& tracker = *tracker_owner;
-  // The radar-only shadow: the same tracker on the same plots without the cameras, for the
-  // EO-aided state's gain at the same instants (it makes no cue and gets no EO answer).
-  std::unique_ptr<tracking::Tracker> shadow;
-  if (cfg.eo_enabled && !cfg.reference_tracker) shadow = std::make_unique<tracking::Tracker>(cfg.tracker);
-  avoid::AvoidanceStep avoidance(avoid::load_alerting_config(cfg.avoidance.alerting_config_path), cfg.avoidance.limits,
-                                 cfg.avoidance.decision);
-  render::Environment env = cfg.environment;
-  env.seed = seed ^ 0x72656EULL;
-  env.sun.azimuth_ned_rad = enc.sun_azimuth_rad;
-  env.sun.elevation_rad = enc.sun_elevation_rad;
-  // The EO processor of the eo_detection service on frames rendered for its regions only.
-  eo::EoConfig eo_cfg = cfg.eo;
-  eo_cfg.ground_elevation_m = enc.ground_alt_m;  // the encounter's ground places the true horizon
-  eo::Processor eo_proc(eo_cfg);
-  std::vector<std::unique_ptr<render::Renderer>> renderers;
-  std::vector<RenderFrameSource::Camera> source_cams;
-  double keep_s = core::ns_to_s(eo_cfg.max_frame_age_ns);
-  for (std::size_t i = 0; i < eo_cfg.cameras.size(); ++i) {
-    const auto& cam = eo_cfg.cameras[i];
-    const auto scene = cfg.scene_models.find(cam.id);
-    renderers.push_back(std::make_unique<render::Renderer>(scene != cfg.scene_models.end() ? scene->second : cam.model,
-                                                           cfg.sensors.at(i)));
-    source_cams.push_back({renderers.back().get(), cam.thermal() ? cam.detector.saturation_level_16bit : cam.detector.saturation_level_8bit});
-    keep_s = std::max(keep_s, core::ns_to_s(eo_cfg.max_frame_age_ns) + cam.detector.small_target.integration_window_s);
+// One encounter through the chain: the services' steps in their order at each truth step
+// (docs/batch.md, "The chain"), then the score. Members are the state the steps share.
+class EncounterRun {
+ public:
+  EncounterRun(const sim::Encounter& e, const PipelineConfig& c, uint64_t seed, const core::Clock& w)
+      : enc(e), cfg(c), wall(w), wall0(w.now_ns()), engine(e), frame(e.origin), nav_model(c.nav, seed ^ 0x6E6176ULL),
+        radar_model(c.radar, seed ^ 0x726164ULL),
+        // The DSAA tracker, or the textbook one it is compared with (radar only: it makes no cue).
+        tracker_owner(c.reference_tracker
+                          ? std::unique_ptr<tracking::MultiTargetTracker>(std::make_unique<tracking::ReferenceTracker>(c.reference))
+                          : std::make_unique<tracking::Tracker>(c.tracker)),
+        tracker(*tracker_owner),
+        avoidance(avoid::load_alerting_config(c.avoidance.alerting_config_path), c.avoidance.limits, c.avoidance.decision),
+        env(environment(c, seed)), eo_cfg(eo_config(c, e)), eo_proc(eo_cfg), frames(frame_source(c, eo_cfg, renderers)),
+        dt(1.0 / c.truth_rate_hz), report_dt(1.0 / c.report_rate_hz), dt_ns(core::s_to_ns(dt)), next_report_s(report_dt),
+        steps(static_cast<std::size_t>(std::floor(e.duration_s / dt + 1e-9))) {
+    // The radar-only shadow: the same tracker on the same plots without the cameras, for the
+    // EO-aided state's gain at the same instants (it makes no cue and gets no EO answer).
+    if (cfg.eo_enabled && !cfg.reference_tracker) shadow = std::make_unique<tracking::Tracker>(cfg.tracker);
+    res.encounter = enc.name;
+    res.duration_s = enc.duration_s;
+    res.min_true_sep_m = std::numeric_limits<double>::infinity();
   }
-  RenderFrameSource frames(std::move(source_cams), cfg.camera_frame_rate_hz, keep_s + 0.2);
 
-  std::vector<evaluation::TruthFrame> truth;
-  std::vector<evaluation::RadarPlotSample> plots;
-  std::vector<evaluation::TrackSample> tracks, shadow_tracks;
-  std::vector<evaluation::EoRequestSample> requests;
-  std::vector<evaluation::EoAnswerSample> answers;
-  res.min_true_sep_m = std::numeric_limits<double>::infinity();
+  EncounterResult run() {
+    for (std::size_t k = 1; k <= steps; ++k) {
+      const sim::Snapshot snap = engine.step(dt);
+      const double t_s = static_cast<double>(k) * dt;
+      const int64_t t_ns = static_cast<int64_t>(k) * dt_ns;
+      record_truth(snap, t_s);
+      const sim::NavSolution nav = navigate(snap, k, t_ns);
+      sense(snap, t_s, t_ns);
+      if (t_s + 1e-9 < next_report_s) continue;
+      next_report_s += report_dt;
+      const auto reports = report_tracks(t_s, t_ns);
+      if (cfg.eo_enabled)
+        for (const tracking::EoCue& cue : tracker.eo_cues(t_ns)) answer_cue(cue, nav, snap, t_s);
+      avoid_step(reports, nav, snap, t_s);
+    }
+    return score();
+  }
 
-  const double dt = 1.0 / cfg.truth_rate_hz;
-  const double report_dt = 1.0 / cfg.report_rate_hz;
-  const int64_t dt_ns = core::s_to_ns(dt);
-  double next_report_s = report_dt;
-  bool commanded = false;
-  avoid::AlertDropoutCounter dropouts;
-  int logic_level_before = 0;
-  bool truth_threat_before = false;
-  const std::size_t steps = static_cast<std::size_t>(std::floor(enc.duration_s / dt + 1e-9));
+ private:
+  static render::Environment environment(const PipelineConfig& c, uint64_t seed) {
+    render::Environment env = c.environment;
+    env.seed = seed ^ 0x72656EULL;  // the sun comes with the truth (render::scene_from_truth)
+    return env;
+  }
+  // The EO processor of the eo_detection service, on the encounter's ground.
+  static eo::EoConfig eo_config(const PipelineConfig& c, const sim::Encounter& e) {
+    eo::EoConfig eo_cfg = c.eo;
+    eo_cfg.ground_elevation_m = e.ground_alt_m;  // the encounter's ground places the true horizon
+    return eo_cfg;
+  }
+  // Frames rendered for the EO processor's regions only, one renderer per camera.
+  static RenderFrameSource frame_source(const PipelineConfig& cfg, const eo::EoConfig& eo_cfg,
+                                        std::vector<std::unique_ptr<render::Renderer>>& renderers) {
+    std::vector<RenderFrameSource::Camera> source_cams;
+    double keep_s = core::ns_to_s(eo_cfg.max_frame_age_ns);
+    for (std::size_t i = 0; i < eo_cfg.cameras.size(); ++i) {
+      const auto& cam = eo_cfg.cameras[i];
+      const auto scene = cfg.scene_models.find(cam.id);
+      renderers.push_back(std::make_unique<render::Renderer>(scene != cfg.scene_models.end() ? scene->second : cam.model,
+                                                             cfg.sensors.at(i)));
+      source_cams.push_back({renderers.back().get(), cam.thermal() ? cam.detector.saturation_level_16bit : cam.detector.saturation_level_8bit});
+      keep_s = std::max(keep_s, core::ns_to_s(eo_cfg.max_frame_age_ns) + cam.detector.small_target.integration_window_s);
+    }
+    return RenderFrameSource(std::move(source_cams), cfg.camera_frame_rate_hz, keep_s + 0.2);
+  }
 
-  for (std::size_t k = 1; k <= steps; ++k) {
-    const sim::Snapshot snap = engine.step(dt);
-    const double t_s = static_cast<double>(k) * dt;
-    const int64_t t_ns = static_cast<int64_t>(k) * dt_ns;
-    const double agl = enc.origin.alt_m - snap.ownship.position_ned_m.z() - enc.ground_alt_m;
-
-    // Truth for the evaluation and the separation figures.
+  /// Truth for the evaluation and the separation figures.
+  void record_truth(const sim::Snapshot& snap, double t_s) {
     evaluation::TruthFrame tf;
     tf.t_s = t_s;
     tf.ownship = kin(snap.ownship);
@@ -223,8 +234,11 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
       if (d.head<2>().norm() < core::ft_to_m(500) && std::abs(d.z()) < core::ft_to_m(100)) res.nmac = true;
     }
     truth.push_back(std::move(tf));
+  }
 
-    // Navigation (the navigation service: error model + solution), into the tracker.
+  /// Navigation (the navigation service: error model + solution), into the trackers and the EO
+  /// processor's attitude history.
+  sim::NavSolution navigate(const sim::Snapshot& snap, std::size_t k, int64_t t_ns) {
     const sim::NavSolution nav = sim::form_solution(nav_model.measure(snap.ownship, k == 1 ? 0.0 : dt), frame,
                                                     cfg.nav.magnetic_declination_rad);
     const tracking::NavSample ns =
@@ -233,31 +247,21 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
     tracker.add_nav(ns);
     if (shadow) shadow->add_nav(ns);
     eo_proc.add_attitude(t_ns, nav.heading_rad, nav.pitch_rad, nav.roll_rad);
+    return nav;
+  }
 
-    // The scene each camera sees at this instant (kept for the frames of the EO processor).
-    render::Scene scene;
-    scene.environment = env;
-    scene.pose = {snap.ownship.position_ned_m, snap.ownship.heading_rad, snap.ownship.pitch_rad, snap.ownship.roll_rad,
-                  std::max(0.0, agl)};
-    for (std::size_t i = 0; i < snap.intruders.size(); ++i) {
-      render::Intruder ri;
-      ri.id = static_cast<int>(enc.intruders[i].id);
-      ri.type = render_type(enc.intruders[i].spec.type);
-      ri.position_ned_m = snap.intruders[i].position_ned_m;
-      ri.velocity_ned_mps = snap.intruders[i].velocity_ned_mps;
-      ri.heading_rad = snap.intruders[i].heading_rad;
-      scene.intruders.push_back(ri);
-    }
-    if (cfg.eo_enabled) frames.add_scene(t_ns, scene);
+  /// The simulated sensors on the truth: the cameras' scenes and the radar's scans, into the trackers.
+  void sense(const sim::Snapshot& snap, double t_s, int64_t t_ns) {
+    // The truth every simulated sensor sees (the scenario service's dsaa/sim/truth): the scene
+    // of each camera (kept for the frames of the EO processor) and the radar's.
+    sim::TruthSample truth_now = sim::truth_sample(enc, snap, frame);
+    truth_now.t_ns = t_ns;
+    truth_now.sim_time_s = t_s;
+    if (cfg.eo_enabled) frames.add_scene(t_ns, render::scene_from_truth(truth_now, env));
 
     // Radar (radar_sim: truth -> scans; radar + fusion: plots -> tracker).
-    radar::Scene rs;
-    rs.time_ns = t_ns;
-    rs.ownship = {snap.ownship.position_ned_m, snap.ownship.velocity_ned_mps, snap.ownship.heading_rad,
-                  snap.ownship.pitch_rad, snap.ownship.roll_rad, agl};
-    for (std::size_t i = 0; i < snap.intruders.size(); ++i)
-      rs.targets.push_back({enc.intruders[i].id, snap.intruders[i].position_ned_m, snap.intruders[i].velocity_ned_mps,
-                            cfg.rcs.of(enc.intruders[i].spec.type)});
+    uint64_t bad_intruders = 0;
+    const radar::Scene rs = *sim::radar_scene(truth_now, cfg.rcs, bad_intruders);
     if (auto batch = radar_model.update(rs)) {
       ++res.radar_scans;
       tracking::RadarScanInput in;
@@ -285,106 +289,111 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
         std::fprintf(stderr, "\n");
       }
     }
+  }
 
-    if (t_s + 1e-9 < next_report_s) continue;
-    next_report_s += report_dt;
-
-    // Fusion report at 10 Hz; firm tracks are the fused estimate.
+  /// Fusion report at the report rate; the scored tracks are sampled for the evaluation.
+  std::vector<tracking::TrackReport> report_tracks(double t_s, int64_t t_ns) {
     const auto reports = tracker.report(t_ns);
-    firm_samples(reports, t_s, tracks);
-    if (shadow) firm_samples(shadow->report(t_ns), t_s, shadow_tracks);
+    firm_samples(reports, t_s, cfg.evaluation, tracks);
+    if (shadow) firm_samples(shadow->report(t_ns), t_s, cfg.evaluation, shadow_tracks);
     res.firm_tracks = std::max(res.firm_tracks, static_cast<std::size_t>(tracker.counters().tracks_confirmed));
+    return reports;
+  }
 
-    // EO cues of firm tracks, answered by the eo_detection service's processor.
-    for (const tracking::EoCue& cue : cfg.eo_enabled ? tracker.eo_cues(t_ns) : std::vector<tracking::EoCue>{}) {
-      evaluation::EoRequestSample rq;
-      rq.request_id = cue.request_id;
-      rq.track_id = cue.track_id;
-      rq.t_s = core::ns_to_s(cue.t_ns);
-      rq.azimuth_rad = cue.azimuth_rad;
-      rq.elevation_rad = cue.elevation_rad;
-      requests.push_back(rq);
-      ++res.eo_requests;
+  /// One EO cue of a firm track, answered by the eo_detection service's processor; a detection
+  /// is fused.
+  void answer_cue(const tracking::EoCue& cue, const sim::NavSolution& nav, const sim::Snapshot& snap, double t_s) {
+    evaluation::EoRequestSample rq;
+    rq.request_id = cue.request_id;
+    rq.track_id = cue.track_id;
+    rq.t_s = core::ns_to_s(cue.t_ns);
+    rq.azimuth_rad = cue.azimuth_rad;
+    rq.elevation_rad = cue.elevation_rad;
+    requests.push_back(rq);
+    ++res.eo_requests;
 
-      // The own-ship geometry the fusion service sends with the request: its navigation solution.
-      const eo::Request q = eo::request_from_cue(cue, enc.origin.alt_m - nav.position_ned_m.z(), nav.pitch_rad, nav.roll_rad);
-      const int64_t w0 = wall.now_ns(), r0 = frames.render_ns();
-      const eo::Answer ans = eo_proc.answer(q, frames);
-      const int64_t processing_ns = (wall.now_ns() - w0) - (frames.render_ns() - r0);
-      const vision::Detection& det = ans.detection;
-      if (det.frames_used > 1) ++res.eo_multi_frame;
-      // The search region against the truth of the frame it was placed in.
-      const render::IntruderTruth* cued = nullptr;
-      if (ans.camera >= 0 && !det.window.empty()) {
-        if (const auto* truth_px = frames.truth(static_cast<std::size_t>(ans.camera), ans.frame_time_ns)) {
-          double best = eo_cfg.cameras.empty() ? 0 : 10 * core::kPi / 180;  // the cue's intruder: nearest in angle, within 10 deg
-          for (const auto& it : *truth_px) {
-            const double dist = std::hypot(core::angle_diff(it.azimuth_brf_rad, cue.azimuth_rad), it.elevation_brf_rad - cue.elevation_rad);
-            if (it.visible && dist < best) {
-              best = dist;
-              cued = &it;
-            }
+    // The own-ship geometry the fusion service sends with the request: its navigation solution.
+    const eo::Request q = eo::request_from_cue(cue, nav.geodetic.alt_m, nav.pitch_rad, nav.roll_rad);  // fusion: NavState.alt_m
+    const int64_t w0 = wall.now_ns(), r0 = frames.render_ns();
+    const eo::Answer ans = eo_proc.answer(q, frames);
+    const int64_t processing_ns = (wall.now_ns() - w0) - (frames.render_ns() - r0);
+    const vision::Detection& det = ans.detection;
+    if (det.frames_used > 1) ++res.eo_multi_frame;
+    // The search region against the truth of the frame it was placed in.
+    const render::IntruderTruth* cued = nullptr;
+    if (ans.camera >= 0 && !det.window.empty()) {
+      if (const auto* truth_px = frames.truth(static_cast<std::size_t>(ans.camera), ans.frame_time_ns)) {
+        double best = eo_cfg.cameras.empty() ? 0 : 10 * core::kPi / 180;  // the cue's intruder: nearest in angle, within 10 deg
+        for (const auto& it : *truth_px) {
+          const double dist = std::hypot(core::angle_diff(it.azimuth_brf_rad, cue.azimuth_rad), it.elevation_brf_rad - cue.elevation_rad);
+          if (it.visible && dist < best) {
+            best = dist;
+            cued = &it;
           }
-          if (cued) {
-            ++res.eo_truth_in_view;
-            if (det.window.contains(cued->projected_px)) {
-              ++res.eo_region_has_truth;
-              if (ans.status == eo::Status::HorizonClutter) ++res.eo_horizon_clutter_on_truth;
-            }
+        }
+        if (cued) {
+          ++res.eo_truth_in_view;
+          if (det.window.contains(cued->projected_px)) {
+            ++res.eo_region_has_truth;
+            if (ans.status == eo::Status::HorizonClutter) ++res.eo_horizon_clutter_on_truth;
           }
         }
       }
-      if (dump_dir && ans.camera >= 0 && !det.window.empty() && !ans.frame.image.empty()) {
-        const cv::Rect r = cv::Rect(det.window.x, det.window.y, det.window.width, det.window.height) - ans.frame.origin;
-        cv::Mat w8;
-        cv::normalize(ans.frame.image(r & cv::Rect(0, 0, ans.frame.image.cols, ans.frame.image.rows)), w8, 0, 255, cv::NORM_MINMAX, CV_8U);
-        cv::resize(w8, w8, cv::Size(), 3, 3, cv::INTER_NEAREST);
-        char name[256];
-        std::snprintf(name, sizeof name, "%s/%06.2f_%s_%s.png", dump_dir, t_s, ans.camera_id.c_str(), eo::to_string(ans.status));
-        cv::imwrite(name, w8);
-      }
-      res.eo_latency_s.push_back(core::ns_to_s(processing_ns));
-      if (debug) {
-        const auto& o = snap.ownship; const auto& in = snap.intruders[0];
-        const core::Vec3 rel = core::m321(o.heading_rad, o.pitch_rad, o.roll_rad) * (in.position_ned_m - o.position_ned_m);
-        const auto rae = core::cartesian_to_rae(rel);
-        // The true line of sight's rate in NED (what the integration's shifts must follow).
-        const core::Vec3 dn = in.position_ned_m - o.position_ned_m, dv = in.velocity_ned_mps - o.velocity_ned_mps;
-        const double los_rate_dps = core::rad_to_deg(dn.cross(dv).norm() / std::max(dn.squaredNorm(), 1.0));
-        std::fprintf(stderr, "t %.2f cue az %.3f el %.3f r %.0f sig %.2f %.2f | truth az %.3f el %.3f r %.0f | %s az %.3f el %.3f | %s "
-                     "region %d,%d %dx%d frames %d z %.1f d2 %.1f frag %d elong %.1f axis %.0f len %.1f px %.1f,%.1f | truth px %.1f,%.1f "
-                     "area %.2f C_R %.2f | %s | los_rate %.3f integrated %d max_z %.1f\n", t_s,
-                     core::rad_to_deg(cue.azimuth_rad), core::rad_to_deg(cue.elevation_rad), cue.range_m,
-                     core::rad_to_deg(cue.azimuth_sigma_rad), core::rad_to_deg(cue.elevation_sigma_rad),
-                     core::rad_to_deg(rae.azimuth_rad), core::rad_to_deg(rae.elevation_rad), rae.range_m, eo::to_string(ans.status),
-                     core::rad_to_deg(ans.azimuth_rad), core::rad_to_deg(ans.elevation_rad), ans.camera_id.c_str(), det.window.x,
-                     det.window.y, det.window.width, det.window.height, det.frames_used, det.peak_z, det.mahalanobis2, det.horizon_fragments,
-                     det.elongation, core::rad_to_deg(det.axis_rad), det.length_px, det.centroid_px.x(), det.centroid_px.y(),
-                     cued ? cued->projected_px.x() : core::kNaN, cued ? cued->projected_px.y() : core::kNaN, cued ? cued->area_px : 0.0,
-                     cued ? cued->contrast_transmittance : 0.0, ans.reason.c_str(), los_rate_dps, det.frames_integrated, det.integration_max_z);
-      }
-      evaluation::EoAnswerSample as;
-      as.request_id = cue.request_id;
-      as.t_s = ans.frame_time_ns > 0 ? core::ns_to_s(ans.frame_time_ns) : rq.t_s;
-      as.detected = ans.status == eo::Status::Detected;
-      as.scoreable = ans.status != eo::Status::OutOfFov && ans.status != eo::Status::BadRequest;
-      as.azimuth_rad = ans.azimuth_rad;
-      as.elevation_rad = ans.elevation_rad;
-      as.status = eo::to_string(ans.status);
-      answers.push_back(as);
-      if (as.detected) {
-        tracking::EoAnswerInput a;
-        a.request_id = cue.request_id;
-        a.track_id = cue.track_id;
-        a.t_ns = ans.frame_time_ns;  // fused at the frame's time (the service's header sample time)
-        a.azimuth_rad = ans.azimuth_rad;
-        a.elevation_rad = ans.elevation_rad;
-        a.covariance_rad2 = ans.covariance_rad2;
-        if (tracker.process_eo(a)) ++res.eo_fused;
-      }
     }
+    if (dump_dir && ans.camera >= 0 && !det.window.empty() && !ans.frame.image.empty()) {
+      const cv::Rect r = cv::Rect(det.window.x, det.window.y, det.window.width, det.window.height) - ans.frame.origin;
+      cv::Mat w8;
+      cv::normalize(ans.frame.image(r & cv::Rect(0, 0, ans.frame.image.cols, ans.frame.image.rows)), w8, 0, 255, cv::NORM_MINMAX, CV_8U);
+      cv::resize(w8, w8, cv::Size(), 3, 3, cv::INTER_NEAREST);
+      char name[256];
+      std::snprintf(name, sizeof name, "%s/%06.2f_%s_%s.png", dump_dir, t_s, ans.camera_id.c_str(), eo::to_string(ans.status));
+      cv::imwrite(name, w8);
+    }
+    res.eo_latency_s.push_back(core::ns_to_s(processing_ns));
+    if (debug) {
+      const auto& o = snap.ownship; const auto& in = snap.intruders[0];
+      const core::Vec3 rel = core::m321(o.heading_rad, o.pitch_rad, o.roll_rad) * (in.position_ned_m - o.position_ned_m);
+      const auto rae = core::cartesian_to_rae(rel);
+      // The true line of sight's rate in NED (what the integration's shifts must follow).
+      const core::Vec3 dn = in.position_ned_m - o.position_ned_m, dv = in.velocity_ned_mps - o.velocity_ned_mps;
+      const double los_rate_dps = core::rad_to_deg(dn.cross(dv).norm() / std::max(dn.squaredNorm(), 1.0));
+      std::fprintf(stderr, "t %.2f cue az %.3f el %.3f r %.0f sig %.2f %.2f | truth az %.3f el %.3f r %.0f | %s az %.3f el %.3f | %s "
+                   "region %d,%d %dx%d frames %d z %.1f d2 %.1f frag %d elong %.1f axis %.0f len %.1f px %.1f,%.1f | truth px %.1f,%.1f "
+                   "area %.2f C_R %.2f | %s | los_rate %.3f integrated %d max_z %.1f\n", t_s,
+                   core::rad_to_deg(cue.azimuth_rad), core::rad_to_deg(cue.elevation_rad), cue.range_m,
+                   core::rad_to_deg(cue.azimuth_sigma_rad), core::rad_to_deg(cue.elevation_sigma_rad),
+                   core::rad_to_deg(rae.azimuth_rad), core::rad_to_deg(rae.elevation_rad), rae.range_m, eo::to_string(ans.status),
+                   core::rad_to_deg(ans.azimuth_rad), core::rad_to_deg(ans.elevation_rad), ans.camera_id.c_str(), det.window.x,
+                   det.window.y, det.window.width, det.window.height, det.frames_used, det.peak_z, det.mahalanobis2, det.horizon_fragments,
+                   det.elongation, core::rad_to_deg(det.axis_rad), det.length_px, det.centroid_px.x(), det.centroid_px.y(),
+                   cued ? cued->projected_px.x() : core::kNaN, cued ? cued->projected_px.y() : core::kNaN, cued ? cued->area_px : 0.0,
+                   cued ? cued->contrast_transmittance : 0.0, ans.reason.c_str(), los_rate_dps, det.frames_integrated, det.integration_max_z);
+    }
+    evaluation::EoAnswerSample as;
+    as.request_id = cue.request_id;
+    as.t_s = ans.frame_time_ns > 0 ? core::ns_to_s(ans.frame_time_ns) : rq.t_s;
+    as.detected = ans.status == eo::Status::Detected;
+    as.scoreable = ans.status != eo::Status::OutOfFov && ans.status != eo::Status::BadRequest;
+    as.azimuth_rad = ans.azimuth_rad;
+    as.elevation_rad = ans.elevation_rad;
+    as.status = eo::to_string(ans.status);
+    answers.push_back(as);
+    if (as.detected) {
+      tracking::EoAnswerInput a;
+      a.request_id = cue.request_id;
+      a.track_id = cue.track_id;
+      a.t_ns = ans.frame_time_ns;  // fused at the frame's time (the service's header sample time)
+      a.azimuth_rad = ans.azimuth_rad;
+      a.elevation_rad = ans.elevation_rad;
+      a.covariance_rad2 = ans.covariance_rad2;
+      if (tracker.process_eo(a)) ++res.eo_fused;
+    }
+  }
 
-    // Avoidance on the fused tracks and the navigation solution (avoidance service).
+  /// Avoidance on the fused tracks and the navigation solution (avoidance service); closed loop,
+  /// an active decision is flown.
+  void avoid_step(const std::vector<tracking::TrackReport>& reports, const sim::NavSolution& nav, const sim::Snapshot& snap,
+                  double t_s) {
     const auto own = avoid::own_kinematics(t_s, nav.position_ned_m, nav.velocity_ned_mps, nav.heading_rad, nav.pitch_rad,
                                            nav.roll_rad);
     std::vector<avoid::TrackInput> track_inputs;
@@ -449,71 +458,108 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
     }
   }
 
-  // Scoring against truth (common/evaluation: the same definitions as dsaa-report).
-  const evaluation::TruthTrack tt(std::move(truth));
-  evaluation::EoScoreOptions so;
-  so.tolerance_rad = cfg.eo_tolerance_rad;
-  const auto score = evaluation::score_eo(requests, answers, tt, so);
-  res.eo_correct = score.correct;
-  res.eo_missed = score.missed;
-  res.eo_false_alarms = score.false_alarms;
-  res.first_eo_detection_range_m = score.first_detection_range_m;
-  for (const auto& sa : score.answers) {
-    if (!sa.truth || !(sa.truth->range_m <= 3000)) continue;
-    if (sa.outcome == evaluation::EoOutcome::Correct) ++res.eo_correct_3km;
-    if (sa.outcome == evaluation::EoOutcome::FalseAlarm) ++res.eo_false_3km;
-    if (sa.outcome == evaluation::EoOutcome::Correct || sa.outcome == evaluation::EoOutcome::FalseAlarm ||
-        sa.outcome == evaluation::EoOutcome::Missed)
-      ++res.eo_scored_3km;
-  }
-  for (const auto& a : score.correct_angles) {
-    res.eo_az_err.push_back(core::angle_diff(a.azimuth_rad, a.truth_azimuth_rad));
-    res.eo_el_err.push_back(a.elevation_rad - a.truth_elevation_rad);
-  }
-  const auto ra = evaluation::associate_radar(plots, tt, cfg.radar_range_gate_m, cfg.radar_angle_gate_rad);
-  for (const auto& a : ra.useful) {
-    res.radar_az_err.push_back(core::angle_diff(a.azimuth_rad, a.truth_azimuth_rad));
-    res.radar_el_err.push_back(a.elevation_rad - a.truth_elevation_rad);
-  }
-  if (debug) {
-    double sa = 0, se = 0;
-    for (double v : res.radar_az_err) sa += v;
-    for (double v : res.radar_el_err) se += v;
-    std::fprintf(stderr, "radar plots %zu mean az err %.3f el err %.3f deg\n", res.radar_az_err.size(),
-                 core::rad_to_deg(sa / res.radar_az_err.size()), core::rad_to_deg(se / res.radar_el_err.size()));
-  }
-  const auto ta = evaluation::track_accuracy(tracks, tt, cfg.track_gate_m);
-  for (const auto& a : ta.angles) {
-    res.fused_az_err.push_back(core::angle_diff(a.azimuth_rad, a.truth_azimuth_rad));
-    res.fused_el_err.push_back(a.elevation_rad - a.truth_elevation_rad);
-  }
-  for (const auto& a : ta.eo_aided_angles) {
-    res.fused_eo_aided_az_err.push_back(core::angle_diff(a.azimuth_rad, a.truth_azimuth_rad));
-    res.fused_eo_aided_el_err.push_back(a.elevation_rad - a.truth_elevation_rad);
-  }
-  res.track_samples = ta.position_error_m.n;
-  res.track_pos_sq_sum_m2 = static_cast<double>(ta.position_error_m.n) * ta.position_error_m.rms * ta.position_error_m.rms;
-  res.track_vel_sq_sum_m2ps2 = static_cast<double>(ta.velocity_error_mps.n) * ta.velocity_error_mps.rms * ta.velocity_error_mps.rms;
-  res.nees_samples = ta.nees.n;
-  res.nees_sum = static_cast<double>(ta.nees.n) * ta.nees.mean;
-  res.eo_aided_nees_samples = ta.eo_aided_nees.n;
-  res.eo_aided_nees_sum = static_cast<double>(ta.eo_aided_nees.n) * ta.eo_aided_nees.mean;
-  if (shadow) {
-    const auto pa = evaluation::eo_aided_against_radar_only(tracks, shadow_tracks, tt, cfg.track_gate_m);
+  /// Scoring against truth (common/evaluation: the definition dsaa-report uses).
+  EncounterResult score() {
+    evaluation::RunSamples run;
+    run.truth = std::move(truth);
+    run.plots = std::move(plots);
+    run.tracks = std::move(tracks);
+    run.radar_only_tracks = std::move(shadow_tracks);
+    run.eo_requests = std::move(requests);
+    run.eo_answers = std::move(answers);
+    const evaluation::RunScore sc = evaluation::score_run(std::move(run), cfg.evaluation);
+    res.eo_correct = sc.eo.correct;
+    res.eo_missed = sc.eo.missed;
+    res.eo_false_alarms = sc.eo.false_alarms;
+    res.first_eo_detection_range_m = sc.eo.first_detection_range_m;
+    res.eo_scored_3km = sc.eo_scored_near;
+    res.eo_correct_3km = sc.eo_correct_near;
+    res.eo_false_3km = sc.eo_false_near;
+    errors(sc.eo.correct_angles, res.eo_az_err, res.eo_el_err);
+    errors(sc.radar.useful, res.radar_az_err, res.radar_el_err);
+    if (debug) {
+      double sa = 0, se = 0;
+      for (double v : res.radar_az_err) sa += v;
+      for (double v : res.radar_el_err) se += v;
+      std::fprintf(stderr, "radar plots %zu mean az err %.3f el err %.3f deg\n", res.radar_az_err.size(),
+                   core::rad_to_deg(sa / res.radar_az_err.size()), core::rad_to_deg(se / res.radar_el_err.size()));
+    }
+    const evaluation::TrackAccuracy& ta = sc.tracks;
+    errors(ta.angles, res.fused_az_err, res.fused_el_err);
+    errors(ta.eo_aided_angles, res.fused_eo_aided_az_err, res.fused_eo_aided_el_err);
     const auto sq = [](const evaluation::ErrorStats& e) { return static_cast<double>(e.n) * e.rms * e.rms; };
-    res.eo_aided_pairs = pa.pairs;
-    res.eo_aided_pos_sq_sum_m2 = sq(pa.fused_position_m);
-    res.eo_aided_vel_sq_sum_m2ps2 = sq(pa.fused_velocity_mps);
-    res.radar_only_pos_sq_sum_m2 = sq(pa.radar_only_position_m);
-    res.radar_only_vel_sq_sum_m2ps2 = sq(pa.radar_only_velocity_mps);
+    res.track_samples = ta.position_error_m.n;
+    res.track_pos_sq_sum_m2 = sq(ta.position_error_m);
+    res.track_vel_sq_sum_m2ps2 = sq(ta.velocity_error_mps);
+    res.nees_samples = ta.nees.n;
+    res.nees_sum = static_cast<double>(ta.nees.n) * ta.nees.mean;
+    res.eo_aided_nees_samples = ta.eo_aided_nees.n;
+    res.eo_aided_nees_sum = static_cast<double>(ta.eo_aided_nees.n) * ta.eo_aided_nees.mean;
+    if (const auto& pa = sc.eo_aided_vs_radar_only) {
+      res.eo_aided_pairs = pa->pairs;
+      res.eo_aided_pos_sq_sum_m2 = sq(pa->fused_position_m);
+      res.eo_aided_vel_sq_sum_m2ps2 = sq(pa->fused_velocity_mps);
+      res.radar_only_pos_sq_sum_m2 = sq(pa->radar_only_position_m);
+      res.radar_only_vel_sq_sum_m2ps2 = sq(pa->radar_only_velocity_mps);
+    }
+    if (!std::isfinite(res.min_true_sep_m)) res.min_true_sep_m = core::kNaN;
+    res.wall_s = core::ns_to_s(wall.now_ns() - wall0);
+    res.render_wall_s = core::ns_to_s(frames.render_ns());
+    if (debug)
+      std::fprintf(stderr, "rendering: %llu regions, %.1f Mpx, %.2f s\n", static_cast<unsigned long long>(frames.renders()),
+                   1e-6 * static_cast<double>(frames.rendered_px()), res.render_wall_s);
+    return res;
   }
-  if (!std::isfinite(res.min_true_sep_m)) res.min_true_sep_m = core::kNaN;
-  res.wall_s = core::ns_to_s(wall.now_ns() - wall0);
-  res.render_wall_s = core::ns_to_s(frames.render_ns());
-  if (debug)
-    std::fprintf(stderr, "rendering: %llu regions, %.1f Mpx, %.2f s\n", static_cast<unsigned long long>(frames.renders()),
-                 1e-6 * static_cast<double>(frames.rendered_px()), res.render_wall_s);
-  return res;
+
+  // Measured minus truth of angle samples [rad]: azimuth wrapped, elevation.
+  static void errors(const std::vector<evaluation::AngleSample>& v, std::vector<double>& az, std::vector<double>& el) {
+    for (const auto& a : v) {
+      az.push_back(core::angle_diff(a.azimuth_rad, a.truth_azimuth_rad));
+      el.push_back(a.elevation_rad - a.truth_elevation_rad);
+    }
+  }
+
+  const sim::Encounter& enc;
+  const PipelineConfig& cfg;
+  const core::Clock& wall;
+  const int64_t wall0;
+  // Diagnostics (docs/batch.md), read once: every cue on stderr, every search window as a PNG.
+  const bool debug = std::getenv("DSAA_BATCH_DEBUG") != nullptr;
+  const char* const dump_dir = std::getenv("DSAA_BATCH_DUMP");
+  EncounterResult res;
+  sim::ScenarioEngine engine;
+  const core::LocalNed frame;
+  sim::NavErrorModel nav_model;
+  radar::RadarModel radar_model;
+  const std::unique_ptr<tracking::MultiTargetTracker> tracker_owner;
+  tracking::MultiTargetTracker& tracker;
+  std::unique_ptr<tracking::Tracker> shadow;
+  avoid::AvoidanceStep avoidance;
+  const render::Environment env;
+  const eo::EoConfig eo_cfg;
+  eo::Processor eo_proc;
+  std::vector<std::unique_ptr<render::Renderer>> renderers;  // before frames, which points into them
+  RenderFrameSource frames;
+  std::vector<evaluation::TruthFrame> truth;
+  std::vector<evaluation::RadarPlotSample> plots;
+  std::vector<evaluation::TrackSample> tracks, shadow_tracks;
+  std::vector<evaluation::EoRequestSample> requests;
+  std::vector<evaluation::EoAnswerSample> answers;
+  const double dt, report_dt;
+  const int64_t dt_ns;
+  double next_report_s;
+  bool commanded = false;
+  avoid::AlertDropoutCounter dropouts;
+  int logic_level_before = 0;
+  bool truth_threat_before = false;
+  const std::size_t steps;
+};
+
+}  // namespace
+
+EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& cfg, uint64_t seed,
+                              const core::Clock& wall) {
+  return EncounterRun(enc, cfg, seed, wall).run();
 }
 
 double std_deg(const std::vector<double>& v) {

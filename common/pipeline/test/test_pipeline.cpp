@@ -91,7 +91,7 @@ TEST(PipelineConfig, SceneCamerasRenderTheTrueModel) {
                         << "  navigation: " << deploy << "navigation.yaml\n  radar_sim: " << deploy
                         << "radar_sim.yaml\n  fusion: " << deploy << "fusion.yaml\n  eo_detection: " << deploy
                         << "eo_detection.yaml\n  avoidance: " << deploy << "avoidance.yaml\n  scene_projector: "
-                        << deploy << "scene_projector.yaml\n";
+                        << deploy << "scene_projector.yaml\n  evaluation: " << deploy << "evaluation.yaml\n";
     return path;
   };
   EXPECT_TRUE(pipeline::load_pipeline_config(kConfig).scene_models.empty());
@@ -110,6 +110,28 @@ TEST(PipelineConfig, SceneCamerasRenderTheTrueModel) {
             std::string::npos);
   EXPECT_NE(reason("scene_size.yaml", "{pan: " + deploy + "camera_ir_left.yaml}").find("320x240 image differs"),
             std::string::npos);
+}
+
+TEST(PipelineConfig, TheEvaluationDefinitionIsDsaaReportsFile) {
+  // batch.yaml's sources.evaluation: the definition dsaa-report reads by default.
+  const auto c = pipeline::load_pipeline_config(kConfig);
+  const auto d = evaluation::load_evaluation_definition_file(std::string(DSAA_DEPLOY_DIR) + "/config/evaluation.yaml");
+  EXPECT_DOUBLE_EQ(c.evaluation.radar_range_gate_m, d.radar_range_gate_m);
+  EXPECT_DOUBLE_EQ(c.evaluation.radar_angle_gate_rad, d.radar_angle_gate_rad);
+  EXPECT_DOUBLE_EQ(c.evaluation.track_gate_m, d.track_gate_m);
+  EXPECT_EQ(c.evaluation.score_coasting, d.score_coasting);
+  EXPECT_DOUBLE_EQ(c.evaluation.eo.tolerance_rad, d.eo.tolerance_rad);
+  // A scoring key left in the batch block is refused, naming where it went.
+  const std::string path = testing::TempDir() + "/moved_key.yaml";
+  std::ofstream(path) << "batch:\n  eo_tolerance_deg: 0.5\nsources: {}\n";
+  try {
+    pipeline::load_pipeline_config(path);
+    FAIL() << "accepted";
+  } catch (const std::exception& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("batch.eo_tolerance_deg"), std::string::npos) << w;
+    EXPECT_NE(w.find("evaluation.eo_tolerance_deg"), std::string::npos) << w;
+  }
 }
 
 TEST(PipelineConfig, MissingFileNamesIt) {

@@ -1,7 +1,7 @@
 // dsaa-batch — runs encounters through the single-process chain of common/pipeline and writes one
 // summary row per encounter plus an ALL row (issue 8 section 4, docs/batch.md).
 //   dsaa-batch --encounters DIR --out SUMMARY.csv [--seed N] [--jobs J] [--config batch.yaml]
-//              [--builtin a,b] [--open-loop] [--no-eo] [--tracker dsaa|reference]
+//              [--builtin a,b] [--encounter FILE] [--open-loop] [--no-eo] [--tracker dsaa|reference]
 // Without --encounters or --builtin: the built-in chasing and quasi-frontal encounters.
 #include <algorithm>
 #include <atomic>
@@ -26,7 +26,8 @@ namespace {
 int usage(const std::string& why) {
   std::cerr << "dsaa-batch: " << why << "\n"
             << "usage: dsaa-batch [--encounters DIR] [--builtin a,b] --out SUMMARY.csv [--seed N] [--jobs J] [--config FILE]\n"
-            << "                  [--open-loop] [--no-eo] [--tracker dsaa|reference]\n"
+            << "                  [--encounter FILE] [--open-loop] [--no-eo] [--tracker dsaa|reference]\n"
+            << "  --encounter  one encounter file (.yaml or .daa, as the scenario service reads it); repeatable\n"
             << "  --encounters and --builtin together: the folder's encounters, then the built-in ones\n"
             << "  --open-loop  the own-ship flies its record (batch.closed_loop: false)\n"
             << "  --no-eo      radar only: no EO cue is answered (the same radar plots in open loop)\n"
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
   std::string dir, out, cfg_path = DSAA_DEFAULT_BATCH_CONFIG;
   std::optional<uint64_t> seed;
   uint64_t jobs = 1;
-  std::vector<std::string> builtins;
+  std::vector<std::string> builtins, files_given;
   bool open_loop = false, no_eo = false;
   std::string tracker = "dsaa";
   for (int i = 1; i < argc; ++i) {
@@ -65,6 +66,9 @@ int main(int argc, char** argv) {
       if (!value(list)) return usage("--builtin needs a comma-separated list of built-in encounters");
       std::stringstream ss(list);
       for (std::string n; std::getline(ss, n, ',');) builtins.push_back(n);
+    } else if (a == "--encounter") {
+      if (!value(v)) return usage("--encounter needs a file");
+      files_given.push_back(v);
     } else if (a == "--config") {
       if (!value(cfg_path)) return usage("--config needs a file");
     } else if (a == "--seed") {
@@ -103,7 +107,7 @@ int main(int argc, char** argv) {
                                                        cfg.avoidance.alerting_config_path);
       if (!note.empty()) std::cerr << "dsaa-batch: " << note << "\n";
     }
-    if (dir.empty() && builtins.empty()) builtins = {"chasing", "quasi_frontal"};
+    if (dir.empty() && builtins.empty() && files_given.empty()) builtins = {"chasing", "quasi_frontal"};
     if (!dir.empty()) {
       namespace fs = std::filesystem;
       if (!fs::is_directory(dir)) return usage("--encounters '" + dir + "' is not a folder");
@@ -125,6 +129,7 @@ int main(int argc, char** argv) {
       }
     }
     for (const auto& n : builtins) encounters.push_back(sim::builtin_encounter(n));
+    for (const auto& f : files_given) encounters.push_back(sim::load_encounter(f));  // a bad one is an error (exit 1)
   } catch (const std::exception& e) {
     std::cerr << "dsaa-batch: " << e.what() << "\n";
     return 1;

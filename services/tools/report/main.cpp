@@ -4,7 +4,7 @@
 // accuracy and NEES, CPA error and the alert timeline; PNG plots (plots.py), index.html and
 // summary.json in --out. A missing topic gives "no data" in its section. README.md here.
 //
-//   dsaa-report --recording FILE --out DIR [--eo-tolerance-deg X] [--no-plots]
+//   dsaa-report --recording FILE --out DIR [--config evaluation.yaml] [--no-plots]
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -19,7 +19,9 @@
 #include <sstream>
 
 #include "dsaa/core/units.hpp"
+#include "dsaa/evaluation/definition.hpp"
 #include "dsaa/evaluation/metrics.hpp"
+#include "dsaa/evaluation/run_score.hpp"
 #include "dsaa/recorder/bus_types.hpp"
 #include "dsaa/recording/recording.hpp"
 
@@ -32,7 +34,7 @@ constexpr double kRad2Deg = 180.0 / M_PI;
 
 struct Args {
   std::string recording, out;
-  double eo_tolerance_deg = 0.5;
+  std::string config = DSAA_DEFAULT_EVALUATION_CONFIG;  // the evaluation definition
   bool plots = true;
 };
 
@@ -46,15 +48,13 @@ Args parse(int argc, char** argv) {
     };
     if (s == "--recording") a.recording = need();
     else if (s == "--out") a.out = need();
-    else if (s == "--eo-tolerance-deg") {
-      const std::string v = need();
-      char* end = nullptr;
-      a.eo_tolerance_deg = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end || !(a.eo_tolerance_deg > 0 && a.eo_tolerance_deg <= 10))
-        throw std::invalid_argument("--eo-tolerance-deg must be in (0, 10] (got '" + v + "')");
-    } else if (s == "--no-plots") a.plots = false;
+    else if (s == "--config") a.config = need();
+    else if (s == "--eo-tolerance-deg")
+      throw std::invalid_argument("--eo-tolerance-deg was removed: the tolerance is evaluation.eo_tolerance_deg of the "
+                                  "evaluation definition (--config FILE, default deploy/config/evaluation.yaml)");
+    else if (s == "--no-plots") a.plots = false;
     else if (s == "--help" || s == "-h") {
-      std::cout << "usage: dsaa-report --recording FILE --out DIR [--eo-tolerance-deg X] [--no-plots]\n";
+      std::cout << "usage: dsaa-report --recording FILE --out DIR [--config evaluation.yaml] [--no-plots]\n";
       std::exit(0);
     } else throw std::invalid_argument("unknown argument '" + s + "' (try --help)");
   }
@@ -74,6 +74,19 @@ ev::Kinematics kin(const msg::AircraftState& a) {
   return k;
 }
 
+/// A sample in an older layout of its type, where one exists; none by default.
+template <typename PubSubType>
+bool decode_older_layout(PubSubType&, const std::vector<uint8_t>&, typename PubSubType::type&) {
+  return false;
+}
+/// SimTruth before it carried ground_alt_m (the field appended last): 8 bytes short. Decoded
+/// with zero padding: ground 0 m, what every service used then (their ground keys defaulted 0).
+bool decode_older_layout(msg::SimTruthPubSubType& type, const std::vector<uint8_t>& bytes, msg::SimTruth& m) {
+  std::vector<uint8_t> padded(bytes);
+  padded.resize(bytes.size() + 16, 0);  // up to 7 bytes of alignment, then the double
+  return bus::deserialize(type, padded, m);
+}
+
 /// Decodes every sample of `topic` as PubSubType's type; counts undecodable ones.
 template <typename PubSubType, typename F>
 size_t decode(const recording::Reader& r, const std::string& topic, size_t& bad, F&& f) {
@@ -81,7 +94,7 @@ size_t decode(const recording::Reader& r, const std::string& topic, size_t& bad,
   typename PubSubType::type m;
   size_t n = 0;
   r.for_each({{topic}, recording::Query::Order::Insertion}, [&](const recording::Sample& s) {
-    if (bus::deserialize(type, s.payload, m)) {
+    if (bus::deserialize(type, s.payload, m) || decode_older_layout(type, s.payload, m)) {
       f(m, s);
       ++n;
     } else ++bad;
@@ -163,209 +176,256 @@ std::string stat_cells(const ev::ErrorStats& s, double scale, int prec) {
 }
 const char* kNoData = "<p class=nodata>no data</p>";
 
-}  // namespace
 
-int main(int argc, char** argv) {
-  Args args;
-  try {
-    args = parse(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "dsaa-report: error: " << e.what() << "\n";
-    return 2;
+// ----------------------------------------------------------------------------- the steps
+
+ev::TrackState track_state(msg::TrackStatus s) {
+  switch (s) {
+    case msg::TRACK_FIRM: return ev::TrackState::Firm;
+    case msg::TRACK_COASTING: return ev::TrackState::Coasting;
+    case msg::TRACK_DELETED: return ev::TrackState::Deleted;
+    default: return ev::TrackState::Tentative;
   }
-  try {
-    recording::Reader rec(args.recording);
-    std::filesystem::create_directories(args.out);
-    const auto& out = args.out;
-    size_t bad = 0;
+}
 
-    // ---------------------------------------------------------------- gaps in the streams
-    // Reception times of every topic (the recorder's clock), relative to the first sample.
-    std::map<std::string, std::vector<double>> rx_s;
-    int64_t rx0 = 0, rx_end = 0;
-    rec.for_each({{}, recording::Query::Order::Insertion}, [&](const recording::Sample& s) {
-      if (rx0 == 0 || s.receive_time_ns < rx0) rx0 = s.receive_time_ns;
-      rx_end = std::max(rx_end, s.receive_time_ns);
-      rx_s[s.topic].push_back(static_cast<double>(s.receive_time_ns));
-      return true;
-    });
-    // Only the streams published whatever the situation (docs/topics.md): EO requests and
-    // answers exist only while a firm track is cued, commands and camera info are events.
-    for (auto it = rx_s.begin(); it != rx_s.end();) {
-      const std::string& n = it->first;
-      const bool event = n.find("/eo/") != std::string::npos || n.find("avoid/command") != std::string::npos ||
-                         n.find("/gcs/") != std::string::npos || n.find("/info") != std::string::npos;
-      it = event ? rx_s.erase(it) : std::next(it);
-    }
-    for (auto& [topic, v] : rx_s)
-      for (double& x : v) x = (x - static_cast<double>(rx0)) * 1e-9;
-    // The run ends with the scenario's truth (the services then stop at their own pace).
-    double end_s = static_cast<double>(rx_end - rx0) * 1e-9;
-    if (const auto t = rx_s.find("dsaa/sim/truth"); t != rx_s.end() && !t->second.empty())
-      end_s = *std::max_element(t->second.begin(), t->second.end());
-    const auto gaps = ev::topic_gaps(rx_s, end_s);
-    for (const auto& g : gaps)
-      std::cerr << "dsaa-report: GAP in " << g.topic << ": no sample from " << g.from_s << " s to " << g.to_s << " s"
-                << (g.until_end ? " (the end of the recording)" : "") << ", median period " << g.median_period_s << " s\n";
+/// What the recording holds, decoded: the evaluation's samples and what only the report shows.
+struct Recorded {
+  ev::RunSamples samples;
+  size_t bad = 0;    // undecodable samples
+  size_t scans = 0;  // radar scans
+  std::vector<double> req_hop_s;   // request publish -> recorder receive
+  std::vector<double> meas_hop_s;  // measurement publish -> recorder receive
+  std::map<uint64_t, int64_t> req_rx_at_ip_ns;  // request id -> eo_detection's reception stamp
+  std::map<std::string, size_t> eo_status;
+  std::map<uint64_t, std::pair<int64_t, std::string>> frame_ns_by_req;  // request id -> time and camera of the frame answered from
+  std::map<std::string, ev::ServedFrameStats> served;  // per simulated camera
+  std::vector<std::tuple<double, bool, int, std::string>> commands;
+  std::map<std::string, std::pair<int, std::string>> health;  // last report per service
+};
 
-    // ---------------------------------------------------------------- decode
-    std::vector<ev::TruthFrame> frames;
-    decode<msg::SimTruthPubSubType>(rec, "dsaa/sim/truth", bad, [&](const msg::SimTruth& t, const recording::Sample&) {
-      ev::TruthFrame f;
-      f.t_s = s_of(t.header().sample_time_ns());
-      f.ownship = kin(t.ownship());
-      for (const auto& i : t.intruders()) f.intruders[i.id()] = kin(i);
-      frames.push_back(std::move(f));
-    });
-    const ev::TruthTrack truth(std::move(frames));
+/// Gaps in the periodic streams, by reception time (the recorder's clock); each printed on stderr.
+std::vector<ev::TopicGap> stream_gaps(const recording::Reader& rec) {
+  // Reception times of every topic (the recorder's clock), relative to the first sample.
+  std::map<std::string, std::vector<double>> rx_s;
+  int64_t rx0 = 0, rx_end = 0;
+  rec.for_each({{}, recording::Query::Order::Insertion}, [&](const recording::Sample& s) {
+    if (rx0 == 0 || s.receive_time_ns < rx0) rx0 = s.receive_time_ns;
+    rx_end = std::max(rx_end, s.receive_time_ns);
+    rx_s[s.topic].push_back(static_cast<double>(s.receive_time_ns));
+    return true;
+  });
+  // Only the streams published whatever the situation (docs/topics.md): EO requests and
+  // answers exist only while a firm track is cued, commands and camera info are events.
+  for (auto it = rx_s.begin(); it != rx_s.end();) {
+    const std::string& n = it->first;
+    const bool event = n.find("/eo/") != std::string::npos || n.find("avoid/command") != std::string::npos ||
+                       n.find("/gcs/") != std::string::npos || n.find("/info") != std::string::npos;
+    it = event ? rx_s.erase(it) : std::next(it);
+  }
+  for (auto& [topic, v] : rx_s)
+    for (double& x : v) x = (x - static_cast<double>(rx0)) * 1e-9;
+  // The run ends with the scenario's truth (the services then stop at their own pace).
+  double end_s = static_cast<double>(rx_end - rx0) * 1e-9;
+  if (const auto t = rx_s.find("dsaa/sim/truth"); t != rx_s.end() && !t->second.empty())
+    end_s = *std::max_element(t->second.begin(), t->second.end());
+  const auto gaps = ev::topic_gaps(rx_s, end_s);
+  for (const auto& g : gaps)
+    std::cerr << "dsaa-report: GAP in " << g.topic << ": no sample from " << g.from_s << " s to " << g.to_s << " s"
+              << (g.until_end ? " (the end of the recording)" : "") << ", median period " << g.median_period_s << " s\n";
+  return gaps;
+}
 
-    std::vector<ev::RadarPlotSample> plots;
-    size_t scans = 0;
-    decode<msg::RadarScanPubSubType>(rec, "dsaa/radar/plots", bad, [&](const msg::RadarScan& s, const recording::Sample&) {
-      ++scans;
-      for (const auto& p : s.plots()) plots.push_back({s_of(p.sample_time_ns()), p.range_m(), p.azimuth_rad(), p.elevation_rad()});
-    });
+/// Every topic the report reads, decoded (the definition decides which tracks are scored).
+Recorded decode_recording(const recording::Reader& rec, const ev::EvaluationDefinition& def) {
+  Recorded r;
+  size_t& bad = r.bad;
+  auto& plots = r.samples.plots;
+  auto& scans = r.scans;
+  auto& reqs = r.samples.eo_requests;
+  auto& req_hop_s = r.req_hop_s;
+  auto& answers = r.samples.eo_answers;
+  auto& meas_hop_s = r.meas_hop_s;
+  auto& req_rx_at_ip_ns = r.req_rx_at_ip_ns;
+  auto& eo_status = r.eo_status;
+  auto& frame_ns_by_req = r.frame_ns_by_req;
+  auto& served = r.served;
+  auto& tracks = r.samples.tracks;
+  auto& threats = r.samples.threats;
+  auto& max_level = r.samples.max_alert_levels;
+  auto& commands = r.commands;
+  auto& health = r.health;
+  // ---------------------------------------------------------------- decode
+  decode<msg::SimTruthPubSubType>(rec, "dsaa/sim/truth", bad, [&](const msg::SimTruth& t, const recording::Sample&) {
+    ev::TruthFrame f;
+    f.t_s = s_of(t.header().sample_time_ns());
+    f.ownship = kin(t.ownship());
+    for (const auto& i : t.intruders()) f.intruders[i.id()] = kin(i);
+    r.samples.truth.push_back(std::move(f));
+  });
 
-    std::vector<ev::EoRequestSample> reqs;
-    std::vector<double> req_hop_s;  // request publish -> recorder receive
-    decode<msg::EoRequestPubSubType>(rec, "dsaa/eo/requests", bad, [&](const msg::EoRequest& q, const recording::Sample& s) {
-      reqs.push_back({q.request_id(), q.track_id(), s_of(q.header().sample_time_ns()), s_of(s.publish_time_ns),
-                      q.azimuth_rad(), q.elevation_rad()});
-      req_hop_s.push_back(s_of(s.receive_time_ns - s.publish_time_ns));
-    });
-    std::vector<ev::EoAnswerSample> answers;
-    std::vector<double> meas_hop_s;
-    std::map<uint64_t, int64_t> req_rx_at_ip_ns;  // request id -> eo_detection's reception stamp
-    std::map<std::string, size_t> eo_status;
-    std::map<uint64_t, std::pair<int64_t, std::string>> frame_ns_by_req;  // request id -> time and camera of the frame answered from
-    decode<msg::EoMeasurementPubSubType>(rec, "dsaa/eo/measurements", bad, [&](const msg::EoMeasurement& m, const recording::Sample& s) {
-      ev::EoAnswerSample a;
-      a.request_id = m.request_id();
-      a.t_s = s_of(m.header().sample_time_ns());
-      a.publish_time_s = s_of(s.publish_time_ns);  // the recorded header.publish_time_ns
-      a.receive_time_s = s_of(s.receive_time_ns);
-      a.detected = m.status() == msg::EO_DETECTED;
-      a.scoreable = m.status() != msg::EO_OUT_OF_FOV && m.status() != msg::EO_BAD_REQUEST;
-      a.azimuth_rad = m.azimuth_rad();
-      a.elevation_rad = m.elevation_rad();
-      static const char* names[] = {"DETECTED", "NO_DETECTION", "OUT_OF_FOV", "SUN_GLARE", "HORIZON_CLUTTER", "NO_FRESH_FRAME", "BAD_REQUEST"};
-      const auto st = static_cast<size_t>(m.status());
-      a.status = st < 7 ? names[st] : "UNKNOWN";
-      ++eo_status[a.status];
-      answers.push_back(a);
-      meas_hop_s.push_back(s_of(s.receive_time_ns - s.publish_time_ns));
-      if (m.request_received_ns() > 0) req_rx_at_ip_ns[m.request_id()] = m.request_received_ns();
-      if (m.frame_time_ns() > 0) frame_ns_by_req[m.request_id()] = {m.frame_time_ns(), m.camera_id().c_str()};
-    });
-    // What each simulated camera device served (scene projector truth, one sample per frame):
-    // a frame carrying the render of the frame before it is a repeated (stale) image.
-    std::map<std::string, ev::ServedFrameStats> served;
-    for (const auto& t : rec.topics()) {
-      const std::string prefix = "dsaa/sim/camera/", suffix = "/truth";
-      if (t.name.size() <= prefix.size() + suffix.size() || t.name.compare(0, prefix.size(), prefix) != 0 ||
-          t.name.compare(t.name.size() - suffix.size(), suffix.size(), suffix) != 0)
-        continue;
-      std::vector<ev::ServedFrame> frames;
-      decode<msg::CameraFrameTruthPubSubType>(rec, t.name, bad, [&](const msg::CameraFrameTruth& f, const recording::Sample&) {
-        frames.push_back({f.frame_id(), f.render_index()});
-      });
-      served[t.name.substr(prefix.size(), t.name.size() - prefix.size() - suffix.size())] = ev::served_frame_stats(frames);
-    }
+  decode<msg::RadarScanPubSubType>(rec, "dsaa/radar/plots", bad, [&](const msg::RadarScan& s, const recording::Sample&) {
+    ++scans;
+    for (const auto& p : s.plots()) plots.push_back({s_of(p.sample_time_ns()), p.range_m(), p.azimuth_rad(), p.elevation_rad()});
+  });
 
-    std::vector<ev::TrackSample> tracks;
-    decode<msg::TrackListPubSubType>(rec, "dsaa/tracks", bad, [&](const msg::TrackList& tl, const recording::Sample&) {
-      for (const auto& t : tl.tracks()) {
-        ev::TrackSample ts;
-        ts.t_s = s_of(tl.header().sample_time_ns());
-        ts.track_id = t.track_id();
-        ts.firm = t.status() == msg::TRACK_FIRM || t.status() == msg::TRACK_COASTING;
-        ts.azimuth_rad = t.azimuth_rad();
-        ts.elevation_rad = t.elevation_rad();
-        ts.range_m = t.range_m();
-        if (t.last_eo_update_ns() != 0) ts.last_eo_s = s_of(t.last_eo_update_ns());
-        for (int i = 0; i < 6; ++i) {
-          ts.state_ned[i] = t.state_ned()[i];
-          for (int j = 0; j < 6; ++j) ts.covariance_ned[i * 6 + j] = t.covariance_ned()[i * 9 + j];
-        }
-        tracks.push_back(ts);
+  decode<msg::EoRequestPubSubType>(rec, "dsaa/eo/requests", bad, [&](const msg::EoRequest& q, const recording::Sample& s) {
+    reqs.push_back({q.request_id(), q.track_id(), s_of(q.header().sample_time_ns()), s_of(s.publish_time_ns),
+                    q.azimuth_rad(), q.elevation_rad()});
+    req_hop_s.push_back(s_of(s.receive_time_ns - s.publish_time_ns));
+  });
+  decode<msg::EoMeasurementPubSubType>(rec, "dsaa/eo/measurements", bad, [&](const msg::EoMeasurement& m, const recording::Sample& s) {
+    ev::EoAnswerSample a;
+    a.request_id = m.request_id();
+    a.t_s = s_of(m.header().sample_time_ns());
+    a.publish_time_s = s_of(s.publish_time_ns);  // the recorded header.publish_time_ns
+    a.receive_time_s = s_of(s.receive_time_ns);
+    a.detected = m.status() == msg::EO_DETECTED;
+    a.scoreable = m.status() != msg::EO_OUT_OF_FOV && m.status() != msg::EO_BAD_REQUEST;
+    a.azimuth_rad = m.azimuth_rad();
+    a.elevation_rad = m.elevation_rad();
+    static const char* names[] = {"DETECTED", "NO_DETECTION", "OUT_OF_FOV", "SUN_GLARE", "HORIZON_CLUTTER", "NO_FRESH_FRAME", "BAD_REQUEST"};
+    const auto st = static_cast<size_t>(m.status());
+    a.status = st < 7 ? names[st] : "UNKNOWN";
+    ++eo_status[a.status];
+    answers.push_back(a);
+    meas_hop_s.push_back(s_of(s.receive_time_ns - s.publish_time_ns));
+    if (m.request_received_ns() > 0) req_rx_at_ip_ns[m.request_id()] = m.request_received_ns();
+    if (m.frame_time_ns() > 0) frame_ns_by_req[m.request_id()] = {m.frame_time_ns(), m.camera_id().c_str()};
+  });
+  // What each simulated camera device served (scene projector truth, one sample per frame):
+  // a frame carrying the render of the frame before it is a repeated (stale) image.
+  for (const auto& t : rec.topics()) {
+    const std::string prefix = "dsaa/sim/camera/", suffix = "/truth";
+    if (t.name.size() <= prefix.size() + suffix.size() || t.name.compare(0, prefix.size(), prefix) != 0 ||
+        t.name.compare(t.name.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    std::vector<ev::ServedFrame> frames;
+    decode<msg::CameraFrameTruthPubSubType>(rec, t.name, bad, [&](const msg::CameraFrameTruth& f, const recording::Sample&) {
+      frames.push_back({f.frame_id(), f.render_index()});
+    });
+    served[t.name.substr(prefix.size(), t.name.size() - prefix.size() - suffix.size())] = ev::served_frame_stats(frames);
+  }
+
+  decode<msg::TrackListPubSubType>(rec, "dsaa/tracks", bad, [&](const msg::TrackList& tl, const recording::Sample&) {
+    for (const auto& t : tl.tracks()) {
+      ev::TrackSample ts;
+      ts.t_s = s_of(tl.header().sample_time_ns());
+      ts.track_id = t.track_id();
+      ts.firm = def.scored(track_state(t.status()));  // the definition's scored tracks (FIRM only by default)
+      ts.azimuth_rad = t.azimuth_rad();
+      ts.elevation_rad = t.elevation_rad();
+      ts.range_m = t.range_m();
+      if (t.last_eo_update_ns() != 0) ts.last_eo_s = s_of(t.last_eo_update_ns());
+      for (int i = 0; i < 6; ++i) {
+        ts.state_ned[i] = t.state_ned()[i];
+        for (int j = 0; j < 6; ++j) ts.covariance_ned[i * 6 + j] = t.covariance_ned()[i * 9 + j];
       }
-    });
-
-    std::vector<ev::ThreatSample> threats;
-    std::vector<std::pair<double, int>> max_level;
-    decode<msg::ThreatListPubSubType>(rec, "dsaa/avoid/threats", bad, [&](const msg::ThreatList& tl, const recording::Sample&) {
-      const double t = s_of(tl.header().sample_time_ns());
-      max_level.push_back({t, tl.max_alert_level()});
-      for (const auto& th : tl.threats()) threats.push_back({t, th.track_id(), th.alert_level(), th.tcpa_s(), th.dcpa_m()});
-    });
-    std::vector<std::tuple<double, bool, int, std::string>> commands;
-    decode<msg::ManeuverCommandPubSubType>(rec, "dsaa/avoid/command", bad, [&](const msg::ManeuverCommand& c, const recording::Sample&) {
-      commands.emplace_back(s_of(c.header().sample_time_ns()), c.active(), c.alert_level(), std::string(c.reason().c_str()));
-    });
-    std::map<std::string, std::pair<int, std::string>> health;
-    decode<msg::HealthPubSubType>(rec, "dsaa/health", bad, [&](const msg::Health& h, const recording::Sample&) {
-      health[h.service().c_str()] = {static_cast<int>(h.state()), h.message().c_str()};
-    });
-
-    // ---------------------------------------------------------------- metrics
-    ev::EoScoreOptions eo_opts;
-    eo_opts.tolerance_rad = args.eo_tolerance_deg / kRad2Deg;
-    const auto eo = ev::score_eo(reqs, answers, truth, eo_opts);
-    const auto radar = ev::associate_radar(plots, truth, 200.0, 5.0 / kRad2Deg);
-    const auto radar_err = ev::angle_errors(radar.useful);
-    const auto eo_err = ev::angle_errors(eo.correct_angles);
-    const auto acc = ev::track_accuracy(tracks, truth, 1000.0);
-    const auto fused_err = ev::angle_errors(acc.angles);
-    const auto fused_eo_err = ev::angle_errors(acc.eo_aided_angles);
-    struct AngleRow {
-      const char* key;    // summary.json
-      const char* label;  // index.html
-      const ev::AngleErrors& e;
-    };
-    const std::vector<AngleRow> angle_rows = {{"radar", "radar only (raw plots)", radar_err},
-                                              {"eo", "EO (correct detections)", eo_err},
-                                              {"fused", "fused (firm tracks)", fused_err},
-                                              {"fused_eo_aided", "fused, EO-aided (an EO update within 1 s)", fused_eo_err}};
-    const auto assoc = ev::track_to_intruder(tracks, truth, 1000.0);
-    const auto cpa_err = ev::cpa_error(threats, truth, assoc);
-    const auto timeline = ev::alert_timeline(max_level);
-
-    std::map<uint64_t, const ev::EoRequestSample*> req_by_id;
-    for (const auto& q : reqs) req_by_id.emplace(q.request_id, &q);
-    std::vector<double> lat_rx, lat_pub;
-    for (const auto& a : answers) {
-      auto it = req_by_id.find(a.request_id);
-      if (it == req_by_id.end()) continue;
-      lat_rx.push_back(a.receive_time_s - it->second->publish_time_s);
-      lat_pub.push_back(a.publish_time_s - it->second->publish_time_s);
+      tracks.push_back(ts);
     }
-    // The request hop as the IP side saw it: its own DDS reception stamp, not the recorder's.
-    std::vector<double> req_hop_ip_s;
-    for (const auto& q : reqs)
-      if (auto it = req_rx_at_ip_ns.find(q.request_id); it != req_rx_at_ip_ns.end())
-        req_hop_ip_s.push_back(s_of(it->second) - q.publish_time_s);
-    const auto l_req_hop_ip = ev::latency_stats(req_hop_ip_s);
-    // Frame age at detection: the request's time minus the sample time of the frame eo_detection
-    // answered from (the scene time the frame shows), for every answer that used a frame.
-    std::vector<double> frame_age_s;
-    std::map<std::string, std::vector<double>> frame_age_by_camera_s;
-    for (const auto& q : reqs)
-      if (auto it = frame_ns_by_req.find(q.request_id); it != frame_ns_by_req.end()) {
-        frame_age_s.push_back(q.t_s - s_of(it->second.first));
-        frame_age_by_camera_s[it->second.second].push_back(frame_age_s.back());
-      }
-    const auto l_frame_age = ev::latency_stats(frame_age_s);
-    const auto l_rx = ev::latency_stats(lat_rx), l_pub = ev::latency_stats(lat_pub);
-    const auto l_req_hop = ev::latency_stats(req_hop_s), l_meas_hop = ev::latency_stats(meas_hop_s);
-    size_t over_5ms = 0;
-    for (double v : req_hop_s) over_5ms += v > 5e-3;
-    for (double v : meas_hop_s) over_5ms += v > 5e-3;
-    const double duration_s = truth.empty() ? NAN : truth.t_end() - truth.t_begin();
-    const double radar_rate = duration_s > 0 ? radar.useful.size() / duration_s : NAN;
-    const double eo_rate = duration_s > 0 ? (eo.correct + eo.false_alarms) / duration_s : NAN;
+  });
 
-    // ---------------------------------------------------------------- series for the plots
-    {
+  decode<msg::ThreatListPubSubType>(rec, "dsaa/avoid/threats", bad, [&](const msg::ThreatList& tl, const recording::Sample&) {
+    const double t = s_of(tl.header().sample_time_ns());
+    max_level.push_back({t, tl.max_alert_level()});
+    for (const auto& th : tl.threats()) threats.push_back({t, th.track_id(), th.alert_level(), th.tcpa_s(), th.dcpa_m()});
+  });
+  decode<msg::ManeuverCommandPubSubType>(rec, "dsaa/avoid/command", bad, [&](const msg::ManeuverCommand& c, const recording::Sample&) {
+    commands.emplace_back(s_of(c.header().sample_time_ns()), c.active(), c.alert_level(), std::string(c.reason().c_str()));
+  });
+  decode<msg::HealthPubSubType>(rec, "dsaa/health", bad, [&](const msg::Health& h, const recording::Sample&) {
+    health[h.service().c_str()] = {static_cast<int>(h.state()), h.message().c_str()};
+  });
+  return r;
+}
+
+/// The report's figures beyond the run score: latencies, frame ages, rates.
+struct Figures {
+  ev::LatencyStats l_rx, l_pub, l_req_hop, l_meas_hop, l_req_hop_ip, l_frame_age;
+  std::vector<double> lat_rx;  // request publish -> measurement received [s]
+  std::map<std::string, std::vector<double>> frame_age_by_camera_s;
+  size_t over_5ms = 0;  // IP <-> RTT messages over 5 ms
+  double duration_s = NAN, radar_rate = NAN, eo_rate = NAN;
+};
+
+Figures latency_and_rates(const Recorded& r, const ev::RunScore& score) {
+  Figures f;
+  const auto& reqs = r.samples.eo_requests;
+  const auto& answers = r.samples.eo_answers;
+  const auto& req_rx_at_ip_ns = r.req_rx_at_ip_ns;
+  const auto& frame_ns_by_req = r.frame_ns_by_req;
+  const auto& req_hop_s = r.req_hop_s;
+  const auto& meas_hop_s = r.meas_hop_s;
+  const auto& truth = score.truth;
+  const auto& radar = score.radar;
+  const auto& eo = score.eo;
+  auto& lat_rx = f.lat_rx;
+  auto& frame_age_by_camera_s = f.frame_age_by_camera_s;
+  std::map<uint64_t, const ev::EoRequestSample*> req_by_id;
+  for (const auto& q : reqs) req_by_id.emplace(q.request_id, &q);
+  std::vector<double> lat_pub;
+  for (const auto& a : answers) {
+    auto it = req_by_id.find(a.request_id);
+    if (it == req_by_id.end()) continue;
+    lat_rx.push_back(a.receive_time_s - it->second->publish_time_s);
+    lat_pub.push_back(a.publish_time_s - it->second->publish_time_s);
+  }
+  // The request hop as the IP side saw it: its own DDS reception stamp, not the recorder's.
+  std::vector<double> req_hop_ip_s;
+  for (const auto& q : reqs)
+    if (auto it = req_rx_at_ip_ns.find(q.request_id); it != req_rx_at_ip_ns.end())
+      req_hop_ip_s.push_back(s_of(it->second) - q.publish_time_s);
+  const auto l_req_hop_ip = ev::latency_stats(req_hop_ip_s);
+  // Frame age at detection: the request's time minus the sample time of the frame eo_detection
+  // answered from (the scene time the frame shows), for every answer that used a frame.
+  std::vector<double> frame_age_s;
+  for (const auto& q : reqs)
+    if (auto it = frame_ns_by_req.find(q.request_id); it != frame_ns_by_req.end()) {
+      frame_age_s.push_back(q.t_s - s_of(it->second.first));
+      frame_age_by_camera_s[it->second.second].push_back(frame_age_s.back());
+    }
+  const auto l_frame_age = ev::latency_stats(frame_age_s);
+  const auto l_rx = ev::latency_stats(lat_rx), l_pub = ev::latency_stats(lat_pub);
+  const auto l_req_hop = ev::latency_stats(req_hop_s), l_meas_hop = ev::latency_stats(meas_hop_s);
+  size_t over_5ms = 0;
+  for (double v : req_hop_s) over_5ms += v > 5e-3;
+  for (double v : meas_hop_s) over_5ms += v > 5e-3;
+  const double duration_s = truth.empty() ? NAN : truth.t_end() - truth.t_begin();
+  const double radar_rate = duration_s > 0 ? radar.useful.size() / duration_s : NAN;
+  const double eo_rate = duration_s > 0 ? (eo.correct + eo.false_alarms) / duration_s : NAN;
+  f.l_req_hop_ip = l_req_hop_ip;
+  f.l_frame_age = l_frame_age;
+  f.l_rx = l_rx;
+  f.l_pub = l_pub;
+  f.l_req_hop = l_req_hop;
+  f.l_meas_hop = l_meas_hop;
+  f.over_5ms = over_5ms;
+  f.duration_s = duration_s;
+  f.radar_rate = radar_rate;
+  f.eo_rate = eo_rate;
+  return f;
+}
+
+/// The outputs of one report: series.csv (and latency.csv, alerts.csv), the plots, summary.json
+/// and index.html, from the decoded recording, its score and the report's own figures.
+class Report {
+ public:
+  Report(const Args& a, const recording::Reader& reader, const std::vector<ev::TopicGap>& g, const Recorded& rc,
+         const ev::RunScore& s, const Figures& fg)
+      : args(a), rec(reader), out(a.out), gaps(g), bad(rc.bad), scans(rc.scans), plots(rc.samples.plots),
+        reqs(rc.samples.eo_requests), answers(rc.samples.eo_answers), tracks(rc.samples.tracks),
+        max_level(rc.samples.max_alert_levels), req_hop_s(rc.req_hop_s), meas_hop_s(rc.meas_hop_s),
+        eo_status(rc.eo_status), served(rc.served), commands(rc.commands), health(rc.health), truth(s.truth), eo(s.eo),
+        radar(s.radar), acc(s.tracks), cpa_err(s.cpa), timeline(s.alerts), lat_rx(fg.lat_rx),
+        frame_age_by_camera_s(fg.frame_age_by_camera_s), l_rx(fg.l_rx), l_pub(fg.l_pub), l_req_hop(fg.l_req_hop),
+        l_meas_hop(fg.l_meas_hop), l_req_hop_ip(fg.l_req_hop_ip), l_frame_age(fg.l_frame_age), over_5ms(fg.over_5ms),
+        duration_s(fg.duration_s), radar_rate(fg.radar_rate), eo_rate(fg.eo_rate),
+        angle_rows({{"radar", "radar only (raw plots)", s.radar_angles},
+                    {"eo", "EO (correct detections)", s.eo_angles},
+                    {"fused", "fused (scored tracks)", s.fused_angles},
+                    {"fused_eo_aided", "fused, EO-aided (an EO update within the EO-aided window)", s.fused_eo_aided_angles}}) {}
+
+  /// series.csv, latency.csv, alerts.csv: the plots' input.
+  void write_series() const {
       std::ofstream f(out + "/series.csv");
       f << "source,id,t_s,range_m,azimuth_deg,elevation_deg\n";
       f << std::setprecision(9);
@@ -390,9 +450,10 @@ int main(int argc, char** argv) {
       std::ofstream a(out + "/alerts.csv");
       a << "t_s,max_alert_level\n";
       for (const auto& [t, lvl] : max_level) a << t << ',' << lvl << '\n';
-    }
-    std::string plot_status = "plots not requested (--no-plots)";
-    bool have_plots = false;
+  }
+
+  /// Runs plots.py on the series (unless --no-plots); failures are reported, not fatal.
+  void draw_plots() {
     if (args.plots) {
       const char* env = std::getenv("DSAA_REPORT_PLOTS");
       const std::string script = env && *env ? env : DSAA_REPORT_PLOTS_PY;
@@ -402,9 +463,9 @@ int main(int argc, char** argv) {
       plot_status = have_plots ? "" : "plots failed (see plots.log): " + cmd;
       if (!have_plots) std::cerr << "dsaa-report: warning: " << plot_status << "\n";
     }
+  }
 
-    // ---------------------------------------------------------------- summary.json
-    {
+  void write_summary(const ev::EvaluationDefinition& def) const {
       Json j;
       j.open('{');
       j.key("recording").str(args.recording).key("duration_s").num(duration_s).key("undecodable_samples").num(static_cast<double>(bad));
@@ -417,7 +478,12 @@ int main(int argc, char** argv) {
         j.key("median_period_s").num(g.median_period_s).key("until_end").boolean(g.until_end).close('}');
       }
       j.close(']');
-      j.key("eo").open('{').key("tolerance_deg").num(args.eo_tolerance_deg).key("requests").num(static_cast<double>(reqs.size()));
+      j.key("definition").open('{').key("radar_range_gate_m").num(def.radar_range_gate_m);
+      j.key("radar_angle_gate_deg").num(def.radar_angle_gate_rad * kRad2Deg).key("track_gate_m").num(def.track_gate_m);
+      j.key("score_coasting").boolean(def.score_coasting).key("eo_aided_window_s").num(def.eo_aided_window_s);
+      j.key("eo_tolerance_deg").num(def.eo.tolerance_rad * kRad2Deg).key("eo_cue_gate_deg").num(def.eo.cue_gate_rad * kRad2Deg);
+      j.close('}');
+      j.key("eo").open('{').key("tolerance_deg").num(def.eo.tolerance_rad * kRad2Deg).key("requests").num(static_cast<double>(reqs.size()));
       j.key("correct").num(static_cast<double>(eo.correct)).key("missed").num(static_cast<double>(eo.missed));
       j.key("false_alarms").num(static_cast<double>(eo.false_alarms)).key("not_scored").num(static_cast<double>(eo.not_scored));
       j.key("unanswered").num(static_cast<double>(eo.unanswered));
@@ -477,9 +543,9 @@ int main(int argc, char** argv) {
       j.close(']');
       j.close('}');
       std::ofstream(out + "/summary.json") << j.text() << "\n";
-    }
+  }
 
-    // ---------------------------------------------------------------- index.html
+  void write_index(const ev::EvaluationDefinition& def) const {
     std::ostringstream h;
     h << "<!doctype html><html><head><meta charset=utf-8><title>DSAA evaluation report</title><style>"
          "body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse;margin:8px 0}"
@@ -505,7 +571,7 @@ int main(int argc, char** argv) {
     h << "<h2>EO detection (thesis table 6.2)</h2>";
     if (reqs.empty()) h << kNoData;
     else {
-      h << "<p>A DETECTED answer is correct when within " << fmt(args.eo_tolerance_deg, 2)
+      h << "<p>A DETECTED answer is correct when within " << fmt(def.eo.tolerance_rad * kRad2Deg, 2)
         << " deg of the truth line of sight (BRF) of the intruder it was cued for; OUT_OF_FOV and BAD_REQUEST answers are not scored.</p>";
       h << "<table><tr><th>requests</th><th>correct</th><th>missed</th><th>false alarms</th><th>not scored</th><th>unanswered</th></tr><tr><td>"
         << reqs.size() << "</td><td>" << eo.correct << " (" << fmt(eo.correct_pct(), 1) << " %)</td><td>" << eo.missed << " ("
@@ -615,9 +681,73 @@ int main(int argc, char** argv) {
     }
     h << "<p>Machine-readable: <a href=summary.json>summary.json</a>; series: <a href=series.csv>series.csv</a>.</p></body></html>\n";
     std::ofstream(out + "/index.html") << h.str();
-    std::cout << "dsaa-report: " << out << "/index.html (EO " << eo.correct << "/" << eo.missed << "/" << eo.false_alarms
-              << " correct/missed/false, " << radar.useful.size() << " useful radar plots, " << tracks.size() << " track samples"
-              << (gaps.empty() ? "" : ", " + std::to_string(gaps.size()) + " GAP(S) in the streams") << ")\n";
+  }
+
+ private:
+  const Args& args;
+  const recording::Reader& rec;
+  const std::string& out;
+  const std::vector<ev::TopicGap>& gaps;
+  const size_t bad, scans;
+  const std::vector<ev::RadarPlotSample>& plots;
+  const std::vector<ev::EoRequestSample>& reqs;
+  const std::vector<ev::EoAnswerSample>& answers;
+  const std::vector<ev::TrackSample>& tracks;
+  const std::vector<std::pair<double, int>>& max_level;
+  const std::vector<double>& req_hop_s;
+  const std::vector<double>& meas_hop_s;
+  const std::map<std::string, size_t>& eo_status;
+  const std::map<std::string, ev::ServedFrameStats>& served;
+  const std::vector<std::tuple<double, bool, int, std::string>>& commands;
+  const std::map<std::string, std::pair<int, std::string>>& health;
+  const ev::TruthTrack& truth;
+  const ev::EoScore& eo;
+  const ev::RadarAssociation& radar;
+  const ev::TrackAccuracy& acc;
+  const ev::CpaError& cpa_err;
+  const std::vector<ev::AlertStep>& timeline;
+  const std::vector<double>& lat_rx;
+  const std::map<std::string, std::vector<double>>& frame_age_by_camera_s;
+  const ev::LatencyStats l_rx, l_pub, l_req_hop, l_meas_hop, l_req_hop_ip, l_frame_age;
+  const size_t over_5ms;
+  const double duration_s, radar_rate, eo_rate;
+  struct AngleRow {
+    const char* key;    // summary.json
+    const char* label;  // index.html
+    const ev::AngleErrors& e;
+  };
+  const std::vector<AngleRow> angle_rows;
+  std::string plot_status = "plots not requested (--no-plots)";
+  bool have_plots = false;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  try {
+    args = parse(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "dsaa-report: error: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    const ev::EvaluationDefinition def = ev::load_evaluation_definition_file(args.config);
+    recording::Reader rec(args.recording);
+    std::filesystem::create_directories(args.out);
+    const auto gaps = stream_gaps(rec);
+    Recorded recorded = decode_recording(rec, def);
+    const ev::RunScore score = ev::score_run(recorded.samples, def);
+    const Figures figures = latency_and_rates(recorded, score);
+    Report report(args, rec, gaps, recorded, score, figures);
+    report.write_series();
+    report.draw_plots();
+    report.write_summary(def);
+    report.write_index(def);
+    const auto& eo = score.eo;
+    std::cout << "dsaa-report: " << args.out << "/index.html (EO " << eo.correct << "/" << eo.missed << "/" << eo.false_alarms
+              << " correct/missed/false, " << score.radar.useful.size() << " useful radar plots, " << recorded.samples.tracks.size()
+              << " track samples" << (gaps.empty() ? "" : ", " + std::to_string(gaps.size()) + " GAP(S) in the streams") << ")\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "dsaa-report: error: " << e.what() << "\n";

@@ -25,6 +25,7 @@
 #include "dsaa/tracking/tracker_config.hpp"
 #include "dsaa/vision/camera_model.hpp"
 #include "dsaa/eo/processor.hpp"
+#include "dsaa/evaluation/definition.hpp"
 #include "dsaa/vision/detector.hpp"
 
 namespace dsaa::pipeline {
@@ -35,10 +36,7 @@ struct PipelineConfig {
   double truth_rate_hz = 50;
   double report_rate_hz = 10;          // tracker reports, EO cues and avoidance cycles
   double camera_frame_rate_hz = 10;    // renderer frame index = round(t * rate)
-  double eo_tolerance_rad = 0.5 * 3.14159265358979323846 / 180.0;
-  double radar_range_gate_m = 300;     // radar plot -> intruder association for its error
-  double radar_angle_gate_rad = 6.0 * 3.14159265358979323846 / 180.0;
-  double track_gate_m = 500;           // firm track -> intruder association
+  evaluation::EvaluationDefinition evaluation;  // sources.evaluation: the same definition as dsaa-report's
   bool closed_loop = true;             // the own-ship flies the avoidance commands
   bool eo_enabled = true;              // false: radar-only (no EO cue is answered; dsaa-batch --no-eo)
   sim::RcsTable rcs;                   // radar_sim.rcs_m2
@@ -59,7 +57,8 @@ struct PipelineConfig {
 
 /// deploy/config/batch.yaml (docs/batch.md lists the keys): a `batch` block and `sources`, the
 /// services' own config files (navigation, radar_sim, fusion, eo_detection, avoidance,
-/// scene_projector), read for the same sections the services read. Relative paths are resolved
+/// scene_projector) read for the same sections the services read, and the evaluation definition
+/// (evaluation.yaml, dsaa-report's). Relative paths are resolved
 /// against the referring file's folder. Throws config::ConfigError naming the key.
 PipelineConfig load_pipeline_config(const std::string& path);
 
