@@ -1,6 +1,6 @@
 dsaa_library(dsaa_render
-  SOURCES src/aircraft.cpp src/atmosphere.cpp src/scene.cpp src/renderer.cpp src/clip_statistics.cpp
-  DEPS dsaa_core dsaa_config dsaa_vision opencv_core opencv_imgproc opencv_videoio)
+  SOURCES src/aircraft.cpp src/atmosphere.cpp src/scene.cpp src/renderer.cpp src/clip_statistics.cpp src/truth_scene.cpp
+  DEPS dsaa_core dsaa_config dsaa_vision dsaa_sim opencv_core opencv_imgproc opencv_videoio)
 # The row loops of the renderer are written to vectorise (src/fast_math.hpp): -O3 turns the
 # vectoriser on, -fno-math-errno lets sqrt vectorise (errno is never read), -fno-trapping-math
 # lets selects be if-converted (no FP trap is ever enabled), -fno-thread-jumps keeps the clamps
@@ -20,3 +20,4 @@ dsaa_test(test_render_clip_statistics SOURCES test/test_clip_statistics.cpp DEPS
 
 dsaa_benchmark(bench_render SOURCES bench/bench_render.cpp test/reference_renderer.cpp DEPS dsaa_render)
 
+dsaa_test(test_render_truth_scene SOURCES test/test_truth_scene.cpp DEPS dsaa_render)

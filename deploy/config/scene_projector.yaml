@@ -9,7 +9,6 @@ log:
 topics:
   truth: dsaa/sim/truth
 projector:
-  ground_elevation_m: 0.0        # flat ground at this WGS84 height: height AGL = alt_m - this
   default_height_agl_m: 1000.0   # scene before the first truth sample
   truth_topic_prefix: dsaa/sim/camera   # per-frame ground truth on <prefix>/<id>/truth
   device_clock: scenario         # frame stamps: the scenario time of the truth each frame shows (wall before the first truth); wall: wall clock at serving

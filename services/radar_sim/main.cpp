@@ -11,70 +11,23 @@
 #include "dsaa/radar/radar_model.hpp"
 #include "dsaa/radar/tcp.hpp"
 #include "dsaa/runtime/service.hpp"
-#include "dsaa/sim/encounter.hpp"
+#include "dsaa/runtime/truth_convert.hpp"
+#include "dsaa/sim/radar_truth.hpp"
 #include "dsaa_msgs/Sim.h"
 #include "dsaa_msgs/SimPubSubTypes.h"
 
 using namespace dsaa;
 
-namespace {
-
-core::Vec3 v3(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
-bool finite(const core::Vec3& v) { return v.allFinite(); }
-
-sim::AircraftType from_msg(msg::AircraftType t) {
-  switch (t) {
-    case msg::AIRCRAFT_VLA: return sim::AircraftType::Vla;
-    case msg::AIRCRAFT_AIRLINER: return sim::AircraftType::Airliner;
-    case msg::AIRCRAFT_HELICOPTER: return sim::AircraftType::Helicopter;
-    default: return sim::AircraftType::Generic;
-  }
-}
-
-/// SimTruth -> radar::Scene; nothing when own-ship truth is not finite.
-std::optional<radar::Scene> to_scene(const msg::SimTruth& t, const sim::RcsTable& rcs, double ground_alt_m,
-                                     uint64_t& bad_intruders) {
-  const auto& o = t.ownship();
-  radar::Scene s;
-  s.time_ns = t.header().sample_time_ns();
-  s.ownship.position_ned_m = v3(o.position_ned_m());
-  s.ownship.velocity_ned_mps = v3(o.velocity_ned_mps());
-  s.ownship.heading_rad = o.heading_rad();
-  s.ownship.pitch_rad = o.pitch_rad();
-  s.ownship.roll_rad = o.roll_rad();
-  s.ownship.height_agl_m = o.alt_m() - ground_alt_m;
-  if (!finite(s.ownship.position_ned_m) || !finite(s.ownship.velocity_ned_mps) ||
-      !core::all_finite(s.ownship.heading_rad, s.ownship.pitch_rad, s.ownship.roll_rad, s.ownship.height_agl_m) ||
-      s.time_ns < 0) {
-    return std::nullopt;
-  }
-  for (const auto& a : t.intruders()) {
-    radar::Target tg;
-    tg.id = a.id();
-    tg.position_ned_m = v3(a.position_ned_m());
-    tg.velocity_ned_mps = v3(a.velocity_ned_mps());
-    tg.rcs_m2 = rcs.of(from_msg(a.aircraft_type()));
-    if (!finite(tg.position_ned_m) || !finite(tg.velocity_ned_mps)) {
-      ++bad_intruders;
-      continue;
-    }
-    s.targets.push_back(tg);
-  }
-  return s;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   return runtime::run_service(argc, argv, "radar_sim", [](runtime::Service& svc) {
     const auto cfg = svc.config().child("radar_sim");
-    cfg.check_keys({"listen_address", "listen_port", "status_period_s", "seed", "ground_alt_m", "rcs_m2", "model",
+    sim::refuse_ground_key(cfg, "ground_alt_m");
+    cfg.check_keys({"listen_address", "listen_port", "status_period_s", "seed", "rcs_m2", "model",
                     "max_client_queue_bytes"});
     const std::string address = cfg.get<std::string>("listen_address", "127.0.0.1");
     const auto port = static_cast<uint16_t>(cfg.get_range("listen_port", 1, 65535, 47100));
     const double status_period_s = cfg.get_range("status_period_s", 0.05, 10, 0.5);
     const uint64_t seed = cfg.get<uint64_t>("seed", 1);
-    const double ground_alt_m = cfg.get_range("ground_alt_m", -500, 9000, 0);
     const auto queue_bytes = static_cast<std::size_t>(cfg.get_range("max_client_queue_bytes", 1e4, 1e8, 1e6));
     sim::RcsTable rcs;
     if (auto r = cfg.optional_child("rcs_m2")) rcs = sim::load_rcs_table(*r);
@@ -92,7 +45,7 @@ int main(int argc, char** argv) {
     auto truth_r = svc.reader<msg::SimTruthPubSubType>(
         svc.topic("truth", "dsaa/sim/truth"), "truth", [&](const msg::SimTruth& t, const runtime::SampleMeta&) {
           std::lock_guard<std::mutex> l(m);
-          auto s = to_scene(t, rcs, ground_alt_m, bad_intruders);
+          auto s = sim::radar_scene(runtime::truth_from_msg(t), rcs, bad_intruders);
           if (!s) {
             svc.counters().add("err.truth_not_finite");
             return;

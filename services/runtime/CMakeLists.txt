@@ -6,5 +6,8 @@ dsaa_library(dsaa_runtime
 target_compile_definitions(dsaa_runtime PRIVATE DSAA_DEFAULT_QOS_FILE="${CMAKE_SOURCE_DIR}/deploy/qos/dsaa_qos.xml"
   DSAA_DEFAULT_SECURITY_DIR="${CMAKE_SOURCE_DIR}/deploy/secrets/dds")
 
+# dsaa/sim/truth <-> sim::TruthSample (scenario, radar_sim, scene_projector).
+dsaa_library(dsaa_truth_convert SOURCES src/truth_convert.cpp DEPS dsaa_msgs dsaa_sim)
+
 dsaa_test(test_runtime_process SOURCES test/test_process.cpp DEPS dsaa_process)
 dsaa_test(test_runtime_dds SOURCES test/test_runtime_dds.cpp DEPS dsaa_runtime TIMEOUT 60)

@@ -7,6 +7,7 @@
 #include "dsaa/core/units.hpp"
 #include "dsaa/runtime/msg_convert.hpp"
 #include "dsaa/runtime/service.hpp"
+#include "dsaa/runtime/truth_convert.hpp"
 #include "dsaa/sim/engine.hpp"
 #include "dsaa_msgs/Avoid.h"
 #include "dsaa_msgs/AvoidPubSubTypes.h"
@@ -20,20 +21,11 @@ using namespace dsaa;
 namespace {
 
 
-msg::AircraftType to_msg(sim::AircraftType t) {
-  switch (t) {
-    case sim::AircraftType::Vla: return msg::AIRCRAFT_VLA;
-    case sim::AircraftType::Airliner: return msg::AIRCRAFT_AIRLINER;
-    case sim::AircraftType::Helicopter: return msg::AIRCRAFT_HELICOPTER;
-    default: return msg::AIRCRAFT_GENERIC;
-  }
-}
-
 msg::AircraftState to_msg(const sim::AircraftDef& def, const sim::KinematicState& k, const core::LocalNed& frame) {
   msg::AircraftState a;
   a.id(def.id);
   a.name(def.name.substr(0, 31));
-  a.aircraft_type(to_msg(def.spec.type));
+  a.aircraft_type(runtime::to_msg(def.spec.type));
   const core::Geodetic g = frame.to_geodetic(k.position_ned_m);
   a.lat_rad(g.lat_rad);
   a.lon_rad(g.lon_rad);
@@ -164,6 +156,7 @@ int main(int argc, char** argv) {
       t.intruders(in);
       t.sun_azimuth_rad(enc.sun_azimuth_rad);
       t.sun_elevation_rad(enc.sun_elevation_rad);
+      t.ground_alt_m(enc.ground_alt_m);  // the one ground of every service (docs/scenarios.md)
       truth_w->publish(t);
     };
 

@@ -23,8 +23,10 @@
 #include "dsaa/camera/camera_settings.hpp"
 #include "dsaa/gige/device_server.hpp"
 #include "dsaa/render/renderer.hpp"
+#include "dsaa/render/truth_scene.hpp"
 #include "dsaa/runtime/participant.hpp"
 #include "dsaa/runtime/process.hpp"
+#include "dsaa/runtime/truth_convert.hpp"
 #include "dsaa/testing/harness.hpp"
 #include "dsaa_msgs/CameraPubSubTypes.h"
 #include "dsaa_msgs/HealthPubSubTypes.h"
@@ -201,7 +203,7 @@ TEST_F(Pipeline, FrameOverDdsEqualsRendererOutput) {
 
   // Render the same frames here, from the same configuration, truth and frame index.
   const auto env = render::environment_from_config(config::Config::from_string(kEnvironment));
-  const auto scene = projector::scene_from_truth(truth, env, 0.0);
+  const auto scene = render::scene_from_truth(runtime::truth_from_msg(truth), env);
   for (auto* mt : {&*pan_match, &*ir_match}) {
     const bool is_pan = mt == &*pan_match;
     const auto settings = camera::load_camera_settings(

@@ -17,116 +17,46 @@
 #include "dsaa/camera/camera_settings.hpp"
 #include "dsaa/gige/device_server.hpp"
 #include "dsaa/render/renderer.hpp"
+#include "dsaa/render/truth_scene.hpp"
 #include "dsaa/runtime/service.hpp"
+#include "dsaa/runtime/truth_convert.hpp"
 #include "dsaa_msgs/CameraPubSubTypes.h"
 #include "dsaa_msgs/SimPubSubTypes.h"
+#include "frame_handover.hpp"
 #include "projection.hpp"
 
 using namespace dsaa;
 
 namespace {
 
-// The scene every camera renders: the latest truth, or the default scene before any arrives.
-class SceneSource {
- public:
-  SceneSource(render::Scene initial) { snap_.scene = std::move(initial); }
-  struct Snapshot {
-    render::Scene scene;
-    double sim_time_s = NAN;
-    int64_t sample_time_ns = 0;  // the truth's stamp (scenario time base); 0 = default scene
-  };
-  void set(render::Scene s, double sim_time_s, int64_t sample_time_ns) {
-    std::lock_guard<std::mutex> lock(m_);
-    snap_.scene = std::move(s);
-    snap_.sim_time_s = sim_time_s;
-    snap_.sample_time_ns = sample_time_ns;
-  }
-  Snapshot get() const {
-    std::lock_guard<std::mutex> lock(m_);
-    return snap_;
-  }
-
- private:
-  mutable std::mutex m_;
-  Snapshot snap_;
-};
-
-// One rendered full frame and what it shows.
-struct Rendered {
-  render::RenderResult result;
-  double sim_time_s = NAN;
-  int64_t scene_time_ns = 0;  // stamp of the truth rendered (0 = the default scene)
-  uint64_t render_index = 0;
-};
-
-// Rendering runs on its own thread per camera, paced by the device: after the device takes a
-// frame, the next one is rendered from the newest truth so that it is ready just before the
-// device takes it (projector::RenderPacer: started `lead` before the next frame is due, lead
-// from the recent render times). Every frame the device serves is then a render of its own,
-// showing the scene of max(lead, render time) + at most one truth period before it is served,
-// and nothing is rendered while no camera streams. The device waits for a late render up to
-// 3/4 of a period (its frame clock, multiples of the period, does not drift by it) and only then
-// serves the previous render again (counted: repeat.<id>). Until issue 18 the render thread ran at the
-// camera's rate on its own clock: the two clocks beat, frames repeated (pan 29, IR 65 in one
-// main run) and a frame waited up to a period before it was served. Rendering in the device's
-// thread itself was tried: on the loaded box a render and the GVSP send of a frame together
-// overran the period and the devices skipped ticks (pan 5.9 instead of 10 Hz).
+// Rendering runs on its own thread per camera, paced by the device (projector::FrameHandOver):
+// every frame the device serves is then a render of its own, showing the scene of max(lead,
+// render time) + at most one truth period before it is served, and nothing is rendered while no
+// camera streams. The device waits for a late render up to 3/4 of a period (its frame clock,
+// multiples of the period, does not drift by it) and only then serves the previous render again
+// (counted: repeat.<id>).
 struct ProjectedCamera {
-  ProjectedCamera(camera::CameraSettings s)
-      : settings(std::move(s)), pacer(1.0 / settings.capture.frame_rate_hz) {}
+  explicit ProjectedCamera(camera::CameraSettings s)
+      : settings(std::move(s)), frames(1.0 / settings.capture.frame_rate_hz, mono) {}
   camera::CameraSettings settings;
+  core::MonotonicClock mono;
+  projector::FrameHandOver frames;
   std::unique_ptr<render::Renderer> renderer;
   std::shared_ptr<runtime::Writer<msg::CameraFrameTruth>> truth_writer;
   std::unique_ptr<gige::DeviceServer> server;
-  projector::RenderPacer pacer;  // render thread only
   std::thread render_thread;
-  core::MonotonicClock mono;
 
-  std::mutex m;
-  std::condition_variable cv;
-  std::shared_ptr<const Rendered> latest;  // the newest render
-  uint64_t served_index = UINT64_MAX;      // render index the device served last
-  int64_t last_take_ns = 0;                // monotonic time the device last took a frame
-  bool stop = false;
-
-  void render(const SceneSource& scenes, uint64_t index) {
-    const SceneSource::Snapshot snap = scenes.get();
-    auto r = std::make_shared<Rendered>();
+  void render(const projector::SceneSource& scenes, uint64_t index) {
+    const projector::SceneSource::Snapshot snap = scenes.get();
+    auto r = std::make_shared<projector::Rendered>();
     r->result = renderer->render(snap.scene, index);
     r->sim_time_s = snap.sim_time_s;
     r->scene_time_ns = snap.sample_time_ns;
     r->render_index = index;
-    std::lock_guard<std::mutex> lock(m);
-    latest = std::move(r);
-    cv.notify_all();
-  }
-  /// Device thread: the frame to serve, waiting up to max_wait for a render not served yet.
-  /// `repeat` is set when the frame was served before.
-  std::shared_ptr<const Rendered> take(std::chrono::nanoseconds max_wait, bool& repeat) {
-    std::unique_lock<std::mutex> lock(m);
-    last_take_ns = mono.now_ns();
-    cv.wait_for(lock, max_wait, [&] { return stop || (latest && latest->render_index != served_index); });
-    repeat = latest->render_index == served_index;
-    served_index = latest->render_index;
-    cv.notify_all();  // the render thread schedules the next frame
-    return latest;
-  }
-  /// Render thread: waits until the newest render has been served and the next one is due to
-  /// start; false when stopping.
-  bool wait_for_next() {
-    std::unique_lock<std::mutex> lock(m);
-    cv.wait(lock, [&] { return stop || latest->render_index == served_index; });
-    const int64_t start_ns = pacer.start_ns(last_take_ns);
-    const auto now = mono.now_ns();
-    if (start_ns > now) cv.wait_for(lock, std::chrono::nanoseconds(start_ns - now), [&] { return stop; });
-    return !stop;
+    frames.put(std::move(r));
   }
   void stop_rendering() {
-    {
-      std::lock_guard<std::mutex> lock(m);
-      stop = true;
-      cv.notify_all();
-    }
+    frames.stop();
     if (render_thread.joinable()) render_thread.join();
   }
   ~ProjectedCamera() {
@@ -146,18 +76,17 @@ render::Modality render_modality(camera::Modality m) {
 int main(int argc, char** argv) {
   return runtime::run_service(argc, argv, "scene_projector", [](runtime::Service& svc) {
     const auto p = svc.config().child("projector");
-    p.check_keys({"ground_elevation_m", "default_height_agl_m", "truth_topic_prefix",
-                  "device_clock", "environment", "cameras"});
+    sim::refuse_ground_key(p, "ground_elevation_m");
+    p.check_keys({"default_height_agl_m", "truth_topic_prefix", "device_clock", "environment", "cameras"});
     // device_clock scenario: a frame carries the stamp of the truth it shows (below); the device
     // clock itself is the wall clock, which stamps the default scene before the first truth.
     const bool stamp_scene = p.get_enum("device_clock", {"scenario", "wall"}, "scenario") == "scenario";
-    const double ground_elevation_m = p.get_range("ground_elevation_m", -500, 9000, 0.0);
     const double default_height_m = p.get_range("default_height_agl_m", 0, 20000, 1000.0);
     const std::string truth_prefix = p.get<std::string>("truth_topic_prefix", "dsaa/sim/camera");
     render::Environment environment;
     if (auto e = p.optional_child("environment")) environment = render::environment_from_config(*e);
     render::validate(environment);
-    SceneSource scenes(projector::default_scene(environment, default_height_m));
+    projector::SceneSource scenes(projector::default_scene(environment, default_height_m));
 
     std::vector<std::unique_ptr<ProjectedCamera>> cameras;
     for (const auto& c : p.list("cameras")) {
@@ -201,7 +130,7 @@ int main(int argc, char** argv) {
       auto source = [raw, &svc, frames_name, repeat_name, max_wait, stamp_scene](gige::FrameRequest& r, uint8_t* data,
                                                                                  std::size_t size) {
         bool repeat = false;
-        const auto frame = raw->take(max_wait, repeat);
+        const auto frame = raw->frames.take(max_wait, repeat);
         if (repeat) svc.counters().add(repeat_name);
         // The frame shows the world at its truth's time, not at the (later) moment it is
         // served: a stamp at serve time put every EO answer that far behind truth.
@@ -222,7 +151,7 @@ int main(int argc, char** argv) {
                      camera::to_string(cam->settings.modality), sc.width, sc.height,
                      gige::to_string(sc.pixel_format), sc.frame_rate_hz, sc.packet_loss, sc.address);
       cam->render_thread = std::thread([raw, &scenes, &svc, rendered_name] {
-        for (uint64_t index = 1; raw->wait_for_next(); ++index) {
+        for (uint64_t index = 1; raw->frames.wait_for_next(); ++index) {
           const int64_t t0 = raw->mono.now_ns();
           try {
             raw->render(scenes, index);
@@ -231,7 +160,7 @@ int main(int argc, char** argv) {
             svc.counters().add("err.render." + raw->settings.id);
             svc.log().error("camera {}: render {}: {}", raw->settings.id, index, e.what());
           }
-          raw->pacer.rendered(raw->mono.now_ns() - t0);
+          raw->frames.rendered(raw->mono.now_ns() - t0);
         }
       });
       cameras.push_back(std::move(cam));
@@ -243,7 +172,7 @@ int main(int argc, char** argv) {
         svc.topic("truth", "dsaa/sim/truth"), "truth",
         [&](const msg::SimTruth& t, const runtime::SampleMeta& meta) {
           try {
-            scenes.set(projector::scene_from_truth(t, environment, ground_elevation_m), t.sim_time_s(),
+            scenes.set(render::scene_from_truth(runtime::truth_from_msg(t), environment), t.sim_time_s(),
                        t.header().sample_time_ns());
             last_truth_ns = meta.reception_timestamp_ns;
           } catch (const std::invalid_argument& e) {

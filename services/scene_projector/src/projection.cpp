@@ -10,66 +10,10 @@
 
 namespace dsaa::projector {
 
-namespace {
-core::Vec3 v3(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
-
-void require_finite(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("truth: " + what + " is not finite");
-}
-}  // namespace
-
-render::AircraftType aircraft_type(msg::AircraftType t) {
-  switch (t) {
-    case msg::AIRCRAFT_AIRLINER: return render::AircraftType::kB737_800;
-    case msg::AIRCRAFT_HELICOPTER: return render::AircraftType::kBell205;
-    case msg::AIRCRAFT_VLA:
-    case msg::AIRCRAFT_GENERIC:
-    default: return render::AircraftType::kTecnamP92;
-  }
-}
-
 render::Scene default_scene(const render::Environment& base, double height_agl_m) {
   render::Scene s;
   s.environment = base;
   s.pose.height_agl_m = height_agl_m;
-  return s;
-}
-
-render::Scene scene_from_truth(const msg::SimTruth& t, const render::Environment& base,
-                               double ground_elevation_m) {
-  const auto& o = t.ownship();
-  render::Scene s;
-  s.environment = base;
-  s.pose.position_ned_m = v3(o.position_ned_m());
-  s.pose.heading_rad = o.heading_rad();
-  s.pose.pitch_rad = o.pitch_rad();
-  s.pose.roll_rad = o.roll_rad();
-  s.pose.height_agl_m = o.alt_m() - ground_elevation_m;
-  require_finite(core::all_finite(s.pose.position_ned_m.x(), s.pose.position_ned_m.y(),
-                                  s.pose.position_ned_m.z(), s.pose.heading_rad,
-                                  s.pose.pitch_rad, s.pose.roll_rad, s.pose.height_agl_m),
-                 "ownship pose");
-  if (s.pose.height_agl_m < 0)
-    throw std::invalid_argument("truth: ownship altitude " + std::to_string(o.alt_m()) +
-                                " m is below the ground elevation " +
-                                std::to_string(ground_elevation_m) + " m");
-  for (const auto& a : t.intruders()) {
-    render::Intruder i;
-    i.id = static_cast<int>(a.id());
-    i.type = aircraft_type(a.aircraft_type());
-    i.position_ned_m = v3(a.position_ned_m());
-    i.velocity_ned_mps = v3(a.velocity_ned_mps());
-    i.heading_rad = a.heading_rad();
-    require_finite(core::all_finite(i.position_ned_m.x(), i.position_ned_m.y(), i.position_ned_m.z(),
-                                    i.velocity_ned_mps.x(), i.velocity_ned_mps.y(),
-                                    i.velocity_ned_mps.z(), i.heading_rad),
-                   "intruder " + std::to_string(a.id()) + " state");
-    s.intruders.push_back(i);
-  }
-  if (core::all_finite(t.sun_azimuth_rad(), t.sun_elevation_rad())) {
-    s.environment.sun.azimuth_ned_rad = t.sun_azimuth_rad();
-    s.environment.sun.elevation_rad = t.sun_elevation_rad();
-  }
   return s;
 }
 

@@ -1,6 +1,5 @@
-// Scene projector conversions: simulation truth -> renderer scene, rendered image -> GigE frame
-// payload, renderer truth -> CameraFrameTruth. The only place that knows both the IDL types and
-// the renderer's types.
+// Scene projector conversions: rendered image -> GigE frame payload, renderer truth ->
+// CameraFrameTruth (truth -> scene is render::scene_from_truth, shared with the batch chain).
 #pragma once
 
 #include <cstddef>
@@ -13,14 +12,6 @@
 #include "dsaa_msgs/Sim.h"
 
 namespace dsaa::projector {
-
-render::AircraftType aircraft_type(msg::AircraftType t);
-
-/// The scene of a truth sample: own-ship pose (height above ground = alt_m - ground elevation),
-/// intruders (type, position, velocity, heading), and the sun from the truth; everything else
-/// from `base`. Throws std::invalid_argument naming a non-finite or out-of-range field.
-render::Scene scene_from_truth(const msg::SimTruth& truth, const render::Environment& base,
-                               double ground_elevation_m);
 
 /// The scene used before any truth arrives: level flight at `height_agl_m`, heading north, no
 /// intruders.

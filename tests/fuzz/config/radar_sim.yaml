@@ -11,7 +11,6 @@ radar_sim:
   listen_port: 47100
   status_period_s: 0.5        # status/heartbeat frame period
   seed: 1                     # radar model random seed (same seed + same truth = same plots)
-  ground_alt_m: 0.0           # flat ground height above the WGS84 ellipsoid, for clutter
   max_client_queue_bytes: 1000000  # a client that falls this far behind is dropped
   rcs_m2:                     # radar cross section per SimTruth aircraft type, Ka band
     vla: 1.0
