@@ -681,38 +681,80 @@ RowBuffers& row_buffers() {
 
 }  // namespace
 
+/// The state render_window's steps share (renderer.hpp: Renderer::Window).
+struct Renderer::Window {
+  explicit Window(const Scene& s) : scene(s) {}
+  const Scene& scene;
+  RenderResult out;
+  int W = 0, H = 0;
+  cv::Rect roi;
+  bool thermal = false, colour = false;
+  int nch = 1;
+  FrameSetup fs;
+  Mat3 r_cn;
+  PixelParams P;
+  std::vector<Layer> layers;
+  // The region rendered before blurring and the pixels' lines of sight.
+  int r = 0;
+  cv::Rect reg;
+  const float *ray_x = nullptr, *ray_y = nullptr, *ray_z = nullptr;
+  // The node grid of the region and its fields (kept alive while the rows read them).
+  int gi0 = 0, gj0 = 0, gw = 0;
+  bool partial_cloud = false;
+  std::shared_ptr<const NodeFields> fields;
+  // Row-blurred radiance, planes of reg.height x roi.width.
+  float* tmp = nullptr;
+  size_t tmp_plane = 0;
+
+  /// The cloud field at a direction (normalised fBm).
+  double cloud_field(double x, double y, double z, LatticeCache* cache = nullptr) const {
+    const auto& env = scene.environment;
+    const double k_cloud = 1.0 / env.cloud_scale_rad;
+    const auto& cstat = cloud_stats();
+    return (fbm3(env.seed ^ kCloudSalt, x * k_cloud, y * k_cloud, z * k_cloud, kCloudOctaves, cache) - cstat.mean) /
+           cstat.stdev;
+  }
+};
+
 RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, cv::Rect roi_in) const {
+  Window w(scene);
+  frame_constants(w, roi_in);  // validation, the frame's geometry, sun and clouds, the intruders' layers, PixelParams
+  blur_region(w);              // the region rendered before blurring: roi plus the kernel radius
+  node_fields(w);              // 1-2: the texture, cloud, ground transmittance and glare nodes the region reads
+  background_rows(w);          // 3: background, intruders, glare and the row PSF of every region row
+  sensor_columns(w, frame_index);  // 4: the column PSF, the Bayer channel, sensor noise, quantisation
+  return std::move(w.out);
+}
+
+void Renderer::frame_constants(Window& w, cv::Rect roi_in) const {
+  const Scene& scene = w.scene;
   validate(scene.pose);
   validate(scene.environment);
   for (const auto& in : scene.intruders) validate(in);
   const int W = camera_.width(), H = camera_.height();
-  const cv::Rect roi = roi_in & cv::Rect(0, 0, W, H);
+  w.W = W;
+  w.H = H;
+  const cv::Rect roi = w.roi = roi_in & cv::Rect(0, 0, W, H);
   if (roi.empty())
     throw std::invalid_argument("render_window: roi (" + std::to_string(roi_in.x) + ", " + std::to_string(roi_in.y) +
                                 ", " + std::to_string(roi_in.width) + " x " + std::to_string(roi_in.height) +
                                 ") does not intersect the image");
   const auto& env = scene.environment;
-  const bool thermal = sensor_.modality == Modality::kThermal;
-  const bool colour = sensor_.modality == Modality::kColor;
-  const int nch = colour ? 3 : 1;
+  const bool thermal = w.thermal = sensor_.modality == Modality::kThermal;
+  const bool colour = w.colour = sensor_.modality == Modality::kColor;
+  w.nch = colour ? 3 : 1;
 
-  RenderResult out;
+  RenderResult& out = w.out;
   out.roi = roi;
-  FrameSetup fs;
-  const Mat3 r_cn = ned_to_crf(scene.pose);
+  FrameSetup& fs = w.fs;
+  const Mat3 r_cn = w.r_cn = ned_to_crf(scene.pose);
   fs.r_nc = r_cn.transpose();
   fs.dip = horizon_dip_rad(scene.pose.height_agl_m);
   fs.sin_dip = std::sin(fs.dip);
   out.horizon_dip_rad = fs.dip;
   fs.ifov = 1.0 / camera_.intrinsics().fy;
-  const double k_tex = 1.0 / env.texture_scale_rad, k_cloud = 1.0 / env.cloud_scale_rad;
-  const double k_gtex = 1.0 / env.ground_texture_scale_rad;
-  const auto& tstat = texture_stats();
   const auto& cstat = cloud_stats();
-  auto cloud_field = [&](double x, double y, double z, LatticeCache* cache = nullptr) {
-    return (fbm3(env.seed ^ kCloudSalt, x * k_cloud, y * k_cloud, z * k_cloud, kCloudOctaves, cache) - cstat.mean) /
-           cstat.stdev;
-  };
+  auto cloud_field = [&](double x, double y, double z) { return w.cloud_field(x, y, z); };
   if (env.cloud_cover > 0) fs.cloud_threshold = env.cloud_cover >= 1 ? -1e9 : cstat.quantile(1.0 - env.cloud_cover);
   auto cloud_alpha = [&](double field) {
     if (env.cloud_cover <= 0) return 0.0;
@@ -725,11 +767,11 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   }
 
   std::vector<IntruderTruth> truth;
-  const std::vector<Layer> layers = rasterise(scene, r_cn, truth);
+  w.layers = rasterise(scene, r_cn, truth);
   out.truth = std::move(truth);
 
   // Per-pixel constants.
-  PixelParams P;
+  PixelParams& P = w.P;
   P.m20 = static_cast<float>(fs.r_nc(2, 0));
   P.m21 = static_cast<float>(fs.r_nc(2, 1));
   P.m22 = static_cast<float>(fs.r_nc(2, 2));
@@ -775,26 +817,45 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
       P.tint_ground[c] = static_cast<float>(kGroundTint[c]);
     }
 
-  // Region rendered before blurring: roi plus the kernel radius, clipped to the image.
-  const int r = static_cast<int>(kernel_.size() / 2);
-  const cv::Rect reg = cv::Rect(roi.x - r, roi.y - r, roi.width + 2 * r, roi.height + 2 * r) & cv::Rect(0, 0, W, H);
-  const size_t plane = static_cast<size_t>(W) * H;
-  const float* ray_x = rays_.data();
-  const float* ray_y = ray_x + plane;
-  const float* ray_z = ray_y + plane;
+}
 
+void Renderer::blur_region(Window& w) const {
+  const cv::Rect roi = w.roi;
+  // Region rendered before blurring: roi plus the kernel radius, clipped to the image.
+  w.r = static_cast<int>(kernel_.size() / 2);
+  const int r = w.r;
+  w.reg = cv::Rect(roi.x - r, roi.y - r, roi.width + 2 * r, roi.height + 2 * r) & cv::Rect(0, 0, w.W, w.H);
+  const size_t plane = static_cast<size_t>(w.W) * w.H;
+  w.ray_x = rays_.data();
+  w.ray_y = w.ray_x + plane;
+  w.ray_z = w.ray_y + plane;
+
+}
+
+void Renderer::node_fields(Window& w) const {
+  const Scene& scene = w.scene;
+  const auto& env = scene.environment;
+  const int W = w.W;
+  const cv::Rect reg = w.reg;
+  const bool thermal = w.thermal;
+  const PixelParams& P = w.P;
+  const FrameSetup& fs = w.fs;
+  const float *ray_x = w.ray_x, *ray_y = w.ray_y, *ray_z = w.ray_z;
+  const double k_tex = 1.0 / env.texture_scale_rad;
+  const double k_gtex = 1.0 / env.ground_texture_scale_rad;
+  const auto& tstat = texture_stats();
   // 1. Which texture nodes any pixel of the region uses: a pixel reads the four nodes of its
   // 4 x 4 cell, the sky texture only if it sees sky (ground coverage < 1), the ground texture
   // and transmittance only if it sees ground (or cloud, whose texture is the ground field).
   // Unused nodes hold 0 and are only ever multiplied by an exact 0, so the pixels do not depend
   // on which nodes a window computes.
-  const int gi0 = reg.x / kNodeStep, gi1 = (reg.x + reg.width - 1) / kNodeStep + 1;
-  const int gj0 = reg.y / kNodeStep, gj1 = (reg.y + reg.height - 1) / kNodeStep + 1;
-  const int gw = gi1 - gi0 + 1, gh = gj1 - gj0 + 1;
+  const int gi0 = w.gi0 = reg.x / kNodeStep, gi1 = (reg.x + reg.width - 1) / kNodeStep + 1;
+  const int gj0 = w.gj0 = reg.y / kNodeStep, gj1 = (reg.y + reg.height - 1) / kNodeStep + 1;
+  const int gw = w.gw = gi1 - gi0 + 1, gh = gj1 - gj0 + 1;
   const int cw = gw - 1, ch = gh - 1;  // cells
   Scratch& S = scratch();
   const size_t nodes = static_cast<size_t>(gw) * gh;
-  const bool partial_cloud = env.cloud_cover > 0 && env.cloud_cover < 1;
+  const bool partial_cloud = w.partial_cloud = env.cloud_cover > 0 && env.cloud_cover < 1;
   const size_t node_plane = static_cast<size_t>(nodes_x_) * nodes_y_;
   // The fields of the frame before are kept (NodeCache): with the same attitude and environment
   // (straight flight; the noise, the intruders and the height still change) a field is reused
@@ -885,7 +946,7 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
                                             kTextureOctaves, sky_cache) -
                                        tstat.mean) /
                                       tstat.stdev);
-        if (partial_cloud) f_cloud[k] = static_cast<float>(cloud_field(d.x(), d.y(), d.z(), cloud_cache));
+        if (partial_cloud) f_cloud[k] = static_cast<float>(w.cloud_field(d.x(), d.y(), d.z(), cloud_cache));
       };
       for_each_node(gi0, gi1, node);
     }
@@ -958,15 +1019,31 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
   made->node_gtrans.assign(node_gtrans, node_gtrans + nodes);
   made->height = scene.pose.height_agl_m;
   made->valid = true;
-  const std::shared_ptr<const NodeFields> fields = made;  // keeps the fields read below alive
+  w.fields = made;  // keeps the fields read by the rows alive
   node_cache_->store(std::move(made));
 
+}
+
+void Renderer::background_rows(Window& w) const {
+  const int W = w.W;
+  const cv::Rect roi = w.roi, reg = w.reg;
+  const int r = w.r;
+  const bool thermal = w.thermal, colour = w.colour;
+  const int nch = w.nch;
+  const PixelParams& P = w.P;
+  const float *ray_x = w.ray_x, *ray_y = w.ray_y, *ray_z = w.ray_z;
+  const int gi0 = w.gi0, gj0 = w.gj0, gw = w.gw;
+  const bool partial_cloud = w.partial_cloud;
+  const float *f_sky = w.fields->sky.data(), *f_cloud = w.fields->cloud.data(), *f_ground = w.fields->ground.data();
+  const float *f_gtrans = w.fields->gtrans.data(), *f_glare = w.fields->glare.data();
+  const unsigned char* glare_far = w.fields->glare_far.data();
+  const std::vector<Layer>& layers = w.layers;
   // 3. Per row of the region: background, intruders (far to near), glare, then the PSF along
   // the row (reflect-101 at the image border, not at the region border) into `tmp`.
   const int taps = 2 * r + 1;
   const float* kern = kernel_.data();
-  float* tmp = Scratch::sized(S.tmp, static_cast<size_t>(reg.height) * roi.width * nch);
-  const size_t tmp_plane = static_cast<size_t>(reg.height) * roi.width;
+  float* tmp = w.tmp = Scratch::sized(scratch().tmp, static_cast<size_t>(reg.height) * roi.width * nch);
+  const size_t tmp_plane = w.tmp_plane = static_cast<size_t>(reg.height) * roi.width;
   // Interior output columns read reg columns u - r .. u + r directly.
   const int in0 = std::max(roi.x, r), in1 = std::min(roi.x + roi.width, W - r);  // [in0, in1)
   const int line = 4 * (gw - 1);  // pixels covered by node_row output
@@ -1043,6 +1120,21 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
     }
   });
 
+}
+
+void Renderer::sensor_columns(Window& w, uint64_t frame_index) const {
+  const Scene& scene = w.scene;
+  const auto& env = scene.environment;
+  const int W = w.W, H = w.H;
+  const cv::Rect roi = w.roi, reg = w.reg;
+  const int r = w.r;
+  const bool thermal = w.thermal, colour = w.colour;
+  const PixelParams& P = w.P;
+  RenderResult& out = w.out;
+  const int taps = 2 * r + 1;
+  const float* kern = kernel_.data();
+  const float* tmp = w.tmp;
+  const size_t tmp_plane = w.tmp_plane;
   // 4. PSF along the columns, the Bayer channel, sensor noise, quantisation.
   out.image = cv::Mat(roi.height, roi.width, thermal ? CV_16UC1 : CV_8UC1);
   const fast::NoiseKey key = fast::noise_key(hash64(env.seed, frame_index, kPixelNoiseSalt));
@@ -1082,7 +1174,6 @@ RenderResult Renderer::render_window(const Scene& scene, uint64_t frame_index, c
                                                                            out.image.ptr<uint8_t>(v - roi.y));
     }
   });
-  return out;
 }
 
 RenderSetup render_setup_from_config(const config::Config& c) {

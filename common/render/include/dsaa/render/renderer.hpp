@@ -72,6 +72,13 @@ class Renderer {
   struct Layer;  // per-intruder rasterised silhouette
   std::vector<Layer> rasterise(const Scene& scene, const core::Mat3& r_cn,
                                std::vector<IntruderTruth>& truth) const;
+  // render_window's steps, in order, on the state they share (renderer.cpp).
+  struct Window;
+  void frame_constants(Window& w, cv::Rect roi_in) const;
+  void blur_region(Window& w) const;
+  void node_fields(Window& w) const;
+  void background_rows(Window& w) const;
+  void sensor_columns(Window& w, uint64_t frame_index) const;
 
   vision::CameraModel camera_;
   SensorModel sensor_;
