@@ -1,4 +1,4 @@
-add_executable(dsaa-launch launcher/main.cpp launcher/topology.cpp launcher/units.cpp launcher/monitor.cpp)
+add_executable(dsaa-launch launcher/main.cpp launcher/topology.cpp launcher/systemd_units.cpp launcher/monitor.cpp)
 target_include_directories(dsaa-launch PRIVATE launcher)
 target_link_libraries(dsaa-launch PRIVATE dsaa_runtime dsaa_process dsaa_config dsaa_can_socket)
 target_compile_definitions(dsaa-launch PRIVATE DSAA_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
@@ -6,7 +6,7 @@ target_compile_definitions(dsaa-launch PRIVATE DSAA_BIN_DIR="${CMAKE_BINARY_DIR}
 dsaa_test(test_launcher_topology SOURCES launcher/topology.cpp launcher/test_topology.cpp DEPS dsaa_config)
 target_include_directories(test_launcher_topology PRIVATE launcher)
 dsaa_test(test_launcher_restart SOURCES launcher/test_restart.cpp DEPS dsaa_process TIMEOUT 120 LABELS multiprocess)
-dsaa_test(test_launcher_units SOURCES launcher/topology.cpp launcher/units.cpp launcher/test_units.cpp DEPS dsaa_config)
+dsaa_test(test_launcher_units SOURCES launcher/topology.cpp launcher/systemd_units.cpp launcher/test_systemd_units.cpp DEPS dsaa_config)
 target_include_directories(test_launcher_units PRIVATE launcher)
 
 # The aircraft's systemd units (deploy/systemd, generated from the aircraft topologies): current

@@ -26,7 +26,7 @@
 #include "dsaa/can/socket.hpp"
 #include "monitor.hpp"
 #include "topology.hpp"
-#include "units.hpp"
+#include "systemd_units.hpp"
 
 using namespace dsaa;
 namespace fs = std::filesystem;
@@ -63,7 +63,7 @@ void print_status(const launch::Topology& t, std::vector<Running>& procs, const 
               wall_s, t.name.c_str(), p.sim_state.c_str(), p.sim_time_s, p.duration_s, p.tracks, p.firm,
               static_cast<unsigned long long>(p.eo_requests), static_cast<unsigned long long>(p.eo_answers),
               static_cast<unsigned long long>(p.eo_detected), p.eo_latency_last_ms, p.eo_latency_max_ms, p.alert_level,
-              p.max_alert_level, p.manoeuvre_active ? "  MANOEUVRE" : "");
+              p.max_alert_level, p.maneuver_active ? "  MANOEUVRE" : "");
   std::printf("  %-16s %-8s %-9s %6s %8s  %s\n", "service", "pid", "state", "cpu%", "rss MB", "notes");
   for (auto& r : procs) {
     auto it = h.find(r.spec.name);

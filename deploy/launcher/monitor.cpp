@@ -73,7 +73,7 @@ Monitor::Monitor(runtime::Participant& p) {
   }));
   readers_.push_back(p.reader<msg::ManeuverCommandPubSubType>("dsaa/avoid/command", "latched", [this](const msg::ManeuverCommand& c, const runtime::SampleMeta&) {
     std::lock_guard<std::mutex> l(m_);
-    progress_.manoeuvre_active = c.active();
+    progress_.maneuver_active = c.active();
   }));
 }
 

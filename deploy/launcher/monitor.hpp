@@ -37,7 +37,7 @@ struct Progress {
   double eo_latency_max_ms = 0;
   int alert_level = 0;
   int max_alert_level = 0;
-  bool manoeuvre_active = false;
+  bool maneuver_active = false;
 };
 
 class Monitor {

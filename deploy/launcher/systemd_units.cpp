@@ -1,4 +1,4 @@
-#include "units.hpp"
+#include "systemd_units.hpp"
 
 #include <filesystem>
 #include <sstream>

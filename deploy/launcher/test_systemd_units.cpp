@@ -1,4 +1,4 @@
-// systemd units from a topology (deploy/launcher/units.cpp): what the launcher applies on the
+// systemd units from a topology (deploy/launcher/systemd_units.cpp): what the launcher applies on the
 // bench is what the units ask systemd for.
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "topology.hpp"
-#include "units.hpp"
+#include "systemd_units.hpp"
 
 using namespace dsaa;
 namespace fs = std::filesystem;

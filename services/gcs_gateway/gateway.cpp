@@ -58,7 +58,8 @@ const char* alert_name(int level) {
   return level >= 0 && level <= 3 ? kNames[level] : "?";
 }
 double age_s(int64_t now, int64_t then) { return then == 0 ? core::kNaN : static_cast<double>(now - then) * 1e-9; }
-bool firm(const msg::Track& t) { return t.status() == msg::TRACK_FIRM || t.status() == msg::TRACK_COASTING; }
+/// The tracks the ground link shows: FIRM, and COASTING ones (still followed, between plots).
+bool shown_on_ground_link(const msg::Track& t) { return t.status() == msg::TRACK_FIRM || t.status() == msg::TRACK_COASTING; }
 }  // namespace
 
 bool Gateway::Schedule::due(int64_t now) {
@@ -140,12 +141,12 @@ void Gateway::subscribe() {
   keep(svc_.reader<msg::ManeuverCommandPubSubType>(svc_.topic("avoid_command", "dsaa/avoid/command"), "latched",
                                                    guarded<msg::ManeuverCommand>([this](const msg::ManeuverCommand& c, const runtime::SampleMeta&) {
                                                      std::lock_guard<std::mutex> l(m_);
-                                                     if (c.active() && (!manoeuvre_ || !manoeuvre_->active())) {
+                                                     if (c.active() && (!maneuver_ || !maneuver_->active())) {
                                                        queue_text(mv::mav_severity::kAlert,
                                                                   "DSAA escape vs track " + std::to_string(c.track_id()) +
                                                                       ": " + std::string(c.reason()));
                                                      }
-                                                     manoeuvre_ = c;
+                                                     maneuver_ = c;
                                                    })));
   auto health = svc_.reader<msg::HealthPubSubType>(
       svc_.topic("health", "dsaa/health"), "health",
@@ -338,7 +339,7 @@ void Gateway::send_telemetry(int64_t now_ns) {
     hb.type = cfg_.mav_type;
     hb.autopilot = mv::mav_autopilot::kGeneric;
     hb.base_mode = mv::mav_mode_flag::kCustomModeEnabled;
-    hb.custom_mode = manoeuvre_ ? static_cast<uint32_t>(manoeuvre_->mode()) : 0;  // AvoidMode
+    hb.custom_mode = maneuver_ ? static_cast<uint32_t>(maneuver_->mode()) : 0;  // AvoidMode
     bool any_error = false;
     for (const auto& [name, e] : health_) any_error |= e.dead || e.health.state() == msg::SERVICE_ERROR;
     hb.system_status = any_error ? mv::mav_state::kCritical : nav_fresh ? mv::mav_state::kActive : mv::mav_state::kStandby;
@@ -356,7 +357,7 @@ void Gateway::send_telemetry(int64_t now_ns) {
     anchor.alt_m = tracks_->ownship_alt_m();
     const bool anchor_ok = core::all_finite(anchor.lat_rad, anchor.lon_rad, anchor.alt_m);
     for (const auto& t : tracks_->tracks()) {
-      if (!firm(t) || !anchor_ok) continue;
+      if (!shown_on_ground_link(t) || !anchor_ok) continue;
       mv::TrackReport r;
       r.track_id = t.track_id();
       for (int i = 0; i < 3; ++i) {
@@ -382,9 +383,9 @@ void Gateway::send_telemetry(int64_t now_ns) {
       r.tcpa_s = t.tcpa_s();
       r.dcpa_m = t.dcpa_m();
       r.vcpa_m = t.vcpa_m();
-      if (manoeuvre_ && manoeuvre_->active() && manoeuvre_->track_id() == t.track_id()) {
-        r.manoeuvre_active = true;
-        r.demanded_flight_path_rad = manoeuvre_->demanded_flight_path_rad();
+      if (maneuver_ && maneuver_->active() && maneuver_->track_id() == t.track_id()) {
+        r.maneuver_active = true;
+        r.demanded_flight_path_rad = maneuver_->demanded_flight_path_rad();
       }
       send("collision", encoder_.encode(mv::make_collision(r), sign_now()));
     }
@@ -504,15 +505,15 @@ std::string Gateway::snapshot_json(int64_t now) {
   }
   j.end_array();
   j.key("command");
-  if (manoeuvre_) {
+  if (maneuver_) {
     static const char* kModes[] = {"OFF", "ADVISORY", "AUTO"};
-    const int mode = static_cast<int>(manoeuvre_->mode());
-    j.begin_object().kv("mode", mode >= 0 && mode <= 2 ? kModes[mode] : "?").kv("active", manoeuvre_->active());
-    j.kv("track_id", manoeuvre_->track_id()).kv("alert", static_cast<int>(manoeuvre_->alert_level()));
-    j.kv("speed_mps", manoeuvre_->demanded_speed_mps());
-    j.kv("flight_path_deg", rad_to_deg(manoeuvre_->demanded_flight_path_rad()));
-    j.kv("track_deg", rad_to_deg(manoeuvre_->demanded_track_rad())).kv("miss_m", manoeuvre_->predicted_miss_m());
-    j.kv("reason", std::string(manoeuvre_->reason())).end_object();
+    const int mode = static_cast<int>(maneuver_->mode());
+    j.begin_object().kv("mode", mode >= 0 && mode <= 2 ? kModes[mode] : "?").kv("active", maneuver_->active());
+    j.kv("track_id", maneuver_->track_id()).kv("alert", static_cast<int>(maneuver_->alert_level()));
+    j.kv("speed_mps", maneuver_->demanded_speed_mps());
+    j.kv("flight_path_deg", rad_to_deg(maneuver_->demanded_flight_path_rad()));
+    j.kv("track_deg", rad_to_deg(maneuver_->demanded_track_rad())).kv("miss_m", maneuver_->predicted_miss_m());
+    j.kv("reason", std::string(maneuver_->reason())).end_object();
   } else {
     j.raw("null");
   }

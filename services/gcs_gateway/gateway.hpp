@@ -136,7 +136,7 @@ class Gateway {
   int64_t tracks_rx_ns_ = 0;
   std::optional<msg::ThreatList> threats_;
   int64_t threats_rx_ns_ = 0;
-  std::optional<msg::ManeuverCommand> manoeuvre_;
+  std::optional<msg::ManeuverCommand> maneuver_;
   std::optional<msg::SimStatus> sim_;
   std::map<std::string, HealthEntry> health_;
   std::deque<EoAnswer> eo_;

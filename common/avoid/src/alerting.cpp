@@ -11,7 +11,7 @@
 
 #include "dsaa/config/config.hpp"
 #include "dsaa/core/units.hpp"
-#include "dsaa/daa/units.hpp"
+#include "dsaa/daa/unit_strings.hpp"
 
 namespace dsaa::avoid {
 

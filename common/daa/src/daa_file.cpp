@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "dsaa/core/units.hpp"
-#include "dsaa/daa/units.hpp"
+#include "dsaa/daa/unit_strings.hpp"
 
 namespace dsaa::daa {
 

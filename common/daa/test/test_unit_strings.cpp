@@ -1,4 +1,4 @@
-#include "dsaa/daa/units.hpp"
+#include "dsaa/daa/unit_strings.hpp"
 
 #include <gtest/gtest.h>
 

@@ -82,7 +82,7 @@ Collision make_collision(const ThreatReport& t) {
   c.threat_level = t.alert_level == 0 ? mav_collision_threat_level::kNone
                    : t.alert_level == 1 ? mav_collision_threat_level::kLow
                                         : mav_collision_threat_level::kHigh;
-  if (t.manoeuvre_active) {
+  if (t.maneuver_active) {
     c.action = std::abs(t.demanded_flight_path_rad) > core::deg_to_rad(1.0) ? mav_collision_action::kAscendOrDescend
                                                                           : mav_collision_action::kMoveHorizontally;
   } else {

@@ -86,7 +86,7 @@ TEST(MavlinkTelemetry, CollisionLevelsAndActions) {
   EXPECT_EQ(make_collision(t).threat_level, mav_collision_threat_level::kLow);
   EXPECT_EQ(make_collision(t).action, mav_collision_action::kReport);
   t.alert_level = 3;
-  t.manoeuvre_active = true;
+  t.maneuver_active = true;
   t.demanded_flight_path_rad = deg_to_rad(5.0);
   auto c = make_collision(t);
   EXPECT_EQ(c.threat_level, mav_collision_threat_level::kHigh);

@@ -38,7 +38,7 @@ struct ThreatReport {
   uint32_t track_id = 0;
   uint8_t alert_level = 0;   // 0 none, 1 preventive, 2 corrective, 3 warning
   double tcpa_s = 0, dcpa_m = 0, vcpa_m = 0;
-  bool manoeuvre_active = false;          // an escape is commanded against this track
+  bool maneuver_active = false;          // an escape is commanded against this track
   double demanded_flight_path_rad = 0;    // of that escape
 };
 
