@@ -27,3 +27,13 @@ dsaa_test(test_integration_faults SOURCES test_faults.cpp
 if(TARGET test_integration_faults)
   add_dependencies(test_integration_faults recorder navigation fusion avoidance radar radar_sim scenario)
 endif()
+
+# Issue 16: the same encounter through dsaa-batch and through the services (recorded, scored by
+# dsaa-report): the two runners agree within the stated tolerances. The whole system: RUN_SERIAL.
+dsaa_test(test_integration_batch_parity SOURCES test_batch_parity.cpp
+  DEPS dsaa_test_support dsaa_runtime yaml-cpp TIMEOUT 600 LABELS integration multiprocess)
+if(TARGET test_integration_batch_parity)
+  add_dependencies(test_integration_batch_parity dsaa-batch dsaa-launch dsaa-report recorder gcs_gateway radar navigation
+                   fusion avoidance eo_detection camera scene_projector radar_sim scenario)
+  set_tests_properties(test_integration_batch_parity PROPERTIES RESOURCE_LOCK gige_loopback RUN_SERIAL TRUE)
+endif()

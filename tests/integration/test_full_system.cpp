@@ -24,51 +24,11 @@ TEST(FullSystem, ChaseThroughEveryServiceFusedBeatsRadar) {
   const std::string dir = itest::scratch_dir("full_system");
   const int domain = itest::unique_domain(23);
   const int port = itest::unique_port(23);
-  const std::string enc = dir + "/chase40.yaml";
-  std::ofstream(enc) << "encounter:\n"
-                        "  name: chase40\n  duration_s: 40\n"
-                        "  origin: {lat_deg: 41.03, lon_deg: 13.94, alt_m: 0}\n  ground_alt_m: 0\n"
-                        "  sun: {azimuth_deg: 200, elevation_deg: 40}\n"
-                        "  ownship:\n    name: FLARE\n    type: vla\n"
-                        "    initial: {north_m: 0, east_m: 0, alt_m: 1000, speed_mps: 40, heading_deg: 90, climb_rate_mps: 0}\n"
-                        "  intruders:\n    - name: VLA\n      type: vla\n"
-                        "      initial: {north_m: 15, east_m: 350, alt_m: 1015, speed_mps: 43, heading_deg: 90}\n";
-  std::map<std::string, std::string> cfg;
-  cfg["scenario"] = itest::patched_config("scenario", dir, {{"scenario.encounter", enc}, {"scenario.avoid_mode", "off"},
-                                                            {"scenario.start_delay_s", "4.0"}});
-  cfg["radar_sim"] = itest::patched_config("radar_sim", dir, {{"radar_sim.listen_port", std::to_string(port)}});
-  cfg["radar"] = itest::patched_config("radar", dir, {{"radar.port", std::to_string(port)}});
-  cfg["gcs_gateway"] = itest::patched_config("gcs_gateway", dir, {{"gcs_gateway.link.bind_port", std::to_string(port + 1)},
-                                                                  {"gcs_gateway.link.gcs_port", std::to_string(port + 2)},
-                                                                  {"gcs_gateway.web.port", std::to_string(port + 3)},
-                                                                  // no GCS here: the unsigned link, asked for explicitly
-                                                                  {"gcs_gateway.link.signing_passphrase_file", "\"\""},
-                                                                  {"gcs_gateway.link.require_signing", "false"}});
-  cfg["recorder"] = itest::patched_config("recorder", dir, {{"recorder.path", dir + "/recording.db"}});
-  cfg["avoidance"] = itest::patched_config(
-      "avoidance", dir, {{"avoidance.alerting_config", std::string(DSAA_DEPLOY_DIR) + "/config/daidalus/DO_365B_no_SUM.conf"}});
-  for (const char* n : {"navigation", "fusion", "eo_detection", "camera_pan", "camera_color", "camera_ir_left",
-                        "camera_ir_right", "scene_projector"})
-    cfg[n] = itest::patched_config(n, dir);
-  // The main topology itself (deploy/topologies/main.yaml: services, order, priorities), each
-  // service pointed at its patched config (the scene projector finds the cameras' configs next
-  // to its own) and the whole run on this test's DDS domain.
-  const std::string topo = dir + "/topology.yaml";
-  {
-    YAML::Node root = YAML::LoadFile(std::string(DSAA_DEPLOY_DIR) + "/topologies/main.yaml");
-    YAML::Node t = root["topology"];
-    t["name"] = "full_system_test";
-    t["domain_id"] = domain;
-    for (auto svc : t["services"]) {
-      const std::string c = fs::path(svc["config"].as<std::string>()).stem().string();
-      ASSERT_TRUE(cfg.count(c)) << "main.yaml names a config this test does not patch: " << c;
-      svc["config"] = cfg[c];
-      // The main job's `--set` overrides (its flight-test encounter, avoidance advisory) give
-      // way to this test's patched configs (its own chase encounter, the own-ship not obeying).
-      svc.remove("args");
-    }
-    std::ofstream(topo) << root;
-  }
+  const std::string enc = itest::chase_encounter(dir);
+  // The main topology itself, every service on this test's domain, ports and patched config.
+  const std::string topo = itest::main_topology(
+      dir, domain, port, enc, "full_system_test",
+      {{"avoidance", {{"avoidance.alerting_config", std::string(DSAA_DEPLOY_DIR) + "/config/daidalus/DO_365B_no_SUM.conf"}}}});
   auto launch = runtime::ChildProcess::spawn({std::string(DSAA_BIN_DIR) + "/dsaa-launch", "--topology", topo, "--out", dir},
                                              dir + "/launch.log");
   const auto rc = launch.wait_for(180s);

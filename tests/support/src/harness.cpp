@@ -97,6 +97,62 @@ runtime::ChildProcess start_service(const std::string& binary, const std::string
   return runtime::ChildProcess::spawn(argv, dir + "/" + n + ".log");
 }
 
+std::string chase_encounter(const std::string& dir) {
+  const std::string enc = dir + "/chase40.yaml";
+  std::ofstream(enc) << "encounter:\n"
+                        "  name: chase40\n  duration_s: 40\n"
+                        "  origin: {lat_deg: 41.03, lon_deg: 13.94, alt_m: 0}\n  ground_alt_m: 0\n"
+                        "  sun: {azimuth_deg: 200, elevation_deg: 40}\n"
+                        "  ownship:\n    name: FLARE\n    type: vla\n"
+                        "    initial: {north_m: 0, east_m: 0, alt_m: 1000, speed_mps: 40, heading_deg: 90, climb_rate_mps: 0}\n"
+                        "  intruders:\n    - name: VLA\n      type: vla\n"
+                        "      initial: {north_m: 15, east_m: 350, alt_m: 1015, speed_mps: 43, heading_deg: 90}\n";
+  return enc;
+}
+
+std::string main_topology(const std::string& dir, int domain, int port, const std::string& encounter,
+                          const std::string& name,
+                          const std::map<std::string, std::map<std::string, std::string>>& extra) {
+  std::map<std::string, std::map<std::string, std::string>> set = {
+      {"scenario", {{"scenario.encounter", encounter}, {"scenario.avoid_mode", "off"}, {"scenario.start_delay_s", "4.0"}}},
+      {"radar_sim", {{"radar_sim.listen_port", std::to_string(port)}}},
+      {"radar", {{"radar.port", std::to_string(port)}}},
+      {"gcs_gateway",
+       {{"gcs_gateway.link.bind_port", std::to_string(port + 1)},
+        {"gcs_gateway.link.gcs_port", std::to_string(port + 2)},
+        {"gcs_gateway.web.port", std::to_string(port + 3)},
+        // no GCS here: the unsigned link, asked for explicitly
+        {"gcs_gateway.link.signing_passphrase_file", "\"\""},
+        {"gcs_gateway.link.require_signing", "false"}}},
+      {"recorder", {{"recorder.path", dir + "/recording.db"}}}};
+  {  // the copy is elsewhere: the avoidance's alerting config (relative to its file) made absolute
+    const std::string deploy_cfg = std::string(DSAA_DEPLOY_DIR) + "/config/";
+    const YAML::Node av = YAML::LoadFile(deploy_cfg + "avoidance.yaml")["avoidance"]["alerting_config"];
+    if (av && !fs::path(av.as<std::string>()).is_absolute())
+      set["avoidance"]["avoidance.alerting_config"] = deploy_cfg + av.as<std::string>();
+  }
+  for (const auto& [cfg, keys] : extra)
+    for (const auto& [k, v] : keys) set[cfg][k] = v;
+  YAML::Node root = YAML::LoadFile(std::string(DSAA_DEPLOY_DIR) + "/topologies/main.yaml");
+  YAML::Node t = root["topology"];
+  t["name"] = name;
+  t["domain_id"] = domain;
+  for (auto svc : t["services"]) {
+    // Each service pointed at its patched config (the scene projector finds the cameras' configs
+    // next to its own); the main job's `--set` overrides (its flight-test encounter, avoidance
+    // advisory) give way to the test's patched configs.
+    const std::string c = fs::path(svc["config"].as<std::string>()).stem().string();
+    if (!fs::exists(std::string(DSAA_DEPLOY_DIR) + "/config/" + c + ".yaml"))
+      throw std::runtime_error("main.yaml names a config that is not in deploy/config: " + c);
+    const auto it = set.find(c);
+    svc["config"] = patched_config(c, dir, it == set.end() ? std::map<std::string, std::string>{} : it->second);
+    svc.remove("args");
+  }
+  const std::string topo = dir + "/topology.yaml";
+  std::ofstream(topo) << root;
+  return topo;
+}
+
 std::string tail(const std::string& path, int lines) {
   std::ifstream in(path);
   std::vector<std::string> v;

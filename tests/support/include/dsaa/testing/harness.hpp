@@ -34,6 +34,20 @@ int unique_port(int salt = 0);
 std::string patched_config(const std::string& name, const std::string& dir,
                            const std::map<std::string, std::string>& set = {});
 
+/// Writes <dir>/chase40.yaml and returns its path: a 40 s chase, a VLA 350 m ahead of the VLA
+/// own-ship, 15 m higher, slowly pulling away (the intruder stays in the cameras' field of view).
+std::string chase_encounter(const std::string& dir);
+
+/// The main topology (deploy/topologies/main.yaml: its services, order and priorities) on this
+/// test's DDS domain and ports, flying `encounter` with the own-ship not obeying the avoidance
+/// (scenario avoid_mode off), recording into <dir>/recording.db: every service's config patched
+/// into `dir` (`extra`: more keys per config name, e.g. {"avoidance", {{"avoidance.mode", ...}}}).
+/// Returns the topology file for dsaa-launch --topology; throws std::runtime_error when main.yaml
+/// names a config it does not know.
+std::string main_topology(const std::string& dir, int domain, int port, const std::string& encounter,
+                          const std::string& name,
+                          const std::map<std::string, std::map<std::string, std::string>>& extra = {});
+
 /// Secured (the default), waits until 0.4 s have passed since the previous call: services
 /// started at the same moment may never authenticate each other under Fast DDS 2.9.1
 /// (docs/security.md, "Start-up"). start_service calls it; a test that spawns services
