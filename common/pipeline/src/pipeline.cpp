@@ -317,9 +317,19 @@ class EncounterRun {
     const int64_t w0 = wall.now_ns(), r0 = frames.render_ns();
     const eo::Answer ans = eo_proc.answer(q, frames);
     const int64_t processing_ns = (wall.now_ns() - w0) - (frames.render_ns() - r0);
+    if (ans.detection.frames_used > 1) ++res.eo_multi_frame;
+    const render::IntruderTruth* cued = region_against_truth(cue, ans);
+    if (dump_dir) dump_window(ans, t_s);
+    res.eo_latency_s.push_back(core::ns_to_s(processing_ns));
+    if (debug) print_cue(cue, ans, cued, snap, t_s);
+    record_and_fuse(cue, ans, rq.t_s);
+  }
+
+  /// The search region of an answer against the truth of the frame it was placed in (the
+  /// eo_truth_in_view, eo_region_has_truth, eo_horizon_clutter_on_truth counts); the cued
+  /// intruder's truth in that frame, if one is in view.
+  const render::IntruderTruth* region_against_truth(const tracking::EoCue& cue, const eo::Answer& ans) {
     const vision::Detection& det = ans.detection;
-    if (det.frames_used > 1) ++res.eo_multi_frame;
-    // The search region against the truth of the frame it was placed in.
     const render::IntruderTruth* cued = nullptr;
     if (ans.camera >= 0 && !det.window.empty()) {
       if (const auto* truth_px = frames.truth(static_cast<std::size_t>(ans.camera), ans.frame_time_ns)) {
@@ -340,7 +350,13 @@ class EncounterRun {
         }
       }
     }
-    if (dump_dir && ans.camera >= 0 && !det.window.empty() && !ans.frame.image.empty()) {
+    return cued;
+  }
+
+  /// DSAA_BATCH_DUMP: the search window as a PNG.
+  void dump_window(const eo::Answer& ans, double t_s) const {
+    const vision::Detection& det = ans.detection;
+    if (ans.camera >= 0 && !det.window.empty() && !ans.frame.image.empty()) {
       const cv::Rect r = cv::Rect(det.window.x, det.window.y, det.window.width, det.window.height) - ans.frame.origin;
       cv::Mat w8;
       cv::normalize(ans.frame.image(r & cv::Rect(0, 0, ans.frame.image.cols, ans.frame.image.rows)), w8, 0, 255, cv::NORM_MINMAX, CV_8U);
@@ -349,29 +365,36 @@ class EncounterRun {
       std::snprintf(name, sizeof name, "%s/%06.2f_%s_%s.png", dump_dir, t_s, ans.camera_id.c_str(), eo::to_string(ans.status));
       cv::imwrite(name, w8);
     }
-    res.eo_latency_s.push_back(core::ns_to_s(processing_ns));
-    if (debug) {
-      const auto& o = snap.ownship; const auto& in = snap.intruders[0];
-      const core::Vec3 rel = core::m321(o.heading_rad, o.pitch_rad, o.roll_rad) * (in.position_ned_m - o.position_ned_m);
-      const auto rae = core::cartesian_to_rae(rel);
-      // The true line of sight's rate in NED (what the integration's shifts must follow).
-      const core::Vec3 dn = in.position_ned_m - o.position_ned_m, dv = in.velocity_ned_mps - o.velocity_ned_mps;
-      const double los_rate_dps = core::rad_to_deg(dn.cross(dv).norm() / std::max(dn.squaredNorm(), 1.0));
-      std::fprintf(stderr, "t %.2f cue az %.3f el %.3f r %.0f sig %.2f %.2f | truth az %.3f el %.3f r %.0f | %s az %.3f el %.3f | %s "
-                   "region %d,%d %dx%d frames %d z %.1f d2 %.1f frag %d elong %.1f axis %.0f len %.1f px %.1f,%.1f | truth px %.1f,%.1f "
-                   "area %.2f C_R %.2f | %s | los_rate %.3f integrated %d max_z %.1f\n", t_s,
-                   core::rad_to_deg(cue.azimuth_rad), core::rad_to_deg(cue.elevation_rad), cue.range_m,
-                   core::rad_to_deg(cue.azimuth_sigma_rad), core::rad_to_deg(cue.elevation_sigma_rad),
-                   core::rad_to_deg(rae.azimuth_rad), core::rad_to_deg(rae.elevation_rad), rae.range_m, eo::to_string(ans.status),
-                   core::rad_to_deg(ans.azimuth_rad), core::rad_to_deg(ans.elevation_rad), ans.camera_id.c_str(), det.window.x,
-                   det.window.y, det.window.width, det.window.height, det.frames_used, det.peak_z, det.mahalanobis2, det.horizon_fragments,
-                   det.elongation, core::rad_to_deg(det.axis_rad), det.length_px, det.centroid_px.x(), det.centroid_px.y(),
-                   cued ? cued->projected_px.x() : core::kNaN, cued ? cued->projected_px.y() : core::kNaN, cued ? cued->area_px : 0.0,
-                   cued ? cued->contrast_transmittance : 0.0, ans.reason.c_str(), los_rate_dps, det.frames_integrated, det.integration_max_z);
-    }
+  }
+
+  /// DSAA_BATCH_DEBUG: the cue, the truth, the answer and the detector's figures on stderr.
+  void print_cue(const tracking::EoCue& cue, const eo::Answer& ans, const render::IntruderTruth* cued,
+                 const sim::Snapshot& snap, double t_s) const {
+    const vision::Detection& det = ans.detection;
+    const auto& o = snap.ownship; const auto& in = snap.intruders[0];
+    const core::Vec3 rel = core::m321(o.heading_rad, o.pitch_rad, o.roll_rad) * (in.position_ned_m - o.position_ned_m);
+    const auto rae = core::cartesian_to_rae(rel);
+    // The true line of sight's rate in NED (what the integration's shifts must follow).
+    const core::Vec3 dn = in.position_ned_m - o.position_ned_m, dv = in.velocity_ned_mps - o.velocity_ned_mps;
+    const double los_rate_dps = core::rad_to_deg(dn.cross(dv).norm() / std::max(dn.squaredNorm(), 1.0));
+    std::fprintf(stderr, "t %.2f cue az %.3f el %.3f r %.0f sig %.2f %.2f | truth az %.3f el %.3f r %.0f | %s az %.3f el %.3f | %s "
+                 "region %d,%d %dx%d frames %d z %.1f d2 %.1f frag %d elong %.1f axis %.0f len %.1f px %.1f,%.1f | truth px %.1f,%.1f "
+                 "area %.2f C_R %.2f | %s | los_rate %.3f integrated %d max_z %.1f\n", t_s,
+                 core::rad_to_deg(cue.azimuth_rad), core::rad_to_deg(cue.elevation_rad), cue.range_m,
+                 core::rad_to_deg(cue.azimuth_sigma_rad), core::rad_to_deg(cue.elevation_sigma_rad),
+                 core::rad_to_deg(rae.azimuth_rad), core::rad_to_deg(rae.elevation_rad), rae.range_m, eo::to_string(ans.status),
+                 core::rad_to_deg(ans.azimuth_rad), core::rad_to_deg(ans.elevation_rad), ans.camera_id.c_str(), det.window.x,
+                 det.window.y, det.window.width, det.window.height, det.frames_used, det.peak_z, det.mahalanobis2, det.horizon_fragments,
+                 det.elongation, core::rad_to_deg(det.axis_rad), det.length_px, det.centroid_px.x(), det.centroid_px.y(),
+                 cued ? cued->projected_px.x() : core::kNaN, cued ? cued->projected_px.y() : core::kNaN, cued ? cued->area_px : 0.0,
+                 cued ? cued->contrast_transmittance : 0.0, ans.reason.c_str(), los_rate_dps, det.frames_integrated, det.integration_max_z);
+  }
+
+  /// The answer for the evaluation; a detection into the tracker at the frame's time.
+  void record_and_fuse(const tracking::EoCue& cue, const eo::Answer& ans, double cue_t_s) {
     evaluation::EoAnswerSample as;
     as.request_id = cue.request_id;
-    as.t_s = ans.frame_time_ns > 0 ? core::ns_to_s(ans.frame_time_ns) : rq.t_s;
+    as.t_s = ans.frame_time_ns > 0 ? core::ns_to_s(ans.frame_time_ns) : cue_t_s;
     as.detected = ans.status == eo::Status::Detected;
     as.scoreable = ans.status != eo::Status::OutOfFov && ans.status != eo::Status::BadRequest;
     as.azimuth_rad = ans.azimuth_rad;
@@ -415,17 +438,35 @@ class EncounterRun {
     }
     res.max_alert_level = std::max(res.max_alert_level, d.max_alert_level);
     // Drop-outs against the truth geometry (avoid::threatens_well_clear).
-    bool truth_threat = false;
-    for (std::size_t i = 0; i < snap.intruders.size() && !truth_threat; ++i) {
+    const bool truth_threat = truth_threatens(snap);
+    print_alerts(d, truth_threat, intruders.size(), t_s);
+    logic_level_before = d.max_alert_level;
+    truth_threat_before = truth_threat;
+    dropouts.update(d.max_alert_level, truth_threat);
+    res.alert_dropouts = dropouts.count();
+    if (debug) print_decision(d, intruders, t_s);
+    if (cfg.closed_loop) fly(d);
+  }
+
+  /// Whether the truth geometry threatens well clear (avoid::threatens_well_clear: the corrective
+  /// detector violated or predicting a violation within its alerting time) for any intruder.
+  bool truth_threatens(const sim::Snapshot& snap) const {
+    for (std::size_t i = 0; i < snap.intruders.size(); ++i) {
       avoid::RelativeState tr = avoid::relative_state(snap.ownship.position_ned_m, snap.ownship.velocity_ned_mps,
                                                       snap.intruders[i].position_ned_m,
                                                       snap.intruders[i].velocity_ned_mps);
       tr.own_altitude_m = enc.origin.alt_m - snap.ownship.position_ned_m.z();
-      truth_threat = avoid::threatens_well_clear(avoidance.logic().assessor().config(), tr);
+      if (avoid::threatens_well_clear(avoidance.logic().assessor().config(), tr)) return true;
     }
+    return false;
+  }
+
+  /// DSAA_BATCH_DEBUG: changes of the alert level or of the truth's threat; DSAA_BATCH_DEBUG_ALERTS:
+  /// every threat's assessment.
+  void print_alerts(const avoid::Decision& d, bool truth_threat, std::size_t tracks_in, double t_s) const {
     if (debug && (d.max_alert_level != logic_level_before || truth_threat != truth_threat_before))
       std::fprintf(stderr, "t %.2f alert level %d, truth threatens well clear %d, %zu tracks\n", t_s,
-                   d.max_alert_level, truth_threat ? 1 : 0, intruders.size());
+                   d.max_alert_level, truth_threat ? 1 : 0, tracks_in);
     if (std::getenv("DSAA_BATCH_DEBUG_ALERTS"))
       for (const auto& th : d.threats)
         std::fprintf(stderr, "t %.2f id %llu raw %d level %d ttv %.1f hsep %.0f vsep %.0f tcpa %.1f dcpa %.0f serr %.0f verr %.1f szerr %.0f vzerr %.1f truth %d\n",
@@ -433,28 +474,30 @@ class EncounterRun {
                      th.assessment.time_to_violation_s.value_or(-1), th.assessment.hsep_m, th.assessment.vsep_m,
                      th.assessment.tcpa_s, th.assessment.dcpa_m, th.assessment.sum.s_err_m, th.assessment.sum.v_err_mps,
                      th.assessment.sum.sz_err_m, th.assessment.sum.vz_err_mps, truth_threat ? 1 : 0);
-    logic_level_before = d.max_alert_level;
-    truth_threat_before = truth_threat;
-    dropouts.update(d.max_alert_level, truth_threat);
-    res.alert_dropouts = dropouts.count();
-    if (debug && !intruders.empty() && std::fmod(t_s + 1e-6, 2.0) < 0.1) {
+  }
+
+  /// DSAA_BATCH_DEBUG: the first intruder's track sigmas every 2 s and every change of decision.
+  void print_decision(const avoid::Decision& d, const std::vector<avoid::Intruder>& intruders, double t_s) const {
+    if (!intruders.empty() && std::fmod(t_s + 1e-6, 2.0) < 0.1) {
       const auto& P = intruders[0].covariance;
       std::fprintf(stderr, "t %.2f track sig pos %.0f %.0f %.0f m vel %.1f %.1f %.1f m/s\n", t_s,
                    std::sqrt(P(0, 0)), std::sqrt(P(1, 1)), std::sqrt(P(2, 2)), std::sqrt(P(3, 3)),
                    std::sqrt(P(4, 4)), std::sqrt(P(5, 5)));
     }
-    if (debug && d.changed)
+    if (d.changed)
       std::fprintf(stderr, "t %.2f avoid level %d %s | track %.1f deg fpa %.1f deg speed %.1f m/s\n", t_s,
                    d.max_alert_level, d.reason.c_str(), core::rad_to_deg(d.reference.track_rad),
                    core::rad_to_deg(d.reference.flight_path_rad), d.reference.speed_mps);
-    if (cfg.closed_loop) {
-      if (d.active && (d.changed || !commanded)) {
-        engine.command(d.reference);
-        commanded = true;
-      } else if (!d.active && commanded) {
-        engine.release();
-        commanded = false;
-      }
+  }
+
+  /// Closed loop: an active decision is flown (ScenarioEngine::command), its end released.
+  void fly(const avoid::Decision& d) {
+    if (d.active && (d.changed || !commanded)) {
+      engine.command(d.reference);
+      commanded = true;
+    } else if (!d.active && commanded) {
+      engine.release();
+      commanded = false;
     }
   }
 
