@@ -313,7 +313,7 @@ class EncounterRun {
     ++res.eo_requests;
 
     // The own-ship geometry the fusion service sends with the request: its navigation solution.
-    const eo::Request q = eo::request_from_cue(cue, nav.geodetic.alt_m, nav.pitch_rad, nav.roll_rad);  // fusion: NavState.alt_m
+    const eo::Request q = eo::request_from_cue(cue, enc.origin.alt_m - nav.position_ned_m.z(), nav.pitch_rad, nav.roll_rad);
     const int64_t w0 = wall.now_ns(), r0 = frames.render_ns();
     const eo::Answer ans = eo_proc.answer(q, frames);
     const int64_t processing_ns = (wall.now_ns() - w0) - (frames.render_ns() - r0);

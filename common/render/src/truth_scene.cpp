@@ -27,8 +27,8 @@ Scene scene_from_truth(const sim::TruthSample& t, const Environment& base) {
   s.pose.roll_rad = o.roll_rad;
   s.pose.height_agl_m = t.height_agl_m();
   if (s.pose.height_agl_m < 0)
-    throw std::invalid_argument("truth: ownship altitude " + std::to_string(t.ownship.alt_m) +
-                                " m is below the ground height " + std::to_string(t.ground_alt_m) + " m");
+    throw std::invalid_argument("truth: ownship height above the ground " + std::to_string(s.pose.height_agl_m) +
+                                " m is negative (below the ground height " + std::to_string(t.ground_alt_m) + " m)");
   for (const auto& a : t.intruders) {
     if (!sim::usable(a)) throw std::invalid_argument("truth: intruder " + std::to_string(a.id) + " state is not finite");
     Intruder i;

@@ -37,7 +37,15 @@ TEST(TruthScene, TheEncountersTruthGivesTheRenderersAndTheRadarsScenes) {
   EXPECT_EQ(t.intruders[0].type, sim::AircraftType::Airliner);
   // Geodetic altitude, as the scenario publishes it: 1100 m at the origin.
   EXPECT_NEAR(t.ownship.alt_m, 1100, 0.1);
+  EXPECT_DOUBLE_EQ(t.origin_alt_m, 100);
   EXPECT_NEAR(t.height_agl_m(), 850, 0.1);
+  {  // The height is the flat NED frame's: 20 km out, the geodetic altitude is 31 m higher.
+    sim::TruthSample far = t;
+    far.ownship.state.position_ned_m = {20000, 0, -1000};
+    far.ownship.alt_m = frame.to_geodetic(far.ownship.state.position_ned_m).alt_m;
+    EXPECT_NEAR(far.ownship.alt_m - 1100, 31.4, 0.5);
+    EXPECT_DOUBLE_EQ(far.height_agl_m(), 100 + 1000 - 250);
+  }
 
   render::Environment base;
   const render::Scene s = render::scene_from_truth(t, base);
@@ -92,6 +100,10 @@ TEST(TruthScene, BadTruthIsNamed) {
   t = good;
   t.ground_alt_m = 2000;  // above the own-ship
   EXPECT_NE(what(t).find("below the ground height"), std::string::npos) << what(t);
+  t = good;
+  t.origin_alt_m = NAN;
+  EXPECT_NE(what(t).find("origin height"), std::string::npos) << what(t);
+  t = good;
   t.ground_alt_m = NAN;
   EXPECT_NE(what(t).find("ground height"), std::string::npos) << what(t);
   t = good;

@@ -18,6 +18,7 @@ TruthSample truth_sample(const Encounter& e, const Snapshot& s, const core::Loca
     t.intruders.push_back(aircraft(e.intruders[i], s.intruders[i]));
   t.sun_azimuth_rad = e.sun_azimuth_rad;
   t.sun_elevation_rad = e.sun_elevation_rad;
+  t.origin_alt_m = e.origin.alt_m;
   t.ground_alt_m = e.ground_alt_m;
   return t;
 }
@@ -32,6 +33,7 @@ bool finite(const KinematicState& k) {
 std::optional<std::string> check_ownship(const TruthSample& t) {
   if (!std::isfinite(t.ground_alt_m) || t.ground_alt_m < -500 || t.ground_alt_m > 9000)
     return "ground height " + std::to_string(t.ground_alt_m) + " m (want a finite WGS84 height in [-500, 9000])";
+  if (!std::isfinite(t.origin_alt_m)) return std::string("origin height is not finite");
   if (!finite(t.ownship.state) || !std::isfinite(t.ownship.alt_m)) return std::string("ownship pose is not finite");
   if (t.t_ns < 0) return "sample time " + std::to_string(t.t_ns) + " ns is negative";
   return std::nullopt;

@@ -52,6 +52,7 @@ sim::TruthSample truth_from_msg(const msg::SimTruth& m) {
   }
   t.sun_azimuth_rad = m.sun_azimuth_rad();
   t.sun_elevation_rad = m.sun_elevation_rad();
+  t.origin_alt_m = m.origin_alt_m();
   t.ground_alt_m = m.ground_alt_m();
   return t;
 }

@@ -27,11 +27,16 @@ struct TruthSample {
   TruthAircraft ownship;
   std::vector<TruthAircraft> intruders;
   double sun_azimuth_rad = core::kPi, sun_elevation_rad = 0.6;
+  /// [m] WGS84 height of the scenario's NED origin.
+  double origin_alt_m = 0;
   /// [m] WGS84 height of the flat ground: the encounter's `ground_alt_m`, the one ground of every
   /// service (radar clutter, the rendered horizon and ground).
   double ground_alt_m = 0;
-  /// Own-ship height above that ground.
-  double height_agl_m() const { return ownship.alt_m - ground_alt_m; }
+  /// Own-ship height above that ground in the scenario's flat NED frame: origin height - down -
+  /// ground. The sensors' world is that frame (the renderer places the intruders' heights and the
+  /// radar its clutter over the flat ground below the origin), so the geodetic alt_m, d^2/2R
+  /// higher at a distance d from the origin (7.8 m at 10 km), is not used for it.
+  double height_agl_m() const { return origin_alt_m - ownship.state.position_ned_m.z() - ground_alt_m; }
 };
 
 /// The truth of an encounter at a snapshot: what the scenario service publishes (positions in
