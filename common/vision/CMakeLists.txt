@@ -14,7 +14,10 @@ dsaa_test(test_vision_detector SOURCES test/test_detector.cpp DEPS dsaa_vision)
 dsaa_test(test_vision_evaluation SOURCES test/test_evaluation.cpp DEPS dsaa_vision)
 dsaa_benchmark(bench_vision_detector SOURCES bench/bench_detector.cpp DEPS dsaa_vision)
 # The per-pixel loops are written to vectorize; -O3 lets GCC do it in RelWithDebInfo too.
-set_source_files_properties(src/segmentation.cpp src/labeling.cpp src/false_alarm.cpp src/small_target.cpp PROPERTIES COMPILE_OPTIONS "-O3")
+set_source_files_properties(src/segmentation.cpp src/labeling.cpp src/false_alarm.cpp PROPERTIES COMPILE_OPTIONS "-O3")
+# small_target.cpp also without errno for sqrt (nothing reads errno): its noise loops' square roots
+# vectorize (the scalar sqrt with its errno branch was a quarter of an acquisition answer).
+set_source_files_properties(src/small_target.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
 dsaa_test(test_vision_frame_store SOURCES test/test_frame_store.cpp DEPS dsaa_vision)
 
 dsaa_test(test_vision_horizon SOURCES test/test_horizon.cpp DEPS dsaa_vision)

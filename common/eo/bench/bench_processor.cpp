@@ -6,12 +6,15 @@
 //   - locked: an EO-aided cue (0.05 deg sigma: the minimum region), 16 frames
 //   - thesis window: the 150 x 100 window law, edge labeling, one frame
 //   - whole frame: the small-target stage over the whole 1280 x 960 frame, one frame
+// Settings: deploy/config/eo_detection.yaml as the service loads it (the panchromatic camera
+// answers: first in the configured order, its field of view holds every cue here).
 // Frames: sky at 150 DN with a smooth gradient, Gaussian noise of 2 DN, a faint 3 x 2 px target.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "dsaa/config/config.hpp"
 #include "dsaa/core/frames.hpp"
 #include "dsaa/core/units.hpp"
 #include "dsaa/eo/processor.hpp"
@@ -23,25 +26,19 @@ namespace {
 constexpr int64_t kT0 = 1'000'000'000'000LL;
 constexpr int64_t kFrameNs = 100'000'000;  // 10 Hz
 
-eo::EoConfig config(vision::RegionMode mode, double max_span_px) {
-  eo::EoConfig c;
-  c.max_frame_age_ns = 250'000'000;
-  c.frame_history = 18;
-  c.dark_window_mean = 0;
-  c.horizon.band_px = 0;
-  eo::CameraConfig cam;
-  cam.id = "pan";
-  cam.model = vision::CameraModel::panchromatic_default();
-  cam.detector.region.mode = mode;
-  cam.detector.small_target.max_span_px = max_span_px;
-  cam.detector.small_target.max_frames = 16;
-  cam.detector.small_target.integration_window_s = 1.6;
-  // The deployed noise estimate and thresholds (deploy/config/eo_detection.yaml).
-  cam.detector.small_target.noise_estimate = vision::NoiseEstimate::SideMedian;
-  cam.detector.small_target.detect_z = 5.75;
-  cam.detector.small_target.reference_area_px = 40000;
-  cam.detector.small_target.fallback_extra_z = 1.0;
-  c.cameras.push_back(cam);
+// The deployed settings, read as the service reads them (deploy/config/eo_detection.yaml through
+// eo::load_eo_config): the bench cannot drift from the deploy config.
+eo::EoConfig deployed() {
+  return eo::load_eo_config(config::Config::load_file(std::string(DSAA_DEPLOY_DIR) + "/config/eo_detection.yaml"));
+}
+
+// The deployed config with the thesis's window law and edge labeling only (no small-target stage).
+eo::EoConfig thesis_window() {
+  eo::EoConfig c = deployed();
+  for (auto& cam : c.cameras) {
+    cam.detector.region.mode = vision::RegionMode::ThesisWindow;
+    cam.detector.small_target.max_span_px = 0;
+  }
   return c;
 }
 
@@ -78,6 +75,10 @@ eo::Request cue(double sigma_deg, double range_m) {
   q.elevation_rad = rae.elevation_rad;
   q.range_sigma_m = 20;
   q.azimuth_sigma_rad = q.elevation_sigma_rad = core::deg_to_rad(sigma_deg);
+  // Level flight at 1000 m over flat ground: the true horizon (about 1 deg below the boresight)
+  // crosses the acquisition regions, so the horizon test runs as in flight.
+  q.ownship_alt_m = 1000;
+  q.ownship_pitch_rad = q.ownship_roll_rad = 0;
   return q;
 }
 
@@ -93,14 +94,14 @@ void run(benchmark::State& st, eo::Processor& p, const eo::Request& q) {
 }
 
 void BM_Answer_Acquisition(benchmark::State& st) {
-  eo::Processor p(config(vision::RegionMode::Covariance, 20));
+  eo::Processor p(deployed());
   run(st, p, cue(1.5, 2800));
 }
 BENCHMARK(BM_Answer_Acquisition)->Unit(benchmark::kMicrosecond);
 
 // The same region on empty sky: the integration finds nothing, so the single-frame look runs too.
 void BM_Answer_AcquisitionEmptySky(benchmark::State& st) {
-  eo::Processor p(config(vision::RegionMode::Covariance, 20));
+  eo::Processor p(deployed());
   auto q = cue(1.5, 2800);
   q.elevation_rad -= dsaa::core::deg_to_rad(8);  // 8 deg below the target: sky only
   run(st, p, q);
@@ -108,19 +109,19 @@ void BM_Answer_AcquisitionEmptySky(benchmark::State& st) {
 BENCHMARK(BM_Answer_AcquisitionEmptySky)->Unit(benchmark::kMicrosecond);
 
 void BM_Answer_Locked(benchmark::State& st) {
-  eo::Processor p(config(vision::RegionMode::Covariance, 20));
+  eo::Processor p(deployed());
   run(st, p, cue(0.05, 2800));
 }
 BENCHMARK(BM_Answer_Locked)->Unit(benchmark::kMicrosecond);
 
 void BM_Answer_ThesisWindow(benchmark::State& st) {
-  eo::Processor p(config(vision::RegionMode::ThesisWindow, 0));
+  eo::Processor p(thesis_window());
   run(st, p, cue(1.5, 1500));
 }
 BENCHMARK(BM_Answer_ThesisWindow)->Unit(benchmark::kMicrosecond);
 
 void BM_SmallTarget_WholeFrame(benchmark::State& st) {
-  vision::SmallTargetParams sp;
+  const vision::SmallTargetParams sp = deployed().cameras.front().detector.small_target;
   const vision::Window whole{0, 0, 1280, 960};
   std::vector<vision::ShiftedFrame> f{{frames()->frame(0, kT0, {})->image, {0, 0}, {0, 0}}};
   for (auto _ : st) {
