@@ -234,7 +234,8 @@ core::Mat3 dcm(const tracking::Attitude& a) { return core::m321(a.heading_rad, a
 // filters; the edge techniques read inside the region only.
 int read_margin(const vision::DetectorParams& p) {
   const auto& s = p.small_target;
-  return s.noise_half_px + static_cast<int>(std::ceil(3 * std::max(s.filter_sigma_px, s.background_sigma_px))) + 1;
+  return std::max(s.noise_half_px, vision::rate_bank_margin_px(s)) +
+         static_cast<int>(std::ceil(3 * std::max(s.filter_sigma_px, s.background_sigma_px))) + 1;
 }
 
 }  // namespace
@@ -382,7 +383,7 @@ Answer Processor::answer(const Request& q, FrameSource& src) {
       if (roi.empty()) continue;
       auto f = src.frame(c.cam, t, roi);
       if (!f) continue;
-      views.push_back(vision::FrameView{f->image, f->origin, shift});
+      views.push_back(vision::FrameView{f->image, f->origin, shift, core::ns_to_s(t - a.frame_time_ns)});
     }
     if (views.size() > 1) ++counters_.multi_frame;
   }

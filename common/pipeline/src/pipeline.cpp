@@ -353,7 +353,7 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
         const double los_rate_dps = core::rad_to_deg(dn.cross(dv).norm() / std::max(dn.squaredNorm(), 1.0));
         std::fprintf(stderr, "t %.2f cue az %.3f el %.3f r %.0f sig %.2f %.2f | truth az %.3f el %.3f r %.0f | %s az %.3f el %.3f | %s "
                      "region %d,%d %dx%d frames %d z %.1f d2 %.1f frag %d elong %.1f axis %.0f len %.1f px %.1f,%.1f | truth px %.1f,%.1f "
-                     "area %.2f C_R %.2f | %s | los_rate %.3f integrated %d max_z %.1f\n", t_s,
+                     "area %.2f C_R %.2f | %s | los_rate %.3f integrated %d max_z %.1f bank %d %.1f rate_px_s %.1f,%.1f\n", t_s,
                      core::rad_to_deg(cue.azimuth_rad), core::rad_to_deg(cue.elevation_rad), cue.range_m,
                      core::rad_to_deg(cue.azimuth_sigma_rad), core::rad_to_deg(cue.elevation_sigma_rad),
                      core::rad_to_deg(rae.azimuth_rad), core::rad_to_deg(rae.elevation_rad), rae.range_m, eo::to_string(ans.status),
@@ -361,7 +361,8 @@ EncounterResult run_encounter(const sim::Encounter& enc, const PipelineConfig& c
                      det.window.y, det.window.width, det.window.height, det.frames_used, det.peak_z, det.mahalanobis2, det.horizon_fragments,
                      det.elongation, core::rad_to_deg(det.axis_rad), det.length_px, det.centroid_px.x(), det.centroid_px.y(),
                      cued ? cued->projected_px.x() : core::kNaN, cued ? cued->projected_px.y() : core::kNaN, cued ? cued->area_px : 0.0,
-                     cued ? cued->contrast_transmittance : 0.0, ans.reason.c_str(), los_rate_dps, det.frames_integrated, det.integration_max_z);
+                     cued ? cued->contrast_transmittance : 0.0, ans.reason.c_str(), los_rate_dps, det.frames_integrated, det.integration_max_z,
+                     det.rate_hypotheses, det.rate_bank_max_z, det.rate_px_s.x(), det.rate_px_s.y());
       }
       evaluation::EoAnswerSample as;
       as.request_id = cue.request_id;

@@ -43,7 +43,6 @@ void read_filter_stage(const config::Config& c, SmallTargetParams& t) {
   t.min_noise = c.get_positive("min_noise", t.min_noise);
   if (c.has("noise_estimate"))
     t.noise_estimate = c.get_enum("noise_estimate", {"ring", "side_median"}) == "ring" ? NoiseEstimate::Ring : NoiseEstimate::SideMedian;
-  t.side_median_horizon_px = c.get_range("side_median_horizon_px", 0, 1000, t.side_median_horizon_px);
 }
 }  // namespace
 
@@ -128,7 +127,7 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
   if (auto st = c.optional_child("small_target")) {
     st->check_keys({"max_span_px", "filter_sigma_px", "background_sigma_px", "guard_half_px", "noise_half_px",
                     "detect_z", "extend_z", "max_frames", "integration_window_s", "min_noise", "fallback_extra_z", "noise_estimate",
-                    "side_median_horizon_px", "reference_area_px", "min_detect_z"});
+                    "reference_area_px", "min_detect_z", "rate_bank"});
     auto& t = p.small_target;
     t.max_span_px = st->get_range("max_span_px", 0, 1000, t.max_span_px);
     read_filter_stage(*st, t);
@@ -138,6 +137,17 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
     t.reference_area_px = st->get_range("reference_area_px", 0, 1e8, t.reference_area_px);
     t.min_detect_z = st->get_range("min_detect_z", 0, 100, t.min_detect_z);
     if (t.min_detect_z > t.detect_z) st->fail("min_detect_z", "must be <= detect_z");
+    if (auto rb = st->optional_child("rate_bank")) {
+      rb->check_keys({"max_px_s", "step_px_s", "groups", "k_sigma"});
+      auto& b = t.rate_bank;
+      b.max_px_s = rb->get_range("max_px_s", 0, 100, b.max_px_s);
+      b.step_px_s = rb->get_range("step_px_s", 0.1, 100, b.step_px_s);
+      b.groups = static_cast<int>(rb->get_range("groups", 2, 64, b.groups));
+      b.k_sigma = rb->get_range("k_sigma", 0, 10, b.k_sigma);
+      if (rate_hypotheses(b).size() > 254) rb->fail("max_px_s", "more than 254 motions (max_px_s / step_px_s too large)");
+      if (rate_bank_margin_px(t) > t.noise_half_px)
+        rb->fail("max_px_s", "x integration_window_s (+1 px) must stay within noise_half_px (the pixels the stage reads)");
+    }
   }
   if (auto sc = c.optional_child("screening")) {
     sc->check_keys({"enabled", "seed_ratio", "seed_without_range_only", "connect_ratio", "connect_peak_ratio", "connect_noise_k", "contrail", "line"});
@@ -168,7 +178,7 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
   }
   if (auto hs = c.optional_child("hot_spot")) {
     hs->check_keys({"min_noise_ratio", "polarity", "filter_sigma_px", "background_sigma_px", "guard_half_px",
-                    "noise_half_px", "detect_z", "extend_z", "min_noise", "noise_estimate", "side_median_horizon_px"});
+                    "noise_half_px", "detect_z", "extend_z", "min_noise", "noise_estimate"});
     auto& h = p.hot_spot;
     h.min_noise_ratio = hs->get_range("min_noise_ratio", 0, 100, h.min_noise_ratio);
     const std::string pol = hs->get_enum("polarity", {"bright", "dark", "both"},
@@ -242,41 +252,6 @@ Detection detected(Detection d, const CameraModel& cam, double centroid_sigma_px
   return d;
 }
 
-}  // namespace
-
-cv::Mat1b near_horizon_mask(const CameraModel& cam, const Cue& cue, const Window& region, double within_px) {
-  if (!cue.horizon || region.empty()) return {};
-  // The horizon's signed offset at the region's corners, bilinear in between (the line bends
-  // only with the lens distortion, far less than the width of the band over a region).
-  const double x0 = region.x, y0 = region.y, x1 = region.x + region.width - 1, y1 = region.y + region.height - 1;
-  const auto a = horizon_offset_px(cam, cue.horizon->geometry, {x0, y0}), b = horizon_offset_px(cam, cue.horizon->geometry, {x1, y0});
-  const auto c = horizon_offset_px(cam, cue.horizon->geometry, {x0, y1}), e = horizon_offset_px(cam, cue.horizon->geometry, {x1, y1});
-  if (!a || !b || !c || !e) return {};
-  cv::Mat1b mask(region.height, region.width, uint8_t(0));
-  bool any = false;
-  for (int r = 0; r < region.height; ++r) {
-    const double fy = region.height > 1 ? double(r) / (region.height - 1) : 0.0;
-    const double left = *a + fy * (*c - *a), right = *b + fy * (*e - *b);
-    uint8_t* m = mask.ptr<uint8_t>(r);
-    for (int col = 0; col < region.width; ++col) {
-      const double fx = region.width > 1 ? double(col) / (region.width - 1) : 0.0;
-      const bool near = std::abs(left + fx * (right - left)) <= within_px;
-      m[col] = near;
-      any = any || near;
-    }
-  }
-  return any ? mask : cv::Mat1b();
-}
-
-namespace {
-// The pixels of `region` that take the side median when p asks for it only near the horizon;
-// p falls back to the whole annulus when no pixel is near (or no horizon is known).
-cv::Mat1b side_median_mask(SmallTargetParams& p, const CameraModel& cam, const Cue& cue, const Window& region) {
-  if (p.noise_estimate != NoiseEstimate::SideMedian || !(p.side_median_horizon_px > 0)) return {};
-  cv::Mat1b m = near_horizon_mask(cam, cue, region, p.side_median_horizon_px);
-  if (m.empty()) p.noise_estimate = NoiseEstimate::Ring;
-  return m;
-}
 }  // namespace
 
 cv::Mat1f Detector::window_image(const cv::Mat& image, const Window& w) const {
@@ -404,9 +379,14 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     // radar-only cue), and a target crossing the view faster smears over the integration.
     SmallTargetParams look = stp;  // the seed threshold for this region's size
     look.detect_z = region_detect_z(stp, static_cast<double>(d.window.width) * d.window.height);
-    // The side median of the noise annulus only near the true horizon, when so configured.
-    const cv::Mat1b side_mask = side_median_mask(look, cam, cue, d.window);
-    SmallTargetResult st = detect_small_targets(frames, d.window, look, p_.intensity_scale_16bit, side_mask);
+    // The rate bank over the cue's rate_bank.k_sigma box (the whole region without a covariance).
+    std::optional<Window> bank_window;
+    if (stp.rate_bank.k_sigma > 0 && mahalanobis) {
+      RegionParams rp = p_.region;
+      rp.k_sigma = stp.rate_bank.k_sigma;
+      bank_window = search_region(rp, p_.window, cue.uv, cue.cov_px, cue.range_m, cam.intrinsics().fx, cam.width(), cam.height());
+    }
+    SmallTargetResult st = detect_small_targets(frames, d.window, look, p_.intensity_scale_16bit, bank_window);
     d.threshold = look.detect_z;
     d.frames_integrated = st.frames_used;
     if (!st.z.empty()) {
@@ -414,14 +394,19 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
       cv::minMaxLoc(st.z, &lo, &hi);
       d.integration_max_z = std::max(hi, -lo);
     }
+    d.rate_hypotheses = st.hypotheses;
+    d.rate_bank_max_z = st.bank_max_z;
     small = std::move(st.blobs);
     // Then the reference frame alone, at a higher threshold (a second look, more false alarms).
     // A quarter of the frames as an intermediate look found nothing more on the NRC and built-in
     // sets and cost a third more per acquisition cue (CHANGELOG.md).
-    if (small.empty() && st.frames_used > 1) {
+    // Not after the rate bank: its motions are what the fallback stands in for (NRC open loop,
+    // odd intercepts, seed 1: correct within 3 km 68.8 % with the fallback after the bank, 68.1 %
+    // without, at a third of an empty-sky answer; docs/eo_detection.md).
+    if (small.empty() && st.frames_used > 1 && st.hypotheses == 0) {
       SmallTargetParams again = look;
       again.detect_z += stp.fallback_extra_z;
-      small = detect_small_targets({frames.front()}, d.window, again, p_.intensity_scale_16bit, side_mask).blobs;
+      small = detect_small_targets({frames.front()}, d.window, again, p_.intensity_scale_16bit).blobs;
     }
     const Eigen::Vector2d at(d.window.x, d.window.y);
     small.erase(std::remove_if(small.begin(), small.end(),
@@ -459,7 +444,7 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
       // Only candidates in the band are shaped (an edge blob's moments cost a pass over its box).
       if (on_horizon(cam, cue.horizon->geometry, blobs[i].centroid + origin, cue.horizon->params.band_px)) {
         if (d.small_target) {
-          why = fragment_reason(blobs[i].centroid, small[i].elongation, small[i].axis_rad, std::nan(""));
+          why = fragment_reason(blobs[i].centroid, small[i].elongation, small[i].axis_rad, small[i].length_px);
         } else {
           Detection shape;
           edge_shape(blobs[i].bbox, shape);
@@ -534,6 +519,7 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     d.elongation = sb.elongation;
     d.axis_rad = sb.axis_rad;
     d.length_px = sb.length_px;
+    d.rate_px_s = sb.rate_px_s;
   } else {
     target = gather_largest(blobs, p_.merge_gap_px, others);
   }
@@ -590,7 +576,7 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
   }
   if (!d.small_target) edge_shape(target.bbox, d);
   // The merged segment may lie along the horizon although its parts did not.
-  if (const std::string why = fragment_reason(target.centroid, d.elongation, d.axis_rad, d.small_target ? std::nan("") : d.length_px);
+  if (const std::string why = fragment_reason(target.centroid, d.elongation, d.axis_rad, d.length_px);
       !why.empty()) {
     ++d.horizon_fragments;
     return reject(DetectionStatus::HorizonFragment, why);
@@ -606,8 +592,7 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     const Window sub{d.window.x + box.x - 4, d.window.y + box.y - 4, box.width + 8, box.height + 8};
     SmallTargetParams one = d.hot_spot ? p_.hot_spot.stage : p_.small_target;
     one.detect_z = one.extend_z;
-    const cv::Mat1b sub_mask = side_median_mask(one, cam, cue, sub);
-    const SmallTargetResult r = detect_small_targets({frames.front()}, sub, one, p_.intensity_scale_16bit, sub_mask);
+    const SmallTargetResult r = detect_small_targets({frames.front()}, sub, one, p_.intensity_scale_16bit);
     const SmallBlob* best = nullptr;
     for (const SmallBlob& b : r.blobs)
       if ((b.peak_z > 0) == (d.peak_z > 0) && (!best || std::abs(b.peak_z) > std::abs(best->peak_z))) best = &b;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
@@ -28,7 +29,167 @@ const cv::Mat& replicated(const ShiftedFrame& f, const cv::Rect& rect, cv::Mat& 
   return buf;
 }
 
+// Buffers kept per thread: a fresh 1280 x 960 float buffer is a fresh mmap (page faults were a
+// third of the whole-frame time).
+struct Work {
+  cv::Mat1f acc, s1, s2, e, e2, rms;
+  cv::Mat_<uint16_t> sum16;
+  cv::Mat part;
+  cv::Mat1d integral;
+  cv::Mat1b seen;
+  std::vector<cv::Point> stack;
+  std::vector<float> rms_sample;
+  // the rate bank (step 5)
+  std::vector<cv::Mat1f> group_e;
+  std::vector<cv::Mat1f> group_z;
+  cv::Mat1f bank_var, bank_z, bank_zmin, bank_row;
+};
+
+// The mean of frames [k0, k1) (of `use` in all) over `rect` (reference-frame coordinates, each
+// frame read at rect + its shift), 8-bit frames summed exactly in 16-bit integers and converted
+// once, 16-bit ones accumulated in float; scaled by scale_16bit for 16-bit frames.
+void accumulate_frames(const std::vector<ShiftedFrame>& frames, int k0, int k1, int use, const cv::Rect& rect,
+                       double scale_16bit, Work& w, cv::Mat1f& out) {
+  const bool eight = frames[0].image.depth() == CV_8U;
+  cv::Mat_<uint16_t>& sum = w.sum16;
+  if (eight) {
+    sum.create(rect.size());
+    sum.setTo(0);
+  } else {
+    out.create(rect.size());
+    out.setTo(0.0f);
+  }
+  for (int k = k0; k < k1; ++k) {
+    const ShiftedFrame& f = frames[k];
+    const cv::Rect want = rect + f.shift;
+    const cv::Rect have(f.origin.x, f.origin.y, f.image.cols, f.image.rows);
+    const cv::Mat part = (want & have) == want ? f.image(want - f.origin) : replicated(f, want, w.part);
+    if (!eight) {
+      cv::accumulate(part, out);
+      continue;
+    }
+    for (int r = 0; r < sum.rows; ++r) {
+      const uint8_t* src = part.ptr<uint8_t>(r);
+      uint16_t* dst = sum.ptr<uint16_t>(r);
+      for (int c = 0; c < sum.cols; ++c) dst[c] = static_cast<uint16_t>(dst[c] + src[c]);  // vectorised (-O3)
+    }
+  }
+  if (eight) sum.convertTo(out, CV_32F, 1.0 / use);
+  else out *= static_cast<float>(scale_16bit / use);
+}
+
+// The difference of Gaussians of src over `inner` (a view: the filters read the real pixels
+// around it; kernels cut at 3 sigma).
+void band_pass(const cv::Mat1f& src, const cv::Rect& inner, const SmallTargetParams& p, Work& w, cv::Mat1f& out) {
+  const auto ksize = [](double sigma) {
+    const int k = 2 * static_cast<int>(std::ceil(3 * sigma)) + 1;
+    return cv::Size(k, k);
+  };
+  cv::GaussianBlur(src(inner), w.s1, ksize(p.filter_sigma_px), p.filter_sigma_px, p.filter_sigma_px, cv::BORDER_REPLICATE);
+  cv::GaussianBlur(src(inner), w.s2, ksize(p.background_sigma_px), p.background_sigma_px, p.background_sigma_px,
+                   cv::BORDER_REPLICATE);
+  cv::subtract(w.s1, w.s2, out);
+}
+
+// Blobs of each sign in z: the 8-connected pixels with sign * z >= grow around a seed (a pixel
+// with sign * z >= seed), grown from the seeds only (most regions have no seed, and a labelling
+// of the whole region cost a fifth of the answer). only_sign +1 or -1: the blobs of that sign only.
+void find_blobs(const cv::Mat1f& z, double seed, double grow, int frames, Work& w, std::vector<SmallBlob>& out,
+                int only_sign = 0) {
+  double zmin = 0, zmax = 0;
+  cv::minMaxLoc(z, &zmin, &zmax);
+  cv::Mat1b& seen = w.seen;
+  std::vector<cv::Point>& stack = w.stack;
+  for (int sign : {+1, -1}) {
+    if (only_sign != 0 && sign != only_sign) continue;
+    if ((sign > 0 ? zmax : -zmin) < seed) continue;  // no seed of this sign
+    const float seed_z = static_cast<float>(sign * seed), grow_z = static_cast<float>(sign * grow);
+    const auto beyond = [sign](float v, float t) { return sign > 0 ? v >= t : v <= t; };
+    bool cleared = false;
+    for (int r0 = 0; r0 < z.rows; ++r0) {
+      const float* zr0 = z.ptr<float>(r0);
+      for (int c0 = 0; c0 < z.cols; ++c0) {
+        if (!beyond(zr0[c0], seed_z)) continue;
+        if (!cleared) {
+          seen.create(z.size());
+          seen.setTo(0);
+          cleared = true;
+        }
+        if (seen(r0, c0)) continue;
+        // One blob: depth-first over its pixels, the |z|-weighted moments on the way.
+        double sw = 0, wx = 0, wy = 0, wxx = 0, wyy = 0, wxy = 0, peak = 0;
+        int pixels = 0, x0 = c0, x1 = c0, y0 = r0, y1 = r0;
+        cv::Point peak_at(c0, r0);
+        stack.clear();
+        stack.emplace_back(c0, r0);
+        seen(r0, c0) = 1;
+        while (!stack.empty()) {
+          const cv::Point q = stack.back();
+          stack.pop_back();
+          const double v = std::abs(z(q.y, q.x));
+          const double c = q.x, r = q.y;
+          sw += v;
+          wx += v * c;
+          wy += v * r;
+          wxx += v * c * c;
+          wyy += v * r * r;
+          wxy += v * c * r;
+          if (v > peak) peak = v, peak_at = q;
+          ++pixels;
+          x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              const int y = q.y + dy, x = q.x + dx;
+              if ((dx == 0 && dy == 0) || y < 0 || x < 0 || y >= z.rows || x >= z.cols) continue;
+              if (seen(y, x) || !beyond(z(y, x), grow_z)) continue;
+              seen(y, x) = 1;
+              stack.emplace_back(x, y);
+            }
+        }
+        if (sw <= 0) continue;
+        SmallBlob sb;
+        sb.blob.pixels = pixels;
+        sb.blob.bbox = cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+        sb.blob.weight = sw;
+        const double mx = wx / sw, my = wy / sw;
+        sb.blob.centroid = Eigen::Vector2d(mx, my);
+        Eigen::Matrix2d cov;
+        cov << wxx / sw - mx * mx, wxy / sw - mx * my, wxy / sw - mx * my, wyy / sw - my * my;
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
+        const double l1 = std::max(es.eigenvalues()(1), 0.0), l2 = std::max(es.eigenvalues()(0), 0.0);
+        sb.elongation = std::sqrt((l1 + 1.0 / 12.0) / (l2 + 1.0 / 12.0));  // a pixel is 1/12 px^2 wide
+        const Eigen::Vector2d major = es.eigenvectors().col(1);
+        sb.axis_rad = std::atan2(major.y(), major.x());
+        sb.length_px = std::max<double>(std::sqrt(12.0 * l1), 1.0);
+        sb.peak_z = sign * peak;
+        sb.frames = frames;
+        sb.peak_at = Eigen::Vector2d(peak_at.x, peak_at.y);
+        out.push_back(sb);
+      }
+    }
+  }
+}
+
 }  // namespace
+
+std::vector<Eigen::Vector2d> rate_hypotheses(const RateBankParams& b) {
+  std::vector<Eigen::Vector2d> v;
+  if (!(b.max_px_s > 0) || !(b.step_px_s > 0)) return v;
+  const int k = static_cast<int>(std::floor(b.max_px_s / b.step_px_s + 1e-9));
+  for (int j = -k; j <= k; ++j)
+    for (int i = -k; i <= k; ++i)
+      if ((i != 0 || j != 0) && std::hypot(i, j) * b.step_px_s <= b.max_px_s + 1e-9) v.emplace_back(i * b.step_px_s, j * b.step_px_s);
+  return v;
+}
+
+double bank_detect_z(double region_z, std::size_t hypotheses) {
+  return std::sqrt(region_z * region_z + 2.0 * std::log(1.0 + static_cast<double>(hypotheses)));
+}
+
+int rate_bank_margin_px(const SmallTargetParams& p) {
+  if (!(p.rate_bank.max_px_s > 0)) return 0;
+  return static_cast<int>(std::ceil(p.rate_bank.max_px_s * p.integration_window_s)) + 1;
+}
 
 double region_detect_z(const SmallTargetParams& p, double area_px) {
   if (!(p.reference_area_px > 0) || !(area_px > 0) || area_px >= p.reference_area_px) return p.detect_z;
@@ -38,7 +199,7 @@ double region_detect_z(const SmallTargetParams& p, double area_px) {
 
 SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, const Window& region,
                                        const SmallTargetParams& p, double scale_16bit,
-                                       const cv::Mat1b& side_median) {
+                                       const std::optional<Window>& bank_window) {
   if (region.empty()) throw std::invalid_argument("small target: empty region");
   if (frames.empty()) throw std::invalid_argument("small target: no frame");
   for (const auto& f : frames)
@@ -55,67 +216,35 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
   // 1. Average of the shifted frames (accumulated in the frames' own counts, scaled once).
   SmallTargetResult res;
   const int use = std::min<int>(static_cast<int>(frames.size()), std::max(1, p.max_frames));
-  // Buffers kept per thread: a fresh 1280 x 960 float buffer is a fresh mmap (page faults were a
-  // third of the whole-frame time).
-  struct Work {
-    cv::Mat1f acc, s1, s2, e, e2;
-    cv::Mat_<uint16_t> sum16;
-    cv::Mat part;
-    cv::Mat1d integral;
-    cv::Mat1b seen;
-    std::vector<cv::Point> stack;
-    std::vector<float> rms_sample, rms_row;
-  };
   thread_local Work w;
   cv::Mat1f& acc = w.acc;
-  // 8-bit frames: an exact integer sum (at most 64 x 255 fits 16 bits) converted once, the same
-  // values as a float accumulation at half its cost; 16-bit frames: accumulated in float.
-  const bool eight = frames[0].image.depth() == CV_8U;
-  cv::Mat_<uint16_t>& sum = w.sum16;
-  if (eight) {
-    sum.create(padded.size());
-    sum.setTo(0);
-  } else {
-    acc.create(padded.size());
-    acc.setTo(0.0f);
-  }
-  for (int k = 0; k < use; ++k) {
-    const ShiftedFrame& f = frames[k];
-    const cv::Rect want = padded + f.shift;
-    const cv::Rect have(f.origin.x, f.origin.y, f.image.cols, f.image.rows);
-    const cv::Mat part = (want & have) == want ? f.image(want - f.origin) : replicated(f, want, w.part);
-    if (!eight) {
-      cv::accumulate(part, acc);
-      continue;
-    }
-    for (int r = 0; r < sum.rows; ++r) {
-      const uint8_t* src = part.ptr<uint8_t>(r);
-      uint16_t* dst = sum.ptr<uint16_t>(r);
-      for (int c = 0; c < sum.cols; ++c) dst[c] = static_cast<uint16_t>(dst[c] + src[c]);  // vectorised (-O3)
-    }
-  }
-  if (eight) sum.convertTo(acc, CV_32F, 1.0 / use);
-  else acc *= static_cast<float>(scale_16bit / use);
   res.frames_used = use;
+  // The rate bank (step 5): frames in consecutive groups, each placed at its mean time.
+  const RateBankParams& bank = p.rate_bank;
+  const int groups = std::min(bank.groups, use);
+  bool banked = bank.max_px_s > 0 && groups >= 2;
+  std::vector<double> tg(static_cast<std::size_t>(std::max(groups, 0)), 0.0);
+  if (banked) {
+    bool timed = false;
+    for (int g = 0; g < groups; ++g) {
+      const int k0 = g * use / groups, k1 = (g + 1) * use / groups;
+      for (int k = k0; k < k1; ++k) tg[g] += frames[k].dt_s / (k1 - k0);
+      timed = timed || tg[g] != 0;
+    }
+    banked = timed;  // frames without times: no motion can be placed
+  }
+  const int m = banked ? rate_bank_margin_px(p) : 0;
+  if (m > n) throw std::invalid_argument("small target: the rate bank's largest motion over the window exceeds noise_half_px");
 
   // 2-3. Band-pass: the matched Gaussian minus the wider background Gaussian (a difference of
   // Gaussians: a point target keeps most of its peak, the sky's texture and gradients and the
-  // horizon's step far less), over the region grown by the noise half-size.
-  cv::Mat1f& s1 = w.s1;
-  cv::Mat1f& s2 = w.s2;
-  // Only the part the noise square needs is filtered (a view: the filters read the real pixels
-  // around it), with kernels cut at 3 sigma (the pad above).
+  // horizon's step far less), over the region grown by the noise half-size: only the part the
+  // noise square needs is filtered.
   const int e0 = pad - n;  // e(0, 0) is acc(e0, e0)
   const cv::Rect inner(e0, e0, region.width + 2 * n, region.height + 2 * n);
-  const auto ksize = [](double sigma) {
-    const int k = 2 * static_cast<int>(std::ceil(3 * sigma)) + 1;
-    return cv::Size(k, k);
-  };
-  cv::GaussianBlur(acc(inner), s1, ksize(p.filter_sigma_px), p.filter_sigma_px, p.filter_sigma_px, cv::BORDER_REPLICATE);
-  cv::GaussianBlur(acc(inner), s2, ksize(p.background_sigma_px), p.background_sigma_px, p.background_sigma_px,
-                   cv::BORDER_REPLICATE);
   cv::Mat1f& e = w.e;
-  cv::subtract(s1, s2, e);
+  accumulate_frames(frames, 0, use, use, padded, scale_16bit, w, acc);
+  band_pass(acc, inner, p, w, e);
 
   // 4. z = residual / local RMS of the residual on the annulus between the guard and n (full
   // resolution: a 4 x 4 block estimate let the target's own residual into its neighbours' noise,
@@ -130,17 +259,13 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
   // The annulus's four sides: above and below the guard (full width), left and right of it (the
   // guard's rows).
   const bool sides = p.noise_estimate == NoiseEstimate::SideMedian;
-  const bool masked = sides && !side_median.empty();
-  if (masked && side_median.size() != cv::Size(region.width, region.height))
-    throw std::invalid_argument("small target: the side-median mask must have the region's size");
   const double inv_long = 1.0 / static_cast<double>((n - g) * (2 * n + 1));
   const double inv_short = 1.0 / static_cast<double>((2 * g + 1) * (n - g));
   const double min_var = p.min_noise * p.min_noise;
   res.z.create(region.height, region.width);
   std::vector<float>& rms_sample = w.rms_sample;  // kept per thread, like the images
-  std::vector<float>& rms_row = w.rms_row;
   rms_sample.clear();
-  rms_row.resize(static_cast<size_t>(region.width));
+  w.rms.create(region.height, region.width);
   for (int r = 0; r < region.height; ++r) {
     // Core pixel (r, c) is e(r + n, c + n): outer rows r .. r + 2n, guard rows r + n - g .. r + n + g.
     const double* o0 = in.ptr<double>(r);
@@ -149,15 +274,14 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
     const double* i1 = in.ptr<double>(r + n + g + 1);
     const float* er = e.ptr<float>(r + n) + n;
     float* zr = res.z.ptr<float>(r);
-    float* rr = rms_row.data();
-    const bool row_sides = sides && (!masked || cv::countNonZero(side_median.row(r)) > 0);
+    float* rr = w.rms.ptr<float>(r);
     // The whole annulus's mean square at core column c.
     const auto ring_var = [&](int c) {
       const double outer = o1[c + 2 * n + 1] - o0[c + 2 * n + 1] - o1[c] + o0[c];
       const double guard = i1[c + n + g + 1] - i0[c + n + g + 1] - i1[c + n - g] + i0[c + n - g];
       return (outer - guard) / ring_count;
     };
-    if (!row_sides) {
+    if (!sides) {
       for (int c = 0; c < region.width; ++c) {  // vectorised (-O3)
         const double var = ring_var(c);
         rr[c] = static_cast<float>(std::sqrt(var > min_var ? var : min_var));
@@ -176,94 +300,116 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
         const double var = 0.5 * ((lo1 > lo2 ? lo1 : lo2) + (hi1 < hi2 ? hi1 : hi2));
         rr[c] = static_cast<float>(std::sqrt(var > min_var ? var : min_var));
       }
-      if (masked) {  // far from the horizon: the whole annulus
-        const uint8_t* m = side_median.ptr<uint8_t>(r);
-        for (int c = 0; c < region.width; ++c)
-          if (!m[c]) {
-            const double var = ring_var(c);
-            rr[c] = static_cast<float>(std::sqrt(var > min_var ? var : min_var));
-          }
-      }
       for (int c = 0; c < region.width; ++c) zr[c] = er[c] / rr[c];
     }
     if ((r & 3) == 0)
       for (int c = 0; c < region.width; c += 4) rms_sample.push_back(rr[c]);
   }
-  double zmin = 0, zmax = 0;
-  cv::minMaxLoc(res.z, &zmin, &zmax);
   if (!rms_sample.empty()) {
     auto mid = rms_sample.begin() + rms_sample.size() / 2;
     std::nth_element(rms_sample.begin(), mid, rms_sample.end());
     res.noise_dn = *mid;
   }
+  find_blobs(res.z, p.detect_z, p.extend_z, use, w, res.blobs);
 
-  // Blobs of each sign: the 8-connected pixels with sign * z >= extend_z around a seed (a pixel
-  // with sign * z >= detect_z), grown from the seeds only: most regions have no seed, and a
-  // labelling of the whole region cost a fifth of the answer.
-  cv::Mat1b& seen = w.seen;
-  std::vector<cv::Point>& stack = w.stack;
-  for (int sign : {+1, -1}) {
-    if ((sign > 0 ? zmax : -zmin) < p.detect_z) continue;  // no seed of this sign
-    const float seed_z = static_cast<float>(sign * p.detect_z), grow_z = static_cast<float>(sign * p.extend_z);
-    const auto beyond = [sign](float v, float t) { return sign > 0 ? v >= t : v <= t; };
-    bool cleared = false;
-    for (int r0 = 0; r0 < res.z.rows; ++r0) {
-      const float* zr0 = res.z.ptr<float>(r0);
-      for (int c0 = 0; c0 < res.z.cols; ++c0) {
-        if (!beyond(zr0[c0], seed_z)) continue;
-        if (!cleared) {
-          seen.create(res.z.size());
-          seen.setTo(0);
-          cleared = true;
+  // 5. The rate bank, when the integration at the given shifts finds nothing: the frames in
+  // `groups` consecutive groups, each group's band-pass (the filter is linear: the band-pass of
+  // a sum is the sum of the band-passes, so the integration above is their sum), and per motion v
+  // of the grid the groups summed at v times their mean time before the reference. The noise of
+  // that sum is the mean of the groups' local variances along the same track (the integration's
+  // variance at the shifted pixels: sensor noise is the same, the sky's texture only averages
+  // further); a structure the integration saw beside a clean pixel (the horizon) is not moved onto
+  // that pixel's noise. A pixel's statistic is its largest (and smallest) z over the motions,
+  // seeded at bank_detect_z.
+  // The part of the region the bank searches (region coordinates).
+  const cv::Rect bw = !bank_window ? cv::Rect(0, 0, region.width, region.height)
+                                   : cv::Rect(bank_window->x - region.x, bank_window->y - region.y, bank_window->width,
+                                              bank_window->height) & cv::Rect(0, 0, region.width, region.height);
+  if (res.blobs.empty() && banked && !bw.empty()) {
+    // The groups' band-passes over that part grown by the largest motion; the last is the
+    // integration's minus the others (linearity).
+    w.group_e.resize(static_cast<std::size_t>(groups));
+    const cv::Rect grown(n - m + bw.x, n - m + bw.y, bw.width + 2 * m, bw.height + 2 * m);  // in e
+    const cv::Rect gread(region.x + bw.x - m - blur, region.y + bw.y - m - blur, grown.width + 2 * blur, grown.height + 2 * blur);
+    for (int g = 0; g + 1 < groups; ++g) {
+      accumulate_frames(frames, g * use / groups, (g + 1) * use / groups, use, gread, scale_16bit, w, acc);
+      band_pass(acc, cv::Rect(blur, blur, grown.width, grown.height), p, w, w.group_e[g]);
+    }
+    cv::Mat1f& last = w.group_e[groups - 1];
+    e(grown).copyTo(last);
+    for (int g = 0; g + 1 < groups; ++g) last -= w.group_e[g];
+    const std::vector<Eigen::Vector2d> rates = rate_hypotheses(bank);
+    res.hypotheses = static_cast<int>(rates.size());
+    // Each group's residual over the integration's local RMS at its own pixel, over the region
+    // grown by the largest motion (the RMS beyond the region: its border's, replicated).
+    cv::Mat1f& rms_pad = w.bank_var;
+    cv::copyMakeBorder(w.rms, rms_pad, m, m, m, m, cv::BORDER_REPLICATE);
+    rms_pad = rms_pad(cv::Rect(bw.x, bw.y, bw.width + 2 * m, bw.height + 2 * m));
+    w.group_z.resize(static_cast<std::size_t>(groups));
+    for (int g = 0; g < groups; ++g) cv::divide(w.group_e[g], rms_pad, w.group_z[g]);
+    cv::Mat1f& zmax = w.bank_z;
+    cv::Mat1f& zmin = w.bank_zmin;
+    zmax.create(bw.height, bw.width);
+    zmin.create(bw.height, bw.width);
+    zmax.setTo(0.0f);
+    zmin.setTo(0.0f);
+    w.bank_row.create(1, bw.width);
+    float* re = w.bank_row.ptr<float>(0);
+    std::vector<std::vector<cv::Point>> shifts(rates.size(), std::vector<cv::Point>(static_cast<std::size_t>(groups)));
+    for (std::size_t h = 0; h < rates.size(); ++h)
+      for (int g = 0; g < groups; ++g)
+        shifts[h][g] = cv::Point(static_cast<int>(std::lround(rates[h].x() * tg[g])), static_cast<int>(std::lround(rates[h].y() * tg[g])));
+    auto group_row = [&](int g, int r, const cv::Point& d) { return w.group_z[g].ptr<float>(r + m + d.y) + m + d.x; };
+    for (std::size_t h = 0; h < rates.size(); ++h) {
+      const std::vector<cv::Point>& d = shifts[h];
+      for (int r = 0; r < bw.height; ++r) {
+        const float* z0 = group_row(0, r, d[0]);
+        const float* z1 = group_row(1, r, d[1]);
+        float* hi = zmax.ptr<float>(r);
+        float* lo = zmin.ptr<float>(r);
+        if (groups == 4) {  // the deployed count in one pass (vectorised, -O3)
+          const float* z2 = group_row(2, r, d[2]);
+          const float* z3 = group_row(3, r, d[3]);
+          for (int c = 0; c < bw.width; ++c) {
+            const float v = (z0[c] + z1[c]) + (z2[c] + z3[c]);
+            hi[c] = std::max(hi[c], v);
+            lo[c] = std::min(lo[c], v);
+          }
+          continue;
         }
-        if (seen(r0, c0)) continue;
-        // One blob: depth-first over its pixels, the |z|-weighted moments on the way.
-        double w = 0, wx = 0, wy = 0, wxx = 0, wyy = 0, wxy = 0, peak = 0;
-        int pixels = 0, x0 = c0, x1 = c0, y0 = r0, y1 = r0;
-        stack.clear();
-        stack.emplace_back(c0, r0);
-        seen(r0, c0) = 1;
-        while (!stack.empty()) {
-          const cv::Point q = stack.back();
-          stack.pop_back();
-          const double v = std::abs(res.z(q.y, q.x));
-          const double c = q.x, r = q.y;
-          w += v;
-          wx += v * c;
-          wy += v * r;
-          wxx += v * c * c;
-          wyy += v * r * r;
-          wxy += v * c * r;
-          peak = std::max(peak, v);
-          ++pixels;
-          x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
-          for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-              const int y = q.y + dy, x = q.x + dx;
-              if ((dx == 0 && dy == 0) || y < 0 || x < 0 || y >= res.z.rows || x >= res.z.cols) continue;
-              if (seen(y, x) || !beyond(res.z(y, x), grow_z)) continue;
-              seen(y, x) = 1;
-              stack.emplace_back(x, y);
-            }
+        for (int c = 0; c < bw.width; ++c) re[c] = z0[c] + z1[c];  // vectorised (-O3)
+        for (int g = 2; g < groups; ++g) {
+          const float* zg = group_row(g, r, d[g]);
+          for (int c = 0; c < bw.width; ++c) re[c] += zg[c];
         }
-        if (w <= 0) continue;
-        SmallBlob sb;
-        sb.blob.pixels = pixels;
-        sb.blob.bbox = cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
-        sb.blob.weight = w;
-        const double mx = wx / w, my = wy / w;
-        sb.blob.centroid = Eigen::Vector2d(mx, my);
-        Eigen::Matrix2d cov;
-        cov << wxx / w - mx * mx, wxy / w - mx * my, wxy / w - mx * my, wyy / w - my * my;
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
-        const double l1 = std::max(es.eigenvalues()(1), 0.0), l2 = std::max(es.eigenvalues()(0), 0.0);
-        sb.elongation = std::sqrt((l1 + 1.0 / 12.0) / (l2 + 1.0 / 12.0));  // a pixel is 1/12 px^2 wide
-        const Eigen::Vector2d major = es.eigenvectors().col(1);
-        sb.axis_rad = std::atan2(major.y(), major.x());
-        sb.length_px = std::max<double>(std::sqrt(12.0 * l1), 1.0);
-        sb.peak_z = sign * peak;
-        sb.frames = use;
-        res.blobs.push_back(sb);
+        for (int c = 0; c < bw.width; ++c) {
+          hi[c] = std::max(hi[c], re[c]);
+          lo[c] = std::min(lo[c], re[c]);
+        }
+      }
+    }
+    double a = 0, b = 0, lo = 0, hi = 0;
+    cv::minMaxLoc(zmax, &a, &hi);
+    cv::minMaxLoc(zmin, &lo, &b);
+    res.bank_max_z = std::max(hi, -lo);
+    const double seed = bank_detect_z(p.detect_z, rates.size());
+    const std::size_t first = res.blobs.size();
+    find_blobs(zmax, seed, p.extend_z, use, w, res.blobs, +1);
+    find_blobs(zmin, seed, p.extend_z, use, w, res.blobs, -1);
+    const Eigen::Vector2d off(bw.x, bw.y);
+    // Each blob's motion: the one with the largest |z| at its peak pixel.
+    for (std::size_t i = first; i < res.blobs.size(); ++i) {
+      SmallBlob& sb = res.blobs[i];
+      const cv::Point q(static_cast<int>(std::lround(sb.peak_at.x())), static_cast<int>(std::lround(sb.peak_at.y())));
+      sb.peak_at += off;  // into region coordinates
+      sb.blob.centroid += off;
+      sb.blob.bbox += cv::Point(bw.x, bw.y);
+      double best = -std::numeric_limits<double>::infinity();
+      for (std::size_t h = 0; h < rates.size(); ++h) {
+        double zh = 0;
+        for (int g = 0; g < groups; ++g) zh += group_row(g, q.y, shifts[h][g])[q.x];
+        if (sb.peak_z < 0) zh = -zh;
+        if (zh > best) best = zh, sb.rate_px_s = rates[h];
       }
     }
   }

@@ -171,6 +171,9 @@ struct Detection {
   int frames_used = 1;          // [-] frames integrated
   int frames_integrated = 0;    // [-] small-target stage: frames its first look averaged (also when it found nothing)
   double integration_max_z = 0; // [-] ... and the largest |z| of that look over the region
+  int rate_hypotheses = 0;      // [-] ... the rate bank's motions tried (0: it did not run)
+  double rate_bank_max_z = 0;   // [-] ... and their largest |z| over the region
+  Eigen::Vector2d rate_px_s{0, 0};  // [px/s] the rate bank's motion that found the target (0: none)
   int horizon_fragments = 0;    // [-] candidates dropped as horizon fragments
   bool small_target = false;    // the small-target stage was used
   bool hot_spot = false;        // ... as the hot-spot stage of a noisy region (HotSpotParams)
@@ -178,11 +181,6 @@ struct Detection {
   bool contrail_tip = false;    // screening: the centroid is the free end of a contrail
   bool refined_in_reference = false;  // an integrated small target placed in the reference frame alone
 };
-
-/// The pixels of `region` (full-frame coordinates) within `within_px` of the cue's true horizon,
-/// as a region-sized mask; empty when the cue carries no horizon geometry, the horizon's offset
-/// is unknown at a corner of the region, or no pixel is that near.
-cv::Mat1b near_horizon_mask(const CameraModel& cam, const Cue& cue, const Window& region, double within_px);
 
 class Detector {
  public:

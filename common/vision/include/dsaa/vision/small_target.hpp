@@ -23,6 +23,7 @@
 
 #include <Eigen/Dense>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 #include "dsaa/vision/labeling.hpp"
@@ -38,6 +39,27 @@ enum class NoiseEstimate {
                // leaves the median to the others
 };
 
+/// Step 5, the rate bank (track-before-detect over a few motions): when the integration at the
+/// caller's shifts (its line-of-sight rate, zero for a radar-only cue) finds nothing, the frames are
+/// integrated again along each image-plane motion of a grid, and a pixel's statistic is the
+/// largest |z| over the motions, seeded at bank_detect_z.
+struct RateBankParams {
+  double max_px_s = 0;    // [px/s] largest motion of the grid (in the image, relative to the caller's
+                          //        shifts); 0 = off
+  double step_px_s = 2.5; // [px/s] grid step along u and v
+  int groups = 4;         // [-] consecutive groups of frames, each placed at its mean time
+  double k_sigma = 0;     // [-] the detector runs the bank over the cue's k-sigma box only (plus half the
+                          //     largest intruder); 0 = the whole search region
+};
+
+/// The grid's motions: step_px_s * (i, j) for integer i, j, 0 < |(i, j)| * step <= max_px_s.
+std::vector<Eigen::Vector2d> rate_hypotheses(const RateBankParams& b);
+
+/// The bank's seed threshold for a region whose single-hypothesis threshold is region_z:
+/// sqrt(region_z^2 + 2 ln(1 + hypotheses)), the hypotheses counted as independent trials (they are
+/// correlated, so the false-alarm chance per region stays at or below the region's).
+double bank_detect_z(double region_z, std::size_t hypotheses);
+
 struct SmallTargetParams {
   double max_span_px = 0;          // [px] the detector uses this stage when the smallest expected
                                    //      intruder span at the cue range is below it; 0 = never
@@ -46,8 +68,6 @@ struct SmallTargetParams {
   int guard_half_px = 3;           // [px] half-size of the square left out of the noise estimate
   int noise_half_px = 16;          // [px] half-size of the local noise square
   NoiseEstimate noise_estimate = NoiseEstimate::Ring;  // the annulus as a whole, or the median of its sides
-  double side_median_horizon_px = 0;  // [px] SideMedian only where the true horizon lies this close to
-                                      //      the pixel (the detector's mask); 0 = everywhere
   double detect_z = 6.0;           // [-] a blob needs a pixel this many local RMS from background
   double extend_z = 3.0;           // [-] pixels of a blob (hysteresis)
   int max_frames = 8;              // [-] frames integrated, the reference included
@@ -59,7 +79,13 @@ struct SmallTargetParams {
   double reference_area_px = 0;    // [px^2] region area detect_z is set for: a smaller region seeds at
                                    //     region_detect_z (the same false-alarm chance per region); 0 = off
   double min_detect_z = 0;         // [-] ... but never below this
+  RateBankParams rate_bank;        // step 5 (off by default)
 };
+
+/// [px] how far the rate bank reads beyond the region (its largest motion over the integration
+/// window), 0 when it is off: the caller's frames must cover the region grown by this plus the
+/// filters' pad (as far as the noise square already reads, nothing more).
+int rate_bank_margin_px(const SmallTargetParams& p);
 
 /// The seed threshold for a region of `area_px` pixels: detect_z at reference_area_px and above;
 /// below it sqrt(detect_z^2 + 2 ln(area_px / reference_area_px)), the threshold whose Gaussian
@@ -72,6 +98,7 @@ struct ShiftedFrame {
   cv::Mat image;                    // CV_8UC1 or CV_16UC1 (16-bit scaled by scale_16bit)
   cv::Point origin{0, 0};           // [px] full-frame pixel of image(0, 0)
   cv::Point shift{0, 0};            // [px] reference pixel (x, y) is (x + shift.x, y + shift.y) here
+  double dt_s = 0;                  // [s] the frame's time minus the reference's (<= 0; the rate bank)
 };
 
 struct SmallBlob {
@@ -81,6 +108,8 @@ struct SmallBlob {
   double axis_rad = 0;               // [rad] direction of the major axis in the image (u right, v down)
   double length_px = 0;              // [px] extent along the major axis
   int frames = 1;                    // frames integrated where it was found
+  Eigen::Vector2d rate_px_s{0, 0};   // [px/s] the rate bank's motion that found it (0: the given shifts)
+  Eigen::Vector2d peak_at{0, 0};     // [px] region pixel of its largest |z|
 };
 
 struct SmallTargetResult {
@@ -88,15 +117,16 @@ struct SmallTargetResult {
   std::vector<SmallBlob> blobs;      // strongest first (|peak_z|)
   int frames_used = 0;
   double noise_dn = 0;               // [8-bit DN] median local RMS over the region
+  int hypotheses = 0;                // the rate bank's motions tried (0: it did not run)
+  double bank_max_z = 0;             // [-] the largest |z| over them and the region
 };
 
-/// Runs steps 1-4 over `region` (reference-frame pixel coordinates). With p.noise_estimate
-/// SideMedian and a `side_median` mask of the region's size, only the pixels the mask marks take
-/// the side median, the others the whole annulus (the detector marks those near the true horizon). Frames whose shifted region
+/// Runs steps 1-5 over `region` (reference-frame pixel coordinates); the rate bank (step 5) over
+/// `bank_window` only (reference-frame coordinates, clipped to the region; none: the whole region). Frames whose shifted region
 /// leaves their image are read with the border replicated; frames[0] is the reference. Throws
 /// std::invalid_argument for an empty region, no frame or a pixel type other than 8/16-bit.
 SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, const Window& region,
                                        const SmallTargetParams& p, double scale_16bit,
-                                       const cv::Mat1b& side_median = cv::Mat1b());
+                                       const std::optional<Window>& bank_window = std::nullopt);
 
 }  // namespace dsaa::vision
