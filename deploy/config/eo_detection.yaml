@@ -60,8 +60,8 @@ detector:
   # target-free tail (largest |z| 4.98 ring, 5.21 side median: ctest -R test_eo_rendered_sky -V); regions smaller
   # than the 200 x 200 px that threshold was set on seed lower, at the same false-alarm chance per region.
   small_target: {max_span_px: 20, filter_sigma_px: 1.0, background_sigma_px: 2.0, guard_half_px: 3, noise_half_px: 16,
-                 detect_z: 5.5, extend_z: 3.0, max_frames: 16, integration_window_s: 1.6, min_noise: 0.02, fallback_extra_z: 1.0,
-                 noise_estimate: side_median, reference_area_px: 40000, rate_bank: {max_px_s: 5, step_px_s: 2.5, groups: 4, k_sigma: 2}}
+                 detect_z: 5.75, extend_z: 3.0, max_frames: 16, integration_window_s: 1.6, min_noise: 0.02, fallback_extra_z: 1.0,
+                 noise_estimate: side_median, reference_area_px: 40000, rate_bank: {max_px_s: 5, step_px_s: 2.5, groups: 4, k_sigma: 2, detect_z: 5.95}}
   sobel_magnitude: l1
   window_width_px: 150
   window_height_px: 100

@@ -31,7 +31,7 @@ std::vector<vision::ShiftedFrame> frames_of(const render::Renderer& r, const ren
   std::vector<vision::ShiftedFrame> out;
   for (int k = 0; k < n; ++k) {
     auto res = r.render_window(s, f0 + static_cast<uint64_t>(k), roi);
-    out.push_back({res.image, res.roi.tl(), {0, 0}});
+    out.push_back({res.image, res.roi.tl(), {0, 0}, -0.1 * k});  // 10 Hz frames, the reference first (the rate bank)
   }
   return out;
 }
@@ -41,8 +41,8 @@ TEST(EoRenderedSky, NoBlobWithoutTargetAndThePointTargetAtTwoKilometres) {
   SkySetup u;
   ASSERT_GT(u.params.max_span_px, 0) << "the deploy config uses the small-target stage";
   const int n = u.params.max_frames;
-  double worst = 0;
-  int false_blobs = 0, regions = 0;
+  double worst = 0, worst_bank = 0;
+  int false_blobs = 0, regions = 0, banked = 0;
   // The locked cue's small region (33 x 33 px, the deploy floor) at its own seed threshold
   // (vision::region_detect_z): how many of the target-free regions' 33 x 33 tiles reach it.
   const int tile = 33;
@@ -62,6 +62,8 @@ TEST(EoRenderedSky, NoBlobWithoutTargetAndThePointTargetAtTwoKilometres) {
       double zmin = 0, zmax = 0;
       cv::minMaxLoc(r.z, &zmin, &zmax);
       worst = std::max({worst, zmax, -zmin});
+      worst_bank = std::max(worst_bank, r.bank_max_z);
+      banked += r.hypotheses > 0;
       false_blobs += static_cast<int>(r.blobs.size());
       ++regions;
       for (int y = 0; y + tile <= r.z.rows; y += tile)
@@ -75,7 +77,11 @@ TEST(EoRenderedSky, NoBlobWithoutTargetAndThePointTargetAtTwoKilometres) {
   }
   std::printf("target-free: %d regions of 200 x 200 px, %d frames: largest |z| %.2f, %d blobs at detect_z %.2f\n", regions, n,
               worst, false_blobs, u.params.detect_z);
+  std::printf("target-free: the rate bank ran on %d regions (%d motions), largest |z| %.2f against its threshold %.2f\n", banked,
+              static_cast<int>(vision::rate_hypotheses(u.params.rate_bank).size()), worst_bank,
+              vision::bank_detect_z(u.params.detect_z, vision::rate_hypotheses(u.params.rate_bank).size()));
   EXPECT_EQ(false_blobs, 0);
+  if (u.params.rate_bank.max_px_s > 0) EXPECT_EQ(banked, regions) << "no region had a blob at the given shifts, so the bank ran on each";
   std::printf("target-free: %d tiles of %d x %d px at their threshold %.2f: %d reach it\n", tiles, tile, tile, tile_z, tiles_over);
   EXPECT_LE(tiles_over, tiles / 100) << "a small region's lower threshold keeps its false alarms rare";
 

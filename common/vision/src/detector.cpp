@@ -138,12 +138,14 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
     t.min_detect_z = st->get_range("min_detect_z", 0, 100, t.min_detect_z);
     if (t.min_detect_z > t.detect_z) st->fail("min_detect_z", "must be <= detect_z");
     if (auto rb = st->optional_child("rate_bank")) {
-      rb->check_keys({"max_px_s", "step_px_s", "groups", "k_sigma"});
+      rb->check_keys({"max_px_s", "step_px_s", "groups", "k_sigma", "detect_z"});
       auto& b = t.rate_bank;
       b.max_px_s = rb->get_range("max_px_s", 0, 100, b.max_px_s);
       b.step_px_s = rb->get_range("step_px_s", 0.1, 100, b.step_px_s);
       b.groups = static_cast<int>(rb->get_range("groups", 2, 64, b.groups));
       b.k_sigma = rb->get_range("k_sigma", 0, 10, b.k_sigma);
+      b.detect_z = rb->get_range("detect_z", 0, 100, b.detect_z);
+      if (b.detect_z > 0 && b.detect_z < t.extend_z) rb->fail("detect_z", "must be >= small_target.extend_z (or 0)");
       if (rate_hypotheses(b).size() > 254) rb->fail("max_px_s", "more than 254 motions (max_px_s / step_px_s too large)");
       if (rate_bank_margin_px(t) > t.noise_half_px)
         rb->fail("max_px_s", "x integration_window_s (+1 px) must stay within noise_half_px (the pixels the stage reads)");
@@ -379,6 +381,11 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     // radar-only cue), and a target crossing the view faster smears over the integration.
     SmallTargetParams look = stp;  // the seed threshold for this region's size
     look.detect_z = region_detect_z(stp, static_cast<double>(d.window.width) * d.window.height);
+    if (stp.rate_bank.detect_z > 0) {  // the bank's own threshold, lowered for a small region alike
+      SmallTargetParams b = stp;
+      b.detect_z = stp.rate_bank.detect_z;
+      look.rate_bank.detect_z = region_detect_z(b, static_cast<double>(d.window.width) * d.window.height);
+    }
     // The rate bank over the cue's rate_bank.k_sigma box (the whole region without a covariance).
     std::optional<Window> bank_window;
     if (stp.rate_bank.k_sigma > 0 && mahalanobis) {

@@ -392,7 +392,7 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
     cv::minMaxLoc(zmax, &a, &hi);
     cv::minMaxLoc(zmin, &lo, &b);
     res.bank_max_z = std::max(hi, -lo);
-    const double seed = bank_detect_z(p.detect_z, rates.size());
+    const double seed = bank.detect_z > 0 ? bank.detect_z : bank_detect_z(p.detect_z, rates.size());
     const std::size_t first = res.blobs.size();
     find_blobs(zmax, seed, p.extend_z, use, w, res.blobs, +1);
     find_blobs(zmin, seed, p.extend_z, use, w, res.blobs, -1);
@@ -405,12 +405,27 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
       sb.blob.centroid += off;
       sb.blob.bbox += cv::Point(bw.x, bw.y);
       double best = -std::numeric_limits<double>::infinity();
+      std::size_t sb_h = 0;
       for (std::size_t h = 0; h < rates.size(); ++h) {
         double zh = 0;
         for (int g = 0; g < groups; ++g) zh += group_row(g, q.y, shifts[h][g])[q.x];
         if (sb.peak_z < 0) zh = -zh;
-        if (zh > best) best = zh, sb.rate_px_s = rates[h];
+        if (zh > best) best = zh, sb.rate_px_s = rates[h], sb_h = h;
       }
+      // Its centroid: the winning motion's |z|-weighted mean over the 3 x 3 pixels at the peak
+      // (the blob of the largest-z map spreads along the track, where the slower motions score).
+      double sw = 0, sx = 0, sy = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int y = q.y + dy, x = q.x + dx;
+          if (y < 0 || x < 0 || y >= bw.height || x >= bw.width) continue;
+          double zh = 0;
+          for (int g = 0; g < groups; ++g) zh += group_row(g, y, shifts[sb_h][g])[x];
+          zh = sb.peak_z < 0 ? -zh : zh;
+          if (zh <= 0) continue;
+          sw += zh, sx += zh * x, sy += zh * y;
+        }
+      if (sw > 0) sb.blob.centroid = Eigen::Vector2d(sx / sw, sy / sw) + off;
     }
   }
   std::sort(res.blobs.begin(), res.blobs.end(),

@@ -355,3 +355,152 @@ TEST(SmallTarget, ConfigKeysOfTheNoiseEstimateAndTheAreaThreshold) {
   expect_error("small_target: {detect_z: 5, min_detect_z: 6}\n", "min_detect_z");
   expect_error("small_target: {reference_area_px: -1}\n", "reference_area_px");
 }
+
+TEST(SmallTarget, TheRateBankGridAndItsThreshold) {
+  RateBankParams b;
+  EXPECT_TRUE(rate_hypotheses(b).empty()) << "off by default";
+  b.max_px_s = 5;
+  b.step_px_s = 2.5;
+  const auto v = rate_hypotheses(b);
+  // (i, j) in {-2..2}^2, 0 < |(i, j)| <= 2: the 8 neighbours and the 4 at two steps along an axis.
+  ASSERT_EQ(v.size(), 12u);
+  for (const auto& r : v) {
+    EXPECT_GT(r.norm(), 0);
+    EXPECT_LE(r.norm(), 5 + 1e-9);
+    EXPECT_NEAR(std::fmod(std::abs(r.x()), 2.5), 0, 1e-12);
+  }
+  EXPECT_NE(std::find(v.begin(), v.end(), Eigen::Vector2d(-5, 0)), v.end());
+  EXPECT_EQ(std::find(v.begin(), v.end(), Eigen::Vector2d(5, 5)), v.end()) << "7.1 px/s is beyond the grid";
+  // By hand: sqrt(5.5^2 + 2 ln 13) = sqrt(30.25 + 5.1299) = 5.9481.
+  EXPECT_NEAR(bank_detect_z(5.5, 12), 5.9481, 1e-4);
+  EXPECT_DOUBLE_EQ(bank_detect_z(5.5, 0), 5.5);
+  SmallTargetParams p;
+  EXPECT_EQ(rate_bank_margin_px(p), 0);
+  p.rate_bank = b;
+  p.integration_window_s = 1.6;
+  EXPECT_EQ(rate_bank_margin_px(p), 9);  // ceil(5 x 1.6) + 1
+}
+
+namespace {
+// 16 frames 0.1 s apart (reference first), the target moving at `rate` px/s: at `at` in the
+// reference, at at + rate * dt in a frame dt earlier.
+std::vector<ShiftedFrame> moving_frames(const cv::Point2d& at, const cv::Point2d& rate, double flux, int seed0) {
+  std::vector<ShiftedFrame> f;
+  for (int k = 0; k < 16; ++k) {
+    const double dt = -0.1 * k;
+    f.push_back({frame(seed0 + k, 2.0, flux, at + rate * dt), {0, 0}, {0, 0}, dt});
+  }
+  return f;
+}
+}  // namespace
+
+TEST(SmallTarget, TheRateBankFindsATargetTheIntegrationSmears) {
+  // 5 px/s to the right (a motion of the grid): 7.5 px of smear over the 1.6 s at zero rate; a
+  // target of 13 DN in 2 DN noise (z about 2 per frame, 8 integrated when aligned). The side
+  // median keeps the smeared track (one side of the annulus) out of the target's noise.
+  SmallTargetParams p;
+  p.detect_z = 5.5;
+  p.max_frames = 16;
+  p.integration_window_s = 1.6;
+  p.noise_estimate = NoiseEstimate::SideMedian;
+  const Window w{100, 75, 200, 150};
+  const cv::Point2d at(190.0, 140.0), rate(5.0, 0.0);
+  int found_zero = 0, found_bank = 0, placed = 0, rate_ok = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const auto frames = moving_frames(at, rate, 13.0, 300 + 20 * trial);
+    SmallTargetParams off = p;
+    const auto r0 = detect_small_targets(frames, w, off, 1.0);
+    found_zero += peak_at(r0, w, at) > 0 || !r0.blobs.empty();
+    EXPECT_EQ(r0.hypotheses, 0) << "the bank is off";
+    SmallTargetParams on = p;
+    on.rate_bank.max_px_s = 5;
+    on.rate_bank.step_px_s = 2.5;
+    const auto rb = detect_small_targets(frames, w, on, 1.0);
+    EXPECT_EQ(rb.hypotheses, 12);
+    if (rb.blobs.empty()) continue;
+    ++found_bank;
+    const SmallBlob& b = rb.blobs.front();
+    // The centroid is the target at the reference frame's time, not the middle of its track.
+    placed += (b.blob.centroid + Eigen::Vector2d(w.x, w.y) - Eigen::Vector2d(at.x, at.y)).norm() < 1.5;
+    rate_ok += (b.rate_px_s - Eigen::Vector2d(rate.x, rate.y)).norm() <= 2.5 * std::sqrt(0.5) + 1e-9;
+    EXPECT_GE(std::abs(b.peak_z), bank_detect_z(p.detect_z, 12));
+  }
+  EXPECT_LE(found_zero, 1) << "smeared over 6 px the integration misses it";
+  EXPECT_GE(found_bank, 5);
+  EXPECT_EQ(placed, found_bank);
+  EXPECT_EQ(rate_ok, found_bank) << "the nearest motion of the grid (or a neighbour of it)";
+}
+
+TEST(SmallTarget, TheRateBankStaysQuietOnNoiseAndAStepAndNeedsFrameTimes) {
+  SmallTargetParams p;
+  p.detect_z = 5.5;
+  p.max_frames = 16;
+  p.integration_window_s = 1.6;
+  p.noise_estimate = NoiseEstimate::SideMedian;
+  p.rate_bank.max_px_s = 5;
+  const Window w{50, 50, 300, 200};
+  int blobs = 0, ran = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    std::vector<ShiftedFrame> frames = moving_frames({0, 0}, {0, 0}, 0, 500 + 20 * trial);
+    // A 30 DN horizon-like step across the region, fixed in the frames (rounding jitter of
+    // +-1 px in alternate frames, as the own-ship's compensation leaves it).
+    for (int k = 0; k < 16; ++k) {
+      cv::Mat1f f;
+      frames[k].image.convertTo(f, CV_32F);
+      const int edge = 160 + (k % 2);
+      f(cv::Rect(0, edge, f.cols, f.rows - edge)) -= 30.0f;
+      f.convertTo(frames[k].image, CV_8U);
+    }
+    const auto r = detect_small_targets(frames, w, p, 1.0);
+    ran += r.hypotheses > 0;
+    for (const auto& b : r.blobs) blobs += b.elongation < 4;  // compact: a candidate the horizon test would keep
+  }
+  EXPECT_EQ(ran, 4);
+  EXPECT_EQ(blobs, 0) << "the step's residual is not moved onto the clean sky's noise";
+  // Without frame times no motion can be placed: the bank does not run.
+  std::vector<ShiftedFrame> untimed = moving_frames({0, 0}, {0, 0}, 0, 900);
+  for (auto& f : untimed) f.dt_s = 0;
+  EXPECT_EQ(detect_small_targets(untimed, w, p, 1.0).hypotheses, 0);
+  // A motion larger than the pixels the stage reads is refused.
+  SmallTargetParams big = p;
+  big.rate_bank.max_px_s = 12;  // 12 x 1.6 + 1 > 16
+  EXPECT_THROW(detect_small_targets(moving_frames({0, 0}, {0, 0}, 0, 950), w, big, 1.0), std::invalid_argument);
+}
+
+TEST(SmallTarget, TheRateBankOverItsWindowOnlyAndItsConfigKeys) {
+  SmallTargetParams p;
+  p.detect_z = 5.5;
+  p.max_frames = 16;
+  p.integration_window_s = 1.6;
+  p.noise_estimate = NoiseEstimate::SideMedian;
+  p.rate_bank.max_px_s = 5;
+  const Window w{100, 75, 200, 150};
+  const cv::Point2d at(190.0, 140.0), rate(5.0, 0.0);
+  const auto frames = moving_frames(at, rate, 13.0, 300);
+  ASSERT_FALSE(detect_small_targets(frames, w, p, 1.0).blobs.empty());
+  const auto inside = detect_small_targets(frames, w, p, 1.0, Window{170, 120, 40, 40});
+  ASSERT_FALSE(inside.blobs.empty());
+  EXPECT_NEAR(inside.blobs.front().blob.centroid.x() + w.x, at.x, 1.5) << "region coordinates";
+  EXPECT_NEAR(inside.blobs.front().peak_at.y() + w.y, at.y, 1.5);
+  EXPECT_TRUE(detect_small_targets(frames, w, p, 1.0, Window{100, 75, 40, 40}).blobs.empty()) << "the target is outside";
+
+  const auto d = detector_params_from_config(dsaa::config::Config::from_string(
+      "small_target: {max_span_px: 20, integration_window_s: 1.6, rate_bank: {max_px_s: 5, step_px_s: 2.5, groups: 4, k_sigma: 2}}\n",
+      "eo.yaml"));
+  EXPECT_DOUBLE_EQ(d.small_target.rate_bank.max_px_s, 5);
+  EXPECT_DOUBLE_EQ(d.small_target.rate_bank.step_px_s, 2.5);
+  EXPECT_EQ(d.small_target.rate_bank.groups, 4);
+  EXPECT_DOUBLE_EQ(d.small_target.rate_bank.k_sigma, 2);
+  auto expect_error = [](const std::string& yaml, const std::string& key) {
+    try {
+      detector_params_from_config(dsaa::config::Config::from_string(yaml, "eo.yaml"));
+      ADD_FAILURE() << "accepted: " << yaml;
+    } catch (const dsaa::config::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  expect_error("small_target: {integration_window_s: 1.6, rate_bank: {max_px_s: 12}}\n", "max_px_s");  // beyond noise_half_px
+  expect_error("small_target: {rate_bank: {max_px_s: 50, step_px_s: 0.5}}\n", "max_px_s");            // too many motions
+  expect_error("small_target: {rate_bank: {groups: 1}}\n", "groups");
+  expect_error("small_target: {rate_bank: {speed: 1}}\n", "speed");
+}

@@ -50,6 +50,8 @@ struct RateBankParams {
   int groups = 4;         // [-] consecutive groups of frames, each placed at its mean time
   double k_sigma = 0;     // [-] the detector runs the bank over the cue's k-sigma box only (plus half the
                           //     largest intruder); 0 = the whole search region
+  double detect_z = 0;    // [-] the bank's seed threshold (the detector lowers it for a small region as it
+                          //     does detect_z); 0 = bank_detect_z(detect_z, motions)
 };
 
 /// The grid's motions: step_px_s * (i, j) for integer i, j, 0 < |(i, j)| * step <= max_px_s.
