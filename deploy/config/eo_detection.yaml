@@ -59,6 +59,10 @@ detector:
   # horizon's step beside an intruder fills one side only); detect_z 5.75 keeps the margin of 5.5 over the ring's
   # target-free tail (largest |z| 4.98 ring, 5.21 side median: ctest -R test_eo_rendered_sky -V); regions smaller
   # than the 200 x 200 px that threshold was set on seed lower, at the same false-alarm chance per region.
+  # Rate bank: when the integration at the cue's assumed rate (zero for a radar-only cue) finds nothing, the 16 frames
+  # in 4 groups are summed along 12 image motions up to 5 px/s (0.2 deg/s) over the cue's 2-sigma box; seeded at 5.95,
+  # 0.52 over the bank's target-free tail (5.43), the margin detect_z keeps over the integration's. It replaces the
+  # single-frame fallback (fallback_extra_z applies only where the bank cannot run).
   small_target: {max_span_px: 20, filter_sigma_px: 1.0, background_sigma_px: 2.0, guard_half_px: 3, noise_half_px: 16,
                  detect_z: 5.75, extend_z: 3.0, max_frames: 16, integration_window_s: 1.6, min_noise: 0.02, fallback_extra_z: 1.0,
                  noise_estimate: side_median, reference_area_px: 40000, rate_bank: {max_px_s: 5, step_px_s: 2.5, groups: 4, k_sigma: 2, detect_z: 5.95}}

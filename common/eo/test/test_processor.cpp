@@ -222,6 +222,44 @@ TEST(EoProcessor, PreciseCuesGiveTheLineOfSightRate) {
   EXPECT_EQ(a.detection.frames_used, 16);
 }
 
+TEST(EoProcessor, TheRateBankFindsACrossingTargetForARadarOnlyCue) {
+  // A radar-only cue (1 deg, no precise cues: rate taken as zero) on a faint target crossing at
+  // 0.2 deg/s in NED (4.8 px/s here): smeared over 7.7 px in the integration. The processor gives
+  // the detector the frames' times, so the rate bank sums them along its motions and finds it.
+  const auto cam = pan();
+  auto los_at = [](int64_t t) { return core::los_unit(core::deg_to_rad(2.0 + 0.2 * core::ns_to_s(t - kT0)), 0.5 * kDeg); };
+  eo::StoreFrameSource src(1, 20);
+  for (int k = 0; k < 16; ++k) {
+    const int64_t t = kT0 - (15 - k) * kFrameNs;
+    const auto uv = cam.project_brf(los_at(t));
+    push(src, 0, sky(120 + k, 150, 2, {{{uv->x(), uv->y()}, 14}}), t);
+  }
+  const core::Rae r = core::cartesian_to_rae(los_at(kT0));
+  eo::Request q = request_at(cam, {640, 480}, 1.0);
+  q.azimuth_rad = r.azimuth_rad + 0.3 * kDeg;  // the cue's error
+  q.elevation_rad = r.elevation_rad - 0.2 * kDeg;
+  const auto truth = cam.project_brf(los_at(kT0));
+  auto cfg = eo_config();
+  cfg.cameras[0].detector.small_target.detect_z = 5.75;
+  cfg.cameras[0].detector.small_target.noise_estimate = vision::NoiseEstimate::SideMedian;
+  cfg.cameras[0].detector.small_target.fallback_extra_z = 10;  // no single-frame look either
+  eo::Processor plain(cfg);
+  const eo::Answer a0 = plain.answer(q, src);
+  EXPECT_NE(a0.status, eo::Status::Detected) << "smeared: the integration at zero rate misses it";
+  EXPECT_EQ(a0.detection.rate_hypotheses, 0);
+  cfg.cameras[0].detector.small_target.rate_bank.max_px_s = 5;
+  eo::Processor banked(cfg);
+  const eo::Answer a = banked.answer(q, src);
+  ASSERT_EQ(a.status, eo::Status::Detected) << a.reason;
+  EXPECT_EQ(a.detection.rate_hypotheses, 12);
+  EXPECT_EQ(a.detection.frames_used, 16);
+  EXPECT_NEAR(a.detection.centroid_px.x(), truth->x(), 1.5);
+  EXPECT_NEAR(a.detection.centroid_px.y(), truth->y(), 1.5);
+  // The motion found: the target moves to +u (azimuth grows), about 4.8 px/s.
+  EXPECT_GT(a.detection.rate_px_s.x(), 2.0);
+  EXPECT_LE(std::abs(a.detection.rate_px_s.y()), 2.5);
+}
+
 TEST(EoProcessor, TheHorizonTestLooksAtTheShape) {
   // A compact aircraft on the true horizon is detected; a bar along the horizon is a fragment.
   const auto cam = pan();

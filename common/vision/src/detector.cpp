@@ -396,11 +396,7 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     SmallTargetResult st = detect_small_targets(frames, d.window, look, p_.intensity_scale_16bit, bank_window);
     d.threshold = look.detect_z;
     d.frames_integrated = st.frames_used;
-    if (!st.z.empty()) {
-      double lo = 0, hi = 0;
-      cv::minMaxLoc(st.z, &lo, &hi);
-      d.integration_max_z = std::max(hi, -lo);
-    }
+    d.integration_max_z = st.max_abs_z;
     d.rate_hypotheses = st.hypotheses;
     d.rate_bank_max_z = st.bank_max_z;
     small = std::move(st.blobs);

@@ -42,14 +42,16 @@ struct Work {
   // the rate bank (step 5)
   std::vector<cv::Mat1f> group_e;
   std::vector<cv::Mat1f> group_z;
-  cv::Mat1f bank_var, bank_z, bank_zmin, bank_row;
+  cv::Mat1f bank_var, bank_inv, bank_z, bank_zmin, bank_row;
+  std::vector<cv::Mat_<uint16_t>> group_sum16;
 };
 
 // The mean of frames [k0, k1) (of `use` in all) over `rect` (reference-frame coordinates, each
 // frame read at rect + its shift), 8-bit frames summed exactly in 16-bit integers and converted
-// once, 16-bit ones accumulated in float; scaled by scale_16bit for 16-bit frames.
+// once (not when !convert: the sum stays in w.sum16), 16-bit ones accumulated in float; scaled by
+// scale_16bit for 16-bit frames.
 void accumulate_frames(const std::vector<ShiftedFrame>& frames, int k0, int k1, int use, const cv::Rect& rect,
-                       double scale_16bit, Work& w, cv::Mat1f& out) {
+                       double scale_16bit, Work& w, cv::Mat1f& out, bool convert = true) {
   const bool eight = frames[0].image.depth() == CV_8U;
   cv::Mat_<uint16_t>& sum = w.sum16;
   if (eight) {
@@ -74,8 +76,11 @@ void accumulate_frames(const std::vector<ShiftedFrame>& frames, int k0, int k1, 
       for (int c = 0; c < sum.cols; ++c) dst[c] = static_cast<uint16_t>(dst[c] + src[c]);  // vectorised (-O3)
     }
   }
-  if (eight) sum.convertTo(out, CV_32F, 1.0 / use);
-  else out *= static_cast<float>(scale_16bit / use);
+  if (eight) {
+    if (convert) sum.convertTo(out, CV_32F, 1.0 / use);
+  } else {
+    out *= static_cast<float>(scale_16bit / use);
+  }
 }
 
 // The difference of Gaussians of src over `inner` (a view: the filters read the real pixels
@@ -91,13 +96,11 @@ void band_pass(const cv::Mat1f& src, const cv::Rect& inner, const SmallTargetPar
   cv::subtract(w.s1, w.s2, out);
 }
 
-// Blobs of each sign in z: the 8-connected pixels with sign * z >= grow around a seed (a pixel
+// Blobs of each sign in z (its extremes zmin, zmax): the 8-connected pixels with sign * z >= grow around a seed (a pixel
 // with sign * z >= seed), grown from the seeds only (most regions have no seed, and a labelling
 // of the whole region cost a fifth of the answer). only_sign +1 or -1: the blobs of that sign only.
-void find_blobs(const cv::Mat1f& z, double seed, double grow, int frames, Work& w, std::vector<SmallBlob>& out,
-                int only_sign = 0) {
-  double zmin = 0, zmax = 0;
-  cv::minMaxLoc(z, &zmin, &zmax);
+void find_blobs(const cv::Mat1f& z, double zmin, double zmax, double seed, double grow, int frames, Work& w,
+                std::vector<SmallBlob>& out, int only_sign = 0) {
   cv::Mat1b& seen = w.seen;
   std::vector<cv::Point>& stack = w.stack;
   for (int sign : {+1, -1}) {
@@ -243,7 +246,20 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
   const int e0 = pad - n;  // e(0, 0) is acc(e0, e0)
   const cv::Rect inner(e0, e0, region.width + 2 * n, region.height + 2 * n);
   cv::Mat1f& e = w.e;
-  accumulate_frames(frames, 0, use, use, padded, scale_16bit, w, acc);
+  // With the bank, 8-bit frames are summed per group first (kept for step 5) and the groups added.
+  const bool group_sums = banked && frames[0].image.depth() == CV_8U;
+  if (!group_sums) {
+    accumulate_frames(frames, 0, use, use, padded, scale_16bit, w, acc);
+  } else {
+    w.group_sum16.resize(static_cast<std::size_t>(groups));
+    for (int g = 0; g < groups; ++g) {
+      accumulate_frames(frames, g * use / groups, (g + 1) * use / groups, use, padded, scale_16bit, w, acc, false);
+      w.sum16.copyTo(w.group_sum16[g]);  // the integer sum accumulate_frames left
+    }
+    cv::Mat_<uint16_t>& total = w.sum16;
+    for (int g = 0; g + 1 < groups; ++g) total += w.group_sum16[g];  // the last group's sum is in it already
+    total.convertTo(acc, CV_32F, 1.0 / use);
+  }
   band_pass(acc, inner, p, w, e);
 
   // 4. z = residual / local RMS of the residual on the annulus between the guard and n (full
@@ -310,7 +326,12 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
     std::nth_element(rms_sample.begin(), mid, rms_sample.end());
     res.noise_dn = *mid;
   }
-  find_blobs(res.z, p.detect_z, p.extend_z, use, w, res.blobs);
+  {
+    double zmin = 0, zmax = 0;
+    cv::minMaxLoc(res.z, &zmin, &zmax);
+    res.max_abs_z = std::max(zmax, -zmin);
+    find_blobs(res.z, zmin, zmax, p.detect_z, p.extend_z, use, w, res.blobs);
+  }
 
   // 5. The rate bank, when the integration at the given shifts finds nothing: the frames in
   // `groups` consecutive groups, each group's band-pass (the filter is linear: the band-pass of
@@ -332,7 +353,11 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
     const cv::Rect grown(n - m + bw.x, n - m + bw.y, bw.width + 2 * m, bw.height + 2 * m);  // in e
     const cv::Rect gread(region.x + bw.x - m - blur, region.y + bw.y - m - blur, grown.width + 2 * blur, grown.height + 2 * blur);
     for (int g = 0; g + 1 < groups; ++g) {
-      accumulate_frames(frames, g * use / groups, (g + 1) * use / groups, use, gread, scale_16bit, w, acc);
+      if (group_sums) {
+        w.group_sum16[g](gread - padded.tl()).convertTo(acc, CV_32F, 1.0 / use);
+      } else {
+        accumulate_frames(frames, g * use / groups, (g + 1) * use / groups, use, gread, scale_16bit, w, acc);
+      }
       band_pass(acc, cv::Rect(blur, blur, grown.width, grown.height), p, w, w.group_e[g]);
     }
     cv::Mat1f& last = w.group_e[groups - 1];
@@ -346,7 +371,8 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
     cv::copyMakeBorder(w.rms, rms_pad, m, m, m, m, cv::BORDER_REPLICATE);
     rms_pad = rms_pad(cv::Rect(bw.x, bw.y, bw.width + 2 * m, bw.height + 2 * m));
     w.group_z.resize(static_cast<std::size_t>(groups));
-    for (int g = 0; g < groups; ++g) cv::divide(w.group_e[g], rms_pad, w.group_z[g]);
+    cv::divide(1.0, rms_pad, w.bank_inv);
+    for (int g = 0; g < groups; ++g) cv::multiply(w.group_e[g], w.bank_inv, w.group_z[g]);
     cv::Mat1f& zmax = w.bank_z;
     cv::Mat1f& zmin = w.bank_zmin;
     zmax.create(bw.height, bw.width);
@@ -394,8 +420,8 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
     res.bank_max_z = std::max(hi, -lo);
     const double seed = bank.detect_z > 0 ? bank.detect_z : bank_detect_z(p.detect_z, rates.size());
     const std::size_t first = res.blobs.size();
-    find_blobs(zmax, seed, p.extend_z, use, w, res.blobs, +1);
-    find_blobs(zmin, seed, p.extend_z, use, w, res.blobs, -1);
+    find_blobs(zmax, 0, hi, seed, p.extend_z, use, w, res.blobs, +1);
+    find_blobs(zmin, lo, 0, seed, p.extend_z, use, w, res.blobs, -1);
     const Eigen::Vector2d off(bw.x, bw.y);
     // Each blob's motion: the one with the largest |z| at its peak pixel.
     for (std::size_t i = first; i < res.blobs.size(); ++i) {

@@ -119,6 +119,7 @@ struct SmallTargetResult {
   std::vector<SmallBlob> blobs;      // strongest first (|peak_z|)
   int frames_used = 0;
   double noise_dn = 0;               // [8-bit DN] median local RMS over the region
+  double max_abs_z = 0;              // [-] the largest |z| over the region
   int hypotheses = 0;                // the rate bank's motions tried (0: it did not run)
   double bank_max_z = 0;             // [-] the largest |z| over them and the region
 };
