@@ -2,7 +2,7 @@
 // frame store, as the eo_detection service runs it. Goals: the answer incl. multi-frame work
 // <= 1 ms CPU per cue; whole-frame detection <= 2 ms per 1280 x 960 frame on one core.
 //   - acquisition: a radar-only cue (1.5 deg sigma: a ~250 px region), 16 frames integrated;
-//     on empty sky the single-frame fallback look runs as well
+//     on empty sky the rate bank runs as well (and within fallback_max_range_m the single-frame look)
 //   - locked: an EO-aided cue (0.05 deg sigma: the minimum region), 16 frames
 //   - thesis window: the 150 x 100 window law, edge labeling, one frame
 //   - whole frame: the small-target stage over the whole 1280 x 960 frame, one frame
@@ -107,6 +107,15 @@ void BM_Answer_AcquisitionEmptySky(benchmark::State& st) {
   run(st, p, q);
 }
 BENCHMARK(BM_Answer_AcquisitionEmptySky)->Unit(benchmark::kMicrosecond);
+
+// The same at 1.5 km: within fallback_max_range_m the single-frame look follows the bank.
+void BM_Answer_AcquisitionEmptySkyNear(benchmark::State& st) {
+  eo::Processor p(deployed());
+  auto q = cue(1.5, 1500);
+  q.elevation_rad -= dsaa::core::deg_to_rad(8);
+  run(st, p, q);
+}
+BENCHMARK(BM_Answer_AcquisitionEmptySkyNear)->Unit(benchmark::kMicrosecond);
 
 void BM_Answer_Locked(benchmark::State& st) {
   eo::Processor p(deployed());

@@ -127,13 +127,14 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
   if (auto st = c.optional_child("small_target")) {
     st->check_keys({"max_span_px", "filter_sigma_px", "background_sigma_px", "guard_half_px", "noise_half_px",
                     "detect_z", "extend_z", "max_frames", "integration_window_s", "min_noise", "fallback_extra_z", "noise_estimate",
-                    "reference_area_px", "min_detect_z", "rate_bank"});
+                    "reference_area_px", "min_detect_z", "rate_bank", "fallback_max_range_m"});
     auto& t = p.small_target;
     t.max_span_px = st->get_range("max_span_px", 0, 1000, t.max_span_px);
     read_filter_stage(*st, t);
     t.max_frames = static_cast<int>(st->get_range("max_frames", 1, 64, t.max_frames));
     t.integration_window_s = st->get_range("integration_window_s", 0, 10, t.integration_window_s);
     t.fallback_extra_z = st->get_range("fallback_extra_z", 0, 10, t.fallback_extra_z);
+    t.fallback_max_range_m = st->get_range("fallback_max_range_m", 0, 1e5, t.fallback_max_range_m);
     t.reference_area_px = st->get_range("reference_area_px", 0, 1e8, t.reference_area_px);
     t.min_detect_z = st->get_range("min_detect_z", 0, 100, t.min_detect_z);
     if (t.min_detect_z > t.detect_z) st->fail("min_detect_z", "must be <= detect_z");
@@ -403,13 +404,28 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
     // Then the reference frame alone, at a higher threshold (a second look, more false alarms).
     // A quarter of the frames as an intermediate look found nothing more on the NRC and built-in
     // sets and cost a third more per acquisition cue (CHANGELOG.md).
-    // Not after the rate bank: its motions are what the fallback stands in for (NRC open loop,
-    // odd intercepts, seed 1: correct within 3 km 68.8 % with the fallback after the bank, 68.1 %
-    // without, at a third of an empty-sky answer; docs/eo_detection.md).
-    if (small.empty() && st.frames_used > 1 && st.hypotheses == 0) {
+    // Only within fallback_max_range_m (one frame shows nothing of a VLA beyond), and after the
+    // rate bank over its window only: the bank's motions stand in for it where the crossing is
+    // slow, the single frame catches the fast close ones (docs/eo_detection.md, "Rate bank").
+    const bool near = !(stp.fallback_max_range_m > 0) || cue.range_m <= stp.fallback_max_range_m;
+    if (small.empty() && st.frames_used > 1 && near) {
       SmallTargetParams again = look;
       again.detect_z += stp.fallback_extra_z;
-      small = detect_small_targets({frames.front()}, d.window, again, p_.intensity_scale_16bit).blobs;
+      Window look_at = d.window;
+      if (st.hypotheses > 0 && bank_window) {
+        const cv::Rect b = cv::Rect(bank_window->x, bank_window->y, bank_window->width, bank_window->height) &
+                           cv::Rect(d.window.x, d.window.y, d.window.width, d.window.height);
+        look_at = Window{b.x, b.y, b.width, b.height};
+      }
+      if (!look_at.empty()) {
+        small = detect_small_targets({frames.front()}, look_at, again, p_.intensity_scale_16bit).blobs;
+        for (SmallBlob& b : small) {  // into the search region's coordinates
+          const Eigen::Vector2d o(look_at.x - d.window.x, look_at.y - d.window.y);
+          b.blob.centroid += o;
+          b.peak_at += o;
+          b.blob.bbox += cv::Point(look_at.x - d.window.x, look_at.y - d.window.y);
+        }
+      }
     }
     const Eigen::Vector2d at(d.window.x, d.window.y);
     small.erase(std::remove_if(small.begin(), small.end(),

@@ -503,4 +503,8 @@ TEST(SmallTarget, TheRateBankOverItsWindowOnlyAndItsConfigKeys) {
   expect_error("small_target: {rate_bank: {max_px_s: 50, step_px_s: 0.5}}\n", "max_px_s");            // too many motions
   expect_error("small_target: {rate_bank: {groups: 1}}\n", "groups");
   expect_error("small_target: {rate_bank: {speed: 1}}\n", "speed");
+  EXPECT_DOUBLE_EQ(detector_params_from_config(dsaa::config::Config::from_string("small_target: {fallback_max_range_m: 2000}\n", "eo.yaml"))
+                       .small_target.fallback_max_range_m,
+                   2000);
+  expect_error("small_target: {fallback_max_range_m: -1}\n", "fallback_max_range_m");
 }

@@ -78,6 +78,8 @@ struct SmallTargetParams {
                                    //     residual of 2 DN white noise over 16 frames is 0.1 DN
   double fallback_extra_z = 0.5;   // [-] the detector's fallback look (the reference frame alone,
                                    //     when the integration finds nothing) needs detect_z plus this
+  double fallback_max_range_m = 0; // [m] ... and runs only for cues this close (0: any range); after the
+                                   //     rate bank, over the bank's window only
   double reference_area_px = 0;    // [px^2] region area detect_z is set for: a smaller region seeds at
                                    //     region_detect_z (the same false-alarm chance per region); 0 = off
   double min_detect_z = 0;         // [-] ... but never below this
