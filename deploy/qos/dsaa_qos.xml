@@ -45,6 +45,8 @@
       <transport_descriptor>
         <transport_id>dsaa_udp_loopback</transport_id>
         <type>UDPv4</type>
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
         <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
       </transport_descriptor>
       <!-- UDP on the box's link: the whitelist is dds.interfaces (env DSAA_DDS_INTERFACES),

@@ -1,6 +1,7 @@
 #include "dsaa/runtime/participant.hpp"
 
 #include <arpa/inet.h>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/TCPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -13,10 +14,14 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
+#include <cstdio>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <set>
+#include <thread>
 
 namespace dsaa::runtime {
 
@@ -173,6 +178,119 @@ std::string apply_discovery_servers(DomainParticipantQos& qos, const std::string
 
 }  // namespace
 
+/// Follows the remote participants of the domain (discovery and, secured, authentication), so a
+/// pair that discovered each other but whose handshake never completed can be seen
+/// (docs/security.md, "Start-up").
+class PeerWatch : public DomainParticipantListener {
+ public:
+  void on_participant_discovery(DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using D = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    const std::string guid = prefix(info.info.m_guid);
+    PeerState copy;
+    std::string event;
+    {
+      std::lock_guard<std::mutex> l(m_);
+      if (info.status == D::DISCOVERED_PARTICIPANT) {
+        PeerState& p = peers_[guid];
+        p = PeerState{};
+        p.guid = guid;
+        p.name = info.info.m_participantName.to_string();
+        for (const auto& prop : info.info.identity_token_.properties())
+          if (prop.name() == "dds.cert.sn") p.subject = prop.value();
+        p.discovered_s = now_s();
+        // Authentication (or its refusal) and the remote's endpoints can come before the
+        // discovery is reported to the user.
+        auto early = early_auth_.find(guid);
+        if (early != early_auth_.end()) {
+          p.authenticated_s = early->second;
+          early_auth_.erase(early);
+        }
+        p.refused = early_refused_.erase(guid) > 0;
+        p.endpoints_seen = with_endpoints_.count(guid) > 0;
+        copy = p;
+        event = "discovered";
+      } else if (info.status == D::REMOVED_PARTICIPANT || info.status == D::DROPPED_PARTICIPANT) {
+        auto it = peers_.find(guid);
+        if (it == peers_.end()) return;
+        copy = it->second;
+        peers_.erase(it);
+        event = info.status == D::REMOVED_PARTICIPANT ? "removed" : "dropped";
+      } else {
+        return;
+      }
+    }
+    notify(event, copy);
+  }
+
+  void onParticipantAuthentication(DomainParticipant*, eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    using A = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo;
+    const std::string guid = prefix(info.guid);
+    PeerState copy;
+    {
+      std::lock_guard<std::mutex> l(m_);
+      auto it = peers_.find(guid);
+      if (it == peers_.end()) {
+        if (info.status == A::AUTHORIZED_PARTICIPANT) early_auth_[guid] = now_s();
+        else early_refused_.insert(guid);
+        return;
+      }
+      if (info.status == A::AUTHORIZED_PARTICIPANT) it->second.authenticated_s = now_s();
+      else it->second.refused = true;
+      copy = it->second;
+    }
+    notify(info.status == A::AUTHORIZED_PARTICIPANT ? "authenticated" : "refused", copy);
+  }
+
+  // A remote endpoint reaches us through the remote's (secured: encrypted) endpoint discovery,
+  // which it sends only once it has authenticated us: proof that the pair works both ways.
+  void on_subscriber_discovery(DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+    endpoint_seen(info.info.guid());
+  }
+  void on_publisher_discovery(DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    endpoint_seen(info.info.guid());
+  }
+
+  std::vector<PeerState> peers() const {
+    std::lock_guard<std::mutex> l(m_);
+    std::vector<PeerState> out;
+    for (const auto& [g, p] : peers_) out.push_back(p);
+    return out;
+  }
+  void set_handler(std::function<void(const std::string&, const PeerState&)> f) {
+    std::lock_guard<std::mutex> l(handler_m_);
+    handler_ = std::move(f);
+  }
+  static double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+ private:
+  static std::string prefix(const eprosima::fastrtps::rtps::GUID_t& g) {
+    std::string s;
+    char b[3];
+    for (auto v : g.guidPrefix.value) {
+      std::snprintf(b, sizeof b, "%02x", v);
+      s += b;
+    }
+    return s;
+  }
+  void endpoint_seen(const eprosima::fastrtps::rtps::GUID_t& endpoint) {
+    const std::string guid = prefix(endpoint);
+    std::lock_guard<std::mutex> l(m_);
+    with_endpoints_.insert(guid);
+    auto it = peers_.find(guid);
+    if (it != peers_.end()) it->second.endpoints_seen = true;
+  }
+  void notify(const std::string& event, const PeerState& p) {
+    std::lock_guard<std::mutex> l(handler_m_);
+    if (handler_) handler_(event, p);
+  }
+  mutable std::mutex m_;
+  std::map<std::string, PeerState> peers_;
+  std::map<std::string, double> early_auth_;
+  std::set<std::string> early_refused_, with_endpoints_;
+  std::mutex handler_m_;
+  std::function<void(const std::string&, const PeerState&)> handler_;
+};
+
 bool parse_switch(const std::string& value, const std::string& what) {
   std::string v = value;
   std::transform(v.begin(), v.end(), v.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -216,17 +334,77 @@ Participant::Participant(const std::string& name, int domain_id, const std::stri
   if (const char* ds = std::getenv("DSAA_DISCOVERY_SERVERS"); ds && *ds) transports_ += "; " + apply_discovery_servers(pqos, ds);
   pqos.name(name);
   if (security_.enabled) apply_security(pqos, security_);
-  participant_ = factory->create_participant(domain_id, pqos);
-  if (!participant_)
-    throw DdsError("cannot create DDS participant on domain " + std::to_string(domain_id) +
-                   (security_.enabled ? " (DDS Security refused identity '" + security_.identity + "' in " + security_.dir +
-                                            ": certificate, key, governance or permissions not valid for this CA and domain? "
-                                            "remake them with scripts/dds_secrets.py)"
-                                      : ""));
+  create_domain_participant(pqos);
+  if (security_.enabled) join_check(pqos);
   publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create DDS publisher/subscriber");
   live_thread_ = std::thread([this] { liveliness_loop(); });
+}
+
+void Participant::create_domain_participant(const DomainParticipantQos& qos) {
+  watch_ = std::make_unique<PeerWatch>();
+  // The listener takes no status of the participant's entities (StatusMask::none()): it sees
+  // only participant and endpoint discovery and authentication, which no mask filters.
+  participant_ = DomainParticipantFactory::get_instance()->create_participant(domain_id_, qos, watch_.get(), StatusMask::none());
+  if (!participant_)
+    throw DdsError("cannot create DDS participant on domain " + std::to_string(domain_id_) +
+                   (security_.enabled ? " (DDS Security refused identity '" + security_.identity + "' in " + security_.dir +
+                                            ": certificate, key, governance or permissions not valid for this CA and domain? "
+                                            "remake them with scripts/dds_secrets.py)"
+                                      : ""));
+}
+
+void Participant::join_check(const DomainParticipantQos& qos) {
+  const double t0 = PeerWatch::now_s();
+  double joined_at = t0;
+  for (;;) {
+    std::vector<PeerState> stuck;
+    bool ready = false;
+    double now = t0;
+    for (;;) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      now = PeerWatch::now_s();
+      stuck.clear();
+      int waiting = 0, authenticated = 0;
+      for (const auto& p : watch_->peers()) {
+        // Only peers with an identity of a CA the plugin accepts: a participant without DDS
+        // Security (no identity token) or one the plugin refused never authenticates, by design.
+        if (p.subject.empty() || p.refused) continue;
+        if (p.authenticated()) {
+          ++authenticated;
+          continue;
+        }
+        ++waiting;
+        if (now - p.discovered_s >= kJoinStuckS) stuck.push_back(p);
+      }
+      join_.peers = authenticated;
+      if (!waiting && now - joined_at >= kJoinMinS) {
+        ready = true;
+        break;
+      }
+      if (!stuck.empty() || now - t0 >= kJoinMaxS) break;
+    }
+    join_.join_s = now - t0;
+    if (ready) return;
+    for (const auto& p : stuck) {
+      char b[64];
+      std::snprintf(b, sizeof b, " %.1f s unauthenticated", now - p.discovered_s);
+      join_.stuck.push_back((p.name.empty() ? p.guid : p.name) + " (" + p.subject + ")" + b);
+    }
+    if (join_.rejoins >= kJoinMaxRejoins || now - t0 >= kJoinMaxS) {
+      join_.complete = false;
+      return;
+    }
+    // Made anew: a new GUID prefix, so every peer discovers a new participant and starts a new
+    // handshake with it; the old one's announcement of its removal ends its pairs.
+    ++join_.rejoins;
+    participant_->set_listener(nullptr);
+    DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    participant_ = nullptr;
+    create_domain_participant(qos);
+    joined_at = PeerWatch::now_s();
+  }
 }
 
 void Participant::add_live_writer(DataWriter* w) {
@@ -264,8 +442,22 @@ Participant::~Participant() {
   if (live_thread_.joinable()) live_thread_.join();
   if (!participant_) return;
   participant_->delete_contained_entities();
+  participant_->set_listener(nullptr);
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
+
+std::vector<PeerState> Participant::peers() const { return watch_->peers(); }
+
+std::vector<PeerState> Participant::unauthenticated_peers(double after_s) const {
+  std::vector<PeerState> out;
+  if (!security_.enabled) return out;
+  const double now = PeerWatch::now_s();
+  for (auto& p : watch_->peers())
+    if (!p.subject.empty() && !p.authenticated() && !p.refused && now - p.discovered_s >= after_s) out.push_back(p);
+  return out;
+}
+
+void Participant::set_peer_handler(std::function<void(const std::string&, const PeerState&)> f) { watch_->set_handler(std::move(f)); }
 
 Topic* Participant::topic_for(const std::string& topic, TypeSupport type) {
   std::lock_guard<std::mutex> l(m_);

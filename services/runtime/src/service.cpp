@@ -145,6 +145,12 @@ Service::Service(const std::string& default_name, const Options& opts)
     (void)config_.optional_child("topics");  // topics.<key> are read by topic(); must be a map
 
     participant_ = std::make_unique<Participant>(name_, dds.domain_id, dds.qos_file, dds.profile, dds.interfaces, dds.security);
+    if (dds.security.enabled) {
+      participant_->set_peer_handler([log = log_](const std::string& event, const PeerState& p) {
+        log->debug("DDS peer '{}' {} ({}): {}", p.name, p.guid, p.subject.empty() ? "no identity" : p.subject, event);
+      });
+      report_join();
+    }
     health_writer_ = participant_->writer<msg::HealthPubSubType>("dsaa/health", "health", nullptr);
   } catch (...) {
     health_writer_.reset();
@@ -172,6 +178,30 @@ Service::~Service() {
 }
 
 std::string Service::resolve_path(const std::string& p) const { return config_.resolve_path(p); }
+
+void Service::report_join() {
+  const JoinReport& j = participant_->join_report();
+  counters_.add("dds.rejoins", static_cast<uint64_t>(j.rejoins));
+  std::string stuck;
+  for (const auto& s : j.stuck) stuck += (stuck.empty() ? "" : "; ") + s;
+  if (j.rejoins > 0)
+    log_->warn("DDS Security: participant made anew {} time(s): handshake never completed with {} (Fast DDS 2.9.1; "
+               "docs/security.md, Start-up)", j.rejoins, stuck);
+  if (!j.complete)
+    log_->warn("DDS Security: joined with peers still unauthenticated after {:.1f} s and {} rejoin(s): {}", j.join_s, j.rejoins, stuck);
+  log_->info("DDS Security: joined in {:.2f} s, {} peer(s) authenticated, {} rejoin(s)", j.join_s, j.peers, j.rejoins);
+}
+
+void Service::watch_peers() {
+  // After the join check: a peer that discovered this participant later and never completed
+  // its handshake (the newcomer's own join check makes it anew; this side only reports it).
+  const auto stuck = participant_->unauthenticated_peers(Participant::kJoinStuckS * 2);
+  counters_.set("dds.unauthenticated_peers", stuck.size());
+  for (const auto& p : stuck)
+    if (reported_stuck_.insert(p.guid).second)
+      log_->warn("DDS Security: peer '{}' {} ({}) discovered {:.1f} s ago, still not authenticated", p.name, p.guid, p.subject,
+                 monotonic_s() - p.discovered_s);
+}
 
 void Service::check_config_read() {
   // A service stopped during its setup may not have read everything: nothing to report then.
@@ -252,7 +282,10 @@ void Service::wait() {
 }
 
 void Service::health_loop() {
-  while (sleep_for(health_period_s_)) publish_health();
+  while (sleep_for(health_period_s_)) {
+    if (participant_->security().enabled) watch_peers();
+    publish_health();
+  }
 }
 
 void Service::publish_health() {

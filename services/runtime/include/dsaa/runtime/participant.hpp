@@ -242,6 +242,32 @@ DdsSecurity security_from_env(const std::string& identity);
 /// Parses an on/off switch value ("DSAA_DDS_SECURITY"); throws std::invalid_argument naming `what`.
 bool parse_switch(const std::string& value, const std::string& what);
 
+/// What a participant knows of one remote participant of its domain: when it was discovered
+/// (its SPDP announcement) and, secured, whether the DDS Security handshake with it completed.
+struct PeerState {
+  std::string guid;        // the remote participant's GUID prefix, hex
+  std::string name;        // its participant name (the service's name)
+  std::string subject;     // secured: the certificate subject of its identity token ("CN=dsaa.fusion"); "" without one
+  double discovered_s = 0;  // monotonic time (s) it was discovered
+  double authenticated_s = -1;  // monotonic time (s) the handshake completed; < 0: not (yet)
+  bool refused = false;        // its handshake failed (the plugin found it UNAUTHORIZED)
+  bool endpoints_seen = false;  // one of its readers or writers was discovered (it authenticated us)
+  bool authenticated() const { return authenticated_s >= 0; }
+};
+
+/// How a secured participant joined its domain (Participant's join check, docs/security.md
+/// "Start-up"): how long it took, how often the participant was made anew because a peer's
+/// handshake never completed, and which peers those were.
+struct JoinReport {
+  double join_s = 0;       // from the first participant's creation to the end of the check
+  int rejoins = 0;         // participants deleted and made anew
+  int peers = 0;           // DSAA peers (an identity of this CA) it authenticated with
+  bool complete = true;    // false: the check gave up (kJoinMaxRejoins, kJoinMaxS) with peers still stuck
+  std::vector<std::string> stuck;  // per rejoin and at the end: "nav3 (CN=dsaa.navigation) 5.0 s unauthenticated"
+};
+
+class PeerWatch;
+
 /// Owns the DomainParticipant, one Publisher, one Subscriber and the topics.
 class Participant {
  public:
@@ -315,6 +341,31 @@ class Participant {
   const DdsSecurity& security() const { return security_; }
   eprosima::fastdds::dds::DomainParticipant* raw() { return participant_; }
 
+  /// The remote participants discovered and not (yet) gone, with their authentication state
+  /// (docs/security.md, "Start-up").
+  std::vector<PeerState> peers() const;
+  /// Secured: the remote participants that announced an identity but have not authenticated
+  /// within `after_s` of their discovery (and were not refused by the plugin).
+  std::vector<PeerState> unauthenticated_peers(double after_s) const;
+  /// Called on a DDS thread at every discovery, authentication or removal of a remote participant.
+  void set_peer_handler(std::function<void(const std::string& event, const PeerState&)> f);
+  /// Secured: how the join check went (all zeros unsecured).
+  const JoinReport& join_report() const { return join_; }
+
+  /// The join check (secured only; docs/security.md, "Start-up"). Fast DDS 2.9.1 can leave a pair
+  /// of participants that discovered each other unauthenticated for good (it never retries the
+  /// handshake of a participant it already knows), so before it creates any endpoint a new
+  /// participant waits until every peer that announced a DSAA identity is authenticated and has
+  /// shown one of its endpoints (proof that it authenticated us too; a peer without endpoints
+  /// counts once authenticated for kJoinEndpointGraceS). A peer still not there kJoinStuckS after
+  /// its discovery: the participant is deleted and made anew — a new GUID, so every peer starts a
+  /// fresh handshake with it — at most kJoinMaxRejoins times and for at most kJoinMaxS in all.
+  static constexpr double kJoinMinS = 1.0;            // at least one SPDP announcement period (1 s)
+  static constexpr double kJoinStuckS = 5.0;
+  static constexpr double kJoinEndpointGraceS = 2.0;
+  static constexpr int kJoinMaxRejoins = 4;
+  static constexpr double kJoinMaxS = 40.0;
+
  private:
   eprosima::fastdds::dds::Topic* topic_for(const std::string& topic, eprosima::fastdds::dds::TypeSupport type);
   /// Why an endpoint may have been refused: an unknown profile, or (secured) a topic the
@@ -328,6 +379,10 @@ class Participant {
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::unique_ptr<PeerWatch> watch_;
+  JoinReport join_;
+  void create_domain_participant(const eprosima::fastdds::dds::DomainParticipantQos& qos);
+  void join_check(const eprosima::fastdds::dds::DomainParticipantQos& qos);
   void add_live_writer(eprosima::fastdds::dds::DataWriter* w);
   void remove_live_writer(eprosima::fastdds::dds::DataWriter* w);
   void liveliness_loop();

@@ -39,6 +39,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 #include <thread>
@@ -147,6 +148,8 @@ class Service {
 
  private:
   void health_loop();
+  void report_join();
+  void watch_peers();
 
   std::string name_;
   config::Config config_;
@@ -167,6 +170,7 @@ class Service {
   int64_t start_ns_ = 0;
   struct HealthPrev;
   std::unique_ptr<HealthPrev> prev_;
+  std::set<std::string> reported_stuck_;  // peers watch_peers() has warned about (health thread only)
 };
 
 /// Runs a service: parses options, installs SIGINT/SIGTERM handling, builds the Service and
