@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -159,6 +160,10 @@ int main(int argc, char** argv) {
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
 
+  // The topology's dds_security, unless the environment says (DSAA_DDS_SECURITY=off runs a
+  // secured topology unsecured): the launcher's own participant and every service (they inherit
+  // the environment) then follow it.
+  if (topo.dds_security >= 0 && !std::getenv("DSAA_DDS_SECURITY")) setenv("DSAA_DDS_SECURITY", topo.dds_security ? "on" : "off", 1);
   std::unique_ptr<runtime::Participant> part;
   std::unique_ptr<launch::Monitor> mon;
   try {
@@ -175,14 +180,20 @@ int main(int argc, char** argv) {
 
   std::printf("dsaa-launch: topology '%s', %zu services, domain %d (%s), logs in %s\n", topo.name.c_str(),
               topo.services.size(), dds_domain, part->security_summary().c_str(), topo.log_dir.c_str());
+  if (part->security().enabled) {
+    const auto& j = part->join_report();
+    std::printf("dsaa-launch: DDS Security: joined in %.2f s, %d peer(s), %d rejoin(s)%s\n", j.join_s, j.peers, j.rejoins,
+                j.complete ? "" : " (peers still unauthenticated)");
+  }
   if (!topo.nav_path.empty()) std::printf("dsaa-launch: %s\n", topo.nav_path.c_str());
   std::vector<Running> procs;
   int rc = 0;
   const auto t0 = std::chrono::steady_clock::now();
   auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  // Secured, a service starts once the one before it is heard (its heartbeat: it has joined
-  // and authenticated), waiting at most 3 s: Fast DDS 2.9.1 leaves some pairs of participants
-  // that start at the same moment unauthenticated for good (docs/security.md, "Start-up").
+  // Secured, a service starts once the one before it is heard (its heartbeat: it has passed its
+  // join check, every peer authenticated), waiting at most 3 s: fewer handshakes at the same
+  // moment, fewer of the pairs Fast DDS 2.9.1 leaves unauthenticated for good, which each
+  // participant's join check then repairs by making itself anew (docs/security.md, "Start-up").
   const std::string* previous = nullptr;
   for (const auto& s : topo.services) {
     if (previous && part->security().enabled) {

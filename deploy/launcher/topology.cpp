@@ -16,13 +16,14 @@ Topology load_topology(const std::string& path, const std::string& bin_dir, cons
                        const std::string& af_can_why) {
   const auto root = config::Config::load_file(path);
   const auto c = root.child("topology");
-  c.check_keys({"name", "domain_id", "status_period_s", "max_duration_s", "services"});
+  c.check_keys({"name", "domain_id", "status_period_s", "max_duration_s", "dds_security", "services"});
   const fs::path here = fs::absolute(path).parent_path();
   Topology t;
   t.name = c.get<std::string>("name");
   t.domain_id = static_cast<int>(c.get_range("domain_id", -1, 232, -1));
   t.status_period_s = c.get_range("status_period_s", 0.2, 60, 2.0);
   t.max_duration_s = c.get_range("max_duration_s", 0, 86400, 0);
+  if (c.has("dds_security")) t.dds_security = c.get<bool>("dds_security") ? 1 : 0;
   t.log_dir = (fs::absolute(out_dir) / "logs").lexically_normal().string();
   std::set<std::string> names;
   for (const auto& s : c.list("services")) {

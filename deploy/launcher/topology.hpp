@@ -28,6 +28,8 @@ struct Topology {
   std::string log_dir;      // absolute
   double status_period_s = 2.0;
   double max_duration_s = 0;  // 0: no limit
+  int dds_security = -1;    // dds_security: 1 on, 0 off, -1 not given (each service's own setting);
+                            // the environment's DSAA_DDS_SECURITY wins (docs/security.md)
   std::vector<ServiceSpec> services;  // those this host starts
   std::vector<std::string> not_started;  // services of the other navigation path
   std::string nav_path;     // "navigation path: CAN (...)" / "navigation path: DDS (...)" / "" when no service says

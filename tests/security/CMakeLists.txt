@@ -9,3 +9,11 @@ endif()
 
 # The cost of security on the request -> answer round trip between two processes (docs/security.md).
 dsaa_benchmark(bench_dds_security SOURCES bench_dds_security.cpp DEPS dsaa_runtime dsaa_process)
+
+# Secured start-up (docs/security.md, "Start-up"): ten secured services at once, each repairing
+# the pairs Fast DDS 2.9.1 leaves unauthenticated by its join check.
+dsaa_test(test_dds_security_startup SOURCES test_dds_security_startup.cpp
+  DEPS dsaa_test_support dsaa_runtime TIMEOUT 240 LABELS integration multiprocess)
+if(TARGET test_dds_security_startup)
+  add_dependencies(test_dds_security_startup navigation dds_secrets)
+endif()

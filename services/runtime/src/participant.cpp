@@ -355,44 +355,43 @@ void Participant::create_domain_participant(const DomainParticipantQos& qos) {
                                       : ""));
 }
 
+JoinDecision join_decision(const std::vector<PeerState>& peers, double now, double created_s) {
+  JoinDecision d;
+  int waiting = 0;
+  for (const auto& p : peers) {
+    if (p.subject.empty() || p.refused) continue;
+    if (p.authenticated()) {
+      ++d.authenticated;
+      continue;
+    }
+    ++waiting;
+    if (now - p.discovered_s >= Participant::kJoinStuckS) d.stuck.push_back(p);
+  }
+  if (!d.stuck.empty()) d.kind = JoinDecision::Rejoin;
+  else if (!waiting && now - created_s >= Participant::kJoinMinS) d.kind = JoinDecision::Done;
+  return d;
+}
+
 void Participant::join_check(const DomainParticipantQos& qos) {
   const double t0 = PeerWatch::now_s();
-  double joined_at = t0;
+  double created = t0;
   for (;;) {
-    std::vector<PeerState> stuck;
-    bool ready = false;
+    JoinDecision d;
     double now = t0;
-    for (;;) {
+    do {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       now = PeerWatch::now_s();
-      stuck.clear();
-      int waiting = 0, authenticated = 0;
-      for (const auto& p : watch_->peers()) {
-        // Only peers with an identity of a CA the plugin accepts: a participant without DDS
-        // Security (no identity token) or one the plugin refused never authenticates, by design.
-        if (p.subject.empty() || p.refused) continue;
-        if (p.authenticated()) {
-          ++authenticated;
-          continue;
-        }
-        ++waiting;
-        if (now - p.discovered_s >= kJoinStuckS) stuck.push_back(p);
-      }
-      join_.peers = authenticated;
-      if (!waiting && now - joined_at >= kJoinMinS) {
-        ready = true;
-        break;
-      }
-      if (!stuck.empty() || now - t0 >= kJoinMaxS) break;
-    }
+      d = join_decision(watch_->peers(), now, created);
+    } while (d.kind == JoinDecision::Wait && now - t0 < kJoinMaxS);
     join_.join_s = now - t0;
-    if (ready) return;
-    for (const auto& p : stuck) {
+    join_.peers = d.authenticated;
+    if (d.kind == JoinDecision::Done) return;
+    for (const auto& p : d.stuck) {
       char b[64];
       std::snprintf(b, sizeof b, " %.1f s unauthenticated", now - p.discovered_s);
       join_.stuck.push_back((p.name.empty() ? p.guid : p.name) + " (" + p.subject + ")" + b);
     }
-    if (join_.rejoins >= kJoinMaxRejoins || now - t0 >= kJoinMaxS) {
+    if (d.kind == JoinDecision::Wait || join_.rejoins >= kJoinMaxRejoins || now - t0 >= kJoinMaxS) {
       join_.complete = false;
       return;
     }
@@ -403,7 +402,7 @@ void Participant::join_check(const DomainParticipantQos& qos) {
     DomainParticipantFactory::get_instance()->delete_participant(participant_);
     participant_ = nullptr;
     create_domain_participant(qos);
-    joined_at = PeerWatch::now_s();
+    created = PeerWatch::now_s();
   }
 }
 

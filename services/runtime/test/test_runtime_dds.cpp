@@ -277,6 +277,98 @@ TEST(RuntimeSecurity, ConfigAndEnvironmentChooseIt) {
   EXPECT_THROW(runtime::Service("rt_sec", o), std::exception);
 }
 
+// The join check's decision (docs/security.md, "Start-up"): wait for every peer with an
+// identity the plugin accepts, make the participant anew for one unauthenticated kJoinStuckS
+// after its discovery, never wait for a peer without DDS Security or one the plugin refused.
+TEST(RuntimeSecurity, JoinDecisionWaitsForIdentitiesAndRejoinsForStuckOnes) {
+  using runtime::JoinDecision;
+  using runtime::Participant;
+  auto peer = [](const std::string& name, const std::string& subject, double discovered, double authenticated = -1,
+                 bool refused = false) {
+    runtime::PeerState p;
+    p.name = name;
+    p.subject = subject;
+    p.discovered_s = discovered;
+    p.authenticated_s = authenticated;
+    p.refused = refused;
+    return p;
+  };
+  const double t0 = 100;
+  // Nobody yet: done once one announcement period has passed, not before.
+  EXPECT_EQ(runtime::join_decision({}, t0 + 0.5, t0).kind, JoinDecision::Wait);
+  EXPECT_EQ(runtime::join_decision({}, t0 + Participant::kJoinMinS, t0).kind, JoinDecision::Done);
+  // A peer whose handshake is under way is waited for; once authenticated, done.
+  std::vector<runtime::PeerState> peers = {peer("fusion", "CN=dsaa.fusion", t0 + 0.2),
+                                           peer("radar", "CN=dsaa.radar", t0 + 0.1, t0 + 0.6)};
+  auto d = runtime::join_decision(peers, t0 + 2, t0);
+  EXPECT_EQ(d.kind, JoinDecision::Wait);
+  EXPECT_EQ(d.authenticated, 1);
+  peers[0].authenticated_s = t0 + 2.5;
+  d = runtime::join_decision(peers, t0 + 3, t0);
+  EXPECT_EQ(d.kind, JoinDecision::Done);
+  EXPECT_EQ(d.authenticated, 2);
+  // Still unauthenticated kJoinStuckS after its discovery: make the participant anew, naming it.
+  peers[0].authenticated_s = -1;
+  d = runtime::join_decision(peers, t0 + 0.2 + Participant::kJoinStuckS - 0.01, t0);
+  EXPECT_EQ(d.kind, JoinDecision::Wait);
+  d = runtime::join_decision(peers, t0 + 0.2 + Participant::kJoinStuckS, t0);
+  ASSERT_EQ(d.kind, JoinDecision::Rejoin);
+  ASSERT_EQ(d.stuck.size(), 1u);
+  EXPECT_EQ(d.stuck[0].name, "fusion");
+  // A participant without DDS Security (no identity token, e.g. Cyclone) or one the plugin
+  // refused (another CA) never authenticates, by design: not waited for, never a rejoin.
+  peers = {peer("cyclone", "", t0), peer("intruder", "CN=dsaa.harness", t0, -1, true),
+           peer("radar", "CN=dsaa.radar", t0, t0 + 0.5)};
+  d = runtime::join_decision(peers, t0 + 30, t0);
+  EXPECT_EQ(d.kind, JoinDecision::Done);
+  EXPECT_EQ(d.authenticated, 1);
+}
+
+// Two secured participants in one process, and an unsecured one: the second secured one's join
+// check sees the first authenticated, does not wait for the unsecured one, and reports it.
+TEST(RuntimeSecurity, JoinCheckSeesItsPeersAuthenticated) {
+  const int domain = test_domain() + 5;
+  const std::string qos = std::string(DSAA_DEPLOY_DIR) + "/qos/dsaa_qos.xml";
+  runtime::DdsSecurity sec = runtime::security_from_env("harness");
+  sec.enabled = true;
+  runtime::Participant plain("rt_plain", domain, qos);
+  EXPECT_EQ(plain.join_report().join_s, 0);  // unsecured: no check
+  runtime::Participant a("rt_a", domain, qos, "", {}, sec);
+  EXPECT_TRUE(a.join_report().complete);
+  EXPECT_GE(a.join_report().join_s, runtime::Participant::kJoinMinS);
+  const auto t = std::chrono::steady_clock::now();
+  runtime::Participant b("rt_b", domain, qos, "", {}, sec);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  const auto& j = b.join_report();
+  EXPECT_TRUE(j.complete);
+  EXPECT_EQ(j.peers, 1) << "rt_a authenticated";
+  EXPECT_EQ(j.rejoins, 0);
+  EXPECT_LT(took, runtime::Participant::kJoinStuckS) << "waited for the unsecured participant?";
+  bool saw_a = false, saw_plain = false;
+  for (const auto& p : b.peers()) {
+    if (p.name == "rt_a") {
+      saw_a = true;
+      EXPECT_TRUE(p.authenticated());
+      EXPECT_NE(p.subject.find("CN=dsaa.harness"), std::string::npos) << p.subject;
+    }
+    if (p.name == "rt_plain") {
+      saw_plain = true;
+      EXPECT_TRUE(p.subject.empty());
+      EXPECT_FALSE(p.authenticated());
+    }
+  }
+  EXPECT_TRUE(saw_a);
+  EXPECT_TRUE(saw_plain);
+  EXPECT_TRUE(b.unauthenticated_peers(0).empty());
+  // The first sees the second authenticated as well, within a bound.
+  bool a_saw_b = false;
+  for (int i = 0; i < 100 && !a_saw_b; ++i) {
+    for (const auto& p : a.peers()) a_saw_b |= p.name == "rt_b" && p.authenticated();
+    if (!a_saw_b) std::this_thread::sleep_for(50ms);
+  }
+  EXPECT_TRUE(a_saw_b);
+}
+
 // The teardown net (Service::outputs_complete, docs/reliability.md "Fast DDS teardown"): an
 // abort once the outputs are complete ends the process with status 0 and a notice; an abort
 // before stays an abort. Each case runs run_service in a re-executed child (threadsafe death

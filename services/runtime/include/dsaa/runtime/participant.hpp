@@ -251,7 +251,7 @@ struct PeerState {
   double discovered_s = 0;  // monotonic time (s) it was discovered
   double authenticated_s = -1;  // monotonic time (s) the handshake completed; < 0: not (yet)
   bool refused = false;        // its handshake failed (the plugin found it UNAUTHORIZED)
-  bool endpoints_seen = false;  // one of its readers or writers was discovered (it authenticated us)
+  bool endpoints_seen = false;  // one of its readers or writers was discovered (so it authenticated us too)
   bool authenticated() const { return authenticated_s >= 0; }
 };
 
@@ -265,6 +265,19 @@ struct JoinReport {
   bool complete = true;    // false: the check gave up (kJoinMaxRejoins, kJoinMaxS) with peers still stuck
   std::vector<std::string> stuck;  // per rejoin and at the end: "nav3 (CN=dsaa.navigation) 5.0 s unauthenticated"
 };
+
+/// What the join check (Participant) makes of its peers at `now` (monotonic s), the participant
+/// having been created at `created_s`: done (every peer with an identity the plugin accepts is
+/// authenticated, and at least Participant::kJoinMinS have passed), wait, or make the
+/// participant anew because of `stuck` (peers unauthenticated Participant::kJoinStuckS after
+/// their discovery). Peers without an identity (no DDS Security) or refused by the plugin
+/// (another CA) are not waited for: they never authenticate, by design.
+struct JoinDecision {
+  enum Kind { Wait, Done, Rejoin } kind = Wait;
+  int authenticated = 0;
+  std::vector<PeerState> stuck;
+};
+JoinDecision join_decision(const std::vector<PeerState>& peers, double now, double created_s);
 
 class PeerWatch;
 
@@ -353,16 +366,15 @@ class Participant {
   const JoinReport& join_report() const { return join_; }
 
   /// The join check (secured only; docs/security.md, "Start-up"). Fast DDS 2.9.1 can leave a pair
-  /// of participants that discovered each other unauthenticated for good (it never retries the
-  /// handshake of a participant it already knows), so before it creates any endpoint a new
-  /// participant waits until every peer that announced a DSAA identity is authenticated and has
-  /// shown one of its endpoints (proof that it authenticated us too; a peer without endpoints
-  /// counts once authenticated for kJoinEndpointGraceS). A peer still not there kJoinStuckS after
-  /// its discovery: the participant is deleted and made anew — a new GUID, so every peer starts a
-  /// fresh handshake with it — at most kJoinMaxRejoins times and for at most kJoinMaxS in all.
+  /// of participants that discovered each other unauthenticated for good (it never restarts the
+  /// handshake with a participant it already knows), so before it creates any endpoint a new
+  /// participant waits until every peer that announced an identity the plugin accepts is
+  /// authenticated (join_decision). A peer still unauthenticated kJoinStuckS after its
+  /// discovery: the participant is deleted and made anew — a new GUID, so every peer starts a
+  /// fresh handshake with it — at most kJoinMaxRejoins times and for at most kJoinMaxS in all;
+  /// then it goes on (JoinReport::complete false) and the service reports the peers.
   static constexpr double kJoinMinS = 1.0;            // at least one SPDP announcement period (1 s)
   static constexpr double kJoinStuckS = 5.0;
-  static constexpr double kJoinEndpointGraceS = 2.0;
   static constexpr int kJoinMaxRejoins = 4;
   static constexpr double kJoinMaxS = 40.0;
 
