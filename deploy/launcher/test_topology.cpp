@@ -82,3 +82,18 @@ TEST(Topology, NavigationPathFollowsAfCan) {
   const auto plain = write("topo7.yaml", "topology:\n  name: t\n  services:\n    - {name: a, binary: /bin/true, config: svc.yaml}\n");
   EXPECT_EQ(launch::load_topology(plain, "/usr/bin", "/tmp/out").nav_path, "");
 }
+
+// dds_security: on, off, or not given (-1: each service's own setting); anything else refused.
+TEST(Topology, DdsSecuritySwitch) {
+  write("svc.yaml", "service: {name: a}\n");
+  const std::string head = "topology:\n  name: t\n";
+  const std::string svc = "  services:\n    - {name: a, binary: /bin/true, config: svc.yaml}\n";
+  EXPECT_EQ(launch::load_topology(write("sec0.yaml", head + svc), "/usr/bin", "/tmp/out").dds_security, -1);
+  EXPECT_EQ(launch::load_topology(write("sec1.yaml", head + "  dds_security: true\n" + svc), "/usr/bin", "/tmp/out").dds_security, 1);
+  EXPECT_EQ(launch::load_topology(write("sec2.yaml", head + "  dds_security: false\n" + svc), "/usr/bin", "/tmp/out").dds_security, 0);
+  EXPECT_THROW(launch::load_topology(write("sec3.yaml", head + "  dds_security: maybe\n" + svc), "/usr/bin", "/tmp/out"),
+               config::ConfigError);
+  // The main topology runs secured.
+  const auto main = config::Config::load_file(std::string(DSAA_DEPLOY_DIR) + "/topologies/main.yaml");
+  EXPECT_TRUE(main.child("topology").get<bool>("dds_security", false));
+}

@@ -335,7 +335,10 @@ Participant::Participant(const std::string& name, int domain_id, const std::stri
   pqos.name(name);
   if (security_.enabled) apply_security(pqos, security_);
   create_domain_participant(pqos);
-  if (security_.enabled) join_check(pqos);
+  // DSAA_DDS_JOIN_CHECK=off: no join check (to reproduce the Fast DDS 2.9.1 start-up failure it
+  // repairs: docs/security.md, "Start-up").
+  const char* check = std::getenv("DSAA_DDS_JOIN_CHECK");
+  if (security_.enabled && (!check || parse_switch(check, "DSAA_DDS_JOIN_CHECK"))) join_check(pqos);
   publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create DDS publisher/subscriber");
