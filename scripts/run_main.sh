@@ -1,20 +1,24 @@
 #!/usr/bin/env bash
 # The main job: set up, build, run the simulated flight encounter end to end with every
 # service as its own process, then evaluate the recording and print where the report is.
-#   scripts/run_main.sh [--topology FILE] [--out DIR]
+#   scripts/run_main.sh [--topology FILE] [--out DIR] [--no-build]
+# Secured: the main topology turns DDS Security on (docs/security.md); DSAA_DDS_SECURITY=off
+# in the environment runs it unsecured. --no-build: the build directory as it is.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${DSAA_BUILD_DIR:-$here/build}"
 topology="$here/deploy/topologies/main.yaml"
 out="$here/out/main"
+build_first=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --topology) topology="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
-    *) echo "usage: scripts/run_main.sh [--topology FILE] [--out DIR]" >&2; exit 2 ;;
+    --no-build) build_first=0; shift ;;
+    *) echo "usage: scripts/run_main.sh [--topology FILE] [--out DIR] [--no-build]" >&2; exit 2 ;;
   esac
 done
-"$here/scripts/build.sh"
+if [ "$build_first" = 1 ]; then "$here/scripts/build.sh"; fi
 rm -rf "$out"
 mkdir -p "$out"
 export DSAA_RECORDING_PATH="$out/recording.db"
