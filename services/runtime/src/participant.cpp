@@ -361,15 +361,20 @@ void Participant::create_domain_participant(const DomainParticipantQos& qos) {
 JoinDecision join_decision(const std::vector<PeerState>& peers, double now, double created_s) {
   JoinDecision d;
   int waiting = 0;
+  double progress = created_s;  // the last handshake that completed (or the creation)
   for (const auto& p : peers) {
     if (p.subject.empty() || p.refused) continue;
     if (p.authenticated()) {
       ++d.authenticated;
+      progress = std::max(progress, p.authenticated_s);
       continue;
     }
     ++waiting;
     if (now - p.discovered_s >= Participant::kJoinStuckS) d.stuck.push_back(p);
   }
+  // Stuck only when nothing moves: a participant short of CPU (a niced process on a busy box)
+  // completes its handshakes one by one, and making it anew would throw that work away.
+  if (now - progress < Participant::kJoinStuckS) d.stuck.clear();
   if (!d.stuck.empty()) d.kind = JoinDecision::Rejoin;
   else if (!waiting && now - created_s >= Participant::kJoinMinS) d.kind = JoinDecision::Done;
   return d;

@@ -307,14 +307,21 @@ TEST(RuntimeSecurity, JoinDecisionWaitsForIdentitiesAndRejoinsForStuckOnes) {
   d = runtime::join_decision(peers, t0 + 3, t0);
   EXPECT_EQ(d.kind, JoinDecision::Done);
   EXPECT_EQ(d.authenticated, 2);
-  // Still unauthenticated kJoinStuckS after its discovery: make the participant anew, naming it.
+  // Still unauthenticated kJoinStuckS after its discovery and after the last handshake that
+  // completed (radar's, at t0 + 0.6): make the participant anew, naming it.
   peers[0].authenticated_s = -1;
-  d = runtime::join_decision(peers, t0 + 0.2 + Participant::kJoinStuckS - 0.01, t0);
+  d = runtime::join_decision(peers, t0 + 0.6 + Participant::kJoinStuckS - 0.01, t0);
   EXPECT_EQ(d.kind, JoinDecision::Wait);
-  d = runtime::join_decision(peers, t0 + 0.2 + Participant::kJoinStuckS, t0);
+  d = runtime::join_decision(peers, t0 + 0.6 + Participant::kJoinStuckS, t0);
   ASSERT_EQ(d.kind, JoinDecision::Rejoin);
   ASSERT_EQ(d.stuck.size(), 1u);
   EXPECT_EQ(d.stuck[0].name, "fusion");
+  // ... unless handshakes are still completing: a participant short of CPU is left to finish.
+  peers.push_back(peer("camera", "CN=dsaa.camera", t0 + 0.3, t0 + 0.6 + Participant::kJoinStuckS - 1));
+  d = runtime::join_decision(peers, t0 + 0.6 + Participant::kJoinStuckS, t0);
+  EXPECT_EQ(d.kind, JoinDecision::Wait);
+  d = runtime::join_decision(peers, t0 + 0.6 + 2 * Participant::kJoinStuckS - 1, t0);
+  ASSERT_EQ(d.kind, JoinDecision::Rejoin);
   // A participant without DDS Security (no identity token, e.g. Cyclone) or one the plugin
   // refused (another CA) never authenticates, by design: not waited for, never a rejoin.
   peers = {peer("cyclone", "", t0), peer("intruder", "CN=dsaa.harness", t0, -1, true),

@@ -270,7 +270,8 @@ struct JoinReport {
 /// having been created at `created_s`: done (every peer with an identity the plugin accepts is
 /// authenticated, and at least Participant::kJoinMinS have passed), wait, or make the
 /// participant anew because of `stuck` (peers unauthenticated Participant::kJoinStuckS after
-/// their discovery). Peers without an identity (no DDS Security) or refused by the plugin
+/// their discovery, with no handshake completed for as long: a participant that is slow but
+/// moving is left to finish). Peers without an identity (no DDS Security) or refused by the plugin
 /// (another CA) are not waited for: they never authenticate, by design.
 struct JoinDecision {
   enum Kind { Wait, Done, Rejoin } kind = Wait;
@@ -370,7 +371,7 @@ class Participant {
   /// handshake with a participant it already knows), so before it creates any endpoint a new
   /// participant waits until every peer that announced an identity the plugin accepts is
   /// authenticated (join_decision). A peer still unauthenticated kJoinStuckS after its
-  /// discovery: the participant is deleted and made anew — a new GUID, so every peer starts a
+  /// discovery, and no handshake completed for as long: the participant is deleted and made anew — a new GUID, so every peer starts a
   /// fresh handshake with it — at most kJoinMaxRejoins times and for at most kJoinMaxS in all;
   /// then it goes on (JoinReport::complete false) and the service reports the peers.
   static constexpr double kJoinMinS = 1.0;            // at least one SPDP announcement period (1 s)
