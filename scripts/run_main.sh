@@ -2,8 +2,8 @@
 # The main job: set up, build, run the simulated flight encounter end to end with every
 # service as its own process, then evaluate the recording and print where the report is.
 #   scripts/run_main.sh [--topology FILE] [--out DIR] [--no-build]
-# Secured: the main topology turns DDS Security on (docs/security.md); DSAA_DDS_SECURITY=off
-# in the environment runs it unsecured. --no-build: the build directory as it is.
+# Unsecured by default (the main topology's dds_security: false, docs/security.md says why);
+# DSAA_DDS_SECURITY=on in the environment runs it secured. --no-build: the build directory as it is.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${DSAA_BUILD_DIR:-$here/build}"

@@ -93,7 +93,8 @@ TEST(Topology, DdsSecuritySwitch) {
   EXPECT_EQ(launch::load_topology(write("sec2.yaml", head + "  dds_security: false\n" + svc), "/usr/bin", "/tmp/out").dds_security, 0);
   EXPECT_THROW(launch::load_topology(write("sec3.yaml", head + "  dds_security: maybe\n" + svc), "/usr/bin", "/tmp/out"),
                config::ConfigError);
-  // The main topology runs secured.
+  // The main topology says it runs unsecured (docs/security.md, why), rather than leaving it to each service.
   const auto main = config::Config::load_file(std::string(DSAA_DEPLOY_DIR) + "/topologies/main.yaml");
-  EXPECT_TRUE(main.child("topology").get<bool>("dds_security", false));
+  ASSERT_TRUE(main.child("topology").has("dds_security"));
+  EXPECT_FALSE(main.child("topology").get<bool>("dds_security"));
 }

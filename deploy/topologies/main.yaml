@@ -7,7 +7,7 @@
 topology:
   name: main
   status_period_s: 5
-  dds_security: true   # every participant secured (docs/security.md); DSAA_DDS_SECURITY=off overrides
+  dds_security: false  # DSAA_DDS_SECURITY=on runs it secured (docs/security.md: its latency cost, why not by default)
   services:
     # The IP <-> RTT pair runs SCHED_FIFO (as root; otherwise normally): the 5 ms exchange of thesis
     # table 2.3 must not wait behind the renderer. The recorder runs FIFO 10, below them: it
