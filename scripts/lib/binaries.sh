@@ -8,5 +8,6 @@ topology_binaries() {
 # shared_libraries BIN...: every shared library ldd resolves for the binaries, the dynamic loader
 # included (absolute paths as on this host), one per line, sorted.
 shared_libraries() {
-  ldd "$@" | awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// {print $1}' | sort -u
+  # (ldd of several binaries heads each one's list with "BIN:"; the libraries are the tab-indented lines)
+  ldd "$@" | awk '/^\t/ && $2 == "=>" && $3 ~ /^\// {print $3} /^\t\// {print $1}' | sort -u
 }
