@@ -453,13 +453,21 @@ Participant::~Participant() {
 
 std::vector<PeerState> Participant::peers() const { return watch_->peers(); }
 
-std::vector<PeerState> Participant::unauthenticated_peers(double after_s) const {
+std::vector<PeerState> stuck_peers(const std::vector<PeerState>& peers, double now, double after_s) {
   std::vector<PeerState> out;
-  if (!security_.enabled) return out;
-  const double now = PeerWatch::now_s();
-  for (auto& p : watch_->peers())
-    if (!p.subject.empty() && !p.authenticated() && !p.refused && now - p.discovered_s >= after_s) out.push_back(p);
+  for (const auto& p : peers) {
+    if (p.subject.empty() || p.authenticated() || p.refused || now - p.discovered_s < after_s) continue;
+    const bool superseded = std::any_of(peers.begin(), peers.end(), [&](const PeerState& q) {
+      return q.guid != p.guid && q.name == p.name && q.subject == p.subject && q.authenticated() && q.discovered_s > p.discovered_s;
+    });
+    if (!superseded) out.push_back(p);
+  }
   return out;
+}
+
+std::vector<PeerState> Participant::unauthenticated_peers(double after_s) const {
+  if (!security_.enabled) return {};
+  return stuck_peers(watch_->peers(), PeerWatch::now_s(), after_s);
 }
 
 void Participant::set_peer_handler(std::function<void(const std::string&, const PeerState&)> f) { watch_->set_handler(std::move(f)); }

@@ -301,6 +301,40 @@ TEST(RuntimeSecurity, ConfigAndEnvironmentChooseIt) {
   EXPECT_THROW(runtime::Service("rt_sec", o), std::exception);
 }
 
+// The peers a secured service reports as stuck (dds.unauthenticated_peers): an identity,
+// unauthenticated after_s after discovery, not refused, and not the GUID a rejoined peer left
+// behind (a newer participant of the same name and subject has authenticated).
+TEST(RuntimeSecurity, StuckPeersLeaveOutWhatARejoinLeftBehind) {
+  auto peer = [](const std::string& guid, const std::string& name, double discovered, double authenticated = -1,
+                 bool refused = false, const std::string& subject = "CN=dsaa.navigation") {
+    runtime::PeerState p;
+    p.guid = guid;
+    p.name = name;
+    p.subject = subject;
+    p.discovered_s = discovered;
+    p.authenticated_s = authenticated;
+    p.refused = refused;
+    return p;
+  };
+  const double now = 100, after = 10;
+  auto guids = [](const std::vector<runtime::PeerState>& v) {
+    std::string s;
+    for (const auto& p : v) s += p.guid + " ";
+    return s;
+  };
+  // Stuck: old enough, unauthenticated. Not stuck: too recent, authenticated, refused, no identity.
+  EXPECT_EQ(guids(runtime::stuck_peers({peer("a", "nav1", 85), peer("b", "nav2", 95), peer("c", "nav3", 80, 81),
+                                        peer("d", "nav4", 80, -1, true), peer("e", "tool", 80, -1, false, "")},
+                                       now, after)),
+            "a ");
+  // nav2's old GUID, left behind by its rejoin, is superseded by its authenticated new one...
+  EXPECT_EQ(guids(runtime::stuck_peers({peer("old", "nav2", 80), peer("new", "nav2", 86, 88)}, now, after)), "");
+  // ... but not by an older one, an unauthenticated one, or another service's.
+  EXPECT_EQ(guids(runtime::stuck_peers({peer("old", "nav2", 80), peer("new", "nav2", 70, 71)}, now, after)), "old ");
+  EXPECT_EQ(guids(runtime::stuck_peers({peer("old", "nav2", 80), peer("new", "nav2", 95)}, now, after)), "old ");
+  EXPECT_EQ(guids(runtime::stuck_peers({peer("old", "nav2", 80), peer("x", "nav3", 86, 88)}, now, after)), "old ");
+}
+
 // The join check's decision (docs/security.md, "Start-up"): wait for every peer with an
 // identity the plugin accepts, make the participant anew for one unauthenticated kJoinStuckS
 // after its discovery, never wait for a peer without DDS Security or one the plugin refused.

@@ -279,6 +279,11 @@ struct JoinDecision {
   std::vector<PeerState> stuck;
 };
 JoinDecision join_decision(const std::vector<PeerState>& peers, double now, double created_s);
+/// The peers (of `peers`) that announced an identity and have not authenticated within `after_s`
+/// of their discovery, not refused by the plugin, and not superseded: a peer whose join check
+/// made it anew leaves its old GUID behind, unauthenticated, until Fast DDS forgets it; when a
+/// peer of the same name and subject discovered later has authenticated, the old one is that.
+std::vector<PeerState> stuck_peers(const std::vector<PeerState>& peers, double now, double after_s);
 
 class PeerWatch;
 
@@ -358,8 +363,8 @@ class Participant {
   /// The remote participants discovered and not (yet) gone, with their authentication state
   /// (docs/security.md, "Start-up").
   std::vector<PeerState> peers() const;
-  /// Secured: the remote participants that announced an identity but have not authenticated
-  /// within `after_s` of their discovery (and were not refused by the plugin).
+  /// Secured: stuck_peers of peers() (an identity, unauthenticated `after_s` after discovery, not
+  /// refused, not superseded by a newer incarnation of the same service).
   std::vector<PeerState> unauthenticated_peers(double after_s) const;
   /// Called on a DDS thread at every discovery, authentication or removal of a remote participant.
   void set_peer_handler(std::function<void(const std::string& event, const PeerState&)> f);
