@@ -301,19 +301,26 @@ TEST(RuntimeSecurity, ConfigAndEnvironmentChooseIt) {
   EXPECT_THROW(runtime::Service("rt_sec", o), std::exception);
 }
 
+// A remote participant as the peer watch records it (the join-check tests below).
+static runtime::PeerState make_peer(const std::string& name, const std::string& subject, double discovered, double authenticated = -1,
+                             bool refused = false) {
+  runtime::PeerState p;
+  p.name = name;
+  p.subject = subject;
+  p.discovered_s = discovered;
+  p.authenticated_s = authenticated;
+  p.refused = refused;
+  return p;
+}
+
 // The peers a secured service reports as stuck (dds.unauthenticated_peers): an identity,
 // unauthenticated after_s after discovery, not refused, and not the GUID a rejoined peer left
 // behind (a newer participant of the same name and subject has authenticated).
 TEST(RuntimeSecurity, StuckPeersLeaveOutWhatARejoinLeftBehind) {
   auto peer = [](const std::string& guid, const std::string& name, double discovered, double authenticated = -1,
                  bool refused = false, const std::string& subject = "CN=dsaa.navigation") {
-    runtime::PeerState p;
+    auto p = make_peer(name, subject, discovered, authenticated, refused);
     p.guid = guid;
-    p.name = name;
-    p.subject = subject;
-    p.discovered_s = discovered;
-    p.authenticated_s = authenticated;
-    p.refused = refused;
     return p;
   };
   const double now = 100, after = 10;
@@ -341,16 +348,7 @@ TEST(RuntimeSecurity, StuckPeersLeaveOutWhatARejoinLeftBehind) {
 TEST(RuntimeSecurity, JoinDecisionWaitsForIdentitiesAndRejoinsForStuckOnes) {
   using runtime::JoinDecision;
   using runtime::Participant;
-  auto peer = [](const std::string& name, const std::string& subject, double discovered, double authenticated = -1,
-                 bool refused = false) {
-    runtime::PeerState p;
-    p.name = name;
-    p.subject = subject;
-    p.discovered_s = discovered;
-    p.authenticated_s = authenticated;
-    p.refused = refused;
-    return p;
-  };
+  auto peer = [](auto&&... a) { return make_peer(a...); };
   const double t0 = 100;
   // Nobody yet: done once one announcement period has passed, not before.
   EXPECT_EQ(runtime::join_decision({}, t0 + 0.5, t0).kind, JoinDecision::Wait);
