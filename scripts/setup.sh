@@ -13,7 +13,7 @@ PACKAGES=(
   clang-14 libfuzzer-14-dev libclang-rt-14-dev
   libwebsocketpp-dev libasio-dev libssl-dev openssl
   can-utils iproute2 procps
-  qemu-system-x86 linux-image-amd64 busybox-static
+  qemu-system-x86 linux-image-amd64 busybox-static cpio util-linux
   podman podman-compose runc containernetworking-plugins golang-github-containernetworking-plugin-dnsname iptables
   systemd
   chromium

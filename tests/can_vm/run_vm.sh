@@ -25,37 +25,17 @@ command -v qemu-system-x86_64 >/dev/null 2>&1 || skip "qemu-system-x86_64 is not
 qemu-system-x86_64 -version >/dev/null 2>&1 || skip "qemu-system-x86_64 does not run here"
 # From here on a problem is a failure: a VM that does not boot under software emulation is one.
 
-kver=""
-for d in /lib/modules/*; do
-  v="$(basename "$d")"
-  if [ -r "/boot/vmlinuz-$v" ] && [ -f "$d/kernel/drivers/net/can/vcan.ko" ]; then kver="$v"; fi
-done
-[ -n "$kver" ] || fail "no kernel with CAN modules: install linux-image-amd64 (scripts/setup.sh)"
-mods="/lib/modules/$kver"
+# shellcheck source=vm_image.sh
+. "$src/tests/can_vm/vm_image.sh"
+can_modules=(kernel/net/can/can.ko kernel/net/can/can-raw.ko kernel/drivers/net/can/dev/can-dev.ko kernel/drivers/net/can/vcan.ko)
+vm_kernel "${can_modules[@]}" || fail "no kernel with CAN modules: install linux-image-amd64 (scripts/setup.sh)"
+kver="$vm_kver"
 
 work="$(mktemp -d /tmp/dsaa_can_vm.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
 root="$work/root"
-mkdir -p "$root"/{bin,proc,sys,dev,tmp,etc,modules,usr/bin,usr/sbin}
-cp /bin/busybox "$root/bin/busybox"
-
-# Modules in load order, each after what modules.dep says it needs.
-declare -a order=()
-add_module() {
-  local rel="$1" dep
-  for m in "${order[@]:-}"; do [ "$m" = "$rel" ] && return; done
-  for dep in $(grep "^$rel:" "$mods/modules.dep" | cut -d: -f2); do add_module "$dep"; done
-  order+=("$rel")
-}
-for m in kernel/net/can/can.ko kernel/net/can/can-raw.ko kernel/drivers/net/can/dev/can-dev.ko kernel/drivers/net/can/vcan.ko; do
-  [ -f "$mods/$m" ] || fail "$mods/$m missing"
-  add_module "$m"
-done
-: > "$root/modules/order"
-for m in "${order[@]}"; do
-  cp "$mods/$m" "$root/modules/"
-  basename "$m" >> "$root/modules/order"
-done
+vm_root "$root"
+vm_add_modules "$root" "${can_modules[@]}"
 
 # Binaries at their own paths, with their shared libraries.
 bins=("$build/bin/can_bridge" "$build/bin/fcc_sim" "$build/bin/dsaa-launch" "$build/bin/scenario" "$build/bin/navigation"
@@ -68,29 +48,12 @@ else
   bins+=("$build/tests/test_can_socket" "$build/tests/test_can_vm_peer")
   run="$build/tests/test_can_socket || rc=1; $build/tests/test_can_vm_peer || rc=1"
 fi
-for b in "${bins[@]}"; do
-  [ -x "$b" ] || fail "$b is not built / installed"
-  mkdir -p "$root$(dirname "$b")"
-  strip -g -o "$root$b" "$b" 2>/dev/null || cp "$b" "$root$b"
-  for lib in $(shared_libraries "$b"); do
-    [ -e "$root$lib" ] && continue
-    mkdir -p "$root$(dirname "$lib")"
-    cp -L "$lib" "$root$lib"
-  done
-done
+for b in "${bins[@]}"; do [ -x "$b" ] || fail "$b is not built / installed"; done
+vm_add_binaries "$root" "${bins[@]}"
 mkdir -p "$root$src/deploy"
 cp -r "$src/deploy/qos" "$src/deploy/config" "$src/deploy/can" "$src/deploy/topologies" "$root$src/deploy/"
-echo "root:x:0:0:root:/tmp:/bin/sh" > "$root/etc/passwd"
-echo "127.0.0.1 localhost" > "$root/etc/hosts"
 
-cat > "$root/init" <<INIT
-#!/bin/busybox sh
-/bin/busybox --install -s /bin
-export PATH=/bin:/usr/bin:/usr/sbin HOME=/tmp TMPDIR=/tmp
-mount -t proc proc /proc; mount -t sysfs sys /sys; mount -t devtmpfs dev /dev
-mkdir -p /dev/shm; mount -t tmpfs shm /dev/shm; mount -t tmpfs tmp /tmp
-for m in \$(cat /modules/order); do insmod /modules/\$m || echo "DSAA-VM insmod \$m failed"; done
-ip link set lo up
+{ vm_init_header; cat <<INIT
 ip link add dev vcan0 type vcan && ip link set vcan0 up
 ip link add dev can0 type vcan && ip link set can0 up   # the deploy configs' interface, for the launcher's run
 echo "DSAA-VM-BOOTED kernel \$(uname -r), \$(nproc) CPUs"
@@ -100,14 +63,14 @@ $run
 echo "DSAA-VM-RESULT \$rc"
 poweroff -f
 INIT
+} > "$root/init"
 chmod +x "$root/init"
-(cd "$root" && find . | cpio -o -H newc --quiet) > "$work/initrd.cpio"
+vm_pack "$root" "$work/initrd.cpio"
 
 echo "test_can_vm: kernel $kver, initramfs $(du -m "$work/initrd.cpio" | cut -f1) MB, booting qemu (TCG)"
 t0=$(date +%s)
-timeout 330 qemu-system-x86_64 -accel tcg,thread=multi -cpu max -smp 2 -m 2048 -nographic -no-reboot -nodefaults -serial stdio \
-  -kernel "/boot/vmlinuz-$kver" -initrd "$work/initrd.cpio" \
-  -append "console=ttyS0 quiet panic=-1 rdinit=/init" </dev/null > "$out/console.log" 2>&1 || true
+vm_qemu "$work/initrd.cpio" 2 2048
+timeout 330 "${vm_qemu[@]}" </dev/null > "$out/console.log" 2>&1 || true
 t1=$(date +%s)
 grep -aE "DSAA-VM|\[ *(OK|FAILED|SKIPPED|PASSED) *\]|Failure|error:|BM_|Benchmark|VM host" "$out/console.log" || true
 echo "test_can_vm: VM ran $((t1 - t0)) s; console log $out/console.log"

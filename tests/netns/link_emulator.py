@@ -1,15 +1,17 @@
 #!/usr/bin/python3
-"""A bad Ethernet link between two network namespaces, in user space, for kernels without the
-netem qdisc (docs/deployment.md, "Two boxes under a bad network").
+"""A bad Ethernet link in user space, the fallback of tests/netns/bad_link_encounter.sh where the
+qemu VM with the kernel's netem (tests/netns/netem_vm.sh) cannot run (docs/deployment.md, "Two
+boxes under a bad network").
 
-  link_emulator.py NS_A ADDR_A NS_B ADDR_B --delay-ms 2 --loss-pct 1 [--seed 1] [--stats FILE]
+  link_emulator.py --delay-ms 2 --loss-pct 1 [--seed 1] [--stats FILE]
 
-Makes two TAP devices (dsaa_la, dsaa_lb), moves one into each namespace with its address
-(e.g. 10.215.0.1/24), and relays every Ethernet frame between them, each direction delayed by
---delay-ms and each frame dropped with probability --loss-pct / 100 (netem's `delay 2ms loss
-1%`). Runs SCHED_FIFO 50 when it can, so the delay is the link's, not the scheduler's. Prints
-"ready" once both devices are up; on SIGTERM writes the counts (frames relayed and dropped per
-direction, the largest lateness of a delayed frame) to --stats and removes the devices.
+Makes two TAP devices, dsaa_la and dsaa_lb, in the calling namespace (the caller moves them where
+it wants them: the relay keeps their file descriptors), and relays every Ethernet frame between
+them, each direction delayed by --delay-ms and each frame dropped with probability --loss-pct /
+100 (netem's `delay 2ms loss 1%`). Runs SCHED_FIFO 50 when it can, so the delay is the link's,
+not the scheduler's. Prints "ready" once both devices exist; on SIGTERM writes the counts (frames
+relayed and dropped per direction, a_to_b being dsaa_la -> dsaa_lb, and the largest lateness of
+a delayed frame) to --stats and removes the devices.
 """
 import argparse
 import fcntl
@@ -19,7 +21,6 @@ import random
 import select
 import signal
 import struct
-import subprocess
 import sys
 import time
 
@@ -34,16 +35,8 @@ def tap(name):
     return fd
 
 
-def sh(*cmd):
-    subprocess.run(cmd, check=True)
-
-
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("ns_a")
-    ap.add_argument("addr_a")
-    ap.add_argument("ns_b")
-    ap.add_argument("addr_b")
     ap.add_argument("--delay-ms", type=float, default=2.0)
     ap.add_argument("--loss-pct", type=float, default=1.0)
     ap.add_argument("--seed", type=int, default=1)
@@ -56,15 +49,7 @@ def main():
         os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(50))
     except OSError as e:
         print(f"link_emulator: running without SCHED_FIFO ({e})", file=sys.stderr)
-    ends = [("dsaa_la", a.ns_a, a.addr_a), ("dsaa_lb", a.ns_b, a.addr_b)]
-    fds = []
-    for dev, ns, addr in ends:
-        fds.append(tap(dev))
-        sh("ip", "link", "set", dev, "netns", ns)
-        sh("ip", "netns", "exec", ns, "sysctl", "-q", "-w", f"net.ipv6.conf.{dev}.disable_ipv6=1")
-        sh("ip", "-n", ns, "addr", "add", addr, "dev", dev)
-        sh("ip", "-n", ns, "link", "set", dev, "up", "multicast", "on")
-        sh("ip", "-n", ns, "route", "add", "224.0.0.0/4", "dev", dev)
+    fds = [tap("dsaa_la"), tap("dsaa_lb")]
     stop = []
     signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
     signal.signal(signal.SIGINT, lambda *_: stop.append(1))
