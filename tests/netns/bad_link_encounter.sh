@@ -121,8 +121,8 @@ run() {  # run NAME DELAY_MS LOSS_PCT
   return "$rc"
 }
 
-echo "| link | EO requests / answered | correct | RTT -> IP request hop p50 / p99 / max [ms] | IP -> RTT answer hop p50 / p99 / max [ms] | IP <-> RTT over 5 ms | frames dropped IP->RTT / RTT->IP of | link round trip p50 / p99 [ms] (UDP probe) |"
-echo "|---|---|---|---|---|---|---|---|"
+echo "| link | EO requests / answered | correct | RTT -> IP request hop p50 / p99 / max [ms] | IP -> RTT answer hop p50 / p99 / max [ms] | IP <-> RTT over 5 ms | frames dropped IP->RTT / RTT->IP of | request -> answer received p50 / p99 / max [ms] | topic gaps | link round trip p50 / p99 [ms] (UDP probe) |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
 rc=0
 run clean 0 0 || rc=1
 run bad 2 1 || rc=1

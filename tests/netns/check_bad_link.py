@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """One link of tests/netns/bad_link_encounter.sh: prints the link's row of the table in
 docs/deployment.md ("Two boxes under a bad network") and checks the report
-(tests/support/split_report.py), that the link carried frames both ways, delayed the UDP probe
+(tests/support/split_report.py), that dsaa-report found no gap in any topic, that the link
+carried frames both ways, delayed the UDP probe
 by its delay each way and, on a lossy link, dropped frames both ways (netem's own counters with
 the VM, the relay's with the emulator).
 Usage: check_bad_link.py DIR NAME DELAY_MS LOSS_PCT. Exit 0 pass, 1 fail."""
@@ -25,8 +26,9 @@ print(f"| {name} ({delay} ms, {loss} %), {kind} | {e['requests']:.0f} / {e['requ
       f"{h('request_hop_at_eo_detection')} | {h('measurement_hop')} | {l['ip_rtt_messages_over_5ms']:.0f} of "
       f"{l['request_hop']['n'] + l['measurement_hop']['n']} | {st['dropped_a_to_b']} / {st['dropped_b_to_a']} of "
       f"{n('relayed_a_to_b') + n('dropped_a_to_b')} / {n('relayed_b_to_a') + n('dropped_b_to_a')} | "
-      f"{float(pr['rtt_p50_ms']):.2f} / {float(pr['rtt_p99_ms']):.2f} |")
+      f"{h('request_to_measurement_received')} | {len(s['gaps'])} | {float(pr['rtt_p50_ms']):.2f} / {float(pr['rtt_p99_ms']):.2f} |")
 checks = split_checks(s, float(delay))
+checks.append((not s["gaps"], f"no topic silent for over 2 s (dsaa-report's gaps: {s['gaps']})"))
 checks.append((n("relayed_a_to_b") > 0 and n("relayed_b_to_a") > 0,
                f"the link carried frames both ways ({st['relayed_a_to_b']} / {st['relayed_b_to_a']})"))
 if float(delay) > 0:
