@@ -1,4 +1,4 @@
-# Shared by scripts/compose.sh, scripts/install_aircraft.sh and tests/can_vm/run_vm.sh (sourced).
+# Shared by scripts/compose.sh, scripts/install_aircraft.sh, tests/can_vm/run_vm.sh and tests/netns/netem_vm.sh (sourced).
 
 # topology_binaries FILE...: the binaries (`binary:` keys) the topologies start, one per line, sorted.
 topology_binaries() {
