@@ -36,6 +36,9 @@ tracker:
   init_velocity_sigma_mps: 50 # ... 1-sigma on each horizontal axis
   init_vertical_velocity_sigma_mps: 5  # ... and on the vertical one
   attitude_floor: true        # position across the LOS never below what the attitude sigma makes there (bias, not white)
+  heading_white_sigma_deg: 0.02  # heading: only this white part in R; the rest (bias, drift) turns radar and cameras alike, added to the reports (docs/fusion.md "Heading split")
+  heading_drift_sigma_deg: 0.3   # ... its slow drift walks the line of sight in the prediction (PSD 2 sigma^2 / tau; chosen on the odd NRC intercepts)
+  heading_drift_tau_s: 20
   fuse_range_rate: true       # Doppler range rate into the velocity (with the modes above, chosen with it: docs/fusion.md "Range rate")
   init_accel_sigma_mps2: 0.5  # ... and intruder acceleration prior
   oosm_window_s: 3.0          # late measurements up to this old are fused in time order

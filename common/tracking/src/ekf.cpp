@@ -39,8 +39,19 @@ GaussianState Predictor::predict(const GaussianState& s, int64_t t, const NavHis
       acc.diagonal() += q(i, k) * model_->axis_scale();
       out.P.block<3, 3>(3 * i, 3 * k) = acc;
     }
+  if (angle_walk_psd_ > 0) {
+    Mat3 pp = out.P.topLeftCorner<3, 3>();
+    add_angle_walk(s.position(), dt, pp);
+    out.P.topLeftCorner<3, 3>() = pp;
+  }
   out.P = 0.5 * (out.P + out.P.transpose());
   return out;
+}
+
+void Predictor::add_angle_walk(const Vec3& p, double dt, Mat3& P_pos) const {
+  // A heading error delta turns p about the down axis: dp = delta (-p_E, p_N, 0).
+  const Vec3 g(-p.y(), p.x(), 0.0);
+  P_pos += (angle_walk_psd_ * dt) * g * g.transpose();
 }
 
 void Predictor::predict_position(const GaussianState& s, int64_t t, const NavHistory& nav, Vec3& p,
@@ -59,6 +70,7 @@ void Predictor::predict_position(const GaussianState& s, int64_t t, const NavHis
   for (int j = 0; j < 3; ++j)
     for (int k = 0; k < 3; ++k) acc += (f(0, j) * f(0, k)) * s.P.block<3, 3>(3 * j, 3 * k);
   acc.diagonal() += q(0, 0) * model_->axis_scale();
+  if (angle_walk_psd_ > 0) add_angle_walk(s.position(), dt, acc);
   P_pos = 0.5 * (acc + acc.transpose());
 }
 
@@ -120,14 +132,29 @@ bool Updater::update_range_rate(GaussianState& s, double range_rate_mps, double 
   return true;
 }
 
+namespace {
+// A measured direction that the attitude error rotates by delta: C p' = (C + dC_k delta) p, so
+// p' - p = C^T dC_k p delta for each axis k: the displacement of x that sigma_k makes.
+Vec3 attitude_displacement(const AttitudeFrame& f, int k, const Vec3& x, double sigma_k) {
+  return f.c.transpose() * (f.dc[k] * x) * sigma_k;
+}
+}  // namespace
+
+void add_attitude_error(GaussianState& s, const AttitudeFrame& f, const Vec3& sigma_rad) {
+  for (int k = 0; k < 3; ++k) {
+    if (!(sigma_rad(k) > 0)) continue;
+    Eigen::Matrix<double, 6, 1> g;
+    g << attitude_displacement(f, k, s.position(), sigma_rad(k)), attitude_displacement(f, k, s.velocity(), sigma_rad(k));
+    s.P.topLeftCorner<6, 6>() += g * g.transpose();
+  }
+}
+
 void apply_attitude_floor(GaussianState& s, const AttitudeFrame& f) {
   if (f.att.sigma_rad.isZero()) return;
   const Vec3 p = s.position();
-  // A measured direction that the attitude error rotates by delta: C p' = (C + dC_k delta) p, so
-  // p' - p = C^T dC_k p delta for each axis k.
   Mat3 a = Mat3::Zero();
   for (int k = 0; k < 3; ++k) {
-    const Vec3 g = f.c.transpose() * (f.dc[k] * p) * f.att.sigma_rad(k);
+    const Vec3 g = attitude_displacement(f, k, p, f.att.sigma_rad(k));
     a += g * g.transpose();
   }
   const Eigen::SelfAdjointEigenSolver<Mat3> es(a);

@@ -74,6 +74,21 @@ Status NavHistory::reach(int64_t t) const {
 }
 
 Status NavHistory::attitude_at(int64_t t, Attitude& out) const {
+  if (Status s = total_attitude_at(t, out); !s) return s;
+  if (white_sigma_rad_ >= 0) out.sigma_rad(0) = std::min(out.sigma_rad(0), white_sigma_rad_);
+  return Status::good();
+}
+
+Status NavHistory::correlated_attitude_sigma_at(int64_t t, Vec3& out) const {
+  out.setZero();
+  if (white_sigma_rad_ < 0) return reach(t);
+  Attitude a;
+  if (Status s = total_attitude_at(t, a); !s) return s;
+  out(0) = std::sqrt(std::max(0.0, a.sigma_rad(0) * a.sigma_rad(0) - white_sigma_rad_ * white_sigma_rad_));
+  return Status::good();
+}
+
+Status NavHistory::total_attitude_at(int64_t t, Attitude& out) const {
   if (Status s = reach(t); !s) return s;
   const int64_t first = samples_.front().s.t_ns, last = samples_.back().s.t_ns;
   if (t <= first) { out = samples_.front().s.attitude; return Status::good(); }

@@ -44,7 +44,13 @@ Tracker::Tracker(const TrackerConfig& cfg)
       imm_(cfg_.make_imm(models_)),
       gate_(cfg_.gate_probability),
       nav_(cfg_.nav_history_s, cfg_.nav_max_extrapolation_s),
-      next_id_(cfg_.first_track_id == 0 ? 1 : cfg_.first_track_id) {}
+      next_id_(cfg_.first_track_id == 0 ? 1 : cfg_.first_track_id) {
+  split_attitude_sigma(nav_);
+}
+
+void Tracker::split_attitude_sigma(NavHistory& nav) const {
+  if (cfg_.heading_white_sigma_deg >= 0) nav.set_white_heading_sigma(core::deg_to_rad(cfg_.heading_white_sigma_deg));
+}
 
 Status Tracker::add_nav(const NavSample& s) {
   const int64_t newest = nav_.newest_ns();
@@ -61,6 +67,7 @@ Status Tracker::add_nav(const NavSample& s) {
     }
     tracks_.clear();
     nav_ = NavHistory(cfg_.nav_history_s, cfg_.nav_max_extrapolation_s);
+    split_attitude_sigma(nav_);
     last_scan_ns_ = 0;
     bias_az_ = core::RunningStats();
     bias_el_ = core::RunningStats();
@@ -587,6 +594,10 @@ TrackReport Tracker::make_report(const TrackData& t, int64_t t_ns, const Attitud
   r.consecutive_misses = t.consecutive_misses;
   r.score = t.score;
   r.eo_locked = !t.eo_blocked && t.eo_updates > 0 && eo_locked(t, r.state.t_ns, r.state, *f);
+  // The state is the intruder seen through the navigation attitude: against the truth it also
+  // carries the heading's correlated error (heading_white_sigma_deg; none without the split).
+  Vec3 corr;
+  if (nav_.splits_attitude_sigma() && nav_.correlated_attitude_sigma_at(r.state.t_ns, corr)) add_attitude_error(r.state, *f, corr);
   return r;
 }
 

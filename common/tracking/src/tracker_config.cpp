@@ -1,6 +1,7 @@
 #include "dsaa/tracking/tracker_config.hpp"
 
 #include <dsaa/config/config.hpp>
+#include <dsaa/core/units.hpp>
 
 #include <cmath>
 #include <stdexcept>
@@ -116,6 +117,10 @@ Imm TrackerConfig::make_imm(const std::vector<std::unique_ptr<MotionModel>>& mod
     return Imm(std::move(ms), std::move(sojourn), std::move(mu0));
   }();
   imm.set_attitude_floor(attitude_floor);
+  if (heading_white_sigma_deg >= 0 && heading_drift_sigma_deg > 0) {
+    const double sigma = core::deg_to_rad(heading_drift_sigma_deg);
+    imm.set_angle_walk_psd(2 * sigma * sigma / heading_drift_tau_s);
+  }
   return imm;
 }
 
@@ -132,7 +137,8 @@ TrackerConfig load_tracker_config(const config::Config& c) {
                 "eo_corroboration_window_s", "eo_corroboration_probability", "eo_corroboration_rate_dps",
                 "eo_unlock_radar_scans", "vertical_noise_scale", "init_velocity_prior",
                 "init_vertical_velocity_sigma_mps", "imm_modes", "confirm_max_speed_mps",
-                "confirm_max_vertical_speed_mps", "attitude_floor", "fuse_range_rate"});
+                "confirm_max_vertical_speed_mps", "attitude_floor", "fuse_range_rate",
+                "heading_white_sigma_deg", "heading_drift_sigma_deg", "heading_drift_tau_s"});
   t.motion_model = c.get_enum("motion_model", {"white_jerk", "singer", "imm"}, t.motion_model);
   if (c.has("imm_modes")) {
     t.imm_modes.clear();
@@ -177,6 +183,9 @@ TrackerConfig load_tracker_config(const config::Config& c) {
   t.vertical_noise_scale = c.get_range("vertical_noise_scale", 1e-4, 100, t.vertical_noise_scale);
   t.attitude_floor = c.get<bool>("attitude_floor", t.attitude_floor);
   t.fuse_range_rate = c.get<bool>("fuse_range_rate", t.fuse_range_rate);
+  t.heading_white_sigma_deg = c.get_range("heading_white_sigma_deg", -1, 10, t.heading_white_sigma_deg);
+  t.heading_drift_sigma_deg = c.get_range("heading_drift_sigma_deg", 0, 10, t.heading_drift_sigma_deg);
+  t.heading_drift_tau_s = c.get_range("heading_drift_tau_s", 0.1, 3600, t.heading_drift_tau_s);
   t.init_velocity_prior = c.get_enum("init_velocity_prior", {"relative", "intruder"}, t.init_velocity_prior);
   t.init_velocity_sigma_mps = c.get_positive("init_velocity_sigma_mps", t.init_velocity_sigma_mps);
   t.init_vertical_velocity_sigma_mps = c.get_positive("init_vertical_velocity_sigma_mps", t.init_vertical_velocity_sigma_mps);

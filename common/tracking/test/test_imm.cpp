@@ -356,3 +356,77 @@ TEST(Imm, ManoeuvreModeRisesInTheTurnAndTheImmFollowsItBetter) {
   EXPECT_LT(e_imm_turn, 0.8 * e_quiet_turn);       // the quiet model lags the turn
   EXPECT_LT(e_imm_straight, 0.9 * e_turn_straight); // the manoeuvring model is noisy on a straight line
 }
+
+// The heading split (TrackerConfig::heading_white_sigma_deg): the white part in R, the
+// correlated part in the reported covariance, the drift as a walk of the line of sight.
+TEST(HeadingSplit, NavHistoryGivesTheWhitePartAndTheCorrelatedRest) {
+  NavHistory nav(10.0, 0.25);
+  NavSample s;
+  s.t_ns = kT0;
+  s.attitude.sigma_rad = Vec3(deg_to_rad(0.224), deg_to_rad(0.141), deg_to_rad(0.01));
+  ASSERT_TRUE(nav.add(s));
+  Attitude a;
+  Vec3 corr;
+  ASSERT_TRUE(nav.attitude_at(kT0, a));
+  EXPECT_EQ((a.sigma_rad - s.attitude.sigma_rad).norm(), 0.0);  // no split: all of it is white
+  ASSERT_TRUE(nav.correlated_attitude_sigma_at(kT0, corr));
+  EXPECT_EQ(corr.norm(), 0.0);
+  EXPECT_FALSE(nav.splits_attitude_sigma());
+  nav.set_white_heading_sigma(deg_to_rad(0.02));
+  ASSERT_TRUE(nav.attitude_at(kT0, a));
+  EXPECT_NEAR(a.sigma_rad(0), deg_to_rad(0.02), 1e-15);
+  EXPECT_EQ(a.sigma_rad(1), s.attitude.sigma_rad(1));  // pitch and roll stay whole
+  EXPECT_EQ(a.sigma_rad(2), s.attitude.sigma_rad(2));
+  ASSERT_TRUE(nav.correlated_attitude_sigma_at(kT0, corr));
+  EXPECT_NEAR(corr(0), deg_to_rad(std::sqrt(0.224 * 0.224 - 0.02 * 0.02)), 1e-12);
+  EXPECT_EQ(corr(1), 0.0);
+  EXPECT_EQ(corr(2), 0.0);
+  nav.set_white_heading_sigma(deg_to_rad(0.5));  // above the navigation's sigma: all white
+  ASSERT_TRUE(nav.correlated_attitude_sigma_at(kT0, corr));
+  EXPECT_EQ(corr.norm(), 0.0);
+  EXPECT_FALSE(nav.correlated_attitude_sigma_at(kT0 + 5'000'000'000LL, corr));  // out of reach
+}
+
+TEST(HeadingSplit, TheCorrelatedErrorTurnsPositionAndVelocityTogether) {
+  // Intruder 2000 m north closing at 40 m/s: a heading error moves the position east by 2000
+  // sigma and the velocity west by 40 sigma, fully correlated; pitch moves them up / down.
+  const AttitudeFrame f{Attitude{}};
+  const double sh = deg_to_rad(0.2), sp = deg_to_rad(0.1);
+  GaussianState s;
+  s.x << 2000, 0, 0, -40, 0, 0, 0, 0, 0;
+  s.P = Mat9::Identity();
+  const Mat9 before = s.P;
+  add_attitude_error(s, f, Vec3(sh, sp, 0));
+  const Mat9 d = s.P - before;
+  EXPECT_NEAR(d(1, 1), std::pow(2000 * sh, 2), 1e-9);
+  EXPECT_NEAR(d(4, 4), std::pow(40 * sh, 2), 1e-9);
+  EXPECT_NEAR(d(1, 4), -2000 * 40 * sh * sh, 1e-9);  // the same rotation: correlation -1
+  EXPECT_NEAR(d(2, 2), std::pow(2000 * sp, 2), 1e-9);
+  EXPECT_NEAR(d(0, 0), 0.0, 1e-12);  // along the line of sight nothing
+  EXPECT_EQ(d.bottomRows<3>().norm() + d.rightCols<3>().norm(), 0.0);  // acceleration untouched
+  EXPECT_EQ(Eigen::LLT<Mat9>(s.P).info(), Eigen::Success);
+}
+
+TEST(HeadingSplit, TheDriftWalksThePredictionHorizontallyAcrossTheLineOfSight) {
+  const WhiteJerkModel m(0.5);
+  const NavHistory nav = level_nav(kT0, kT0 + 10'000'000'000LL);
+  GaussianState s;
+  s.t_ns = kT0;
+  s.x << 3000, 0, -400, 0, 0, 0, 0, 0, 0;  // north and 400 m up
+  s.P = Mat9::Identity();
+  Predictor plain(m), walk(m);
+  const double psd = 2 * std::pow(deg_to_rad(0.1), 2) / 20.0;
+  walk.set_angle_walk_psd(psd);
+  const int64_t t1 = kT0 + 2'000'000'000LL;
+  const GaussianState a = plain.predict(s, t1, nav), b = walk.predict(s, t1, nav);
+  const Mat9 d = b.P - a.P;
+  const double across = psd * 3000.0 * 3000.0 * 2.0;  // the horizontal range turns, east
+  EXPECT_NEAR(d(1, 1), across, 1e-9 * across);
+  EXPECT_NEAR(d.norm(), across, 1e-9 * across);  // nothing north, nothing vertical
+  EXPECT_EQ((a.x - b.x).norm(), 0.0);
+  // predict_position (gating) equals predict's position block.
+  Vec3 p;
+  Mat3 pp;
+  walk.predict_position(s, t1, nav, p, pp);
+  EXPECT_LT((pp - b.P.topLeftCorner<3, 3>()).norm(), 1e-9);
+}

@@ -620,3 +620,43 @@ TEST(Tracker, SmallBackStepsAreRefusedAndLongGapsOrForwardStepsWithinTheLimitKee
   EXPECT_EQ(tr.track_count(), 0u);
   EXPECT_EQ(tr.counters().time_jumps, 1u);
 }
+
+TEST(Tracker, HeadingSplitKeepsTheCorrelatedHeadingErrorInTheReportedCovariance) {
+  // One plot 2000 m north, navigation heading sigma 0.2 deg. Without the split the whole 0.2
+  // deg is in the plot's R; with it only 0.02 deg, and the rest (0.2^2 - 0.02^2) is added to the
+  // report: the reported position covariance is the same, the filter's own is smaller.
+  auto run = [](double white_deg, Mat3& reported, double& az_sigma) {
+    TrackerConfig c = quiet_config();
+    c.heading_white_sigma_deg = white_deg;
+    Tracker tr(c);
+    constexpr int64_t t0 = 1'000'000'000'000LL;
+    for (int k = 0; k <= 10; ++k) {
+      NavSample s;
+      s.t_ns = t0 + k * 20'000'000LL;
+      s.attitude.sigma_rad = Vec3(deg_to_rad(0.2), deg_to_rad(0.1), deg_to_rad(0.1));
+      ASSERT_TRUE(tr.add_nav(s));
+    }
+    RadarPlotInput p;
+    p.plot_id = 1;
+    p.t_ns = t0 + 200'000'000LL;
+    p.range_m = 2000;
+    p.range_sigma_m = kSr;
+    p.azimuth_sigma_rad = kSa;
+    p.elevation_sigma_rad = kSe;
+    ASSERT_TRUE(tr.process_scan(scan_at(p.t_ns, {p})).status.ok);
+    const auto reps = tr.report(p.t_ns);
+    ASSERT_EQ(reps.size(), 1u);
+    reported = reps[0].state.P.topLeftCorner<3, 3>();
+    az_sigma = reps[0].azimuth_sigma_rad;  // the sensors' view: the filter's P, the white heading
+  };
+  Mat3 whole, split;
+  double whole_az = 0, split_az = 0;
+  run(-1, whole, whole_az);
+  run(0.02, split, split_az);
+  EXPECT_LT((split - whole).norm(), 1e-6 * whole.norm());
+  // The cue / report angle sigma of the split leaves the correlated heading error out:
+  // sqrt(kSa^2 + 0.02^2) twice (plot, white heading) against the whole track's.
+  const double w = deg_to_rad(0.02), h = deg_to_rad(0.2);
+  EXPECT_NEAR(split_az, std::sqrt(kSa * kSa + 2 * w * w), 1e-6);
+  EXPECT_NEAR(whole_az, std::sqrt(kSa * kSa + 2 * h * h), 1e-6);
+}

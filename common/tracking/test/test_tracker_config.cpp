@@ -96,3 +96,14 @@ TEST(TrackerConfig, ImmModesAndInitiationKeys) {
   EXPECT_TRUE(fl.make_imm(fl.make_motion_models()).attitude_floor());
   EXPECT_NE(error_of("attitude_floor: maybe\n").find("attitude_floor"), std::string::npos);
 }
+
+TEST(TrackerConfig, HeadingSplitKeys) {
+  const TrackerConfig t = load_tracker_config(
+      Config::from_string("heading_white_sigma_deg: 0.02\nheading_drift_sigma_deg: 0.1\nheading_drift_tau_s: 20\n"));
+  EXPECT_DOUBLE_EQ(t.heading_white_sigma_deg, 0.02);
+  EXPECT_DOUBLE_EQ(t.heading_drift_sigma_deg, 0.1);
+  EXPECT_DOUBLE_EQ(t.heading_drift_tau_s, 20.0);
+  EXPECT_LT(TrackerConfig{}.heading_white_sigma_deg, 0.0);  // off by default
+  EXPECT_NE(error_of("heading_drift_tau_s: 0\n").find("heading_drift_tau_s"), std::string::npos);
+  EXPECT_NE(error_of("heading_white_sigma_deg: 20\n").find("heading_white_sigma_deg"), std::string::npos);
+}

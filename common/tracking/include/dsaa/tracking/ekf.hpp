@@ -18,9 +18,16 @@ class Predictor {
   /// Only the position and its 3x3 covariance of predict() (what gating needs), cheaper.
   void predict_position(const GaussianState& s, int64_t t_ns, const NavHistory& nav, Vec3& p, Mat3& P_pos) const;
   const MotionModel& model() const { return *model_; }
+  /// The navigation heading's slow drift (a Gauss-Markov error of PSD 2 sigma^2 / tau [rad^2/s],
+  /// TrackerConfig::heading_drift_*) turns the scene the sensors see about the down axis: the
+  /// position seen through that heading walks horizontally across the line of sight, adding
+  /// psd dt g g^T, g = (-p_E, p_N, 0), to the predicted position covariance (p at the start).
+  void set_angle_walk_psd(double psd_rad2ps) { angle_walk_psd_ = psd_rad2ps; }
 
  private:
+  void add_angle_walk(const Vec3& p, double dt, Mat3& P_pos) const;
   const MotionModel* model_;
+  double angle_walk_psd_ = 0;
 };
 
 /// Innovation of one detection against a predicted state.
@@ -59,6 +66,14 @@ class Updater {
 /// displacement that attitude axis k's sigma, f.att.sigma_rad(k), makes at s's position), to at
 /// least A's eigenvalue there. Adds only positive semi-definite terms to the position block.
 void apply_attitude_floor(GaussianState& s, const AttitudeFrame& f);
+
+/// The correlated attitude error added to an estimate made through the navigation attitude
+/// (TrackerConfig::attitude_white_sigma_deg, docs/fusion.md "Attitude error in the reports"): the
+/// filter's state is the intruder as the sensors see it through the navigation attitude, so
+/// against the truth it is off by the rotation that attitude error makes: for each axis k,
+/// g_k = sigma_k C^T dC_k [p; v] (position and velocity turned together). Adds sum_k g_k g_k^T
+/// to the position-velocity block of s.P.
+void add_attitude_error(GaussianState& s, const AttitudeFrame& f, const Vec3& sigma_rad);
 
 /// Chi-square gate: accepted when d2 <= chi2_quantile(probability, dim).
 class ChiSquareGate {

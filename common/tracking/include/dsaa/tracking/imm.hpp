@@ -71,6 +71,10 @@ class Imm {
   /// mode (Updater::update_range_rate with this 1-dof gate) and enters the mode likelihood.
   void set_range_rate_gate(double d2) { range_rate_gate_d2_ = d2; }
   bool attitude_floor() const { return attitude_floor_; }
+  /// Every mode's Predictor::set_angle_walk_psd.
+  void set_angle_walk_psd(double psd_rad2ps) {
+    for (Predictor& p : predictors_) p.set_angle_walk_psd(psd_rad2ps);
+  }
 
  private:
   /// What follows a detection's position update in every mode: its range rate, then the

@@ -53,8 +53,22 @@ class NavHistory {
   int64_t newest_ns() const { return samples_.empty() ? 0 : samples_.back().s.t_ns; }
 
   /// Attitude at t by linear interpolation (heading wrapped); fails when t lies further than
-  /// max_extrapolation_s outside the history.
+  /// max_extrapolation_s outside the history. With a white heading sigma set
+  /// (set_white_heading_sigma) the heading's `sigma_rad` is only its white part.
   Status attitude_at(int64_t t_ns, Attitude& out) const;
+
+  /// Splits the navigation's heading sigma into a white part (new at every sample: what a
+  /// measurement's R takes) of at most `white_rad` and the correlated rest, sqrt(sigma^2 -
+  /// white^2) (bias and slow drift, common to all of a track's measurements). A heading error
+  /// turns the whole scene about the NED down axis, the same way whatever the own-ship's
+  /// attitude (pitch and roll errors turn it about body axes, differently as the own-ship
+  /// manoeuvres: they stay whole in attitude_at). Negative: no split (the default).
+  void set_white_heading_sigma(double white_rad) { white_sigma_rad_ = white_rad; }
+  bool splits_attitude_sigma() const { return white_sigma_rad_ >= 0; }
+
+  /// The correlated part of the attitude sigma at t (heading, pitch, roll; zero without a split,
+  /// only the heading with it).
+  Status correlated_attitude_sigma_at(int64_t t_ns, Vec3& out) const;
 
   /// Own-ship position and velocity at t: linear interpolation; outside the history (within
   /// the extrapolation margin) the nearest sample moved along its velocity. Fails when t is out
@@ -78,6 +92,8 @@ class NavHistory {
   int64_t ref_ns_ = 0;
   int64_t keep_ns_;
   int64_t max_extrap_ns_;
+  double white_sigma_rad_ = -1;
+  Status total_attitude_at(int64_t t_ns, Attitude& out) const;
 };
 
 }  // namespace dsaa::tracking

@@ -194,6 +194,7 @@ class Tracker final : public MultiTargetTracker {
   Status fuse_eo_detection(TrackData& t, const Detection& d, const GatedEo* gated = nullptr);
   TrackReport make_report(const TrackData& t, int64_t t_ns, const AttitudeFrame* frame_at_t = nullptr) const;
   void frame_at(int64_t t_ns, AttitudeFrame& f) const;  // attitude at t (or the newest)
+  void split_attitude_sigma(NavHistory& nav) const;     // heading_white_sigma_deg into the history
   void initiate(const Detection& d, const Attitude& att);
   TrackData* find(uint32_t id);
 

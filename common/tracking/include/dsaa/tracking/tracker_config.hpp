@@ -67,6 +67,18 @@ struct TrackerConfig {
   // error is bias and slow drift, common to all of a track's measurements (an EO-locked track
   // otherwise averages it away and its NEES grows).
   bool attitude_floor = false;
+  // The heading split (docs/fusion.md "Heading error in the reports"): the part of the
+  // navigation's heading sigma that is white, at most this [deg], is the only heading term of a
+  // measurement's R; the correlated rest (bias, slow drift) turns what radar and cameras see
+  // alike about the down axis, so the filter tracks the intruder as the sensors see it through
+  // the navigation heading, and that rest is added to the reported covariance (position and
+  // velocity). Pitch and roll stay whole in R (and under attitude_floor). Negative: off.
+  double heading_white_sigma_deg = -1;
+  // With the split: the heading's slow drift, a Gauss-Markov error of this sigma [deg] and time
+  // constant [s] (the navigation's own figures), walks the line of sight the sensors see; the
+  // prediction covers it (Predictor::set_angle_walk_psd, PSD 2 sigma^2 / tau). 0: none.
+  double heading_drift_sigma_deg = 0;
+  double heading_drift_tau_s = 20;
   // Fuse the radar plots' Doppler range rate (RadarPlotInput::range_rate_mps, when given) after
   // their position, and into a new track's velocity; a rate whose innovation fails the 0.999
   // chi-square gate is dropped (the position is still used).
