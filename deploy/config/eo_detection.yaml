@@ -65,7 +65,7 @@ detector:
   # single-frame fallback (fallback_extra_z applies only where the bank cannot run).
   small_target: {max_span_px: 20, filter_sigma_px: 1.0, background_sigma_px: 2.0, guard_half_px: 3, noise_half_px: 16,
                  detect_z: 5.75, extend_z: 3.0, max_frames: 16, integration_window_s: 1.6, min_noise: 0.02, fallback_extra_z: 1.0, fallback_max_range_m: 2000,
-                 noise_estimate: side_median, reference_area_px: 40000, rate_bank: {max_px_s: 5, step_px_s: 2.5, groups: 4, k_sigma: 2, detect_z: 5.95}}
+                 noise_estimate: side_median, reference_area_px: 40000, cue_prior: true, rate_bank: {max_px_s: 5, step_px_s: 2.5, groups: 4, k_sigma: 2, detect_z: 5.95}}
   sobel_magnitude: l1
   window_width_px: 150
   window_height_px: 100

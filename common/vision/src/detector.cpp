@@ -127,7 +127,7 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
   if (auto st = c.optional_child("small_target")) {
     st->check_keys({"max_span_px", "filter_sigma_px", "background_sigma_px", "guard_half_px", "noise_half_px",
                     "detect_z", "extend_z", "max_frames", "integration_window_s", "min_noise", "fallback_extra_z", "noise_estimate",
-                    "reference_area_px", "min_detect_z", "rate_bank", "fallback_max_range_m"});
+                    "reference_area_px", "min_detect_z", "rate_bank", "fallback_max_range_m", "cue_prior"});
     auto& t = p.small_target;
     t.max_span_px = st->get_range("max_span_px", 0, 1000, t.max_span_px);
     read_filter_stage(*st, t);
@@ -138,6 +138,8 @@ DetectorParams detector_params_from_config(const config::Config& c, const Detect
     t.reference_area_px = st->get_range("reference_area_px", 0, 1e8, t.reference_area_px);
     t.min_detect_z = st->get_range("min_detect_z", 0, 100, t.min_detect_z);
     if (t.min_detect_z > t.detect_z) st->fail("min_detect_z", "must be <= detect_z");
+    t.cue_prior = st->get<bool>("cue_prior", t.cue_prior);
+    if (t.cue_prior && !(t.reference_area_px > 0)) st->fail("cue_prior", "needs reference_area_px (the area detect_z is set for)");
     if (auto rb = st->optional_child("rate_bank")) {
       rb->check_keys({"max_px_s", "step_px_s", "groups", "k_sigma", "detect_z"});
       auto& b = t.rate_bank;
@@ -394,7 +396,19 @@ Detection Detector::detect_frames(const std::vector<FrameView>& frames, const Ca
       rp.k_sigma = stp.rate_bank.k_sigma;
       bank_window = search_region(rp, p_.window, cue.uv, cue.cov_px, cue.range_m, cam.intrinsics().fx, cam.width(), cam.height());
     }
-    SmallTargetResult st = detect_small_targets(frames, d.window, look, p_.intensity_scale_16bit, bank_window);
+    // The cue as a prior on the target's position (small_target.cue_prior): the seed threshold
+    // sqrt(centre_z^2 + d^2), lower near the cue than the region's, higher far from it.
+    std::optional<CuePrior> prior;
+    if (stp.cue_prior && mahalanobis) {
+      const double bank_z = stp.rate_bank.detect_z > 0 ? stp.rate_bank.detect_z
+                                                        : bank_detect_z(stp.detect_z, rate_hypotheses(stp.rate_bank).size());
+      const double bank_region_z = look.rate_bank.detect_z > 0 ? look.rate_bank.detect_z
+                                                               : bank_detect_z(look.detect_z, rate_hypotheses(stp.rate_bank).size());
+      const Eigen::Matrix2d cov_c = cue.cov_px + Eigen::Matrix2d::Identity() * (p_.centroid_sigma_px * p_.centroid_sigma_px);
+      prior = make_cue_prior(stp, cue.uv - Eigen::Vector2d(d.window.x, d.window.y), cov_c, look.detect_z, bank_z, bank_region_z);
+    }
+    SmallTargetResult st =
+        detect_small_targets(frames, d.window, look, p_.intensity_scale_16bit, bank_window, prior ? &*prior : nullptr);
     d.threshold = look.detect_z;
     d.frames_integrated = st.frames_used;
     d.integration_max_z = st.max_abs_z;

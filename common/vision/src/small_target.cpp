@@ -200,9 +200,43 @@ double region_detect_z(const SmallTargetParams& p, double area_px) {
   return std::max({z2 > 0 ? std::sqrt(z2) : 0.0, p.min_detect_z, p.extend_z});
 }
 
+double prior_area_px(const Eigen::Matrix2d& cov_px) {
+  const double det = cov_px.determinant();
+  return det > 0 ? 2.0 * M_PI * std::sqrt(det) : 0.0;
+}
+
+CuePrior make_cue_prior(const SmallTargetParams& p, const Eigen::Vector2d& uv, const Eigen::Matrix2d& cov_px,
+                        double region_z, double bank_z, double bank_region_z) {
+  if (!(cov_px.determinant() > 0) || !cov_px.allFinite())
+    throw std::invalid_argument("small target: the cue prior needs a positive-definite pixel covariance");
+  CuePrior c;
+  c.uv = uv;
+  c.info = cov_px.inverse();
+  const double area = prior_area_px(cov_px);
+  c.centre_z = std::min(region_detect_z(p, area), region_z);
+  SmallTargetParams b = p;
+  b.detect_z = bank_z;
+  c.bank_centre_z = std::min(region_detect_z(b, area), bank_region_z);
+  return c;
+}
+
+bool prior_admits(const CuePrior& prior, const SmallBlob& b, bool bank) {
+  const Eigen::Vector2d d = b.peak_at - prior.uv;
+  const double z0 = bank ? prior.bank_centre_z : prior.centre_z;
+  return b.peak_z * b.peak_z >= z0 * z0 + d.dot(prior.info * d);
+}
+
 SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, const Window& region,
                                        const SmallTargetParams& p, double scale_16bit,
-                                       const std::optional<Window>& bank_window) {
+                                       const std::optional<Window>& bank_window, const CuePrior* prior) {
+  // With a prior, blobs seed at its centre thresholds and those it does not admit are dropped
+  // before the bank's "nothing found" test.
+  const auto drop_unadmitted = [&](std::vector<SmallBlob>& blobs, std::size_t first, bool bank) {
+    if (!prior) return;
+    blobs.erase(std::remove_if(blobs.begin() + static_cast<std::ptrdiff_t>(first), blobs.end(),
+                               [&](const SmallBlob& b) { return !prior_admits(*prior, b, bank); }),
+                blobs.end());
+  };
   if (region.empty()) throw std::invalid_argument("small target: empty region");
   if (frames.empty()) throw std::invalid_argument("small target: no frame");
   for (const auto& f : frames)
@@ -330,7 +364,8 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
     double zmin = 0, zmax = 0;
     cv::minMaxLoc(res.z, &zmin, &zmax);
     res.max_abs_z = std::max(zmax, -zmin);
-    find_blobs(res.z, zmin, zmax, p.detect_z, p.extend_z, use, w, res.blobs);
+    find_blobs(res.z, zmin, zmax, prior ? prior->centre_z : p.detect_z, p.extend_z, use, w, res.blobs);
+    drop_unadmitted(res.blobs, 0, false);
   }
 
   // 5. The rate bank, when the integration at the given shifts finds nothing: the frames in
@@ -418,7 +453,7 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
     cv::minMaxLoc(zmax, &a, &hi);
     cv::minMaxLoc(zmin, &lo, &b);
     res.bank_max_z = std::max(hi, -lo);
-    const double seed = bank.detect_z > 0 ? bank.detect_z : bank_detect_z(p.detect_z, rates.size());
+    const double seed = prior ? prior->bank_centre_z : bank.detect_z > 0 ? bank.detect_z : bank_detect_z(p.detect_z, rates.size());
     const std::size_t first = res.blobs.size();
     find_blobs(zmax, 0, hi, seed, p.extend_z, use, w, res.blobs, +1);
     find_blobs(zmin, lo, 0, seed, p.extend_z, use, w, res.blobs, -1);
@@ -453,6 +488,7 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
         }
       if (sw > 0) sb.blob.centroid = Eigen::Vector2d(sx / sw, sy / sw) + off;
     }
+    drop_unadmitted(res.blobs, first, true);
   }
   std::sort(res.blobs.begin(), res.blobs.end(),
             [](const SmallBlob& x, const SmallBlob& y) { return std::abs(x.peak_z) > std::abs(y.peak_z); });

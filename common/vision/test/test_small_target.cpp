@@ -508,3 +508,84 @@ TEST(SmallTarget, TheRateBankOverItsWindowOnlyAndItsConfigKeys) {
                    2000);
   expect_error("small_target: {fallback_max_range_m: -1}\n", "fallback_max_range_m");
 }
+
+// The cue prior (small_target.cue_prior): the threshold by hand, a faint target near the cue found
+// that the region's threshold misses, the same target far from the cue not, and no more blobs
+// than the region's own threshold gives on noise alone (the false-alarm chance per region).
+TEST(SmallTarget, TheCuePriorsThresholdByHand) {
+  SmallTargetParams p;
+  p.detect_z = 5.75;
+  p.extend_z = 3;
+  p.reference_area_px = 40000;
+  const Eigen::Matrix2d cov = Eigen::Vector2d(30.0 * 30.0, 20.0 * 20.0).asDiagonal();
+  // 2 pi sqrt(det) = 2 pi 600 = 3769.9 px^2; sqrt(5.75^2 + 2 ln(3769.9 / 40000)) = sqrt(33.0625 - 4.7238) = 5.3234.
+  EXPECT_NEAR(prior_area_px(cov), 3769.91, 0.01);
+  const CuePrior c = make_cue_prior(p, {100, 80}, cov, 5.75, 5.95, 5.95);
+  EXPECT_NEAR(c.centre_z, 5.3234, 1e-4);
+  EXPECT_NEAR(c.bank_centre_z, std::sqrt(5.95 * 5.95 - 4.7238), 1e-4);
+  SmallBlob b;
+  b.peak_at = Eigen::Vector2d(130, 80);  // 1 sigma along u: sqrt(5.3234^2 + 1) = 5.4165
+  b.peak_z = 5.41;
+  EXPECT_FALSE(prior_admits(c, b, false));
+  b.peak_z = -5.42;  // dark blobs alike
+  EXPECT_TRUE(prior_admits(c, b, false));
+  b.peak_at = Eigen::Vector2d(100, 80);
+  b.peak_z = 5.33;
+  EXPECT_TRUE(prior_admits(c, b, false));
+  EXPECT_FALSE(prior_admits(c, b, true)) << "the bank's own, higher threshold";
+  // Never above the region's threshold at the cue: a prior wider than the region.
+  const CuePrior wide = make_cue_prior(p, {0, 0}, Eigen::Matrix2d::Identity() * 1e6, 5.0, 5.95, 5.2);
+  EXPECT_DOUBLE_EQ(wide.centre_z, 5.0);
+  EXPECT_DOUBLE_EQ(wide.bank_centre_z, 5.2);
+  EXPECT_THROW(make_cue_prior(p, {0, 0}, Eigen::Matrix2d::Zero(), 5.75, 5.95, 5.95), std::invalid_argument);
+}
+
+TEST(SmallTarget, TheCuePriorFindsAFaintTargetNearTheCueAndNothingMoreOnNoise) {
+  SmallTargetParams p;
+  p.detect_z = 5.75;
+  p.extend_z = 3;
+  p.reference_area_px = 40000;
+  const Window w{0, 0, 400, 300};
+  // A target of z about 5.4 in one frame, below the region's 5.75 (24 noise draws).
+  const cv::Point2d at(200.0, 150.0);
+  const Eigen::Matrix2d cov = Eigen::Matrix2d::Identity() * 15.0 * 15.0;
+  int near_found = 0, near_without = 0, far_found = 0, trials = 0;
+  double mean_z = 0;
+  for (int seed = 1; seed <= 24; ++seed) {
+    const std::vector<ShiftedFrame> frames{{frame(200 + seed, 2.0, 29.0, at), {0, 0}, {0, 0}}};
+    const auto plain = detect_small_targets(frames, w, p, 1.0);
+    mean_z += plain.z(static_cast<int>(at.y), static_cast<int>(at.x)) / 24.0;
+    const CuePrior near = make_cue_prior(p, Eigen::Vector2d(at.x + 5, at.y - 5), cov, 5.75, 5.95, 5.95);
+    const CuePrior far = make_cue_prior(p, Eigen::Vector2d(at.x + 60, at.y + 45), cov, 5.75, 5.95, 5.95);
+    near_found += peak_at(detect_small_targets(frames, w, p, 1.0, std::nullopt, &near), w, at) > 0;
+    far_found += peak_at(detect_small_targets(frames, w, p, 1.0, std::nullopt, &far), w, at) > 0;
+    near_without += peak_at(plain, w, at) > 0;
+    ++trials;
+  }
+  EXPECT_GT(mean_z, 4.9) << mean_z;
+  EXPECT_LT(mean_z, 5.75) << mean_z << " the test's target must sit below the region's threshold";
+  EXPECT_GE(near_found, near_without + 5) << "found near the cue: " << near_found << " of " << trials << ", without the prior "
+                                          << near_without;
+  EXPECT_EQ(far_found, 0) << "5 sigma from the cue the threshold is sqrt(5.26^2 + 25) = 7.3";
+  // Noise alone: at the low centre threshold the prior admits no more blobs than the region's
+  // threshold gives (200 regions of 120 000 pixels; the prior's effective area is 1414 px^2).
+  int with_prior = 0, low_seed = 0;
+  SmallTargetParams low = p;
+  const CuePrior c = make_cue_prior(p, Eigen::Vector2d(200, 150), cov, 5.75, 5.95, 5.95);
+  low.detect_z = c.centre_z;
+  for (int seed = 1; seed <= 200; ++seed) {
+    const std::vector<ShiftedFrame> frames{{frame(5000 + seed, 2.0, 0, {0, 0}), {0, 0}, {0, 0}}};
+    with_prior += static_cast<int>(detect_small_targets(frames, w, p, 1.0, std::nullopt, &c).blobs.size());
+    low_seed += static_cast<int>(detect_small_targets(frames, w, low, 1.0).blobs.size());
+  }
+  EXPECT_LE(with_prior, 2) << "Q(4.97) 1414 px = 5e-4 per region";
+  EXPECT_GE(low_seed, 3 * std::max(with_prior, 1)) << "the centre threshold over the whole region would be many blobs: " << low_seed;
+}
+
+TEST(SmallTarget, TheCuePriorKeyNeedsAReferenceArea) {
+  const auto p = detector_params_from_config(dsaa::config::Config::from_string(
+      "small_target: {max_span_px: 20, reference_area_px: 40000, cue_prior: true}\n", "eo.yaml"));
+  EXPECT_TRUE(p.small_target.cue_prior);
+  EXPECT_THROW(detector_params_from_config(dsaa::config::Config::from_string("small_target: {cue_prior: true}\n", "eo.yaml")),
+               dsaa::config::ConfigError);
+}

@@ -84,6 +84,8 @@ struct SmallTargetParams {
                                    //     region_detect_z (the same false-alarm chance per region); 0 = off
   double min_detect_z = 0;         // [-] ... but never below this
   RateBankParams rate_bank;        // step 5 (off by default)
+  bool cue_prior = false;          // the seed threshold follows the cue's prior (CuePrior): lower near the
+                                   //     cue, higher far from it, the same false-alarm chance per region
 };
 
 /// [px] how far the rate bank reads beyond the region (its largest motion over the integration
@@ -96,6 +98,35 @@ int rate_bank_margin_px(const SmallTargetParams& p);
 /// tail gives a region of that many independent pixels the false-alarm chance detect_z gives the
 /// reference area, bounded below by min_detect_z (and by extend_z).
 double region_detect_z(const SmallTargetParams& p, double area_px);
+
+/// The cue as a prior on where the target lies (`small_target.cue_prior`): a blob is kept only when
+/// its peak |z| reaches sqrt(centre_z^2 + d^2), d the Mahalanobis distance of its peak pixel to the
+/// cue. That is the likelihood-ratio test of a target at z with a Gaussian prior on its position
+/// (z^2/2 - d^2/2 >= a constant), the same rule that chooses among the candidates. Its false-alarm
+/// chance per region, sum over the pixels of Q(sqrt(centre_z^2 + d^2)) <= Q(centre_z) 2 pi sqrt(det
+/// cov), is that of a region of prior_area_px pixels: centre_z = region_detect_z of that area, the
+/// false-alarm chance detect_z gives reference_area_px.
+struct SmallBlob;
+
+struct CuePrior {
+  Eigen::Vector2d uv{0, 0};                       // [px] the cue, region coordinates
+  Eigen::Matrix2d info = Eigen::Matrix2d::Zero(); // [1/px^2] inverse of the cue's pixel covariance
+  double centre_z = 0;                            // [-] the integration's seed threshold at the cue
+  double bank_centre_z = 0;                       // [-] the rate bank's
+};
+
+/// [px^2] the prior's effective area, 2 pi sqrt(det cov_px) (the sum of exp(-d^2/2) over the plane).
+double prior_area_px(const Eigen::Matrix2d& cov_px);
+
+/// The prior for a cue at `uv` (region coordinates) with pixel covariance `cov_px`: centre_z =
+/// region_detect_z(p, prior_area_px) (and the bank's alike from `bank_z` at the reference area),
+/// never above the region's own threshold (`region_z`, `bank_region_z`): a prior wider than the region
+/// is the region's own law.
+CuePrior make_cue_prior(const SmallTargetParams& p, const Eigen::Vector2d& uv, const Eigen::Matrix2d& cov_px,
+                        double region_z, double bank_z, double bank_region_z);
+
+/// Whether `b` passes the prior's seed threshold (the bank's when `bank`).
+bool prior_admits(const CuePrior& prior, const SmallBlob& b, bool bank);
 
 /// One frame's pixels and where the reference frame's region lies in it.
 struct ShiftedFrame {
@@ -127,11 +158,14 @@ struct SmallTargetResult {
 };
 
 /// Runs steps 1-5 over `region` (reference-frame pixel coordinates); the rate bank (step 5) over
-/// `bank_window` only (reference-frame coordinates, clipped to the region; none: the whole region). Frames whose shifted region
+/// `bank_window` only (reference-frame coordinates, clipped to the region; none: the whole region);
+/// with `prior`, blobs seed at its centre thresholds and are kept by prior_admits (so the bank runs
+/// when the integration finds nothing the prior admits). Frames whose shifted region
 /// leaves their image are read with the border replicated; frames[0] is the reference. Throws
 /// std::invalid_argument for an empty region, no frame or a pixel type other than 8/16-bit.
 SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, const Window& region,
                                        const SmallTargetParams& p, double scale_16bit,
-                                       const std::optional<Window>& bank_window = std::nullopt);
+                                       const std::optional<Window>& bank_window = std::nullopt,
+                                       const CuePrior* prior = nullptr);
 
 }  // namespace dsaa::vision
