@@ -48,6 +48,10 @@ TEST(EoRenderedSky, NoBlobWithoutTargetAndThePointTargetAtTwoKilometres) {
   const int tile = 33;
   const double tile_z = vision::region_detect_z(u.params, tile * tile);
   int tiles = 0, tiles_over = 0;
+  const double bank_z = u.params.rate_bank.detect_z > 0 ? u.params.rate_bank.detect_z
+                                                        : vision::bank_detect_z(u.params.detect_z, vision::rate_hypotheses(u.params.rate_bank).size());
+  int prior_blobs = 0;
+  double prior_centre_z = 0;
   for (int k = 0; k < 20; ++k) {
     render::Scene s;
     s.environment = u.cfg.environment;
@@ -58,7 +62,15 @@ TEST(EoRenderedSky, NoBlobWithoutTargetAndThePointTargetAtTwoKilometres) {
     for (int top : {380, 250}) {  // across the horizon (near row 497), and sky only
       const vision::Window w{540, top, 200, 200};
       const cv::Rect roi(w.x - 40, w.y - 40, w.width + 80, w.height + 80);
-      const auto r = vision::detect_small_targets(frames_of(u.renderer, s, 100 + 20 * k, n, roi), w, u.params, 1.0);
+      const auto frames = frames_of(u.renderer, s, 100 + 20 * k, n, roi);
+      const auto r = vision::detect_small_targets(frames, w, u.params, 1.0);
+      if (u.params.cue_prior) {  // a radar-only cue at the region's centre (sigma 1.5 deg, 37.5 px): its lower threshold there
+        const vision::CuePrior prior = vision::make_cue_prior(
+            u.params, Eigen::Vector2d(w.width / 2.0, w.height / 2.0), Eigen::Matrix2d::Identity() * 37.5 * 37.5 + Eigen::Matrix2d::Identity(),
+            vision::region_detect_z(u.params, w.width * w.height), bank_z, bank_z);
+        prior_centre_z = prior.centre_z;
+        prior_blobs += static_cast<int>(vision::detect_small_targets(frames, w, u.params, 1.0, std::nullopt, &prior).blobs.size());
+      }
       double zmin = 0, zmax = 0;
       cv::minMaxLoc(r.z, &zmin, &zmax);
       worst = std::max({worst, zmax, -zmin});
@@ -84,10 +96,15 @@ TEST(EoRenderedSky, NoBlobWithoutTargetAndThePointTargetAtTwoKilometres) {
   if (u.params.rate_bank.max_px_s > 0) EXPECT_EQ(banked, regions) << "no region had a blob at the given shifts, so the bank ran on each";
   std::printf("target-free: %d tiles of %d x %d px at their threshold %.2f: %d reach it\n", tiles, tile, tile, tile_z, tiles_over);
   EXPECT_LE(tiles_over, tiles / 100) << "a small region's lower threshold keeps its false alarms rare";
+  if (u.params.cue_prior) {
+    std::printf("target-free: the cue prior of a radar-only cue (37.5 px) at each region's centre, seed %.2f there: %d blobs\n",
+                prior_centre_z, prior_blobs);
+    EXPECT_EQ(prior_blobs, 0) << "the prior's lower threshold near the cue, higher away from it";
+  }
 
   for (double range : {1500.0, 2000.0, 2500.0, 3000.0}) {
     std::vector<double> z1, zn;
-    int found = 0;
+    int found = 0, found_prior = 0;
     for (int k = 0; k < 8; ++k) {
       render::Scene s;
       s.environment = u.cfg.environment;
@@ -117,11 +134,19 @@ TEST(EoRenderedSky, NoBlobWithoutTargetAndThePointTargetAtTwoKilometres) {
       zn.push_back(z_at(all));
       for (const auto& b : all.blobs)
         if ((b.blob.centroid + Eigen::Vector2d(w.x, w.y) - truth).norm() < 2.0) ++found;
+      if (u.params.cue_prior) {  // a radar-only cue 1 sigma (37.5 px) off the truth
+        const vision::CuePrior prior = vision::make_cue_prior(
+            u.params, truth - Eigen::Vector2d(w.x, w.y) + Eigen::Vector2d(26.5, 26.5),
+            Eigen::Matrix2d::Identity() * (37.5 * 37.5 + 1), vision::region_detect_z(u.params, 200.0 * 200.0), bank_z, bank_z);
+        for (const auto& b : vision::detect_small_targets(frames, w, u.params, 1.0, std::nullopt, &prior).blobs)
+          if ((b.blob.centroid + Eigen::Vector2d(w.x, w.y) - truth).norm() < 2.0) ++found_prior;
+      }
     }
     std::nth_element(z1.begin(), z1.begin() + 4, z1.end());
     std::nth_element(zn.begin(), zn.begin() + 4, zn.end());
-    std::printf("P92 head-on at %4.0f m: median z at its pixel %.1f (1 frame), %.1f (%d frames); found %d of 8\n", range, z1[4],
-                zn[4], n, found);
+    std::printf("P92 head-on at %4.0f m: median z at its pixel %.1f (1 frame), %.1f (%d frames); found %d of 8, %d with a cue prior 1 sigma off\n",
+                range, z1[4], zn[4], n, found, found_prior);
+    if (u.params.cue_prior) EXPECT_GE(found_prior, found) << "the prior's threshold 1 sigma from the cue is below the region's";
     if (range == 2000.0) EXPECT_GE(found, 7);
   }
 }
