@@ -63,6 +63,9 @@ detector:
   # in 4 groups are summed along 12 image motions up to 5 px/s (0.2 deg/s) over the cue's 2-sigma box; seeded at 5.95,
   # 0.52 over the bank's target-free tail (5.43), the margin detect_z keeps over the integration's. It replaces the
   # single-frame fallback (fallback_extra_z applies only where the bank cannot run).
+  # Cue prior: a blob is kept where its peak |z| reaches sqrt(centre_z^2 + d^2), d its Mahalanobis distance to the
+  # cue, centre_z the area law at the prior's 2 pi sqrt(det cov) px^2 (a radar-only cue: 5.48 at the cue, 5.84 at 2 sigma;
+  # NRC open loop, odd intercepts, seeds 1-3: correct within 3 km 65.2/58.9/58.3 -> 72.1/60.4/69.9 %, false not higher).
   small_target: {max_span_px: 20, filter_sigma_px: 1.0, background_sigma_px: 2.0, guard_half_px: 3, noise_half_px: 16,
                  detect_z: 5.75, extend_z: 3.0, max_frames: 16, integration_window_s: 1.6, min_noise: 0.02, fallback_extra_z: 1.0, fallback_max_range_m: 2000,
                  noise_estimate: side_median, reference_area_px: 40000, cue_prior: true, rate_bank: {max_px_s: 5, step_px_s: 2.5, groups: 4, k_sigma: 2, detect_z: 5.95}}
