@@ -117,6 +117,22 @@ void BM_Answer_AcquisitionEmptySkyNear(benchmark::State& st) {
 }
 BENCHMARK(BM_Answer_AcquisitionEmptySkyNear)->Unit(benchmark::kMicrosecond);
 
+// The same, the cue's sigma changing from one request to the next (1.40 .. 1.60 deg in 9 steps) as a
+// track's covariance does in flight: every region a new size (the working buffers must not be
+// allocated anew per cue).
+void BM_Answer_AcquisitionEmptySkyNearVarying(benchmark::State& st) {
+  eo::Processor p(deployed());
+  auto src = frames();
+  int k = 0;
+  for (auto _ : st) {
+    auto q = cue(1.40 + 0.025 * (k++ % 9), 1500);
+    q.elevation_rad -= dsaa::core::deg_to_rad(8);
+    const eo::Answer a = p.answer(q, *src);
+    benchmark::DoNotOptimize(a.azimuth_rad);
+  }
+}
+BENCHMARK(BM_Answer_AcquisitionEmptySkyNearVarying)->Unit(benchmark::kMicrosecond);
+
 void BM_Answer_Locked(benchmark::State& st) {
   eo::Processor p(deployed());
   run(st, p, cue(0.05, 2800));

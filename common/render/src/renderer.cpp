@@ -13,14 +13,9 @@
 #include "dsaa/render/hash_noise.hpp"
 #include "fast_math.hpp"
 
-// The row kernels below are compiled twice, for AVX2 and for baseline x86-64, the loader
-// picking one (GCC function multiversioning). Without FMA both clones do the same IEEE
-// operations, so the pixels do not depend on the machine.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
-#define DSAA_ROW_KERNEL __attribute__((target_clones("avx2", "default")))
-#else
-#define DSAA_ROW_KERNEL
-#endif
+// The row kernels below are compiled for AVX2 and for baseline x86-64 (DSAA_ROW_KERNEL): the
+// pixels do not depend on the machine.
+#include "dsaa/core/row_kernel.hpp"
 
 namespace dsaa::render {
 namespace {

@@ -7,9 +7,52 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "dsaa/core/row_kernel.hpp"
+
 namespace dsaa::vision {
 
 namespace {
+
+// The hot row loops, compiled for AVX2 and baseline (DSAA_ROW_KERNEL; the same IEEE operations
+// element by element in both, so the answers do not depend on the machine).
+
+// dst += src (8-bit frames summed exactly in 16 bits).
+DSAA_ROW_KERNEL void add_row_u8(const uint8_t* src, uint16_t* dst, int n) {
+  for (int c = 0; c < n; ++c) dst[c] = static_cast<uint16_t>(dst[c] + src[c]);
+}
+
+// The annulus's side-median variance and RMS along one row of core pixels: o0/o1 the integral
+// image's rows at the outer square's top and bottom, i0/i1 at the guard's; the RMS into rr.
+DSAA_ROW_KERNEL void side_median_rms_row(const double* o0, const double* o1, const double* i0, const double* i1, int n,
+                                         int g, double inv_long, double inv_short, double min_var, float* rr,
+                                         int width) {
+  for (int c = 0; c < width; ++c) {  // branch-free: compares and blends only
+    const int x1 = c + 2 * n + 1, xl = c + n - g, xr = c + n + g + 1;
+    const double top = (i0[x1] - o0[x1] - i0[c] + o0[c]) * inv_long;
+    const double bottom = (o1[x1] - i1[x1] - o1[c] + i1[c]) * inv_long;
+    const double left = (i1[xl] - i0[xl] - i1[c] + i0[c]) * inv_short;
+    const double right = (i1[x1] - i0[x1] - i1[xr] + i0[xr]) * inv_short;
+    // The median of four: the mean of the middle two.
+    const double lo1 = top < bottom ? top : bottom, hi1 = top < bottom ? bottom : top;
+    const double lo2 = left < right ? left : right, hi2 = left < right ? right : left;
+    const double var = 0.5 * ((lo1 > lo2 ? lo1 : lo2) + (hi1 < hi2 ? hi1 : hi2));
+    rr[c] = static_cast<float>(std::sqrt(var > min_var ? var : min_var));
+  }
+}
+
+DSAA_ROW_KERNEL void divide_row(const float* e, const float* rms, float* z, int width) {
+  for (int c = 0; c < width; ++c) z[c] = e[c] / rms[c];
+}
+
+// One motion of the rate bank over one row, four groups: the sum's extremes so far in hi, lo.
+DSAA_ROW_KERNEL void bank_row4(const float* z0, const float* z1, const float* z2, const float* z3, float* hi, float* lo,
+                               int width) {
+  for (int c = 0; c < width; ++c) {
+    const float v = (z0[c] + z1[c]) + (z2[c] + z3[c]);
+    hi[c] = std::max(hi[c], v);
+    lo[c] = std::min(lo[c], v);
+  }
+}
 
 // rect of `frame` (full-frame coordinates, the frame's depth), the frame's border replicated
 // where rect leaves its pixels (into `buf`).
@@ -30,20 +73,35 @@ const cv::Mat& replicated(const ShiftedFrame& f, const cv::Rect& rect, cv::Mat& 
 }
 
 // Buffers kept per thread: a fresh 1280 x 960 float buffer is a fresh mmap (page faults were a
-// third of the whole-frame time).
+// third of the whole-frame time). Each image below is a view into its own grow-only store (fit):
+// the cues' regions change size from one request to the next, and an OpenCV image of a new size
+// is a new allocation, with its page faults.
+template <typename T>
+struct Buf {
+  cv::Mat_<T> m;      // the view the stage uses
+  cv::Mat_<T> store;  // its memory, reallocated only when a larger view is asked for
+  // m as a view of `size` at the store's top left; OpenCV's create() on it is then a no-op.
+  cv::Mat_<T>& fit(cv::Size size) {
+    if (store.rows < size.height || store.cols < size.width)
+      store.create(std::max(store.rows, size.height), std::max(store.cols, size.width));
+    m = store(cv::Rect(0, 0, size.width, size.height));
+    return m;
+  }
+};
+
 struct Work {
-  cv::Mat1f acc, s1, s2, e, e2, rms;
-  cv::Mat_<uint16_t> sum16;
+  Buf<float> acc, s1, s2, e, e2, rms;
+  Buf<uint16_t> sum16;
   cv::Mat part;
-  cv::Mat1d integral;
-  cv::Mat1b seen;
+  Buf<double> integral;
+  Buf<uint8_t> seen;
   std::vector<cv::Point> stack;
   std::vector<float> rms_sample;
   // the rate bank (step 5)
-  std::vector<cv::Mat1f> group_e;
-  std::vector<cv::Mat1f> group_z;
-  cv::Mat1f bank_var, bank_inv, bank_z, bank_zmin, bank_row;
-  std::vector<cv::Mat_<uint16_t>> group_sum16;
+  std::vector<Buf<float>> group_e;
+  std::vector<Buf<float>> group_z;
+  Buf<float> bank_var, bank_inv, bank_z, bank_zmin, bank_row;
+  std::vector<Buf<uint16_t>> group_sum16;
 };
 
 // The mean of frames [k0, k1) (of `use` in all) over `rect` (reference-frame coordinates, each
@@ -51,14 +109,13 @@ struct Work {
 // once (not when !convert: the sum stays in w.sum16), 16-bit ones accumulated in float; scaled by
 // scale_16bit for 16-bit frames.
 void accumulate_frames(const std::vector<ShiftedFrame>& frames, int k0, int k1, int use, const cv::Rect& rect,
-                       double scale_16bit, Work& w, cv::Mat1f& out, bool convert = true) {
+                       double scale_16bit, Work& w, bool convert = true) {
   const bool eight = frames[0].image.depth() == CV_8U;
-  cv::Mat_<uint16_t>& sum = w.sum16;
+  cv::Mat_<uint16_t>& sum = w.sum16.fit(rect.size());
+  cv::Mat1f& out = w.acc.fit(rect.size());  // the mean: w.acc
   if (eight) {
-    sum.create(rect.size());
     sum.setTo(0);
   } else {
-    out.create(rect.size());
     out.setTo(0.0f);
   }
   for (int k = k0; k < k1; ++k) {
@@ -70,11 +127,7 @@ void accumulate_frames(const std::vector<ShiftedFrame>& frames, int k0, int k1, 
       cv::accumulate(part, out);
       continue;
     }
-    for (int r = 0; r < sum.rows; ++r) {
-      const uint8_t* src = part.ptr<uint8_t>(r);
-      uint16_t* dst = sum.ptr<uint16_t>(r);
-      for (int c = 0; c < sum.cols; ++c) dst[c] = static_cast<uint16_t>(dst[c] + src[c]);  // vectorised (-O3)
-    }
+    for (int r = 0; r < sum.rows; ++r) add_row_u8(part.ptr<uint8_t>(r), sum.ptr<uint16_t>(r), sum.cols);
   }
   if (eight) {
     if (convert) sum.convertTo(out, CV_32F, 1.0 / use);
@@ -84,16 +137,17 @@ void accumulate_frames(const std::vector<ShiftedFrame>& frames, int k0, int k1, 
 }
 
 // The difference of Gaussians of src over `inner` (a view: the filters read the real pixels
-// around it; kernels cut at 3 sigma).
-void band_pass(const cv::Mat1f& src, const cv::Rect& inner, const SmallTargetParams& p, Work& w, cv::Mat1f& out) {
+// around it, which src holds: kernels cut at 3 sigma), into `out`.
+void band_pass(const cv::Mat1f& src, const cv::Rect& inner, const SmallTargetParams& p, Work& w, Buf<float>& out) {
   const auto ksize = [](double sigma) {
     const int k = 2 * static_cast<int>(std::ceil(3 * sigma)) + 1;
     return cv::Size(k, k);
   };
-  cv::GaussianBlur(src(inner), w.s1, ksize(p.filter_sigma_px), p.filter_sigma_px, p.filter_sigma_px, cv::BORDER_REPLICATE);
-  cv::GaussianBlur(src(inner), w.s2, ksize(p.background_sigma_px), p.background_sigma_px, p.background_sigma_px,
+  cv::GaussianBlur(src(inner), w.s1.fit(inner.size()), ksize(p.filter_sigma_px), p.filter_sigma_px, p.filter_sigma_px,
                    cv::BORDER_REPLICATE);
-  cv::subtract(w.s1, w.s2, out);
+  cv::GaussianBlur(src(inner), w.s2.fit(inner.size()), ksize(p.background_sigma_px), p.background_sigma_px,
+                   p.background_sigma_px, cv::BORDER_REPLICATE);
+  cv::subtract(w.s1.m, w.s2.m, out.fit(inner.size()));
 }
 
 // Blobs of each sign in z (its extremes zmin, zmax): the 8-connected pixels with sign * z >= grow around a seed (a pixel
@@ -101,7 +155,7 @@ void band_pass(const cv::Mat1f& src, const cv::Rect& inner, const SmallTargetPar
 // of the whole region cost a fifth of the answer). only_sign +1 or -1: the blobs of that sign only.
 void find_blobs(const cv::Mat1f& z, double zmin, double zmax, double seed, double grow, int frames, Work& w,
                 std::vector<SmallBlob>& out, int only_sign = 0) {
-  cv::Mat1b& seen = w.seen;
+  cv::Mat1b& seen = w.seen.m;
   std::vector<cv::Point>& stack = w.stack;
   for (int sign : {+1, -1}) {
     if (only_sign != 0 && sign != only_sign) continue;
@@ -114,7 +168,7 @@ void find_blobs(const cv::Mat1f& z, double zmin, double zmax, double seed, doubl
       for (int c0 = 0; c0 < z.cols; ++c0) {
         if (!beyond(zr0[c0], seed_z)) continue;
         if (!cleared) {
-          seen.create(z.size());
+          w.seen.fit(z.size());
           seen.setTo(0);
           cleared = true;
         }
@@ -220,7 +274,7 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
   SmallTargetResult res;
   const int use = std::min<int>(static_cast<int>(frames.size()), std::max(1, p.max_frames));
   thread_local Work w;
-  cv::Mat1f& acc = w.acc;
+  cv::Mat1f& acc = w.acc.m;
   res.frames_used = use;
   // The rate bank (step 5): frames in consecutive groups, each placed at its mean time.
   const RateBankParams& bank = p.rate_bank;
@@ -245,31 +299,31 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
   // noise square needs is filtered.
   const int e0 = pad - n;  // e(0, 0) is acc(e0, e0)
   const cv::Rect inner(e0, e0, region.width + 2 * n, region.height + 2 * n);
-  cv::Mat1f& e = w.e;
+  cv::Mat1f& e = w.e.m;
   // With the bank, 8-bit frames are summed per group first (kept for step 5) and the groups added.
   const bool group_sums = banked && frames[0].image.depth() == CV_8U;
   if (!group_sums) {
-    accumulate_frames(frames, 0, use, use, padded, scale_16bit, w, acc);
+    accumulate_frames(frames, 0, use, use, padded, scale_16bit, w);
   } else {
     w.group_sum16.resize(static_cast<std::size_t>(groups));
     for (int g = 0; g < groups; ++g) {
-      accumulate_frames(frames, g * use / groups, (g + 1) * use / groups, use, padded, scale_16bit, w, acc, false);
-      w.sum16.copyTo(w.group_sum16[g]);  // the integer sum accumulate_frames left
+      accumulate_frames(frames, g * use / groups, (g + 1) * use / groups, use, padded, scale_16bit, w, false);
+      w.sum16.m.copyTo(w.group_sum16[g].fit(padded.size()));  // the integer sum accumulate_frames left
     }
-    cv::Mat_<uint16_t>& total = w.sum16;
-    for (int g = 0; g + 1 < groups; ++g) total += w.group_sum16[g];  // the last group's sum is in it already
-    total.convertTo(acc, CV_32F, 1.0 / use);
+    cv::Mat_<uint16_t>& total = w.sum16.m;
+    for (int g = 0; g + 1 < groups; ++g) total += w.group_sum16[g].m;  // the last group's sum is in it already
+    total.convertTo(acc, CV_32F, 1.0 / use);  // acc: padded's size already (accumulate_frames)
   }
-  band_pass(acc, inner, p, w, e);
+  band_pass(acc, inner, p, w, w.e);
 
   // 4. z = residual / local RMS of the residual on the annulus between the guard and n (full
   // resolution: a 4 x 4 block estimate let the target's own residual into its neighbours' noise,
   // 16 -> 12 z at 1.5 km, and lost 9 % of the NRC detections).
   // The two box sums (outer square minus guard square) from one integral image: every box of a
   // core pixel lies inside e, so no border rule is involved.
-  cv::Mat1f& e2 = w.e2;
+  cv::Mat1f& e2 = w.e2.fit(e.size());
   cv::multiply(e, e, e2);
-  cv::Mat1d& in = w.integral;
+  cv::Mat1d& in = w.integral.fit(cv::Size(e.cols + 1, e.rows + 1));
   cv::integral(e2, in, CV_64F);
   const double ring_count = static_cast<double>((2 * n + 1) * (2 * n + 1) - (2 * g + 1) * (2 * g + 1));
   // The annulus's four sides: above and below the guard (full width), left and right of it (the
@@ -281,7 +335,7 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
   res.z.create(region.height, region.width);
   std::vector<float>& rms_sample = w.rms_sample;  // kept per thread, like the images
   rms_sample.clear();
-  w.rms.create(region.height, region.width);
+  w.rms.fit(cv::Size(region.width, region.height));
   for (int r = 0; r < region.height; ++r) {
     // Core pixel (r, c) is e(r + n, c + n): outer rows r .. r + 2n, guard rows r + n - g .. r + n + g.
     const double* o0 = in.ptr<double>(r);
@@ -290,7 +344,7 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
     const double* i1 = in.ptr<double>(r + n + g + 1);
     const float* er = e.ptr<float>(r + n) + n;
     float* zr = res.z.ptr<float>(r);
-    float* rr = w.rms.ptr<float>(r);
+    float* rr = w.rms.m.ptr<float>(r);
     // The whole annulus's mean square at core column c.
     const auto ring_var = [&](int c) {
       const double outer = o1[c + 2 * n + 1] - o0[c + 2 * n + 1] - o1[c] + o0[c];
@@ -304,19 +358,8 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
         zr[c] = er[c] / rr[c];
       }
     } else {
-      for (int c = 0; c < region.width; ++c) {  // branch-free: compares and blends only
-        const int x1 = c + 2 * n + 1, xl = c + n - g, xr = c + n + g + 1;
-        const double top = (i0[x1] - o0[x1] - i0[c] + o0[c]) * inv_long;
-        const double bottom = (o1[x1] - i1[x1] - o1[c] + i1[c]) * inv_long;
-        const double left = (i1[xl] - i0[xl] - i1[c] + i0[c]) * inv_short;
-        const double right = (i1[x1] - i0[x1] - i1[xr] + i0[xr]) * inv_short;
-        // The median of four: the mean of the middle two.
-        const double lo1 = top < bottom ? top : bottom, hi1 = top < bottom ? bottom : top;
-        const double lo2 = left < right ? left : right, hi2 = left < right ? right : left;
-        const double var = 0.5 * ((lo1 > lo2 ? lo1 : lo2) + (hi1 < hi2 ? hi1 : hi2));
-        rr[c] = static_cast<float>(std::sqrt(var > min_var ? var : min_var));
-      }
-      for (int c = 0; c < region.width; ++c) zr[c] = er[c] / rr[c];
+      side_median_rms_row(o0, o1, i0, i1, n, g, inv_long, inv_short, min_var, rr, region.width);
+      divide_row(er, rr, zr, region.width);
     }
     if ((r & 3) == 0)
       for (int c = 0; c < region.width; c += 4) rms_sample.push_back(rr[c]);
@@ -354,38 +397,36 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
     const cv::Rect gread(region.x + bw.x - m - blur, region.y + bw.y - m - blur, grown.width + 2 * blur, grown.height + 2 * blur);
     for (int g = 0; g + 1 < groups; ++g) {
       if (group_sums) {
-        w.group_sum16[g](gread - padded.tl()).convertTo(acc, CV_32F, 1.0 / use);
+        w.group_sum16[g].m(gread - padded.tl()).convertTo(w.acc.fit(gread.size()), CV_32F, 1.0 / use);
       } else {
-        accumulate_frames(frames, g * use / groups, (g + 1) * use / groups, use, gread, scale_16bit, w, acc);
+        accumulate_frames(frames, g * use / groups, (g + 1) * use / groups, use, gread, scale_16bit, w);
       }
       band_pass(acc, cv::Rect(blur, blur, grown.width, grown.height), p, w, w.group_e[g]);
     }
-    cv::Mat1f& last = w.group_e[groups - 1];
+    cv::Mat1f& last = w.group_e[groups - 1].fit(grown.size());
     e(grown).copyTo(last);
-    for (int g = 0; g + 1 < groups; ++g) last -= w.group_e[g];
+    for (int g = 0; g + 1 < groups; ++g) last -= w.group_e[g].m;
     const std::vector<Eigen::Vector2d> rates = rate_hypotheses(bank);
     res.hypotheses = static_cast<int>(rates.size());
     // Each group's residual over the integration's local RMS at its own pixel, over the region
     // grown by the largest motion (the RMS beyond the region: its border's, replicated).
-    cv::Mat1f& rms_pad = w.bank_var;
-    cv::copyMakeBorder(w.rms, rms_pad, m, m, m, m, cv::BORDER_REPLICATE);
+    // (BORDER_ISOLATED: w.rms is a view into a larger store, whose other pixels are not its border)
+    cv::Mat1f& rms_pad = w.bank_var.fit(cv::Size(w.rms.m.cols + 2 * m, w.rms.m.rows + 2 * m));
+    cv::copyMakeBorder(w.rms.m, rms_pad, m, m, m, m, cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
     rms_pad = rms_pad(cv::Rect(bw.x, bw.y, bw.width + 2 * m, bw.height + 2 * m));
     w.group_z.resize(static_cast<std::size_t>(groups));
-    cv::divide(1.0, rms_pad, w.bank_inv);
-    for (int g = 0; g < groups; ++g) cv::multiply(w.group_e[g], w.bank_inv, w.group_z[g]);
-    cv::Mat1f& zmax = w.bank_z;
-    cv::Mat1f& zmin = w.bank_zmin;
-    zmax.create(bw.height, bw.width);
-    zmin.create(bw.height, bw.width);
+    cv::divide(1.0, rms_pad, w.bank_inv.fit(rms_pad.size()));
+    for (int g = 0; g < groups; ++g) cv::multiply(w.group_e[g].m, w.bank_inv.m, w.group_z[g].fit(rms_pad.size()));
+    cv::Mat1f& zmax = w.bank_z.fit(cv::Size(bw.width, bw.height));
+    cv::Mat1f& zmin = w.bank_zmin.fit(cv::Size(bw.width, bw.height));
     zmax.setTo(0.0f);
     zmin.setTo(0.0f);
-    w.bank_row.create(1, bw.width);
-    float* re = w.bank_row.ptr<float>(0);
+    float* re = w.bank_row.fit(cv::Size(bw.width, 1)).ptr<float>(0);
     std::vector<std::vector<cv::Point>> shifts(rates.size(), std::vector<cv::Point>(static_cast<std::size_t>(groups)));
     for (std::size_t h = 0; h < rates.size(); ++h)
       for (int g = 0; g < groups; ++g)
         shifts[h][g] = cv::Point(static_cast<int>(std::lround(rates[h].x() * tg[g])), static_cast<int>(std::lround(rates[h].y() * tg[g])));
-    auto group_row = [&](int g, int r, const cv::Point& d) { return w.group_z[g].ptr<float>(r + m + d.y) + m + d.x; };
+    auto group_row = [&](int g, int r, const cv::Point& d) { return w.group_z[g].m.ptr<float>(r + m + d.y) + m + d.x; };
     for (std::size_t h = 0; h < rates.size(); ++h) {
       const std::vector<cv::Point>& d = shifts[h];
       for (int r = 0; r < bw.height; ++r) {
@@ -394,13 +435,7 @@ SmallTargetResult detect_small_targets(const std::vector<ShiftedFrame>& frames, 
         float* hi = zmax.ptr<float>(r);
         float* lo = zmin.ptr<float>(r);
         if (groups == 4) {  // the deployed count in one pass (vectorised, -O3)
-          const float* z2 = group_row(2, r, d[2]);
-          const float* z3 = group_row(3, r, d[3]);
-          for (int c = 0; c < bw.width; ++c) {
-            const float v = (z0[c] + z1[c]) + (z2[c] + z3[c]);
-            hi[c] = std::max(hi[c], v);
-            lo[c] = std::min(lo[c], v);
-          }
+          bank_row4(z0, z1, group_row(2, r, d[2]), group_row(3, r, d[3]), hi, lo, bw.width);
           continue;
         }
         for (int c = 0; c < bw.width; ++c) re[c] = z0[c] + z1[c];  // vectorised (-O3)
