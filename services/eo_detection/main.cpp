@@ -8,13 +8,17 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstring>
+#include <deque>
+#include <future>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "dsaa/core/frames.hpp"
@@ -148,12 +152,94 @@ class EoDetection {
             if (!proc_.add_attitude(n.header().sample_time_ns(), n.heading_rad(), n.pitch_rad(), n.roll_rad()))
               svc_.counters().add("err.nav");
           }));
+    // The answers run on the service's own answer thread (the process's scheduling: SCHED_FIFO in
+    // the main topology), warmed before the service is RUNNING; the listener only queues.
+    std::promise<void> warmed;
+    std::future<void> warm_done = warmed.get_future();
+    answer_thread_ = std::thread([this, warmed = std::move(warmed)]() mutable {
+      warm_up();
+      warmed.set_value();
+      answer_loop();
+    });
+    warm_done.wait();
     requests_ = svc.reader<msg::EoRequestPubSubType>(
         svc.topic("requests", "dsaa/eo/requests"), "event_reliable",
-        [this](const msg::EoRequest& q, const runtime::SampleMeta& meta) { on_request(q, meta); });
+        [this](const msg::EoRequest& q, const runtime::SampleMeta& meta) {
+          {
+            std::lock_guard<std::mutex> l(queue_m_);
+            queue_.emplace_back(q, meta);
+          }
+          queue_cv_.notify_one();
+        });
+  }
+
+  ~EoDetection() {
+    requests_.reset();  // no callback queues any more
+    {
+      std::lock_guard<std::mutex> l(queue_m_);
+      stop_ = true;
+    }
+    queue_cv_.notify_one();
+    answer_thread_.join();
   }
 
  private:
+  void answer_loop() {
+    for (;;) {
+      std::unique_lock<std::mutex> l(queue_m_);
+      queue_cv_.wait(l, [this] { return stop_ || !queue_.empty(); });
+      if (stop_) return;
+      const auto [q, meta] = std::move(queue_.front());
+      queue_.pop_front();
+      l.unlock();
+      on_request(q, meta);
+    }
+  }
+
+  // One acquisition cue per camera (a radar-only 2 deg sigma at 1.5 km: the small-target stage,
+  // the rate bank and the single-frame look over the largest region) on synthetic sky frames,
+  // answered by a throwaway processor of the same config on the answer thread: the first real
+  // answers took 5-10 ms (the thread's working buffers allocated and faulted in, code paged in,
+  // OpenCV's first calls) against ~1 ms afterwards, which alone made the run's p99.
+  void warm_up() {
+    const auto t0 = std::chrono::steady_clock::now();
+    const eo::EoConfig& cfg = proc_.config();
+    eo::Processor warm(cfg);
+    eo::StoreFrameSource frames(proc_.camera_count(), cfg.frame_history);
+    constexpr int64_t kT0 = 1'000'000'000'000LL, kFrameNs = 100'000'000;
+    const auto n = static_cast<int64_t>(cfg.frame_history);
+    for (std::size_t i = 0; i < proc_.camera_count(); ++i) {
+      const auto model = proc_.model(i);
+      const bool thermal = cfg.cameras[i].thermal();
+      for (int64_t k = 0; k < n; ++k) {
+        vision::Frame f;
+        f.image.create(model->height(), model->width(), thermal ? CV_16UC1 : CV_8UC1);
+        cv::randn(f.image, thermal ? 8000.0 : 150.0, thermal ? 20.0 : 2.0);
+        f.sample_time_ns = kT0 - (n - 1 - k) * kFrameNs;
+        frames.push(i, std::move(f));
+      }
+    }
+    for (std::size_t i = 0; i < proc_.camera_count(); ++i) {
+      const auto model = proc_.model(i);
+      const core::Rae rae = core::cartesian_to_rae(model->pixel_to_brf_ray({model->width() / 2.0, model->height() / 2.0}));
+      eo::Request q;
+      q.request_id = q.track_id = static_cast<uint32_t>(i + 1);
+      q.t_ns = kT0;
+      q.range_m = 1500;
+      q.azimuth_rad = rae.azimuth_rad;
+      q.elevation_rad = rae.elevation_rad;
+      q.range_sigma_m = 20;
+      q.azimuth_sigma_rad = q.elevation_sigma_rad = core::deg_to_rad(2.0);
+      q.camera_hint = cfg.cameras[i].id;
+      q.ownship_alt_m = 1000;
+      q.ownship_pitch_rad = q.ownship_roll_rad = 0;
+      (void)warm.answer(q, frames);
+    }
+    svc_.log().info("answer thread warmed up in {:.1f} ms ({} camera(s))",
+                    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(),
+                    proc_.camera_count());
+  }
+
   static eo::EoConfig load(runtime::Service& svc) {
     const auto& c = svc.config();
     c.check_keys({"service", "log", "dds", "health", "topics", "eo_detection", "cameras", "detector", "detector_thermal"});
@@ -272,6 +358,11 @@ class EoDetection {
   std::vector<std::shared_ptr<void>> readers_;
   std::shared_ptr<runtime::Writer<msg::EoMeasurement>> measurements_;
   std::shared_ptr<runtime::Writer<msg::EoWindow>> windows_;
+  std::mutex queue_m_;
+  std::condition_variable queue_cv_;
+  std::deque<std::pair<msg::EoRequest, runtime::SampleMeta>> queue_;
+  bool stop_ = false;
+  std::thread answer_thread_;
   std::shared_ptr<runtime::Reader<msg::EoRequest>> requests_;
 };
 
