@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
               return;
             }
             engine.command({c.demanded_speed_mps(), c.demanded_flight_path_rad(), c.demanded_track_rad()});
-            svc.counters().add("manoeuvres");
+            svc.counters().add("maneuvers");
             svc.log().info("own-ship manoeuvre: speed {:.1f} m/s, flight path {:.1f} deg, track {:.1f} deg ({})",
                            c.demanded_speed_mps(), core::rad_to_deg(c.demanded_flight_path_rad()),
                            core::rad_to_deg(c.demanded_track_rad()), c.reason());

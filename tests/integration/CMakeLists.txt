@@ -37,3 +37,16 @@ if(TARGET test_integration_batch_parity)
                    fusion avoidance eo_detection camera scene_projector radar_sim scenario)
   set_tests_properties(test_integration_batch_parity PROPERTIES RESOURCE_LOCK gige_loopback RUN_SERIAL TRUE)
 endif()
+
+# Issue 16, per-core parity: the service path and the batch path fed the same inputs
+# (docs/testing.md, "Per-core parity"). Each starts one service and feeds it over DDS.
+dsaa_test(test_integration_avoidance_parity SOURCES test_avoidance_parity.cpp
+  DEPS dsaa_test_support dsaa_runtime dsaa_pipeline TIMEOUT 300 LABELS integration multiprocess)
+if(TARGET test_integration_avoidance_parity)
+  add_dependencies(test_integration_avoidance_parity avoidance)
+endif()
+dsaa_test(test_integration_radar_sim_parity SOURCES test_radar_sim_parity.cpp
+  DEPS dsaa_test_support dsaa_runtime dsaa_truth_convert dsaa_pipeline TIMEOUT 300 LABELS integration multiprocess)
+if(TARGET test_integration_radar_sim_parity)
+  add_dependencies(test_integration_radar_sim_parity radar_sim)
+endif()

@@ -172,15 +172,7 @@ TEST(Faults, KillsRestartsAndAStalledLinkAreDetectedAndRecovered) {
   const std::string dir = itest::scratch_dir("faults");
   const int domain = itest::unique_domain(47);
   const int port = itest::unique_port(47);
-  const std::string enc = dir + "/chase150.yaml";
-  std::ofstream(enc) << "encounter:\n"
-                        "  name: chase150\n  duration_s: 150\n"
-                        "  origin: {lat_deg: 41.03, lon_deg: 13.94, alt_m: 0}\n  ground_alt_m: 0\n"
-                        "  sun: {azimuth_deg: 200, elevation_deg: 40}\n"
-                        "  ownship:\n    name: FLARE\n    type: vla\n"
-                        "    initial: {north_m: 0, east_m: 0, alt_m: 1000, speed_mps: 40, heading_deg: 90, climb_rate_mps: 0}\n"
-                        "  intruders:\n    - name: VLA\n      type: vla\n"
-                        "      initial: {north_m: 15, east_m: 400, alt_m: 1015, speed_mps: 41, heading_deg: 90}\n";
+  const std::string enc = itest::chase_encounter(dir, 150, 400, 41);
   const std::string rec_path = dir + "/recording.db";
   const auto scen = itest::patched_config("scenario", dir, {{"scenario.encounter", enc}, {"scenario.avoid_mode", "off"},
                                                               {"scenario.start_delay_s", "3.0"}, {"scenario.exit_when_finished", "false"}});

@@ -257,7 +257,9 @@ void expect_counts_equal(const std::string& probe_name, const itest::ProbeOutput
         const double want = reader.image && !p_seqs.empty() ? static_cast<double>(*p_seqs.rbegin() - *p_seqs.begin() + 1)
                                                             : static_cast<double>(r_seqs.size());
         EXPECT_GE(have, 0.95 * want) << probe_name << " " << reader.topic << " from " << source << ": " << have << " of " << want;
-        if (!reader.image) EXPECT_LE(missing.size(), static_cast<std::size_t>(0.05 * static_cast<double>(r_seqs.size())) + 1);
+        if (!reader.image) {
+          EXPECT_LE(missing.size(), static_cast<std::size_t>(0.05 * static_cast<double>(r_seqs.size())) + 1);
+        }
       }
       ++compared;
     }

@@ -9,6 +9,7 @@
 
 #include "dsaa/calibration/boresight.hpp"
 #include "dsaa/calibration/simulation.hpp"
+#include "dsaa/core/stats.hpp"
 #include "dsaa/core/units.hpp"
 
 namespace cal = dsaa::calibration;
@@ -78,7 +79,7 @@ TEST(Boresight, NoisyErrorShrinksAsInverseSqrtNAndMatchesCovariance) {
       const auto a = cal::davenport_q_method(pairs);
       const core::Vec3 e = rotation_error(a.brf_to_crf, kTruth);
       sum2 += e.squaredNorm();
-      nees += e.dot(a.covariance.inverse() * e);  // normalised estimation error squared, mean 3
+      nees += core::nees(e, a.covariance);  // normalised estimation error squared, mean 3
       chi2 += a.chi2 / a.dof;                     // mean 1
     }
     rms[s] = std::sqrt(sum2 / kTrials);
@@ -279,7 +280,7 @@ TEST(Boresight, PredictionHoldsForASimulatedSession) {
     for (const auto& o : obs) pairs.push_back(cal::line_of_sight(o, cam, e));
     const auto a = cal::davenport_q_method(pairs);
     const core::Vec3 err = rotation_error(a.brf_to_crf, kTruth);
-    nees += err.dot(a.covariance.inverse() * err);
+    nees += core::nees(err, a.covariance);
   }
   EXPECT_NEAR(nees / kSessions, 3.0, 0.7);
 }

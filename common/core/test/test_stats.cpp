@@ -32,3 +32,20 @@ TEST(Stats, Chi2Quantiles) {
   EXPECT_NEAR(chi2_quantile(0.025, 9), 2.700, 0.05);
   EXPECT_NEAR(chi2_quantile(0.975, 900), 985.032, 0.05);
 }
+
+TEST(Stats, NeesHandValuesAndRefusals) {
+  Eigen::Matrix<double, 9, 9> p = Eigen::Matrix<double, 9, 9>::Identity() * 4.0;
+  Eigen::Matrix<double, 9, 1> e = Eigen::Matrix<double, 9, 1>::Zero();
+  e(0) = 2.0;  // error 2 with variance 4 -> 1
+  e(4) = 6.0;  // error 6 with variance 4 -> 9
+  EXPECT_NEAR(nees(e, p), 10.0, 1e-12);
+  EXPECT_NEAR(nees(e.head<3>(), p.topLeftCorner<3, 3>()), 1.0, 1e-12);
+  // The symmetric part counts: an antisymmetric addition changes nothing.
+  Eigen::Matrix2d q;
+  q << 4, 1, -1, 4;
+  EXPECT_NEAR(nees(Eigen::Vector2d(2, 0), q), 1.0, 1e-12);
+  EXPECT_TRUE(std::isnan(nees(e, Eigen::Matrix<double, 9, 9>::Zero().eval())));  // not positive definite
+  p(3, 3) = std::nan("");
+  EXPECT_TRUE(std::isnan(nees(e, p)));
+  EXPECT_TRUE(std::isnan(nees(Eigen::Vector2d(std::nan(""), 0), Eigen::Matrix2d::Identity().eval())));
+}

@@ -255,17 +255,9 @@ RadarAssociation associate_radar(const std::vector<RadarPlotSample>& plots, cons
 }
 
 double nees6(const double err[6], const double cov[36]) {
-  Eigen::Matrix<double, 6, 1> e;
-  Eigen::Matrix<double, 6, 6> P;
-  for (int i = 0; i < 6; ++i) {
-    e(i) = err[i];
-    for (int j = 0; j < 6; ++j) P(i, j) = cov[i * 6 + j];
-  }
-  if (!e.allFinite() || !P.allFinite()) return kNaN;
-  const Eigen::Matrix<double, 6, 6> S = 0.5 * (P + P.transpose());
-  Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(S);
-  if (llt.info() != Eigen::Success) return kNaN;
-  return e.dot(llt.solve(e));
+  using Cov = Eigen::Matrix<double, 6, 6, Eigen::RowMajor>;
+  return core::nees(Eigen::Matrix<double, 6, 1>(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(err)),
+                    Eigen::Matrix<double, 6, 6>(Eigen::Map<const Cov>(cov)));
 }
 
 std::map<uint32_t, uint32_t> track_to_intruder(const std::vector<TrackSample>& tracks, const TruthTrack& truth, double gate_m) {

@@ -118,6 +118,36 @@ uint64_t encounter_seed(uint64_t run_seed, const std::string& name) {
   return h ^ (run_seed * 0x9E3779B97F4A7C15ULL);
 }
 
+tracking::NavSample nav_sample(int64_t t_ns, const sim::NavSolution& nav) {
+  return tracking::make_nav_sample(t_ns, {nav.heading_rad, nav.pitch_rad, nav.roll_rad, nav.attitude_sigma_rad},
+                                   nav.accel_body_mps2, nav.position_ned_m, nav.velocity_ned_mps);
+}
+
+tracking::RadarScanInput scan_input(const radar::PlotBatch& batch) {
+  tracking::RadarScanInput in;
+  in.scan_id = batch.scan_id;
+  in.t_ns = batch.scan_end_ns;
+  for (const auto& p : batch.plots)
+    in.plots.push_back({p.plot_id, p.sample_time_ns, p.range_m, p.azimuth_rad, p.elevation_rad, p.range_sigma_m,
+                        p.azimuth_sigma_rad, p.elevation_sigma_rad, p.range_rate_mps, p.range_rate_sigma_mps});
+  return in;
+}
+
+std::vector<avoid::TrackInput> track_inputs(const std::vector<tracking::TrackReport>& reports) {
+  std::vector<avoid::TrackInput> v;
+  v.reserve(reports.size());
+  for (const auto& r : reports) {
+    avoid::TrackInput in;
+    in.id = r.id;
+    in.status = r.status;
+    in.rel_position_ned_m = r.state.position();
+    in.rel_velocity_ned_mps = r.state.velocity();
+    in.rel_covariance = r.state.P.topLeftCorner<6, 6>();
+    v.push_back(in);
+  }
+  return v;
+}
+
 namespace {
 evaluation::TrackState track_state(tracking::TrackStatus s) {
   switch (s) {
@@ -241,9 +271,7 @@ class EncounterRun {
   sim::NavSolution navigate(const sim::Snapshot& snap, std::size_t k, int64_t t_ns) {
     const sim::NavSolution nav = sim::form_solution(nav_model.measure(snap.ownship, k == 1 ? 0.0 : dt), frame,
                                                     cfg.nav.magnetic_declination_rad);
-    const tracking::NavSample ns =
-        tracking::make_nav_sample(t_ns, {nav.heading_rad, nav.pitch_rad, nav.roll_rad, nav.attitude_sigma_rad},
-                                  nav.accel_body_mps2, nav.position_ned_m, nav.velocity_ned_mps);
+    const tracking::NavSample ns = nav_sample(t_ns, nav);
     tracker.add_nav(ns);
     if (shadow) shadow->add_nav(ns);
     eo_proc.add_attitude(t_ns, nav.heading_rad, nav.pitch_rad, nav.roll_rad);
@@ -264,14 +292,8 @@ class EncounterRun {
     const radar::Scene rs = *sim::radar_scene(truth_now, cfg.rcs, bad_intruders);
     if (auto batch = radar_model.update(rs)) {
       ++res.radar_scans;
-      tracking::RadarScanInput in;
-      in.scan_id = batch->scan_id;
-      in.t_ns = batch->scan_end_ns;
-      for (const auto& p : batch->plots) {
-        in.plots.push_back({p.plot_id, p.sample_time_ns, p.range_m, p.azimuth_rad, p.elevation_rad, p.range_sigma_m,
-                            p.azimuth_sigma_rad, p.elevation_sigma_rad, p.range_rate_mps, p.range_rate_sigma_mps});
-        plots.push_back({core::ns_to_s(p.sample_time_ns), p.range_m, p.azimuth_rad, p.elevation_rad});
-      }
+      const tracking::RadarScanInput in = scan_input(*batch);
+      for (const auto& p : batch->plots) plots.push_back({core::ns_to_s(p.sample_time_ns), p.range_m, p.azimuth_rad, p.elevation_rad});
       tracker.process_scan(in);
       if (shadow) shadow->process_scan(in);
       if (debug) {  // every scan: each intruder's true BRF geometry and Pd, then every plot
@@ -420,18 +442,8 @@ class EncounterRun {
                   double t_s) {
     const auto own = avoid::own_kinematics(t_s, nav.position_ned_m, nav.velocity_ned_mps, nav.heading_rad, nav.pitch_rad,
                                            nav.roll_rad);
-    std::vector<avoid::TrackInput> track_inputs;
-    for (const auto& r : reports) {
-      avoid::TrackInput in;
-      in.id = r.id;
-      in.status = r.status;
-      in.rel_position_ned_m = r.state.position();
-      in.rel_velocity_ned_mps = r.state.velocity();
-      in.rel_covariance = r.state.P.topLeftCorner<6, 6>();
-      track_inputs.push_back(in);
-    }
     const std::vector<avoid::Intruder> intruders =
-        avoid::intruders_from_tracks(own, track_inputs, cfg.avoidance.coasting_ok).intruders;
+        avoid::intruders_from_tracks(own, track_inputs(reports), cfg.avoidance.coasting_ok).intruders;
     const avoid::Decision d = avoidance.update(t_s, own, intruders);
     if (d.max_alert_level > 0 && !res.first_alert_time_s) {
       res.first_alert_time_s = t_s;

@@ -9,16 +9,6 @@
 
 namespace dsaa::tracking {
 
-double nees(const GaussianState& est, const Vec9& truth) {
-  const Vec9 e = est.x - truth;
-  return e.dot(est.P.ldlt().solve(e));
-}
-
-double nees_position(const GaussianState& est, const Vec3& truth) {
-  const Vec3 e = est.position() - truth;
-  return e.dot(est.P.topLeftCorner<3, 3>().ldlt().solve(e));
-}
-
 double angle_error_rad(const Vec3& a, const Vec3& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }

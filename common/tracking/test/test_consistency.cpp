@@ -29,7 +29,7 @@ Consistency monte_carlo(const EncounterSpec& spec, const RunOptions& opt, int ru
   for (int r = 0; r < runs; ++r) {
     const RunResult res = run_encounter(spec, uint32_t(1000 + r), cfg, opt);
     for (const RunSample& s : res.samples)
-      if (s.step >= int(burn_in_s * 50)) by_step[s.step].push_back(nees(s.est, s.truth));
+      if (s.step >= int(burn_in_s * 50)) by_step[s.step].push_back(dsaa::core::nees(s.est.x - s.truth, s.est.P));
   }
   Consistency c;
   c.lo = dsaa::core::chi2_quantile(0.025, 9 * runs) / runs;
@@ -59,7 +59,7 @@ EncounterSpec straight() {
   return s;
 }
 
-EncounterSpec manoeuvring() {
+EncounterSpec maneuvering() {
   EncounterSpec s = straight();
   s.intruder_jerk_psd = 0.3;          // acceleration wanders to ~4 m/s^2 (1-sigma) in 50 s
   s.own_lateral_accel_mps2 = 3.0;     // own-ship turns from 10 s to 25 s
@@ -88,12 +88,12 @@ TEST(Consistency, StraightIntruderRadarAndEo) {
   expect_consistent(monte_carlo(straight(), RunOptions{}, kRuns, 15), "straight, radar + EO");
 }
 
-TEST(Consistency, ManoeuvringIntruderRadarAndEo) {
-  expect_consistent(monte_carlo(manoeuvring(), RunOptions{}, kRuns, 15), "manoeuvring, radar + EO");
+TEST(Consistency, ManeuveringIntruderRadarAndEo) {
+  expect_consistent(monte_carlo(maneuvering(), RunOptions{}, kRuns, 15), "manoeuvring, radar + EO");
 }
 
-TEST(Consistency, ManoeuvringIntruderRadarOnly) {
+TEST(Consistency, ManeuveringIntruderRadarOnly) {
   RunOptions o;
   o.eo = false;
-  expect_consistent(monte_carlo(manoeuvring(), o, kRuns, 15), "manoeuvring, radar only");
+  expect_consistent(monte_carlo(maneuvering(), o, kRuns, 15), "manoeuvring, radar only");
 }

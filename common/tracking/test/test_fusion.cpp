@@ -110,7 +110,7 @@ TEST(Fusion, RangeRateCutsTheRadarOnlyVelocityErrorAlongTheLineOfSight) {
         if (fuse) {
           along_on += e * e;
           ++n_on;
-          nees_on += e * e / u.dot(s.est.P.block<3, 3>(3, 3) * u);
+          nees_on += dsaa::core::nees(Eigen::Matrix<double, 1, 1>(e), Eigen::Matrix<double, 1, 1>(u.dot(s.est.P.block<3, 3>(3, 3) * u)));
         } else {
           along_off += e * e;
           ++n_off;
@@ -218,7 +218,7 @@ PvStats pv_stats(const std::vector<RunResult>& runs) {
       if (x.step < 15 * 50) continue;
       const Eigen::Matrix<double, 6, 1> e = x.est.x.head<6>() - x.truth.head<6>();
       const Eigen::Matrix<double, 6, 6> p = x.est.P.topLeftCorner<6, 6>();
-      s.nees += e.dot(p.ldlt().solve(e));
+      s.nees += dsaa::core::nees(e, p);
       s.vel_rms += e.tail<3>().squaredNorm();
       ++s.n;
     }

@@ -233,16 +233,16 @@ namespace {
 /// Own-ship north at 40 m/s, level; an intruder 2.5 km ahead flying west at 50 m/s: straight
 /// for 40 s, a level 3 m/s^2 turn to the right for 20 s, then straight again. Returns the
 /// manoeuvre-mode probability and the position error of the firm track, once per scan.
-struct ManoeuvreRun {
-  std::vector<double> p_manoeuvre, pos_err;  // index = scan (second)
+struct ManeuverRun {
+  std::vector<double> p_maneuver, pos_err;  // index = scan (second)
 };
-ManoeuvreRun fly_manoeuvre(const TrackerConfig& cfg, uint32_t seed) {
+ManeuverRun fly_maneuver(const TrackerConfig& cfg, uint32_t seed) {
   Tracker tr(cfg);
   std::mt19937 rng(seed);
   std::normal_distribution<double> n(0, 1);
   const double sr = 10, sa = deg_to_rad(0.5);
   Vec3 own(0, 0, 0), own_v(40, 0, 0), p(2500, 1500, -100), v(0, -50, 0);
-  ManoeuvreRun out;
+  ManeuverRun out;
   int64_t t = kT0;
   NavSample s0;
   s0.t_ns = t;
@@ -277,13 +277,13 @@ ManoeuvreRun fly_manoeuvre(const TrackerConfig& cfg, uint32_t seed) {
         pm = rep.mode_probability.size() > 1 ? rep.mode_probability[1] : 0.0;
         err = (rep.state.position() - (p - own)).norm();
       }
-    out.p_manoeuvre.push_back(pm);
+    out.p_maneuver.push_back(pm);
     out.pos_err.push_back(err);
   }
   return out;
 }
 
-TrackerConfig manoeuvre_config() {
+TrackerConfig maneuver_config() {
   TrackerConfig c;
   c.bias_min_samples = 1000000;
   c.init_accel_sigma_mps2 = 0.5;
@@ -319,8 +319,8 @@ double rms_over(const std::vector<double>& v, int from, int to) {
 }
 }  // namespace
 
-TEST(Imm, ManoeuvreModeRisesInTheTurnAndTheImmFollowsItBetter) {
-  const TrackerConfig imm = manoeuvre_config();
+TEST(Imm, ManeuverModeRisesInTheTurnAndTheImmFollowsItBetter) {
+  const TrackerConfig imm = maneuver_config();
   TrackerConfig quiet_only = imm;  // the quiet mode alone
   quiet_only.motion_model = "singer";
   quiet_only.singer_tau_s = 2;
@@ -333,10 +333,10 @@ TEST(Imm, ManoeuvreModeRisesInTheTurnAndTheImmFollowsItBetter) {
   double e_imm_turn = 0, e_quiet_turn = 0, e_imm_straight = 0, e_turn_straight = 0;
   const int runs = 6;
   for (uint32_t seed = 1; seed <= uint32_t(runs); ++seed) {
-    const ManoeuvreRun a = fly_manoeuvre(imm, seed), q = fly_manoeuvre(quiet_only, seed), m = fly_manoeuvre(turn_only, seed);
-    p_straight += mean_over(a.p_manoeuvre, 15, 40) / runs;  // scans 16-40: straight, converged
-    p_turn += mean_over(a.p_manoeuvre, 45, 60) / runs;      // the turn, 5 s after it began
-    p_after += mean_over(a.p_manoeuvre, 80, 100) / runs;    // straight again, 20 s after it ended
+    const ManeuverRun a = fly_maneuver(imm, seed), q = fly_maneuver(quiet_only, seed), m = fly_maneuver(turn_only, seed);
+    p_straight += mean_over(a.p_maneuver, 15, 40) / runs;  // scans 16-40: straight, converged
+    p_turn += mean_over(a.p_maneuver, 45, 60) / runs;      // the turn, 5 s after it began
+    p_after += mean_over(a.p_maneuver, 80, 100) / runs;    // straight again, 20 s after it ended
     e_imm_turn += rms_over(a.pos_err, 42, 62) / runs;
     e_quiet_turn += rms_over(q.pos_err, 42, 62) / runs;
     e_imm_straight += rms_over(a.pos_err, 15, 40) / runs;

@@ -6,16 +6,6 @@
 
 using namespace dsaa::tracking;
 
-TEST(Metrics, NeesHandValues) {
-  GaussianState s;
-  s.P = Mat9::Identity() * 4.0;
-  Vec9 truth = Vec9::Zero();
-  truth(0) = 2.0;  // error 2 with variance 4 -> 1
-  truth(4) = 6.0;  // error 6 with variance 4 -> 9
-  EXPECT_NEAR(nees(s, truth), 10.0, 1e-12);
-  EXPECT_NEAR(nees_position(s, truth.head<3>()), 1.0, 1e-12);
-}
-
 TEST(Metrics, AngleError) {
   EXPECT_NEAR(angle_error_rad(Vec3(1000, 0, 0), Vec3(1000, 1000, 0)), M_PI / 4, 1e-12);
   EXPECT_NEAR(angle_error_rad(Vec3(1, 0, 0), Vec3(5, 0, 0)), 0.0, 1e-12);

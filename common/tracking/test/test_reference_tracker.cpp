@@ -5,6 +5,7 @@
 
 #include "sim.hpp"
 
+#include <dsaa/core/stats.hpp>
 #include <dsaa/core/units.hpp>
 
 #include <gtest/gtest.h>
@@ -58,7 +59,7 @@ Flight fly(const std::vector<bool>& hits, uint32_t seed, const ReferenceTrackerC
       six.P.bottomRightCorner<3, 3>() = Mat3::Identity();  // the zero acceleration block
       Vec9 err = six.x - truth;
       err.tail<3>().setZero();
-      f.nees6.push_back(err.head<6>().dot(six.P.topLeftCorner<6, 6>().ldlt().solve(err.head<6>())));
+      f.nees6.push_back(dsaa::core::nees(err.head<6>(), six.P.topLeftCorner<6, 6>()));
       f.pos_err.push_back(err.head<3>().norm());
     }
     f.firm.push_back(firm);
@@ -190,7 +191,7 @@ TEST(ReferenceTracker, ModelMatchedTargetGivesTheChiSquareNees) {
         if (rep.status != TrackStatus::Firm) continue;
         Eigen::Matrix<double, 6, 1> e;
         e << rep.state.position() - p, rep.state.velocity() - v;
-        sum += e.dot(rep.state.P.topLeftCorner<6, 6>().ldlt().solve(e));
+        sum += dsaa::core::nees(e, rep.state.P.topLeftCorner<6, 6>());
         ++n;
       }
     }

@@ -21,6 +21,15 @@ std::shared_ptr<const Rendered> frame(uint64_t index, int64_t scene_ns) {
   r->scene_time_ns = scene_ns;
   return r;
 }
+
+// Frame 0 put and not yet taken: the render thread's wait for the next frame, checked to be
+// still waiting after `still_waiting`.
+std::future<bool> render_thread_waiting(FrameHandOver& h, std::chrono::milliseconds still_waiting) {
+  h.put(frame(0, 0));
+  auto next = std::async(std::launch::async, [&h] { return h.wait_for_next(); });
+  EXPECT_EQ(next.wait_for(still_waiting), std::future_status::timeout);
+  return next;
+}
 }  // namespace
 
 TEST(FrameHandOver, EachRenderIsServedOnceThenRepeatedOnlyWhenNoNewOneCame) {
@@ -81,10 +90,7 @@ TEST(FrameHandOver, TheDeviceWaitsForTheRenderThreadsNextFrame) {
 TEST(FrameHandOver, TheRenderThreadDoesNotRenderAheadOfTheDevice) {
   core::MonotonicClock mono;
   FrameHandOver h(0.05, mono);
-  h.put(frame(0, 0));
-  auto next = std::async(std::launch::async, [&] { return h.wait_for_next(); });
-  // Frame 0 has not been taken: the render thread keeps waiting.
-  EXPECT_EQ(next.wait_for(100ms), std::future_status::timeout);
+  auto next = render_thread_waiting(h, 100ms);  // frame 0 has not been taken: it keeps waiting
   bool repeat = false;
   ASSERT_NE(h.take(1s, repeat), nullptr);
   ASSERT_EQ(next.wait_for(10s), std::future_status::ready);
@@ -94,9 +100,7 @@ TEST(FrameHandOver, TheRenderThreadDoesNotRenderAheadOfTheDevice) {
 TEST(FrameHandOver, StopEndsTheRenderThreadsWait) {
   core::MonotonicClock mono;
   FrameHandOver h(0.05, mono);
-  h.put(frame(0, 0));
-  auto next = std::async(std::launch::async, [&] { return h.wait_for_next(); });
-  EXPECT_EQ(next.wait_for(50ms), std::future_status::timeout);
+  auto next = render_thread_waiting(h, 50ms);
   h.stop();
   ASSERT_EQ(next.wait_for(10s), std::future_status::ready);
   EXPECT_FALSE(next.get());

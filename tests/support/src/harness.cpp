@@ -20,6 +20,15 @@ namespace dsaa::itest {
 
 namespace fs = std::filesystem;
 
+namespace {
+// A number as YAML and file names want it: 40, 1015, 42.5 (no trailing zeros).
+std::string fmt_number(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+}  // namespace
+
 std::string scratch_dir(const std::string& test_name) {
   const fs::path p = fs::temp_directory_path() / ("dsaa_" + test_name + "_" + std::to_string(getpid()));
   fs::create_directories(p);
@@ -97,16 +106,31 @@ runtime::ChildProcess start_service(const std::string& binary, const std::string
   return runtime::ChildProcess::spawn(argv, dir + "/" + n + ".log");
 }
 
-std::string chase_encounter(const std::string& dir) {
-  const std::string enc = dir + "/chase40.yaml";
+std::string batch_config(const std::string& dir, const std::map<std::string, std::string>& sources) {
+  const std::string deploy_cfg = std::string(DSAA_DEPLOY_DIR) + "/config/";
+  std::map<std::string, std::string> set;
+  for (const auto& s : YAML::LoadFile(deploy_cfg + "batch.yaml")["sources"]) {
+    const std::string name = s.first.as<std::string>();
+    const auto it = sources.find(name);
+    set["sources." + name] = it != sources.end() ? it->second : deploy_cfg + s.second.as<std::string>();
+  }
+  for (const auto& [name, file] : sources)
+    if (!set.count("sources." + name)) throw std::runtime_error("batch.yaml has no source " + name);
+  return patched_config("batch", dir, set);
+}
+
+std::string chase_encounter(const std::string& dir, double duration_s, double intruder_east_m, double intruder_speed_mps) {
+  const std::string name = "chase" + fmt_number(duration_s);
+  const std::string enc = dir + "/" + name + ".yaml";
   std::ofstream(enc) << "encounter:\n"
-                        "  name: chase40\n  duration_s: 40\n"
+                        "  name: " << name << "\n  duration_s: " << fmt_number(duration_s) << "\n"
                         "  origin: {lat_deg: 41.03, lon_deg: 13.94, alt_m: 0}\n  ground_alt_m: 0\n"
                         "  sun: {azimuth_deg: 200, elevation_deg: 40}\n"
                         "  ownship:\n    name: FLARE\n    type: vla\n"
                         "    initial: {north_m: 0, east_m: 0, alt_m: 1000, speed_mps: 40, heading_deg: 90, climb_rate_mps: 0}\n"
                         "  intruders:\n    - name: VLA\n      type: vla\n"
-                        "      initial: {north_m: 15, east_m: 350, alt_m: 1015, speed_mps: 43, heading_deg: 90}\n";
+                        "      initial: {north_m: 15, east_m: " << fmt_number(intruder_east_m) << ", alt_m: 1015, speed_mps: "
+                     << fmt_number(intruder_speed_mps) << ", heading_deg: 90}\n";
   return enc;
 }
 

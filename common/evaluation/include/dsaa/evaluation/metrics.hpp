@@ -199,8 +199,8 @@ struct TrackAccuracy {
   ErrorStats eo_aided_nees;             // the same on the EO-aided samples only
   size_t unassociated = 0;              // firm track samples with no intruder within the gate
 };
-/// NEES of a 6-state error against a row-major 6x6 covariance; NaN if the covariance is not
-/// positive definite.
+/// core::nees of a 6-state error against a row-major 6x6 covariance (the samples' layout); NaN
+/// if the covariance is not positive definite.
 double nees6(const double err[6], const double cov[36]);
 /// eo_aided_window_s: a firm sample counts as EO-aided when its track had an EO update at most
 /// this long before it (the fused accuracy once the cameras contribute).

@@ -111,6 +111,16 @@ EncounterResult run_encounter(const sim::Encounter& e, const PipelineConfig& cfg
 /// Per-encounter seed from the run seed and the encounter name (independent of job order).
 uint64_t encounter_seed(uint64_t run_seed, const std::string& name);
 
+// The batch chain's own conversions between the libraries, where the services convert messages
+// (the per-core parity tests feed both the same inputs: docs/testing.md, "Per-core parity").
+/// A navigation solution at `t_ns` as the tracker takes it (fusion: NavState -> NavSample).
+tracking::NavSample nav_sample(int64_t t_ns, const sim::NavSolution& nav);
+/// A radar model's scan as the tracker takes it (radar -> dsaa/radar/plots -> fusion).
+tracking::RadarScanInput scan_input(const radar::PlotBatch& batch);
+/// Tracker reports as avoidance takes them (fusion's dsaa/tracks -> avoidance: relative state,
+/// its (position, velocity) covariance, the status).
+std::vector<avoid::TrackInput> track_inputs(const std::vector<tracking::TrackReport>& reports);
+
 /// The ALL row: counts summed, errors and latencies pooled, minimum separation the smallest,
 /// first detection range the largest, alert level the highest, nmac the number of encounters
 /// with one; first_alert_time_s empty.

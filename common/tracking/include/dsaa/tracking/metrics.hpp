@@ -1,5 +1,4 @@
-// Evaluation against truth: normalised estimation error squared, position and angle errors,
-// and OSPA (Schuhmacher, Vo & Vo 2008) between estimated and true intruder sets.
+// Evaluation against truth: angle errors and OSPA (Schuhmacher, Vo & Vo 2008) between estimated and true intruder sets.
 #pragma once
 
 #include "dsaa/tracking/types.hpp"
@@ -8,10 +7,7 @@
 
 namespace dsaa::tracking {
 
-/// (x - truth)^T P^-1 (x - truth) over all 9 states.
-double nees(const GaussianState& est, const Vec9& truth);
-/// Same over the 3 position states.
-double nees_position(const GaussianState& est, const Vec3& truth_position);
+// The NEES is core::nees (dsaa/core/stats.hpp), the one the evaluation scores with.
 /// Angle between the estimated and true line of sight [rad] (frame independent).
 double angle_error_rad(const Vec3& est_position, const Vec3& truth_position);
 

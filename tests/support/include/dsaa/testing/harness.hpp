@@ -34,9 +34,16 @@ int unique_port(int salt = 0);
 std::string patched_config(const std::string& name, const std::string& dir,
                            const std::map<std::string, std::string>& set = {});
 
-/// Writes <dir>/chase40.yaml and returns its path: a 40 s chase, a VLA 350 m ahead of the VLA
-/// own-ship, 15 m higher, slowly pulling away (the intruder stays in the cameras' field of view).
-std::string chase_encounter(const std::string& dir);
+/// deploy/config/batch.yaml copied into `dir` with every `sources` entry made absolute (the
+/// deploy configs), except those in `sources` (source name -> file, e.g. a patched service
+/// config): the batch chain reading the very files a test's services read. Returns its path.
+std::string batch_config(const std::string& dir, const std::map<std::string, std::string>& sources);
+
+/// Writes <dir>/chase<duration_s>.yaml and returns its path: a chase, a VLA `intruder_east_m`
+/// ahead of the VLA own-ship (40 m/s east at 1000 m), 15 m higher, at `intruder_speed_mps` east
+/// (the default: 40 s, 350 m ahead, slowly pulling away; the intruder stays in the cameras' view).
+std::string chase_encounter(const std::string& dir, double duration_s = 40, double intruder_east_m = 350,
+                            double intruder_speed_mps = 43);
 
 /// The main topology (deploy/topologies/main.yaml: its services, order and priorities) on this
 /// test's DDS domain and ports, flying `encounter` with the own-ship not obeying the avoidance
