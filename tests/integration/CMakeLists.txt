@@ -50,3 +50,8 @@ dsaa_test(test_integration_radar_sim_parity SOURCES test_radar_sim_parity.cpp
 if(TARGET test_integration_radar_sim_parity)
   add_dependencies(test_integration_radar_sim_parity radar_sim)
 endif()
+dsaa_test(test_integration_fusion_parity SOURCES test_fusion_parity.cpp
+  DEPS dsaa_test_support dsaa_runtime dsaa_pipeline TIMEOUT 300 LABELS integration multiprocess)
+if(TARGET test_integration_fusion_parity)
+  add_dependencies(test_integration_fusion_parity fusion)
+endif()
