@@ -55,3 +55,11 @@ dsaa_test(test_integration_fusion_parity SOURCES test_fusion_parity.cpp
 if(TARGET test_integration_fusion_parity)
   add_dependencies(test_integration_fusion_parity fusion)
 endif()
+dsaa_test(test_integration_scene_projector_parity SOURCES test_scene_projector_parity.cpp
+  DEPS dsaa_test_support dsaa_runtime dsaa_truth_convert dsaa_camera_settings dsaa_gige dsaa_pipeline TIMEOUT 400
+  LABELS integration multiprocess)
+if(TARGET test_integration_scene_projector_parity)
+  add_dependencies(test_integration_scene_projector_parity scene_projector)
+  # The projector serves the pan camera on its fixed loopback address (127.0.0.11).
+  set_tests_properties(test_integration_scene_projector_parity PROPERTIES RESOURCE_LOCK gige_loopback)
+endif()
