@@ -1,5 +1,5 @@
 add_executable(avoidance main.cpp)
-target_link_libraries(avoidance PRIVATE dsaa_runtime dsaa_avoid)
+target_link_libraries(avoidance PRIVATE dsaa_runtime dsaa_sensor_convert dsaa_avoid)
 dsaa_test(test_avoidance_service SOURCES test/test_avoidance_service.cpp DEPS dsaa_runtime TIMEOUT 90)
 if(TARGET test_avoidance_service)
   add_dependencies(test_avoidance_service avoidance)

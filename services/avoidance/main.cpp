@@ -11,6 +11,7 @@
 #include "dsaa/avoid/avoidance.hpp"
 #include "dsaa/avoid/avoidance_inputs.hpp"
 #include "dsaa/core/units.hpp"
+#include "dsaa/runtime/sensor_convert.hpp"
 #include "dsaa/runtime/service.hpp"
 #include "dsaa_msgs/Avoid.h"
 #include "dsaa_msgs/AvoidPubSubTypes.h"
@@ -33,14 +34,6 @@ msg::AvoidMode parse_mode(const std::string& s) {
   return msg::AVOID_AUTO;
 }
 
-tracking::TrackStatus to_status(msg::TrackStatus s) {
-  switch (s) {
-    case msg::TRACK_FIRM: return tracking::TrackStatus::Firm;
-    case msg::TRACK_COASTING: return tracking::TrackStatus::Coasting;
-    case msg::TRACK_DELETED: return tracking::TrackStatus::Deleted;
-    default: return tracking::TrackStatus::Tentative;
-  }
-}
 
 /// The fused tracks as avoidance takes them (states relative to the own-ship).
 std::vector<avoid::TrackInput> to_tracks(const msg::TrackList& tl) {
@@ -49,7 +42,7 @@ std::vector<avoid::TrackInput> to_tracks(const msg::TrackList& tl) {
   for (const msg::Track& t : tl.tracks()) {
     avoid::TrackInput in;
     in.id = t.track_id();
-    in.status = to_status(t.status());
+    in.status = runtime::from_msg(t.status());
     const auto& x = t.state_ned();
     in.rel_position_ned_m = {x[0], x[1], x[2]};
     in.rel_velocity_ned_mps = {x[3], x[4], x[5]};

@@ -7,6 +7,7 @@
 #include "dsaa/core/request_watch.hpp"
 #include "dsaa/core/frames.hpp"
 #include "dsaa/core/units.hpp"
+#include "dsaa/runtime/sensor_convert.hpp"
 #include "dsaa/runtime/service.hpp"
 #include "dsaa/tracking/tracker.hpp"
 #include "dsaa_msgs/Eo.h"
@@ -57,44 +58,7 @@ tracking::RadarScanInput to_scan(const msg::RadarScan& m) {
   return s;
 }
 
-msg::TrackStatus to_msg(tracking::TrackStatus s) {
-  switch (s) {
-    case tracking::TrackStatus::Tentative: return msg::TRACK_TENTATIVE;
-    case tracking::TrackStatus::Firm: return msg::TRACK_FIRM;
-    case tracking::TrackStatus::Coasting: return msg::TRACK_COASTING;
-    case tracking::TrackStatus::Deleted: return msg::TRACK_DELETED;
-  }
-  return msg::TRACK_DELETED;
-}
 
-msg::Track to_msg(const tracking::TrackReport& r) {
-  msg::Track t;
-  t.track_id(r.id);
-  t.status(to_msg(r.status));
-  t.sensors(r.sensors);
-  std::array<double, 9> x{};
-  std::array<double, 81> p{};
-  for (int i = 0; i < 9; ++i) {
-    x[std::size_t(i)] = r.state.x(i);
-    for (int j = 0; j < 9; ++j) p[std::size_t(9 * i + j)] = r.state.P(i, j);
-  }
-  t.state_ned(x);
-  t.covariance_ned(p);
-  t.range_m(r.range_m);
-  t.azimuth_rad(r.azimuth_rad);
-  t.elevation_rad(r.elevation_rad);
-  t.range_rate_mps(r.range_rate_mps);
-  t.range_sigma_m(r.range_sigma_m);
-  t.azimuth_sigma_rad(r.azimuth_sigma_rad);
-  t.elevation_sigma_rad(r.elevation_sigma_rad);
-  t.last_radar_update_ns(r.last_radar_ns);
-  t.last_eo_update_ns(r.last_eo_ns);
-  t.radar_updates(r.radar_updates);
-  t.eo_updates(r.eo_updates);
-  t.consecutive_misses(r.consecutive_misses);
-  t.created_ns(r.created_ns);
-  return t;
-}
 
 const char* eo_status_name(msg::EoStatus s) {
   switch (s) {
@@ -263,7 +227,7 @@ int main(int argc, char** argv) {
           svc.counters().add("tracks.truncated");
           break;
         }
-        list.tracks().push_back(to_msg(r));
+        list.tracks().push_back(runtime::track_to_msg(r));
       }
       tracks_writer->publish(list);
       svc.counters().set("tracks", tracker.track_count());

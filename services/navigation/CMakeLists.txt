@@ -1,2 +1,2 @@
 add_executable(navigation main.cpp)
-target_link_libraries(navigation PRIVATE dsaa_runtime dsaa_sim)
+target_link_libraries(navigation PRIVATE dsaa_runtime dsaa_sensor_convert dsaa_sim)

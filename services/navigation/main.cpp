@@ -8,6 +8,7 @@
 
 #include "dsaa/core/units.hpp"
 #include "dsaa/runtime/msg_convert.hpp"
+#include "dsaa/runtime/sensor_convert.hpp"
 #include "dsaa/runtime/service.hpp"
 #include "dsaa/sim/nav_errors.hpp"
 #include "dsaa_msgs/Navigation.h"
@@ -17,33 +18,6 @@
 using namespace dsaa;
 using navigation::NavSource;
 using navigation::SimulatorSource;
-
-namespace {
-
-
-msg::NavState to_msg(int64_t sample_ns, const sim::NavSolution& s, msg::NavSource kind) {
-  msg::NavState n;
-  n.header().sample_time_ns(sample_ns);
-  n.nav_source(kind);
-  n.valid(true);
-  n.lat_rad(s.geodetic.lat_rad);
-  n.lon_rad(s.geodetic.lon_rad);
-  n.alt_m(s.geodetic.alt_m);
-  n.position_ned_m(runtime::to_msg(s.position_ned_m));
-  n.velocity_ned_mps(runtime::to_msg(s.velocity_ned_mps));
-  n.heading_rad(s.heading_rad);
-  n.pitch_rad(s.pitch_rad);
-  n.roll_rad(s.roll_rad);
-  n.magnetic_declination_rad(s.magnetic_declination_rad);
-  n.body_rates_radps(runtime::to_msg(s.body_rates_radps));
-  n.accel_body_mps2(runtime::to_msg(s.accel_body_mps2));
-  n.position_sigma_ned_m(runtime::to_msg(s.position_sigma_ned_m));
-  n.velocity_sigma_ned_mps(runtime::to_msg(s.velocity_sigma_ned_mps));
-  n.attitude_sigma_rad(runtime::to_msg(s.attitude_sigma_rad));
-  return n;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   return runtime::run_service(argc, argv, "navigation", [](runtime::Service& svc) {
@@ -75,7 +49,7 @@ int main(int argc, char** argv) {
       if (!last) return;
       // Publish at the configured rate with the solution's own sample time; a repeated
       // sample (source slower than rate_hz, or paused) keeps its time so consumers can tell.
-      auto n = to_msg(last->first, last->second, src->kind());
+      auto n = runtime::nav_state_to_msg(last->first, last->second, src->kind());
       n.valid(svc.state() == runtime::State::Running);
       writer->publish(n);
     });

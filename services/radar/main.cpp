@@ -11,6 +11,7 @@
 #include "dsaa/core/units.hpp"
 #include "dsaa/radar/protocol.hpp"
 #include "dsaa/radar/tcp.hpp"
+#include "dsaa/runtime/sensor_convert.hpp"
 #include "dsaa/runtime/service.hpp"
 #include "dsaa_msgs/Radar.h"
 #include "dsaa_msgs/RadarPubSubTypes.h"
@@ -18,32 +19,6 @@
 using namespace dsaa;
 
 namespace {
-
-msg::RadarScan to_msg(const radar::PlotBatch& b) {
-  msg::RadarScan s;
-  s.header().sample_time_ns(b.scan_end_ns);
-  s.scan_id(b.scan_id);
-  s.scan_start_ns(b.scan_start_ns);
-  std::vector<msg::RadarPlot> plots;
-  plots.reserve(b.plots.size());
-  for (const radar::Plot& p : b.plots) {
-    msg::RadarPlot q;
-    q.plot_id(p.plot_id);
-    q.sample_time_ns(p.sample_time_ns);
-    q.range_m(p.range_m);
-    q.azimuth_rad(p.azimuth_rad);
-    q.elevation_rad(p.elevation_rad);
-    q.range_rate_mps(p.range_rate_mps);
-    q.snr_db(p.snr_db);
-    q.range_sigma_m(p.range_sigma_m);
-    q.azimuth_sigma_rad(p.azimuth_sigma_rad);
-    q.elevation_sigma_rad(p.elevation_sigma_rad);
-    q.range_rate_sigma_mps(p.range_rate_sigma_mps);
-    plots.push_back(q);
-  }
-  s.plots(plots);
-  return s;
-}
 
 const char* to_string(radar::RadarState s) {
   switch (s) {
@@ -169,7 +144,7 @@ int main(int argc, char** argv) {
           if (last_seq && f.sequence != *last_seq + 1) ctr.add("seq_gaps");
           last_seq = f.sequence;
           if (const auto* b = std::get_if<radar::PlotBatch>(&f.message)) {
-            auto scan = to_msg(*b);
+            auto scan = runtime::scan_to_msg(*b);
             writer->publish(scan);
             ctr.add("plots", b->plots.size());
           } else {

@@ -8,6 +8,9 @@ target_compile_definitions(dsaa_runtime PRIVATE DSAA_DEFAULT_QOS_FILE="${CMAKE_S
 
 # dsaa/sim/truth <-> sim::TruthSample (scenario, radar_sim, scene_projector).
 dsaa_library(dsaa_truth_convert SOURCES src/truth_convert.cpp DEPS dsaa_msgs dsaa_sim)
+# dsaa/nav/state, dsaa/radar/plots, dsaa/tracks as their producers write them (navigation,
+# radar, fusion; the track status for avoidance too).
+dsaa_library(dsaa_sensor_convert SOURCES src/sensor_convert.cpp DEPS dsaa_msgs dsaa_sim dsaa_radar dsaa_tracking)
 
 dsaa_test(test_runtime_process SOURCES test/test_process.cpp DEPS dsaa_process)
 dsaa_test(test_runtime_dds SOURCES test/test_runtime_dds.cpp DEPS dsaa_runtime TIMEOUT 60)

@@ -41,7 +41,7 @@ endif()
 # Issue 16, per-core parity: the service path and the batch path fed the same inputs
 # (docs/testing.md, "Per-core parity"). Each starts one service and feeds it over DDS.
 dsaa_test(test_integration_avoidance_parity SOURCES test_avoidance_parity.cpp
-  DEPS dsaa_test_support dsaa_runtime dsaa_pipeline TIMEOUT 300 LABELS integration multiprocess)
+  DEPS dsaa_test_support dsaa_runtime dsaa_sensor_convert dsaa_pipeline TIMEOUT 300 LABELS integration multiprocess)
 if(TARGET test_integration_avoidance_parity)
   add_dependencies(test_integration_avoidance_parity avoidance)
 endif()
@@ -51,7 +51,7 @@ if(TARGET test_integration_radar_sim_parity)
   add_dependencies(test_integration_radar_sim_parity radar_sim)
 endif()
 dsaa_test(test_integration_fusion_parity SOURCES test_fusion_parity.cpp
-  DEPS dsaa_test_support dsaa_runtime dsaa_pipeline TIMEOUT 300 LABELS integration multiprocess)
+  DEPS dsaa_test_support dsaa_runtime dsaa_sensor_convert dsaa_pipeline TIMEOUT 300 LABELS integration multiprocess)
 if(TARGET test_integration_fusion_parity)
   add_dependencies(test_integration_fusion_parity fusion)
 endif()

@@ -20,7 +20,9 @@
 #include "dsaa/config/config.hpp"
 #include "dsaa/core/units.hpp"
 #include "dsaa/pipeline/pipeline.hpp"
+#include "dsaa/runtime/msg_convert.hpp"
 #include "dsaa/runtime/participant.hpp"
+#include "dsaa/runtime/sensor_convert.hpp"
 #include "dsaa/testing/harness.hpp"
 #include "dsaa_msgs/Avoid.h"
 #include "dsaa_msgs/AvoidPubSubTypes.h"
@@ -75,21 +77,13 @@ std::vector<tracking::TrackReport> reports_at(int k) {
           report(9, tracking::TrackStatus::Tentative, {600, -400, 0}, {-40, -2, 0.5}, 80)};
 }
 
-msg::Vector3 v3(const core::Vec3& v) {
-  msg::Vector3 m;
-  m.x(v.x());
-  m.y(v.y());
-  m.z(v.z());
-  return m;
-}
-
 msg::NavState nav_msg(int k) {
   const Own o = own_at(k);
   msg::NavState n;
   n.header().sample_time_ns(step_ns(k));
   n.valid(true);
-  n.position_ned_m(v3(o.p));
-  n.velocity_ned_mps(v3(o.v));
+  n.position_ned_m(runtime::to_msg(o.p));
+  n.velocity_ned_mps(runtime::to_msg(o.v));
   n.alt_m(-o.p.z());
   n.heading_rad(o.heading);
   n.pitch_rad(o.pitch);
@@ -97,33 +91,12 @@ msg::NavState nav_msg(int k) {
   return n;
 }
 
-msg::TrackStatus status_msg(tracking::TrackStatus s) {
-  switch (s) {
-    case tracking::TrackStatus::Firm: return msg::TRACK_FIRM;
-    case tracking::TrackStatus::Coasting: return msg::TRACK_COASTING;
-    case tracking::TrackStatus::Deleted: return msg::TRACK_DELETED;
-    default: return msg::TRACK_TENTATIVE;
-  }
-}
 
-// The reports on dsaa/tracks as fusion publishes them (state_ned, row-major 9x9 covariance).
+// The reports on dsaa/tracks as fusion publishes them (runtime::track_to_msg).
 msg::TrackList tracks_msg(int k) {
   msg::TrackList l;
   l.header().sample_time_ns(step_ns(k));
-  for (const auto& r : reports_at(k)) {
-    msg::Track t;
-    t.track_id(r.id);
-    t.status(status_msg(r.status));
-    std::array<double, 9> x{};
-    std::array<double, 81> p{};
-    for (int i = 0; i < 9; ++i) {
-      x[std::size_t(i)] = r.state.x(i);
-      for (int j = 0; j < 9; ++j) p[std::size_t(9 * i + j)] = r.state.P(i, j);
-    }
-    t.state_ned(x);
-    t.covariance_ned(p);
-    l.tracks().push_back(t);
-  }
+  for (const auto& r : reports_at(k)) l.tracks().push_back(runtime::track_to_msg(r));
   return l;
 }
 

@@ -4,7 +4,8 @@
 // and through the batch chain's path (pipeline::nav_sample, pipeline::scan_input, the tracker of
 // pipeline::load_pipeline_config on a batch.yaml whose fusion source is the service's file),
 // fed the same navigation solutions and scans of a chase (the navigation error model and the
-// radar model on the truth, as dsaa-batch makes them). Every track list the service publishes
+// radar model on the truth, as dsaa-batch makes them; on the bus as the navigation and radar
+// services write them: runtime::nav_state_to_msg, runtime::scan_to_msg). Every track list the service publishes
 // equals the batch tracker's report at that time: status, the 9 states and their covariance,
 // the BRF figures and the counts, to the bit; only the track ids are offset (the service's
 // first id is its wall clock in ms, so a restarted fusion never reuses one).
@@ -22,8 +23,8 @@
 #include "dsaa/core/frames.hpp"
 #include "dsaa/core/units.hpp"
 #include "dsaa/pipeline/pipeline.hpp"
-#include "dsaa/runtime/msg_convert.hpp"
 #include "dsaa/runtime/participant.hpp"
+#include "dsaa/runtime/sensor_convert.hpp"
 #include "dsaa/sim/engine.hpp"
 #include "dsaa/sim/nav_errors.hpp"
 #include "dsaa/sim/radar_truth.hpp"
@@ -42,63 +43,7 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// A navigation solution as the navigation service publishes it.
-msg::NavState nav_msg(int64_t t_ns, const sim::NavSolution& s) {
-  msg::NavState n;
-  n.header().sample_time_ns(t_ns);
-  n.nav_source(msg::NAV_SOURCE_SIMULATOR);
-  n.valid(true);
-  n.lat_rad(s.geodetic.lat_rad);
-  n.lon_rad(s.geodetic.lon_rad);
-  n.alt_m(s.geodetic.alt_m);
-  n.position_ned_m(runtime::to_msg(s.position_ned_m));
-  n.velocity_ned_mps(runtime::to_msg(s.velocity_ned_mps));
-  n.heading_rad(s.heading_rad);
-  n.pitch_rad(s.pitch_rad);
-  n.roll_rad(s.roll_rad);
-  n.magnetic_declination_rad(s.magnetic_declination_rad);
-  n.body_rates_radps(runtime::to_msg(s.body_rates_radps));
-  n.accel_body_mps2(runtime::to_msg(s.accel_body_mps2));
-  n.position_sigma_ned_m(runtime::to_msg(s.position_sigma_ned_m));
-  n.velocity_sigma_ned_mps(runtime::to_msg(s.velocity_sigma_ned_mps));
-  n.attitude_sigma_rad(runtime::to_msg(s.attitude_sigma_rad));
-  return n;
-}
 
-// A scan as the radar service publishes it.
-msg::RadarScan scan_msg(const radar::PlotBatch& b) {
-  msg::RadarScan s;
-  s.header().sample_time_ns(b.scan_end_ns);
-  s.scan_id(b.scan_id);
-  s.scan_start_ns(b.scan_start_ns);
-  std::vector<msg::RadarPlot> plots;
-  for (const radar::Plot& p : b.plots) {
-    msg::RadarPlot q;
-    q.plot_id(p.plot_id);
-    q.sample_time_ns(p.sample_time_ns);
-    q.range_m(p.range_m);
-    q.azimuth_rad(p.azimuth_rad);
-    q.elevation_rad(p.elevation_rad);
-    q.range_rate_mps(p.range_rate_mps);
-    q.snr_db(p.snr_db);
-    q.range_sigma_m(p.range_sigma_m);
-    q.azimuth_sigma_rad(p.azimuth_sigma_rad);
-    q.elevation_sigma_rad(p.elevation_sigma_rad);
-    q.range_rate_sigma_mps(p.range_rate_sigma_mps);
-    plots.push_back(q);
-  }
-  s.plots(plots);
-  return s;
-}
-
-msg::TrackStatus status_msg(tracking::TrackStatus s) {
-  switch (s) {
-    case tracking::TrackStatus::Firm: return msg::TRACK_FIRM;
-    case tracking::TrackStatus::Coasting: return msg::TRACK_COASTING;
-    case tracking::TrackStatus::Deleted: return msg::TRACK_DELETED;
-    default: return msg::TRACK_TENTATIVE;
-  }
-}
 
 struct Step {
   int64_t t_ns;
@@ -144,7 +89,7 @@ bool same(const msg::TrackList& l, const std::vector<tracking::TrackReport>& b, 
     const int64_t d = int64_t(s.track_id()) - int64_t(r.id);
     if (off && *off != d) return why = n + "id " + std::to_string(s.track_id()) + " not the batch's " + std::to_string(r.id) + " offset alike", false;
     off = d;
-    if (s.status() != status_msg(r.status)) return why = n + "status", false;
+    if (s.status() != runtime::to_msg(r.status)) return why = n + "status", false;
     for (int j = 0; j < 9; ++j) {
       if (s.state_ned()[std::size_t(j)] != r.state.x(j)) return why = n + "state " + std::to_string(j), false;
       for (int q = 0; q < 9; ++q)
@@ -211,7 +156,7 @@ TEST(FusionParity, ServiceAndBatchTrackAlikeOnTheSameNavigationAndScans) {
   std::optional<int64_t> id_offset;
   for (std::size_t k = 0; k < steps.size(); ++k) {
     SCOPED_TRACE("step " + std::to_string(k));
-    msg::NavState n = nav_msg(steps[k].t_ns, steps[k].nav);
+    msg::NavState n = runtime::nav_state_to_msg(steps[k].t_ns, steps[k].nav, msg::NAV_SOURCE_SIMULATOR);
     auto heard = [&] {
       std::lock_guard<std::mutex> g(m);
       return lists.count(steps[k].t_ns) > 0;
@@ -244,7 +189,7 @@ TEST(FusionParity, ServiceAndBatchTrackAlikeOnTheSameNavigationAndScans) {
     ASSERT_TRUE(ok) << "the service's tracks differ from the batch tracker's after " << matched_scans << " to " << published
                     << " scans: " << why;
     if (steps[k].scan) {  // after the navigation that covers it
-      msg::RadarScan s = scan_msg(*steps[k].scan);
+      msg::RadarScan s = runtime::scan_to_msg(*steps[k].scan);
       ASSERT_TRUE(scan_w->publish(s));
       ++published;
     }

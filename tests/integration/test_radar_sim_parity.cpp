@@ -22,7 +22,6 @@
 #include "dsaa/pipeline/pipeline.hpp"
 #include "dsaa/radar/protocol.hpp"
 #include "dsaa/radar/tcp.hpp"
-#include "dsaa/runtime/msg_convert.hpp"
 #include "dsaa/runtime/participant.hpp"
 #include "dsaa/runtime/truth_convert.hpp"
 #include "dsaa/sim/engine.hpp"
@@ -36,36 +35,6 @@ using namespace dsaa;
 using namespace std::chrono_literals;
 
 namespace {
-
-// A truth sample as the scenario service publishes it (every field truth_from_msg reads).
-msg::AircraftState aircraft_msg(const sim::TruthAircraft& a) {
-  msg::AircraftState m;
-  m.id(a.id);
-  m.aircraft_type(runtime::to_msg(a.type));
-  m.alt_m(a.alt_m);
-  m.position_ned_m(runtime::to_msg(a.state.position_ned_m));
-  m.velocity_ned_mps(runtime::to_msg(a.state.velocity_ned_mps));
-  m.accel_ned_mps2(runtime::to_msg(a.state.accel_ned_mps2));
-  m.heading_rad(a.state.heading_rad);
-  m.pitch_rad(a.state.pitch_rad);
-  m.roll_rad(a.state.roll_rad);
-  m.body_rates_radps(runtime::to_msg(a.state.body_rates_radps));
-  return m;
-}
-msg::SimTruth truth_msg(const sim::TruthSample& t) {
-  msg::SimTruth m;
-  m.header().sample_time_ns(t.t_ns);
-  m.sim_time_s(t.sim_time_s);
-  m.origin_alt_m(t.origin_alt_m);
-  m.ownship(aircraft_msg(t.ownship));
-  std::vector<msg::AircraftState> in;
-  for (const auto& a : t.intruders) in.push_back(aircraft_msg(a));
-  m.intruders(in);
-  m.sun_azimuth_rad(t.sun_azimuth_rad);
-  m.sun_elevation_rad(t.sun_elevation_rad);
-  m.ground_alt_m(t.ground_alt_m);
-  return m;
-}
 
 // A scan through the wire: what a client of the plot protocol reads.
 radar::PlotBatch on_the_wire(const radar::PlotBatch& b) {
@@ -142,14 +111,15 @@ TEST(RadarSimParity, ServiceAndBatchMakeTheSameScansOfTheSameTruth) {
   const double dt = 1.0 / batch_cfg.truth_rate_hz;
   while (!engine.finished()) {
     sim::TruthSample t = sim::truth_sample(enc, engine.step(dt), frame);
-    msg::SimTruth m = truth_msg(t);
+    msg::SimTruth m = runtime::truth_to_msg(t);
     ASSERT_TRUE(truth_w->publish(m));
     // Acknowledged before the writer's history (20 deep) could drop one unacknowledged; every
     // 15 samples, as a reliable writer heartbeats only every 0.2 s (deploy/qos).
-    if (++sent % 15 == 0 || engine.finished())
+    if (++sent % 15 == 0 || engine.finished()) {
       ASSERT_EQ(truth_w->raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(30, 0)),
                 eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
           << "truth up to " << t.sim_time_s << " s not acknowledged\n" << itest::tail(dir + "/radar_sim.log");
+    }
     // The batch path on the same truth.
     const auto scene = sim::radar_scene(t, batch_cfg.rcs, bad);
     ASSERT_TRUE(scene);

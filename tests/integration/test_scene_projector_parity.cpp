@@ -26,7 +26,6 @@
 #include "dsaa/pipeline/pipeline.hpp"
 #include "dsaa/render/renderer.hpp"
 #include "dsaa/render/truth_scene.hpp"
-#include "dsaa/runtime/msg_convert.hpp"
 #include "dsaa/runtime/participant.hpp"
 #include "dsaa/runtime/truth_convert.hpp"
 #include "dsaa/sim/engine.hpp"
@@ -41,36 +40,6 @@ using namespace dsaa;
 using namespace std::chrono_literals;
 
 namespace {
-
-// A truth sample as the scenario service publishes it (every field truth_from_msg reads).
-msg::AircraftState aircraft_msg(const sim::TruthAircraft& a) {
-  msg::AircraftState m;
-  m.id(a.id);
-  m.aircraft_type(runtime::to_msg(a.type));
-  m.alt_m(a.alt_m);
-  m.position_ned_m(runtime::to_msg(a.state.position_ned_m));
-  m.velocity_ned_mps(runtime::to_msg(a.state.velocity_ned_mps));
-  m.accel_ned_mps2(runtime::to_msg(a.state.accel_ned_mps2));
-  m.heading_rad(a.state.heading_rad);
-  m.pitch_rad(a.state.pitch_rad);
-  m.roll_rad(a.state.roll_rad);
-  m.body_rates_radps(runtime::to_msg(a.state.body_rates_radps));
-  return m;
-}
-msg::SimTruth truth_msg(const sim::TruthSample& t) {
-  msg::SimTruth m;
-  m.header().sample_time_ns(t.t_ns);
-  m.sim_time_s(t.sim_time_s);
-  m.origin_alt_m(t.origin_alt_m);
-  m.ownship(aircraft_msg(t.ownship));
-  std::vector<msg::AircraftState> in;
-  for (const auto& a : t.intruders) in.push_back(aircraft_msg(a));
-  m.intruders(in);
-  m.sun_azimuth_rad(t.sun_azimuth_rad);
-  m.sun_elevation_rad(t.sun_elevation_rad);
-  m.ground_alt_m(t.ground_alt_m);
-  return m;
-}
 
 struct Served {
   msg::CameraFrameTruth truth;
@@ -136,7 +105,7 @@ TEST(SceneProjectorParity, ServedFramesAreTheBatchRendersOfTheSameTruth) {
   for (int k = 0; k < 20; ++k) {
     SCOPED_TRACE("truth " + std::to_string(k));
     sim::TruthSample t = sim::truth_sample(enc, engine.step(1.0), frame);
-    msg::SimTruth msg_t = truth_msg(t);
+    msg::SimTruth msg_t = runtime::truth_to_msg(t);
     sent[t.sim_time_s] = t;
     auto shown = [&] {
       std::lock_guard<std::mutex> l(m);

@@ -38,7 +38,36 @@ sim::TruthAircraft aircraft(const msg::AircraftState& a) {
   t.alt_m = a.alt_m();
   return t;
 }
+msg::AircraftState aircraft_msg(const sim::TruthAircraft& a) {
+  msg::AircraftState m;
+  m.id(a.id);
+  m.aircraft_type(to_msg(a.type));
+  m.alt_m(a.alt_m);
+  m.position_ned_m(to_msg(a.state.position_ned_m));
+  m.velocity_ned_mps(to_msg(a.state.velocity_ned_mps));
+  m.accel_ned_mps2(to_msg(a.state.accel_ned_mps2));
+  m.heading_rad(a.state.heading_rad);
+  m.pitch_rad(a.state.pitch_rad);
+  m.roll_rad(a.state.roll_rad);
+  m.body_rates_radps(to_msg(a.state.body_rates_radps));
+  return m;
+}
 }  // namespace
+
+msg::SimTruth truth_to_msg(const sim::TruthSample& t) {
+  msg::SimTruth m;
+  m.header().sample_time_ns(t.t_ns);
+  m.sim_time_s(t.sim_time_s);
+  m.origin_alt_m(t.origin_alt_m);
+  m.ownship(aircraft_msg(t.ownship));
+  std::vector<msg::AircraftState> in;
+  for (const auto& a : t.intruders) in.push_back(aircraft_msg(a));
+  m.intruders(in);
+  m.sun_azimuth_rad(t.sun_azimuth_rad);
+  m.sun_elevation_rad(t.sun_elevation_rad);
+  m.ground_alt_m(t.ground_alt_m);
+  return m;
+}
 
 sim::TruthSample truth_from_msg(const msg::SimTruth& m) {
   sim::TruthSample t;

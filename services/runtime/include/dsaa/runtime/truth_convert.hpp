@@ -12,5 +12,8 @@ sim::AircraftType from_msg(msg::AircraftType t);
 
 /// Every field the sensors read (no validation here: sim::check_ownship / sim::usable).
 sim::TruthSample truth_from_msg(const msg::SimTruth& m);
+/// The inverse of truth_from_msg: every field it reads (a parity test's truth; the scenario
+/// adds names, geodetic positions and sizes of its own).
+msg::SimTruth truth_to_msg(const sim::TruthSample& t);
 
 }  // namespace dsaa::runtime
