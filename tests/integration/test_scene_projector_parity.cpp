@@ -13,6 +13,7 @@
 // so every sample is rendered at least once whatever the machine's load.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -132,8 +133,9 @@ TEST(SceneProjectorParity, ServedFramesAreTheBatchRendersOfTheSameTruth) {
   std::map<int, int> visible_by_type;
   for (const auto& [id, s] : got) {
     const msg::CameraFrameTruth& t = s.truth;
+    if (t.camera_id().to_string().empty() || std::isnan(t.sim_time_s())) continue;  // no truth message, or the default scene
     const auto it = sent.find(t.sim_time_s());
-    if (t.camera_id().to_string().empty() || it == sent.end()) continue;  // no truth message, or the default scene
+    ASSERT_NE(it, sent.end()) << "a frame shows truth at " << t.sim_time_s() << " s, which was never sent";
     SCOPED_TRACE("frame " + std::to_string(id) + " at " + std::to_string(t.sim_time_s()) + " s");
     EXPECT_EQ(t.device_timestamp_ns(), it->second.t_ns);  // device_clock scenario: the stamp of the truth shown
     const render::RenderResult r = batch_renderer.render(render::scene_from_truth(it->second, cfg.environment), t.render_index());
