@@ -136,6 +136,10 @@ bool same(const msg::ThreatList& s, const avoid::Decision& d, std::string* why) 
 
 }  // namespace
 
+// The service instance's name: its samples' header source (a test of another session may share
+// the DDS domain).
+const std::string kName = "avoidance_parity";
+
 TEST(AvoidanceParity, ServiceAndBatchDecideAlikeOnTheSameTracksAndNavigation) {
   const std::string dir = itest::scratch_dir("avoidance_parity");
   const int domain = itest::unique_domain(61);
@@ -159,17 +163,19 @@ TEST(AvoidanceParity, ServiceAndBatchDecideAlikeOnTheSameTracksAndNavigation) {
   std::map<int64_t, msg::ManeuverCommand> commands;
   auto tr = probe.reader<msg::ThreatListPubSubType>("dsaa/avoid/threats", "state_reliable",
                                                     [&](const msg::ThreatList& t, const runtime::SampleMeta&) {
+                                                      if (t.header().source() != kName) return;  // another test's on this domain
                                                       std::lock_guard<std::mutex> l(m);
                                                       threats[t.header().sample_time_ns()] = t;
                                                     });
   auto cr = probe.reader<msg::ManeuverCommandPubSubType>("dsaa/avoid/command", "latched",
                                                          [&](const msg::ManeuverCommand& c, const runtime::SampleMeta&) {
+                                                           if (c.header().source() != kName) return;
                                                            std::lock_guard<std::mutex> l(m);
                                                            commands[c.header().sample_time_ns()] = c;
                                                          });
   auto nav_w = probe.writer<msg::NavStatePubSubType>("dsaa/nav/state", "sensor_fast");
   auto tracks_w = probe.writer<msg::TrackListPubSubType>("dsaa/tracks", "state_reliable");
-  auto svc = itest::start_service("avoidance", cfg_path, domain, dir);
+  auto svc = itest::start_service("avoidance", cfg_path, domain, dir, kName);
 
   // The batch chain's avoidance (the nominal-path memory in it), on the navigation steps the
   // service decided on; the same with coasting tracks allowed (the default).
@@ -196,7 +202,7 @@ TEST(AvoidanceParity, ServiceAndBatchDecideAlikeOnTheSameTracksAndNavigation) {
       std::this_thread::sleep_for(50ms);
       return heard();
     }, k == 0 ? 60s : 20s);
-    ASSERT_TRUE(ok) << "no threat list for t " << t_ns << " ns\n" << itest::tail(dir + "/avoidance.log");
+    ASSERT_TRUE(ok) << "no threat list for t " << t_ns << " ns\n" << itest::tail(dir + "/" + kName + ".log");
     msg::ThreatList got;
     {
       std::lock_guard<std::mutex> l(m);
@@ -236,7 +242,7 @@ TEST(AvoidanceParity, ServiceAndBatchDecideAlikeOnTheSameTracksAndNavigation) {
   ASSERT_TRUE(itest::wait_until([&] {
     std::lock_guard<std::mutex> l(m);
     return !commands.empty();
-  }, 10s)) << itest::tail(dir + "/avoidance.log");
+  }, 10s)) << itest::tail(dir + "/" + kName + ".log");
   {
     std::lock_guard<std::mutex> l(m);
     cmds = commands;
@@ -264,5 +270,5 @@ TEST(AvoidanceParity, ServiceAndBatchDecideAlikeOnTheSameTracksAndNavigation) {
   EXPECT_GT(active_cycles, 0) << "the encounter should make an escape: the test compares decisions, not only quiet cycles";
   EXPECT_GE(compared, 2);
   EXPECT_GT(coasting_avoided_by_default, 0) << "the coasting intruder should be a threat when coasting tracks count";
-  EXPECT_TRUE(svc.running()) << itest::tail(dir + "/avoidance.log");
+  EXPECT_TRUE(svc.running()) << itest::tail(dir + "/" + kName + ".log");
 }

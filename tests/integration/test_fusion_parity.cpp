@@ -112,6 +112,10 @@ bool same(const msg::TrackList& l, const std::vector<tracking::TrackReport>& b, 
 
 }  // namespace
 
+// The service instance's name: its samples' header source (a test of another session may share
+// the DDS domain).
+const std::string kName = "fusion_parity";
+
 TEST(FusionParity, ServiceAndBatchTrackAlikeOnTheSameNavigationAndScans) {
   const std::string dir = itest::scratch_dir("fusion_parity");
   const int domain = itest::unique_domain(63);
@@ -144,13 +148,14 @@ TEST(FusionParity, ServiceAndBatchTrackAlikeOnTheSameNavigationAndScans) {
   std::map<int64_t, msg::TrackList> lists;  // the first list of each time
   auto tr = probe.reader<msg::TrackListPubSubType>("dsaa/tracks", "state_reliable",
                                                    [&](const msg::TrackList& l, const runtime::SampleMeta&) {
+                                                     if (l.header().source() != kName) return;  // another test's on this domain
                                                      std::lock_guard<std::mutex> g(m);
                                                      lists.emplace(l.header().sample_time_ns(), l);
                                                    });
   auto nav_w = probe.writer<msg::NavStatePubSubType>("dsaa/nav/state", "sensor_fast");
   auto scan_w = probe.writer<msg::RadarScanPubSubType>("dsaa/radar/plots", "scan");
-  auto svc = itest::start_service("fusion", fus, domain, dir);
-  ASSERT_TRUE(itest::wait_until([&] { return scan_w->matched_readers() > 0; }, 60s)) << itest::tail(dir + "/fusion.log");
+  auto svc = itest::start_service("fusion", fus, domain, dir, kName);
+  ASSERT_TRUE(itest::wait_until([&] { return scan_w->matched_readers() > 0; }, 60s)) << itest::tail(dir + "/" + kName + ".log");
 
   std::size_t published = 0, matched_scans = 0, compared_tracks = 0, firm = 0;
   std::optional<int64_t> id_offset;
@@ -166,7 +171,7 @@ TEST(FusionParity, ServiceAndBatchTrackAlikeOnTheSameNavigationAndScans) {
       nav_w->publish(n);
       std::this_thread::sleep_for(30ms);
       return heard();
-    }, k == 0 ? 60s : 20s)) << "no track list at " << steps[k].t_ns << " ns\n" << itest::tail(dir + "/fusion.log");
+    }, k == 0 ? 60s : 20s)) << "no track list at " << steps[k].t_ns << " ns\n" << itest::tail(dir + "/" + kName + ".log");
     msg::TrackList got;
     {
       std::lock_guard<std::mutex> g(m);
@@ -199,5 +204,5 @@ TEST(FusionParity, ServiceAndBatchTrackAlikeOnTheSameNavigationAndScans) {
   EXPECT_GE(published, 25u);
   EXPECT_GE(matched_scans + 3, published) << "the service should have taken nearly every scan by the end";
   EXPECT_GT(firm, 50u) << "the chase should give a firm track: the test compares tracks, not empty lists";
-  EXPECT_TRUE(svc.running()) << itest::tail(dir + "/fusion.log");
+  EXPECT_TRUE(svc.running()) << itest::tail(dir + "/" + kName + ".log");
 }
