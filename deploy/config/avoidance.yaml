@@ -33,6 +33,7 @@ avoidance:
       left_turn_penalty: 0.01
       separation_margin: 1.25      # plan and release against DTHR/HMD/ZTHR x this (alerts keep the standard volume)
       reversal_penalty: 2.0        # replans: reversing the sense being flown costs this more (= a 60 deg turn)
+      min_height_agl_m: 150        # terrain floor: no escape predicted below this height above the ground (NavState.ground_alt_m)
       keep_in_view:                # cost of escapes that take an approaching threat out of the cameras' view
         half_width_deg: 24         # the EO field of regard: +-24.9 deg visible, the IR pair -24..24 deg
         half_height_deg: 17        # visible +-19.45 deg, IR +-9 deg: a margin inside the visible

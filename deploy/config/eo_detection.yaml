@@ -16,7 +16,6 @@ eo_detection:
   publish_windows: true
   dark_window_mean: 25         # [-] 8-bit mean: a visible window darker than this hands over to IR
   target_altitude_m: 1000      # [m] intruder altitude for the haze attenuation of the span filter
-  ground_elevation_m: 0        # [m WGS84] flat ground under the own-ship: places the true horizon
   horizon: {band_px: 15, min_elongation: 2, max_angle_deg: 20, span_elongation: 4}  # a segment within band_px of the true horizon, at least min_elongation long along it (within max_angle_deg) is a horizon fragment; a compact one is an aircraft (min_elongation < 0: the band test); within the largest intruder span expected at the cue range it must reach span_elongation
   motion_compensation: true    # rotate the cue from the request's BRF into the frame's (navigation attitude at both times)
 

@@ -101,6 +101,7 @@ int main(int argc, char** argv) {
     std::optional<msg::TrackList> tracks;
     std::optional<msg::NavState> nav;
     int64_t tracks_rx_ns = 0, nav_rx_ns = 0;
+    bool warned_no_ground = false;
     core::MonotonicClock mono;
 
     auto tracks_r = svc.reader<msg::TrackListPubSubType>(
@@ -196,7 +197,12 @@ int main(int argc, char** argv) {
       const double t_s = core::ns_to_s(tl->header().sample_time_ns());
       avoid::Decision d;
       try {
-        d = step.update(t_s, own, in.intruders);
+        const double agl = avoid::height_above_ground(ns->alt_m(), ns->ground_alt_m());
+        if (!std::isfinite(agl) && !warned_no_ground) {
+          warned_no_ground = true;
+          svc.log().warn("the navigation state carries no ground height: the escape's terrain floor is off");
+        }
+        d = step.update(t_s, own, agl, in.intruders);
       } catch (const std::exception& e) {
         svc.counters().add("err.decision");
         svc.log().error("decision failed: {}", e.what());

@@ -5,6 +5,7 @@
 // Every invalid frame is counted and logged by reason (can_service.hpp). README.md here.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <optional>
 
@@ -45,6 +46,7 @@ msg::NavState to_msg(const can::NavData& n, const core::LocalNed& frame) {
   s.position_sigma_ned_m(runtime::to_msg(n.pos_sigma_m[0], n.pos_sigma_m[1], n.pos_sigma_m[2]));
   s.velocity_sigma_ned_mps(runtime::to_msg(n.vel_sigma_mps[0], n.vel_sigma_mps[1], n.vel_sigma_mps[2]));
   s.attitude_sigma_rad(runtime::to_msg(n.att_sigma_rad[0], n.att_sigma_rad[1], n.att_sigma_rad[2]));
+  s.ground_alt_m(std::numeric_limits<double>::quiet_NaN());  // the catalogue carries no terrain height (docs/can.md)
   return s;
 }
 

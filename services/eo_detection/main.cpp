@@ -145,13 +145,15 @@ class EoDetection {
     }
     measurements_ = svc.writer<msg::EoMeasurementPubSubType>(svc.topic("measurements", "dsaa/eo/measurements"), "event_reliable");
     if (proc_.config().publish_windows) windows_ = svc.writer<msg::EoWindowPubSubType>(svc.topic("windows", "dsaa/eo/windows"), "image");
-    if (proc_.config().motion_compensation)
-      readers_.push_back(svc.reader<msg::NavStatePubSubType>(
-          svc.topic("nav", "dsaa/nav/state"), "sensor_fast", [this](const msg::NavState& n, const runtime::SampleMeta&) {
-            if (!n.valid()) return;
-            if (!proc_.add_attitude(n.header().sample_time_ns(), n.heading_rad(), n.pitch_rad(), n.roll_rad()))
-              svc_.counters().add("err.nav");
-          }));
+    // Navigation: the attitude for motion compensation and the ground under the own-ship for
+    // the horizon test.
+    readers_.push_back(svc.reader<msg::NavStatePubSubType>(
+        svc.topic("nav", "dsaa/nav/state"), "sensor_fast", [this](const msg::NavState& n, const runtime::SampleMeta&) {
+          if (!n.valid()) return;
+          if (!proc_.add_attitude(n.header().sample_time_ns(), n.heading_rad(), n.pitch_rad(), n.roll_rad()))
+            svc_.counters().add("err.nav");
+          if (!proc_.set_ground_alt_m(n.ground_alt_m())) svc_.counters().add("err.nav_ground");
+        }));
     // The answers run on the service's own answer thread (the process's scheduling: SCHED_FIFO in
     // the main topology), warmed before the service is RUNNING; the listener only queues.
     std::promise<void> warmed;
@@ -309,6 +311,7 @@ class EoDetection {
     measurements_->publish(out);
     svc_.counters().add(std::string("status.") + std::to_string(static_cast<int>(to_msg(a.status))));
     if (a.motion_compensated) svc_.counters().add("eo.motion_compensated");
+    if (a.ground_unknown) svc_.counters().add("eo.ground_unknown");
     if (a.small_target) svc_.counters().add("eo.small_target");
     if (d.frames_used > 1) svc_.counters().add("eo.multi_frame");
     const auto ms = [](auto x, auto y) { return std::chrono::duration<double, std::milli>(y - x).count(); };

@@ -66,7 +66,9 @@ class SimulatorSource final : public NavSource {
     if (last_t_ && dt == 0.0 && latest_) return;  // paused: nothing new
     last_t_ = k.time_s;
     const auto meas = model_.measure(k, dt);
-    latest_ = std::make_pair(t.header().sample_time_ns(), sim::form_solution(meas, *frame_, declination_));
+    sim::NavSolution s = sim::form_solution(meas, *frame_, declination_);
+    s.ground_alt_m = t.ground_alt_m();  // the simulated terrain database: the encounter's ground
+    latest_ = std::make_pair(t.header().sample_time_ns(), s);
   }
 
   sim::NavErrorModel model_;

@@ -88,7 +88,7 @@ TopicWriter make_writer(runtime::Service& svc, const std::string& topic, const s
   auto sample = std::make_shared<T>();  // images are ~1.2 MB: on the heap, reused
   TopicWriter tw;
   tw.write = [w, type, sample](const std::vector<uint8_t>& bytes) {
-    if (!bus::deserialize(*type, bytes, *sample)) return false;
+    if (!bus::deserialize_recorded(*type, bytes, *sample)) return false;  // older layouts upgraded
     // The raw writer keeps the recorded header (publish time, seq, source) untouched.
     return w->raw()->write(sample.get());
   };

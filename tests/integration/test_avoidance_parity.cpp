@@ -77,6 +77,10 @@ std::vector<tracking::TrackReport> reports_at(int k) {
           report(9, tracking::TrackStatus::Tentative, {600, -400, 0}, {-40, -2, 0.5}, 80)};
 }
 
+// The ground under the own-ship the navigation state carries: 100 m below it, under the escape's
+// 150 m terrain floor, so no escape may descend (service and batch alike).
+constexpr double kGroundAltM = 900;
+
 msg::NavState nav_msg(int k) {
   const Own o = own_at(k);
   msg::NavState n;
@@ -85,6 +89,7 @@ msg::NavState nav_msg(int k) {
   n.position_ned_m(runtime::to_msg(o.p));
   n.velocity_ned_mps(runtime::to_msg(o.v));
   n.alt_m(-o.p.z());
+  n.ground_alt_m(kGroundAltM);
   n.heading_rad(o.heading);
   n.pitch_rad(o.pitch);
   n.roll_rad(o.roll);
@@ -105,7 +110,7 @@ avoid::Decision batch_cycle(avoid::AvoidanceStep& step, int k, int nav_k, bool c
   const Own o = own_at(nav_k);
   const auto own = avoid::own_kinematics(core::ns_to_s(step_ns(nav_k)), o.p, o.v, o.heading, o.pitch, o.roll);
   const auto in = avoid::intruders_from_tracks(own, pipeline::track_inputs(reports_at(k)), coasting_ok);
-  return step.update(core::ns_to_s(step_ns(k)), own, in.intruders);
+  return step.update(core::ns_to_s(step_ns(k)), own, avoid::height_above_ground(-o.p.z(), kGroundAltM), in.intruders);
 }
 
 // Whether the service's threat list is the batch decision's, field by field (exactly: the

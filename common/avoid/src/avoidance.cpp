@@ -93,7 +93,7 @@ std::vector<Intruder> AvoidanceLogic::with_remembered(double t, const Vec3& own_
 
 Decision AvoidanceLogic::update(double t, const autopilot::AircraftKinematics& own,
                                 const Mat6& own_cov, const std::vector<Intruder>& intruders,
-                                const autopilot::ReferenceSignals& nominal) {
+                                const autopilot::ReferenceSignals& nominal, double height_agl_m) {
   if (!std::isfinite(t) || !own.position_ned_m.allFinite() || !own.velocity_ned_mps.allFinite())
     throw std::invalid_argument("avoidance update: non-finite own-ship state or time");
   Decision d;
@@ -142,11 +142,11 @@ Decision AvoidanceLogic::update(double t, const autopilot::AircraftKinematics& o
     nominal_clear_since_s_ = -1;
     bool plan_now = !d.active;
     if (d.active && t - last_plan_s_ >= cfg_.replan_period_s)
-      plan_now = !planner_.evaluate(own, d.reference, states).clear;
+      plan_now = !planner_.evaluate(own, d.reference, states, height_agl_m).clear;
     if (plan_now) {
       // Replanning during an escape keeps its sense unless reversing is worth the penalty.
       const PlanContext ctx{nominal, d.maneuver.sense};
-      d.maneuver = planner_.plan(own, states, d.active ? &ctx : nullptr);
+      d.maneuver = planner_.plan(own, states, d.active ? &ctx : nullptr, height_agl_m);
       last_plan_s_ = t;
       if (d.maneuver.needed) {
         d.active = true;
@@ -160,7 +160,7 @@ Decision AvoidanceLogic::update(double t, const autopilot::AircraftKinematics& o
                  d.maneuver.description;
     }
   } else if (d.active) {
-    const bool nominal_clear = planner_.evaluate(own, nominal, states).clear;
+    const bool nominal_clear = planner_.evaluate(own, nominal, states, height_agl_m).clear;
     if (!nominal_clear) {
       nominal_clear_since_s_ = -1;
       d.reason = "holding " + d.maneuver.description + ": nominal path not clear";

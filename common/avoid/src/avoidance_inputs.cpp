@@ -37,6 +37,10 @@ autopilot::AircraftKinematics own_kinematics(double time_s, const Vec3& position
   return k;
 }
 
+double height_above_ground(double alt_m, double ground_alt_m) {
+  return std::isfinite(alt_m) && std::isfinite(ground_alt_m) ? alt_m - ground_alt_m : NAN;
+}
+
 IntruderSet intruders_from_tracks(const autopilot::AircraftKinematics& own, const std::vector<TrackInput>& tracks,
                                   bool coasting_ok) {
   IntruderSet out;
@@ -61,11 +65,11 @@ AvoidanceStep::AvoidanceStep(const DaidalusConfig& alerting, const autopilot::Au
                              const AvoidanceConfig& decision)
     : logic_(alerting, limits, decision) {}
 
-Decision AvoidanceStep::update(double time_s, const autopilot::AircraftKinematics& own,
+Decision AvoidanceStep::update(double time_s, const autopilot::AircraftKinematics& own, double height_agl_m,
                                const std::vector<Intruder>& intruders) {
   const autopilot::ReferenceSignals cur{own.speed_mps, own.flight_path_rad, own.track_rad};
   if (!logic_.last().active) nominal_ = cur;
-  return logic_.update(time_s, own, Mat6::Zero(), intruders, nominal_.value_or(cur));
+  return logic_.update(time_s, own, Mat6::Zero(), intruders, nominal_.value_or(cur), height_agl_m);
 }
 
 }  // namespace dsaa::avoid

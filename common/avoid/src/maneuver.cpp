@@ -21,7 +21,7 @@ ManeuverConfig load_maneuver_config(const config::Config& c) {
                 "flight_path_step_deg", "speed_step_mps", "use_track", "use_flight_path",
                 "use_speed", "combine", "track_scale_deg", "flight_path_scale_deg",
                 "speed_scale_mps", "left_turn_penalty", "separation_margin", "reversal_penalty",
-                "keep_in_view"});
+                "min_height_agl_m", "keep_in_view"});
   ManeuverConfig m;
   m.horizon_s = c.get_range("horizon_s", 5, 600, m.horizon_s);
   m.step_s = c.get_range("step_s", 0.05, 5, m.step_s);
@@ -40,6 +40,7 @@ ManeuverConfig load_maneuver_config(const config::Config& c) {
   m.left_turn_penalty = c.get_range("left_turn_penalty", 0, 10, m.left_turn_penalty);
   m.separation_margin = c.get_range("separation_margin", 1, 5, m.separation_margin);
   m.reversal_penalty = c.get_range("reversal_penalty", 0, 100, m.reversal_penalty);
+  m.min_height_agl_m = c.get_range("min_height_agl_m", 0, 3000, m.min_height_agl_m);
   if (auto v = c.optional_child("keep_in_view")) {
     v->check_keys({"half_width_deg", "half_height_deg", "cost_per_s"});
     m.view_half_width_rad = v->get_angle("half_width_deg", m.view_half_width_rad);
@@ -89,7 +90,8 @@ ManeuverPlanner::ManeuverPlanner(const autopilot::AutopilotLimits& limits,
 
 ManeuverPrediction ManeuverPlanner::evaluate(const AircraftKinematics& own,
                                              const ReferenceSignals& ref,
-                                             const std::vector<IntruderState>& intruders) const {
+                                             const std::vector<IntruderState>& intruders,
+                                             double height_agl_m) const {
   OwnshipAutopilot ap(limits_);
   ap.reset(own);
   ap.command(ref);
@@ -101,9 +103,27 @@ ManeuverPrediction ManeuverPlanner::evaluate(const AircraftKinematics& own,
   p.min_distance_m = std::numeric_limits<double>::infinity();
   const int n = static_cast<int>(std::ceil(cfg_.horizon_s / cfg_.step_s));
   AircraftKinematics k = ap.state();
+  // Terrain floor: never below it, or below the height now when already under it.
+  const bool floor_on = cfg_.min_height_agl_m > 0 && std::isfinite(height_agl_m);
+  const double floor_m = floor_on ? std::min(cfg_.min_height_agl_m, height_agl_m) : 0.0;
   for (int i = 0; i <= n; ++i) {
     const double t = i * cfg_.step_s;
     const bool last = i == n;
+    if (floor_on) {
+      const double h = height_agl_m + (own.position_ned_m.z() - k.position_ned_m.z());
+      // The tail flies the last state straight: its lowest point is its end when descending.
+      const double h_low = last ? std::min(h, h - cfg_.tail_s * k.velocity_ned_mps.z()) : h;
+      if (!(p.min_height_agl_m <= h_low)) p.min_height_agl_m = h_low;
+      if (h_low < floor_m - 1e-6) {
+        p.clear = false;
+        if (last) {
+          const double vz = k.velocity_ned_mps.z();  // descending (> 0) when the tail ends below
+          p.below_floor_s += h < floor_m - 1e-6 ? cfg_.tail_s : std::max(0.0, cfg_.tail_s - (h - floor_m) / vz);
+        } else {
+          p.below_floor_s += cfg_.step_s;
+        }
+      }
+    }
     for (const IntruderState& in : intruders) {
       const Vec3 s = in.position_ned_m + t * in.velocity_ned_mps - k.position_ned_m;
       const Vec3 v = in.velocity_ned_mps - k.velocity_ned_mps;
@@ -167,7 +187,7 @@ std::string describe(const Candidate& c) {
 
 Maneuver ManeuverPlanner::plan(const AircraftKinematics& own,
                                const std::vector<IntruderState>& intruders,
-                               const PlanContext* ctx) const {
+                               const PlanContext* ctx, double height_agl_m) const {
   const ReferenceSignals base{own.speed_mps, own.flight_path_rad, own.track_rad};
   const ReferenceSignals& nominal = ctx ? ctx->nominal : base;
   auto sense_of = [&](const ReferenceSignals& r) {
@@ -177,7 +197,7 @@ Maneuver ManeuverPlanner::plan(const AircraftKinematics& own,
   };
   Maneuver m;
   m.reference = base;
-  m.prediction = evaluate(own, base, intruders);
+  m.prediction = evaluate(own, base, intruders, height_agl_m);
   m.description = "hold";
   m.sense = sense_of(base);
   if (m.prediction.clear) {
@@ -246,7 +266,7 @@ Maneuver ManeuverPlanner::plan(const AircraftKinematics& own,
   for (const Candidate& c : cands) {
     if (m.found && c.cost >= m.cost) break;
     const ReferenceSignals ref = reference_of(c);
-    const ManeuverPrediction p = evaluate(own, ref, intruders);
+    const ManeuverPrediction p = evaluate(own, ref, intruders, height_agl_m);
     if (p.clear) {
       const double total = c.cost + cfg_.view_cost_per_s * p.out_of_view_s;
       if (!m.found || total < m.cost) {
@@ -260,9 +280,11 @@ Maneuver ManeuverPlanner::plan(const AircraftKinematics& own,
       continue;
     }
     if (m.found) continue;
+    // Best effort: above the terrain floor first, then the least violation, then the widest miss.
     const auto& b = best_effort.prediction;
-    if (p.violation_s < b.violation_s - 1e-9 ||
-        (p.violation_s <= b.violation_s + 1e-9 && p.min_norm_sep > b.min_norm_sep)) {
+    const bool lower = p.below_floor_s > b.below_floor_s + 1e-9;
+    if (!lower && (p.below_floor_s < b.below_floor_s - 1e-9 || p.violation_s < b.violation_s - 1e-9 ||
+                   (p.violation_s <= b.violation_s + 1e-9 && p.min_norm_sep > b.min_norm_sep))) {
       best_effort.reference = ref;
       best_effort.cost = c.cost;
       best_effort.prediction = p;

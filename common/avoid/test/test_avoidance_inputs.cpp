@@ -104,7 +104,7 @@ TEST(AvoidanceInputs, TheNominalReferencesAreThoseBeforeTheEscape) {
     in.id = 7;
     in.position_ned_m = in_p;
     in.velocity_ned_mps = in_v;
-    const Decision d = step.update(t, own, {in});
+    const Decision d = step.update(t, own, NAN, {in});
     ASSERT_TRUE(step.nominal().has_value());
     if (d.active) {
       escaped = true;
@@ -122,7 +122,7 @@ TEST(AvoidanceInputs, TheNominalReferencesAreThoseBeforeTheEscape) {
   in.id = 7;
   in.position_ned_m = in_p;
   in.velocity_ned_mps = in_v;
-  const Decision d = step.update(50, turned, {in});
+  const Decision d = step.update(50, turned, NAN, {in});
   if (d.active) EXPECT_NEAR(step.nominal()->track_rad, 0, 1e-9);
   else EXPECT_NEAR(step.nominal()->track_rad, M_PI / 2, 1e-9);  // released: the current path is nominal again
 }

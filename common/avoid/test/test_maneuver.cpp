@@ -308,3 +308,41 @@ TEST(AvoidanceLogic, AThreatClearedByTheEscapeIsRememberedUntilTheNominalPathIsC
     EXPECT_TRUE(d.threats[0].remembered);
   }
 }
+
+// The terrain floor: an intruder 20 m above makes the descent the cheaper escape; 200 m above the
+// ground with a 150 m floor, the descent that clears ZTHR (137 m) would fly through the floor, so
+// it must climb, and a steep descent is not clear even with no intruder left.
+TEST(Maneuver, TerrainFloorTurnsTheDescentIntoAClimb) {
+  ManeuverConfig cfg;
+  cfg.use_track = cfg.use_speed = false;
+  cfg.combine = false;
+  ManeuverPlanner p({}, cfg, non_coop());
+  const std::vector<IntruderState> in = {{1, Vec3(8000, 0, -1020), Vec3(-50, 0, 0)}};
+  const auto unknown = p.plan(own_north(), in);  // height above the ground unknown: no floor
+  ASSERT_TRUE(unknown.found) << unknown.description;
+  EXPECT_LT(unknown.reference.flight_path_rad, 0.0) << unknown.description;
+  EXPECT_TRUE(std::isnan(unknown.prediction.min_height_agl_m));
+
+  const auto low = p.plan(own_north(), in, nullptr, 200.0);
+  ASSERT_TRUE(low.found) << low.description;
+  EXPECT_GT(low.reference.flight_path_rad, 0.0) << low.description;
+  EXPECT_GE(low.prediction.min_height_agl_m, 150.0);
+  EXPECT_EQ(low.prediction.below_floor_s, 0.0);
+
+  const auto dive = p.evaluate(own_north(), {50, -5 * core::kDegToRad, 0}, {}, 200.0);
+  EXPECT_FALSE(dive.clear);
+  EXPECT_GT(dive.below_floor_s, 60.0);  // 4.4 m/s down: the floor in ~12 s of 90 + 30
+  EXPECT_LT(dive.min_height_agl_m, 0.0);
+  EXPECT_TRUE(p.evaluate(own_north(), {50, -5 * core::kDegToRad, 0}, {}).clear);  // unknown: no floor
+  // Already under the floor (a take-off, say): level flight is clear, a descent is not.
+  EXPECT_TRUE(p.evaluate(own_north(), {50, 0, 0}, {}, 100.0).clear);
+  EXPECT_FALSE(p.evaluate(own_north(), {50, -1 * core::kDegToRad, 0}, {}, 100.0).clear);
+}
+
+TEST(Maneuver, TerrainFloorKey) {
+  const auto c = config::Config::from_string("m: {min_height_agl_m: 300}");
+  EXPECT_EQ(load_maneuver_config(c.child("m")).min_height_agl_m, 300.0);
+  EXPECT_EQ(load_maneuver_config(config::Config::from_string("m: {}").child("m")).min_height_agl_m, 150.0);
+  EXPECT_THROW(load_maneuver_config(config::Config::from_string("m: {min_height_agl_m: -1}").child("m")),
+               config::ConfigError);
+}

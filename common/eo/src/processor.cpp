@@ -28,8 +28,11 @@ const char* to_string(Status s) {
 EoConfig load_eo_config(const config::Config& c) {
   EoConfig cfg;
   if (auto e = c.optional_child("eo_detection")) {
+    if (e->has("ground_elevation_m"))
+      e->fail("ground_elevation_m", "was removed: the ground height comes with the navigation state "
+                                    "(NavState.ground_alt_m, docs/topics.md)");
     e->check_keys({"max_frame_age_s", "frame_history", "publish_windows", "dark_window_mean", "target_altitude_m",
-                   "ground_elevation_m", "horizon", "motion_compensation", "cue_floor_sigma_deg", "rate_memory_s",
+                   "horizon", "motion_compensation", "cue_floor_sigma_deg", "rate_memory_s",
                    "rate_max_cue_sigma_deg", "rate_min_span_s"});
     cfg.motion_compensation = e->get<bool>("motion_compensation", cfg.motion_compensation);
     cfg.max_frame_age_ns = core::s_to_ns(e->get_range("max_frame_age_s", 0.001, 10, core::ns_to_s(cfg.max_frame_age_ns)));
@@ -37,7 +40,6 @@ EoConfig load_eo_config(const config::Config& c) {
     cfg.publish_windows = e->get<bool>("publish_windows", cfg.publish_windows);
     cfg.dark_window_mean = e->get_range("dark_window_mean", 0, 255, cfg.dark_window_mean);
     cfg.target_altitude_m = e->get_range("target_altitude_m", -500, 20000, cfg.target_altitude_m);
-    cfg.ground_elevation_m = e->get_range("ground_elevation_m", -500, 9000, cfg.ground_elevation_m);
     cfg.cue_floor_sigma_rad = core::deg_to_rad(e->get_range("cue_floor_sigma_deg", 0, 10, core::rad_to_deg(cfg.cue_floor_sigma_rad)));
     cfg.rate_memory_s = e->get_range("rate_memory_s", 0, 60, cfg.rate_memory_s);
     cfg.rate_max_cue_sigma_rad =
@@ -164,6 +166,12 @@ bool Processor::add_attitude(int64_t t_ns, double heading_rad, double pitch_rad,
   std::lock_guard<std::mutex> l(attitude_m_);
   if (t_ns == attitudes_.newest_ns()) return true;  // a repeated sample
   return static_cast<bool>(attitudes_.add(s));
+}
+
+bool Processor::set_ground_alt_m(double ground_alt_m) {
+  if (std::isfinite(ground_alt_m) && !(ground_alt_m >= -500 && ground_alt_m <= 9000)) return false;
+  ground_alt_m_.store(ground_alt_m, std::memory_order_relaxed);
+  return true;
 }
 
 std::optional<tracking::Attitude> Processor::attitude_at(int64_t t_ns) const {
@@ -395,8 +403,12 @@ Answer Processor::answer(const Request& q, FrameSource& src) {
   cue.region = c.region;
   if (dp.region.mode == vision::RegionMode::Covariance) cue.cov_px = c.cov_px;
   // The horizon as the frame saw it: the frame-time attitude when known, else the request's.
+  const double ground_known = ground_alt_m_.load(std::memory_order_relaxed);
+  a.ground_unknown = !std::isfinite(ground_known);
+  if (a.ground_unknown) ++counters_.ground_unknown;
+  const double ground = std::isfinite(ground_known) ? ground_known : 0.0;
   cue.horizon = vision::HorizonTest{{c.att ? c.att->pitch_rad : q.ownship_pitch_rad, c.att ? c.att->roll_rad : q.ownship_roll_rad,
-                                     q.ownship_alt_m - cfg_.ground_elevation_m},
+                                     q.ownship_alt_m - ground},
                                     cfg_.horizon};
   a.detection = det.detect_frames(views, *c.model, cue, c.frame.saturated_fraction);
   const vision::Detection& d = a.detection;

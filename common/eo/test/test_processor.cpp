@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 #include "dsaa/core/frames.hpp"
@@ -298,6 +299,49 @@ TEST(EoProcessor, TheHorizonTestLooksAtTheShape) {
   q.ownship_roll_rad = 0;
   q.ownship_pitch_rad = pitch_through({900, 300});
   EXPECT_EQ(band.answer(q, src).status, eo::Status::HorizonClutter);
+}
+
+// The true horizon stands on the ground the navigation state carries: a fragment on the horizon
+// of a flight 1000 m above a 3000 m plateau is clutter only once that ground is known; before,
+// the horizon is placed over sea level (4000 m below: 26 px lower in the pan camera) and counted.
+TEST(EoProcessor, TheHorizonStandsOnTheNavigationGround) {
+  const auto cam = pan();
+  cv::Mat img = sky(5, 170, 1, {});
+  cv::rectangle(img, {280, 600}, {320, 601}, cv::Scalar(110), cv::FILLED);  // horizon fragment
+  eo::StoreFrameSource src(1, 4);
+  push(src, 0, img, kT0);
+  auto cfg = eo_config();
+  cfg.cameras[0].detector.region.mode = vision::RegionMode::ThesisWindow;
+  cfg.cameras[0].detector.small_target.max_span_px = 0;
+  cfg.horizon.band_px = 5;
+  cfg.horizon.min_elongation = 2;
+  eo::Processor p(cfg);
+  auto q = request_at(cam, {300, 600.5}, 0.01, kT0, 800);
+  q.ownship_alt_m = 4000;
+  q.ownship_roll_rad = 0;
+  q.ownship_pitch_rad = vision::pitch_through(cam, 0, 1000, {300, 600.5});
+  const eo::Answer unknown = p.answer(q, src);
+  EXPECT_TRUE(unknown.ground_unknown);
+  EXPECT_NE(unknown.status, eo::Status::HorizonClutter) << unknown.reason;
+  EXPECT_EQ(p.counters().ground_unknown, 1u);
+  EXPECT_FALSE(p.set_ground_alt_m(9500));  // out of [-500, 9000]: refused
+  EXPECT_TRUE(p.set_ground_alt_m(3000));
+  const eo::Answer known = p.answer(q, src);
+  EXPECT_FALSE(known.ground_unknown);
+  EXPECT_EQ(known.status, eo::Status::HorizonClutter) << known.reason;
+  EXPECT_EQ(p.counters().ground_unknown, 1u);
+  EXPECT_TRUE(p.set_ground_alt_m(std::numeric_limits<double>::quiet_NaN()));  // a source without one
+  EXPECT_TRUE(p.answer(q, src).ground_unknown);
+}
+
+TEST(EoProcessor, TheRetiredGroundKeyIsRefused) {
+  const auto c = config::Config::from_string("eo_detection: {ground_elevation_m: 100}");
+  try {
+    eo::load_eo_config(c);
+    FAIL() << "ground_elevation_m accepted";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("NavState.ground_alt_m"), std::string::npos) << e.what();
+  }
 }
 
 TEST(EoProcessor, ADarkVisibleWindowHandsOverToInfrared) {

@@ -195,7 +195,7 @@ class EncounterRun {
                           : std::make_unique<tracking::Tracker>(c.tracker)),
         tracker(*tracker_owner),
         avoidance(avoid::load_alerting_config(c.avoidance.alerting_config_path), c.avoidance.limits, c.avoidance.decision),
-        env(environment(c, seed)), eo_cfg(eo_config(c, e)), eo_proc(eo_cfg), frames(frame_source(c, eo_cfg, renderers)),
+        env(environment(c, seed)), eo_cfg(c.eo), eo_proc(eo_cfg), frames(frame_source(c, eo_cfg, renderers)),
         dt(1.0 / c.truth_rate_hz), report_dt(1.0 / c.report_rate_hz), dt_ns(core::s_to_ns(dt)), next_report_s(report_dt),
         steps(static_cast<std::size_t>(std::floor(e.duration_s / dt + 1e-9))) {
     // The radar-only shadow: the same tracker on the same plots without the cameras, for the
@@ -230,12 +230,6 @@ class EncounterRun {
     env.seed = seed ^ 0x72656EULL;  // the sun comes with the truth (render::scene_from_truth)
     return env;
   }
-  // The EO processor of the eo_detection service, on the encounter's ground.
-  static eo::EoConfig eo_config(const PipelineConfig& c, const sim::Encounter& e) {
-    eo::EoConfig eo_cfg = c.eo;
-    eo_cfg.ground_elevation_m = e.ground_alt_m;  // the encounter's ground places the true horizon
-    return eo_cfg;
-  }
   // Frames rendered for the EO processor's regions only, one renderer per camera.
   static RenderFrameSource frame_source(const PipelineConfig& cfg, const eo::EoConfig& eo_cfg,
                                         std::vector<std::unique_ptr<render::Renderer>>& renderers) {
@@ -269,12 +263,14 @@ class EncounterRun {
   /// Navigation (the navigation service: error model + solution), into the trackers and the EO
   /// processor's attitude history.
   sim::NavSolution navigate(const sim::Snapshot& snap, std::size_t k, int64_t t_ns) {
-    const sim::NavSolution nav = sim::form_solution(nav_model.measure(snap.ownship, k == 1 ? 0.0 : dt), frame,
-                                                    cfg.nav.magnetic_declination_rad);
+    sim::NavSolution nav = sim::form_solution(nav_model.measure(snap.ownship, k == 1 ? 0.0 : dt), frame,
+                                              cfg.nav.magnetic_declination_rad);
+    nav.ground_alt_m = enc.ground_alt_m;  // the navigation service's simulated terrain database
     const tracking::NavSample ns = nav_sample(t_ns, nav);
     tracker.add_nav(ns);
     if (shadow) shadow->add_nav(ns);
     eo_proc.add_attitude(t_ns, nav.heading_rad, nav.pitch_rad, nav.roll_rad);
+    eo_proc.set_ground_alt_m(nav.ground_alt_m);
     return nav;
   }
 
@@ -444,7 +440,8 @@ class EncounterRun {
                                            nav.roll_rad);
     const std::vector<avoid::Intruder> intruders =
         avoid::intruders_from_tracks(own, track_inputs(reports), cfg.avoidance.coasting_ok).intruders;
-    const avoid::Decision d = avoidance.update(t_s, own, intruders);
+    const avoid::Decision d =
+        avoidance.update(t_s, own, avoid::height_above_ground(nav.geodetic.alt_m, nav.ground_alt_m), intruders);
     if (d.max_alert_level > 0 && !res.first_alert_time_s) {
       res.first_alert_time_s = t_s;
       res.first_alert_level = d.max_alert_level;

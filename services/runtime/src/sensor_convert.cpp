@@ -26,6 +26,7 @@ msg::NavState nav_state_to_msg(int64_t sample_ns, const sim::NavSolution& s, msg
   n.position_sigma_ned_m(to_msg(s.position_sigma_ned_m));
   n.velocity_sigma_ned_mps(to_msg(s.velocity_sigma_ned_mps));
   n.attitude_sigma_rad(to_msg(s.attitude_sigma_rad));
+  n.ground_alt_m(s.ground_alt_m);
   return n;
 }
 

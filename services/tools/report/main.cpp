@@ -74,19 +74,6 @@ ev::Kinematics kin(const msg::AircraftState& a) {
   return k;
 }
 
-/// A sample in an older layout of its type, where one exists; none by default.
-template <typename PubSubType>
-bool decode_older_layout(PubSubType&, const std::vector<uint8_t>&, typename PubSubType::type&) {
-  return false;
-}
-/// SimTruth before it carried ground_alt_m (the field appended last): 8 bytes short. Decoded
-/// with zero padding: ground 0 m, what every service used then (their ground keys defaulted 0).
-bool decode_older_layout(msg::SimTruthPubSubType& type, const std::vector<uint8_t>& bytes, msg::SimTruth& m) {
-  std::vector<uint8_t> padded(bytes);
-  padded.resize(bytes.size() + 16, 0);  // up to 7 bytes of alignment, then the double
-  return bus::deserialize(type, padded, m);
-}
-
 /// Decodes every sample of `topic` as PubSubType's type; counts undecodable ones.
 template <typename PubSubType, typename F>
 size_t decode(const recording::Reader& r, const std::string& topic, size_t& bad, F&& f) {
@@ -94,7 +81,7 @@ size_t decode(const recording::Reader& r, const std::string& topic, size_t& bad,
   typename PubSubType::type m;
   size_t n = 0;
   r.for_each({{topic}, recording::Query::Order::Insertion}, [&](const recording::Sample& s) {
-    if (bus::deserialize(type, s.payload, m) || decode_older_layout(type, s.payload, m)) {
+    if (bus::deserialize_recorded(type, s.payload, m)) {
       f(m, s);
       ++n;
     } else ++bad;

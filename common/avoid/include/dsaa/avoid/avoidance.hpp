@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <map>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -71,10 +72,12 @@ class AvoidanceLogic {
 
   /// One cycle. `own` is the own-ship state in the same NED frame as the intruders,
   /// `own_cov` its (position, velocity) covariance, `nominal` the references the own-ship
-  /// would fly without avoidance.
+  /// would fly without avoidance, `height_agl_m` the own-ship's height above the ground (the
+  /// planner's terrain floor, `maneuver.min_height_agl_m`; NaN: unknown, no floor).
   Decision update(double time_s, const autopilot::AircraftKinematics& own, const Mat6& own_cov,
                   const std::vector<Intruder>& intruders,
-                  const autopilot::ReferenceSignals& nominal);
+                  const autopilot::ReferenceSignals& nominal,
+                  double height_agl_m = std::numeric_limits<double>::quiet_NaN());
 
   const Decision& last() const { return last_; }
   const ManeuverPlanner& planner() const { return planner_; }

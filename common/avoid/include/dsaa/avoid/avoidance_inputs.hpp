@@ -38,6 +38,10 @@ AvoidanceServiceConfig load_avoidance_service_config(const config::Config& block
 autopilot::AircraftKinematics own_kinematics(double time_s, const Vec3& position_ned_m, const Vec3& velocity_ned_mps,
                                              double heading_rad, double pitch_rad, double roll_rad);
 
+/// The own-ship's height above the ground from a navigation solution: its WGS84 height minus the
+/// ground under it (NavState.ground_alt_m); NaN when either is unknown (no terrain floor).
+double height_above_ground(double alt_m, double ground_alt_m);
+
 /// A fused track as the tracker reports it: state relative to the own-ship (intruder minus
 /// own-ship) in NED, with its relative (position, velocity) covariance.
 struct TrackInput {
@@ -64,7 +68,10 @@ class AvoidanceStep {
  public:
   AvoidanceStep(const DaidalusConfig& alerting, const autopilot::AutopilotLimits& limits, const AvoidanceConfig& decision);
   /// A cycle at `time_s`: the nominal references are the current ones unless an escape is on.
-  Decision update(double time_s, const autopilot::AircraftKinematics& own, const std::vector<Intruder>& intruders);
+  /// `height_agl_m`: the own-ship's height above the ground (the escape's terrain floor; NaN
+  /// when the navigation source gives none: no floor).
+  Decision update(double time_s, const autopilot::AircraftKinematics& own, double height_agl_m,
+                  const std::vector<Intruder>& intruders);
   /// The references before the escape (none before the first cycle).
   const std::optional<autopilot::ReferenceSignals>& nominal() const { return nominal_; }
   const AvoidanceLogic& logic() const { return logic_; }

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,11 @@ struct ManeuverConfig {
   double view_half_width_rad = 24 * 0.017453292519943295;
   double view_half_height_rad = 17 * 0.017453292519943295;
   double view_cost_per_s = 0;
+  // Terrain floor: a candidate whose predicted path (horizon and tail) takes the own-ship below
+  // this height above the ground (or, when it is already below, any lower) is not clear. Needs
+  // the own-ship's height above the ground (plan/evaluate `height_agl_m`); unknown (NaN) or 0
+  // disables it.
+  double min_height_agl_m = 150;
 };
 
 /// The sense of a manoeuvre relative to the nominal path: -1 left / down, 0 none, +1 right / up.
@@ -72,8 +78,8 @@ struct PlanContext {
 /// YAML keys: horizon_s, step_s, tail_s, track_step_deg, max_track_change_deg,
 /// flight_path_step_deg, speed_step_mps, use_track, use_flight_path, use_speed, combine,
 /// track_scale_deg, flight_path_scale_deg, speed_scale_mps, left_turn_penalty,
-/// separation_margin, reversal_penalty, keep_in_view: {half_width_deg, half_height_deg,
-/// cost_per_s}.
+/// separation_margin, reversal_penalty, min_height_agl_m, keep_in_view: {half_width_deg,
+/// half_height_deg, cost_per_s}.
 ManeuverConfig load_maneuver_config(const config::Config& c);
 
 struct ManeuverPrediction {
@@ -84,6 +90,8 @@ struct ManeuverPrediction {
   double min_distance_m = 0;   // minimum 3-D distance over the prediction
   double violation_s = 0;      // integral of max(0, 1 - normalised separation) dt [s]
   double out_of_view_s = 0;    // time approaching intruders spend outside the view box [s]
+  double below_floor_s = 0;    // predicted time below the terrain floor (tail included) [s]
+  double min_height_agl_m = std::numeric_limits<double>::quiet_NaN();  // lowest predicted height (NaN: unknown)
   uint64_t worst_id = 0;
 };
 
@@ -102,15 +110,19 @@ class ManeuverPlanner {
   ManeuverPlanner(const autopilot::AutopilotLimits& limits, const ManeuverConfig& cfg,
                   const Detector& separation);
 
-  /// Predicts flying `ref` from `own` (through the autopilot model) against the intruders.
+  /// Predicts flying `ref` from `own` (through the autopilot model) against the intruders and,
+  /// when `height_agl_m` (the own-ship's height above the ground now) is known, the terrain floor.
   ManeuverPrediction evaluate(const autopilot::AircraftKinematics& own,
                               const autopilot::ReferenceSignals& ref,
-                              const std::vector<IntruderState>& intruders) const;
+                              const std::vector<IntruderState>& intruders,
+                              double height_agl_m = std::numeric_limits<double>::quiet_NaN()) const;
   /// Searches the cheapest clear change from the current references (own-ship's state):
-  /// manoeuvre cost, plus the reversal penalty against `ctx`'s sense, plus the view cost.
+  /// manoeuvre cost, plus the reversal penalty against `ctx`'s sense, plus the view cost. With
+  /// no clear candidate, the best effort keeps above the terrain floor first.
   Maneuver plan(const autopilot::AircraftKinematics& own,
                 const std::vector<IntruderState>& intruders,
-                const PlanContext* ctx = nullptr) const;
+                const PlanContext* ctx = nullptr,
+                double height_agl_m = std::numeric_limits<double>::quiet_NaN()) const;
 
   const Detector& separation() const { return separation_; }
   const ManeuverConfig& config() const { return cfg_; }

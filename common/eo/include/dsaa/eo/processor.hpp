@@ -19,7 +19,9 @@
 //      time) and their covariance.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -60,7 +62,6 @@ struct EoConfig {
   bool publish_windows = true;             // the service's window crops
   double dark_window_mean = 25;            // [-] 8-bit mean of a visible window handing over to IR
   double target_altitude_m = 1000;         // [m] intruder altitude for the haze attenuation
-  double ground_elevation_m = 0;           // [m WGS84] flat ground: places the true horizon
   bool motion_compensation = true;         // rotate the cue into the frame's BRF
   double cue_floor_sigma_rad = 0;          // [rad] added in quadrature to the cue's angle sigmas
                                            //       (AHRS, alignment and time-tag errors)
@@ -116,6 +117,7 @@ struct Answer {
   Eigen::Vector2d cue_px = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());  // cue in the frame
   Eigen::Matrix2d cue_cov_px = Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
   bool motion_compensated = false;       // the attitude was known at both times
+  bool ground_unknown = false;           // no ground height yet: the horizon placed over sea level
   vision::Frame frame;                   // the reference frame (its pixels cover the region)
 };
 
@@ -164,6 +166,10 @@ class Processor {
   /// Own-ship attitude for motion compensation (navigation samples, any thread). False when
   /// refused (non-finite, older than the newest); a repeated time is ignored (true).
   bool add_attitude(int64_t t_ns, double heading_rad, double pitch_rad, double roll_rad);
+  /// The ground under the own-ship (WGS84 height, the navigation state's ground_alt_m; any
+  /// thread): it places the true horizon. NaN (unknown): the horizon is computed over sea level
+  /// (each such answer counted). False when out of [-500, 9000] m (refused, the last kept).
+  bool set_ground_alt_m(double ground_alt_m);
 
   /// The answer to one request (one thread at a time: the per-track memory is not locked).
   Answer answer(const Request& q, FrameSource& frames);
@@ -171,6 +177,7 @@ class Processor {
   /// Answers that used a multi-frame integration, requests answered, per-track memories held.
   struct Counters {
     uint64_t answered = 0, motion_compensated = 0, multi_frame = 0, horizon_fragments = 0;
+    uint64_t ground_unknown = 0;  // answers whose horizon was placed over sea level (no ground height)
   };
   const Counters& counters() const { return counters_; }
 
@@ -185,6 +192,7 @@ class Processor {
   mutable std::mutex models_m_;
   std::vector<std::shared_ptr<const vision::CameraModel>> models_;
   mutable std::mutex attitude_m_;
+  std::atomic<double> ground_alt_m_{std::numeric_limits<double>::quiet_NaN()};
   tracking::NavHistory attitudes_{5.0, 0.1};
   struct CueSample {
     int64_t t_ns;

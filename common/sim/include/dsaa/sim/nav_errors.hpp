@@ -4,6 +4,8 @@
 // drawn once per run plus a first-order Gauss-Markov process plus white noise, seeded.
 #pragma once
 
+#include <limits>
+
 #include <cstdint>
 #include <random>
 
@@ -91,6 +93,9 @@ struct NavSolution {
   Vec3 position_sigma_ned_m;
   Vec3 velocity_sigma_ned_mps;
   Vec3 attitude_sigma_rad;
+  /// [m] WGS84 height of the ground under the own-ship, from the source (the simulator: the
+  /// encounter's ground); NaN when the source has none.
+  double ground_alt_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Forms the solution from a measurement in the scenario frame `frame`, adding the declination

@@ -108,6 +108,31 @@ bool deserialize(PubSubType& type, const std::vector<uint8_t>& bytes, typename P
   }
 }
 
+/// A sample in an older layout of its type, where one exists; none by default.
+template <typename PubSubType>
+bool deserialize_older_layout(PubSubType&, const std::vector<uint8_t>&, typename PubSubType::type&) {
+  return false;
+}
+/// The layout of catalogue version 1, before `ground_alt_m` was appended (the last field, 8 bytes
+/// short): decoded with zero padding, ground 0 m, what every service used then.
+template <typename PubSubType>
+bool deserialize_without_ground(PubSubType& type, const std::vector<uint8_t>& bytes, typename PubSubType::type& m) {
+  std::vector<uint8_t> padded(bytes);
+  padded.resize(bytes.size() + 16, 0);  // up to 7 bytes of alignment, then the double
+  return deserialize(type, padded, m);
+}
+inline bool deserialize_older_layout(msg::SimTruthPubSubType& type, const std::vector<uint8_t>& bytes, msg::SimTruth& m) {
+  return deserialize_without_ground(type, bytes, m);
+}
+inline bool deserialize_older_layout(msg::NavStatePubSubType& type, const std::vector<uint8_t>& bytes, msg::NavState& m) {
+  return deserialize_without_ground(type, bytes, m);
+}
+/// A recorded sample: this catalogue's layout, else an older one (docs/topics.md, "Versioning").
+template <typename PubSubType>
+bool deserialize_recorded(PubSubType& type, const std::vector<uint8_t>& bytes, typename PubSubType::type& out) {
+  return deserialize(type, bytes, out) || deserialize_older_layout(type, bytes, out);
+}
+
 template <typename T>
 struct Tag {
   using type = T;
