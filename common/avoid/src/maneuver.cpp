@@ -113,7 +113,7 @@ ManeuverPrediction ManeuverPlanner::evaluate(const AircraftKinematics& own,
       const double h = height_agl_m + (own.position_ned_m.z() - k.position_ned_m.z());
       // The tail flies the last state straight: its lowest point is its end when descending.
       const double h_low = last ? std::min(h, h - cfg_.tail_s * k.velocity_ned_mps.z()) : h;
-      if (!(p.min_height_agl_m <= h_low)) p.min_height_agl_m = h_low;
+      p.min_height_agl_m = std::fmin(p.min_height_agl_m, h_low);  // NaN (none yet) gives way
       if (h_low < floor_m - 1e-6) {
         p.clear = false;
         if (last) {

@@ -39,19 +39,15 @@ GaussianState Predictor::predict(const GaussianState& s, int64_t t, const NavHis
       acc.diagonal() += q(i, k) * model_->axis_scale();
       out.P.block<3, 3>(3 * i, 3 * k) = acc;
     }
-  if (angle_walk_psd_ > 0) {
-    Mat3 pp = out.P.topLeftCorner<3, 3>();
-    add_angle_walk(s.position(), dt, pp);
-    out.P.topLeftCorner<3, 3>() = pp;
-  }
+  if (angle_walk_psd_ > 0) out.P.topLeftCorner<3, 3>() += angle_walk(s.position(), dt);
   out.P = 0.5 * (out.P + out.P.transpose());
   return out;
 }
 
-void Predictor::add_angle_walk(const Vec3& p, double dt, Mat3& P_pos) const {
+Mat3 Predictor::angle_walk(const Vec3& p, double dt) const {
   // A heading error delta turns p about the down axis: dp = delta (-p_E, p_N, 0).
   const Vec3 g(-p.y(), p.x(), 0.0);
-  P_pos += (angle_walk_psd_ * dt) * g * g.transpose();
+  return (angle_walk_psd_ * dt) * g * g.transpose();
 }
 
 void Predictor::predict_position(const GaussianState& s, int64_t t, const NavHistory& nav, Vec3& p,
@@ -70,7 +66,7 @@ void Predictor::predict_position(const GaussianState& s, int64_t t, const NavHis
   for (int j = 0; j < 3; ++j)
     for (int k = 0; k < 3; ++k) acc += (f(0, j) * f(0, k)) * s.P.block<3, 3>(3 * j, 3 * k);
   acc.diagonal() += q(0, 0) * model_->axis_scale();
-  if (angle_walk_psd_ > 0) add_angle_walk(s.position(), dt, acc);
+  if (angle_walk_psd_ > 0) acc += angle_walk(s.position(), dt);
   P_pos = 0.5 * (acc + acc.transpose());
 }
 

@@ -25,7 +25,7 @@ class Predictor {
   void set_angle_walk_psd(double psd_rad2ps) { angle_walk_psd_ = psd_rad2ps; }
 
  private:
-  void add_angle_walk(const Vec3& p, double dt, Mat3& P_pos) const;
+  Mat3 angle_walk(const Vec3& p, double dt) const;  // the walk's position covariance over dt
   const MotionModel* model_;
   double angle_walk_psd_ = 0;
 };
@@ -68,7 +68,7 @@ class Updater {
 void apply_attitude_floor(GaussianState& s, const AttitudeFrame& f);
 
 /// The correlated attitude error added to an estimate made through the navigation attitude
-/// (TrackerConfig::attitude_white_sigma_deg, docs/fusion.md "Attitude error in the reports"): the
+/// (TrackerConfig::heading_white_sigma_deg, docs/fusion.md "Heading split"): the
 /// filter's state is the intruder as the sensors see it through the navigation attitude, so
 /// against the truth it is off by the rotation that attitude error makes: for each axis k,
 /// g_k = sigma_k C^T dC_k [p; v] (position and velocity turned together). Adds sum_k g_k g_k^T

@@ -67,7 +67,7 @@ struct TrackerConfig {
   // error is bias and slow drift, common to all of a track's measurements (an EO-locked track
   // otherwise averages it away and its NEES grows).
   bool attitude_floor = false;
-  // The heading split (docs/fusion.md "Heading error in the reports"): the part of the
+  // The heading split (docs/fusion.md "Heading split"): the part of the
   // navigation's heading sigma that is white, at most this [deg], is the only heading term of a
   // measurement's R; the correlated rest (bias, slow drift) turns what radar and cameras see
   // alike about the down axis, so the filter tracks the intruder as the sensors see it through
